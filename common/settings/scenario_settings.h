@@ -1,0 +1,114 @@
+// Scenario settings: plain structs with defaults and a unit in every name. The YAML loader
+// (scenario_yaml.h) maps a file onto them key for key: a YAML key is the field name, and
+// an unknown key, a wrong type or an impossible value is an error naming the key's path.
+// Defaults are the paper's section V set-up unless a comment says otherwise.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common/core/types.h"
+#include "common/core/vehicle_model.h"
+
+namespace dnmpc {
+
+// What an agent steers to. YAML `role: leader | follower | independent`.
+enum class AgentRole {
+  kLeader,       // tracks mission.waypoints_m; exactly one when there are followers
+  kFollower,     // tracks the leader's decoded plan plus its formation offset
+  kIndependent,  // tracks its own waypoints_m; neighbours matter only for collisions
+};
+
+// One vehicle.
+struct AgentSettings {
+  int id = 0;                          // unique agent id (>= 0); the paper numbers A1..A5
+  AgentRole role = AgentRole::kFollower;
+  State initial_state = State::Zero(); // (x_m, vx_mps, y_m, vy_mps, theta_rad, omega_radps)
+  VehicleParameters vehicle;           // per-agent physical parameters
+  // Desired position in the leader's body frame (x forward, y to the left); the leader's
+  // own offset is (0, 0). Heading and speed offsets are zero: same speed and heading.
+  Vector2 formation_offset_m = Vector2::Zero();
+  std::vector<int> in_neighbours;      // ids whose planned trajectories this agent receives
+  std::vector<Vector2> waypoints_m;    // own path, for role independent only (>= 2 points)
+};
+
+// The leader's mission: a polyline of waypoints flown at a cruise speed. The leader
+// publishes it (with the formation geometry) to the followers.
+struct MissionSettings {
+  std::vector<Vector2> waypoints_m;    // at least two, consecutive ones distinct
+  double cruise_speed_mps = 3.0;       // reference speed along the path (> 0, < v_max)
+};
+
+struct HorizonSettings {
+  double sample_time_s = 0.1;          // T
+  int prediction_steps = 50;           // N_p
+  int control_steps = 15;              // N_c (1 <= N_c <= N_p); later inputs from k_f
+};
+
+// Cost weights of section V: Q = 0.1 diag(1,1,10,1,10,1), R = 0.01 diag(1,1),
+// S^ij = 0.25 Q for follower neighbours, S^1j = 0.2 S^ij for the leader as neighbour.
+struct WeightSettings {
+  Eigen::Matrix<double, kStateSize, 1> state_weight_diag =
+      (Eigen::Matrix<double, kStateSize, 1>() << 0.1, 0.1, 1.0, 0.1, 1.0, 0.1).finished();
+  Eigen::Matrix<double, kInputSize, 1> input_weight_diag =
+      (Eigen::Matrix<double, kInputSize, 1>() << 0.01, 0.01).finished();
+  double neighbour_weight_scale = 0.25;        // S^ij = scale * Q
+  double leader_neighbour_weight_scale = 0.2;  // S^1j = scale * S^ij
+  std::string terminal_method = "lqr";         // "lqr" (Lyapunov equation) | "lmi" (Problem 2)
+};
+
+struct ConstraintSettings {
+  double max_thrust_n = 6.0;           // |u_R|, |u_L| <= max_thrust_n
+  double max_yaw_rate_radps = 1.0;     // |theta_dot| <= max_yaw_rate_radps
+  double max_speed_mps = 40.0;         // v_max, used by the collision filter design
+};
+
+// Simulated network delay (the kernel here has no netem; the delay is the application's).
+struct DelaySettings {
+  std::string distribution = "uniform";  // "uniform" in [min, max] | "fixed" (= max) | "none"
+  double min_delay_s = 0.1;              // T
+  double max_delay_s = 0.6;              // 6T
+  bool per_hop = true;                   // relayed packets draw one delay per hop
+  // A packet older than this on arrival is dropped as lost. The paper's R_min / v_max =
+  // 0.125 s would drop almost every packet of its own U[T, 6T] delays; the default keeps
+  // two hops of the largest delay (1.2 s) and drops anything older.
+  double loss_threshold_s = 1.5;
+  std::uint64_t seed = 1;                // keys the counter-based delay RNG
+};
+
+// Trajectory compression (codec.h).
+struct CodecSettings {
+  std::string kind = "nn";             // "nn" (the paper's network) | "chebyshev" | "raw"
+  int nn_hidden_neurons = 6;           // H_L; 6 gives the paper's 84 weights and biases
+  int nn_max_iterations = 30;          // Levenberg-Marquardt iterations per warm-started fit
+  int chebyshev_coefficients = 14;     // per state; 6 x 14 = 84 floats, the paper's budget
+};
+
+// Collision potential Phi (eq. colav_pot) and its filter weights lambda.
+struct CollisionSettings {
+  bool enabled = true;                 // false: no potential (ablation)
+  double safety_radius_m = 5.0;        // R_min
+  // "spatial" (weights decreasing with distance, Corollary 1), "average" (lambda = 1) or
+  // "forgetting" (weights decreasing with the time index): the latter two for ablations.
+  std::string filter = "spatial";
+  double design_margin = 2.0;          // b_bar > 1 of Corollary 1
+  double min_weight_ratio = 10.0;      // lambda_max / lambda_min used when a_t gives less
+  double forgetting_factor = 0.95;     // per step, for filter = "forgetting"
+};
+
+struct ScenarioSettings {
+  std::string name = "unnamed";        // used in run directories and reports
+  std::string description;             // free text
+  double duration_s = 60.0;            // simulated time
+  std::vector<AgentSettings> agents;   // at least one, exactly one leader
+  MissionSettings mission;
+  HorizonSettings horizon;
+  WeightSettings weights;
+  ConstraintSettings constraints;
+  DelaySettings delay;
+  CodecSettings codec;
+  CollisionSettings collision;
+};
+
+}  // namespace dnmpc

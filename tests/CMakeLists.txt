@@ -1,0 +1,14 @@
+# Tests mirror the source tree: tests/common/core/foo_test.cc tests common/core/foo.h.
+
+# dnmpc_add_test(NAME SOURCES ... LIBS ...): one GoogleTest executable, its cases in ctest.
+function(dnmpc_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main dnmpc_warnings)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "DNMPC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+add_subdirectory(common)
+add_subdirectory(tools)

@@ -1,0 +1,5 @@
+add_subdirectory(core)
+add_subdirectory(settings)
+add_subdirectory(graph)
+add_subdirectory(potential)
+add_subdirectory(codec)

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "common/codec/encoded_trajectory.h"
 #include "common/core/types.h"
@@ -31,6 +32,33 @@ struct AgentStepReport {
   std::int32_t iterations = 0;      // solver iterations
   double solve_time_s = 0.0;        // wall time of the solve (not deterministic)
   bool fallback = false;            // true when the applied input did not come from a solve
+};
+
+}  // namespace dnmpc
+
+namespace dnmpc {
+
+// The leader's mission, published once (reliable, transient-local) so late joiners get it:
+// the paper's leader communicates the formation geometry and the waypoints.
+struct MissionMessage {
+  std::int32_t leader_id = 0;
+  double cruise_speed_mps = 0.0;
+  std::vector<Vector2> waypoints_m;
+  std::vector<std::int32_t> agent_ids;         // agents of the formation
+  std::vector<Vector2> formation_offsets_m;    // same order as agent_ids, leader's body frame
+};
+
+// Lockstep: the clock releases step `step` at simulated time stamp_ns ...
+struct ClockTick {
+  std::uint64_t step = 0;
+  std::int64_t stamp_ns = 0;
+  bool stop = false;                // true: the run is over, agents shut down
+};
+
+// ... and waits until every agent reports that it has finished it.
+struct StepDone {
+  std::int32_t agent_id = 0;
+  std::uint64_t step = 0;
 };
 
 }  // namespace dnmpc

@@ -1,0 +1,200 @@
+#include "common/ipopt/ipopt_solver.h"
+
+#include <IpIpoptApplication.hpp>
+#include <IpTNLP.hpp>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace dnmpc {
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+// Forwards every Ipopt callback to the NonlinearProgram; adds nothing (STYLE.md 1).
+class ProgramAdapter final : public Ipopt::TNLP {
+ public:
+  ProgramAdapter(NonlinearProgram& program, Eigen::VectorXd* solution, Eigen::VectorXd* multipliers,
+                 bool use_multipliers)
+      : program_(program),
+        dimensions_(program.dimensions()),
+        solution_(solution),
+        multipliers_(multipliers),
+        use_multipliers_(use_multipliers) {}
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
+                    IndexStyleEnum& index_style) override {
+    n = dimensions_.variables;
+    m = dimensions_.constraints;
+    nnz_jac_g = dimensions_.jacobian_nonzeros;
+    nnz_h_lag = dimensions_.hessian_nonzeros;
+    index_style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
+                       Number* g_u) override {
+    program_.bounds(Eigen::Map<Eigen::VectorXd>(x_l, n), Eigen::Map<Eigen::VectorXd>(x_u, n),
+                    Eigen::Map<Eigen::VectorXd>(g_l, m), Eigen::Map<Eigen::VectorXd>(g_u, m));
+    return true;
+  }
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_l, Number* z_u,
+                          Index m, bool init_lambda, Number* lambda) override {
+    if (init_x) program_.startingPoint(Eigen::Map<Eigen::VectorXd>(x, n));
+    if (init_z) {
+      Eigen::Map<Eigen::VectorXd>(z_l, n).setZero();
+      Eigen::Map<Eigen::VectorXd>(z_u, n).setZero();
+    }
+    if (init_lambda) {
+      Eigen::Map<Eigen::VectorXd> map(lambda, m);
+      if (use_multipliers_ && multipliers_->size() == m) {
+        map = *multipliers_;
+      } else {
+        map.setZero();
+      }
+    }
+    return true;
+  }
+  bool eval_f(Index n, const Number* x, bool, Number& obj_value) override {
+    obj_value = program_.objective(Eigen::Map<const Eigen::VectorXd>(x, n));
+    return std::isfinite(obj_value);
+  }
+  bool eval_grad_f(Index n, const Number* x, bool, Number* grad_f) override {
+    program_.objectiveGradient(Eigen::Map<const Eigen::VectorXd>(x, n),
+                               Eigen::Map<Eigen::VectorXd>(grad_f, n));
+    return true;
+  }
+  bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
+    program_.constraints(Eigen::Map<const Eigen::VectorXd>(x, n), Eigen::Map<Eigen::VectorXd>(g, m));
+    return true;
+  }
+  bool eval_jac_g(Index n, const Number* x, bool, Index, Index nele_jac, Index* i_row,
+                  Index* j_col, Number* values) override {
+    if (values == nullptr) {
+      program_.jacobianStructure(Eigen::Map<Eigen::VectorXi>(i_row, nele_jac),
+                                 Eigen::Map<Eigen::VectorXi>(j_col, nele_jac));
+    } else {
+      program_.jacobianValues(Eigen::Map<const Eigen::VectorXd>(x, n),
+                              Eigen::Map<Eigen::VectorXd>(values, nele_jac));
+    }
+    return true;
+  }
+  bool eval_h(Index n, const Number* x, bool, Number obj_factor, Index m, const Number* lambda,
+              bool, Index nele_hess, Index* i_row, Index* j_col, Number* values) override {
+    if (values == nullptr) {
+      program_.hessianStructure(Eigen::Map<Eigen::VectorXi>(i_row, nele_hess),
+                                Eigen::Map<Eigen::VectorXi>(j_col, nele_hess));
+    } else {
+      program_.hessianValues(Eigen::Map<const Eigen::VectorXd>(x, n), obj_factor,
+                             Eigen::Map<const Eigen::VectorXd>(lambda, m),
+                             Eigen::Map<Eigen::VectorXd>(values, nele_hess));
+    }
+    return true;
+  }
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*,
+                         const Number*, Index m, const Number*, const Number* lambda, Number,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    *solution_ = Eigen::Map<const Eigen::VectorXd>(x, n);
+    *multipliers_ = Eigen::Map<const Eigen::VectorXd>(lambda, m);
+  }
+
+ private:
+  NonlinearProgram& program_;
+  NlpDimensions dimensions_;
+  Eigen::VectorXd* solution_;
+  Eigen::VectorXd* multipliers_;
+  bool use_multipliers_;
+};
+
+SolveStatus toStatus(Ipopt::ApplicationReturnStatus status) {
+  switch (status) {
+    case Ipopt::Solve_Succeeded: return SolveStatus::kOptimal;
+    case Ipopt::Solved_To_Acceptable_Level: return SolveStatus::kAcceptable;
+    case Ipopt::Maximum_Iterations_Exceeded: return SolveStatus::kMaxIterations;
+    case Ipopt::Maximum_CpuTime_Exceeded: return SolveStatus::kTimeLimit;
+    case Ipopt::Infeasible_Problem_Detected: return SolveStatus::kInfeasible;
+    default: return SolveStatus::kFailed;
+  }
+}
+
+const char* ipoptStatusName(Ipopt::ApplicationReturnStatus status) {
+  switch (status) {
+    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed: return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option: return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
+    default: return "Ipopt_Internal_Error";
+  }
+}
+
+}  // namespace
+
+struct IpoptSolver::Impl {
+  IpoptSettings settings;
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> application;
+  Eigen::VectorXd multipliers;
+};
+
+IpoptSolver::IpoptSolver(const IpoptSettings& settings) : impl_(std::make_unique<Impl>()) {
+  impl_->settings = settings;
+  impl_->application = IpoptApplicationFactory();
+  Ipopt::OptionsList& options = *impl_->application->Options();
+  options.SetNumericValue("tol", settings.tolerance);
+  options.SetNumericValue("acceptable_tol", settings.acceptable_tolerance);
+  options.SetIntegerValue("acceptable_iter", settings.acceptable_iterations);
+  options.SetIntegerValue("max_iter", settings.max_iterations);
+  if (settings.max_cpu_time_s > 0.0) options.SetNumericValue("max_cpu_time", settings.max_cpu_time_s);
+  options.SetIntegerValue("print_level", settings.print_level);
+  options.SetStringValue("sb", "yes");  // no banner
+  options.SetStringValue("linear_solver", settings.linear_solver);
+  options.SetStringValue("hessian_approximation", "exact");
+  // A warm start is close to the solution: do not push it far into the interior.
+  options.SetNumericValue("bound_push", 1e-6);
+  options.SetNumericValue("bound_frac", 1e-6);
+  options.SetStringValue("mu_strategy", "adaptive");
+  if (settings.warm_start_multipliers) {
+    options.SetStringValue("warm_start_init_point", "yes");
+  }
+  if (impl_->application->Initialize() != Ipopt::Solve_Succeeded) {
+    throw std::runtime_error("IpoptSolver: Ipopt failed to initialise (check the options)");
+  }
+}
+
+IpoptSolver::~IpoptSolver() = default;
+
+SolveResult IpoptSolver::solve(NonlinearProgram& problem, Eigen::VectorXd* solution) {
+  const auto start = std::chrono::steady_clock::now();
+  solution->resize(0);  // finalize_solution fills it; empty afterwards means Ipopt stopped early
+  Ipopt::SmartPtr<Ipopt::TNLP> adapter = new ProgramAdapter(
+      problem, solution, &impl_->multipliers, impl_->settings.warm_start_multipliers);
+  const Ipopt::ApplicationReturnStatus status = impl_->application->OptimizeTNLP(adapter);
+  SolveResult result;
+  result.solve_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.status = toStatus(status);
+  result.message = ipoptStatusName(status);
+  Ipopt::SmartPtr<Ipopt::SolveStatistics> statistics = impl_->application->Statistics();
+  if (Ipopt::IsValid(statistics)) {
+    result.iterations = statistics->IterationCount();
+    result.objective = statistics->FinalObjective();
+  }
+  if (solution->size() != problem.dimensions().variables) {
+    // Ipopt failed before finalize_solution: hand back the starting point.
+    solution->resize(problem.dimensions().variables);
+    problem.startingPoint(*solution);
+  }
+  return result;
+}
+
+}  // namespace dnmpc

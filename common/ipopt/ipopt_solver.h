@@ -1,0 +1,38 @@
+// Ipopt adapter: solves a NonlinearProgram. It only delegates (STYLE.md 1); no Ipopt type is
+// visible here. One Ipopt application is created per solver and reused for every solve.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "common/nmpc/nonlinear_program.h"
+
+namespace dnmpc {
+
+struct IpoptSettings {
+  double tolerance = 1e-6;             // Ipopt `tol`
+  double acceptable_tolerance = 1e-4;  // Ipopt `acceptable_tol`
+  int acceptable_iterations = 5;       // Ipopt `acceptable_iter`
+  int max_iterations = 100;            // Ipopt `max_iter`; the deterministic budget (lockstep)
+  double max_cpu_time_s = 0.0;         // Ipopt `max_cpu_time` when > 0 (real-time mode only:
+                                       // a time limit makes runs non-deterministic)
+  int print_level = 0;                 // Ipopt `print_level`
+  std::string linear_solver = "mumps";
+  bool warm_start_multipliers = false; // reuse the previous duals (measured: see README)
+};
+
+class IpoptSolver final : public NlpSolver {
+ public:
+  explicit IpoptSolver(const IpoptSettings& settings = IpoptSettings{});
+  ~IpoptSolver() override;
+  IpoptSolver(const IpoptSolver&) = delete;
+  IpoptSolver& operator=(const IpoptSolver&) = delete;
+
+  SolveResult solve(NonlinearProgram& problem, Eigen::VectorXd* solution) override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace dnmpc

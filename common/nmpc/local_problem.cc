@@ -1,0 +1,543 @@
+#include "common/nmpc/local_problem.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace dnmpc {
+namespace {
+
+constexpr double kInfinity = 1e20;
+constexpr int kZ = kStateSize + kInputSize;
+
+// Distance with a smoothing length so that it is twice differentiable at zero.
+struct SmoothDistance {
+  double value;
+  Vector2 gradient;           // d/dp
+  Eigen::Matrix2d hessian;    // d2/dp2
+};
+
+SmoothDistance smoothDistance(const Vector2& p, const Vector2& q, double eps) {
+  const Vector2 delta = p - q;
+  SmoothDistance d;
+  d.value = std::sqrt(delta.squaredNorm() + eps * eps);
+  d.gradient = delta / d.value;
+  d.hessian = (Eigen::Matrix2d::Identity() - d.gradient * d.gradient.transpose()) / d.value;
+  return d;
+}
+
+Vector2 positionOf(const State& x) { return Vector2(x(kX), x(kY)); }
+
+void requireShape(const char* what, Eigen::Index rows, Eigen::Index cols, Eigen::Index want_rows,
+                  Eigen::Index want_cols) {
+  if (rows != want_rows || cols != want_cols) {
+    throw std::invalid_argument(std::string("LocalProblem: ") + what + " must be " +
+                                std::to_string(want_rows) + " x " + std::to_string(want_cols) +
+                                ", got " + std::to_string(rows) + " x " + std::to_string(cols));
+  }
+}
+
+}  // namespace
+
+const char* toString(SolveStatus status) {
+  switch (status) {
+    case SolveStatus::kOptimal: return "optimal";
+    case SolveStatus::kAcceptable: return "acceptable";
+    case SolveStatus::kMaxIterations: return "max_iterations";
+    case SolveStatus::kTimeLimit: return "time_limit";
+    case SolveStatus::kInfeasible: return "infeasible";
+    case SolveStatus::kFailed: return "failed";
+  }
+  return "unknown";
+}
+
+LocalProblem::LocalProblem(const VehicleModel& model, const LocalProblemConfig& config)
+    : model_(model),
+      config_(config),
+      horizon_(config.prediction_steps),
+      control_(config.control_steps) {
+  if (horizon_ < 1 || control_ < 1 || control_ > horizon_) {
+    throw std::invalid_argument("LocalProblem: need 1 <= control_steps <= prediction_steps, got " +
+                                std::to_string(control_) + " and " + std::to_string(horizon_));
+  }
+  tail_gain_.assign(horizon_ + 1, GainMatrix::Zero());
+  reshape(0);
+}
+
+int LocalProblem::stateOffset(int k) const { return 2 * std::min(k, control_) + 6 * (k - 1); }
+int LocalProblem::inputOffset(int k) const { return 8 * k; }
+
+void LocalProblem::reshape(int collision_count) {
+  if (collision_count == collision_count_) return;
+  collision_count_ = collision_count;
+  const int tail = horizon_ - control_;
+  slack_index_ = 2 * control_ + 6 * horizon_;
+  cost_index_ = slack_index_ + 1;
+  dimensions_.variables = cost_index_ + 1 + collision_count;
+
+  yaw_row_ = 6 * horizon_;
+  tail_input_row_ = yaw_row_ + 2 * tail;
+  terminal_row_ = tail_input_row_ + 4 * tail;
+  cost_row_ = terminal_row_ + 1;
+  distance_row_ = cost_row_ + 1;
+  dimensions_.constraints = distance_row_ + collision_count;
+
+  dimensions_.jacobian_nonzeros = 6 * horizon_ + 36 * (horizon_ - 1) + 12 * control_  // dynamics
+                                  + 4 * tail                                          // yaw
+                                  + 28 * tail                                         // tail inputs
+                                  + 7                                                 // terminal
+                                  + 1 + 2 * control_ + 6 * horizon_                   // cost
+                                  + collision_count * (1 + 2 * horizon_);             // distances
+
+  hessian_block_start_.assign(horizon_ + 1, 0);
+  int count = 3;  // u_0
+  for (int k = 1; k <= horizon_; ++k) {
+    hessian_block_start_[k] = count;
+    count += (k < control_) ? 36 : 21;
+  }
+  hessian_lifted_start_ = count;
+  const int lifted = collision_count + 1;
+  dimensions_.hessian_nonzeros = count + lifted * (lifted + 1) / 2;
+  start_.setZero(dimensions_.variables);
+}
+
+StateMatrix LocalProblem::goalFrame(int k) const {
+  const double psi = data_.goal(kTheta, k);
+  const double c = std::cos(psi);
+  const double s = std::sin(psi);
+  StateMatrix t = StateMatrix::Identity();
+  t(kX, kX) = c;
+  t(kX, kY) = s;
+  t(kY, kX) = -s;
+  t(kY, kY) = c;
+  t(kVx, kVx) = c;
+  t(kVx, kVy) = s;
+  t(kVy, kVx) = -s;
+  t(kVy, kVy) = c;
+  return t;
+}
+
+void LocalProblem::setData(const LocalProblemData& data, const LocalPlan& warm_start) {
+  requireShape("goal", data.goal.rows(), data.goal.cols(), kStateSize, horizon_ + 1);
+  requireShape("reference_input", data.reference_input.rows(), data.reference_input.cols(),
+               kInputSize, horizon_);
+  for (const NeighbourTerm& n : data.neighbours) {
+    requireShape("neighbour target", n.target.rows(), n.target.cols(), kStateSize, horizon_ + 1);
+  }
+  for (const CollisionTerm& c : data.collisions) {
+    requireShape("collision positions", c.positions.rows(), c.positions.cols(), 2, horizon_ + 1);
+    requireShape("collision weights", c.weights.rows(), c.weights.cols(), horizon_ + 1, 1);
+  }
+  requireShape("warm-start states", warm_start.states.rows(), warm_start.states.cols(), kStateSize,
+               horizon_ + 1);
+  requireShape("warm-start inputs", warm_start.inputs.rows(), warm_start.inputs.cols(), kInputSize,
+               horizon_);
+  data_ = data;
+  reshape(static_cast<int>(data.collisions.size()));
+
+  for (int k = control_; k <= horizon_; ++k) {
+    tail_gain_[k].noalias() = config_.terminal_gain * goalFrame(k);
+  }
+  const StateMatrix frame = goalFrame(horizon_);
+  terminal_weight_world_.noalias() = frame.transpose() * config_.terminal_weight * frame;
+  StateMatrix stage = config_.state_weight;
+  for (const NeighbourTerm& n : data_.neighbours) stage += n.weight;
+  stage_state_hessian_ = 2.0 * stage;
+
+  // Starting point: the warm start, with the lifted variables consistent with it.
+  toVector(warm_start, start_);
+  start_(slack_index_) = std::max(0.0, warm_start.slack);
+  LocalPlan start;
+  fromVector(start_, &start);  // x_0 measured, tail inputs from the law
+  start_(cost_index_) = cost(start);
+  for (int j = 0; j < collision_count_; ++j) {
+    const CollisionTerm& c = data_.collisions[j];
+    double sum = 0.0;
+    for (int k = 0; k <= horizon_; ++k) {
+      sum += c.weights(k) * smoothDistance(positionOf(start.states.col(k)), c.positions.col(k),
+                                           config_.distance_smoothing_m)
+                                .value;
+    }
+    start_(distanceIndex(j)) = sum;
+  }
+}
+
+State LocalProblem::stateAt(const Eigen::Ref<const Eigen::VectorXd>& z, int k) const {
+  if (k == 0) return data_.initial_state;
+  return z.segment<kStateSize>(stateOffset(k));
+}
+
+Input LocalProblem::auxiliaryInput(int k, const State& x) const {
+  Input u = data_.reference_input.col(std::min(k, horizon_ - 1));
+  u.noalias() += tail_gain_[k] * (x - data_.goal.col(k));
+  return u;
+}
+
+Input LocalProblem::inputAt(const Eigen::Ref<const Eigen::VectorXd>& z, int k) const {
+  if (k < control_) return z.segment<kInputSize>(inputOffset(k));
+  return auxiliaryInput(k, stateAt(z, k));
+}
+
+void LocalProblem::toVector(const LocalPlan& plan, Eigen::Ref<Eigen::VectorXd> z) const {
+  for (int k = 1; k <= horizon_; ++k) z.segment<kStateSize>(stateOffset(k)) = plan.states.col(k);
+  for (int k = 0; k < control_; ++k) z.segment<kInputSize>(inputOffset(k)) = plan.inputs.col(k);
+}
+
+void LocalProblem::fromVector(const Eigen::Ref<const Eigen::VectorXd>& z, LocalPlan* plan) const {
+  plan->states.resize(kStateSize, horizon_ + 1);
+  plan->inputs.resize(kInputSize, horizon_);
+  for (int k = 0; k <= horizon_; ++k) plan->states.col(k) = stateAt(z, k);
+  for (int k = 0; k < horizon_; ++k) plan->inputs.col(k) = inputAt(z, k);
+  plan->slack = z(slack_index_);
+}
+
+double LocalProblem::cost(const LocalPlan& plan) const {
+  double j = 0.0;
+  for (int k = 0; k < horizon_; ++k) {
+    const State error = plan.states.col(k) - data_.goal.col(k);
+    const Input input_error = plan.inputs.col(k) - data_.reference_input.col(k);
+    j += error.dot(config_.state_weight * error) + input_error.dot(config_.input_weight * input_error);
+    for (const NeighbourTerm& n : data_.neighbours) {
+      const State e = plan.states.col(k) - n.target.col(k);
+      j += e.dot(n.weight * e);
+    }
+  }
+  const State terminal_error = plan.states.col(horizon_) - data_.goal.col(horizon_);
+  return j + terminal_error.dot(terminal_weight_world_ * terminal_error);
+}
+
+double LocalProblem::potential(const LocalPlan& plan) const {
+  double phi = 0.0;
+  for (const CollisionTerm& c : data_.collisions) {
+    double sum = 0.0;
+    for (int k = 0; k <= horizon_; ++k) {
+      sum += c.weights(k) * smoothDistance(positionOf(plan.states.col(k)), c.positions.col(k),
+                                           config_.distance_smoothing_m)
+                                .value;
+    }
+    phi += c.numerator / sum;
+  }
+  return phi;
+}
+
+void LocalProblem::bounds(Eigen::Ref<Eigen::VectorXd> variable_lower,
+                          Eigen::Ref<Eigen::VectorXd> variable_upper,
+                          Eigen::Ref<Eigen::VectorXd> constraint_lower,
+                          Eigen::Ref<Eigen::VectorXd> constraint_upper) const {
+  variable_lower.setConstant(-kInfinity);
+  variable_upper.setConstant(kInfinity);
+  for (int k = 0; k < control_; ++k) {
+    variable_lower.segment<kInputSize>(inputOffset(k)).setConstant(-config_.max_thrust_n);
+    variable_upper.segment<kInputSize>(inputOffset(k)).setConstant(config_.max_thrust_n);
+  }
+  for (int k = 1; k <= control_; ++k) {
+    variable_lower(stateOffset(k) + kOmega) = -config_.max_yaw_rate_radps;
+    variable_upper(stateOffset(k) + kOmega) = config_.max_yaw_rate_radps;
+  }
+  variable_lower(slack_index_) = 0.0;
+  variable_lower(cost_index_) = 0.0;
+  for (int j = 0; j < collision_count_; ++j) variable_lower(distanceIndex(j)) = 1e-9;
+
+  constraint_lower.setZero();
+  constraint_upper.setZero();
+  const int tail = horizon_ - control_;
+  for (int i = 0; i < tail; ++i) {
+    constraint_lower(yaw_row_ + 2 * i) = -kInfinity;
+    constraint_upper(yaw_row_ + 2 * i) = config_.max_yaw_rate_radps;
+    constraint_lower(yaw_row_ + 2 * i + 1) = -config_.max_yaw_rate_radps;
+    constraint_upper(yaw_row_ + 2 * i + 1) = kInfinity;
+    for (int input = 0; input < kInputSize; ++input) {
+      const int row = tail_input_row_ + 4 * i + 2 * input;
+      constraint_lower(row) = -kInfinity;
+      constraint_upper(row) = config_.max_thrust_n;
+      constraint_lower(row + 1) = -config_.max_thrust_n;
+      constraint_upper(row + 1) = kInfinity;
+    }
+  }
+  constraint_lower(terminal_row_) = -kInfinity;
+  constraint_upper(terminal_row_) = config_.terminal_level;
+}
+
+double LocalProblem::objective(const Eigen::Ref<const Eigen::VectorXd>& z) {
+  double factor = 1.0;
+  for (int j = 0; j < collision_count_; ++j) {
+    factor += data_.collisions[j].numerator / z(distanceIndex(j));
+  }
+  return z(cost_index_) * factor + config_.soft_constraint_penalty * z(slack_index_);
+}
+
+void LocalProblem::objectiveGradient(const Eigen::Ref<const Eigen::VectorXd>& z,
+                                     Eigen::Ref<Eigen::VectorXd> gradient) {
+  gradient.setZero();
+  double factor = 1.0;
+  for (int j = 0; j < collision_count_; ++j) {
+    const double c = data_.collisions[j].numerator;
+    const double d = z(distanceIndex(j));
+    factor += c / d;
+    gradient(distanceIndex(j)) = -z(cost_index_) * c / (d * d);
+  }
+  gradient(cost_index_) = factor;
+  gradient(slack_index_) = config_.soft_constraint_penalty;
+}
+
+State LocalProblem::costStateGradient(const Eigen::Ref<const Eigen::VectorXd>& z, int k) const {
+  const State x = stateAt(z, k);
+  if (k == horizon_) return 2.0 * terminal_weight_world_ * (x - data_.goal.col(k));
+  State gradient = 2.0 * config_.state_weight * (x - data_.goal.col(k));
+  for (const NeighbourTerm& n : data_.neighbours) {
+    gradient.noalias() += 2.0 * n.weight * (x - n.target.col(k));
+  }
+  if (k >= control_) {
+    const Input input_error = auxiliaryInput(k, x) - data_.reference_input.col(k);
+    gradient.noalias() += 2.0 * tail_gain_[k].transpose() * (config_.input_weight * input_error);
+  }
+  return gradient;
+}
+
+void LocalProblem::constraints(const Eigen::Ref<const Eigen::VectorXd>& z,
+                               Eigen::Ref<Eigen::VectorXd> g) {
+  const double slack = z(slack_index_);
+  double j_total = 0.0;
+  for (int k = 0; k < horizon_; ++k) {
+    const State x = stateAt(z, k);
+    const Input u = inputAt(z, k);
+    g.segment<kStateSize>(6 * k) = stateAt(z, k + 1) - model_.step(x, u);
+    const State error = x - data_.goal.col(k);
+    const Input input_error = u - data_.reference_input.col(k);
+    j_total += error.dot(config_.state_weight * error) +
+               input_error.dot(config_.input_weight * input_error);
+    for (const NeighbourTerm& n : data_.neighbours) {
+      const State e = x - n.target.col(k);
+      j_total += e.dot(n.weight * e);
+    }
+    if (k >= control_) {
+      const int i = k - control_;
+      for (int input = 0; input < kInputSize; ++input) {
+        const int row = tail_input_row_ + 4 * i + 2 * input;
+        g(row) = u(input) - slack;
+        g(row + 1) = u(input) + slack;
+      }
+    }
+  }
+  for (int k = control_ + 1; k <= horizon_; ++k) {
+    const int i = k - control_ - 1;
+    const double omega = z(stateOffset(k) + kOmega);
+    g(yaw_row_ + 2 * i) = omega - slack;
+    g(yaw_row_ + 2 * i + 1) = omega + slack;
+  }
+  const State terminal_error = stateAt(z, horizon_) - data_.goal.col(horizon_);
+  const double terminal = terminal_error.dot(terminal_weight_world_ * terminal_error);
+  g(terminal_row_) = terminal - slack;
+  g(cost_row_) = z(cost_index_) - (j_total + terminal);
+  for (int j = 0; j < collision_count_; ++j) {
+    const CollisionTerm& c = data_.collisions[j];
+    double sum = 0.0;
+    for (int k = 0; k <= horizon_; ++k) {
+      sum += c.weights(k) * smoothDistance(positionOf(stateAt(z, k)), c.positions.col(k),
+                                           config_.distance_smoothing_m)
+                                .value;
+    }
+    g(distance_row_ + j) = z(distanceIndex(j)) - sum;
+  }
+}
+
+void LocalProblem::jacobianStructure(Eigen::Ref<Eigen::VectorXi> rows,
+                                     Eigen::Ref<Eigen::VectorXi> columns) const {
+  int n = 0;
+  const auto add = [&](int row, int column) {
+    rows(n) = row;
+    columns(n) = column;
+    ++n;
+  };
+  for (int k = 0; k < horizon_; ++k) {
+    for (int i = 0; i < kStateSize; ++i) add(6 * k + i, stateOffset(k + 1) + i);
+    if (k >= 1) {
+      for (int i = 0; i < kStateSize; ++i)
+        for (int c = 0; c < kStateSize; ++c) add(6 * k + i, stateOffset(k) + c);
+    }
+    if (k < control_) {
+      for (int i = 0; i < kStateSize; ++i)
+        for (int c = 0; c < kInputSize; ++c) add(6 * k + i, inputOffset(k) + c);
+    }
+  }
+  for (int k = control_ + 1; k <= horizon_; ++k) {
+    const int row = yaw_row_ + 2 * (k - control_ - 1);
+    add(row, stateOffset(k) + kOmega);
+    add(row, slack_index_);
+    add(row + 1, stateOffset(k) + kOmega);
+    add(row + 1, slack_index_);
+  }
+  for (int k = control_; k < horizon_; ++k) {
+    for (int input = 0; input < kInputSize; ++input) {
+      const int row = tail_input_row_ + 4 * (k - control_) + 2 * input;
+      for (int side = 0; side < 2; ++side) {
+        for (int c = 0; c < kStateSize; ++c) add(row + side, stateOffset(k) + c);
+        add(row + side, slack_index_);
+      }
+    }
+  }
+  for (int c = 0; c < kStateSize; ++c) add(terminal_row_, stateOffset(horizon_) + c);
+  add(terminal_row_, slack_index_);
+  add(cost_row_, cost_index_);
+  for (int k = 0; k < control_; ++k)
+    for (int c = 0; c < kInputSize; ++c) add(cost_row_, inputOffset(k) + c);
+  for (int k = 1; k <= horizon_; ++k)
+    for (int c = 0; c < kStateSize; ++c) add(cost_row_, stateOffset(k) + c);
+  for (int j = 0; j < collision_count_; ++j) {
+    add(distance_row_ + j, distanceIndex(j));
+    for (int k = 1; k <= horizon_; ++k) {
+      add(distance_row_ + j, stateOffset(k) + kX);
+      add(distance_row_ + j, stateOffset(k) + kY);
+    }
+  }
+  if (n != dimensions_.jacobian_nonzeros) {
+    throw std::logic_error("LocalProblem: Jacobian structure count mismatch");
+  }
+}
+
+void LocalProblem::jacobianValues(const Eigen::Ref<const Eigen::VectorXd>& z,
+                                  Eigen::Ref<Eigen::VectorXd> values) {
+  int n = 0;
+  StateMatrix a;
+  InputMatrix b;
+  for (int k = 0; k < horizon_; ++k) {
+    const State x = stateAt(z, k);
+    const Input u = inputAt(z, k);
+    model_.step(x, u, &a, &b);
+    for (int i = 0; i < kStateSize; ++i) values(n++) = 1.0;
+    if (k >= 1) {
+      StateMatrix total = a;
+      if (k >= control_) total.noalias() += b * tail_gain_[k];
+      for (int i = 0; i < kStateSize; ++i)
+        for (int c = 0; c < kStateSize; ++c) values(n++) = -total(i, c);
+    }
+    if (k < control_) {
+      for (int i = 0; i < kStateSize; ++i)
+        for (int c = 0; c < kInputSize; ++c) values(n++) = -b(i, c);
+    }
+  }
+  for (int k = control_ + 1; k <= horizon_; ++k) {
+    values(n++) = 1.0;
+    values(n++) = -1.0;
+    values(n++) = 1.0;
+    values(n++) = 1.0;
+  }
+  for (int k = control_; k < horizon_; ++k) {
+    for (int input = 0; input < kInputSize; ++input) {
+      for (int side = 0; side < 2; ++side) {
+        for (int c = 0; c < kStateSize; ++c) values(n++) = tail_gain_[k](input, c);
+        values(n++) = side == 0 ? -1.0 : 1.0;
+      }
+    }
+  }
+  const State terminal_gradient =
+      2.0 * terminal_weight_world_ * (stateAt(z, horizon_) - data_.goal.col(horizon_));
+  for (int c = 0; c < kStateSize; ++c) values(n++) = terminal_gradient(c);
+  values(n++) = -1.0;
+  values(n++) = 1.0;
+  for (int k = 0; k < control_; ++k) {
+    const Input gradient = 2.0 * config_.input_weight *
+                           (z.segment<kInputSize>(inputOffset(k)) - data_.reference_input.col(k));
+    for (int c = 0; c < kInputSize; ++c) values(n++) = -gradient(c);
+  }
+  for (int k = 1; k <= horizon_; ++k) {
+    const State gradient = costStateGradient(z, k);
+    for (int c = 0; c < kStateSize; ++c) values(n++) = -gradient(c);
+  }
+  for (int j = 0; j < collision_count_; ++j) {
+    const CollisionTerm& coll = data_.collisions[j];
+    values(n++) = 1.0;
+    for (int k = 1; k <= horizon_; ++k) {
+      const SmoothDistance d = smoothDistance(positionOf(stateAt(z, k)), coll.positions.col(k),
+                                              config_.distance_smoothing_m);
+      values(n++) = -coll.weights(k) * d.gradient(0);
+      values(n++) = -coll.weights(k) * d.gradient(1);
+    }
+  }
+}
+
+void LocalProblem::hessianStructure(Eigen::Ref<Eigen::VectorXi> rows,
+                                    Eigen::Ref<Eigen::VectorXi> columns) const {
+  int n = 0;
+  const auto lowerTriangle = [&](int offset, int size) {
+    for (int r = 0; r < size; ++r)
+      for (int c = 0; c <= r; ++c) {
+        rows(n) = offset + r;
+        columns(n) = offset + c;
+        ++n;
+      }
+  };
+  lowerTriangle(inputOffset(0), kInputSize);
+  for (int k = 1; k <= horizon_; ++k) lowerTriangle(stateOffset(k), k < control_ ? kZ : kStateSize);
+  lowerTriangle(cost_index_, collision_count_ + 1);
+  if (n != dimensions_.hessian_nonzeros) {
+    throw std::logic_error("LocalProblem: Hessian structure count mismatch");
+  }
+}
+
+void LocalProblem::hessianValues(const Eigen::Ref<const Eigen::VectorXd>& z,
+                                 double objective_factor,
+                                 const Eigen::Ref<const Eigen::VectorXd>& multipliers,
+                                 Eigen::Ref<Eigen::VectorXd> values) {
+  const double cost_multiplier = multipliers(cost_row_);
+  const double terminal_multiplier = multipliers(terminal_row_);
+  const Eigen::Matrix2d input_hessian = 2.0 * config_.input_weight;
+  StageMatrix dynamics;
+  int n = 0;
+  const auto writeLower = [&](const auto& block) {
+    for (int r = 0; r < block.rows(); ++r)
+      for (int c = 0; c <= r; ++c) values(n++) = block(r, c);
+  };
+
+  for (int k = 0; k <= horizon_; ++k) {
+    const State x = stateAt(z, k);
+    StageMatrix stage = StageMatrix::Zero();
+    if (k < horizon_) {
+      // Dynamics row block k is x_{k+1} - F(x_k, u_k): its Hessian is -F''.
+      contractedStepHessian(model_, x, inputAt(z, k),
+                            multipliers.segment<kStateSize>(6 * k), &dynamics);
+      stage -= dynamics;
+      stage.topLeftCorner<kStateSize, kStateSize>() -= cost_multiplier * stage_state_hessian_;
+      stage.bottomRightCorner<kInputSize, kInputSize>() -= cost_multiplier * input_hessian;
+    } else {
+      stage.topLeftCorner<kStateSize, kStateSize>() +=
+          (terminal_multiplier - cost_multiplier) * 2.0 * terminal_weight_world_;
+    }
+    for (int j = 0; j < collision_count_; ++j) {
+      const CollisionTerm& coll = data_.collisions[j];
+      const SmoothDistance d = smoothDistance(positionOf(x), coll.positions.col(k),
+                                              config_.distance_smoothing_m);
+      const double scale = -multipliers(distance_row_ + j) * coll.weights(k);
+      stage(kX, kX) += scale * d.hessian(0, 0);
+      stage(kX, kY) += scale * d.hessian(0, 1);
+      stage(kY, kX) += scale * d.hessian(1, 0);
+      stage(kY, kY) += scale * d.hessian(1, 1);
+    }
+    if (k == 0) {
+      writeLower(stage.bottomRightCorner<kInputSize, kInputSize>());
+    } else if (k < control_) {
+      writeLower(stage);
+    } else {
+      // u_k = u_ref + L_k (x_k - g_k): fold the input block in through [I; L_k].
+      Eigen::Matrix<double, kZ, kStateSize> lift;
+      lift.topRows<kStateSize>().setIdentity();
+      lift.bottomRows<kInputSize>() = tail_gain_[k];
+      const StateMatrix folded = lift.transpose() * stage * lift;
+      writeLower(folded);
+    }
+  }
+
+  // (s_J, D_1..D_m) block of objective_factor * s_J (1 + sum_j c_j / D_j).
+  const int lifted = collision_count_ + 1;
+  Eigen::MatrixXd block = Eigen::MatrixXd::Zero(lifted, lifted);
+  const double s = z(cost_index_);
+  for (int j = 0; j < collision_count_; ++j) {
+    const double c = data_.collisions[j].numerator;
+    const double d = z(distanceIndex(j));
+    block(1 + j, 0) = -objective_factor * c / (d * d);
+    block(1 + j, 1 + j) = objective_factor * 2.0 * s * c / (d * d * d);
+  }
+  writeLower(block);
+}
+
+}  // namespace dnmpc

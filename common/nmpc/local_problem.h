@@ -1,0 +1,155 @@
+// One agent's NMPC (the paper's Problem 1) as a sparse nonlinear program.
+//
+// Multiple shooting over N_p steps; inputs u_0..u_{N_c-1} are free, later inputs follow the
+// auxiliary law u_k = u_ref,k + K T(psi_k) (x_k - g_k) (K designed about cruise, applied in
+// the goal's frame T(psi_k), the dynamics being rotation equivariant). Cost (eq. cost1/colav_cost):
+//   J = sum_{k<N_p} |x_k - g_k|^2_Q + |u_k - u_ref,k|^2_R + sum_j |x_k - w_jk + a_ijk|^2_{S_ij}
+//       + |x_N - g_N|^2_{Q_f,N},        minimised as  J (1 + Phi),  Phi = sum_j c_j / D_j.
+// To keep the Hessian sparse, J and each D_j = sum_k lambda_jk d_jk are lifted into auxiliary
+// variables with equality constraints: the product then couples only (s_J, D_1..D_m), and
+// every other second derivative stays inside one stage. The terminal set, the yaw-rate bound
+// after N_c and the tail's input bounds are softened by one slack sigma >= 0 with an exact
+// penalty, so the problem is always feasible; sigma > 0 is reported. Input bounds on the free
+// inputs and the yaw-rate bound up to N_c are hard, so applied inputs never violate them.
+#pragma once
+
+#include <vector>
+
+#include "common/core/types.h"
+#include "common/core/vehicle_model.h"
+#include "common/nmpc/model_derivatives.h"
+#include "common/nmpc/nonlinear_program.h"
+
+namespace dnmpc {
+
+// Constant per agent.
+struct LocalProblemConfig {
+  int prediction_steps = 50;              // N_p
+  int control_steps = 15;                 // N_c
+  StateMatrix state_weight = StateMatrix::Identity();      // Q
+  InputWeight input_weight = InputWeight::Identity();      // R
+  GainMatrix terminal_gain = GainMatrix::Zero();           // K (about cruise, goal frame)
+  StateMatrix terminal_weight = StateMatrix::Identity();   // Q_f (goal frame)
+  double terminal_level = 1.0;            // a: X_f = {e : e' Q_f e <= a}
+  double max_thrust_n = 6.0;
+  double max_yaw_rate_radps = 1.0;
+  double soft_constraint_penalty = 1e3;   // rho of the exact penalty on sigma
+  double distance_smoothing_m = 1e-3;     // d = sqrt(|p - q|^2 + eps^2)
+};
+
+// Interaction with one in-neighbour: the term |x_k - target_k|^2_weight with
+// target_k = w_jk - a_ijk (the neighbour's decoded plan minus the alignment vector).
+struct NeighbourTerm {
+  StateSamples target;        // kStateSize x (N_p + 1), at the agent's own sample times
+  StateMatrix weight = StateMatrix::Zero();  // S_ij
+};
+
+// Collision term of one neighbour on collision course: c / D with D = sum_k weights_k d_k.
+struct CollisionTerm {
+  Eigen::Matrix2Xd positions;  // 2 x (N_p + 1), neighbour positions at own sample times
+  Eigen::VectorXd weights;     // lambda_k, frozen for this solve (spatial filter)
+  double numerator = 0.0;      // c_j = lambda_bar_j R_min
+};
+
+// Everything one solve needs besides the decision variables.
+struct LocalProblemData {
+  State initial_state = State::Zero();  // x_0
+  StateSamples goal;                    // g_k, k = 0..N_p (heading continuous)
+  InputSamples reference_input;         // u_ref,k, k = 0..N_p - 1
+  std::vector<NeighbourTerm> neighbours;
+  std::vector<CollisionTerm> collisions;
+};
+
+// Decision variables as trajectories.
+struct LocalPlan {
+  StateSamples states;   // x_0..x_N
+  InputSamples inputs;   // u_0..u_{N-1} (tail from the auxiliary law)
+  double slack = 0.0;    // sigma
+};
+
+class LocalProblem final : public NonlinearProgram {
+ public:
+  LocalProblem(const VehicleModel& model, const LocalProblemConfig& config);
+
+  // Sets the data of the next solve and its starting point; reshapes the program when the
+  // number of collision terms changes (allocation only then).
+  void setData(const LocalProblemData& data, const LocalPlan& warm_start);
+  const LocalProblemData& data() const { return data_; }
+  const LocalProblemConfig& config() const { return config_; }
+
+  // Cost pieces of a plan, evaluated directly (not through the lifted variables).
+  double cost(const LocalPlan& plan) const;       // J
+  double potential(const LocalPlan& plan) const;  // Phi with the current collision terms
+  // Auxiliary law at stage k (k >= N_c uses it inside the program).
+  Input auxiliaryInput(int k, const State& x) const;
+
+  // Packs and unpacks decision vectors. fromVector fills tail inputs from the law.
+  void toVector(const LocalPlan& plan, Eigen::Ref<Eigen::VectorXd> z) const;
+  void fromVector(const Eigen::Ref<const Eigen::VectorXd>& z, LocalPlan* plan) const;
+
+  // NonlinearProgram
+  NlpDimensions dimensions() const override { return dimensions_; }
+  void bounds(Eigen::Ref<Eigen::VectorXd> variable_lower, Eigen::Ref<Eigen::VectorXd> variable_upper,
+              Eigen::Ref<Eigen::VectorXd> constraint_lower,
+              Eigen::Ref<Eigen::VectorXd> constraint_upper) const override;
+  void startingPoint(Eigen::Ref<Eigen::VectorXd> z) const override { z = start_; }
+  double objective(const Eigen::Ref<const Eigen::VectorXd>& z) override;
+  void objectiveGradient(const Eigen::Ref<const Eigen::VectorXd>& z,
+                         Eigen::Ref<Eigen::VectorXd> gradient) override;
+  void constraints(const Eigen::Ref<const Eigen::VectorXd>& z, Eigen::Ref<Eigen::VectorXd> g) override;
+  void jacobianStructure(Eigen::Ref<Eigen::VectorXi> rows,
+                         Eigen::Ref<Eigen::VectorXi> columns) const override;
+  void jacobianValues(const Eigen::Ref<const Eigen::VectorXd>& z,
+                      Eigen::Ref<Eigen::VectorXd> values) override;
+  void hessianStructure(Eigen::Ref<Eigen::VectorXi> rows,
+                        Eigen::Ref<Eigen::VectorXi> columns) const override;
+  void hessianValues(const Eigen::Ref<const Eigen::VectorXd>& z, double objective_factor,
+                     const Eigen::Ref<const Eigen::VectorXd>& multipliers,
+                     Eigen::Ref<Eigen::VectorXd> values) override;
+
+  // Layout, public for tests and diagnostics.
+  int stateOffset(int k) const;  // k = 1..N_p
+  int inputOffset(int k) const;  // k = 0..N_c - 1
+  int slackIndex() const { return slack_index_; }
+  int costIndex() const { return cost_index_; }
+  int distanceIndex(int j) const { return cost_index_ + 1 + j; }
+
+ private:
+  using StageMatrix = StateInputHessian;  // (x_k, u_k)
+
+  void reshape(int collision_count);
+  State stateAt(const Eigen::Ref<const Eigen::VectorXd>& z, int k) const;
+  Input inputAt(const Eigen::Ref<const Eigen::VectorXd>& z, int k) const;  // law for k >= N_c
+  // Rotation of (x, y) and (vx, vy) into the goal's frame at stage k.
+  StateMatrix goalFrame(int k) const;
+  // Gradient of J wrt x_k (k = 1..N_p) and u_k (k < N_c).
+  State costStateGradient(const Eigen::Ref<const Eigen::VectorXd>& z, int k) const;
+
+  VehicleModel model_;
+  LocalProblemConfig config_;
+  int horizon_;
+  int control_;
+  LocalProblemData data_;
+  Eigen::VectorXd start_;
+
+  // Per-stage constants, rebuilt by setData.
+  std::vector<GainMatrix, Eigen::aligned_allocator<GainMatrix>> tail_gain_;       // L_k = K T_k
+  StateMatrix terminal_weight_world_ = StateMatrix::Identity();                    // T_N' Q_f T_N
+  StateMatrix stage_state_hessian_ = StateMatrix::Zero();                          // 2 (Q + sum S)
+
+  // Layout.
+  int collision_count_ = -1;
+  int slack_index_ = 0;
+  int cost_index_ = 0;
+  int yaw_row_ = 0;         // first soft yaw-rate row
+  int tail_input_row_ = 0;  // first soft tail-input row
+  int terminal_row_ = 0;
+  int cost_row_ = 0;
+  int distance_row_ = 0;
+  NlpDimensions dimensions_;
+  // Hessian layout: one dense block per stage, then the (s_J, D) block.
+  std::vector<int> hessian_block_start_;  // per stage, index into values
+  int hessian_lifted_start_ = 0;
+};
+
+}  // namespace dnmpc

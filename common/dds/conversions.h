@@ -1,0 +1,30 @@
+// Conversion between the core message types (common/bus/packets.h) and the generated DDS types
+// (idl/dnmpc.idl), one toIdl/fromIdl pair per topic and nowhere else (STYLE.md 1). Outputs are
+// written through pointers so that buffers are reused: in steady state nothing allocates.
+// fromIdl trusts nothing about sizes (the sample came from the network): it copies what is
+// there, and the core decoder validates sizes and values.
+#pragma once
+
+#include "common/bus/packets.h"
+#include "idl/dnmpc.h"
+
+namespace dnmpc {
+
+void toIdl(const TrajectoryPacket& packet, dnmpc_idl::TrajectoryPacket* idl);
+void fromIdl(const dnmpc_idl::TrajectoryPacket& idl, TrajectoryPacket* packet);
+
+void toIdl(const AgentStepReport& report, dnmpc_idl::AgentStepReport* idl);
+void fromIdl(const dnmpc_idl::AgentStepReport& idl, AgentStepReport* report);
+
+// Waypoints and formation offsets are copied as they are: agent_ids and formation_offsets_m
+// of different lengths arrive as such, and the mission's consumer rejects them.
+void toIdl(const MissionMessage& mission, dnmpc_idl::MissionMessage* idl);
+void fromIdl(const dnmpc_idl::MissionMessage& idl, MissionMessage* mission);
+
+void toIdl(const ClockTick& tick, dnmpc_idl::ClockTick* idl);
+void fromIdl(const dnmpc_idl::ClockTick& idl, ClockTick* tick);
+
+void toIdl(const StepDone& step_done, dnmpc_idl::StepDone* idl);
+void fromIdl(const dnmpc_idl::StepDone& idl, StepDone* step_done);
+
+}  // namespace dnmpc

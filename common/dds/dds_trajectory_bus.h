@@ -1,0 +1,65 @@
+// The trajectory bus over Fast DDS for one agent (STYLE.md 2; the in-memory bus is the other
+// implementation). publish() writes a TrajectoryPacket on topic dnmpc/trajectory; receive()
+// returns what arrived since the last call from the agent's in-neighbours (their own plans
+// and the copies they relay), oldest first.
+//
+// The topology is enforced on the DDS side with a content-filtered topic: a DDS-SQL filter
+// "sender_id = %0 OR sender_id = %1 ..." whose parameters are the in-neighbour ids. Fast DDS
+// 2.9 evaluates it on the writer side when the writer has room for the reader's filter
+// (topic_qos.h reserves one per agent), so packets for non-neighbours are not even sent; the
+// reader evaluates it as well, so they never reach the queue either way. An agent with no
+// in-neighbours (a leader) creates no reader at all.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "common/bus/trajectory_bus.h"
+#include "common/dds/endpoints.h"
+#include "common/dds/participant.h"
+
+namespace dnmpc {
+
+class DdsTrajectoryBus final : public TrajectoryBus {
+ public:
+  // Throws std::invalid_argument for negative or repeated ids, the agent listed as its own
+  // in-neighbour, or more in-neighbours than a filter takes parameters.
+  DdsTrajectoryBus(DdsParticipant& participant, std::int32_t agent_id,
+                   const std::vector<std::int32_t>& in_neighbour_ids);
+
+  // Throws std::invalid_argument when packet.sender_id is not this agent: the filter trusts
+  // sender_id, so a bus never speaks for another agent.
+  void publish(const TrajectoryPacket& packet) override;
+  void receive(std::vector<TrajectoryPacket>* packets) override;
+
+  std::int32_t agentId() const { return agent_id_; }
+  const std::vector<std::int32_t>& inNeighbourIds() const { return in_neighbour_ids_; }
+
+  // Matched trajectory readers (every agent with in-neighbours, this one included if it
+  // has any); blocks up to the timeout until `expected` matched and returns the count.
+  int waitForMatchedReaders(int expected, std::chrono::nanoseconds timeout) const;
+  // Matched trajectory writers of this agent's reader: every agent's writer, the filter
+  // acts on samples (0 when the agent has no in-neighbours, hence no reader).
+  int waitForMatchedWriters(int expected, std::chrono::nanoseconds timeout) const;
+  // Lockstep: true once every matched reader acknowledged all packets published so far,
+  // so that "step done" is reported only after the plans arrived.
+  bool waitForDelivery(std::chrono::nanoseconds timeout);
+  // Packets Fast DDS refused to write, and received packets dropped on queue overflow.
+  std::uint64_t publishFailureCount() const { return publish_failure_count_; }
+  std::uint64_t droppedCount() const;
+
+  // The DDS-SQL filter of an agent's reader, as used here (exposed for tests and logs).
+  static ContentFilter inNeighbourFilter(std::int32_t agent_id,
+                                         const std::vector<std::int32_t>& in_neighbour_ids);
+
+ private:
+  std::int32_t agent_id_;
+  std::vector<std::int32_t> in_neighbour_ids_;
+  DdsWriter<TrajectoryPacket> writer_;
+  std::unique_ptr<DdsReader<TrajectoryPacket>> reader_;  // null without in-neighbours
+  std::uint64_t publish_failure_count_ = 0;
+};
+
+}  // namespace dnmpc

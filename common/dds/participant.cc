@@ -1,0 +1,312 @@
+#include "common/dds/participant.h"
+
+#include <algorithm>
+#include <cassert>
+#include <condition_variable>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include "common/dds/dds_error.h"
+
+namespace dnmpc {
+namespace {
+
+using eprosima::fastdds::dds::DomainParticipantFactory;
+using eprosima::fastdds::dds::DomainParticipantQos;
+using eprosima::fastdds::dds::PARTICIPANT_QOS_DEFAULT;
+using eprosima::fastrtps::Duration_t;
+using eprosima::fastrtps::rtps::IPLocator;
+using eprosima::fastrtps::rtps::Locator_t;
+using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
+
+Duration_t toDuration(std::chrono::nanoseconds duration) {
+  const auto seconds = std::chrono::duration_cast<std::chrono::seconds>(duration);
+  return Duration_t(static_cast<std::int32_t>(seconds.count()),
+                    static_cast<std::uint32_t>((duration - seconds).count()));
+}
+
+// 127.0.0.1 with port 0: Fast DDS fills in the well-known port of the domain and participant
+// id (for initial peers: one port per participant id up to maxInitialPeersRange).
+Locator_t loopbackLocator() {
+  Locator_t locator;
+  locator.kind = LOCATOR_KIND_UDPv4;
+  IPLocator::setIPv4(locator, 127, 0, 0, 1);
+  locator.port = 0;
+  return locator;
+}
+
+std::vector<Locator_t> toVector(
+    const eprosima::fastrtps::ResourceLimitedVector<Locator_t>& locators) {
+  return std::vector<Locator_t>(locators.begin(), locators.end());
+}
+
+DomainParticipantQos qosFromProfilesFile(const std::string& profiles_file,
+                                         const std::string& name) {
+  if (!std::filesystem::is_regular_file(profiles_file)) {
+    throw std::invalid_argument("Fast DDS profiles file '" + profiles_file +
+                                "' does not exist or is not a file (from " +
+                                std::string(kDdsProfilesFileVariable) +
+                                " or ParticipantOptions::profiles_file); expected an XML file "
+                                "like scenarios/fastdds_loopback.xml");
+  }
+  DomainParticipantFactory* factory = DomainParticipantFactory::get_instance();
+  // Loads FASTRTPS_DEFAULT_PROFILES_FILE once per process; a file already parsed is not
+  // parsed again, so loading it explicitly below is harmless.
+  factory->load_profiles();
+  if (factory->load_XML_profiles_file(profiles_file) != ReturnCode::RETCODE_OK) {
+    throw std::invalid_argument("Fast DDS could not parse the profiles file '" + profiles_file +
+                                "' (see its log above); expected a <dds><profiles> XML file "
+                                "like scenarios/fastdds_loopback.xml");
+  }
+  // Loading a file does not refresh the factory's default QoS; resetting it re-reads the
+  // default participant profile of everything loaded.
+  factory->set_default_participant_qos(PARTICIPANT_QOS_DEFAULT);
+  DomainParticipantQos qos = factory->get_default_participant_qos();
+  if (qos == PARTICIPANT_QOS_DEFAULT) {
+    throw std::invalid_argument(
+        "Fast DDS profiles file '" + profiles_file +
+        "' defines no default participant profile; expected a <participant "
+        "is_default_profile=\"true\"> element. Refusing to fall back to Fast DDS's built-in "
+        "set-up, which multicasts discovery on every interface");
+  }
+  qos.name(name);
+  return qos;
+}
+
+}  // namespace
+
+ParticipantOptions participantOptionsFromEnvironment(int domain_id, const std::string& name) {
+  ParticipantOptions options;
+  options.domain_id = domain_id;
+  options.name = name;
+  if (const char* profiles_file = std::getenv(kDdsProfilesFileVariable)) {
+    options.profiles_file = profiles_file;
+  }
+  return options;
+}
+
+DomainParticipantQos loopbackParticipantQos(const std::string& name) {
+  DomainParticipantQos qos;
+  qos.name(name);
+
+  // UDPv4 alone, on the loopback interface alone. No shared memory next to it: with both,
+  // every sample went over both (FASTDDS-NOTES).
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->interfaceWhiteList = {"127.0.0.1"};
+  udp->maxInitialPeersRange = kDdsMaxParticipantsPerHost;
+  qos.transport().use_builtin_transports = false;
+  qos.transport().user_transports.clear();
+  qos.transport().user_transports.push_back(udp);
+
+  // Explicit unicast locators: with the lists left empty Fast DDS would add the multicast
+  // discovery locator 239.255.0.1. Initial peers replace multicast discovery.
+  auto& builtin = qos.wire_protocol().builtin;
+  builtin.metatrafficMulticastLocatorList.clear();
+  builtin.metatrafficUnicastLocatorList.clear();
+  builtin.metatrafficUnicastLocatorList.push_back(loopbackLocator());
+  builtin.initialPeersList.clear();
+  builtin.initialPeersList.push_back(loopbackLocator());
+  qos.wire_protocol().default_multicast_locator_list.clear();
+  qos.wire_protocol().default_unicast_locator_list.clear();
+  qos.wire_protocol().default_unicast_locator_list.push_back(loopbackLocator());
+
+  auto& discovery = builtin.discovery_config;
+  discovery.initial_announcements.count = kDdsInitialAnnouncementCount;
+  discovery.initial_announcements.period = toDuration(kDdsInitialAnnouncementPeriod);
+  discovery.leaseDuration_announcementperiod = toDuration(kDdsAnnouncementPeriod);
+  discovery.leaseDuration = toDuration(kDdsLeaseDuration);
+  return qos;
+}
+
+// Records what remote participants announce. Runs on Fast DDS threads: it only copies data
+// under a mutex and never creates or deletes entities.
+class DdsParticipant::DiscoveryListener : public eprosima::fastdds::dds::DomainParticipantListener {
+ public:
+  void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    if (participant != nullptr && info.info.m_guid.guidPrefix == participant->guid().guidPrefix) {
+      return;  // ourselves
+    }
+    std::ostringstream guid_prefix;
+    guid_prefix << info.info.m_guid.guidPrefix;
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto known = std::find_if(participants_.begin(), participants_.end(),
+                              [&](const DiscoveredParticipant& participant) {
+                                return participant.guid_prefix == guid_prefix.str();
+                              });
+    if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT) {
+      if (known != participants_.end()) participants_.erase(known);
+    } else {
+      DiscoveredParticipant record;
+      record.name = info.info.m_participantName.to_string();
+      record.guid_prefix = guid_prefix.str();
+      record.metatraffic_unicast_locators = toVector(info.info.metatraffic_locators.unicast);
+      record.metatraffic_multicast_locators = toVector(info.info.metatraffic_locators.multicast);
+      record.default_unicast_locators = toVector(info.info.default_locators.unicast);
+      record.default_multicast_locators = toVector(info.info.default_locators.multicast);
+      if (known != participants_.end()) {
+        *known = std::move(record);
+      } else {
+        participants_.push_back(std::move(record));
+      }
+    }
+    changed_.notify_all();
+  }
+
+  std::vector<DiscoveredParticipant> participants() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return participants_;
+  }
+
+  std::vector<std::string> waitFor(const std::vector<std::string>& names,
+                                   std::chrono::nanoseconds timeout) const {
+    std::vector<std::string> missing;
+    auto find_missing = [&] {
+      missing.clear();
+      for (const std::string& name : names) {
+        const bool found = std::any_of(
+            participants_.begin(), participants_.end(),
+            [&](const DiscoveredParticipant& participant) { return participant.name == name; });
+        if (!found) missing.push_back(name);
+      }
+      return missing.empty();
+    };
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait_for(lock, timeout, find_missing);
+    find_missing();
+    return missing;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  mutable std::condition_variable changed_;
+  std::vector<DiscoveredParticipant> participants_;
+};
+
+DdsParticipant::DdsParticipant(const ParticipantOptions& options)
+    : options_(options), listener_(std::make_unique<DiscoveryListener>()) {
+  if (options.domain_id < 0 || options.domain_id > kDdsMaxDomainId) {
+    throw std::invalid_argument("DDS domain id " + std::to_string(options.domain_id) +
+                                " is out of range; expected 0.." +
+                                std::to_string(kDdsMaxDomainId));
+  }
+  const DomainParticipantQos qos = options.profiles_file.empty()
+                                       ? loopbackParticipantQos(options.name)
+                                       : qosFromProfilesFile(options.profiles_file, options.name);
+
+  // Only discovery callbacks go to the participant listener; endpoint statuses go to the
+  // endpoints' own listeners.
+  participant_ = DomainParticipantFactory::get_instance()->create_participant(
+      static_cast<eprosima::fastdds::dds::DomainId_t>(options.domain_id), qos, listener_.get(),
+      eprosima::fastdds::dds::StatusMask::none());
+  if (participant_ == nullptr) {
+    throw DdsError("Fast DDS refused to create participant '" + options.name + "' on domain " +
+                   std::to_string(options.domain_id) +
+                   (options.profiles_file.empty() ? std::string(" (loopback QoS)")
+                                                  : " (profile file " + options.profiles_file +
+                                                        ")") +
+                   "; see the Fast DDS log above");
+  }
+
+  eprosima::fastdds::dds::PublisherQos publisher_qos = eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT;
+  eprosima::fastdds::dds::SubscriberQos subscriber_qos =
+      eprosima::fastdds::dds::SUBSCRIBER_QOS_DEFAULT;
+  if (!options.partition.empty()) {
+    publisher_qos.partition().push_back(options.partition.c_str());
+    subscriber_qos.partition().push_back(options.partition.c_str());
+  }
+  publisher_ = participant_->create_publisher(publisher_qos);
+  subscriber_ = participant_->create_subscriber(subscriber_qos);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    participant_->delete_contained_entities();
+    DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    throw DdsError("Fast DDS refused to create the publisher or subscriber of participant '" +
+                   options.name + "' (partition '" + options.partition + "')");
+  }
+}
+
+DdsParticipant::~DdsParticipant() {
+  assert(endpoint_count_ == 0 && "destroy DdsWriter/DdsReader before their DdsParticipant");
+  // delete_participant refuses while entities remain (PRECONDITION_NOT_MET).
+  participant_->delete_contained_entities();
+  DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+eprosima::fastdds::dds::Topic* DdsParticipant::topic(
+    const std::string& topic_name, const eprosima::fastdds::dds::TypeSupport& type) {
+  std::lock_guard<std::mutex> lock(topics_mutex_);
+  const std::string type_name = type.get_type_name();
+  if (participant_->find_type(type_name).empty()) {
+    if (type.register_type(participant_) != ReturnCode::RETCODE_OK) {
+      throw DdsError("Fast DDS refused to register type '" + type_name + "' on participant '" +
+                     options_.name + "'");
+    }
+  }
+  if (auto* existing = participant_->lookup_topicdescription(topic_name)) {
+    auto* existing_topic = dynamic_cast<eprosima::fastdds::dds::Topic*>(existing);
+    if (existing_topic == nullptr || existing->get_type_name() != type_name) {
+      throw DdsError("topic name '" + topic_name + "' is already used for type '" +
+                     existing->get_type_name() + "', expected '" + type_name + "'");
+    }
+    return existing_topic;
+  }
+  eprosima::fastdds::dds::Topic* created =
+      participant_->create_topic(topic_name, type_name, eprosima::fastdds::dds::TOPIC_QOS_DEFAULT);
+  if (created == nullptr) {
+    throw DdsError("Fast DDS refused to create topic '" + topic_name + "' of type '" + type_name +
+                   "'");
+  }
+  return created;
+}
+
+eprosima::fastdds::dds::ContentFilteredTopic* DdsParticipant::createContentFilteredTopic(
+    const std::string& name, eprosima::fastdds::dds::Topic* topic, const std::string& expression,
+    const std::vector<std::string>& parameters) {
+  std::lock_guard<std::mutex> lock(topics_mutex_);
+  eprosima::fastdds::dds::ContentFilteredTopic* filtered =
+      participant_->create_contentfilteredtopic(name, topic, expression, parameters);
+  if (filtered == nullptr) {
+    std::string joined;
+    for (const std::string& parameter : parameters) joined += (joined.empty() ? "" : ", ") + parameter;
+    throw DdsError("Fast DDS refused content-filtered topic '" + name + "' with expression '" +
+                   expression + "' and parameters [" + joined +
+                   "] (name taken, bad DDS-SQL, or no TypeObject registered for the type)");
+  }
+  return filtered;
+}
+
+void DdsParticipant::deleteContentFilteredTopic(
+    eprosima::fastdds::dds::ContentFilteredTopic* filtered_topic) {
+  std::lock_guard<std::mutex> lock(topics_mutex_);
+  participant_->delete_contentfilteredtopic(filtered_topic);
+}
+
+std::vector<DiscoveredParticipant> DdsParticipant::discoveredParticipants() const {
+  return listener_->participants();
+}
+
+std::vector<std::string> DdsParticipant::waitForParticipants(
+    const std::vector<std::string>& names, std::chrono::nanoseconds timeout) const {
+  return listener_->waitFor(names, timeout);
+}
+
+void DdsParticipant::addEndpoint() {
+  std::lock_guard<std::mutex> lock(topics_mutex_);
+  ++endpoint_count_;
+}
+
+void DdsParticipant::removeEndpoint() {
+  std::lock_guard<std::mutex> lock(topics_mutex_);
+  --endpoint_count_;
+}
+
+}  // namespace dnmpc

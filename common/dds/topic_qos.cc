@@ -1,0 +1,103 @@
+#include "common/dds/topic_qos.h"
+
+namespace dnmpc {
+namespace {
+
+using eprosima::fastdds::dds::DataReaderQos;
+using eprosima::fastdds::dds::DataWriterQos;
+using eprosima::fastdds::dds::DurabilityQosPolicyKind;
+using eprosima::fastdds::dds::HistoryQosPolicyKind;
+using eprosima::fastdds::dds::ReliabilityQosPolicyKind;
+using eprosima::fastrtps::Duration_t;
+
+Duration_t toDuration(std::chrono::nanoseconds duration) {
+  const auto seconds = std::chrono::duration_cast<std::chrono::seconds>(duration);
+  return Duration_t(static_cast<std::int32_t>(seconds.count()),
+                    static_cast<std::uint32_t>((duration - seconds).count()));
+}
+
+// Settings every endpoint shares.
+template <typename Qos>
+void setCommon(ReliabilityQosPolicyKind reliability, DurabilityQosPolicyKind durability,
+               HistoryQosPolicyKind history, std::int32_t depth_per_instance,
+               std::int32_t max_instances, Qos* qos) {
+  qos->reliability().kind = reliability;
+  qos->durability().kind = durability;
+  qos->history().kind = history;
+  qos->history().depth = depth_per_instance;
+  qos->resource_limits().max_instances = max_instances;
+  qos->resource_limits().max_samples_per_instance = depth_per_instance;
+  qos->resource_limits().max_samples = max_instances * depth_per_instance;
+  // Preallocate a few samples and grow: unbounded sequences make the maximum size unknown.
+  qos->resource_limits().allocated_samples = std::min(max_instances * depth_per_instance, 64);
+  qos->endpoint().history_memory_policy =
+      eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  // Data sharing would put history segments in /dev/shm for bounded types, bypassing the
+  // transport the participant chose; the transport alone decides where bytes go.
+  qos->data_sharing().off();
+}
+
+DataWriterQos writerQos(ReliabilityQosPolicyKind reliability, DurabilityQosPolicyKind durability,
+                        HistoryQosPolicyKind history, std::int32_t depth_per_instance,
+                        std::int32_t max_instances) {
+  DataWriterQos qos;
+  setCommon(reliability, durability, history, depth_per_instance, max_instances, &qos);
+  qos.reliable_writer_qos().times.heartbeatPeriod = toDuration(kDdsHeartbeatPeriod);
+  // Writer-side filtering of content-filtered readers needs room for one filter per reader.
+  qos.writer_resource_limits().reader_filters_allocation =
+      eprosima::fastrtps::ResourceLimitedContainerConfig(0, kDdsMaxAgents, 1);
+  return qos;
+}
+
+DataReaderQos readerQos(ReliabilityQosPolicyKind reliability, DurabilityQosPolicyKind durability,
+                        HistoryQosPolicyKind history, std::int32_t depth_per_instance,
+                        std::int32_t max_instances) {
+  DataReaderQos qos;
+  setCommon(reliability, durability, history, depth_per_instance, max_instances, &qos);
+  return qos;
+}
+
+constexpr auto kReliable = ReliabilityQosPolicyKind::RELIABLE_RELIABILITY_QOS;
+constexpr auto kVolatile = DurabilityQosPolicyKind::VOLATILE_DURABILITY_QOS;
+constexpr auto kTransientLocal = DurabilityQosPolicyKind::TRANSIENT_LOCAL_DURABILITY_QOS;
+constexpr auto kKeepLast = HistoryQosPolicyKind::KEEP_LAST_HISTORY_QOS;
+constexpr auto kKeepAll = HistoryQosPolicyKind::KEEP_ALL_HISTORY_QOS;
+
+constexpr std::int32_t kTrajectoryReaderDepthPerOrigin = 4;
+
+}  // namespace
+
+DataWriterQos trajectoryWriterQos() {
+  return writerQos(kReliable, kVolatile, kKeepLast, 1, kDdsMaxAgents);
+}
+
+DataReaderQos trajectoryReaderQos() {
+  return readerQos(kReliable, kVolatile, kKeepLast, kTrajectoryReaderDepthPerOrigin,
+                   kDdsMaxAgents);
+}
+
+DataWriterQos missionWriterQos() { return writerQos(kReliable, kTransientLocal, kKeepLast, 1, 1); }
+
+DataReaderQos missionReaderQos() { return readerQos(kReliable, kTransientLocal, kKeepLast, 1, 1); }
+
+// The clock topic is unkeyed (one instance); step-done reports are keyed by agent.
+DataWriterQos lockstepWriterQos() {
+  return writerQos(kReliable, kVolatile, kKeepAll, kDdsReliableDepthPerAgent, kDdsMaxAgents);
+}
+
+DataReaderQos lockstepReaderQos() {
+  return readerQos(kReliable, kVolatile, kKeepAll, kDdsReliableDepthPerAgent, kDdsMaxAgents);
+}
+
+DataWriterQos stepReportWriterQos() {
+  DataWriterQos qos =
+      writerQos(kReliable, kVolatile, kKeepAll, kDdsReliableDepthPerAgent, kDdsMaxAgents);
+  qos.reliability().max_blocking_time = toDuration(std::chrono::milliseconds(200));
+  return qos;
+}
+
+DataReaderQos stepReportReaderQos() {
+  return readerQos(kReliable, kVolatile, kKeepAll, kDdsReliableDepthPerAgent, kDdsMaxAgents);
+}
+
+}  // namespace dnmpc

@@ -1,0 +1,67 @@
+// Which IDL type, topic name and QoS belong to each core message type. The generic writer and
+// reader (endpoints.h) look everything up here, so a new topic is one specialisation.
+#pragma once
+
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "common/bus/packets.h"
+#include "common/dds/topic_qos.h"
+#include "idl/dnmpcPubSubTypes.h"
+
+namespace dnmpc {
+
+template <typename Message>
+struct TopicTraits;  // specialised per topic below
+
+template <>
+struct TopicTraits<TrajectoryPacket> {
+  using IdlType = dnmpc_idl::TrajectoryPacket;
+  using PubSubType = dnmpc_idl::TrajectoryPacketPubSubType;
+  static constexpr const char* kTopicName = "dnmpc/trajectory";
+  static eprosima::fastdds::dds::DataWriterQos writerQos() { return trajectoryWriterQos(); }
+  static eprosima::fastdds::dds::DataReaderQos readerQos() { return trajectoryReaderQos(); }
+};
+
+template <>
+struct TopicTraits<AgentStepReport> {
+  using IdlType = dnmpc_idl::AgentStepReport;
+  using PubSubType = dnmpc_idl::AgentStepReportPubSubType;
+  static constexpr const char* kTopicName = "dnmpc/agent_step_report";
+  static eprosima::fastdds::dds::DataWriterQos writerQos() { return stepReportWriterQos(); }
+  static eprosima::fastdds::dds::DataReaderQos readerQos() { return stepReportReaderQos(); }
+};
+
+template <>
+struct TopicTraits<MissionMessage> {
+  using IdlType = dnmpc_idl::MissionMessage;
+  using PubSubType = dnmpc_idl::MissionMessagePubSubType;
+  static constexpr const char* kTopicName = "dnmpc/mission";
+  static eprosima::fastdds::dds::DataWriterQos writerQos() { return missionWriterQos(); }
+  static eprosima::fastdds::dds::DataReaderQos readerQos() { return missionReaderQos(); }
+};
+
+template <>
+struct TopicTraits<ClockTick> {
+  using IdlType = dnmpc_idl::ClockTick;
+  using PubSubType = dnmpc_idl::ClockTickPubSubType;
+  static constexpr const char* kTopicName = "dnmpc/clock_tick";
+  static eprosima::fastdds::dds::DataWriterQos writerQos() { return lockstepWriterQos(); }
+  static eprosima::fastdds::dds::DataReaderQos readerQos() { return lockstepReaderQos(); }
+};
+
+template <>
+struct TopicTraits<StepDone> {
+  using IdlType = dnmpc_idl::StepDone;
+  using PubSubType = dnmpc_idl::StepDonePubSubType;
+  static constexpr const char* kTopicName = "dnmpc/step_done";
+  static eprosima::fastdds::dds::DataWriterQos writerQos() { return lockstepWriterQos(); }
+  static eprosima::fastdds::dds::DataReaderQos readerQos() { return lockstepReaderQos(); }
+};
+
+// A fresh TypeSupport for the message's IDL type (TypeSupport owns the PubSubType).
+template <typename Message>
+eprosima::fastdds::dds::TypeSupport makeTypeSupport() {
+  return eprosima::fastdds::dds::TypeSupport(new typename TopicTraits<Message>::PubSubType());
+}
+
+}  // namespace dnmpc

@@ -1,0 +1,1 @@
+# Real Fast DDS on loopback, inside each test process.

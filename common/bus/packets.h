@@ -17,6 +17,8 @@ struct TrajectoryPacket {
   std::int32_t sender_id = 0;     // agent that sent this copy: the origin or a relay
   std::int32_t hop_count = 0;     // 0 when sent by the origin, +1 per relay
   std::uint64_t sequence = 0;     // per origin, strictly increasing
+  std::int64_t sent_ns = 0;       // simulated time at which this copy was sent (relays: later
+                                  // than trajectory.stamp_ns); the next hop's delay starts here
   EncodedTrajectory trajectory;   // stamp, sample time, horizon, codec data, error bound
 };
 

@@ -1,5 +1,7 @@
 #include "common/nmpc/local_problem.h"
 
+#include "common/potential/smooth_distance.h"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -10,20 +12,16 @@ namespace {
 constexpr double kInfinity = 1e20;
 constexpr int kZ = kStateSize + kInputSize;
 
-// Distance with a smoothing length so that it is twice differentiable at zero.
+// The smoothed distance of the potential module, with its derivatives in the own position.
 struct SmoothDistance {
   double value;
-  Vector2 gradient;           // d/dp
-  Eigen::Matrix2d hessian;    // d2/dp2
+  Vector2 gradient;
+  Eigen::Matrix2d hessian;
 };
 
-SmoothDistance smoothDistance(const Vector2& p, const Vector2& q, double eps) {
-  const Vector2 delta = p - q;
-  SmoothDistance d;
-  d.value = std::sqrt(delta.squaredNorm() + eps * eps);
-  d.gradient = delta / d.value;
-  d.hessian = (Eigen::Matrix2d::Identity() - d.gradient * d.gradient.transpose()) / d.value;
-  return d;
+SmoothDistance smoothDistanceWithDerivatives(const Vector2& p, const Vector2& q, double eps) {
+  return {smoothDistance(p, q, eps), smoothDistanceGradient(p, q, eps),
+          smoothDistanceHessian(p, q, eps)};
 }
 
 Vector2 positionOf(const State& x) { return Vector2(x(kX), x(kY)); }
@@ -101,8 +99,8 @@ void LocalProblem::reshape(int collision_count) {
   start_.setZero(dimensions_.variables);
 }
 
-StateMatrix LocalProblem::goalFrame(int k) const {
-  const double psi = data_.goal(kTheta, k);
+StateMatrix headingFrame(double heading_rad) {
+  const double psi = heading_rad;
   const double c = std::cos(psi);
   const double s = std::sin(psi);
   StateMatrix t = StateMatrix::Identity();
@@ -124,8 +122,8 @@ void LocalProblem::setData(const LocalProblemData& data, const LocalPlan& warm_s
   for (const NeighbourTerm& n : data.neighbours) {
     requireShape("neighbour target", n.target.rows(), n.target.cols(), kStateSize, horizon_ + 1);
   }
-  for (const CollisionTerm& c : data.collisions) {
-    requireShape("collision positions", c.positions.rows(), c.positions.cols(), 2, horizon_ + 1);
+  for (const NeighbourPotentialTerm& c : data.collisions) {
+    requireShape("collision positions", c.positions_m.rows(), c.positions_m.cols(), 2, horizon_ + 1);
     requireShape("collision weights", c.weights.rows(), c.weights.cols(), horizon_ + 1, 1);
   }
   requireShape("warm-start states", warm_start.states.rows(), warm_start.states.cols(), kStateSize,
@@ -136,9 +134,9 @@ void LocalProblem::setData(const LocalProblemData& data, const LocalPlan& warm_s
   reshape(static_cast<int>(data.collisions.size()));
 
   for (int k = control_; k <= horizon_; ++k) {
-    tail_gain_[k].noalias() = config_.terminal_gain * goalFrame(k);
+    tail_gain_[k].noalias() = config_.terminal_gain * headingFrame(data_.goal(kTheta, k));
   }
-  const StateMatrix frame = goalFrame(horizon_);
+  const StateMatrix frame = headingFrame(data_.goal(kTheta, horizon_));
   terminal_weight_world_.noalias() = frame.transpose() * config_.terminal_weight * frame;
   StateMatrix stage = config_.state_weight;
   for (const NeighbourTerm& n : data_.neighbours) stage += n.weight;
@@ -151,12 +149,11 @@ void LocalProblem::setData(const LocalProblemData& data, const LocalPlan& warm_s
   fromVector(start_, &start);  // x_0 measured, tail inputs from the law
   start_(cost_index_) = cost(start);
   for (int j = 0; j < collision_count_; ++j) {
-    const CollisionTerm& c = data_.collisions[j];
+    const NeighbourPotentialTerm& c = data_.collisions[j];
     double sum = 0.0;
     for (int k = 0; k <= horizon_; ++k) {
-      sum += c.weights(k) * smoothDistance(positionOf(start.states.col(k)), c.positions.col(k),
-                                           config_.distance_smoothing_m)
-                                .value;
+      sum += c.weights(k) * smoothDistance(positionOf(start.states.col(k)), c.positions_m.col(k),
+                                           config_.distance_smoothing_m);
     }
     start_(distanceIndex(j)) = sum;
   }
@@ -208,14 +205,13 @@ double LocalProblem::cost(const LocalPlan& plan) const {
 
 double LocalProblem::potential(const LocalPlan& plan) const {
   double phi = 0.0;
-  for (const CollisionTerm& c : data_.collisions) {
+  for (const NeighbourPotentialTerm& c : data_.collisions) {
     double sum = 0.0;
     for (int k = 0; k <= horizon_; ++k) {
-      sum += c.weights(k) * smoothDistance(positionOf(plan.states.col(k)), c.positions.col(k),
-                                           config_.distance_smoothing_m)
-                                .value;
+      sum += c.weights(k) * smoothDistance(positionOf(plan.states.col(k)), c.positions_m.col(k),
+                                           config_.distance_smoothing_m);
     }
-    phi += c.numerator / sum;
+    phi += c.coefficient / sum;
   }
   return phi;
 }
@@ -261,9 +257,10 @@ void LocalProblem::bounds(Eigen::Ref<Eigen::VectorXd> variable_lower,
 double LocalProblem::objective(const Eigen::Ref<const Eigen::VectorXd>& z) {
   double factor = 1.0;
   for (int j = 0; j < collision_count_; ++j) {
-    factor += data_.collisions[j].numerator / z(distanceIndex(j));
+    factor += data_.collisions[j].coefficient / z(distanceIndex(j));
   }
-  return z(cost_index_) * factor + config_.soft_constraint_penalty * z(slack_index_);
+  return (z(cost_index_) + config_.potential_cost_floor) * factor +
+         config_.soft_constraint_penalty * z(slack_index_);
 }
 
 void LocalProblem::objectiveGradient(const Eigen::Ref<const Eigen::VectorXd>& z,
@@ -271,10 +268,10 @@ void LocalProblem::objectiveGradient(const Eigen::Ref<const Eigen::VectorXd>& z,
   gradient.setZero();
   double factor = 1.0;
   for (int j = 0; j < collision_count_; ++j) {
-    const double c = data_.collisions[j].numerator;
+    const double c = data_.collisions[j].coefficient;
     const double d = z(distanceIndex(j));
     factor += c / d;
-    gradient(distanceIndex(j)) = -z(cost_index_) * c / (d * d);
+    gradient(distanceIndex(j)) = -(z(cost_index_) + config_.potential_cost_floor) * c / (d * d);
   }
   gradient(cost_index_) = factor;
   gradient(slack_index_) = config_.soft_constraint_penalty;
@@ -330,12 +327,11 @@ void LocalProblem::constraints(const Eigen::Ref<const Eigen::VectorXd>& z,
   g(terminal_row_) = terminal - slack;
   g(cost_row_) = z(cost_index_) - (j_total + terminal);
   for (int j = 0; j < collision_count_; ++j) {
-    const CollisionTerm& c = data_.collisions[j];
+    const NeighbourPotentialTerm& c = data_.collisions[j];
     double sum = 0.0;
     for (int k = 0; k <= horizon_; ++k) {
-      sum += c.weights(k) * smoothDistance(positionOf(stateAt(z, k)), c.positions.col(k),
-                                           config_.distance_smoothing_m)
-                                .value;
+      sum += c.weights(k) * smoothDistance(positionOf(stateAt(z, k)), c.positions_m.col(k),
+                                           config_.distance_smoothing_m);
     }
     g(distance_row_ + j) = z(distanceIndex(j)) - sum;
   }
@@ -445,11 +441,11 @@ void LocalProblem::jacobianValues(const Eigen::Ref<const Eigen::VectorXd>& z,
     for (int c = 0; c < kStateSize; ++c) values(n++) = -gradient(c);
   }
   for (int j = 0; j < collision_count_; ++j) {
-    const CollisionTerm& coll = data_.collisions[j];
+    const NeighbourPotentialTerm& coll = data_.collisions[j];
     values(n++) = 1.0;
     for (int k = 1; k <= horizon_; ++k) {
-      const SmoothDistance d = smoothDistance(positionOf(stateAt(z, k)), coll.positions.col(k),
-                                              config_.distance_smoothing_m);
+      const SmoothDistance d = smoothDistanceWithDerivatives(
+          positionOf(stateAt(z, k)), coll.positions_m.col(k), config_.distance_smoothing_m);
       values(n++) = -coll.weights(k) * d.gradient(0);
       values(n++) = -coll.weights(k) * d.gradient(1);
     }
@@ -504,9 +500,9 @@ void LocalProblem::hessianValues(const Eigen::Ref<const Eigen::VectorXd>& z,
           (terminal_multiplier - cost_multiplier) * 2.0 * terminal_weight_world_;
     }
     for (int j = 0; j < collision_count_; ++j) {
-      const CollisionTerm& coll = data_.collisions[j];
-      const SmoothDistance d = smoothDistance(positionOf(x), coll.positions.col(k),
-                                              config_.distance_smoothing_m);
+      const NeighbourPotentialTerm& coll = data_.collisions[j];
+      const SmoothDistance d = smoothDistanceWithDerivatives(positionOf(x), coll.positions_m.col(k),
+                                                             config_.distance_smoothing_m);
       const double scale = -multipliers(distance_row_ + j) * coll.weights(k);
       stage(kX, kX) += scale * d.hessian(0, 0);
       stage(kX, kY) += scale * d.hessian(0, 1);
@@ -527,12 +523,12 @@ void LocalProblem::hessianValues(const Eigen::Ref<const Eigen::VectorXd>& z,
     }
   }
 
-  // (s_J, D_1..D_m) block of objective_factor * s_J (1 + sum_j c_j / D_j).
+  // (s_J, D_1..D_m) block of objective_factor * (s_J + J_0)(1 + sum_j c_j / D_j).
   const int lifted = collision_count_ + 1;
   Eigen::MatrixXd block = Eigen::MatrixXd::Zero(lifted, lifted);
-  const double s = z(cost_index_);
+  const double s = z(cost_index_) + config_.potential_cost_floor;
   for (int j = 0; j < collision_count_; ++j) {
-    const double c = data_.collisions[j].numerator;
+    const double c = data_.collisions[j].coefficient;
     const double d = z(distanceIndex(j));
     block(1 + j, 0) = -objective_factor * c / (d * d);
     block(1 + j, 1 + j) = objective_factor * 2.0 * s * c / (d * d * d);

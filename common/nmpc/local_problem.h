@@ -4,7 +4,8 @@
 // auxiliary law u_k = u_ref,k + K T(psi_k) (x_k - g_k) (K designed about cruise, applied in
 // the goal's frame T(psi_k), the dynamics being rotation equivariant). Cost (eq. cost1/colav_cost):
 //   J = sum_{k<N_p} |x_k - g_k|^2_Q + |u_k - u_ref,k|^2_R + sum_j |x_k - w_jk + a_ijk|^2_{S_ij}
-//       + |x_N - g_N|^2_{Q_f,N},        minimised as  J (1 + Phi),  Phi = sum_j c_j / D_j.
+//       + |x_N - g_N|^2_{Q_f,N},   minimised as (J + J_0)(1 + Phi),  Phi = sum_j c_j / D_j
+// (J_0 = potential_cost_floor, 0 in the paper's eq. colav_cost).
 // To keep the Hessian sparse, J and each D_j = sum_k lambda_jk d_jk are lifted into auxiliary
 // variables with equality constraints: the product then couples only (s_J, D_1..D_m), and
 // every other second derivative stays inside one stage. The terminal set, the yaw-rate bound
@@ -19,6 +20,7 @@
 #include "common/core/vehicle_model.h"
 #include "common/nmpc/model_derivatives.h"
 #include "common/nmpc/nonlinear_program.h"
+#include "common/potential/collision_potential.h"
 
 namespace dnmpc {
 
@@ -34,7 +36,11 @@ struct LocalProblemConfig {
   double max_thrust_n = 6.0;
   double max_yaw_rate_radps = 1.0;
   double soft_constraint_penalty = 1e3;   // rho of the exact penalty on sigma
-  double distance_smoothing_m = 1e-3;     // d = sqrt(|p - q|^2 + eps^2)
+  // J_0 in (J + J_0)(1 + Phi). With J_0 = 0 (the paper) an agent exactly on its reference
+  // (J = 0) feels no repulsion at all; a constant leaves the optimum unchanged when no
+  // neighbour is on collision course.
+  double potential_cost_floor = 0.0;
+  double distance_smoothing_m = kDefaultDistanceSmoothingM;  // d = sqrt(|p - q|^2 + eps^2)
 };
 
 // Interaction with one in-neighbour: the term |x_k - target_k|^2_weight with
@@ -44,20 +50,14 @@ struct NeighbourTerm {
   StateMatrix weight = StateMatrix::Zero();  // S_ij
 };
 
-// Collision term of one neighbour on collision course: c / D with D = sum_k weights_k d_k.
-struct CollisionTerm {
-  Eigen::Matrix2Xd positions;  // 2 x (N_p + 1), neighbour positions at own sample times
-  Eigen::VectorXd weights;     // lambda_k, frozen for this solve (spatial filter)
-  double numerator = 0.0;      // c_j = lambda_bar_j R_min
-};
-
 // Everything one solve needs besides the decision variables.
 struct LocalProblemData {
   State initial_state = State::Zero();  // x_0
   StateSamples goal;                    // g_k, k = 0..N_p (heading continuous)
   InputSamples reference_input;         // u_ref,k, k = 0..N_p - 1
   std::vector<NeighbourTerm> neighbours;
-  std::vector<CollisionTerm> collisions;
+  // Neighbours on collision course only (scheduled with scheduleNeighbourTerm): c_j / D_j.
+  std::vector<NeighbourPotentialTerm> collisions;
 };
 
 // Decision variables as trajectories.
@@ -66,6 +66,9 @@ struct LocalPlan {
   InputSamples inputs;   // u_0..u_{N-1} (tail from the auxiliary law)
   double slack = 0.0;    // sigma
 };
+
+// Rotation of (x, y) and (vx, vy) into a frame of the given heading; theta and omega unchanged.
+StateMatrix headingFrame(double heading_rad);
 
 class LocalProblem final : public NonlinearProgram {
  public:
@@ -120,8 +123,6 @@ class LocalProblem final : public NonlinearProgram {
   void reshape(int collision_count);
   State stateAt(const Eigen::Ref<const Eigen::VectorXd>& z, int k) const;
   Input inputAt(const Eigen::Ref<const Eigen::VectorXd>& z, int k) const;  // law for k >= N_c
-  // Rotation of (x, y) and (vx, vy) into the goal's frame at stage k.
-  StateMatrix goalFrame(int k) const;
   // Gradient of J wrt x_k (k = 1..N_p) and u_k (k < N_c).
   State costStateGradient(const Eigen::Ref<const Eigen::VectorXd>& z, int k) const;
 

@@ -31,6 +31,7 @@ class LocalProblemDerivatives : public ::testing::TestWithParam<SweepCase> {
     config.control_steps = c.control_steps;
     config.state_weight = Eigen::Matrix<double, 6, 1>(0.1, 0.1, 1, 0.1, 1, 0.1).asDiagonal();
     config.input_weight = Eigen::Vector2d(0.01, 0.02).asDiagonal();
+    config.potential_cost_floor = c.collisions > 0 ? 3.0 : 0.0;
     if (c.terminal) {
       config.terminal_gain = GainMatrix::Random();
       const StateMatrix m = StateMatrix::Random();
@@ -54,10 +55,10 @@ class LocalProblemDerivatives : public ::testing::TestWithParam<SweepCase> {
       data.neighbours.push_back(term);
     }
     for (int j = 0; j < c.collisions; ++j) {
-      CollisionTerm term;
-      term.positions = Eigen::Matrix2Xd::Random(2, n + 1) * 5.0;
+      NeighbourPotentialTerm term;
+      term.positions_m = Eigen::Matrix2Xd::Random(2, n + 1) * 5.0;
       term.weights = (Eigen::VectorXd::Random(n + 1).array() + 1.5).matrix();
-      term.numerator = 2.0 + j;
+      term.coefficient = 2.0 + j;
       data.collisions.push_back(term);
     }
     LocalPlan warm;
@@ -153,7 +154,8 @@ TEST_P(LocalProblemDerivatives, LiftedCostMatchesDirectEvaluation) {
   problem_->startingPoint(z);
   LocalPlan plan;
   problem_->fromVector(z, &plan);
-  const double expected = problem_->cost(plan) * (1.0 + problem_->potential(plan)) +
+  const double expected = (problem_->cost(plan) + problem_->config().potential_cost_floor) *
+                              (1.0 + problem_->potential(plan)) +
                           problem_->config().soft_constraint_penalty * z(problem_->slackIndex());
   EXPECT_NEAR(problem_->objective(z), expected, 1e-9 * (1.0 + std::abs(expected)));
 }

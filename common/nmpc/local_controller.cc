@@ -1,0 +1,214 @@
+#include "common/nmpc/local_controller.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "common/core/angles.h"
+
+namespace dnmpc {
+
+const char* toString(FallbackReason reason) {
+  switch (reason) {
+    case FallbackReason::kNone: return "none";
+    case FallbackReason::kSolverFailed: return "shifted_previous_plan";
+    case FallbackReason::kNoPreviousPlan: return "auxiliary_law";
+    case FallbackReason::kNonFinite: return "non_finite_solution";
+  }
+  return "unknown";
+}
+
+LocalController::LocalController(const VehicleModel& model, const LocalControllerConfig& config,
+                                 std::unique_ptr<NlpSolver> solver)
+    : model_(model),
+      config_(config),
+      solver_(std::move(solver)),
+      problem_(model, config.problem) {
+  if (!solver_) throw std::invalid_argument("LocalController: a solver is required");
+  const int n = config_.problem.prediction_steps;
+  data_.goal.resize(kStateSize, n + 1);
+  data_.reference_input.resize(kInputSize, n);
+  own_positions_.resize(2, n + 1);
+  neighbour_positions_.resize(2, n + 1);
+  filter_ = filterParameters(config_.collision, SpatialFilterDesign{0.0, config_.collision.min_weight_ratio,
+                                                                    0.0, false, true});
+}
+
+Input LocalController::saturate(const Input& u) const {
+  const double bound = config_.problem.max_thrust_n;
+  Input s = u.cwiseMax(-bound).cwiseMin(bound);
+  for (int i = 0; i < kInputSize; ++i) {
+    if (!std::isfinite(s(i))) s(i) = 0.0;
+  }
+  return s;
+}
+
+void LocalController::buildData(const State& state, const StateSamples& goal,
+                                const std::vector<NeighbourInput>& neighbours) {
+  const int n = config_.problem.prediction_steps;
+  if (goal.rows() != kStateSize || goal.cols() != n + 1) {
+    throw std::invalid_argument("LocalController: goal must be 6 x (N_p + 1)");
+  }
+  data_.initial_state = state;
+  data_.goal = goal;
+  // Heading error wrapped to (-pi, pi] at k = 0, and the goal heading kept continuous along
+  // the horizon, so the cost stays smooth inside one solve.
+  data_.goal(kTheta, 0) = state(kTheta) + wrapAngle(goal(kTheta, 0) - state(kTheta));
+  for (int k = 1; k <= n; ++k) {
+    data_.goal(kTheta, k) =
+        data_.goal(kTheta, k - 1) + wrapAngle(goal(kTheta, k) - data_.goal(kTheta, k - 1));
+  }
+  // Reference input: the thrust that holds the goal's speed and yaw rate in steady state.
+  const VehicleParameters& p = model_.parameters();
+  for (int k = 0; k < n; ++k) {
+    const double speed = std::hypot(data_.goal(kVx, k), data_.goal(kVy, k));
+    const double thrust = p.linear_damping_nspm * speed;
+    const double differential = p.yaw_damping_nmsprad * data_.goal(kOmega, k) / p.thruster_arm_m;
+    data_.reference_input.col(k) =
+        saturate(Input(0.5 * (thrust + differential), 0.5 * (thrust - differential)));
+  }
+  data_.neighbours.clear();
+  for (const NeighbourInput& neighbour : neighbours) {
+    if (neighbour.plan.cols() != n + 1 || neighbour.alignment_m.cols() != n + 1) {
+      throw std::invalid_argument("LocalController: neighbour plans must have N_p + 1 samples");
+    }
+    if (neighbour.weight.isZero(0.0)) continue;
+    NeighbourTerm term;
+    term.weight = neighbour.weight;
+    term.target = neighbour.plan;
+    // |x - w_j + a_ij|: the target is the neighbour's state minus the alignment vector.
+    term.target.row(kX) -= neighbour.alignment_m.row(0);
+    term.target.row(kY) -= neighbour.alignment_m.row(1);
+    for (int k = 0; k <= n; ++k) {
+      term.target(kTheta, k) =
+          data_.goal(kTheta, k) + wrapAngle(term.target(kTheta, k) - data_.goal(kTheta, k));
+    }
+    data_.neighbours.push_back(std::move(term));
+  }
+}
+
+void LocalController::rollOutAuxiliaryLaw(const State& state, LocalPlan* plan) const {
+  const int n = config_.problem.prediction_steps;
+  plan->states.resize(kStateSize, n + 1);
+  plan->inputs.resize(kInputSize, n);
+  plan->slack = 0.0;
+  plan->states.col(0) = state;
+  for (int k = 0; k < n; ++k) {
+    const State x = plan->states.col(k);
+    const Input u = saturate(data_.reference_input.col(k) +
+                             config_.problem.terminal_gain *
+                                 (headingFrame(data_.goal(kTheta, k)) * (x - data_.goal.col(k))));
+    plan->inputs.col(k) = u;
+    plan->states.col(k + 1) = model_.step(x, u);
+  }
+}
+
+void LocalController::shiftPlan(const LocalPlan& previous, const State& state,
+                                LocalPlan* shifted) const {
+  const int n = config_.problem.prediction_steps;
+  shifted->states.resize(kStateSize, n + 1);
+  shifted->inputs.resize(kInputSize, n);
+  shifted->states.leftCols(n) = previous.states.rightCols(n);
+  shifted->states.col(0) = state;
+  shifted->inputs.leftCols(n - 1) = previous.inputs.rightCols(n - 1);
+  const State last = previous.states.col(n);
+  const Input u = saturate(data_.reference_input.col(n - 1) +
+                           config_.problem.terminal_gain *
+                               (headingFrame(data_.goal(kTheta, n)) * (last - data_.goal.col(n))));
+  shifted->inputs.col(n - 1) = u;
+  shifted->states.col(n) = model_.step(last, u);
+  shifted->slack = previous.slack;
+}
+
+int LocalController::scheduleCollisions(const LocalPlan& reference,
+                                        const std::vector<NeighbourInput>& neighbours,
+                                        const std::vector<bool>& force_on) {
+  data_.collisions.clear();
+  if (!config_.collision.enabled) return 0;
+  planarPositions(reference.states, own_positions_);
+  scheduled_.resize(neighbours.size());
+  for (std::size_t j = 0; j < neighbours.size(); ++j) {
+    planarPositions(neighbours[j].plan, neighbour_positions_);
+    NeighbourPotentialTerm& term = scheduled_[j];
+    scheduleNeighbourTerm(filter_, config_.collision.safety_radius_m, own_positions_,
+                          neighbour_positions_, &term);
+    if (!term.on_collision_course && force_on[j]) {
+      term.on_collision_course = true;
+      term.coefficient = term.weights.sum() * config_.collision.safety_radius_m;
+    }
+    if (term.on_collision_course) data_.collisions.push_back(term);
+  }
+  return static_cast<int>(data_.collisions.size());
+}
+
+ControlStep LocalController::step(const State& state, const StateSamples& goal,
+                                  const std::vector<NeighbourInput>& neighbours) {
+  ControlStep out;
+  buildData(state, goal, neighbours);
+
+  // Filter design of Corollary 1 from the current error (heading wrapped).
+  State error = state - data_.goal.col(0);
+  out.filter_design = designSpatialFilter(config_.filter_bound, error.norm(),
+                                          config_.lipschitz_region_norm,
+                                          config_.collision.design_margin,
+                                          config_.collision.min_weight_ratio);
+  filter_ = filterParameters(config_.collision, out.filter_design);
+
+  LocalPlan warm;
+  if (has_previous_plan_) {
+    shiftPlan(previous_plan_, state, &warm);
+  } else {
+    rollOutAuxiliaryLaw(state, &warm);
+  }
+  std::vector<bool> force_on(neighbours.size(), false);
+  out.collision_terms = scheduleCollisions(warm, neighbours, force_on);
+  problem_.setData(data_, warm);
+  out.solve = solver_->solve(problem_, &solution_);
+  out.solves = 1;
+  problem_.fromVector(solution_, &out.plan);
+
+  // The schedule came from the warm start; if the solution itself enters R_min of a
+  // neighbour that was off, switch that neighbour on and solve once more from the solution.
+  if (config_.collision.enabled && isConverged(out.solve.status)) {
+    bool again = false;
+    planarPositions(out.plan.states, own_positions_);
+    for (std::size_t j = 0; j < neighbours.size(); ++j) {
+      planarPositions(neighbours[j].plan, neighbour_positions_);
+      const double closest = (own_positions_ - neighbour_positions_).colwise().norm().minCoeff();
+      const bool active = scheduled_.size() > j && scheduled_[j].on_collision_course;
+      if (!active && closest < config_.collision.safety_radius_m) force_on[j] = again = true;
+    }
+    if (again) {
+      const LocalPlan first = out.plan;
+      out.collision_terms = scheduleCollisions(first, neighbours, force_on);
+      problem_.setData(data_, first);
+      const SolveResult second = solver_->solve(problem_, &solution_);
+      out.solve.iterations += second.iterations;
+      out.solve.solve_time_s += second.solve_time_s;
+      out.solve.status = second.status;
+      out.solve.message = second.message;
+      out.solve.objective = second.objective;
+      out.solves = 2;
+      problem_.fromVector(solution_, &out.plan);
+    }
+  }
+
+  const bool finite = out.plan.states.allFinite() && out.plan.inputs.allFinite();
+  if (!isConverged(out.solve.status) || !finite) {
+    out.fallback = finite ? FallbackReason::kSolverFailed : FallbackReason::kNonFinite;
+    if (has_previous_plan_) {
+      out.plan = warm;  // the shifted previous plan
+    } else {
+      rollOutAuxiliaryLaw(state, &out.plan);
+      out.fallback = FallbackReason::kNoPreviousPlan;
+    }
+  }
+  out.applied_input = saturate(out.plan.inputs.col(0));
+  out.plan.inputs.col(0) = out.applied_input;
+  out.cost = problem_.cost(out.plan);
+  out.potential = problem_.potential(out.plan);
+  previous_plan_ = out.plan;
+  has_previous_plan_ = true;
+  return out;
+}
+
+}  // namespace dnmpc

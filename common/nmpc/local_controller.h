@@ -1,0 +1,91 @@
+// One agent's receding-horizon controller (Algorithm 1, lines 5-7): builds Problem 1 from the
+// goal and the neighbours' delay-corrected plans, gain-schedules the collision potential from
+// the warm start, solves, and falls back safely when the solver does not deliver.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "common/core/types.h"
+#include "common/core/vehicle_model.h"
+#include "common/nmpc/local_problem.h"
+#include "common/nmpc/nonlinear_program.h"
+#include "common/potential/spatial_filter_design.h"
+#include "common/settings/scenario_settings.h"
+
+namespace dnmpc {
+
+struct LocalControllerConfig {
+  LocalProblemConfig problem;              // horizons, weights, terminal ingredients, bounds
+  CollisionSettings collision;             // potential on/off, R_min, filter kind
+  SpatialFilterBoundTerms filter_bound;    // constant parts of a_bar_t (Theorem T:Collav)
+  double lipschitz_region_norm = 10.0;     // |z_o| of section V's Lipschitz constants
+};
+
+// What the agent knows of one neighbour at solve time, sampled at its own times t + kT.
+struct NeighbourInput {
+  int id = 0;
+  StateSamples plan;                                  // decoded, delay-corrected, 6 x (N_p + 1)
+  Eigen::Matrix<double, 2, Eigen::Dynamic> alignment_m;  // a_ij,k in the world frame (2 x (N_p+1))
+  StateMatrix weight = StateMatrix::Zero();           // S_ij; zero: collision avoidance only
+};
+
+enum class FallbackReason : int {
+  kNone = 0,
+  kSolverFailed = 1,        // not optimal/acceptable: the shifted previous plan is applied
+  kNoPreviousPlan = 2,      // ... and there was none: the auxiliary law, saturated
+  kNonFinite = 3,           // the solution contained NaN/Inf
+};
+const char* toString(FallbackReason reason);
+
+struct ControlStep {
+  Input applied_input = Input::Zero();  // within the bounds, always finite
+  LocalPlan plan;                       // x_0..x_N and u_0..u_{N-1} from now
+  SolveResult solve;                    // of the last solve of this step
+  int solves = 0;                       // 1, or 2 after a re-solve with the potential switched on
+  FallbackReason fallback = FallbackReason::kNone;
+  double cost = 0.0;                    // J of the plan (the paper's V)
+  double potential = 0.0;               // Phi of the plan
+  int collision_terms = 0;              // neighbours on collision course
+  SpatialFilterDesign filter_design;    // a_bar_t and the ratio used this step
+};
+
+class LocalController {
+ public:
+  LocalController(const VehicleModel& model, const LocalControllerConfig& config,
+                  std::unique_ptr<NlpSolver> solver);
+
+  // One step at time t from the measured state; goal is g_k at t + kT (6 x (N_p + 1)).
+  ControlStep step(const State& state, const StateSamples& goal,
+                   const std::vector<NeighbourInput>& neighbours);
+
+  const LocalControllerConfig& config() const { return config_; }
+  const VehicleModel& model() const { return model_; }
+
+ private:
+  void buildData(const State& state, const StateSamples& goal,
+                 const std::vector<NeighbourInput>& neighbours);
+  // The auxiliary law rolled out from the state, saturated: first guess and last fallback.
+  void rollOutAuxiliaryLaw(const State& state, LocalPlan* plan) const;
+  void shiftPlan(const LocalPlan& previous, const State& state, LocalPlan* shifted) const;
+  // Schedules neighbours' collision terms from the positions of `reference`; returns count.
+  int scheduleCollisions(const LocalPlan& reference, const std::vector<NeighbourInput>& neighbours,
+                         const std::vector<bool>& force_on);
+  Input saturate(const Input& u) const;
+
+  VehicleModel model_;
+  LocalControllerConfig config_;
+  std::unique_ptr<NlpSolver> solver_;
+  LocalProblem problem_;
+  LocalProblemData data_;
+  LocalPlan previous_plan_;
+  bool has_previous_plan_ = false;
+  FilterParameters filter_;
+  Eigen::VectorXd solution_;
+  // Scratch, sized once.
+  PlanarSamples own_positions_;
+  PlanarSamples neighbour_positions_;
+  std::vector<NeighbourPotentialTerm> scheduled_;
+};
+
+}  // namespace dnmpc

@@ -34,6 +34,34 @@ struct AgentStepReport {
   std::int32_t iterations = 0;      // solver iterations
   double solve_time_s = 0.0;        // wall time of the solve (not deterministic)
   bool fallback = false;            // true when the applied input did not come from a solve
+  std::int32_t fallback_reason = 0; // FallbackReason (nmpc)
+  std::int32_t solves = 0;          // 2 when a re-solve switched the potential on
+  std::int32_t collision_terms = 0; // neighbours on collision course in the accepted plan
+  double plan_slack = 0.0;          // sigma: > 0 when the plan leaves the terminal set
+  bool filter_bound_met = false;    // Theorem T:Collav's weight-ratio condition held
+  double codec_max_error_m = 0.0;   // max position error of the own encoded plan
+  double codec_rms_m = 0.0;         // RMS position error of the own encoded plan
+  double codec_fit_time_s = 0.0;    // wall time of the encode (not deterministic)
+  std::int32_t payload_floats = 0;  // floats in the own packet's payload
+  std::int32_t overhead_floats = 0; // normalisation floats in the own packet
+  std::int32_t wire_bytes = 0;      // estimated bytes of the own packet
+  double step_cpu_time_s = 0.0;     // CPU time of the whole step (solve, fit, decode)
+};
+
+// What happened to one packet at one agent (the run's packet log).
+enum class PacketEventKind : std::int32_t { kSent = 0, kRelayed = 1, kAccepted = 2, kDropped = 3 };
+
+struct PacketEvent {
+  PacketEventKind kind = PacketEventKind::kSent;
+  std::int64_t time_ns = 0;         // simulated time of the event
+  std::int32_t agent_id = 0;        // where it happened (sender for kSent/kRelayed)
+  std::int32_t origin_id = 0;
+  std::int32_t sender_id = 0;
+  std::uint64_t sequence = 0;
+  std::int32_t hop_count = 0;
+  double age_s = 0.0;               // time_ns - plan stamp: the delay the receiver estimates
+  std::int32_t wire_bytes = 0;
+  std::string reason;               // for kDropped: late | stale | duplicate | malformed: ... | unknown_origin | not_in_neighbour | bad_hop
 };
 
 }  // namespace dnmpc

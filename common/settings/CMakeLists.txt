@@ -1,1 +1,15 @@
-# filled in by the settings module
+# Scenario settings: the plain structs and their semantic validation (pure: Eigen, std and the
+# graph module), and the YAML adapter that maps files onto them.
+add_library(dnmpc_settings scenario_validation.cc scenario_graph.cc)
+add_library(dnmpc::settings ALIAS dnmpc_settings)
+target_include_directories(dnmpc_settings PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(dnmpc_settings
+  PUBLIC dnmpc::core dnmpc::graph Eigen3::Eigen
+  PRIVATE dnmpc_warnings)
+
+add_library(dnmpc_settings_yaml scenario_yaml.cc)
+add_library(dnmpc::settings_yaml ALIAS dnmpc_settings_yaml)
+target_include_directories(dnmpc_settings_yaml PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(dnmpc_settings_yaml
+  PUBLIC dnmpc::settings
+  PRIVATE yaml-cpp dnmpc_warnings)

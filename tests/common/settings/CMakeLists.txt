@@ -1,1 +1,11 @@
-# tests of the settings module
+# Tests of the settings module: semantic validation (pure) and the YAML adapter.
+dnmpc_add_test(scenario_validation_test
+  SOURCES scenario_validation_test.cc
+  LIBS dnmpc::settings)
+
+dnmpc_add_test(scenario_yaml_test
+  SOURCES scenario_yaml_test.cc
+  LIBS dnmpc::settings_yaml)
+# The shipped scenarios are read from the source tree (DNMPC_SOURCE_DIR under ctest).
+target_compile_definitions(scenario_yaml_test
+  PRIVATE DNMPC_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,70 @@
+// Field-by-field equality of scenario settings for the settings tests, with a message naming
+// the field that differs.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include "common/settings/scenario_settings.h"
+
+namespace dnmpc::testing {
+
+inline void expectVehicleEqual(const VehicleParameters& actual, const VehicleParameters& expected,
+                               const std::string& where) {
+  EXPECT_EQ(actual.mass_kg, expected.mass_kg) << where;
+  EXPECT_EQ(actual.yaw_inertia_kgm2, expected.yaw_inertia_kgm2) << where;
+  EXPECT_EQ(actual.linear_damping_nspm, expected.linear_damping_nspm) << where;
+  EXPECT_EQ(actual.yaw_damping_nmsprad, expected.yaw_damping_nmsprad) << where;
+  EXPECT_EQ(actual.thruster_arm_m, expected.thruster_arm_m) << where;
+}
+
+inline void expectSettingsEqual(const ScenarioSettings& actual, const ScenarioSettings& expected) {
+  EXPECT_EQ(actual.name, expected.name);
+  EXPECT_EQ(actual.description, expected.description);
+  EXPECT_EQ(actual.duration_s, expected.duration_s);
+  ASSERT_EQ(actual.agents.size(), expected.agents.size());
+  for (std::size_t k = 0; k < actual.agents.size(); ++k) {
+    const AgentSettings& a = actual.agents[k];
+    const AgentSettings& e = expected.agents[k];
+    const std::string where = "agents[" + std::to_string(k) + "]";
+    EXPECT_EQ(a.id, e.id) << where;
+    EXPECT_EQ(a.role, e.role) << where;
+    EXPECT_EQ(a.initial_state, e.initial_state) << where;
+    expectVehicleEqual(a.vehicle, e.vehicle, where + ".vehicle");
+    EXPECT_EQ(a.formation_offset_m, e.formation_offset_m) << where;
+    EXPECT_EQ(a.in_neighbours, e.in_neighbours) << where;
+    EXPECT_EQ(a.waypoints_m, e.waypoints_m) << where;
+  }
+  EXPECT_EQ(actual.mission.waypoints_m, expected.mission.waypoints_m);
+  EXPECT_EQ(actual.mission.cruise_speed_mps, expected.mission.cruise_speed_mps);
+  EXPECT_EQ(actual.horizon.sample_time_s, expected.horizon.sample_time_s);
+  EXPECT_EQ(actual.horizon.prediction_steps, expected.horizon.prediction_steps);
+  EXPECT_EQ(actual.horizon.control_steps, expected.horizon.control_steps);
+  EXPECT_EQ(actual.weights.state_weight_diag, expected.weights.state_weight_diag);
+  EXPECT_EQ(actual.weights.input_weight_diag, expected.weights.input_weight_diag);
+  EXPECT_EQ(actual.weights.neighbour_weight_scale, expected.weights.neighbour_weight_scale);
+  EXPECT_EQ(actual.weights.leader_neighbour_weight_scale,
+            expected.weights.leader_neighbour_weight_scale);
+  EXPECT_EQ(actual.weights.terminal_method, expected.weights.terminal_method);
+  EXPECT_EQ(actual.constraints.max_thrust_n, expected.constraints.max_thrust_n);
+  EXPECT_EQ(actual.constraints.max_yaw_rate_radps, expected.constraints.max_yaw_rate_radps);
+  EXPECT_EQ(actual.constraints.max_speed_mps, expected.constraints.max_speed_mps);
+  EXPECT_EQ(actual.delay.distribution, expected.delay.distribution);
+  EXPECT_EQ(actual.delay.min_delay_s, expected.delay.min_delay_s);
+  EXPECT_EQ(actual.delay.max_delay_s, expected.delay.max_delay_s);
+  EXPECT_EQ(actual.delay.per_hop, expected.delay.per_hop);
+  EXPECT_EQ(actual.delay.loss_threshold_s, expected.delay.loss_threshold_s);
+  EXPECT_EQ(actual.delay.seed, expected.delay.seed);
+  EXPECT_EQ(actual.codec.kind, expected.codec.kind);
+  EXPECT_EQ(actual.codec.nn_hidden_neurons, expected.codec.nn_hidden_neurons);
+  EXPECT_EQ(actual.codec.nn_max_iterations, expected.codec.nn_max_iterations);
+  EXPECT_EQ(actual.codec.chebyshev_coefficients, expected.codec.chebyshev_coefficients);
+  EXPECT_EQ(actual.collision.enabled, expected.collision.enabled);
+  EXPECT_EQ(actual.collision.safety_radius_m, expected.collision.safety_radius_m);
+  EXPECT_EQ(actual.collision.filter, expected.collision.filter);
+  EXPECT_EQ(actual.collision.design_margin, expected.collision.design_margin);
+  EXPECT_EQ(actual.collision.min_weight_ratio, expected.collision.min_weight_ratio);
+  EXPECT_EQ(actual.collision.forgetting_factor, expected.collision.forgetting_factor);
+  EXPECT_EQ(actual.collision.potential_cost_floor, expected.collision.potential_cost_floor);
+}
+
+}  // namespace dnmpc::testing

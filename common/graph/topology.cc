@@ -43,7 +43,8 @@ Topology::Topology(std::vector<int> ids, std::vector<std::vector<int>> in_neighb
         throw TopologyError(agentName(ids_[k]) + " lists unknown in-neighbour id " +
                             std::to_string(source));
       }
-      if (std::find(sources.begin(), sources.begin() + m, source) != sources.begin() + m) {
+      const auto earlier_end = sources.begin() + static_cast<std::ptrdiff_t>(m);
+      if (std::find(sources.begin(), earlier_end, source) != earlier_end) {
         throw TopologyError(agentName(ids_[k]) + " lists in-neighbour " + std::to_string(source) +
                             " twice");
       }
@@ -119,14 +120,15 @@ void Topology::computeBlocks() {
   // strongcomp (Q = NULL) returns a symmetric permutation P with Gamma(P, P) upper
   // block-triangular; it ignores the diagonal, which is zero here anyway. btf_order is not
   // used: its maximum transversal permutes columns alone, which does not keep the graph.
-  std::vector<int> column_starts(n + 1, 0);
+  const std::size_t agent_count = ids_.size();
+  std::vector<int> column_starts(agent_count + 1, 0);
   std::vector<int> row_indices;
   for (int j = 0; j < n; ++j) {
     for (int target : out_neighbours_[j]) row_indices.push_back(indexOf(target));
     column_starts[j + 1] = static_cast<int>(row_indices.size());
   }
   if (row_indices.empty()) row_indices.push_back(0);  // BTF reads Ai even when nnz is zero
-  std::vector<int> permutation(n), block_starts(n + 1), work(4 * n);
+  std::vector<int> permutation(agent_count), block_starts(agent_count + 1), work(4 * agent_count);
   const int block_count = btf_strongcomp(n, column_starts.data(), row_indices.data(), nullptr,
                                          permutation.data(), block_starts.data(), work.data());
 

@@ -164,7 +164,8 @@ void validateAgents(const ScenarioSettings& settings) {
         fail(path, "no agent has id " + std::to_string(sources[m]) + " (in-neighbour of agent " +
                        std::to_string(agent.id) + ")");
       }
-      if (std::find(sources.begin(), sources.begin() + m, sources[m]) != sources.begin() + m) {
+      const auto earlier_end = sources.begin() + static_cast<std::ptrdiff_t>(m);
+      if (std::find(sources.begin(), earlier_end, sources[m]) != earlier_end) {
         fail(path, "in-neighbour " + std::to_string(sources[m]) + " of agent " +
                        std::to_string(agent.id) + " is listed twice");
       }

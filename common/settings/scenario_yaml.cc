@@ -269,7 +269,7 @@ void readValue(const Reader& reader, const YAML::Node& node, const std::string& 
     if (!key_node.IsScalar()) {
       reader.fail(key_node, path, "expected plain keys, got " + describe(key_node) + " as a key");
     }
-    const std::string key = key_node.Scalar();
+    const std::string& key = key_node.Scalar();
     const std::string key_path = joinPath(path, key);
     const auto known = std::find_if(fields.begin(), fields.end(),
                                     [&](const Field<Struct>& f) { return f.name == key; });

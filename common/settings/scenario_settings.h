@@ -95,6 +95,10 @@ struct CollisionSettings {
   double design_margin = 2.0;          // b_bar > 1 of Corollary 1
   double min_weight_ratio = 10.0;      // lambda_max / lambda_min used when a_t gives less
   double forgetting_factor = 0.95;     // per step, for filter = "forgetting"
+  // J_0 in (J + J_0)(1 + Phi): the paper's J (1 + Phi) has J_0 = 0, so an agent exactly on its
+  // reference (J = 0) feels no repulsion; a constant J_0 leaves the optimum unchanged when no
+  // neighbour is on collision course.
+  double potential_cost_floor = 0.0;
 };
 
 struct ScenarioSettings {

@@ -14,4 +14,4 @@ add_library(dnmpc::dds ALIAS dnmpc_dds)
 target_include_directories(dnmpc_dds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dnmpc_dds
   PUBLIC dnmpc::core dnmpc::idl fastrtps fastcdr Eigen3::Eigen
-  PRIVATE dnmpc_warnings)
+  PRIVATE tinyxml2::tinyxml2 dnmpc_warnings)

@@ -40,8 +40,8 @@ std::vector<std::int32_t> checkedInNeighbours(std::int32_t agent_id,
 ContentFilter DdsTrajectoryBus::inNeighbourFilter(
     std::int32_t agent_id, const std::vector<std::int32_t>& in_neighbour_ids) {
   ContentFilter filter;
-  filter.topic_name =
-      std::string(TopicTraits<TrajectoryPacket>::kTopicName) + "/to_agent_" + std::to_string(agent_id);
+  filter.topic_name = std::string(TopicTraits<TrajectoryPacket>::kTopicName) + "/to_agent_" +
+                      std::to_string(agent_id);
   for (std::size_t i = 0; i < in_neighbour_ids.size(); ++i) {
     filter.expression += (i == 0 ? "" : " OR ") + std::string("sender_id = %") + std::to_string(i);
     filter.parameters.push_back(std::to_string(in_neighbour_ids[i]));

@@ -7,16 +7,15 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
-#include <mutex>
-#include <optional>
-#include <string>
-#include <vector>
-
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "common/dds/conversions.h"
 #include "common/dds/dds_error.h"
@@ -65,7 +64,12 @@ std::uint32_t serializedSizeBytes(const Message& message) {
   typename TopicTraits<Message>::IdlType idl;
   toIdl(message, &idl);
   typename TopicTraits<Message>::PubSubType type;
-  return type.getSerializedSizeProvider(&idl)();
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&idl)());
+  if (!type.serialize(&idl, &payload)) {
+    throw DdsError(std::string("could not serialize a ") + TopicTraits<Message>::kTopicName +
+                   " sample");
+  }
+  return payload.length;
 }
 
 template <typename Message>
@@ -163,9 +167,8 @@ class DdsReader {
         participant.topic(TopicTraits<Message>::kTopicName, makeTypeSupport<Message>());
     eprosima::fastdds::dds::TopicDescription* description = topic;
     if (filter.has_value()) {
-      filtered_topic_ = participant.createContentFilteredTopic(filter->topic_name, topic,
-                                                               filter->expression,
-                                                               filter->parameters);
+      filtered_topic_ = participant.createContentFilteredTopic(
+          filter->topic_name, topic, filter->expression, filter->parameters);
       description = filtered_topic_;
     }
     reader_ = participant.subscriber()->create_datareader(description, qos, &listener_);

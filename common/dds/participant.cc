@@ -1,18 +1,19 @@
 #include "common/dds/participant.h"
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+#include <tinyxml2.h>
+
 #include <algorithm>
 #include <cassert>
 #include <condition_variable>
 #include <cstdlib>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
-
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/domain/DomainParticipantListener.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastrtps/utils/IPLocator.h>
 
 #include "common/dds/dds_error.h"
 
@@ -21,7 +22,6 @@ namespace {
 
 using eprosima::fastdds::dds::DomainParticipantFactory;
 using eprosima::fastdds::dds::DomainParticipantQos;
-using eprosima::fastdds::dds::PARTICIPANT_QOS_DEFAULT;
 using eprosima::fastrtps::Duration_t;
 using eprosima::fastrtps::rtps::IPLocator;
 using eprosima::fastrtps::rtps::Locator_t;
@@ -48,6 +48,44 @@ std::vector<Locator_t> toVector(
   return std::vector<Locator_t>(locators.begin(), locators.end());
 }
 
+// The profile_name of the participant profile marked is_default_profile="true" in the file.
+// Read from the file itself: Fast DDS's own default is process-wide and would still name a
+// profile from a file loaded earlier.
+std::string defaultParticipantProfileName(const std::string& profiles_file) {
+  tinyxml2::XMLDocument document;
+  if (document.LoadFile(profiles_file.c_str()) != tinyxml2::XML_SUCCESS) {
+    throw std::invalid_argument("Fast DDS profiles file '" + profiles_file +
+                                "' is not well-formed XML (" + document.ErrorStr() +
+                                "); expected a <dds><profiles> file like "
+                                "scenarios/fastdds_loopback.xml");
+  }
+  std::vector<std::string> default_profiles;
+  // <dds><profiles><participant> or <profiles><participant>.
+  const tinyxml2::XMLElement* root = document.RootElement();
+  const tinyxml2::XMLElement* profiles =
+      root != nullptr && std::string(root->Name()) == "profiles"
+          ? root
+          : (root != nullptr ? root->FirstChildElement("profiles") : nullptr);
+  for (const tinyxml2::XMLElement* participant =
+           profiles != nullptr ? profiles->FirstChildElement("participant") : nullptr;
+       participant != nullptr; participant = participant->NextSiblingElement("participant")) {
+    const char* is_default = participant->Attribute("is_default_profile");
+    const char* profile_name = participant->Attribute("profile_name");
+    if (is_default != nullptr && std::string(is_default) == "true" && profile_name != nullptr) {
+      default_profiles.emplace_back(profile_name);
+    }
+  }
+  if (default_profiles.size() != 1) {
+    throw std::invalid_argument(
+        "Fast DDS profiles file '" + profiles_file + "' has " +
+        std::to_string(default_profiles.size()) +
+        " default participant profiles; expected exactly one <participant profile_name=\"...\" "
+        "is_default_profile=\"true\">. Refusing to fall back to Fast DDS's built-in set-up, "
+        "which multicasts discovery on every interface");
+  }
+  return default_profiles.front();
+}
+
 DomainParticipantQos qosFromProfilesFile(const std::string& profiles_file,
                                          const std::string& name) {
   if (!std::filesystem::is_regular_file(profiles_file)) {
@@ -57,25 +95,20 @@ DomainParticipantQos qosFromProfilesFile(const std::string& profiles_file,
                                 " or ParticipantOptions::profiles_file); expected an XML file "
                                 "like scenarios/fastdds_loopback.xml");
   }
+  const std::string profile_name = defaultParticipantProfileName(profiles_file);
   DomainParticipantFactory* factory = DomainParticipantFactory::get_instance();
   // Loads FASTRTPS_DEFAULT_PROFILES_FILE once per process; a file already parsed is not
   // parsed again, so loading it explicitly below is harmless.
   factory->load_profiles();
   if (factory->load_XML_profiles_file(profiles_file) != ReturnCode::RETCODE_OK) {
-    throw std::invalid_argument("Fast DDS could not parse the profiles file '" + profiles_file +
-                                "' (see its log above); expected a <dds><profiles> XML file "
-                                "like scenarios/fastdds_loopback.xml");
+    throw std::invalid_argument("Fast DDS rejected the profiles file '" + profiles_file +
+                                "' (see its log above); expected valid Fast DDS profiles like "
+                                "scenarios/fastdds_loopback.xml");
   }
-  // Loading a file does not refresh the factory's default QoS; resetting it re-reads the
-  // default participant profile of everything loaded.
-  factory->set_default_participant_qos(PARTICIPANT_QOS_DEFAULT);
-  DomainParticipantQos qos = factory->get_default_participant_qos();
-  if (qos == PARTICIPANT_QOS_DEFAULT) {
-    throw std::invalid_argument(
-        "Fast DDS profiles file '" + profiles_file +
-        "' defines no default participant profile; expected a <participant "
-        "is_default_profile=\"true\"> element. Refusing to fall back to Fast DDS's built-in "
-        "set-up, which multicasts discovery on every interface");
+  DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(profile_name, qos) != ReturnCode::RETCODE_OK) {
+    throw std::invalid_argument("Fast DDS has no participant profile '" + profile_name +
+                                "' after loading '" + profiles_file + "'");
   }
   qos.name(name);
   return qos;
@@ -130,8 +163,9 @@ DomainParticipantQos loopbackParticipantQos(const std::string& name) {
 // under a mutex and never creates or deletes entities.
 class DdsParticipant::DiscoveryListener : public eprosima::fastdds::dds::DomainParticipantListener {
  public:
-  void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
-                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+  void on_participant_discovery(
+      eprosima::fastdds::dds::DomainParticipant* participant,
+      eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
     if (participant != nullptr && info.info.m_guid.guidPrefix == participant->guid().guidPrefix) {
       return;  // ourselves
@@ -196,8 +230,7 @@ DdsParticipant::DdsParticipant(const ParticipantOptions& options)
     : options_(options), listener_(std::make_unique<DiscoveryListener>()) {
   if (options.domain_id < 0 || options.domain_id > kDdsMaxDomainId) {
     throw std::invalid_argument("DDS domain id " + std::to_string(options.domain_id) +
-                                " is out of range; expected 0.." +
-                                std::to_string(kDdsMaxDomainId));
+                                " is out of range; expected 0.." + std::to_string(kDdsMaxDomainId));
   }
   const DomainParticipantQos qos = options.profiles_file.empty()
                                        ? loopbackParticipantQos(options.name)
@@ -211,13 +244,14 @@ DdsParticipant::DdsParticipant(const ParticipantOptions& options)
   if (participant_ == nullptr) {
     throw DdsError("Fast DDS refused to create participant '" + options.name + "' on domain " +
                    std::to_string(options.domain_id) +
-                   (options.profiles_file.empty() ? std::string(" (loopback QoS)")
-                                                  : " (profile file " + options.profiles_file +
-                                                        ")") +
+                   (options.profiles_file.empty()
+                        ? std::string(" (loopback QoS)")
+                        : " (profile file " + options.profiles_file + ")") +
                    "; see the Fast DDS log above");
   }
 
-  eprosima::fastdds::dds::PublisherQos publisher_qos = eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT;
+  eprosima::fastdds::dds::PublisherQos publisher_qos =
+      eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT;
   eprosima::fastdds::dds::SubscriberQos subscriber_qos =
       eprosima::fastdds::dds::SUBSCRIBER_QOS_DEFAULT;
   if (!options.partition.empty()) {
@@ -276,7 +310,8 @@ eprosima::fastdds::dds::ContentFilteredTopic* DdsParticipant::createContentFilte
       participant_->create_contentfilteredtopic(name, topic, expression, parameters);
   if (filtered == nullptr) {
     std::string joined;
-    for (const std::string& parameter : parameters) joined += (joined.empty() ? "" : ", ") + parameter;
+    for (const std::string& parameter : parameters)
+      joined += (joined.empty() ? "" : ", ") + parameter;
     throw DdsError("Fast DDS refused content-filtered topic '" + name + "' with expression '" +
                    expression + "' and parameters [" + joined +
                    "] (name taken, bad DDS-SQL, or no TypeObject registered for the type)");

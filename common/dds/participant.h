@@ -9,13 +9,10 @@
 // scenarios/fastdds_loopback.xml.
 #pragma once
 
+#include <fastdds/rtps/common/Locator.h>
+
 #include <chrono>
 #include <cstdint>
-#include <memory>
-#include <mutex>
-#include <string>
-#include <vector>
-
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -23,7 +20,10 @@
 #include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/common/Locator.h>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
 
 namespace dnmpc {
 
@@ -44,8 +44,8 @@ inline constexpr std::chrono::seconds kDdsLeaseDuration{5};
 inline constexpr const char* kDdsProfilesFileVariable = "FASTRTPS_DEFAULT_PROFILES_FILE";
 
 struct ParticipantOptions {
-  int domain_id = 0;            // DDS domain, 0..kDdsMaxDomainId
-  std::string name = "dnmpc";   // participant name the others see in discovery
+  int domain_id = 0;           // DDS domain, 0..kDdsMaxDomainId
+  std::string name = "dnmpc";  // participant name the others see in discovery
   // Empty: the loopback-only QoS built in code. Otherwise an XML profiles file whose default
   // participant profile (is_default_profile="true") sets the transports and discovery.
   std::string profiles_file;
@@ -93,8 +93,8 @@ class DdsParticipant {
   // A DDS-SQL content-filtered view of `topic`; throws DdsError when Fast DDS rejects the
   // expression or the name is taken. Delete it with deleteContentFilteredTopic.
   eprosima::fastdds::dds::ContentFilteredTopic* createContentFilteredTopic(
-      const std::string& name, eprosima::fastdds::dds::Topic* topic,
-      const std::string& expression, const std::vector<std::string>& parameters);
+      const std::string& name, eprosima::fastdds::dds::Topic* topic, const std::string& expression,
+      const std::vector<std::string>& parameters);
   void deleteContentFilteredTopic(eprosima::fastdds::dds::ContentFilteredTopic* filtered_topic);
 
   // Remote participants discovered and not (yet) removed, in discovery order.

@@ -72,8 +72,7 @@ DataWriterQos trajectoryWriterQos() {
 }
 
 DataReaderQos trajectoryReaderQos() {
-  return readerQos(kReliable, kVolatile, kKeepLast, kTrajectoryReaderDepthPerOrigin,
-                   kDdsMaxAgents);
+  return readerQos(kReliable, kVolatile, kKeepLast, kTrajectoryReaderDepthPerOrigin, kDdsMaxAgents);
 }
 
 DataWriterQos missionWriterQos() { return writerQos(kReliable, kTransientLocal, kKeepLast, 1, 1); }

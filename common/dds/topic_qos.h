@@ -5,7 +5,6 @@
 
 #include <chrono>
 #include <cstdint>
-
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 

@@ -1,0 +1,179 @@
+#include "common/dds/conversions.h"
+
+#include <gtest/gtest.h>
+
+#include "common/dds/endpoints.h"
+
+namespace dnmpc {
+namespace {
+
+TrajectoryPacket makePacket(int payload_size, int normalisation_size) {
+  TrajectoryPacket packet;
+  packet.origin_id = 4;
+  packet.sender_id = 2;
+  packet.hop_count = 1;
+  packet.sequence = 0x1234567890ull;
+  packet.trajectory.codec = CodecKind::kNeuralNetwork;
+  packet.trajectory.stamp_ns = -1'234'567'890'123ll;
+  packet.trajectory.sample_time_s = 0.1;
+  packet.trajectory.horizon_steps = 50;
+  for (int i = 0; i < payload_size; ++i) packet.trajectory.payload.push_back(0.25f * i - 3.0f);
+  for (int i = 0; i < normalisation_size; ++i) {
+    packet.trajectory.normalisation.push_back(1.0f / (i + 1));
+  }
+  packet.trajectory.error_bound_m = 0.042f;
+  return packet;
+}
+
+void expectEqual(const TrajectoryPacket& expected, const TrajectoryPacket& actual) {
+  EXPECT_EQ(expected.origin_id, actual.origin_id);
+  EXPECT_EQ(expected.sender_id, actual.sender_id);
+  EXPECT_EQ(expected.hop_count, actual.hop_count);
+  EXPECT_EQ(expected.sequence, actual.sequence);
+  EXPECT_EQ(expected.trajectory.codec, actual.trajectory.codec);
+  EXPECT_EQ(expected.trajectory.stamp_ns, actual.trajectory.stamp_ns);
+  EXPECT_EQ(expected.trajectory.sample_time_s, actual.trajectory.sample_time_s);
+  EXPECT_EQ(expected.trajectory.horizon_steps, actual.trajectory.horizon_steps);
+  EXPECT_EQ(expected.trajectory.payload, actual.trajectory.payload);
+  EXPECT_EQ(expected.trajectory.normalisation, actual.trajectory.normalisation);
+  EXPECT_EQ(expected.trajectory.error_bound_m, actual.trajectory.error_bound_m);
+}
+
+// Serialises and deserialises through the generated CDR code, as the wire does.
+template <typename Message>
+Message throughCdr(const Message& message) {
+  typename TopicTraits<Message>::IdlType sent;
+  toIdl(message, &sent);
+  typename TopicTraits<Message>::PubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&sent)());
+  EXPECT_TRUE(type.serialize(&sent, &payload));
+  typename TopicTraits<Message>::IdlType received;
+  EXPECT_TRUE(type.deserialize(&payload, &received));
+  Message result;
+  fromIdl(received, &result);
+  return result;
+}
+
+TEST(TrajectoryPacketConversion, RoundTripKeepsEveryField) {
+  const TrajectoryPacket packet = makePacket(84, 12);
+  dnmpc_idl::TrajectoryPacket idl;
+  toIdl(packet, &idl);
+  EXPECT_EQ(idl.origin_id(), 4);
+  EXPECT_EQ(idl.sender_id(), 2);
+  EXPECT_EQ(idl.codec_id(), 1);
+  EXPECT_EQ(idl.payload().size(), 84u);
+  TrajectoryPacket back;
+  fromIdl(idl, &back);
+  expectEqual(packet, back);
+  expectEqual(packet, throughCdr(packet));
+}
+
+TEST(TrajectoryPacketConversion, FromIdlCopiesUntrustedSizesAndCodecIdsAsTheyAre) {
+  // A packet from the network may carry anything; validation is the decoder's job.
+  dnmpc_idl::TrajectoryPacket idl;
+  idl.codec_id(200);
+  idl.horizon_steps(-5);
+  idl.payload() = {1.0f, std::numeric_limits<float>::quiet_NaN()};
+  TrajectoryPacket packet = makePacket(84, 12);  // stale buffers must be replaced, not kept
+  fromIdl(idl, &packet);
+  EXPECT_EQ(static_cast<int>(packet.trajectory.codec), 200);
+  EXPECT_EQ(packet.trajectory.horizon_steps, -5);
+  ASSERT_EQ(packet.trajectory.payload.size(), 2u);
+  EXPECT_TRUE(std::isnan(packet.trajectory.payload[1]));
+  EXPECT_TRUE(packet.trajectory.normalisation.empty());
+}
+
+TEST(TrajectoryPacketConversion, WireSizeOfThePapersCodecPacket) {
+  // 84 network parameters + 12 normalisation floats. CDR: encapsulation 4, four ids and the
+  // sequence number 24 (with padding), stamp 8, sample time 8, horizon 4, codec 1 (+3 pad),
+  // two sequences 4 + 336 and 4 + 48, error bound 4: 448 bytes.
+  const TrajectoryPacket packet = makePacket(84, 12);
+  const std::uint32_t size_bytes = serializedSizeBytes(packet);
+  EXPECT_EQ(size_bytes, 448u);
+  ::testing::Test::RecordProperty("trajectory_packet_84_12_serialized_bytes",
+                                  std::to_string(size_bytes));
+  // Every extra payload float costs exactly 4 bytes: no per-element overhead.
+  EXPECT_EQ(serializedSizeBytes(makePacket(85, 12)), size_bytes + 4);
+}
+
+TEST(AgentStepReportConversion, RoundTripKeepsEveryField) {
+  AgentStepReport report;
+  report.agent_id = 3;
+  report.stamp_ns = 987'654'321;
+  report.state << 1.0, 2.0, 3.0, 4.0, 0.5, -0.25;
+  report.input << 5.5, -6.0;
+  report.cost = 12.5;
+  report.potential = 0.125;
+  report.solver_status = -2;
+  report.iterations = 17;
+  report.solve_time_s = 0.0123;
+  report.fallback = true;
+
+  dnmpc_idl::AgentStepReport idl;
+  toIdl(report, &idl);
+  EXPECT_EQ(idl.state().y_m(), 3.0);  // order x, vx, y, vy, theta, omega
+  EXPECT_EQ(idl.state().omega_radps(), -0.25);
+  EXPECT_EQ(idl.input().left_thrust_n(), -6.0);
+  for (const AgentStepReport& back : {throughCdr(report), [&] {
+                                        AgentStepReport converted;
+                                        fromIdl(idl, &converted);
+                                        return converted;
+                                      }()}) {
+    EXPECT_EQ(back.agent_id, report.agent_id);
+    EXPECT_EQ(back.stamp_ns, report.stamp_ns);
+    EXPECT_EQ(back.state, report.state);
+    EXPECT_EQ(back.input, report.input);
+    EXPECT_EQ(back.cost, report.cost);
+    EXPECT_EQ(back.potential, report.potential);
+    EXPECT_EQ(back.solver_status, report.solver_status);
+    EXPECT_EQ(back.iterations, report.iterations);
+    EXPECT_EQ(back.solve_time_s, report.solve_time_s);
+    EXPECT_EQ(back.fallback, report.fallback);
+  }
+}
+
+TEST(MissionMessageConversion, RoundTripKeepsEveryField) {
+  MissionMessage mission;
+  mission.leader_id = 1;
+  mission.cruise_speed_mps = 3.0;
+  mission.waypoints_m = {Vector2(0.0, 0.0), Vector2(100.0, 0.0), Vector2(100.0, 50.0)};
+  mission.agent_ids = {1, 2, 3, 4, 5};
+  mission.formation_offsets_m = {Vector2(0, 0), Vector2(-5, 5), Vector2(-5, -5), Vector2(-10, 10),
+                                 Vector2(-10, -10)};
+  const MissionMessage back = throughCdr(mission);
+  EXPECT_EQ(back.leader_id, mission.leader_id);
+  EXPECT_EQ(back.cruise_speed_mps, mission.cruise_speed_mps);
+  EXPECT_EQ(back.waypoints_m, mission.waypoints_m);
+  EXPECT_EQ(back.agent_ids, mission.agent_ids);
+  EXPECT_EQ(back.formation_offsets_m, mission.formation_offsets_m);
+}
+
+TEST(MissionMessageConversion, MismatchedLengthsArriveAsSent) {
+  dnmpc_idl::MissionMessage idl;
+  idl.agent_ids() = {1, 2, 3};
+  idl.formation_offsets().resize(1);
+  MissionMessage mission;
+  mission.waypoints_m = {Vector2(1, 1)};  // stale content is replaced
+  fromIdl(idl, &mission);
+  EXPECT_EQ(mission.agent_ids.size(), 3u);
+  EXPECT_EQ(mission.formation_offsets_m.size(), 1u);
+  EXPECT_TRUE(mission.waypoints_m.empty());
+}
+
+TEST(ClockTickConversion, RoundTripKeepsEveryField) {
+  const ClockTick tick{12345678901ull, -42, true};
+  const ClockTick back = throughCdr(tick);
+  EXPECT_EQ(back.step, tick.step);
+  EXPECT_EQ(back.stamp_ns, tick.stamp_ns);
+  EXPECT_EQ(back.stop, tick.stop);
+}
+
+TEST(StepDoneConversion, RoundTripKeepsEveryField) {
+  const StepDone done{7, 99ull};
+  const StepDone back = throughCdr(done);
+  EXPECT_EQ(back.agent_id, done.agent_id);
+  EXPECT_EQ(back.step, done.step);
+}
+
+}  // namespace
+}  // namespace dnmpc

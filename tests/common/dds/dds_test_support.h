@@ -1,0 +1,53 @@
+// Helpers shared by the DDS tests: a domain id and partition per test process (so parallel
+// ctest runs never see each other), and loopback-only participant options.
+#pragma once
+
+#include <chrono>
+#include <cstdlib>
+#include <random>
+#include <string>
+
+#include "common/dds/participant.h"
+
+namespace dnmpc::testing {
+
+inline std::mt19937_64& testRandom() {
+  static std::mt19937_64 generator(std::random_device{}());
+  return generator;
+}
+
+// DNMPC_TEST_DDS_DOMAIN if set, else random in 1..100 (never 0; ports stay below the
+// ephemeral range 32768+).
+inline int testDomainId() {
+  static const int domain_id = [] {
+    if (const char* value = std::getenv("DNMPC_TEST_DDS_DOMAIN")) return std::atoi(value);
+    return static_cast<int>(std::uniform_int_distribution<int>(1, 100)(testRandom()));
+  }();
+  return domain_id;
+}
+
+// Random per process: endpoints of two test processes never match even in the same domain.
+inline const std::string& testPartition() {
+  static const std::string partition =
+      "dnmpc_test_" + std::to_string(std::uniform_int_distribution<std::uint64_t>()(testRandom()));
+  return partition;
+}
+
+// Programmatic loopback QoS (no profiles file), test domain and partition.
+inline ParticipantOptions testParticipantOptions(const std::string& name) {
+  ParticipantOptions options;
+  options.domain_id = testDomainId();
+  options.name = name + "_" + testPartition();
+  options.partition = testPartition();
+  return options;
+}
+
+inline std::string sourcePath(const std::string& relative_path) {
+  const char* source_dir = std::getenv("DNMPC_SOURCE_DIR");
+  return std::string(source_dir != nullptr ? source_dir : DNMPC_SOURCE_DIR_FALLBACK) + "/" +
+         relative_path;
+}
+
+inline constexpr std::chrono::seconds kDiscoveryTimeout{5};
+
+}  // namespace dnmpc::testing

@@ -1,0 +1,139 @@
+// The DDS trajectory bus between participants on loopback: neighbours receive, the content
+// filter drops packets from non-neighbours, relayed copies arrive, bad use throws.
+#include "common/dds/dds_trajectory_bus.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "tests/common/dds/dds_test_support.h"
+
+namespace dnmpc {
+namespace {
+
+using testing::kDiscoveryTimeout;
+using testing::testParticipantOptions;
+
+TrajectoryPacket planOf(std::int32_t origin_id, std::int32_t sender_id, std::uint64_t sequence) {
+  TrajectoryPacket packet;
+  packet.origin_id = origin_id;
+  packet.sender_id = sender_id;
+  packet.hop_count = origin_id == sender_id ? 0 : 1;
+  packet.sequence = sequence;
+  packet.trajectory.codec = CodecKind::kChebyshev;
+  packet.trajectory.stamp_ns = static_cast<std::int64_t>(sequence) * 100'000'000;
+  packet.trajectory.horizon_steps = 50;
+  packet.trajectory.payload.assign(84, static_cast<float>(origin_id));
+  packet.trajectory.normalisation.assign(12, 1.0f);
+  return packet;
+}
+
+// (origin, sender) pairs of the packets.
+std::vector<std::pair<std::int32_t, std::int32_t>> routes(
+    const std::vector<TrajectoryPacket>& packets) {
+  std::vector<std::pair<std::int32_t, std::int32_t>> result;
+  for (const TrajectoryPacket& packet : packets)
+    result.emplace_back(packet.origin_id, packet.sender_id);
+  std::sort(result.begin(), result.end());
+  return result;
+}
+
+std::vector<TrajectoryPacket> receiveUntilCount(DdsTrajectoryBus& bus, std::size_t count) {
+  std::vector<TrajectoryPacket> packets;
+  const auto deadline = std::chrono::steady_clock::now() + kDiscoveryTimeout;
+  while (packets.size() < count && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));  // polling, as the agent does
+    bus.receive(&packets);
+  }
+  return packets;
+}
+
+TEST(DdsTrajectoryBus, FilterExpressionListsTheInNeighbours) {
+  const ContentFilter filter = DdsTrajectoryBus::inNeighbourFilter(4, {2, 3});
+  EXPECT_EQ(filter.expression, "sender_id = %0 OR sender_id = %1");
+  EXPECT_EQ(filter.parameters, (std::vector<std::string>{"2", "3"}));
+  EXPECT_NE(filter.topic_name.find("4"), std::string::npos);
+}
+
+// The paper's topology: leader 1 -> 2, 3; 2 -> 3 and relays 1 to 4; 3 -> 4 (and 4 hears 1
+// only through the relay). Agents live in two participants, as in two daemons' processes.
+TEST(DdsTrajectoryBus, NeighboursReceiveAndTheFilterDropsNonNeighbours) {
+  DdsParticipant left(testParticipantOptions("bus_left"));
+  DdsParticipant right(testParticipantOptions("bus_right"));
+  DdsTrajectoryBus agent1(left, 1, {});
+  DdsTrajectoryBus agent2(left, 2, {1});
+  DdsTrajectoryBus agent3(right, 3, {1, 2});
+  DdsTrajectoryBus agent4(right, 4, {3, 2});
+
+  // Three agents have readers; every reader matches all four writers.
+  for (DdsTrajectoryBus* bus : {&agent1, &agent2, &agent3, &agent4}) {
+    ASSERT_EQ(bus->waitForMatchedReaders(3, kDiscoveryTimeout), 3) << bus->agentId();
+  }
+  for (DdsTrajectoryBus* bus : {&agent2, &agent3, &agent4}) {
+    ASSERT_EQ(bus->waitForMatchedWriters(4, kDiscoveryTimeout), 4) << bus->agentId();
+  }
+  EXPECT_EQ(agent1.waitForMatchedWriters(1, std::chrono::milliseconds(0)), 0);  // no reader
+
+  agent1.publish(planOf(1, 1, 10));
+  agent2.publish(planOf(2, 2, 20));
+  agent2.publish(planOf(1, 2, 10));  // relay of the leader's plan
+  agent3.publish(planOf(3, 3, 30));
+  agent4.publish(planOf(4, 4, 40));
+  // Every matched reader acknowledged (or was filtered out on the writer side): whatever was
+  // going to arrive has arrived, so absences below are the filter's doing, not timing.
+  for (DdsTrajectoryBus* bus : {&agent1, &agent2, &agent3, &agent4}) {
+    ASSERT_TRUE(bus->waitForDelivery(kDiscoveryTimeout)) << bus->agentId();
+  }
+
+  using Routes = std::vector<std::pair<std::int32_t, std::int32_t>>;
+  EXPECT_EQ(routes(receiveUntilCount(agent2, 1)), (Routes{{1, 1}}));
+  EXPECT_EQ(routes(receiveUntilCount(agent3, 3)), (Routes{{1, 1}, {1, 2}, {2, 2}}));
+  EXPECT_EQ(routes(receiveUntilCount(agent4, 3)), (Routes{{1, 2}, {2, 2}, {3, 3}}));
+  std::vector<TrajectoryPacket> leader_inbox;
+  agent1.receive(&leader_inbox);
+  EXPECT_TRUE(leader_inbox.empty());
+
+  // Nothing more trickles in later, and the content survived the trip.
+  std::vector<TrajectoryPacket> late;
+  agent2.receive(&late);
+  EXPECT_TRUE(late.empty());
+  agent4.publish(planOf(4, 4, 41));
+  ASSERT_TRUE(agent4.waitForDelivery(kDiscoveryTimeout));
+  agent3.publish(planOf(3, 3, 31));
+  const std::vector<TrajectoryPacket> next = receiveUntilCount(agent4, 1);
+  ASSERT_EQ(next.size(), 1u);
+  EXPECT_EQ(next[0].sequence, 31u);
+  EXPECT_EQ(next[0].trajectory.payload, planOf(3, 3, 31).trajectory.payload);
+  EXPECT_EQ(agent4.publishFailureCount(), 0u);
+  EXPECT_EQ(agent4.droppedCount(), 0u);
+}
+
+TEST(DdsTrajectoryBus, ConsecutivePlansOfOneOriginAllArriveWhenReceivedInTime) {
+  DdsParticipant left(testParticipantOptions("plans_left"));
+  DdsParticipant right(testParticipantOptions("plans_right"));
+  DdsTrajectoryBus sender(left, 7, {});
+  DdsTrajectoryBus receiver(right, 8, {7});
+  ASSERT_EQ(sender.waitForMatchedReaders(1, kDiscoveryTimeout), 1);
+  std::vector<TrajectoryPacket> received;
+  for (std::uint64_t sequence = 1; sequence <= 50; ++sequence) {
+    sender.publish(planOf(7, 7, sequence));
+    ASSERT_TRUE(sender.waitForDelivery(kDiscoveryTimeout));  // lockstep style
+  }
+  received = receiveUntilCount(receiver, 50);
+  ASSERT_EQ(received.size(), 50u);
+  for (std::size_t i = 0; i < received.size(); ++i) EXPECT_EQ(received[i].sequence, i + 1);
+}
+
+TEST(DdsTrajectoryBus, RejectsBadTopologyAndForeignSenders) {
+  DdsParticipant participant(testParticipantOptions("bus_checks"));
+  EXPECT_THROW(DdsTrajectoryBus(participant, 2, {2}), std::invalid_argument);
+  EXPECT_THROW(DdsTrajectoryBus(participant, 2, {1, 1}), std::invalid_argument);
+  EXPECT_THROW(DdsTrajectoryBus(participant, 2, {-1}), std::invalid_argument);
+  EXPECT_THROW(DdsTrajectoryBus(participant, -2, {}), std::invalid_argument);
+  DdsTrajectoryBus bus(participant, 2, {1});
+  EXPECT_THROW(bus.publish(planOf(1, 1, 1)), std::invalid_argument);
+  EXPECT_NO_THROW(bus.publish(planOf(1, 2, 1)));  // relaying is speaking for oneself
+}
+
+}  // namespace
+}  // namespace dnmpc

@@ -1,0 +1,188 @@
+// Typed endpoints over real DDS on loopback: resource limits (12+ keys), matched-count waits,
+// mission durability, lockstep and recorder topics losing nothing, large payloads.
+#include "common/dds/endpoints.h"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <set>
+
+#include "tests/common/dds/dds_test_support.h"
+
+namespace dnmpc {
+namespace {
+
+using testing::kDiscoveryTimeout;
+using testing::testParticipantOptions;
+
+TrajectoryPacket packetFrom(std::int32_t origin_id, std::uint64_t sequence, int payload_size = 84) {
+  TrajectoryPacket packet;
+  packet.origin_id = origin_id;
+  packet.sender_id = origin_id;
+  packet.sequence = sequence;
+  packet.trajectory.codec = CodecKind::kNeuralNetwork;
+  packet.trajectory.payload.assign(static_cast<std::size_t>(payload_size), 0.5f);
+  packet.trajectory.normalisation.assign(12, 1.0f);
+  return packet;
+}
+
+// Takes from `reader` until `done` holds for what was taken or the timeout passes.
+template <typename Message, typename Done>
+std::vector<Message> takeUntil(DdsReader<Message>& reader, Done done,
+                               std::chrono::nanoseconds timeout) {
+  std::vector<Message> taken;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!done(taken) && std::chrono::steady_clock::now() < deadline) {
+    reader.waitForMessages(std::chrono::milliseconds(50));
+    reader.take(&taken);
+  }
+  return taken;
+}
+
+TEST(DdsEndpoints, OneReaderSeesSixteenKeyedWriters) {
+  // Fast DDS's default max_instances (10) would silently keep only 10 of these keys.
+  constexpr int kWriterCount = 16;
+  DdsParticipant writers_participant(testParticipantOptions("keyed_writers"));
+  DdsParticipant reader_participant(testParticipantOptions("keyed_reader"));
+  DdsReader<TrajectoryPacket> reader(reader_participant);
+  eprosima::fastdds::dds::DataReaderQos default_limits = TopicTraits<TrajectoryPacket>::readerQos();
+  default_limits.resource_limits().max_instances = 10;
+  default_limits.resource_limits().max_samples = 10 * default_limits.history().depth;
+  DdsReader<TrajectoryPacket> reader_with_default_limits(reader_participant, default_limits);
+
+  std::vector<std::unique_ptr<DdsWriter<TrajectoryPacket>>> writers;
+  for (int i = 0; i < kWriterCount; ++i) {
+    writers.push_back(std::make_unique<DdsWriter<TrajectoryPacket>>(writers_participant));
+  }
+  ASSERT_EQ(reader.waitForMatchedWriters(kWriterCount, kDiscoveryTimeout), kWriterCount);
+  for (auto& writer : writers) ASSERT_EQ(writer->waitForMatchedReaders(2, kDiscoveryTimeout), 2);
+  for (int i = 0; i < kWriterCount; ++i) ASSERT_TRUE(writers[i]->write(packetFrom(100 + i, 1)));
+
+  auto origins_of = [](const std::vector<TrajectoryPacket>& packets) {
+    std::set<std::int32_t> origins;
+    for (const TrajectoryPacket& packet : packets) origins.insert(packet.origin_id);
+    return origins;
+  };
+  const std::vector<TrajectoryPacket> received = takeUntil(
+      reader, [&](const auto& taken) { return origins_of(taken).size() == kWriterCount; },
+      kDiscoveryTimeout);
+  EXPECT_EQ(origins_of(received).size(), static_cast<std::size_t>(kWriterCount));
+
+  // Control: a reader with the default instance limit keeps at most 10 of the 16 keys.
+  for (auto& writer : writers) writer->waitForAcknowledgments(std::chrono::milliseconds(200));
+  std::vector<TrajectoryPacket> limited;
+  reader_with_default_limits.take(&limited);
+  EXPECT_LE(origins_of(limited).size(), 10u);
+}
+
+TEST(DdsEndpoints, WaitForMatchedReportsHowManyMatched) {
+  DdsParticipant participant(testParticipantOptions("matching"));
+  DdsWriter<ClockTick> writer(participant);
+  EXPECT_EQ(writer.waitForMatchedReaders(1, std::chrono::milliseconds(100)), 0);
+  DdsParticipant other(testParticipantOptions("matching_other"));
+  DdsReader<ClockTick> first_reader(other);
+  DdsReader<ClockTick> second_reader(other);
+  EXPECT_EQ(writer.waitForMatchedReaders(2, kDiscoveryTimeout), 2);
+  // Asking for more than exist returns the count reached when the timeout passes.
+  EXPECT_EQ(writer.waitForMatchedReaders(3, std::chrono::milliseconds(100)), 2);
+  EXPECT_EQ(first_reader.waitForMatchedWriters(1, kDiscoveryTimeout), 1);
+}
+
+TEST(DdsEndpoints, LateMissionReaderGetsTheMission) {
+  DdsParticipant leader(testParticipantOptions("mission_leader"));
+  DdsWriter<MissionMessage> writer(leader);
+  MissionMessage mission;
+  mission.leader_id = 1;
+  mission.cruise_speed_mps = 3.0;
+  mission.waypoints_m = {Vector2(0, 0), Vector2(50, 0)};
+  mission.agent_ids = {1, 2};
+  mission.formation_offsets_m = {Vector2(0, 0), Vector2(-5, 5)};
+  ASSERT_TRUE(writer.write(mission));  // before anyone listens
+
+  DdsParticipant follower(testParticipantOptions("mission_follower"));
+  DdsReader<MissionMessage> reader(follower);
+  const std::vector<MissionMessage> received = takeUntil(
+      reader, [](const auto& taken) { return !taken.empty(); }, kDiscoveryTimeout);
+  ASSERT_EQ(received.size(), 1u);
+  EXPECT_EQ(received[0].waypoints_m, mission.waypoints_m);
+  EXPECT_EQ(received[0].formation_offsets_m, mission.formation_offsets_m);
+}
+
+TEST(DdsEndpoints, LockstepTopicsLoseNothingAndKeepOrder) {
+  constexpr std::uint64_t kTickCount = 300;
+  DdsParticipant clock(testParticipantOptions("clock"));
+  DdsParticipant agent(testParticipantOptions("agent"));
+  DdsWriter<ClockTick> tick_writer(clock);
+  DdsReader<ClockTick> tick_reader(agent);
+  DdsWriter<StepDone> done_writer(agent);
+  DdsReader<StepDone> done_reader(clock);
+  ASSERT_EQ(tick_writer.waitForMatchedReaders(1, kDiscoveryTimeout), 1);
+  ASSERT_EQ(done_writer.waitForMatchedReaders(1, kDiscoveryTimeout), 1);
+
+  // A burst, without waiting between samples: KEEP_ALL and reliability must keep them all.
+  for (std::uint64_t step = 0; step < kTickCount; ++step) {
+    ASSERT_TRUE(tick_writer.write(ClockTick{step, static_cast<std::int64_t>(step) * 100, false}));
+    ASSERT_TRUE(done_writer.write(StepDone{5, step}));
+  }
+  const auto ticks = takeUntil(
+      tick_reader, [&](const auto& taken) { return taken.size() >= kTickCount; },
+      kDiscoveryTimeout);
+  const auto dones = takeUntil(
+      done_reader, [&](const auto& taken) { return taken.size() >= kTickCount; },
+      kDiscoveryTimeout);
+  ASSERT_EQ(ticks.size(), kTickCount);
+  ASSERT_EQ(dones.size(), kTickCount);
+  for (std::uint64_t step = 0; step < kTickCount; ++step) {
+    EXPECT_EQ(ticks[step].step, step);
+    EXPECT_EQ(dones[step].step, step);
+    EXPECT_EQ(dones[step].agent_id, 5);
+  }
+  EXPECT_EQ(tick_reader.droppedCount(), 0u);
+}
+
+TEST(DdsEndpoints, RecorderGetsEveryStepReportOfEveryAgent) {
+  constexpr int kAgentCount = 12;
+  constexpr int kStepsPerAgent = 50;
+  DdsParticipant agents(testParticipantOptions("reporting_agents"));
+  DdsParticipant recorder(testParticipantOptions("recorder"));
+  DdsReader<AgentStepReport> reader(recorder);
+  DdsWriter<AgentStepReport> writer(agents);
+  ASSERT_EQ(writer.waitForMatchedReaders(1, kDiscoveryTimeout), 1);
+  for (int step = 0; step < kStepsPerAgent; ++step) {
+    for (int agent_id = 0; agent_id < kAgentCount; ++agent_id) {
+      AgentStepReport report;
+      report.agent_id = agent_id;
+      report.stamp_ns = step;
+      ASSERT_TRUE(writer.write(report));
+    }
+  }
+  const auto reports = takeUntil(
+      reader,
+      [&](const auto& taken) { return taken.size() >= std::size_t{kAgentCount * kStepsPerAgent}; },
+      kDiscoveryTimeout);
+  ASSERT_EQ(reports.size(), std::size_t{kAgentCount * kStepsPerAgent});
+  std::set<std::pair<int, std::int64_t>> distinct;
+  for (const AgentStepReport& report : reports) distinct.insert({report.agent_id, report.stamp_ns});
+  EXPECT_EQ(distinct.size(), reports.size());
+}
+
+TEST(DdsEndpoints, LargePayloadIsFragmentedAndArrivesWhole) {
+  // 20000 floats (80 kB) exceed a UDP datagram and the preallocated sample size.
+  DdsParticipant sender(testParticipantOptions("large_sender"));
+  DdsParticipant receiver(testParticipantOptions("large_receiver"));
+  DdsWriter<TrajectoryPacket> writer(sender);
+  DdsReader<TrajectoryPacket> reader(receiver);
+  ASSERT_EQ(writer.waitForMatchedReaders(1, kDiscoveryTimeout), 1);
+  TrajectoryPacket packet = packetFrom(9, 1, 20000);
+  for (std::size_t i = 0; i < packet.trajectory.payload.size(); ++i) {
+    packet.trajectory.payload[i] = static_cast<float>(i);
+  }
+  ASSERT_TRUE(writer.write(packet));
+  const auto received = takeUntil(
+      reader, [](const auto& taken) { return !taken.empty(); }, kDiscoveryTimeout);
+  ASSERT_EQ(received.size(), 1u);
+  EXPECT_EQ(received[0].trajectory.payload, packet.trajectory.payload);
+}
+
+}  // namespace
+}  // namespace dnmpc

@@ -4,13 +4,17 @@
 // and the copies they relay), oldest first.
 //
 // The topology is enforced on the DDS side with a content-filtered topic: a DDS-SQL filter
-// "sender_id = %0 OR sender_id = %1 ..." whose parameters are the in-neighbour ids. Fast DDS
-// 2.9 evaluates it on the writer side when the writer has room for the reader's filter
-// (topic_qos.h reserves one per agent), so packets for non-neighbours are not even sent; the
-// reader evaluates it as well, so they never reach the queue either way. An agent with no
-// in-neighbours (a leader) creates no reader at all.
+// "sender_id = %0 OR sender_id = %1 ..." whose parameters are the in-neighbour ids (the
+// DDS-SQL filter needs the type's TypeObject, hence fastddsgen -typeobject). Readers announce
+// their filter in discovery, so Fast DDS (2.6+) can evaluate it on the writer side, when the
+// writer has room for the reader's filter (topic_qos.h reserves one per agent) and the link
+// is not intra-process, and non-neighbours' packets are not even sent; otherwise the reader
+// evaluates it. Either way they never reach the queue. An agent with no in-neighbours (a
+// leader) creates no reader at all. Matching is unaffected: every trajectory reader matches
+// every trajectory writer.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -59,7 +63,7 @@ class DdsTrajectoryBus final : public TrajectoryBus {
   std::vector<std::int32_t> in_neighbour_ids_;
   DdsWriter<TrajectoryPacket> writer_;
   std::unique_ptr<DdsReader<TrajectoryPacket>> reader_;  // null without in-neighbours
-  std::uint64_t publish_failure_count_ = 0;
+  std::atomic<std::uint64_t> publish_failure_count_{0};
 };
 
 }  // namespace dnmpc

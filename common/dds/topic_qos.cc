@@ -1,5 +1,7 @@
 #include "common/dds/topic_qos.h"
 
+#include <algorithm>
+
 namespace dnmpc {
 namespace {
 

@@ -7,6 +7,7 @@
 #include "common/bus/packets.h"
 #include "common/dds/topic_qos.h"
 #include "idl/dnmpcPubSubTypes.h"
+#include "idl/dnmpcTypeObject.h"
 
 namespace dnmpc {
 
@@ -58,9 +59,12 @@ struct TopicTraits<StepDone> {
   static eprosima::fastdds::dds::DataReaderQos readerQos() { return lockstepReaderQos(); }
 };
 
-// A fresh TypeSupport for the message's IDL type (TypeSupport owns the PubSubType).
+// A fresh TypeSupport for the message's IDL type (TypeSupport owns the PubSubType). Also
+// registers the TypeObjects, which the DDS-SQL content filter looks up by type name; the
+// generated code otherwise registers them only when a sample is first constructed.
 template <typename Message>
 eprosima::fastdds::dds::TypeSupport makeTypeSupport() {
+  registerdnmpcTypes();
   return eprosima::fastdds::dds::TypeSupport(new typename TopicTraits<Message>::PubSubType());
 }
 

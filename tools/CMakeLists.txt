@@ -1,1 +1,3 @@
 # programs
+add_subdirectory(bench)
+add_subdirectory(launch)

@@ -1,0 +1,47 @@
+// dnmpc-bench: benchmarks of the core, one subcommand each (codec; more to come).
+#include <CLI/CLI.hpp>
+#include <cstring>
+#include <iostream>
+#include <string>
+
+#include "tools/bench/codec_benchmark.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"dnmpc-bench: benchmarks of the dnmpc core"};
+  app.require_subcommand(1);
+  dnmpc::bench::CodecBenchmarkOptions codec_options;
+  CLI::App* codec_command = dnmpc::bench::addCodecBenchmarkCommand(&app, &codec_options);
+
+  // CLI11 would report an unknown subcommand as an unexpected argument; say what it is.
+  if (argc >= 2 && argv[1][0] != '-') {
+    const std::string name = argv[1];
+    bool known = false;
+    for (const CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) {
+      known = known || command->get_name() == name;
+    }
+    if (!known) {
+      std::cerr << "dnmpc-bench: unknown subcommand \"" << name << "\"; expected one of: codec"
+                << " (see dnmpc-bench --help)\n";
+      return 2;
+    }
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& help) {
+    return app.exit(help);
+  } catch (const CLI::CallForAllHelp& help) {
+    return app.exit(help);
+  } catch (const CLI::ParseError& error) {
+    app.exit(error);
+    return 2;  // usage errors
+  }
+  try {
+    if (codec_command->parsed()) {
+      return dnmpc::bench::runCodecBenchmark(codec_options, std::cout, std::cerr);
+    }
+  } catch (const std::exception& error) {
+    std::cerr << "dnmpc-bench: " << error.what() << "\n";
+    return 1;
+  }
+  return 2;
+}

@@ -5,5 +5,7 @@ add_library(dnmpc_potential
   spatial_filter_design.cc)
 add_library(dnmpc::potential ALIAS dnmpc_potential)
 target_include_directories(dnmpc_potential PUBLIC ${PROJECT_SOURCE_DIR})
-# scenario_settings.h (CollisionSettings) is header-only on top of core.
-target_link_libraries(dnmpc_potential PUBLIC Eigen3::Eigen dnmpc::core PRIVATE dnmpc_warnings)
+# dnmpc::settings for CollisionSettings (spatial_filter_design.h).
+target_link_libraries(dnmpc_potential
+  PUBLIC Eigen3::Eigen dnmpc::core dnmpc::settings
+  PRIVATE dnmpc_warnings)

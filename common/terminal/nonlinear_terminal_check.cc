@@ -25,6 +25,7 @@ constexpr int kAscentIterations = 40;
 // normal deviates come from a hand-written Box-Muller (std::normal_distribution is not).
 std::vector<State> sampleDirections(int random_count) {
   std::vector<State> directions;
+  directions.reserve(2 * kStateSize + random_count);
   for (int i = 0; i < kStateSize; ++i) {
     directions.push_back(State::Unit(i));
     directions.push_back(-State::Unit(i));
@@ -75,6 +76,7 @@ NonlinearLevel nonlinearTerminalLevel(const VehicleModel& model, const CruiseLin
   const StateMatrix whitening = StateMatrix(terminal_weight.llt().matrixL()).inverse().transpose();
   const std::vector<State> directions = sampleDirections(direction_count);
   std::vector<State> whitened;
+  whitened.reserve(directions.size());
   for (const State& direction : directions) whitened.push_back(whitening * direction);
   const auto residualAt = [&](const State& error) {
     return nonlinearTerminalResidual(model, cruise, K, terminal_weight, stage_weight, R, error);

@@ -29,6 +29,7 @@ TanhProjectionFit::TanhProjectionFit(int hidden_neurons, double ridge)
   derivative_residual_.resize(nonlinear, kStateSize);
   basis_derivative_.resize(linear, nonlinear);
   inverse_gram_columns_.resize(linear, hidden_neurons);
+  scaled_basis_derivative_.resize(linear, nonlinear);
   gradient_.resize(nonlinear);
   step_.resize(nonlinear);
   curvature_step_.resize(nonlinear);
@@ -51,8 +52,6 @@ void TanhProjectionFit::setProblem(const Eigen::Ref<const Eigen::VectorXd>& tau,
     derivative_.resize(samples, nonlinearParameterCount());
     weighted_residual_.resize(samples, kStateSize);
     projected_derivative_.resize(samples, nonlinearParameterCount());
-    basis_inverse_gram_.resize(samples, hidden);
-    jacobian_.resize(kStateSize * (samples + linearParameterCount()), nonlinearParameterCount());
   }
   tau_ = tau;
   sqrt_weights_ = weights.cwiseSqrt();
@@ -85,14 +84,16 @@ bool TanhProjectionFit::evaluateBasis(const Eigen::Ref<const Eigen::VectorXd>& t
 }
 
 double TanhProjectionFit::solveLinear() {
-  gram_.noalias() = basis_.transpose() * basis_;
+  // Products of these small matrices are coefficient-wise (lazyProduct): Eigen's blocked GEMM
+  // spends more time packing than multiplying at these sizes.
+  gram_.noalias() = basis_.transpose().lazyProduct(basis_);
   gram_.diagonal() += ridge_;
   gram_factor_.compute(gram_);
   if (gram_factor_.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
-  weighted_coefficients_.noalias() = basis_.transpose() * weighted_targets_;
+  weighted_coefficients_.noalias() = basis_.transpose().lazyProduct(weighted_targets_);
   gram_factor_.solveInPlace(weighted_coefficients_);
   weighted_residual_ = weighted_targets_;
-  weighted_residual_.noalias() -= basis_ * weighted_coefficients_;
+  weighted_residual_.noalias() -= basis_.lazyProduct(weighted_coefficients_);
   double ridge_term = 0.0;
   for (Eigen::Index p = 0; p < ridge_.size(); ++p) {
     ridge_term += ridge_(p) * weighted_coefficients_.row(p).squaredNorm();
@@ -110,39 +111,60 @@ double TanhProjectionFit::cost(const Eigen::Ref<const Eigen::VectorXd>& theta) {
 void TanhProjectionFit::derivatives(Eigen::Ref<Eigen::VectorXd> gradient,
                                     Eigen::Ref<Eigen::MatrixXd> gauss_newton) {
   // Golub-Pereyra. theta_p (p = 2j + a) moves only column j of Phi, by d_p (column p of D).
-  // With C = G^-1 Phi' Y the residual of state i changes by
-  //   dr_i = -(d_p - Phi E_p) C(j, i) - Phi G^-1 e_j (d_p' r_i),    E_p = G^-1 Phi' d_p,
-  // and its ridge rows -sqrt(ridge) c_i by -sqrt(ridge) (G^-1 e_j (d_p' r_i) - E_p C(j, i)).
+  // With C = G^-1 Phi' Y, the projected residual r_i (samples, then ridge rows) moves by
+  //   J_{p,i} = -(C(j, i) qa_p + S(p, i) ba_j),  S(p, i) = d_p' r_i,
+  //   qa_p = [d_p - Phi E_p; -sqrt(ridge) E_p],  E_p = G^-1 Phi' d_p,
+  //   ba_j = [Phi G^-1 e_j; sqrt(ridge) G^-1 e_j].
+  // qa_p is orthogonal to the augmented basis and ba_j lies in it, and ba_j' ba_k = G^-1(j, k),
+  // so J'J = (qa_p' qa_q) (C C')(j, k) + G^-1(j, k) (S S')(p, q): Kaufman's term plus the one
+  // it drops, without forming J.
+  const int hidden = hidden_neurons_;
+  derivative_residual_.noalias() = derivative_.transpose().lazyProduct(weighted_residual_);  // S
+  for (int p = 0; p < 2 * hidden; ++p) {
+    // Equals J' r: the ba_j terms vanish against a residual orthogonal to the basis.
+    gradient(p) = -derivative_residual_.row(p).dot(weighted_coefficients_.row(p / 2));
+  }
+  basis_derivative_.noalias() = basis_.transpose().lazyProduct(derivative_);
+  gram_factor_.solveInPlace(basis_derivative_);  // E
+  projected_derivative_ = derivative_;
+  projected_derivative_.noalias() -= basis_.lazyProduct(basis_derivative_);  // d_p - Phi E_p
+  scaled_basis_derivative_.noalias() = ridge_.asDiagonal() * basis_derivative_;
+  inverse_gram_columns_.setZero();
+  for (int j = 0; j < hidden; ++j) inverse_gram_columns_(j, j) = 1.0;
+  gram_factor_.solveInPlace(inverse_gram_columns_);  // G^-1 e_j
+  for (int p = 0; p < 2 * hidden; ++p) {
+    const int j = p / 2;
+    for (int q = p; q < 2 * hidden; ++q) {
+      const int k = q / 2;
+      const double projected = projected_derivative_.col(p).dot(projected_derivative_.col(q)) +
+                               basis_derivative_.col(p).dot(scaled_basis_derivative_.col(q));
+      const double coefficients = weighted_coefficients_.row(j).dot(weighted_coefficients_.row(k));
+      const double correlations = derivative_residual_.row(p).dot(derivative_residual_.row(q));
+      gauss_newton(p, q) = gauss_newton(q, p) =
+          projected * coefficients + inverse_gram_columns_(j, k) * correlations;
+    }
+  }
+}
+
+void TanhProjectionFit::jacobian(Eigen::MatrixXd* jacobian) const {
+  // J column by column from the formula in derivatives() (after costAndDerivatives).
   const int hidden = hidden_neurons_;
   const int linear = linearParameterCount();
   const Eigen::Index samples = tau_.size();
-  derivative_residual_.noalias() = derivative_.transpose() * weighted_residual_;  // d_p' r_i
-  basis_derivative_.noalias() = basis_.transpose() * derivative_;
-  gram_factor_.solveInPlace(basis_derivative_);  // E
-  projected_derivative_ = derivative_;
-  projected_derivative_.noalias() -= basis_ * basis_derivative_;  // Q = D - Phi E
-  inverse_gram_columns_.setZero();
-  for (int j = 0; j < hidden; ++j) inverse_gram_columns_(j, j) = 1.0;
-  gram_factor_.solveInPlace(inverse_gram_columns_);
-  basis_inverse_gram_.noalias() = basis_ * inverse_gram_columns_;
-  const Eigen::Index ridge_offset = kStateSize * samples;
+  const Eigen::MatrixXd basis_inverse_gram = basis_ * inverse_gram_columns_;
+  jacobian->resize(kStateSize * (samples + linear), 2 * hidden);
   for (int p = 0; p < 2 * hidden; ++p) {
     const int j = p / 2;
     for (int i = 0; i < kStateSize; ++i) {
       const double coefficient = weighted_coefficients_(j, i);
       const double correlation = derivative_residual_(p, i);
-      jacobian_.col(p).segment(i * samples, samples) =
-          -coefficient * projected_derivative_.col(p) - correlation * basis_inverse_gram_.col(j);
-      jacobian_.col(p).segment(ridge_offset + i * linear, linear) = -sqrt_ridge_.cwiseProduct(
-          correlation * inverse_gram_columns_.col(j) - coefficient * basis_derivative_.col(p));
+      jacobian->col(p).segment(i * samples, samples) =
+          -coefficient * projected_derivative_.col(p) - correlation * basis_inverse_gram.col(j);
+      jacobian->col(p).segment(kStateSize * samples + i * linear, linear) =
+          -sqrt_ridge_.cwiseProduct(correlation * inverse_gram_columns_.col(j) -
+                                    coefficient * basis_derivative_.col(p));
     }
   }
-  // The gradient J' r equals the envelope-theorem form -(dPhi/dtheta C)' r: only the first
-  // term of dr survives against a residual orthogonal to the (augmented) basis.
-  for (int p = 0; p < 2 * hidden; ++p) {
-    gradient(p) = -derivative_residual_.row(p).dot(weighted_coefficients_.row(p / 2));
-  }
-  gauss_newton.noalias() = jacobian_.transpose() * jacobian_;
 }
 
 void TanhProjectionFit::stackedResidual(Eigen::VectorXd* residual) const {
@@ -200,7 +222,10 @@ TanhProjectionFit::Result TanhProjectionFit::minimise(Eigen::Ref<Eigen::VectorXd
     projectSlopes(trial_);
     step_ = trial_ - theta;
     ++result.iterations;
-    const double trial_cost = cost(trial_);
+    // The trial's basis derivatives come almost free with its tanh values, and an accepted
+    // trial then needs only the Jacobian.
+    const double trial_cost =
+        evaluateBasis(trial_, true) ? solveLinear() : std::numeric_limits<double>::infinity();
     workspace_matches_theta = false;
     curvature_step_.noalias() = gauss_newton_ * step_;
     const double predicted_decrease = -(gradient_.dot(step_) + 0.5 * step_.dot(curvature_step_));
@@ -208,7 +233,8 @@ TanhProjectionFit::Result TanhProjectionFit::minimise(Eigen::Ref<Eigen::VectorXd
       const double decrease = current - trial_cost;
       const double ratio = predicted_decrease > 0.0 ? decrease / predicted_decrease : 1.0;
       theta = trial_;
-      current = costAndDerivatives(theta, gradient_, gauss_newton_);
+      current = trial_cost;
+      derivatives(gradient_, gauss_newton_);
       workspace_matches_theta = true;
       damping *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * ratio - 1.0, 3));
       damping_growth = 2.0;

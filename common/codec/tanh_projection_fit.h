@@ -6,8 +6,9 @@
 //   state_i(tau) = sum_j W2(i, j) tanh(a_j tau + b_j) + b2_i + trend_i tau,
 // is linear, and its best coefficients solve one small (ridge) linear least-squares problem
 // shared by all six states. Levenberg-Marquardt then searches only the 2H nonlinear parameters
-// of the projected residual, with its exact (Golub-Pereyra) Jacobian: Kaufman's cheaper
-// approximation drops a term that matters at the large residuals of a cold start. The ridge
+// of the projected residual, with the exact (Golub-Pereyra) Gauss-Newton matrix: Kaufman's
+// approximation drops a term that matters at the large residuals of a cold start, and here the
+// full matrix costs little more (derivatives() in the .cc). The ridge
 // keeps W2 small (a float32 packet cannot carry huge cancelling weights) and the normal
 // equations positive definite.
 //
@@ -55,8 +56,9 @@ class TanhProjectionFit {
   // The projected residual r of the last evaluated theta: for each state i the weighted
   // residual at the samples, then for each state the ridge rows -sqrt(ridge) c_i.
   void stackedResidual(Eigen::VectorXd* residual) const;
-  // J = dr/dtheta (rows as in stackedResidual) of the last costAndDerivatives.
-  const Eigen::MatrixXd& jacobian() const { return jacobian_; }
+  // J = dr/dtheta (rows as in stackedResidual) at the theta of the last costAndDerivatives.
+  // For tests and diagnostics: the LM loop never forms J (see derivatives()).
+  void jacobian(Eigen::MatrixXd* jacobian) const;
 
   // Bounds |a_j| (projected LM). A steep neuron is a step between two samples: it fits the
   // samples and is wrong in between, where receivers also sample. Default: unbounded.
@@ -94,15 +96,14 @@ class TanhProjectionFit {
   Eigen::MatrixXd derivative_;  // samples x 2H: d(column j)/d(a_j), d(column j)/d(b_j)
   Eigen::MatrixXd gram_;        // Phi' Phi + diag(ridge)
   Eigen::LLT<Eigen::MatrixXd> gram_factor_;
-  Eigen::MatrixXd weighted_coefficients_;  // (H + 2) x 6
-  Eigen::MatrixXd weighted_residual_;      // samples x 6
-  Eigen::MatrixXd basis_derivative_;       // (H + 2) x 2H: Phi' D, then G^-1 Phi' D
-  Eigen::MatrixXd projected_derivative_;   // samples x 2H: D - Phi G^-1 Phi' D
-  Eigen::MatrixXd derivative_residual_;    // 2H x 6: D' R
-  Eigen::MatrixXd inverse_gram_columns_;   // (H + 2) x H: G^-1 e_j for the hidden columns
-  Eigen::MatrixXd basis_inverse_gram_;     // samples x H: Phi G^-1 e_j
+  Eigen::MatrixXd weighted_coefficients_;    // (H + 2) x 6
+  Eigen::MatrixXd weighted_residual_;        // samples x 6
+  Eigen::MatrixXd basis_derivative_;         // (H + 2) x 2H: Phi' D, then G^-1 Phi' D
+  Eigen::MatrixXd projected_derivative_;     // samples x 2H: D - Phi G^-1 Phi' D
+  Eigen::MatrixXd derivative_residual_;      // 2H x 6: D' R
+  Eigen::MatrixXd inverse_gram_columns_;     // (H + 2) x H: G^-1 e_j for the hidden columns
+  Eigen::MatrixXd scaled_basis_derivative_;  // diag(ridge) E
   Eigen::VectorXd sqrt_ridge_;
-  Eigen::MatrixXd jacobian_;  // 6 (samples + H + 2) x 2H
   // LM workspace.
   Eigen::VectorXd gradient_, step_, curvature_step_, trial_;
   Eigen::MatrixXd gauss_newton_, damped_;

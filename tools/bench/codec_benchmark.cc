@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -24,6 +25,8 @@ using Clock = std::chrono::steady_clock;
 // One encode of one plan.
 struct PlanResult {
   double fit_time_s = 0.0;
+  double fit_cpu_time_s = 0.0;         // thread CPU time: robust to other load on the machine
+  double midpoint_max_error_m = -1.0;  // max position error halfway between samples; < 0: n/a
   double position_rms_m = 0.0;
   double max_position_error_m = 0.0;
   double compression_factor = 0.0;
@@ -42,6 +45,9 @@ struct Summary {
   double compression_factor = 0.0;
   double fit_time_median_ms = 0.0;
   double fit_time_p95_ms = 0.0;
+  double fit_cpu_median_ms = 0.0;
+  double midpoint_error_median_m = -1.0;  // per-plan max between samples; < 0: no truth
+  double midpoint_error_max_m = -1.0;
   double rms_median_m = 0.0;
   double rms_p95_m = 0.0;
   double rms_max_m = 0.0;
@@ -66,9 +72,11 @@ Summary summarise(const std::vector<PlanResult>& results) {
   Summary summary;
   summary.plans = static_cast<int>(results.size());
   if (results.empty()) return summary;
-  std::vector<double> fit_ms, rms;
+  std::vector<double> fit_ms, cpu_ms, rms, midpoint;
   for (const PlanResult& r : results) {
     fit_ms.push_back(r.fit_time_s * 1e3);
+    cpu_ms.push_back(r.fit_cpu_time_s * 1e3);
+    if (r.midpoint_max_error_m >= 0.0) midpoint.push_back(r.midpoint_max_error_m);
     rms.push_back(r.position_rms_m);
     summary.payload_floats += r.payload_floats;
     summary.overhead_floats += r.overhead_floats;
@@ -87,6 +95,11 @@ Summary summarise(const std::vector<PlanResult>& results) {
   summary.iterations_mean /= n;
   summary.fit_time_median_ms = quantile(fit_ms, 0.5);
   summary.fit_time_p95_ms = quantile(fit_ms, 0.95);
+  summary.fit_cpu_median_ms = quantile(cpu_ms, 0.5);
+  if (!midpoint.empty()) {
+    summary.midpoint_error_median_m = quantile(midpoint, 0.5);
+    summary.midpoint_error_max_m = *std::max_element(midpoint.begin(), midpoint.end());
+  }
   summary.rms_median_m = quantile(rms, 0.5);
   summary.rms_p95_m = quantile(rms, 0.95);
   summary.rms_max_m = *std::max_element(rms.begin(), rms.end());
@@ -132,13 +145,38 @@ void writeSummaryJson(std::ostream& out, const Summary& s) {
       << ", \"compression_factor\": " << jsonNumber(s.compression_factor)
       << ", \"fit_time_median_ms\": " << jsonNumber(s.fit_time_median_ms)
       << ", \"fit_time_p95_ms\": " << jsonNumber(s.fit_time_p95_ms)
+      << ", \"fit_cpu_time_median_ms\": " << jsonNumber(s.fit_cpu_median_ms)
       << ", \"position_rms_median_m\": " << jsonNumber(s.rms_median_m)
       << ", \"position_rms_p95_m\": " << jsonNumber(s.rms_p95_m)
       << ", \"position_rms_max_m\": " << jsonNumber(s.rms_max_m)
       << ", \"max_position_error_m\": " << jsonNumber(s.max_error_m)
+      << ", \"midpoint_error_median_m\": "
+      << (s.midpoint_error_median_m < 0 ? "null" : jsonNumber(s.midpoint_error_median_m))
+      << ", \"midpoint_error_max_m\": "
+      << (s.midpoint_error_max_m < 0 ? "null" : jsonNumber(s.midpoint_error_max_m))
       << ", \"iterations_mean\": " << jsonNumber(s.iterations_mean)
       << ", \"fallbacks\": " << s.fallbacks << ", \"decode_failures\": " << s.decode_failures
       << "}";
+}
+
+double threadCpuTime_s() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
+
+// Max position error halfway between the samples, where receivers with other sample times or
+// delays also sample and no error bound is reported.
+double midpointError(const DecodedTrajectory& trajectory, const PlannedTrajectory& plan,
+                     const StateSamples& midpoints) {
+  double worst_m = 0.0;
+  for (Eigen::Index k = 0; k < midpoints.cols(); ++k) {
+    const State state =
+        trajectory.sample(trajectory.startTime_s() + (k + 0.5) * plan.sample_time_s);
+    worst_m =
+        std::max(worst_m, std::hypot(state(kX) - midpoints(kX, k), state(kY) - midpoints(kY, k)));
+  }
+  return worst_m;
 }
 
 struct Target {
@@ -240,13 +278,21 @@ int runCodecBenchmark(const CodecBenchmarkOptions& options, std::ostream& out, s
     for (const PlanSequence& sequence : sequences) {
       // One encoder per agent, as in a run: warm starts carry over between its plans only.
       const std::unique_ptr<TrajectoryEncoder> encoder = makeBenchmarkEncoder(codec, options.codec);
-      for (const PlannedTrajectory& plan : sequence.plans) {
+      for (std::size_t p = 0; p < sequence.plans.size(); ++p) {
+        const PlannedTrajectory& plan = sequence.plans[p];
         PlanResult result;
         EncodeStats stats;
         try {
+          const double cpu_start_s = threadCpuTime_s();
           const EncodedTrajectory encoded = encoder->encode(plan, &stats);
-          result.decode_failed = !decodeTrajectory(encoded).trajectory.has_value();
+          result.fit_cpu_time_s = threadCpuTime_s() - cpu_start_s;
+          const DecodeResult decoded = decodeTrajectory(encoded);
+          result.decode_failed = !decoded.trajectory.has_value();
           result.compression_factor = compressionFactor(encoded);
+          if (decoded.trajectory && p < sequence.midpoints.size()) {
+            result.midpoint_max_error_m =
+                midpointError(*decoded.trajectory, plan, sequence.midpoints[p]);
+          }
         } catch (const std::invalid_argument& error) {
           err << "dnmpc-bench codec: " << codec << " cannot encode a plan of " << sequence.label
               << ": " << error.what() << "\n";
@@ -289,26 +335,33 @@ int runCodecBenchmark(const CodecBenchmarkOptions& options, std::ostream& out, s
   // Table.
   char line[512];
   std::snprintf(line, sizeof(line),
-                "%-10s %-13s %6s %7s %8s %6s %7s %9s %9s %10s %10s %10s %10s %6s %6s\n", "codec",
-                "family", "plans", "payload", "overhead", "bytes", "factor", "fit_med", "fit_p95",
-                "rms_med", "rms_p95", "rms_max", "max_err", "iter", "fallbk");
+                "%-9s %-12s %5s %7s %8s %5s %6s %7s %7s %7s %9s %9s %9s %9s %9s %9s %5s %5s\n",
+                "codec", "family", "plans", "payload", "overhead", "bytes", "factor", "fit_med",
+                "fit_p95", "cpu_med", "rms_med", "rms_p95", "rms_max", "max_err", "mid_med",
+                "mid_max", "iter", "fallb");
   out << line;
   std::snprintf(line, sizeof(line),
-                "%-10s %-13s %6s %7s %8s %6s %7s %9s %9s %10s %10s %10s %10s %6s %6s\n", "", "", "",
-                "[float]", "[float]", "[B]", "", "[ms]", "[ms]", "[m]", "[m]", "[m]", "[m]",
-                "[mean]", "");
+                "%-9s %-12s %5s %7s %8s %5s %6s %7s %7s %7s %9s %9s %9s %9s %9s %9s %5s %5s\n", "",
+                "", "", "[float]", "[float]", "[B]", "", "[ms]", "[ms]", "[ms]", "[m]", "[m]",
+                "[m]", "[m]", "[m]", "[m]", "[avg]", "");
   out << line;
   for (const std::string& codec : options.codecs) {
     for (const std::string& family : families) {
       const Summary& s = summaries[codec][family];
       if (s.plans == 0) continue;
+      char midpoint_median[16] = "n/a";
+      char midpoint_max[16] = "n/a";
+      if (s.midpoint_error_median_m >= 0.0) {
+        std::snprintf(midpoint_median, sizeof(midpoint_median), "%.2e", s.midpoint_error_median_m);
+        std::snprintf(midpoint_max, sizeof(midpoint_max), "%.2e", s.midpoint_error_max_m);
+      }
       std::snprintf(line, sizeof(line),
-                    "%-10s %-13s %6d %7.0f %8.0f %6.0f %7.3f %9.3f %9.3f %10.2e %10.2e %10.2e "
-                    "%10.2e %6.1f %6d\n",
+                    "%-9s %-12s %5d %7.0f %8.0f %5.0f %6.3f %7.3f %7.3f %7.3f %9.2e %9.2e %9.2e "
+                    "%9.2e %9s %9s %5.1f %5d\n",
                     codec.c_str(), family.c_str(), s.plans, s.payload_floats, s.overhead_floats,
                     s.wire_bytes, s.compression_factor, s.fit_time_median_ms, s.fit_time_p95_ms,
-                    s.rms_median_m, s.rms_p95_m, s.rms_max_m, s.max_error_m, s.iterations_mean,
-                    s.fallbacks);
+                    s.fit_cpu_median_ms, s.rms_median_m, s.rms_p95_m, s.rms_max_m, s.max_error_m,
+                    midpoint_median, midpoint_max, s.iterations_mean, s.fallbacks);
       out << line;
     }
   }

@@ -125,6 +125,7 @@ std::vector<PlanSequence> makeSyntheticSequences(const std::string& family, int 
         "and sample_time_s > 0 required");
   }
   const VehicleModel model(VehicleParameters{}, sample_time_s);
+  const VehicleModel half_step_model(VehicleParameters{}, 0.5 * sample_time_s);
   std::mt19937_64 rng(seed * 1000003u + static_cast<std::uint64_t>(found - families.begin()));
   std::uniform_real_distribution<double> heading(-kPi, kPi);
   std::uniform_real_distribution<double> position(-100.0, 100.0);
@@ -142,6 +143,7 @@ std::vector<PlanSequence> makeSyntheticSequences(const std::string& family, int 
     sequence.label += " #" + std::to_string(variant);
 
     StateSamples states(kStateSize, total_steps + 1);
+    StateSamples midpoints(kStateSize, total_steps);
     State x = State::Zero();
     x(kX) = position(rng);
     x(kY) = position(rng);
@@ -152,7 +154,9 @@ std::vector<PlanSequence> makeSyntheticSequences(const std::string& family, int 
     for (int step = 0; step <= total_steps; ++step) {
       states.col(step) = x;
       while (segment + 1 < segments.size() && segments[segment + 1].start_step <= step) ++segment;
-      x = model.step(x, pilotInput(model, x, segments[segment]));
+      const Input input = pilotInput(model, x, segments[segment]);
+      if (step < total_steps) midpoints.col(step) = half_step_model.step(x, input);
+      x = model.step(x, input);
       // Plans carry headings as the NMPC does: wrapped to (-pi, pi].
       x(kTheta) = wrapAngle(x(kTheta));
     }
@@ -163,6 +167,7 @@ std::vector<PlanSequence> makeSyntheticSequences(const std::string& family, int 
       plan.sample_time_s = sample_time_s;
       plan.states = states.middleCols(k, horizon_steps + 1);
       sequence.plans.push_back(std::move(plan));
+      sequence.midpoints.push_back(midpoints.middleCols(k, horizon_steps));
     }
     sequences.push_back(std::move(sequence));
   }

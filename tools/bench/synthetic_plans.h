@@ -16,6 +16,9 @@ struct PlanSequence {
   std::string family;  // "straight", "accelerating", "turning" or "recorded"
   std::string label;   // variant description, e.g. "turning/right-angle #3" or "agent 2"
   std::vector<PlannedTrajectory> plans;
+  // Synthetic plans only: for each plan the true states halfway between its samples,
+  // kStateSize x N_p, column k at stamp + (k + 1/2) T (empty for recorded plans).
+  std::vector<StateSamples> midpoints;
 };
 
 inline const std::vector<std::string>& syntheticFamilies() {

@@ -65,7 +65,8 @@ TEST(TanhProjectionFitTest, JacobianOfProjectedResidualMatchesFiniteDifferences)
     Eigen::VectorXd gradient(2 * hidden);
     Eigen::MatrixXd gauss_newton(2 * hidden, 2 * hidden);
     const double cost = fit.costAndDerivatives(theta, gradient, gauss_newton);
-    const Eigen::MatrixXd jacobian = fit.jacobian();
+    Eigen::MatrixXd jacobian;
+    fit.jacobian(&jacobian);
     Eigen::VectorXd residual;
     fit.stackedResidual(&residual);
     EXPECT_NEAR(cost, 0.5 * residual.squaredNorm(), 1e-12 * cost);

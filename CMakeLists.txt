@@ -35,6 +35,7 @@ add_library(dnmpc_warnings INTERFACE)
 target_compile_options(dnmpc_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
 add_subdirectory(common)
+add_subdirectory(agent)
 add_subdirectory(tools)
 
 if(DNMPC_BUILD_TESTS)

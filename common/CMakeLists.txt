@@ -1,6 +1,7 @@
 # The pure core (Eigen, std; SuiteSparse for graphs) and its adapters, one target each.
 add_subdirectory(core)
 add_subdirectory(graph)
+add_subdirectory(bus)
 add_subdirectory(settings)
 add_subdirectory(potential)
 add_subdirectory(terminal)
@@ -8,3 +9,4 @@ add_subdirectory(codec)
 add_subdirectory(dds)
 add_subdirectory(nmpc)
 add_subdirectory(ipopt)
+add_subdirectory(rundir)

@@ -1,9 +1,11 @@
 #include "common/ipopt/ipopt_solver.h"
 
 #include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 
 namespace dnmpc {
@@ -15,13 +17,20 @@ using Ipopt::Number;
 // Forwards every Ipopt callback to the NonlinearProgram; adds nothing (STYLE.md 1).
 class ProgramAdapter final : public Ipopt::TNLP {
  public:
-  ProgramAdapter(NonlinearProgram& program, Eigen::VectorXd* solution, Eigen::VectorXd* multipliers,
-                 bool use_multipliers)
+  // Duals of the previous solve, reused as the next starting duals when sizes match.
+  struct Duals {
+    Eigen::VectorXd constraints;
+    Eigen::VectorXd lower_bounds;
+    Eigen::VectorXd upper_bounds;
+  };
+
+  ProgramAdapter(NonlinearProgram& program, Eigen::VectorXd* solution, Duals* duals,
+                 bool use_duals)
       : program_(program),
         dimensions_(program.dimensions()),
         solution_(solution),
-        multipliers_(multipliers),
-        use_multipliers_(use_multipliers) {}
+        duals_(duals),
+        use_duals_(use_duals) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
@@ -41,14 +50,22 @@ class ProgramAdapter final : public Ipopt::TNLP {
   bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_l, Number* z_u,
                           Index m, bool init_lambda, Number* lambda) override {
     if (init_x) program_.startingPoint(Eigen::Map<Eigen::VectorXd>(x, n));
+    const bool reuse = use_duals_ && duals_->constraints.size() == m &&
+                       duals_->lower_bounds.size() == n;
     if (init_z) {
-      Eigen::Map<Eigen::VectorXd>(z_l, n).setZero();
-      Eigen::Map<Eigen::VectorXd>(z_u, n).setZero();
+      Eigen::Map<Eigen::VectorXd> lower(z_l, n), upper(z_u, n);
+      if (reuse) {
+        lower = duals_->lower_bounds;
+        upper = duals_->upper_bounds;
+      } else {
+        lower.setZero();
+        upper.setZero();
+      }
     }
     if (init_lambda) {
       Eigen::Map<Eigen::VectorXd> map(lambda, m);
-      if (use_multipliers_ && multipliers_->size() == m) {
-        map = *multipliers_;
+      if (reuse) {
+        map = duals_->constraints;
       } else {
         map.setZero();
       }
@@ -91,19 +108,21 @@ class ProgramAdapter final : public Ipopt::TNLP {
     }
     return true;
   }
-  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*,
-                         const Number*, Index m, const Number*, const Number* lambda, Number,
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_l,
+                         const Number* z_u, Index m, const Number*, const Number* lambda, Number,
                          const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     *solution_ = Eigen::Map<const Eigen::VectorXd>(x, n);
-    *multipliers_ = Eigen::Map<const Eigen::VectorXd>(lambda, m);
+    duals_->constraints = Eigen::Map<const Eigen::VectorXd>(lambda, m);
+    duals_->lower_bounds = Eigen::Map<const Eigen::VectorXd>(z_l, n);
+    duals_->upper_bounds = Eigen::Map<const Eigen::VectorXd>(z_u, n);
   }
 
  private:
   NonlinearProgram& program_;
   NlpDimensions dimensions_;
   Eigen::VectorXd* solution_;
-  Eigen::VectorXd* multipliers_;
-  bool use_multipliers_;
+  Duals* duals_;
+  bool use_duals_;
 };
 
 SolveStatus toStatus(Ipopt::ApplicationReturnStatus status) {
@@ -143,7 +162,7 @@ const char* ipoptStatusName(Ipopt::ApplicationReturnStatus status) {
 struct IpoptSolver::Impl {
   IpoptSettings settings;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> application;
-  Eigen::VectorXd multipliers;
+  ProgramAdapter::Duals duals;
 };
 
 IpoptSolver::IpoptSolver(const IpoptSettings& settings) : impl_(std::make_unique<Impl>()) {
@@ -162,7 +181,26 @@ IpoptSolver::IpoptSolver(const IpoptSettings& settings) : impl_(std::make_unique
   // A warm start is close to the solution: do not push it far into the interior.
   options.SetNumericValue("bound_push", 1e-6);
   options.SetNumericValue("bound_frac", 1e-6);
-  options.SetStringValue("mu_strategy", "adaptive");
+  options.SetStringValue("mu_strategy", settings.barrier_strategy);
+  // MUMPS' automatic scaling costs more than it helps on these small, well scaled KKT systems.
+  options.SetIntegerValue("mumps_scaling", settings.mumps_scaling);
+  options.SetNumericValue("mu_init", settings.initial_barrier);
+  for (const std::string& option : settings.extra_options) {
+    const std::size_t eq = option.find('=');
+    if (eq == std::string::npos) {
+      throw std::invalid_argument("IpoptSolver: extra option '" + option + "' is not name=value");
+    }
+    const std::string name = option.substr(0, eq);
+    const std::string value = option.substr(eq + 1);
+    char* end = nullptr;
+    const double number = std::strtod(value.c_str(), &end);
+    const bool numeric = end != value.c_str() && *end == '\0';
+    const bool integer = numeric && value.find_first_of(".eE") == std::string::npos;
+    const bool ok = integer   ? options.SetIntegerValue(name, static_cast<int>(number))
+                    : numeric ? options.SetNumericValue(name, number)
+                              : options.SetStringValue(name, value);
+    if (!ok) throw std::invalid_argument("IpoptSolver: Ipopt rejected option '" + option + "'");
+  }
   if (settings.warm_start_multipliers) {
     options.SetStringValue("warm_start_init_point", "yes");
   }
@@ -177,7 +215,7 @@ SolveResult IpoptSolver::solve(NonlinearProgram& problem, Eigen::VectorXd* solut
   const auto start = std::chrono::steady_clock::now();
   solution->resize(0);  // finalize_solution fills it; empty afterwards means Ipopt stopped early
   Ipopt::SmartPtr<Ipopt::TNLP> adapter = new ProgramAdapter(
-      problem, solution, &impl_->multipliers, impl_->settings.warm_start_multipliers);
+      problem, solution, &impl_->duals, impl_->settings.warm_start_multipliers);
   const Ipopt::ApplicationReturnStatus status = impl_->application->OptimizeTNLP(adapter);
   SolveResult result;
   result.solve_time_s =

@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "common/nmpc/nonlinear_program.h"
 
@@ -19,6 +20,11 @@ struct IpoptSettings {
   int print_level = 0;                 // Ipopt `print_level`
   std::string linear_solver = "mumps";
   bool warm_start_multipliers = false; // reuse the previous duals (measured: see README)
+  double initial_barrier = 1e-3;       // Ipopt `mu_init`: small, since the start is a warm start
+  std::string barrier_strategy = "monotone";  // Ipopt `mu_strategy`
+  int mumps_scaling = 0;               // Ipopt `mumps_scaling` (0: none; 77: automatic)
+  // Further Ipopt options as "name=value" (numbers, integers or strings), for experiments.
+  std::vector<std::string> extra_options;
 };
 
 class IpoptSolver final : public NlpSolver {

@@ -94,9 +94,12 @@ void LocalController::rollOutAuxiliaryLaw(const State& state, LocalPlan* plan) c
   plan->states.col(0) = state;
   for (int k = 0; k < n; ++k) {
     const State x = plan->states.col(k);
-    const Input u = saturate(data_.reference_input.col(k) +
-                             config_.problem.terminal_gain *
-                                 (headingFrame(data_.goal(kTheta, k)) * (x - data_.goal.col(k))));
+    const Input law = data_.reference_input.col(k) +
+                      config_.problem.terminal_gain *
+                          (headingFrame(data_.goal(kTheta, k)) * (x - data_.goal.col(k)));
+    // Free inputs are bounded variables; after N_c the program applies the law unsaturated
+    // (its bounds are soft), so the rollout does too and satisfies the program's dynamics.
+    const Input u = k < config_.problem.control_steps ? saturate(law) : law;
     plan->inputs.col(k) = u;
     plan->states.col(k + 1) = model_.step(x, u);
   }
@@ -111,9 +114,10 @@ void LocalController::shiftPlan(const LocalPlan& previous, const State& state,
   shifted->states.col(0) = state;
   shifted->inputs.leftCols(n - 1) = previous.inputs.rightCols(n - 1);
   const State last = previous.states.col(n);
-  const Input u = saturate(data_.reference_input.col(n - 1) +
-                           config_.problem.terminal_gain *
-                               (headingFrame(data_.goal(kTheta, n)) * (last - data_.goal.col(n))));
+  Input u = data_.reference_input.col(n - 1) +
+            config_.problem.terminal_gain *
+                (headingFrame(data_.goal(kTheta, n)) * (last - data_.goal.col(n)));
+  if (n - 1 < config_.problem.control_steps) u = saturate(u);
   shifted->inputs.col(n - 1) = u;
   shifted->states.col(n) = model_.step(last, u);
   shifted->slack = previous.slack;

@@ -68,23 +68,24 @@ int LocalProblem::inputOffset(int k) const { return 8 * k; }
 void LocalProblem::reshape(int collision_count) {
   if (collision_count == collision_count_) return;
   collision_count_ = collision_count;
-  const int tail = horizon_ - control_;
+  const int tail = config_.soft_tail_constraints ? horizon_ - control_ : 0;
   slack_index_ = 2 * control_ + 6 * horizon_;
+  lifted_ = collision_count > 0;
   cost_index_ = slack_index_ + 1;
-  dimensions_.variables = cost_index_ + 1 + collision_count;
+  dimensions_.variables = lifted_ ? cost_index_ + 1 + collision_count : slack_index_ + 1;
 
   yaw_row_ = 6 * horizon_;
   tail_input_row_ = yaw_row_ + 2 * tail;
   terminal_row_ = tail_input_row_ + 4 * tail;
   cost_row_ = terminal_row_ + 1;
   distance_row_ = cost_row_ + 1;
-  dimensions_.constraints = distance_row_ + collision_count;
+  dimensions_.constraints = lifted_ ? distance_row_ + collision_count : terminal_row_ + 1;
 
   dimensions_.jacobian_nonzeros = 6 * horizon_ + 36 * (horizon_ - 1) + 12 * control_  // dynamics
                                   + 4 * tail                                          // yaw
                                   + 28 * tail                                         // tail inputs
                                   + 7                                                 // terminal
-                                  + 1 + 2 * control_ + 6 * horizon_                   // cost
+                                  + (lifted_ ? 1 + 2 * control_ + 6 * horizon_ : 0)   // cost
                                   + collision_count * (1 + 2 * horizon_);             // distances
 
   hessian_block_start_.assign(horizon_ + 1, 0);
@@ -94,8 +95,9 @@ void LocalProblem::reshape(int collision_count) {
     count += (k < control_) ? 36 : 21;
   }
   hessian_lifted_start_ = count;
-  const int lifted = collision_count + 1;
+  const int lifted = lifted_ ? collision_count + 1 : 0;
   dimensions_.hessian_nonzeros = count + lifted * (lifted + 1) / 2;
+  lifted_block_.setZero(lifted, lifted);
   start_.setZero(dimensions_.variables);
 }
 
@@ -144,9 +146,23 @@ void LocalProblem::setData(const LocalProblemData& data, const LocalPlan& warm_s
 
   // Starting point: the warm start, with the lifted variables consistent with it.
   toVector(warm_start, start_);
-  start_(slack_index_) = std::max(0.0, warm_start.slack);
   LocalPlan start;
   fromVector(start_, &start);  // x_0 measured, tail inputs from the law
+  // Start with the slack that makes the soft constraints hold, so the warm start is feasible
+  // for them and Ipopt does not spend iterations restoring them.
+  double slack = 0.0;
+  const int tail_end = config_.soft_tail_constraints ? horizon_ : control_;
+  for (int k = control_; k < tail_end; ++k) {
+    slack = std::max(slack, start.inputs.col(k).cwiseAbs().maxCoeff() - config_.max_thrust_n);
+  }
+  for (int k = control_ + 1; k <= tail_end; ++k) {
+    slack = std::max(slack, std::abs(start.states(kOmega, k)) - config_.max_yaw_rate_radps);
+  }
+  const State terminal_error = start.states.col(horizon_) - data_.goal.col(horizon_);
+  slack = std::max(slack, terminal_error.dot(terminal_weight_world_ * terminal_error) -
+                              config_.terminal_level);
+  start_(slack_index_) = slack + 1e-6;
+  if (!lifted_) return;
   start_(cost_index_) = cost(start);
   for (int j = 0; j < collision_count_; ++j) {
     const NeighbourPotentialTerm& c = data_.collisions[j];
@@ -203,6 +219,22 @@ double LocalProblem::cost(const LocalPlan& plan) const {
   return j + terminal_error.dot(terminal_weight_world_ * terminal_error);
 }
 
+double LocalProblem::costOf(const Eigen::Ref<const Eigen::VectorXd>& z) const {
+  double j = 0.0;
+  for (int k = 0; k < horizon_; ++k) {
+    const State x = stateAt(z, k);
+    const State error = x - data_.goal.col(k);
+    const Input input_error = inputAt(z, k) - data_.reference_input.col(k);
+    j += error.dot(config_.state_weight * error) + input_error.dot(config_.input_weight * input_error);
+    for (const NeighbourTerm& n : data_.neighbours) {
+      const State e = x - n.target.col(k);
+      j += e.dot(n.weight * e);
+    }
+  }
+  const State terminal_error = stateAt(z, horizon_) - data_.goal.col(horizon_);
+  return j + terminal_error.dot(terminal_weight_world_ * terminal_error);
+}
+
 double LocalProblem::potential(const LocalPlan& plan) const {
   double phi = 0.0;
   for (const NeighbourPotentialTerm& c : data_.collisions) {
@@ -231,12 +263,12 @@ void LocalProblem::bounds(Eigen::Ref<Eigen::VectorXd> variable_lower,
     variable_upper(stateOffset(k) + kOmega) = config_.max_yaw_rate_radps;
   }
   variable_lower(slack_index_) = 0.0;
-  variable_lower(cost_index_) = 0.0;
+  if (lifted_) variable_lower(cost_index_) = 0.0;
   for (int j = 0; j < collision_count_; ++j) variable_lower(distanceIndex(j)) = 1e-9;
 
   constraint_lower.setZero();
   constraint_upper.setZero();
-  const int tail = horizon_ - control_;
+  const int tail = config_.soft_tail_constraints ? horizon_ - control_ : 0;
   for (int i = 0; i < tail; ++i) {
     constraint_lower(yaw_row_ + 2 * i) = -kInfinity;
     constraint_upper(yaw_row_ + 2 * i) = config_.max_yaw_rate_radps;
@@ -255,6 +287,7 @@ void LocalProblem::bounds(Eigen::Ref<Eigen::VectorXd> variable_lower,
 }
 
 double LocalProblem::objective(const Eigen::Ref<const Eigen::VectorXd>& z) {
+  if (!lifted_) return costOf(z) + config_.soft_constraint_penalty * z(slack_index_);
   double factor = 1.0;
   for (int j = 0; j < collision_count_; ++j) {
     factor += data_.collisions[j].coefficient / z(distanceIndex(j));
@@ -266,6 +299,18 @@ double LocalProblem::objective(const Eigen::Ref<const Eigen::VectorXd>& z) {
 void LocalProblem::objectiveGradient(const Eigen::Ref<const Eigen::VectorXd>& z,
                                      Eigen::Ref<Eigen::VectorXd> gradient) {
   gradient.setZero();
+  gradient(slack_index_) = config_.soft_constraint_penalty;
+  if (!lifted_) {
+    for (int k = 0; k < control_; ++k) {
+      gradient.segment<kInputSize>(inputOffset(k)) =
+          2.0 * config_.input_weight *
+          (z.segment<kInputSize>(inputOffset(k)) - data_.reference_input.col(k));
+    }
+    for (int k = 1; k <= horizon_; ++k) {
+      gradient.segment<kStateSize>(stateOffset(k)) = costStateGradient(z, k);
+    }
+    return;
+  }
   double factor = 1.0;
   for (int j = 0; j < collision_count_; ++j) {
     const double c = data_.collisions[j].coefficient;
@@ -274,7 +319,6 @@ void LocalProblem::objectiveGradient(const Eigen::Ref<const Eigen::VectorXd>& z,
     gradient(distanceIndex(j)) = -(z(cost_index_) + config_.potential_cost_floor) * c / (d * d);
   }
   gradient(cost_index_) = factor;
-  gradient(slack_index_) = config_.soft_constraint_penalty;
 }
 
 State LocalProblem::costStateGradient(const Eigen::Ref<const Eigen::VectorXd>& z, int k) const {
@@ -294,20 +338,11 @@ State LocalProblem::costStateGradient(const Eigen::Ref<const Eigen::VectorXd>& z
 void LocalProblem::constraints(const Eigen::Ref<const Eigen::VectorXd>& z,
                                Eigen::Ref<Eigen::VectorXd> g) {
   const double slack = z(slack_index_);
-  double j_total = 0.0;
   for (int k = 0; k < horizon_; ++k) {
     const State x = stateAt(z, k);
     const Input u = inputAt(z, k);
     g.segment<kStateSize>(6 * k) = stateAt(z, k + 1) - model_.step(x, u);
-    const State error = x - data_.goal.col(k);
-    const Input input_error = u - data_.reference_input.col(k);
-    j_total += error.dot(config_.state_weight * error) +
-               input_error.dot(config_.input_weight * input_error);
-    for (const NeighbourTerm& n : data_.neighbours) {
-      const State e = x - n.target.col(k);
-      j_total += e.dot(n.weight * e);
-    }
-    if (k >= control_) {
+    if (k >= control_ && config_.soft_tail_constraints) {
       const int i = k - control_;
       for (int input = 0; input < kInputSize; ++input) {
         const int row = tail_input_row_ + 4 * i + 2 * input;
@@ -316,7 +351,7 @@ void LocalProblem::constraints(const Eigen::Ref<const Eigen::VectorXd>& z,
       }
     }
   }
-  for (int k = control_ + 1; k <= horizon_; ++k) {
+  for (int k = control_ + 1; config_.soft_tail_constraints && k <= horizon_; ++k) {
     const int i = k - control_ - 1;
     const double omega = z(stateOffset(k) + kOmega);
     g(yaw_row_ + 2 * i) = omega - slack;
@@ -325,7 +360,8 @@ void LocalProblem::constraints(const Eigen::Ref<const Eigen::VectorXd>& z,
   const State terminal_error = stateAt(z, horizon_) - data_.goal.col(horizon_);
   const double terminal = terminal_error.dot(terminal_weight_world_ * terminal_error);
   g(terminal_row_) = terminal - slack;
-  g(cost_row_) = z(cost_index_) - (j_total + terminal);
+  if (!lifted_) return;
+  g(cost_row_) = z(cost_index_) - costOf(z);
   for (int j = 0; j < collision_count_; ++j) {
     const NeighbourPotentialTerm& c = data_.collisions[j];
     double sum = 0.0;
@@ -356,14 +392,15 @@ void LocalProblem::jacobianStructure(Eigen::Ref<Eigen::VectorXi> rows,
         for (int c = 0; c < kInputSize; ++c) add(6 * k + i, inputOffset(k) + c);
     }
   }
-  for (int k = control_ + 1; k <= horizon_; ++k) {
+  const int tail_end = config_.soft_tail_constraints ? horizon_ : control_;
+  for (int k = control_ + 1; k <= tail_end; ++k) {
     const int row = yaw_row_ + 2 * (k - control_ - 1);
     add(row, stateOffset(k) + kOmega);
     add(row, slack_index_);
     add(row + 1, stateOffset(k) + kOmega);
     add(row + 1, slack_index_);
   }
-  for (int k = control_; k < horizon_; ++k) {
+  for (int k = control_; k < tail_end; ++k) {
     for (int input = 0; input < kInputSize; ++input) {
       const int row = tail_input_row_ + 4 * (k - control_) + 2 * input;
       for (int side = 0; side < 2; ++side) {
@@ -374,10 +411,10 @@ void LocalProblem::jacobianStructure(Eigen::Ref<Eigen::VectorXi> rows,
   }
   for (int c = 0; c < kStateSize; ++c) add(terminal_row_, stateOffset(horizon_) + c);
   add(terminal_row_, slack_index_);
-  add(cost_row_, cost_index_);
-  for (int k = 0; k < control_; ++k)
+  if (lifted_) add(cost_row_, cost_index_);
+  for (int k = 0; lifted_ && k < control_; ++k)
     for (int c = 0; c < kInputSize; ++c) add(cost_row_, inputOffset(k) + c);
-  for (int k = 1; k <= horizon_; ++k)
+  for (int k = 1; lifted_ && k <= horizon_; ++k)
     for (int c = 0; c < kStateSize; ++c) add(cost_row_, stateOffset(k) + c);
   for (int j = 0; j < collision_count_; ++j) {
     add(distance_row_ + j, distanceIndex(j));
@@ -412,13 +449,14 @@ void LocalProblem::jacobianValues(const Eigen::Ref<const Eigen::VectorXd>& z,
         for (int c = 0; c < kInputSize; ++c) values(n++) = -b(i, c);
     }
   }
-  for (int k = control_ + 1; k <= horizon_; ++k) {
+  const int tail_end = config_.soft_tail_constraints ? horizon_ : control_;
+  for (int k = control_ + 1; k <= tail_end; ++k) {
     values(n++) = 1.0;
     values(n++) = -1.0;
     values(n++) = 1.0;
     values(n++) = 1.0;
   }
-  for (int k = control_; k < horizon_; ++k) {
+  for (int k = control_; k < tail_end; ++k) {
     for (int input = 0; input < kInputSize; ++input) {
       for (int side = 0; side < 2; ++side) {
         for (int c = 0; c < kStateSize; ++c) values(n++) = tail_gain_[k](input, c);
@@ -430,13 +468,13 @@ void LocalProblem::jacobianValues(const Eigen::Ref<const Eigen::VectorXd>& z,
       2.0 * terminal_weight_world_ * (stateAt(z, horizon_) - data_.goal.col(horizon_));
   for (int c = 0; c < kStateSize; ++c) values(n++) = terminal_gradient(c);
   values(n++) = -1.0;
-  values(n++) = 1.0;
-  for (int k = 0; k < control_; ++k) {
+  if (lifted_) values(n++) = 1.0;
+  for (int k = 0; lifted_ && k < control_; ++k) {
     const Input gradient = 2.0 * config_.input_weight *
                            (z.segment<kInputSize>(inputOffset(k)) - data_.reference_input.col(k));
     for (int c = 0; c < kInputSize; ++c) values(n++) = -gradient(c);
   }
-  for (int k = 1; k <= horizon_; ++k) {
+  for (int k = 1; lifted_ && k <= horizon_; ++k) {
     const State gradient = costStateGradient(z, k);
     for (int c = 0; c < kStateSize; ++c) values(n++) = -gradient(c);
   }
@@ -465,7 +503,7 @@ void LocalProblem::hessianStructure(Eigen::Ref<Eigen::VectorXi> rows,
   };
   lowerTriangle(inputOffset(0), kInputSize);
   for (int k = 1; k <= horizon_; ++k) lowerTriangle(stateOffset(k), k < control_ ? kZ : kStateSize);
-  lowerTriangle(cost_index_, collision_count_ + 1);
+  if (lifted_) lowerTriangle(cost_index_, collision_count_ + 1);
   if (n != dimensions_.hessian_nonzeros) {
     throw std::logic_error("LocalProblem: Hessian structure count mismatch");
   }
@@ -475,7 +513,8 @@ void LocalProblem::hessianValues(const Eigen::Ref<const Eigen::VectorXd>& z,
                                  double objective_factor,
                                  const Eigen::Ref<const Eigen::VectorXd>& multipliers,
                                  Eigen::Ref<Eigen::VectorXd> values) {
-  const double cost_multiplier = multipliers(cost_row_);
+  // J enters through the lifted row s_J - J = 0 (its multiplier) or directly the objective.
+  const double cost_scale = lifted_ ? -multipliers(cost_row_) : objective_factor;
   const double terminal_multiplier = multipliers(terminal_row_);
   const Eigen::Matrix2d input_hessian = 2.0 * config_.input_weight;
   StageMatrix dynamics;
@@ -493,11 +532,11 @@ void LocalProblem::hessianValues(const Eigen::Ref<const Eigen::VectorXd>& z,
       contractedStepHessian(model_, x, inputAt(z, k),
                             multipliers.segment<kStateSize>(6 * k), &dynamics);
       stage -= dynamics;
-      stage.topLeftCorner<kStateSize, kStateSize>() -= cost_multiplier * stage_state_hessian_;
-      stage.bottomRightCorner<kInputSize, kInputSize>() -= cost_multiplier * input_hessian;
+      stage.topLeftCorner<kStateSize, kStateSize>() += cost_scale * stage_state_hessian_;
+      stage.bottomRightCorner<kInputSize, kInputSize>() += cost_scale * input_hessian;
     } else {
       stage.topLeftCorner<kStateSize, kStateSize>() +=
-          (terminal_multiplier - cost_multiplier) * 2.0 * terminal_weight_world_;
+          (terminal_multiplier + cost_scale) * 2.0 * terminal_weight_world_;
     }
     for (int j = 0; j < collision_count_; ++j) {
       const NeighbourPotentialTerm& coll = data_.collisions[j];
@@ -523,9 +562,10 @@ void LocalProblem::hessianValues(const Eigen::Ref<const Eigen::VectorXd>& z,
     }
   }
 
+  if (!lifted_) return;
   // (s_J, D_1..D_m) block of objective_factor * (s_J + J_0)(1 + sum_j c_j / D_j).
-  const int lifted = collision_count_ + 1;
-  Eigen::MatrixXd block = Eigen::MatrixXd::Zero(lifted, lifted);
+  Eigen::MatrixXd& block = lifted_block_;
+  block.setZero();
   const double s = z(cost_index_) + config_.potential_cost_floor;
   for (int j = 0; j < collision_count_; ++j) {
     const double c = data_.collisions[j].coefficient;

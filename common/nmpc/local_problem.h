@@ -8,7 +8,8 @@
 // (J_0 = potential_cost_floor, 0 in the paper's eq. colav_cost).
 // To keep the Hessian sparse, J and each D_j = sum_k lambda_jk d_jk are lifted into auxiliary
 // variables with equality constraints: the product then couples only (s_J, D_1..D_m), and
-// every other second derivative stays inside one stage. The terminal set, the yaw-rate bound
+// every other second derivative stays inside one stage. With no neighbour on collision course
+// nothing is lifted (J is the objective): the lifted row is dense and costs the linear solver. The terminal set, the yaw-rate bound
 // after N_c and the tail's input bounds are softened by one slack sigma >= 0 with an exact
 // penalty, so the problem is always feasible; sigma > 0 is reported. Input bounds on the free
 // inputs and the yaw-rate bound up to N_c are hard, so applied inputs never violate them.
@@ -36,6 +37,9 @@ struct LocalProblemConfig {
   double max_thrust_n = 6.0;
   double max_yaw_rate_radps = 1.0;
   double soft_constraint_penalty = 1e3;   // rho of the exact penalty on sigma
+  // Soft input and yaw-rate bounds on the auxiliary-law tail (k >= N_c); without them only
+  // the terminal set constrains the tail (inside X_f the law respects the bounds).
+  bool soft_tail_constraints = true;
   // J_0 in (J + J_0)(1 + Phi). With J_0 = 0 (the paper) an agent exactly on its reference
   // (J = 0) feels no repulsion at all; a constant leaves the optimum unchanged when no
   // neighbour is on collision course.
@@ -114,7 +118,8 @@ class LocalProblem final : public NonlinearProgram {
   int stateOffset(int k) const;  // k = 1..N_p
   int inputOffset(int k) const;  // k = 0..N_c - 1
   int slackIndex() const { return slack_index_; }
-  int costIndex() const { return cost_index_; }
+  bool lifted() const { return lifted_; }
+  int costIndex() const { return cost_index_; }  // valid when lifted()
   int distanceIndex(int j) const { return cost_index_ + 1 + j; }
 
  private:
@@ -123,6 +128,7 @@ class LocalProblem final : public NonlinearProgram {
   void reshape(int collision_count);
   State stateAt(const Eigen::Ref<const Eigen::VectorXd>& z, int k) const;
   Input inputAt(const Eigen::Ref<const Eigen::VectorXd>& z, int k) const;  // law for k >= N_c
+  double costOf(const Eigen::Ref<const Eigen::VectorXd>& z) const;  // J
   // Gradient of J wrt x_k (k = 1..N_p) and u_k (k < N_c).
   State costStateGradient(const Eigen::Ref<const Eigen::VectorXd>& z, int k) const;
 
@@ -140,6 +146,8 @@ class LocalProblem final : public NonlinearProgram {
 
   // Layout.
   int collision_count_ = -1;
+  bool lifted_ = false;     // J lifted into s_J (only when a collision term is active)
+  Eigen::MatrixXd lifted_block_;
   int slack_index_ = 0;
   int cost_index_ = 0;
   int yaw_row_ = 0;         // first soft yaw-rate row

@@ -19,6 +19,7 @@ struct SweepCase {
   int neighbours;
   int collisions;
   bool terminal;  // non-zero terminal gain and weight
+  bool tail_constraints = true;
 };
 
 class LocalProblemDerivatives : public ::testing::TestWithParam<SweepCase> {
@@ -32,6 +33,7 @@ class LocalProblemDerivatives : public ::testing::TestWithParam<SweepCase> {
     config.state_weight = Eigen::Matrix<double, 6, 1>(0.1, 0.1, 1, 0.1, 1, 0.1).asDiagonal();
     config.input_weight = Eigen::Vector2d(0.01, 0.02).asDiagonal();
     config.potential_cost_floor = c.collisions > 0 ? 3.0 : 0.0;
+    config.soft_tail_constraints = c.tail_constraints;
     if (c.terminal) {
       config.terminal_gain = GainMatrix::Random();
       const StateMatrix m = StateMatrix::Random();
@@ -71,7 +73,7 @@ class LocalProblemDerivatives : public ::testing::TestWithParam<SweepCase> {
     problem_->startingPoint(z_);
     z_ += 0.1 * Eigen::VectorXd::Random(dims.variables);
     z_(problem_->slackIndex()) = 0.3;
-    z_(problem_->costIndex()) = 7.0;
+    if (problem_->lifted()) z_(problem_->costIndex()) = 7.0;
     for (int j = 0; j < c.collisions; ++j) z_(problem_->distanceIndex(j)) = 20.0 + 3.0 * j;
   }
 
@@ -167,7 +169,8 @@ INSTANTIATE_TEST_SUITE_P(
                       SweepCase{"InteractionTerms", 8, 3, 2, 0, false},
                       SweepCase{"CollisionPotential", 8, 3, 0, 2, false},
                       SweepCase{"Everything", 10, 4, 2, 3, true},
-                      SweepCase{"PaperHorizons", 50, 15, 2, 1, true}),
+                      SweepCase{"PaperHorizons", 50, 15, 2, 1, true},
+                      SweepCase{"NoTailConstraints", 10, 4, 1, 2, true, false}),
     [](const ::testing::TestParamInfo<SweepCase>& info) { return info.param.name; });
 
 }  // namespace

@@ -1,0 +1,303 @@
+#include "agent/agent_core.h"
+
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "common/codec/codec_size.h"
+#include "common/graph/formation.h"
+#include "common/terminal/terminal_ingredients.h"
+
+namespace dnmpc {
+namespace {
+
+double threadCpuTime_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+const AgentSettings& findAgent(const ScenarioSettings& scenario, int agent_id) {
+  for (const AgentSettings& a : scenario.agents) {
+    if (a.id == agent_id) return a;
+  }
+  throw std::invalid_argument("agent id " + std::to_string(agent_id) +
+                              " is not in scenario '" + scenario.name + "'");
+}
+
+Topology topologyOf(const ScenarioSettings& scenario) {
+  std::vector<int> ids;
+  std::vector<std::vector<int>> in_neighbours;
+  for (const AgentSettings& a : scenario.agents) {
+    ids.push_back(a.id);
+    in_neighbours.push_back(a.in_neighbours);
+  }
+  return Topology(ids, in_neighbours);
+}
+
+const AgentSettings* leaderOf(const ScenarioSettings& scenario) {
+  for (const AgentSettings& a : scenario.agents) {
+    if (a.role == AgentRole::kLeader) return &a;
+  }
+  return nullptr;
+}
+
+// S_ij of section V: 0.25 Q between followers, 0.2 of that for the leader's neighbours. A
+// follower's leader enters through its goal (g = w_1 + a), so not again as a neighbour term;
+// independent agents use neighbours for collision avoidance only.
+StateMatrix interactionWeight(const ScenarioSettings& scenario, const AgentSettings& i,
+                              const AgentSettings& j, const StateMatrix& q) {
+  const WeightSettings& w = scenario.weights;
+  if (j.role != AgentRole::kFollower) return StateMatrix::Zero();
+  if (i.role == AgentRole::kFollower) return w.neighbour_weight_scale * q;
+  if (i.role == AgentRole::kLeader) {
+    return w.leader_neighbour_weight_scale * w.neighbour_weight_scale * q;
+  }
+  return StateMatrix::Zero();
+}
+
+}  // namespace
+
+AgentDesign designAgent(const ScenarioSettings& scenario, const AgentSettings& agent,
+                        const Topology& topology) {
+  AgentDesign design;
+  design.state_weight = scenario.weights.state_weight_diag.asDiagonal();
+  design.input_weight = scenario.weights.input_weight_diag.asDiagonal();
+  design.neighbour_weight_sum.setZero();
+  for (int j : topology.inNeighbours(agent.id)) {
+    design.neighbour_weight_sum +=
+        interactionWeight(scenario, agent, findAgent(scenario, j), design.state_weight);
+  }
+  const VehicleModel model(agent.vehicle, scenario.horizon.sample_time_s);
+  const TerminalIngredients terminal = designTerminalIngredients(
+      model, scenario.mission.cruise_speed_mps, design.state_weight, design.input_weight,
+      design.neighbour_weight_sum, scenario.constraints.max_thrust_n,
+      scenario.constraints.max_yaw_rate_radps, scenario.weights.terminal_method);
+
+  LocalControllerConfig& c = design.controller;
+  c.problem.prediction_steps = scenario.horizon.prediction_steps;
+  c.problem.control_steps = scenario.horizon.control_steps;
+  c.problem.state_weight = design.state_weight;
+  c.problem.input_weight = design.input_weight;
+  c.problem.terminal_gain = terminal.gain;
+  c.problem.terminal_weight = terminal.terminal_weight;
+  c.problem.terminal_level = terminal.level;
+  c.problem.max_thrust_n = scenario.constraints.max_thrust_n;
+  c.problem.max_yaw_rate_radps = scenario.constraints.max_yaw_rate_radps;
+  c.problem.potential_cost_floor = scenario.collision.potential_cost_floor;
+  c.collision = scenario.collision;
+  c.filter_bound = spatialFilterBoundTerms(
+      scenario.horizon.prediction_steps, scenario.collision.safety_radius_m,
+      scenario.constraints.max_speed_mps, design.state_weight, design.neighbour_weight_sum,
+      terminal.terminal_weight);
+  // |z_o|: the initial error against the agent's reference at t = 0.
+  State goal = State::Zero();
+  const AgentSettings* leader = leaderOf(scenario);
+  if (agent.role == AgentRole::kIndependent) {
+    goal = WaypointPath(agent.waypoints_m, scenario.mission.cruise_speed_mps).referenceAt(0.0);
+  } else if (leader != nullptr) {
+    const State leader_goal =
+        WaypointPath(scenario.mission.waypoints_m, scenario.mission.cruise_speed_mps)
+            .referenceAt(0.0);
+    goal = formationGoalState(leader_goal, agent.formation_offset_m - leader->formation_offset_m);
+  }
+  State error = agent.initial_state - goal;
+  error(kTheta) = std::remainder(error(kTheta), 2.0 * 3.14159265358979323846);
+  c.lipschitz_region_norm = std::max(1.0, error.norm());
+  return design;
+}
+
+AgentCore::AgentCore(const ScenarioSettings& scenario, int agent_id,
+                     std::unique_ptr<NlpSolver> solver)
+    : scenario_(scenario),
+      agent_(findAgent(scenario, agent_id)),
+      topology_(topologyOf(scenario)),
+      model_(agent_.vehicle, scenario.horizon.sample_time_s),
+      design_(designAgent(scenario, agent_, topology_)),
+      controller_(model_, design_.controller, std::move(solver)),
+      encoder_(makeEncoder(scenario.codec)) {
+  for (const AgentSettings& a : scenario_.agents) agents_by_id_[a.id] = &a;
+  if (const AgentSettings* leader = leaderOf(scenario_)) {
+    leader_id_ = leader->id;
+    leader_offset_m_ = leader->formation_offset_m;
+    mission_path_.emplace(scenario_.mission.waypoints_m, scenario_.mission.cruise_speed_mps);
+    for (int out : topology_.outNeighbours(agent_.id)) {
+      if (topology_.relayFor(out, *leader_id_) == agent_.id) relay_targets_.push_back(out);
+    }
+  }
+  if (agent_.role == AgentRole::kIndependent) {
+    own_path_.emplace(agent_.waypoints_m, scenario_.mission.cruise_speed_mps);
+  }
+  const int n = scenario_.horizon.prediction_steps;
+  goal_.resize(kStateSize, n + 1);
+  leader_samples_.resize(kStateSize, n + 1);
+}
+
+std::string AgentCore::validate(const TrajectoryPacket& packet, std::int64_t now_ns) const {
+  if (agents_by_id_.count(packet.origin_id) == 0) return "unknown_origin";
+  const std::vector<int>& in = topology_.inNeighbours(agent_.id);
+  if (std::find(in.begin(), in.end(), packet.sender_id) == in.end()) return "not_in_neighbour";
+  if (packet.hop_count < 0 || packet.hop_count >= topology_.size()) return "bad_hop";
+  const bool direct = packet.hop_count == 0 && packet.sender_id == packet.origin_id;
+  const bool relayed_leader = packet.hop_count > 0 && leader_id_ && packet.origin_id == *leader_id_;
+  if (!direct && !relayed_leader) return "bad_hop";
+  if (packet.trajectory.stamp_ns > now_ns || packet.sent_ns > now_ns ||
+      packet.sent_ns < packet.trajectory.stamp_ns) {
+    return "malformed: stamp or send time in the future";
+  }
+  const auto known = known_.find(packet.origin_id);
+  if (known != known_.end()) {
+    if (packet.sequence == known->second.sequence) return "duplicate";
+    if (packet.sequence < known->second.sequence) return "stale";
+  }
+  return "";
+}
+
+void AgentCore::receive(const std::vector<TrajectoryPacket>& packets, std::int64_t now_ns,
+                        AgentStepOutput* out) {
+  for (const TrajectoryPacket& packet : packets) {
+    PacketEvent event;
+    event.time_ns = now_ns;
+    event.agent_id = agent_.id;
+    event.origin_id = packet.origin_id;
+    event.sender_id = packet.sender_id;
+    event.sequence = packet.sequence;
+    event.hop_count = packet.hop_count;
+    event.age_s = static_cast<double>(now_ns - packet.trajectory.stamp_ns) * 1e-9;
+    event.wire_bytes = wireBytes(packet.trajectory);
+    event.reason = validate(packet, now_ns);
+    if (event.reason.empty()) {
+      DecodeResult decoded = decodeTrajectory(packet.trajectory);
+      if (!decoded.trajectory) {
+        event.reason = "malformed: " + decoded.error;
+      } else {
+        known_.insert_or_assign(packet.origin_id,
+                                KnownPlan{std::move(*decoded.trajectory), packet.sequence});
+      }
+    }
+    event.kind = event.reason.empty() ? PacketEventKind::kAccepted : PacketEventKind::kDropped;
+    const bool accepted = event.kind == PacketEventKind::kAccepted;
+    out->events.push_back(std::move(event));
+    if (accepted && leader_id_ && packet.origin_id == *leader_id_ && !relay_targets_.empty()) {
+      TrajectoryPacket relay = packet;
+      relay.sender_id = agent_.id;
+      relay.hop_count = packet.hop_count + 1;
+      relay.sent_ns = now_ns;
+      PacketEvent relayed = out->events.back();
+      relayed.kind = PacketEventKind::kRelayed;
+      relayed.sender_id = agent_.id;
+      relayed.hop_count = relay.hop_count;
+      out->events.push_back(std::move(relayed));
+      out->outgoing.push_back(std::move(relay));
+    }
+  }
+}
+
+void AgentCore::buildGoal(double time_s) {
+  const double t_s = scenario_.horizon.sample_time_s;
+  const int n = scenario_.horizon.prediction_steps;
+  if (agent_.role == AgentRole::kIndependent) {
+    own_path_->fillReference(time_s, t_s, goal_);
+    return;
+  }
+  if (agent_.role == AgentRole::kLeader) {
+    mission_path_->fillReference(time_s, t_s, goal_);
+    return;
+  }
+  // Follower: the leader's decoded plan (directly or relayed), else its mission reference
+  // until the first packet arrives; then the formation offset in the leader's body frame.
+  const auto leader_plan = known_.find(*leader_id_);
+  if (leader_plan != known_.end()) {
+    resample(leader_plan->second.trajectory, time_s, t_s, n, &leader_samples_);
+  } else {
+    mission_path_->fillReference(time_s, t_s, leader_samples_);
+  }
+  formationGoalSamples(leader_samples_, agent_.formation_offset_m - leader_offset_m_, goal_);
+}
+
+void AgentCore::buildNeighbours(double time_s) {
+  const double t_s = scenario_.horizon.sample_time_s;
+  const int n = scenario_.horizon.prediction_steps;
+  const std::vector<int>& in = topology_.inNeighbours(agent_.id);
+  neighbours_.resize(in.size());
+  std::size_t used = 0;
+  for (int j : in) {
+    const auto plan = known_.find(j);
+    if (plan == known_.end()) continue;  // nothing heard yet
+    const AgentSettings& other = *agents_by_id_.at(j);
+    NeighbourInput& input = neighbours_[used++];
+    input.id = j;
+    resample(plan->second.trajectory, time_s, t_s, n, &input.plan);
+    input.weight = interactionWeight(scenario_, agent_, other, design_.state_weight);
+    input.alignment_m.resize(2, n + 1);
+    const bool formation = agent_.role != AgentRole::kIndependent &&
+                           other.role != AgentRole::kIndependent;
+    for (int k = 0; k <= n; ++k) {
+      input.alignment_m.col(k) =
+          formation ? relativeAlignment(agent_.formation_offset_m, other.formation_offset_m,
+                                        goal_(kTheta, k))
+                    : Vector2::Zero();
+    }
+  }
+  neighbours_.resize(used);
+}
+
+void AgentCore::step(std::uint64_t step_index, std::int64_t now_ns, const State& state,
+                     AgentStepOutput* out) {
+  const double cpu_start = threadCpuTime_s();
+  const double time_s = static_cast<double>(now_ns) * 1e-9;
+  buildGoal(time_s);
+  buildNeighbours(time_s);
+  out->control = controller_.step(state, goal_, neighbours_);
+  out->input = out->control.applied_input;
+
+  out->plan.stamp_ns = now_ns;
+  out->plan.sample_time_s = scenario_.horizon.sample_time_s;
+  out->plan.states = out->control.plan.states;
+  EncodeStats stats;
+  TrajectoryPacket packet;
+  packet.origin_id = packet.sender_id = agent_.id;
+  packet.hop_count = 0;
+  packet.sequence = step_index;
+  packet.sent_ns = now_ns;
+  packet.trajectory = encoder_->encode(out->plan, &stats);
+
+  PacketEvent sent;
+  sent.kind = PacketEventKind::kSent;
+  sent.time_ns = now_ns;
+  sent.agent_id = sent.origin_id = sent.sender_id = agent_.id;
+  sent.sequence = step_index;
+  sent.wire_bytes = wireBytes(packet.trajectory);
+  out->events.push_back(sent);
+  out->outgoing.push_back(std::move(packet));
+
+  AgentStepReport& r = out->report;
+  const ControlStep& c = out->control;
+  r.agent_id = agent_.id;
+  r.stamp_ns = now_ns;
+  r.state = state;
+  r.input = out->input;
+  r.cost = c.cost;
+  r.potential = c.potential;
+  r.solver_status = static_cast<std::int32_t>(c.solve.status);
+  r.iterations = c.solve.iterations;
+  r.solve_time_s = c.solve.solve_time_s;
+  r.fallback = c.fallback != FallbackReason::kNone;
+  r.fallback_reason = static_cast<std::int32_t>(c.fallback);
+  r.solves = c.solves;
+  r.collision_terms = c.collision_terms;
+  r.plan_slack = c.plan.slack;
+  r.filter_bound_met = c.filter_design.bound_met;
+  r.codec_max_error_m = stats.max_position_error_m;
+  r.codec_rms_m = stats.position_rms_m;
+  r.codec_fit_time_s = stats.fit_time_s;
+  r.payload_floats = stats.payload_floats;
+  r.overhead_floats = stats.overhead_floats;
+  r.wire_bytes = sent.wire_bytes;
+  r.step_cpu_time_s = threadCpuTime_s() - cpu_start;
+}
+
+}  // namespace dnmpc

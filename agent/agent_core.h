@@ -1,0 +1,95 @@
+// One agent's logic, independent of transport and clock (Algorithm 1 per agent): validates and
+// decodes received packets, relays the leader's plan to agents that hear it only through
+// this one, builds the goal and the neighbour terms, runs the local NMPC, encodes the plan.
+// The in-process closed loop and the DDS daemon both drive exactly this class, so their
+// lockstep runs compute the same numbers.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "common/bus/packets.h"
+#include "common/codec/decoded_trajectory.h"
+#include "common/codec/trajectory_encoder.h"
+#include "common/core/vehicle_model.h"
+#include "common/graph/topology.h"
+#include "common/graph/waypoint_path.h"
+#include "common/nmpc/local_controller.h"
+#include "common/settings/scenario_settings.h"
+
+namespace dnmpc {
+
+// Everything one step produced.
+struct AgentStepOutput {
+  Input input = Input::Zero();              // to apply over [t, t + T)
+  AgentStepReport report;
+  ControlStep control;
+  PlannedTrajectory plan;                   // the own plan as planned (before encoding)
+  std::vector<TrajectoryPacket> outgoing;   // relayed copies first, then the own packet
+  std::vector<PacketEvent> events;          // sent, relayed, accepted and dropped packets
+};
+
+// The per-agent cost weights and terminal ingredients derived from a scenario.
+struct AgentDesign {
+  StateMatrix state_weight;                 // Q
+  InputWeight input_weight;                 // R
+  StateMatrix neighbour_weight_sum;         // sum_j S_ij over the interaction neighbours
+  LocalControllerConfig controller;
+};
+AgentDesign designAgent(const ScenarioSettings& scenario, const AgentSettings& agent,
+                        const Topology& topology);
+
+class AgentCore {
+ public:
+  // Throws std::invalid_argument if agent_id is not in the scenario.
+  AgentCore(const ScenarioSettings& scenario, int agent_id, std::unique_ptr<NlpSolver> solver);
+
+  int id() const { return agent_.id; }
+  const AgentSettings& settings() const { return agent_; }
+  const VehicleModel& model() const { return model_; }
+  const Topology& topology() const { return topology_; }
+  // Agents whose plans this one receives, and the relay duty.
+  const std::vector<int>& inNeighbours() const { return topology_.inNeighbours(agent_.id); }
+  bool relaysLeader() const { return !relay_targets_.empty(); }
+
+  // Packets released by the inbox at now_ns, in release order.
+  void receive(const std::vector<TrajectoryPacket>& packets, std::int64_t now_ns,
+               AgentStepOutput* out);
+  // The control step at now_ns from the measured state.
+  void step(std::uint64_t step_index, std::int64_t now_ns, const State& state,
+            AgentStepOutput* out);
+
+ private:
+  struct KnownPlan {
+    DecodedTrajectory trajectory;
+    std::uint64_t sequence = 0;
+  };
+  // Empty string when accepted, else the drop reason.
+  std::string validate(const TrajectoryPacket& packet, std::int64_t now_ns) const;
+  void buildGoal(double time_s);
+  void buildNeighbours(double time_s);
+
+  ScenarioSettings scenario_;
+  AgentSettings agent_;
+  Topology topology_;
+  VehicleModel model_;
+  std::optional<int> leader_id_;
+  Vector2 leader_offset_m_ = Vector2::Zero();
+  std::optional<WaypointPath> mission_path_;   // the leader's reference (also followers' fallback)
+  std::optional<WaypointPath> own_path_;       // independent agents
+  std::vector<int> relay_targets_;             // out-neighbours that hear the leader through us
+  std::map<int, const AgentSettings*> agents_by_id_;
+  std::map<int, KnownPlan> known_;             // latest accepted plan per origin
+  AgentDesign design_;
+  LocalController controller_;
+  std::unique_ptr<TrajectoryEncoder> encoder_;
+  // Scratch, sized once.
+  StateSamples goal_;
+  StateSamples leader_samples_;
+  std::vector<NeighbourInput> neighbours_;
+};
+
+}  // namespace dnmpc

@@ -1,0 +1,57 @@
+// Writes a run directory (README "Run directory"): the same files whether the run was the
+// in-process closed loop or separate DDS daemons recorded by dnmpc-record.
+//   scenario.yaml      the scenario as run (written by the caller, see scenarioToYaml)
+//   trajectories.csv   t_s, agent, true state, applied input: deterministic, no timings
+//   steps.csv          per agent and step: J, Phi, solver status, iterations, times, codec
+//   packets.csv        sent, relayed, accepted and dropped packets with age and bytes
+//   plans.csv          every n-th planned trajectory (for dnmpc-bench codec --plans)
+#pragma once
+
+#include <cstdint>
+#include <fstream>
+#include <string>
+
+#include "common/bus/packets.h"
+#include "common/codec/encoded_trajectory.h"
+
+namespace dnmpc {
+
+// Column names, shared with the readers.
+inline constexpr const char* kTrajectoriesHeader =
+    "t_s,agent,x_m,vx_mps,y_m,vy_mps,theta_rad,omega_radps,u_right_n,u_left_n";
+inline constexpr const char* kStepsHeader =
+    "t_s,agent,cost,potential,solver_status,iterations,solve_ms,fallback,fallback_reason,solves,"
+    "collision_terms,plan_slack,filter_bound_met,codec_max_error_m,codec_rms_m,codec_fit_ms,"
+    "payload_floats,overhead_floats,wire_bytes,step_cpu_ms";
+inline constexpr const char* kPacketsHeader =
+    "t_s,event,agent,origin,sender,sequence,hop,age_s,wire_bytes,reason";
+inline constexpr const char* kPlansHeader =
+    "stamp_s,agent,step,x_m,vx_mps,y_m,vy_mps,theta_rad,omega_radps";
+
+const char* toString(PacketEventKind kind);
+
+class RunWriter {
+ public:
+  // Creates the directory (and parents) and the CSV files with their headers. Throws
+  // std::runtime_error naming the path when it cannot.
+  explicit RunWriter(const std::string& directory, int plan_every_steps = 10);
+  const std::string& directory() const { return directory_; }
+
+  void writeScenarioYaml(const std::string& yaml);
+  void writeStep(const AgentStepReport& report);        // trajectories.csv and steps.csv
+  void writePacketEvent(const PacketEvent& event);
+  // Writes the plan if step_index is a multiple of plan_every_steps.
+  void writePlan(int agent_id, std::uint64_t step_index, const PlannedTrajectory& plan);
+  void flush();
+
+ private:
+  std::ofstream open(const std::string& name, const char* header);
+  std::string directory_;
+  int plan_every_steps_;
+  std::ofstream trajectories_;
+  std::ofstream steps_;
+  std::ofstream packets_;
+  std::ofstream plans_;
+};
+
+}  // namespace dnmpc

@@ -25,9 +25,12 @@ struct NeuralNetworkEncoderOptions {
   // A neuron's transition (tanh from -0.76 to 0.76) spans at least this many sample steps:
   // caps |a_j| at N_p / min_transition_steps, so no neuron is a step hidden between samples.
   double min_transition_steps = 2.0;
-  // Weights of the squared residual per state (x, vx, y, vy, theta, omega) in SI units:
-  // positions matter most to the receivers (collision potential, formation error).
-  State state_weights = (State() << 1.0, 0.1, 1.0, 0.1, 1.0, 0.1).finished();
+  // Weights of the squared residual per state (x, vx, y, vy, theta, omega) in SI units. The six
+  // outputs share one hidden layer; positions matter most to the receivers (collision
+  // potential, formation error), and de-weighting the rates, whose kinks at input changes eat
+  // hidden capacity, halved the p95 position error on the benchmark plans for a velocity RMS
+  // p95 of 0.085 instead of 0.064 m/s (rates weighted 0.1).
+  State state_weights = (State() << 1.0, 0.01, 1.0, 0.01, 1.0, 0.01).finished();
 };
 
 class NeuralNetworkEncoder final : public TrajectoryEncoder {

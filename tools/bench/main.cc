@@ -16,11 +16,13 @@ int main(int argc, char** argv) {
   if (argc >= 2 && argv[1][0] != '-') {
     const std::string name = argv[1];
     bool known = false;
+    std::string names;
     for (const CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) {
       known = known || command->get_name() == name;
+      names += (names.empty() ? "" : ", ") + command->get_name();
     }
     if (!known) {
-      std::cerr << "dnmpc-bench: unknown subcommand \"" << name << "\"; expected one of: codec"
+      std::cerr << "dnmpc-bench: unknown subcommand \"" << name << "\"; expected one of: " << names
                 << " (see dnmpc-bench --help)\n";
       return 2;
     }

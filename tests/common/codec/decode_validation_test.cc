@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <map>
 #include <random>
 
 #include "common/codec/codec.h"
@@ -16,10 +17,17 @@ namespace {
 using testing::makePlan;
 using testing::PlanShape;
 
-EncodedTrajectory validPacket(const std::string& kind) {
-  CodecSettings settings;
-  settings.kind = kind;
-  return makeEncoder(settings)->encode(makePlan(PlanShape::kTurning));
+// The encoder's packet for a turning plan, encoded once per codec (the fuzz test copies it).
+const EncodedTrajectory& validPacket(const std::string& kind) {
+  static std::map<std::string, EncodedTrajectory> packets;
+  auto found = packets.find(kind);
+  if (found == packets.end()) {
+    CodecSettings settings;
+    settings.kind = kind;
+    found =
+        packets.emplace(kind, makeEncoder(settings)->encode(makePlan(PlanShape::kTurning))).first;
+  }
+  return found->second;
 }
 
 // Expects decode to fail with an error mentioning `field`.

@@ -1,0 +1,172 @@
+#include "common/analysis/small_gain.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "common/settings/scenario_graph.h"
+
+namespace dnmpc {
+namespace {
+
+void require(bool condition, const std::string& message) {
+  if (!condition) throw std::invalid_argument(message);
+}
+
+double largestEigenvalue(const StateMatrix& matrix) {
+  return Eigen::SelfAdjointEigenSolver<StateMatrix>(matrix, Eigen::EigenvaluesOnly)
+      .eigenvalues()
+      .maxCoeff();
+}
+
+double smallestEigenvalue(const StateMatrix& matrix) {
+  return Eigen::SelfAdjointEigenSolver<StateMatrix>(matrix, Eigen::EigenvaluesOnly)
+      .eigenvalues()
+      .minCoeff();
+}
+
+}  // namespace
+
+double SmallGainFunction::operator()(double r) const {
+  const double clamped = std::max(0.0, r);
+  return sqrt_coefficient * std::sqrt(clamped) + linear_coefficient * clamped;
+}
+
+SmallGainFunction remarkOneGain(int prediction_steps, double neighbour_bound_w_max,
+                                double lambda_s_max, double lambda_q_min_neighbour,
+                                int neighbourhood_size, double k) {
+  require(prediction_steps >= 1,
+          "small gain: prediction_steps must be >= 1, got " + std::to_string(prediction_steps));
+  require(std::isfinite(neighbour_bound_w_max) && neighbour_bound_w_max >= 0.0,
+          "small gain: the neighbour bound w_max must be finite and >= 0, got " +
+              std::to_string(neighbour_bound_w_max));
+  require(std::isfinite(lambda_s_max) && lambda_s_max >= 0.0,
+          "small gain: lambda_S,max must be finite and >= 0, got " + std::to_string(lambda_s_max));
+  require(std::isfinite(lambda_q_min_neighbour) && lambda_q_min_neighbour > 0.0,
+          "small gain: lambda_Q,min of the neighbour must be finite and > 0, got " +
+              std::to_string(lambda_q_min_neighbour));
+  require(neighbourhood_size >= 1, "small gain: the neighbourhood size M must be >= 1, got " +
+                                       std::to_string(neighbourhood_size));
+  require(std::isfinite(k) && k > 0.0, "small gain: k must be finite and > 0, got " +
+                                           std::to_string(k));
+  SmallGainFunction gain;
+  gain.sqrt_coefficient = static_cast<double>(prediction_steps - 1) * neighbour_bound_w_max *
+                          lambda_s_max / ((k + 1.0) * std::sqrt(lambda_q_min_neighbour));
+  gain.linear_coefficient = static_cast<double>(neighbourhood_size - 1) * lambda_s_max /
+                            ((k + 1.0) * lambda_q_min_neighbour);
+  return gain;
+}
+
+SmallGainNetwork makeSmallGainNetwork(const Topology& topology,
+                                      const std::vector<SmallGainAgentParameters>& parameters,
+                                      int prediction_steps, double k) {
+  require(static_cast<int>(parameters.size()) == topology.size(),
+          "small gain: expected parameters for " + std::to_string(topology.size()) +
+              " agents, got " + std::to_string(parameters.size()));
+  SmallGainNetwork network;
+  network.k = k;
+  network.prediction_steps = prediction_steps;
+  network.blocks = topology.stronglyConnectedBlocks();
+  network.strongly_connected = topology.isStronglyConnected();
+  std::vector<int> block_of(static_cast<std::size_t>(topology.size()), 0);
+  for (std::size_t b = 0; b < network.blocks.size(); ++b) {
+    for (int id : network.blocks[b]) block_of[topology.indexOf(id)] = static_cast<int>(b);
+  }
+  for (int index = 0; index < topology.size(); ++index) {
+    const int id = topology.ids()[index];
+    SmallGainAgent agent;
+    agent.id = id;
+    agent.block = block_of[index];
+    agent.parameters = parameters[index];
+    const std::vector<int>& in = topology.inNeighbours(id);
+    agent.neighbourhood_size = 1 + static_cast<int>(in.size());
+    for (int neighbour_id : in) {
+      SmallGainEdge edge;
+      edge.neighbour_id = neighbour_id;
+      edge.neighbour_index = topology.indexOf(neighbour_id);
+      edge.same_block = block_of[edge.neighbour_index] == agent.block;
+      edge.gain = remarkOneGain(prediction_steps, agent.parameters.neighbour_bound,
+                                agent.parameters.lambda_s_max,
+                                parameters[edge.neighbour_index].lambda_q_min,
+                                agent.neighbourhood_size, k);
+      agent.edges.push_back(edge);
+    }
+    network.agents.push_back(std::move(agent));
+  }
+  return network;
+}
+
+StateMatrix interactionWeight(const ScenarioSettings& scenario, const AgentSettings& agent,
+                              const AgentSettings& neighbour) {
+  const WeightSettings& w = scenario.weights;
+  const StateMatrix q = w.state_weight_diag.asDiagonal();
+  if (neighbour.role != AgentRole::kFollower) return StateMatrix::Zero();
+  if (agent.role == AgentRole::kFollower) return w.neighbour_weight_scale * q;
+  if (agent.role == AgentRole::kLeader) {
+    return w.leader_neighbour_weight_scale * w.neighbour_weight_scale * q;
+  }
+  return StateMatrix::Zero();
+}
+
+SmallGainNetwork designSmallGainNetwork(const ScenarioSettings& scenario,
+                                        const std::map<int, double>& neighbour_bounds, double k) {
+  const Topology topology = scenarioTopology(scenario);
+  const StateMatrix q = scenario.weights.state_weight_diag.asDiagonal();
+  const double lambda_q_min = smallestEigenvalue(q);
+  std::vector<SmallGainAgentParameters> parameters;
+  for (const AgentSettings& agent : scenario.agents) {
+    SmallGainAgentParameters p;
+    p.lambda_q_min = lambda_q_min;
+    for (int j : agent.in_neighbours) {
+      p.lambda_s_max = std::max(
+          p.lambda_s_max, largestEigenvalue(interactionWeight(scenario, agent,
+                                                              agentById(scenario, j))));
+    }
+    const auto bound = neighbour_bounds.find(agent.id);
+    require(bound != neighbour_bounds.end(),
+            "small gain: no neighbour bound w_max for agent " + std::to_string(agent.id));
+    p.neighbour_bound = bound->second;
+    parameters.push_back(p);
+  }
+  return makeSmallGainNetwork(topology, parameters, scenario.horizon.prediction_steps, k);
+}
+
+void checkSmallGain(const SmallGainNetwork& network,
+                    const Eigen::Ref<const Eigen::VectorXd>& values, SmallGainStepCheck* out) {
+  const std::size_t agent_count = network.agents.size();
+  out->agents.resize(agent_count);
+  out->block_satisfied.assign(network.blocks.size(), true);
+  for (std::size_t i = 0; i < agent_count; ++i) {
+    const SmallGainAgent& agent = network.agents[i];
+    SmallGainAgentCheck& check = out->agents[i];
+    check = SmallGainAgentCheck{};
+    const double value = values(static_cast<Eigen::Index>(i));
+    if (std::isnan(value)) continue;
+    check.has_value = true;
+    check.value = value;
+    for (const SmallGainEdge& edge : agent.edges) {
+      const double neighbour_value = values(edge.neighbour_index);
+      if (std::isnan(neighbour_value)) continue;
+      const double gain = edge.gain(neighbour_value);
+      if (check.max_gain_neighbour < 0 || gain > check.max_gain) {
+        check.max_gain = gain;
+        check.max_gain_neighbour = edge.neighbour_id;
+      }
+      if (edge.same_block && (check.max_block_neighbour < 0 || gain > check.max_block_gain)) {
+        check.max_block_gain = gain;
+        check.max_block_neighbour = edge.neighbour_id;
+      }
+    }
+    // The max over an empty set is 0: an agent hearing nobody needs V_i > 0.
+    check.satisfied = value > check.max_gain;
+    check.block_satisfied = value > check.max_block_gain;
+    if (!check.block_satisfied) out->block_satisfied[agent.block] = false;
+  }
+  out->network_satisfied = std::all_of(out->block_satisfied.begin(), out->block_satisfied.end(),
+                                       [](bool satisfied) { return satisfied; });
+}
+
+}  // namespace dnmpc

@@ -1,0 +1,124 @@
+// Small-gain verification (Theorem T:SGC, eq. SGC_expanded, with the gains of Remark 1 for
+// agents not on collision course, and Lemma 2 for weakly connected networks).
+//
+// For agent i with Lyapunov value V_i (its cost J at a step) and every neighbour j it receives
+// from, the condition is V_i > max_j gamma_ij(V_j), with
+//   gamma_ij(r) = a sqrt(r) + b r,
+//   a = (N_p - 1) w_max^i lambda_S,max^i / ((k + 1) sqrt(lambda_Q,min^j)),
+//   b = (M^i - 1) lambda_S,max^i / ((k + 1) lambda_Q,min^j).
+// Conventions the paper leaves open (documented in tools/report/README_SECTION.md):
+//  - the neighbours of i are its in-neighbours, the agents whose plans it receives: gamma_ij is
+//    the influence of j's trajectory on i's cost, nonzero exactly where the connectivity matrix
+//    Gamma of common/graph/topology.h has gamma_ij = 1;
+//  - M^i = 1 + (number of in-neighbours): the agent and its neighbourhood, so M - 1 counts the
+//    neighbour terms of the interaction cost q^i (Remark 1's psi term);
+//  - lambda_S,max^i is the largest eigenvalue of the interaction weights S^ij over those
+//    neighbours, lambda_Q,min^j the smallest eigenvalue of the neighbour's Q;
+//  - w_max^i bounds the neighbours' trajectories in the cost's error coordinates; the caller
+//    chooses it (run_metrics.h takes the largest neighbour error seen in the run).
+// Lemma 2: the gain matrix is brought to block-triangular form (Topology's strongly connected
+// blocks); each diagonal block must satisfy the condition over its own in-block neighbours, the
+// blocks taken in order. A block of one agent only needs V_i > 0. For a strongly connected
+// network there is one block and the two checks coincide.
+#pragma once
+
+#include <map>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "common/core/types.h"
+#include "common/graph/topology.h"
+#include "common/settings/scenario_settings.h"
+
+namespace dnmpc {
+
+// The paper's k-bar of Remark 1 (rho(s) = k s), used for its Fig. 3.
+inline constexpr double kPaperSmallGainK = 5e3;
+
+// gamma(r) = sqrt_coefficient sqrt(r) + linear_coefficient r, for r >= 0.
+struct SmallGainFunction {
+  double sqrt_coefficient = 0.0;  // a
+  double linear_coefficient = 0.0;  // b
+  double operator()(double r) const;
+};
+
+// Remark 1's gain. Throws std::invalid_argument unless prediction_steps >= 1, w_max >= 0,
+// lambda_s_max >= 0, lambda_q_min_neighbour > 0, neighbourhood_size >= 1 and k > 0, each finite.
+SmallGainFunction remarkOneGain(int prediction_steps, double neighbour_bound_w_max,
+                                double lambda_s_max, double lambda_q_min_neighbour,
+                                int neighbourhood_size, double k);
+
+// What Remark 1 needs of one agent.
+struct SmallGainAgentParameters {
+  double lambda_s_max = 0.0;     // largest eigenvalue of S^ij over the agent's in-neighbours
+  double lambda_q_min = 1.0;     // smallest eigenvalue of the agent's own Q (> 0)
+  double neighbour_bound = 0.0;  // w_max^i
+};
+
+struct SmallGainEdge {
+  int neighbour_id = 0;       // j
+  int neighbour_index = 0;    // j's index in the topology
+  bool same_block = false;    // j is in i's strongly connected block (Lemma 2)
+  SmallGainFunction gain;     // gamma_ij
+};
+
+struct SmallGainAgent {
+  int id = 0;
+  int block = 0;                  // index into SmallGainNetwork::blocks
+  int neighbourhood_size = 1;     // M^i
+  SmallGainAgentParameters parameters;
+  std::vector<SmallGainEdge> edges;  // one per in-neighbour, in the topology's order
+};
+
+struct SmallGainNetwork {
+  double k = kPaperSmallGainK;
+  int prediction_steps = 1;
+  std::vector<SmallGainAgent> agents;        // in topology index order
+  std::vector<std::vector<int>> blocks;      // Topology::stronglyConnectedBlocks(), as ids
+  bool strongly_connected = false;
+};
+
+// The network from a topology and per-agent parameters (by topology index). Throws
+// std::invalid_argument when the sizes differ or a parameter is out of range.
+SmallGainNetwork makeSmallGainNetwork(const Topology& topology,
+                                      const std::vector<SmallGainAgentParameters>& parameters,
+                                      int prediction_steps, double k = kPaperSmallGainK);
+
+// S^ij of section V as the agent core uses it (agent/agent_core.cc): neighbour_weight_scale Q
+// between followers, leader_neighbour_weight_scale of that when the leader hears a follower,
+// zero otherwise (a follower's leader enters through its goal; independent agents have no
+// formation terms).
+StateMatrix interactionWeight(const ScenarioSettings& scenario, const AgentSettings& agent,
+                              const AgentSettings& neighbour);
+
+// The network of a scenario: weights and horizon from its settings, w_max^i from
+// neighbour_bounds (by agent id; every agent must be there, else std::invalid_argument).
+SmallGainNetwork designSmallGainNetwork(const ScenarioSettings& scenario,
+                                        const std::map<int, double>& neighbour_bounds,
+                                        double k = kPaperSmallGainK);
+
+struct SmallGainAgentCheck {
+  bool has_value = false;         // V_i known at this step; the fields below need it
+  double value = 0.0;             // V_i
+  double max_gain = 0.0;          // max over in-neighbours with a value of gamma_ij(V_j)
+  int max_gain_neighbour = -1;    // its id, -1 when no neighbour had a value
+  double max_block_gain = 0.0;    // the same over in-block in-neighbours
+  int max_block_neighbour = -1;
+  bool satisfied = false;         // eq. SGC_expanded over all in-neighbours: V_i > max_gain
+  bool block_satisfied = false;   // Lemma 2, within the block: V_i > max_block_gain
+};
+
+struct SmallGainStepCheck {
+  std::vector<SmallGainAgentCheck> agents;  // in network order
+  std::vector<bool> block_satisfied;        // every agent with a value in the block holds
+  bool network_satisfied = false;           // every block holds (Lemma 2)
+};
+
+// One step. values(k) is V of agent k (network order); NaN marks an agent without a value at
+// this step: it is not checked and does not count as a neighbour. Allocates only when out's
+// sizes change.
+void checkSmallGain(const SmallGainNetwork& network, const Eigen::Ref<const Eigen::VectorXd>& values,
+                    SmallGainStepCheck* out);
+
+}  // namespace dnmpc

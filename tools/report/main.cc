@@ -1,0 +1,56 @@
+// dnmpc-report RUN_DIR: the run's metrics.json, figures and report.md (tools/report/report.h).
+// Exit codes: 0 done (also without matplotlib, with a warning), 1 bad input (the message names
+// the file, line and column), 2 bad command line, 3 the plotting script failed.
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <iostream>
+#include <string>
+
+#include "tools/report/report.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "dnmpc-report: metrics.json, the paper's figures and report.md for a run directory"};
+  dnmpc::report::ReportOptions options;
+  options.executable_path = argc > 0 ? argv[0] : "";
+  bool no_plots = false;
+  app.add_option("run_directory", options.run_directory,
+                 "run directory (dnmpc-launch --out): scenario.yaml, trajectories.csv, "
+                 "steps.csv, packets.csv")
+      ->required();
+  app.add_option("--scenario", options.scenario_path,
+                 "scenario YAML to use instead of RUN_DIR/scenario.yaml");
+  app.add_flag("--no-plots", no_plots, "write metrics.json and report.md only");
+  app.add_option("--python", options.python, "python with matplotlib")->capture_default_str();
+  app.add_option("--plot-script", options.plot_script,
+                 "plotting script (default: tools/report/plot_run.py of the source tree)");
+  app.add_option("--settle-time-s", options.metrics.settle_time_s,
+                 "formation error ignores t below this")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--corner-lead-s", options.metrics.corner_lead_s,
+                 "excluded before each corner of the leader's path (< 0: N_p T)")
+      ->capture_default_str();
+  app.add_option("--corner-settle-s", options.metrics.corner_settle_s,
+                 "excluded after each corner of the leader's path")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--sync-threshold-m", options.metrics.sync_threshold_m,
+                 "formation error below which a follower counts as synchronised")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--small-gain-k", options.metrics.small_gain_k,
+                 "k of Remark 1 (rho(s) = k s); the paper uses 5e3")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+  options.plots = !no_plots;
+
+  try {
+    const dnmpc::report::ReportResult result = dnmpc::report::writeReport(options, std::cerr);
+    return result.exit_code;
+  } catch (const std::exception& e) {
+    std::cerr << "dnmpc-report: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,518 @@
+#include "tools/report/report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <sys/wait.h>
+
+#include "common/analysis/run_data.h"
+#include "common/settings/scenario_graph.h"
+#include "common/settings/scenario_validation.h"
+#include "common/settings/scenario_yaml.h"
+
+#ifndef DNMPC_SOURCE_DIR
+#define DNMPC_SOURCE_DIR ""
+#endif
+
+namespace dnmpc::report {
+namespace {
+
+namespace fs = std::filesystem;
+
+JsonValue idPair(int a, int b) {
+  JsonValue pair = JsonValue::array();
+  pair.push(a);
+  pair.push(b);
+  return pair;
+}
+
+template <typename Map>
+JsonValue countsObject(const Map& counts) {
+  JsonValue object = JsonValue::object();
+  for (const auto& [key, count] : counts) object.set(key, JsonValue(static_cast<double>(count)));
+  return object;
+}
+
+std::string shellQuote(const std::string& text) {
+  std::string quoted = "'";
+  for (char ch : text) {
+    if (ch == '\'') {
+      quoted += "'\\''";
+    } else {
+      quoted.push_back(ch);
+    }
+  }
+  return quoted + "'";
+}
+
+// Runs a shell command, its stdout and stderr into `output`; returns the exit status.
+int runCommand(const std::string& command, std::string* output) {
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return -1;
+  char buffer[512];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) output->append(buffer);
+  const int status = pclose(pipe);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+void writeText(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::trunc);
+  if (!out) throw std::runtime_error("cannot write '" + path + "'");
+  out << text;
+  if (!out) throw std::runtime_error("error while writing '" + path + "'");
+}
+
+std::string format(double value, const char* spec = "%.4g") {
+  if (!std::isfinite(value)) return "n/a";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, spec, value);
+  return buffer;
+}
+
+void putCsv(std::ostream& out, double value) {
+  if (!std::isfinite(value)) return;  // empty field: no value
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.9g", value);
+  out << buffer;
+}
+
+void writeSeriesCsv(const std::string& path, const RunSeries& s) {
+  std::ofstream out(path, std::ios::trunc);
+  if (!out) throw std::runtime_error("cannot write '" + path + "'");
+  out << "t_s,agent,formation_error_m,formation_window,own_error_norm,nearest_separation_m,"
+         "min_separation_m,small_gain_value,small_gain_max_gain,small_gain_block_gain\n";
+  for (std::size_t t = 0; t < s.times_s.size(); ++t) {
+    const auto row = static_cast<Eigen::Index>(t);
+    for (std::size_t a = 0; a < s.agent_ids.size(); ++a) {
+      const auto col = static_cast<Eigen::Index>(a);
+      putCsv(out, s.times_s[t]);
+      out << ',' << s.agent_ids[a] << ',';
+      putCsv(out, s.formation_error_m(row, col));
+      out << ',' << (s.formation_window[t] ? 1 : 0) << ',';
+      putCsv(out, s.own_error_norm(row, col));
+      out << ',';
+      putCsv(out, s.nearest_separation_m(row, col));
+      out << ',';
+      putCsv(out, s.min_separation_m(row));
+      out << ',';
+      putCsv(out, s.small_gain_value(row, col));
+      out << ',';
+      putCsv(out, s.small_gain_max_gain(row, col));
+      out << ',';
+      putCsv(out, s.small_gain_block_gain(row, col));
+      out << '\n';
+    }
+  }
+  if (!out) throw std::runtime_error("error while writing '" + path + "'");
+}
+
+JsonValue vectorJson(const Vector2& v) {
+  JsonValue a = JsonValue::array();
+  a.push(v.x());
+  a.push(v.y());
+  return a;
+}
+
+JsonValue plotInfo(const ScenarioSettings& scenario, const RunMetrics& m) {
+  JsonValue info = JsonValue::object();
+  info.set("scenario", scenario.name);
+  info.set("sample_time_s", scenario.horizon.sample_time_s);
+  info.set("safety_radius_m", scenario.collision.safety_radius_m);
+  info.set("max_thrust_n", scenario.constraints.max_thrust_n);
+  info.set("max_yaw_rate_radps", scenario.constraints.max_yaw_rate_radps);
+  info.set("leader", leaderId(scenario));
+  info.set("small_gain_k", m.small_gain_k);
+  info.set("strongly_connected", m.strongly_connected);
+  JsonValue agents = JsonValue::array();
+  JsonValue edges = JsonValue::array();
+  for (const AgentSettings& a : scenario.agents) {
+    JsonValue agent = JsonValue::object();
+    agent.set("id", a.id);
+    agent.set("role", agentRoleName(a.role));
+    agent.set("formation_offset_m", vectorJson(a.formation_offset_m));
+    JsonValue waypoints = JsonValue::array();
+    for (const Vector2& w : a.waypoints_m) waypoints.push(vectorJson(w));
+    agent.set("waypoints_m", waypoints);
+    agents.push(agent);
+    for (int j : a.in_neighbours) edges.push(idPair(j, a.id));  // j -> i: i receives j
+  }
+  info.set("agents", agents);
+  info.set("edges", edges);
+  JsonValue waypoints = JsonValue::array();
+  for (const Vector2& w : scenario.mission.waypoints_m) waypoints.push(vectorJson(w));
+  info.set("mission_waypoints_m", waypoints);
+  info.set("corner_times_s", JsonValue::arrayOf(m.corner_times_s));
+  JsonValue blocks = JsonValue::array();
+  for (const auto& block : m.blocks) blocks.push(JsonValue::arrayOf(block));
+  info.set("blocks", blocks);
+  return info;
+}
+
+std::string reportMarkdown(const ScenarioSettings& scenario, const RunMetrics& m,
+                           const SmallGainNetwork& network, const ReportResult& result) {
+  std::ostringstream md;
+  md << "# Run report: " << scenario.name << "\n\n";
+  if (!scenario.description.empty()) md << scenario.description << "\n\n";
+  md << "Simulated " << format(m.sim_duration_s) << " s (" << m.steps << " steps of T = "
+     << format(m.sample_time_s) << " s), " << m.agent_count << " agents, codec `" << m.codec
+     << "`, collision filter `" << scenario.collision.filter << "`"
+     << (scenario.collision.enabled ? "" : " (collision potential disabled)") << ", delays "
+     << scenario.delay.distribution << " in [" << format(scenario.delay.min_delay_s) << ", "
+     << format(scenario.delay.max_delay_s) << "] s per hop. Definitions of every number: "
+     << "`common/analysis/run_metrics.h`; all of them are in `metrics.json`.\n\n";
+
+  md << "## Summary\n\n| metric | value |\n|---|---|\n";
+  const auto row = [&md](const std::string& name, const std::string& value) {
+    md << "| " << name << " | " << value << " |\n";
+  };
+  row("minimum separation", format(m.min_separation_m) + " m (agents " +
+                                std::to_string(m.min_separation_pair[0]) + "-" +
+                                std::to_string(m.min_separation_pair[1]) + " at t = " +
+                                format(m.min_separation_time_s) + " s)");
+  row("collisions (runs of steps with a pair < R_min = " + format(m.safety_radius_m) + " m)",
+      std::to_string(m.collisions) + " in " + std::to_string(m.collision_pairs) + " pairs, " +
+          std::to_string(m.collision_samples) + " pair-steps");
+  row("first repulsion (collision term or Phi > 0)",
+      std::isfinite(m.first_repulsion_time_s)
+          ? "t = " + format(m.first_repulsion_time_s) + " s, agent " +
+                std::to_string(m.first_repulsion_agent) + " at " +
+                format(m.separation_at_first_repulsion_m) + " m from its nearest agent"
+          : "never");
+  row("formation error RMS (settled, straight)",
+      format(m.formation_error_rms_m) + " m over " + std::to_string(m.formation_error_samples) +
+          " follower-steps (t >= " + format(m.settle_time_s) + " s, excluding [t_c - " +
+          format(m.corner_lead_s) + ", t_c + " + format(m.corner_settle_s) + "] s at corners)");
+  row("formation error max in that window", format(m.formation_error_max_m) + " m");
+  row("formation error RMS after settling, corners included",
+      format(m.formation_error_rms_after_settle_m) + " m");
+  row("synchronisation time (all followers within 1 m)", format(m.synchronisation_time_s) + " s");
+  row("max input violation", format(m.max_input_violation_n) + " N");
+  row("max yaw-rate violation", format(m.max_yaw_rate_violation_radps) + " rad/s");
+  row("packets sent / relayed / delivered / dropped",
+      std::to_string(m.packets_sent) + " / " + std::to_string(m.packets_relayed) + " / " +
+          std::to_string(m.packets_delivered) + " / " + std::to_string(m.packets_dropped));
+  std::string reasons;
+  for (const auto& [reason, count] : m.drop_reasons) {
+    reasons += (reasons.empty() ? "" : ", ") + reason + " " + std::to_string(count);
+  }
+  row("drop reasons", reasons.empty() ? "none" : reasons);
+  row("delay of accepted packets (mean / p95 / max)",
+      format(m.mean_delay_s) + " / " + format(m.delay_p95_s) + " / " + format(m.max_delay_s) +
+          " s");
+  row("payload floats (+ overhead) vs raw n N_p",
+      std::to_string(m.payload_floats) + " (+" + std::to_string(m.overhead_floats) + ") vs " +
+          std::to_string(m.raw_floats));
+  row("compression factor (overhead included / payload only)",
+      format(100.0 * m.compression_factor, "%.1f") + " % / " +
+          format(100.0 * m.compression_factor_payload_only, "%.1f") + " %");
+  row("wire bytes per packet (raw codec)",
+      format(m.wire_bytes_mean) + " (" + std::to_string(m.raw_wire_bytes) + ")");
+  row("codec position error RMS / max", format(m.codec_position_rms_m) + " / " +
+                                            format(m.codec_max_error_m) + " m");
+  row("solve time p50 / p99 / max",
+      format(m.solve_ms_p50) + " / " + format(m.solve_ms_p99) + " / " + format(m.solve_ms_max) +
+          " ms");
+  row("solver fallbacks", std::to_string(m.solver_fallbacks) + " of " +
+                              std::to_string(m.steps * m.agent_count) + " agent-steps");
+  std::string statuses;
+  for (const auto& [status, count] : m.solver_status_counts) {
+    statuses += (statuses.empty() ? "" : ", ") + status + " " + std::to_string(count);
+  }
+  row("solver status", statuses);
+  row("CPU seconds per simulated second", format(m.cpu_s_per_sim_s));
+  row("small gain satisfied (Lemma 2, agent-steps)",
+      format(100.0 * m.small_gain_satisfied_fraction, "%.1f") + " % (k = " +
+          format(m.small_gain_k) + ")");
+  row("small gain over all in-neighbours (eq. SGC_expanded)",
+      format(100.0 * m.small_gain_full_fraction, "%.1f") + " %");
+  row("steps at which every block holds", format(100.0 * m.small_gain_network_fraction, "%.1f") +
+                                              " %");
+
+  md << "\n## Per agent\n\n| agent | role | block | formation RMS m | min sep m (with) | "
+        "solve p50/p99 ms | fallbacks | CPU s | codec RMS m | first repulsion s (sep m) | "
+        "w_max | small gain % (all nbrs %) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const AgentMetrics& a : m.agents) {
+    md << "| " << a.id << " | " << a.role << " | " << a.block << " | "
+       << format(a.formation_error_rms_m) << " | " << format(a.min_separation_m) << " ("
+       << a.nearest_agent << ") | " << format(a.solve_ms_p50) << " / " << format(a.solve_ms_p99)
+       << " | " << a.solver_fallbacks << " | " << format(a.cpu_s) << " | "
+       << format(a.codec_position_rms_m) << " | " << format(a.first_repulsion_time_s) << " ("
+       << format(a.separation_at_first_repulsion_m) << ") | " << format(a.neighbour_bound_w_max)
+       << " | " << format(100.0 * a.small_gain_satisfied_fraction, "%.1f") << " ("
+       << format(100.0 * a.small_gain_full_fraction, "%.1f") << ") |\n";
+  }
+
+  md << "\n## Small-gain condition\n\nTheorem T:SGC with Remark 1's gains, k = "
+     << format(network.k) << ": gamma_ij(r) = a sqrt(r) + b r for each in-neighbour j.\n\n"
+     << "Blocks (Lemma 2, in order; information flows from later blocks to earlier ones): ";
+  for (std::size_t b = 0; b < network.blocks.size(); ++b) {
+    md << (b > 0 ? ", " : "") << "{";
+    for (std::size_t k = 0; k < network.blocks[b].size(); ++k) {
+      md << (k > 0 ? ", " : "") << network.blocks[b][k];
+    }
+    md << "}";
+  }
+  md << (network.strongly_connected ? " (strongly connected)" : " (not strongly connected)")
+     << ".\n\n| agent | j | in block | a | b |\n|---|---|---|---|---|\n";
+  for (const SmallGainAgent& agent : network.agents) {
+    for (const SmallGainEdge& e : agent.edges) {
+      md << "| " << agent.id << " | " << e.neighbour_id << " | " << (e.same_block ? "yes" : "no")
+         << " | " << format(e.gain.sqrt_coefficient) << " | "
+         << format(e.gain.linear_coefficient) << " |\n";
+    }
+  }
+
+  md << "\n## Figures\n\n";
+  if (!result.plots_made) {
+    md << "No figures: " << result.plot_note << "\n";
+  } else {
+    const std::vector<std::pair<std::string, std::string>> captions = {
+        {"fig1_trajectories.png",
+         "Fig. 1: trajectories (markers every 5 s), the leader's waypoints, topology inset"},
+        {"fig2_states.png", "Fig. 2: synchronisation of the states"},
+        {"fig3_small_gain.png", "Fig. 3: small-gain condition per agent"},
+        {"separation.png", "separation and formation error over time"},
+        {"delays.png", "delays of accepted packets"},
+        {"codec_error.png", "codec position error over time"},
+        {"solve_times.png", "solve times"}};
+    for (const auto& [file, caption] : captions) {
+      bool made = false;
+      for (const std::string& f : result.figures) made = made || f == file;
+      if (made) md << "### " << caption << "\n\n![" << caption << "](figures/" << file << ")\n\n";
+    }
+  }
+  return md.str();
+}
+
+}  // namespace
+
+JsonValue metricsToJson(const RunMetrics& m, const SmallGainNetwork& network) {
+  JsonValue j = JsonValue::object();
+  j.set("scenario", m.scenario);
+  j.set("sim_duration_s", m.sim_duration_s);
+  j.set("sample_time_s", m.sample_time_s);
+  j.set("steps", m.steps);
+  j.set("agent_count", m.agent_count);
+  j.set("safety_radius_m", m.safety_radius_m);
+  j.set("min_separation_m", m.min_separation_m);
+  j.set("min_separation_pair", idPair(m.min_separation_pair[0], m.min_separation_pair[1]));
+  j.set("min_separation_time_s", m.min_separation_time_s);
+  j.set("collisions", m.collisions);
+  j.set("collisions_definition",
+        "maximal runs of consecutive steps during which one pair's separation is < "
+        "safety_radius_m, summed over pairs");
+  j.set("collision_pairs", m.collision_pairs);
+  j.set("collision_samples", m.collision_samples);
+  JsonValue events = JsonValue::array();
+  for (const CollisionEvent& e : m.collision_events) {
+    JsonValue event = JsonValue::object();
+    event.set("pair", idPair(e.agent_a, e.agent_b));
+    event.set("start_s", e.start_s);
+    event.set("end_s", e.end_s);
+    event.set("min_separation_m", e.min_separation_m);
+    events.push(event);
+  }
+  j.set("collision_events", events);
+  j.set("max_input_violation_n", m.max_input_violation_n);
+  j.set("max_yaw_rate_violation_radps", m.max_yaw_rate_violation_radps);
+  j.set("input_violation_samples", m.input_violation_samples);
+  j.set("yaw_rate_violation_samples", m.yaw_rate_violation_samples);
+  j.set("formation_error_rms_m", m.formation_error_rms_m);
+  j.set("formation_error_max_m", m.formation_error_max_m);
+  j.set("formation_error_samples", m.formation_error_samples);
+  j.set("formation_error_rms_after_settle_m", m.formation_error_rms_after_settle_m);
+  JsonValue window = JsonValue::object();
+  window.set("settle_time_s", m.settle_time_s);
+  window.set("corner_lead_s", m.corner_lead_s);
+  window.set("corner_settle_s", m.corner_settle_s);
+  window.set("corner_times_s", JsonValue::arrayOf(m.corner_times_s));
+  window.set("definition",
+             "followers' position error against the formation goal from the leader's true "
+             "state; steps with t >= settle_time_s outside [t_c - corner_lead_s, t_c + "
+             "corner_settle_s] for every corner time t_c of the mission path");
+  j.set("formation_error_window", window);
+  j.set("synchronisation_time_s", m.synchronisation_time_s);
+  j.set("packets_sent", m.packets_sent);
+  j.set("packets_relayed", m.packets_relayed);
+  j.set("packets_delivered", m.packets_delivered);
+  j.set("packets_dropped", m.packets_dropped);
+  j.set("drop_reasons", countsObject(m.drop_reasons));
+  j.set("mean_delay_s", m.mean_delay_s);
+  j.set("max_delay_s", m.max_delay_s);
+  j.set("delay_p50_s", m.delay_p50_s);
+  j.set("delay_p95_s", m.delay_p95_s);
+  JsonValue by_hop = JsonValue::object();
+  for (const auto& [hop, delay] : m.mean_delay_by_hop_s) by_hop.set(std::to_string(hop), delay);
+  j.set("mean_delay_by_hop_s", by_hop);
+  j.set("codec", m.codec);
+  j.set("payload_floats", m.payload_floats);
+  j.set("overhead_floats", m.overhead_floats);
+  j.set("raw_floats", m.raw_floats);
+  j.set("compression_factor", m.compression_factor);
+  j.set("compression_factor_payload_only", m.compression_factor_payload_only);
+  j.set("wire_bytes_mean", m.wire_bytes_mean);
+  j.set("raw_wire_bytes", m.raw_wire_bytes);
+  j.set("codec_position_rms_m", m.codec_position_rms_m);
+  j.set("codec_max_error_m", m.codec_max_error_m);
+  j.set("codec_fit_ms_p50", m.codec_fit_ms_p50);
+  j.set("solve_ms_p50", m.solve_ms_p50);
+  j.set("solve_ms_p99", m.solve_ms_p99);
+  j.set("solve_ms_max", m.solve_ms_max);
+  j.set("iterations_mean", m.iterations_mean);
+  j.set("solver_fallbacks", m.solver_fallbacks);
+  j.set("solver_status_counts", countsObject(m.solver_status_counts));
+  j.set("fallback_reason_counts", countsObject(m.fallback_reason_counts));
+  j.set("cpu_s_per_sim_s", m.cpu_s_per_sim_s);
+  j.set("first_repulsion_time_s", m.first_repulsion_time_s);
+  j.set("separation_at_first_repulsion_m", m.separation_at_first_repulsion_m);
+  j.set("first_repulsion_agent", m.first_repulsion_agent);
+  j.set("collision_term_steps", m.collision_term_steps);
+  j.set("small_gain_k", m.small_gain_k);
+  j.set("small_gain_satisfied_fraction", m.small_gain_satisfied_fraction);
+  j.set("small_gain_full_fraction", m.small_gain_full_fraction);
+  j.set("small_gain_network_fraction", m.small_gain_network_fraction);
+  j.set("strongly_connected", m.strongly_connected);
+  JsonValue blocks = JsonValue::array();
+  for (const auto& block : m.blocks) blocks.push(JsonValue::arrayOf(block));
+  j.set("blocks", blocks);
+  JsonValue gains = JsonValue::array();
+  for (const SmallGainAgent& agent : network.agents) {
+    for (const SmallGainEdge& e : agent.edges) {
+      JsonValue edge = JsonValue::object();
+      edge.set("agent", agent.id);
+      edge.set("neighbour", e.neighbour_id);
+      edge.set("same_block", e.same_block);
+      edge.set("sqrt_coefficient", e.gain.sqrt_coefficient);
+      edge.set("linear_coefficient", e.gain.linear_coefficient);
+      gains.push(edge);
+    }
+  }
+  j.set("small_gain_edges", gains);
+  JsonValue agents = JsonValue::array();
+  for (const AgentMetrics& a : m.agents) {
+    JsonValue agent = JsonValue::object();
+    agent.set("id", a.id);
+    agent.set("role", a.role);
+    agent.set("block", a.block);
+    agent.set("formation_error_rms_m", a.formation_error_rms_m);
+    agent.set("formation_error_max_m", a.formation_error_max_m);
+    agent.set("min_separation_m", a.min_separation_m);
+    agent.set("nearest_agent", a.nearest_agent);
+    agent.set("solve_ms_p50", a.solve_ms_p50);
+    agent.set("solve_ms_p99", a.solve_ms_p99);
+    agent.set("solver_fallbacks", a.solver_fallbacks);
+    agent.set("cpu_s", a.cpu_s);
+    agent.set("codec_position_rms_m", a.codec_position_rms_m);
+    agent.set("collision_term_steps", a.collision_term_steps);
+    agent.set("first_repulsion_time_s", a.first_repulsion_time_s);
+    agent.set("separation_at_first_repulsion_m", a.separation_at_first_repulsion_m);
+    agent.set("packets_accepted", a.packets_accepted);
+    agent.set("packets_dropped", a.packets_dropped);
+    agent.set("mean_delay_s", a.mean_delay_s);
+    agent.set("neighbour_bound_w_max", a.neighbour_bound_w_max);
+    agent.set("lambda_s_max", a.lambda_s_max);
+    agent.set("small_gain_satisfied_fraction", a.small_gain_satisfied_fraction);
+    agent.set("small_gain_full_fraction", a.small_gain_full_fraction);
+    agents.push(agent);
+  }
+  j.set("agents", agents);
+  return j;
+}
+
+std::string findPlotScript(const std::string& executable_path) {
+  std::vector<fs::path> candidates;
+  const std::string configured = DNMPC_SOURCE_DIR;
+  if (!configured.empty()) candidates.push_back(fs::path(configured) / "tools/report/plot_run.py");
+  if (!executable_path.empty()) {
+    std::error_code error;
+    const fs::path exe = fs::weakly_canonical(fs::path(executable_path), error);
+    if (!error) {
+      candidates.push_back(exe.parent_path() / "../../tools/report/plot_run.py");
+      candidates.push_back(exe.parent_path() / "../share/dnmpc/plot_run.py");
+    }
+  }
+  if (const char* env = std::getenv("DNMPC_SOURCE_DIR")) {
+    candidates.push_back(fs::path(env) / "tools/report/plot_run.py");
+  }
+  for (const fs::path& candidate : candidates) {
+    std::error_code error;
+    if (fs::is_regular_file(candidate, error)) return fs::weakly_canonical(candidate).string();
+  }
+  return "";
+}
+
+bool pythonHasMatplotlib(const std::string& python) {
+  std::string output;
+  return runCommand(shellQuote(python) + " -c 'import matplotlib, numpy'", &output) == 0;
+}
+
+ReportResult writeReport(const ReportOptions& options, std::ostream& log) {
+  const std::string dir = options.run_directory;
+  std::error_code error;
+  if (!fs::is_directory(dir, error)) {
+    throw RunDataError(dir + ": not a directory; expected a run directory (dnmpc-launch --out)");
+  }
+  const std::string scenario_path =
+      options.scenario_path.empty() ? dir + "/scenario.yaml" : options.scenario_path;
+  const ScenarioSettings scenario = loadScenarioFile(scenario_path);
+  validateScenario(scenario);
+  const RunData run = readRunDirectory(dir);
+  if (run.steps.empty()) {
+    throw RunDataError(dir + "/trajectories.csv: no steps; expected at least one row");
+  }
+
+  ReportResult result;
+  result.analysis = analyseRun(scenario, run, options.metrics);
+  const RunMetrics& m = result.analysis.metrics;
+  writeText(dir + "/metrics.json", metricsToJson(m, result.analysis.small_gain).dump());
+  fs::create_directories(dir + "/report_data", error);
+  if (error) throw std::runtime_error("cannot create '" + dir + "/report_data': " + error.message());
+  writeSeriesCsv(dir + "/report_data/series.csv", result.analysis.series);
+  writeText(dir + "/report_data/plot_info.json", plotInfo(scenario, m).dump());
+  log << "dnmpc-report: wrote " << dir << "/metrics.json\n";
+
+  if (!options.plots) {
+    result.plot_note = "figures were not requested (--no-plots).";
+  } else {
+    const std::string script =
+        options.plot_script.empty() ? findPlotScript(options.executable_path) : options.plot_script;
+    if (script.empty() || !fs::is_regular_file(script, error)) {
+      result.plot_note = "the plotting script tools/report/plot_run.py was not found (give "
+                         "--plot-script).";
+    } else if (!pythonHasMatplotlib(options.python)) {
+      result.plot_note = options.python +
+                         " cannot import matplotlib and numpy (Debian: apt-get install "
+                         "python3-matplotlib); metrics.json is complete without them.";
+    } else {
+      std::string output;
+      const int status = runCommand(
+          shellQuote(options.python) + " " + shellQuote(script) + " " + shellQuote(dir), &output);
+      if (status != 0) {
+        result.plot_note = "the plotting script failed (exit " + std::to_string(status) +
+                           "): " + output;
+        result.exit_code = 3;
+      } else {
+        result.plots_made = true;
+        for (const auto& entry : fs::directory_iterator(dir + "/figures")) {
+          if (entry.path().extension() == ".png") {
+            result.figures.push_back(entry.path().filename().string());
+          }
+        }
+      }
+      if (!output.empty()) log << output;
+    }
+    if (!result.plots_made) log << "dnmpc-report: warning: no figures: " << result.plot_note << "\n";
+  }
+  writeText(dir + "/report.md", reportMarkdown(scenario, m, result.analysis.small_gain, result));
+  log << "dnmpc-report: wrote " << dir << "/report.md";
+  if (result.plots_made) log << " and " << result.figures.size() << " figures in " << dir << "/figures";
+  log << "\n";
+  return result;
+}
+
+}  // namespace dnmpc::report

@@ -1,0 +1,54 @@
+// dnmpc-report: a run directory in, its numbers and figures out.
+//   RUN_DIR/metrics.json              every metric of common/analysis/run_metrics.h
+//   RUN_DIR/report_data/series.csv    per step and agent: the series behind the figures
+//   RUN_DIR/report_data/plot_info.json  scenario facts the plotting script needs
+//   RUN_DIR/figures/*.png             by tools/report/plot_run.py under /usr/bin/python3
+//   RUN_DIR/report.md                 numbers and figures together
+// Without matplotlib the figures are skipped with a warning (report.md says so).
+#pragma once
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "common/analysis/run_metrics.h"
+#include "common/settings/scenario_settings.h"
+#include "tools/report/json.h"
+
+namespace dnmpc::report {
+
+struct ReportOptions {
+  std::string run_directory;
+  std::string scenario_path;            // empty: RUN_DIR/scenario.yaml
+  bool plots = true;                    // false: no figures (and no python)
+  std::string python = "/usr/bin/python3";  // Debian's, which has matplotlib
+  std::string plot_script;              // empty: findPlotScript(executable_path)
+  std::string executable_path;          // argv[0], to find the script beside the build
+  MetricsOptions metrics;
+};
+
+struct ReportResult {
+  RunAnalysis analysis;
+  bool plots_made = false;
+  std::string plot_note;                // why there are no figures, if there are none
+  std::vector<std::string> figures;     // file names under RUN_DIR/figures
+  int exit_code = 0;                    // 0, or 3 when the plotting script itself failed
+};
+
+// The metrics as the JSON object written to metrics.json (NaN becomes null).
+JsonValue metricsToJson(const RunMetrics& metrics, const SmallGainNetwork& network);
+
+// The plotting script: beside the source tree this executable was configured from
+// (DNMPC_SOURCE_DIR at build time), or ../../tools/report/plot_run.py from the executable's
+// directory (build trees inside the source tree), or $DNMPC_SOURCE_DIR/tools/report. Empty
+// when none exists.
+std::string findPlotScript(const std::string& executable_path);
+
+// Whether `python` can import matplotlib (runs it once).
+bool pythonHasMatplotlib(const std::string& python);
+
+// Writes everything listed above. Throws RunDataError or ScenarioError (the message names the
+// file, line and column) for bad input, std::runtime_error when a file cannot be written.
+ReportResult writeReport(const ReportOptions& options, std::ostream& log);
+
+}  // namespace dnmpc::report

@@ -1,1 +1,2 @@
 # tests of tools/
+add_subdirectory(report)

@@ -1,0 +1,183 @@
+#include "tools/report/report.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+#include "common/settings/scenario_yaml.h"
+#include "tests/common/analysis/synthetic_run.h"
+#include "tools/report/json.h"
+
+namespace dnmpc::report {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string syntheticRunDirectory(const std::string& name) {
+  const std::string dir = dnmpc::testing::freshDirectory(name);
+  const dnmpc::testing::SyntheticPairRun pair = dnmpc::testing::syntheticPairRun();
+  dnmpc::testing::writeRun(dir, scenarioToYaml(dnmpc::testing::leaderFollowerScenario()),
+                           pair.steps, pair.packets);
+  return dir;
+}
+
+ReportOptions optionsFor(const std::string& dir) {
+  ReportOptions options;
+  options.run_directory = dir;
+  options.metrics.settle_time_s = 0.0;
+  return options;
+}
+
+// Runs the dnmpc-report executable; returns its exit status, output in *output.
+int runReportExecutable(const std::string& arguments, std::string* output) {
+  FILE* pipe = popen((std::string(DNMPC_REPORT_EXECUTABLE) + " " + arguments + " 2>&1").c_str(),
+                     "r");
+  if (pipe == nullptr) return -1;
+  char buffer[512];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) output->append(buffer);
+  const int status = pclose(pipe);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(ReportTest, MetricsJsonHasEveryKey) {
+  const std::string dir = syntheticRunDirectory("report_keys");
+  ReportOptions options = optionsFor(dir);
+  options.plots = false;
+  std::ostringstream log;
+  const ReportResult result = writeReport(options, log);
+  EXPECT_EQ(result.exit_code, 0);
+  const JsonValue metrics = parseJson(readFile(dir + "/metrics.json"), "metrics.json");
+  for (const char* key :
+       {"sim_duration_s", "min_separation_m", "min_separation_pair", "collisions",
+        "max_input_violation_n", "max_yaw_rate_violation_radps", "formation_error_rms_m",
+        "packets_sent", "packets_delivered", "packets_dropped", "mean_delay_s", "max_delay_s",
+        "payload_floats", "raw_floats", "compression_factor", "wire_bytes_mean",
+        "codec_position_rms_m", "solve_ms_p50", "solve_ms_p99", "solver_fallbacks",
+        "cpu_s_per_sim_s", "small_gain_satisfied_fraction", "agents", "drop_reasons",
+        "solver_status_counts", "formation_error_window", "small_gain_edges"}) {
+    EXPECT_TRUE(metrics.contains(key)) << key;
+  }
+  // The hand-computed values of the synthetic pair survive the JSON.
+  EXPECT_NEAR(metrics.at("min_separation_m").asNumber(), std::sqrt(109.0), 1e-9);
+  EXPECT_NEAR(metrics.at("formation_error_rms_m").asNumber(), 3.0, 1e-9);
+  EXPECT_NEAR(metrics.at("mean_delay_s").asNumber(), 0.3, 1e-12);
+  EXPECT_DOUBLE_EQ(metrics.at("packets_dropped").asNumber(), 2.0);
+  EXPECT_DOUBLE_EQ(metrics.at("drop_reasons").at("late").asNumber(), 1.0);
+  EXPECT_DOUBLE_EQ(metrics.at("min_separation_pair")[1].asNumber(), 2.0);
+  EXPECT_TRUE(metrics.at("synchronisation_time_s").isNull());  // NaN is written as null
+  EXPECT_EQ(metrics.at("agents").size(), 2u);
+  EXPECT_TRUE(fs::is_regular_file(dir + "/report_data/series.csv"));
+  EXPECT_TRUE(fs::is_regular_file(dir + "/report_data/plot_info.json"));
+  const std::string markdown = readFile(dir + "/report.md");
+  EXPECT_NE(markdown.find("# Run report: synthetic_pair"), std::string::npos);
+  EXPECT_NE(markdown.find("No figures"), std::string::npos);
+}
+
+TEST(ReportTest, WithoutMatplotlibTheReportSaysSoAndSucceeds) {
+  const std::string dir = syntheticRunDirectory("report_no_python");
+  ReportOptions options = optionsFor(dir);
+  options.python = "/nonexistent/python3";
+  std::ostringstream log;
+  const ReportResult result = writeReport(options, log);
+  EXPECT_EQ(result.exit_code, 0);
+  EXPECT_FALSE(result.plots_made);
+  EXPECT_NE(log.str().find("warning: no figures"), std::string::npos) << log.str();
+  EXPECT_NE(readFile(dir + "/report.md").find("cannot import matplotlib"), std::string::npos);
+  EXPECT_TRUE(fs::is_regular_file(dir + "/metrics.json"));
+}
+
+TEST(ReportTest, FiguresWhenMatplotlibIsThere) {
+  if (!pythonHasMatplotlib("/usr/bin/python3")) {
+    GTEST_SKIP() << "/usr/bin/python3 has no matplotlib";
+  }
+  ASSERT_FALSE(findPlotScript("").empty());
+  const std::string dir = syntheticRunDirectory("report_figures");
+  std::ostringstream log;
+  const ReportResult result = writeReport(optionsFor(dir), log);
+  ASSERT_TRUE(result.plots_made) << result.plot_note << log.str();
+  for (const char* figure : {"fig1_trajectories.png", "fig2_states.png", "fig3_small_gain.png",
+                             "separation.png", "delays.png", "codec_error.png",
+                             "solve_times.png"}) {
+    const fs::path path = fs::path(dir) / "figures" / figure;
+    ASSERT_TRUE(fs::is_regular_file(path)) << path;
+    EXPECT_GT(fs::file_size(path), 1000u) << path;
+  }
+  EXPECT_NE(readFile(dir + "/report.md").find("](figures/fig3_small_gain.png)"),
+            std::string::npos);
+}
+
+TEST(ReportTest, ExecutableNamesFileLineAndColumnOfBadInput) {
+  const std::string dir = syntheticRunDirectory("report_bad_csv");
+  std::string text = readFile(dir + "/trajectories.csv");
+  // Line 3 is the second step row; its fourth field is vx_mps.
+  std::size_t start = 0;
+  for (int line = 1; line < 3; ++line) start = text.find('\n', start) + 1;
+  std::size_t field = start;
+  for (int comma = 0; comma < 3; ++comma) field = text.find(',', field) + 1;
+  text.replace(field, text.find(',', field) - field, "fast");
+  std::ofstream(dir + "/trajectories.csv", std::ios::trunc) << text;
+  std::string output;
+  EXPECT_EQ(runReportExecutable(dir + " --no-plots", &output), 1);
+  EXPECT_NE(output.find("trajectories.csv:3:4: (vx_mps) expected a number, found 'fast'"),
+            std::string::npos)
+      << output;
+}
+
+TEST(ReportTest, ExecutableRejectsABadScenarioWithItsLine) {
+  const std::string dir = syntheticRunDirectory("report_bad_yaml");
+  std::ofstream(dir + "/scenario.yaml", std::ios::trunc) << "name: x\nduration_s: -3\n";
+  std::string output;
+  EXPECT_EQ(runReportExecutable(dir + " --no-plots", &output), 1);
+  EXPECT_NE(output.find("scenario.yaml:"), std::string::npos) << output;
+  EXPECT_NE(output.find("duration_s"), std::string::npos) << output;
+  output.clear();
+  EXPECT_EQ(runReportExecutable("/nonexistent/run --no-plots", &output), 1);
+  EXPECT_NE(output.find("/nonexistent/run: not a directory"), std::string::npos) << output;
+  output.clear();
+  EXPECT_EQ(runReportExecutable("--help", &output), 0);
+  EXPECT_NE(output.find("--small-gain-k"), std::string::npos);
+}
+
+TEST(JsonTest, DumpAndParseRoundTrip) {
+  JsonValue object = JsonValue::object();
+  object.set("number", 1.5);
+  object.set("nan", std::numeric_limits<double>::quiet_NaN());
+  object.set("text", "a \"quoted\"\nline");
+  object.set("list", JsonValue::arrayOf(std::vector<int>{1, 2, 3}));
+  JsonValue nested = JsonValue::object();
+  nested.set("flag", true);
+  object.set("nested", nested);
+  object.set("number", 2.5);  // replaces in place
+  const JsonValue back = parseJson(object.dump());
+  EXPECT_EQ(back.members().front().first, "number");
+  EXPECT_DOUBLE_EQ(back.at("number").asNumber(), 2.5);
+  EXPECT_TRUE(back.at("nan").isNull());
+  EXPECT_EQ(back.at("text").asString(), "a \"quoted\"\nline");
+  EXPECT_DOUBLE_EQ(back.at("list")[2].asNumber(), 3.0);
+  EXPECT_TRUE(back.at("nested").at("flag").asBool());
+  EXPECT_THROW(back.at("missing"), std::out_of_range);
+}
+
+TEST(JsonTest, ParseErrorsNameLineAndColumn) {
+  try {
+    parseJson("{\n  \"a\": 1,\n  \"b\" 2\n}", "x.json");
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_EQ(std::string(error.what()), "x.json:3:7: expected ':' after a key");
+  }
+}
+
+}  // namespace
+}  // namespace dnmpc::report

@@ -6,3 +6,15 @@ target_link_libraries(dnmpc_agent
   PUBLIC dnmpc::nmpc dnmpc::ipopt dnmpc::codec dnmpc::graph dnmpc::bus dnmpc::settings
          dnmpc::terminal dnmpc::rundir
   PRIVATE dnmpc::settings_yaml dnmpc_warnings)
+
+# The DDS daemon (dnmpc-agent): protocol rules without DDS, then the daemon over common/dds.
+add_library(dnmpc_agent_daemon daemon_protocol.cc agent_daemon.cc)
+add_library(dnmpc::agent_daemon ALIAS dnmpc_agent_daemon)
+target_include_directories(dnmpc_agent_daemon PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(dnmpc_agent_daemon
+  PUBLIC dnmpc::agent dnmpc::dds dnmpc::settings
+  PRIVATE dnmpc_warnings)
+
+add_executable(dnmpc-agent main.cc)
+target_link_libraries(dnmpc-agent PRIVATE dnmpc::agent_daemon dnmpc::settings_yaml CLI11::CLI11
+                                          dnmpc_warnings)

@@ -1,5 +1,8 @@
 #include "common/dds/conversions.h"
 
+#include <algorithm>
+#include <limits>
+
 namespace dnmpc {
 namespace {
 
@@ -22,6 +25,27 @@ void fromIdl(const std::vector<dnmpc_idl::Point2>& idl, std::vector<Vector2>* po
   for (std::size_t i = 0; i < idl.size(); ++i) (*points_m)[i] = fromIdl(idl[i]);
 }
 
+// Rounded to the microsecond and saturated to 32 bits (+-35 min): a relay never holds a
+// plan that long, the inbox drops it as late long before.
+std::int32_t sentOffset_us(const TrajectoryPacket& packet) {
+  const std::int64_t offset_ns = packet.sent_ns - packet.trajectory.stamp_ns;
+  const std::int64_t offset_us = (offset_ns >= 0 ? offset_ns + 500 : offset_ns - 500) / 1000;
+  return static_cast<std::int32_t>(
+      std::clamp<std::int64_t>(offset_us, std::numeric_limits<std::int32_t>::min(),
+                               std::numeric_limits<std::int32_t>::max()));
+}
+
+void toIdl(const std::vector<PacketEvent>& events, std::vector<dnmpc_idl::PacketEventRecord>* idl) {
+  idl->resize(events.size());
+  for (std::size_t i = 0; i < events.size(); ++i) toIdl(events[i], &(*idl)[i]);
+}
+
+void fromIdl(const std::vector<dnmpc_idl::PacketEventRecord>& idl,
+             std::vector<PacketEvent>* events) {
+  events->resize(idl.size());
+  for (std::size_t i = 0; i < idl.size(); ++i) fromIdl(idl[i], &(*events)[i]);
+}
+
 }  // namespace
 
 void toIdl(const TrajectoryPacket& packet, dnmpc_idl::TrajectoryPacket* idl) {
@@ -29,6 +53,7 @@ void toIdl(const TrajectoryPacket& packet, dnmpc_idl::TrajectoryPacket* idl) {
   idl->origin_id(packet.origin_id);
   idl->sender_id(packet.sender_id);
   idl->hop_count(packet.hop_count);
+  idl->sent_offset_us(sentOffset_us(packet));
   idl->sequence_number(packet.sequence);
   idl->stamp_ns(trajectory.stamp_ns);
   idl->sample_time_s(trajectory.sample_time_s);
@@ -46,6 +71,7 @@ void fromIdl(const dnmpc_idl::TrajectoryPacket& idl, TrajectoryPacket* packet) {
   packet->hop_count = idl.hop_count();
   packet->sequence = idl.sequence_number();
   trajectory.stamp_ns = idl.stamp_ns();
+  packet->sent_ns = trajectory.stamp_ns + static_cast<std::int64_t>(idl.sent_offset_us()) * 1000;
   trajectory.sample_time_s = idl.sample_time_s();
   trajectory.horizon_steps = idl.horizon_steps();
   // Any wire id is kept as it is (the enum holds every uint8): the decoder rejects unknown ones.
@@ -73,6 +99,18 @@ void toIdl(const AgentStepReport& report, dnmpc_idl::AgentStepReport* idl) {
   idl->iterations(report.iterations);
   idl->solve_time_s(report.solve_time_s);
   idl->fallback(report.fallback);
+  idl->fallback_reason(report.fallback_reason);
+  idl->solves(report.solves);
+  idl->collision_terms(report.collision_terms);
+  idl->plan_slack(report.plan_slack);
+  idl->filter_bound_met(report.filter_bound_met);
+  idl->codec_max_error_m(report.codec_max_error_m);
+  idl->codec_rms_m(report.codec_rms_m);
+  idl->codec_fit_time_s(report.codec_fit_time_s);
+  idl->payload_floats(report.payload_floats);
+  idl->overhead_floats(report.overhead_floats);
+  idl->wire_bytes(report.wire_bytes);
+  idl->step_cpu_time_s(report.step_cpu_time_s);
 }
 
 void fromIdl(const dnmpc_idl::AgentStepReport& idl, AgentStepReport* report) {
@@ -88,6 +126,18 @@ void fromIdl(const dnmpc_idl::AgentStepReport& idl, AgentStepReport* report) {
   report->iterations = idl.iterations();
   report->solve_time_s = idl.solve_time_s();
   report->fallback = idl.fallback();
+  report->fallback_reason = idl.fallback_reason();
+  report->solves = idl.solves();
+  report->collision_terms = idl.collision_terms();
+  report->plan_slack = idl.plan_slack();
+  report->filter_bound_met = idl.filter_bound_met();
+  report->codec_max_error_m = idl.codec_max_error_m();
+  report->codec_rms_m = idl.codec_rms_m();
+  report->codec_fit_time_s = idl.codec_fit_time_s();
+  report->payload_floats = idl.payload_floats();
+  report->overhead_floats = idl.overhead_floats();
+  report->wire_bytes = idl.wire_bytes();
+  report->step_cpu_time_s = idl.step_cpu_time_s();
 }
 
 void toIdl(const MissionMessage& mission, dnmpc_idl::MissionMessage* idl) {
@@ -126,6 +176,93 @@ void toIdl(const StepDone& step_done, dnmpc_idl::StepDone* idl) {
 void fromIdl(const dnmpc_idl::StepDone& idl, StepDone* step_done) {
   step_done->agent_id = idl.agent_id();
   step_done->step = idl.step();
+}
+
+void toIdl(const PacketEvent& event, dnmpc_idl::PacketEventRecord* idl) {
+  idl->kind(static_cast<std::uint8_t>(event.kind));
+  idl->time_ns(event.time_ns);
+  idl->agent_id(event.agent_id);
+  idl->origin_id(event.origin_id);
+  idl->sender_id(event.sender_id);
+  idl->sequence_number(event.sequence);
+  idl->hop_count(event.hop_count);
+  idl->age_s(event.age_s);
+  idl->wire_bytes(event.wire_bytes);
+  idl->reason(event.reason);
+}
+
+void fromIdl(const dnmpc_idl::PacketEventRecord& idl, PacketEvent* event) {
+  event->kind = static_cast<PacketEventKind>(idl.kind());
+  event->time_ns = idl.time_ns();
+  event->agent_id = idl.agent_id();
+  event->origin_id = idl.origin_id();
+  event->sender_id = idl.sender_id();
+  event->sequence = idl.sequence_number();
+  event->hop_count = idl.hop_count();
+  event->age_s = idl.age_s();
+  event->wire_bytes = idl.wire_bytes();
+  event->reason = idl.reason();
+}
+
+void toIdl(const AgentStepLog& log, dnmpc_idl::AgentStepLog* idl) {
+  idl->agent_id(log.agent_id);
+  idl->step(log.step);
+  idl->final_record(log.final_record);
+  toIdl(log.report, &idl->report());
+  toIdl(log.events, &idl->events());
+  toIdl(log.arrival_drops, &idl->arrival_drops());
+  idl->has_plan(log.has_plan);
+  if (log.has_plan) {
+    idl->plan_stamp_ns(log.plan.stamp_ns);
+    idl->plan_sample_time_s(log.plan.sample_time_s);
+    idl->plan_states().assign(log.plan.states.data(),
+                              log.plan.states.data() + log.plan.states.size());
+  } else {
+    idl->plan_stamp_ns(0);
+    idl->plan_sample_time_s(0.0);
+    idl->plan_states().clear();
+  }
+  idl->mode(static_cast<std::uint8_t>(log.mode));
+  idl->tick_lateness_s(log.tick_lateness_s);
+  idl->step_wall_time_s(log.step_wall_time_s);
+  idl->overrun(log.overrun);
+  idl->overrun_count(log.overrun_count);
+  idl->delivery_timeout_count(log.delivery_timeout_count);
+  idl->silent_neighbours().assign(log.silent_neighbours.begin(), log.silent_neighbours.end());
+}
+
+void fromIdl(const dnmpc_idl::AgentStepLog& idl, AgentStepLog* log) {
+  log->agent_id = idl.agent_id();
+  log->step = idl.step();
+  log->final_record = idl.final_record();
+  fromIdl(idl.report(), &log->report);
+  fromIdl(idl.events(), &log->events);
+  fromIdl(idl.arrival_drops(), &log->arrival_drops);
+  log->has_plan = idl.has_plan();
+  log->plan.stamp_ns = idl.plan_stamp_ns();
+  log->plan.sample_time_s = idl.plan_sample_time_s();
+  const auto columns = static_cast<Eigen::Index>(idl.plan_states().size() / kStateSize);
+  log->plan.states.resize(kStateSize, columns);
+  for (Eigen::Index i = 0; i < log->plan.states.size(); ++i) {
+    log->plan.states.data()[i] = idl.plan_states()[static_cast<std::size_t>(i)];
+  }
+  log->mode = static_cast<DaemonMode>(idl.mode());
+  log->tick_lateness_s = idl.tick_lateness_s();
+  log->step_wall_time_s = idl.step_wall_time_s();
+  log->overrun = idl.overrun();
+  log->overrun_count = idl.overrun_count();
+  log->delivery_timeout_count = idl.delivery_timeout_count();
+  log->silent_neighbours.assign(idl.silent_neighbours().begin(), idl.silent_neighbours().end());
+}
+
+void toIdl(const RunStart& start, dnmpc_idl::RunStart* idl) {
+  idl->start_unix_ns(start.start_unix_ns);
+  idl->leader_id(start.leader_id);
+}
+
+void fromIdl(const dnmpc_idl::RunStart& idl, RunStart* start) {
+  start->start_unix_ns = idl.start_unix_ns();
+  start->leader_id = idl.leader_id();
 }
 
 }  // namespace dnmpc

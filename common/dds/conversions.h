@@ -6,10 +6,12 @@
 #pragma once
 
 #include "common/bus/packets.h"
+#include "common/dds/daemon_messages.h"
 #include "idl/dnmpc.h"
 
 namespace dnmpc {
 
+// sent_ns travels as a microsecond offset from the stamp (idl/dnmpc.idl: sent_offset_us).
 void toIdl(const TrajectoryPacket& packet, dnmpc_idl::TrajectoryPacket* idl);
 void fromIdl(const dnmpc_idl::TrajectoryPacket& idl, TrajectoryPacket* packet);
 
@@ -26,5 +28,16 @@ void fromIdl(const dnmpc_idl::ClockTick& idl, ClockTick* tick);
 
 void toIdl(const StepDone& step_done, dnmpc_idl::StepDone* idl);
 void fromIdl(const dnmpc_idl::StepDone& idl, StepDone* step_done);
+
+void toIdl(const PacketEvent& event, dnmpc_idl::PacketEventRecord* idl);
+void fromIdl(const dnmpc_idl::PacketEventRecord& idl, PacketEvent* event);
+
+// The plan's states travel column-major; a plan_states length that is not a multiple of the
+// state size arrives truncated to whole columns.
+void toIdl(const AgentStepLog& log, dnmpc_idl::AgentStepLog* idl);
+void fromIdl(const dnmpc_idl::AgentStepLog& idl, AgentStepLog* log);
+
+void toIdl(const RunStart& start, dnmpc_idl::RunStart* idl);
+void fromIdl(const dnmpc_idl::RunStart& idl, RunStart* start);
 
 }  // namespace dnmpc

@@ -5,6 +5,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "common/bus/packets.h"
+#include "common/dds/daemon_messages.h"
 #include "common/dds/topic_qos.h"
 #include "idl/dnmpcPubSubTypes.h"
 #include "idl/dnmpcTypeObject.h"
@@ -59,13 +60,40 @@ struct TopicTraits<StepDone> {
   static eprosima::fastdds::dds::DataReaderQos readerQos() { return lockstepReaderQos(); }
 };
 
+// The daemons' per-step log for the recorder: nothing lost, like the step reports.
+template <>
+struct TopicTraits<AgentStepLog> {
+  using IdlType = dnmpc_idl::AgentStepLog;
+  using PubSubType = dnmpc_idl::AgentStepLogPubSubType;
+  static constexpr const char* kTopicName = "dnmpc/agent_step_log";
+  static eprosima::fastdds::dds::DataWriterQos writerQos() { return stepReportWriterQos(); }
+  static eprosima::fastdds::dds::DataReaderQos readerQos() { return stepReportReaderQos(); }
+};
+
+// Real-time start: published once, late joiners get it, like the mission.
+template <>
+struct TopicTraits<RunStart> {
+  using IdlType = dnmpc_idl::RunStart;
+  using PubSubType = dnmpc_idl::RunStartPubSubType;
+  static constexpr const char* kTopicName = "dnmpc/run_start";
+  static eprosima::fastdds::dds::DataWriterQos writerQos() { return missionWriterQos(); }
+  static eprosima::fastdds::dds::DataReaderQos readerQos() { return missionReaderQos(); }
+};
+
 // A fresh TypeSupport for the message's IDL type (TypeSupport owns the PubSubType). Also
 // registers the TypeObjects, which the DDS-SQL content filter looks up by type name; the
 // generated code otherwise registers them only when a sample is first constructed.
+// The TypeObject and TypeInformation are not announced in discovery: a remote participant
+// registering a type with a sequence of structs (AgentStepLog's events, the mission's points)
+// crashes Fast DDS 2.9 on a discovery thread (eProsima/Fast-DDS#2926, #3296; the maintainers'
+// workaround). The content filter only needs the local registration.
 template <typename Message>
 eprosima::fastdds::dds::TypeSupport makeTypeSupport() {
   registerdnmpcTypes();
-  return eprosima::fastdds::dds::TypeSupport(new typename TopicTraits<Message>::PubSubType());
+  auto* type = new typename TopicTraits<Message>::PubSubType();
+  type->auto_fill_type_object(false);
+  type->auto_fill_type_information(false);
+  return eprosima::fastdds::dds::TypeSupport(type);
 }
 
 }  // namespace dnmpc

@@ -1,0 +1,512 @@
+#include "agent/agent_daemon.h"
+
+#include <time.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdarg>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <set>
+#include <thread>
+
+#include "agent/agent_core.h"
+#include "agent/daemon_protocol.h"
+#include "agent/delay_inbox.h"
+#include "agent/delay_model.h"
+#include "common/dds/dds_trajectory_bus.h"
+#include "common/dds/endpoints.h"
+#include "common/dds/participant.h"
+#include "common/ipopt/ipopt_solver.h"
+#include "common/settings/scenario_graph.h"
+
+namespace dnmpc {
+namespace {
+
+using SteadyClock = std::chrono::steady_clock;
+// Waits are cut into slices this long so that a stop request is seen promptly.
+constexpr std::chrono::milliseconds kPollSlice{100};
+constexpr std::chrono::seconds kWaitingMessagePeriod{5};
+constexpr std::chrono::seconds kFinalAcknowledgmentTimeout{5};
+
+std::int64_t unixNow_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+double secondsSince(SteadyClock::time_point start) {
+  return std::chrono::duration<double>(SteadyClock::now() - start).count();
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string result;
+  for (const std::string& name : names) result += (result.empty() ? "" : ", ") + name;
+  return result;
+}
+
+IpoptSettings solverSettings(const ScenarioSettings& scenario, const DaemonOptions& options) {
+  IpoptSettings settings;
+  settings.extra_options = options.ipopt_options;
+  if (options.max_solve_time_s >= 0.0) {
+    settings.max_cpu_time_s = options.max_solve_time_s;
+  } else if (options.mode == DaemonMode::kRealTime) {
+    settings.max_cpu_time_s = 0.5 * scenario.horizon.sample_time_s;
+  }
+  return settings;
+}
+
+// Thrown inside the daemon when a stop was requested during a wait: run() returns 0.
+struct Interrupted {};
+
+class Daemon {
+ public:
+  Daemon(const ScenarioSettings& scenario, const DaemonOptions& options,
+         const std::atomic<bool>& stop_requested)
+      : scenario_(scenario),
+        options_(options),
+        stop_requested_(stop_requested),
+        created_(SteadyClock::now()),
+        sample_time_ns_(sampleTimeNs(scenario)),
+        delays_(scenario.delay),
+        core_(scenario, options.agent_id,
+              std::make_unique<IpoptSolver>(solverSettings(scenario, options))),
+        inbox_(options.agent_id, delays_),
+        watch_(core_.inNeighbours(), scenario.delay.loss_threshold_s),
+        state_(core_.settings().initial_state),
+        participant_(participantOptions(options)),
+        bus_(participant_, options.agent_id,
+             std::vector<std::int32_t>(core_.inNeighbours().begin(), core_.inNeighbours().end())),
+        log_writer_(participant_) {
+    for (const AgentSettings& agent : scenario.agents) ids_.push_back(agent.id);
+    is_leader_ = core_.settings().role == AgentRole::kLeader;
+    has_mission_ = leaderId(scenario) >= 0;
+    if (has_mission_ && is_leader_) {
+      mission_writer_ = std::make_unique<DdsWriter<MissionMessage>>(participant_);
+      // Transient local: followers that join later still get it.
+      mission_writer_->write(missionFromScenario(scenario));
+    } else if (has_mission_) {
+      mission_reader_ = std::make_unique<DdsReader<MissionMessage>>(participant_);
+    }
+    if (options.mode == DaemonMode::kLockstep) {
+      tick_reader_ = std::make_unique<DdsReader<ClockTick>>(participant_);
+      done_writer_ = std::make_unique<DdsWriter<StepDone>>(participant_);
+    } else if (options.start_at_unix_ns == 0) {
+      if (is_leader_ || !has_mission_) {
+        // Without a leader the lowest id chooses the start.
+        if (is_leader_ || options.agent_id == *std::min_element(ids_.begin(), ids_.end())) {
+          start_writer_ = std::make_unique<DdsWriter<RunStart>>(participant_);
+        }
+      }
+      if (!start_writer_) start_reader_ = std::make_unique<DdsReader<RunStart>>(participant_);
+    }
+  }
+
+  int run() {
+    try {
+      waitForPeers();
+      checkMission();
+      if (options_.mode == DaemonMode::kLockstep) {
+        runLockstep();
+      } else {
+        runRealTime();
+      }
+    } catch (const Interrupted&) {
+      info("stopped by a signal");
+    }
+    return 0;
+  }
+
+ private:
+  static ParticipantOptions participantOptions(const DaemonOptions& options) {
+    ParticipantOptions participant = participantOptionsFromEnvironment(
+        options.domain_id, agentParticipantName(options.agent_id, options.partition));
+    participant.partition = options.partition;
+    return participant;
+  }
+
+  void say(DaemonLogLevel level, const char* format, va_list arguments) const {
+    if (static_cast<int>(options_.log_level) < static_cast<int>(level)) return;
+    char line[1024];
+    std::vsnprintf(line, sizeof line, format, arguments);
+    std::fprintf(stderr, "dnmpc-agent %d: %s\n", options_.agent_id, line);
+  }
+  [[gnu::format(printf, 2, 3)]] void info(const char* format, ...) const {
+    va_list arguments;
+    va_start(arguments, format);
+    say(DaemonLogLevel::kInfo, format, arguments);
+    va_end(arguments);
+  }
+  [[gnu::format(printf, 2, 3)]] void debug(const char* format, ...) const {
+    va_list arguments;
+    va_start(arguments, format);
+    say(DaemonLogLevel::kDebug, format, arguments);
+    va_end(arguments);
+  }
+  // Warnings are printed unless quiet.
+  [[gnu::format(printf, 2, 3)]] void warn(const char* format, ...) const {
+    va_list arguments;
+    va_start(arguments, format);
+    say(DaemonLogLevel::kInfo, format, arguments);
+    va_end(arguments);
+  }
+
+  void checkStop() const {
+    if (stop_requested_.load()) throw Interrupted{};
+  }
+
+  SteadyClock::time_point discoveryDeadline() const {
+    return created_ + std::chrono::duration_cast<SteadyClock::duration>(
+                          std::chrono::duration<double>(options_.discovery_timeout_s));
+  }
+
+  // Waits, in slices, until `ready` holds; throws DaemonError(3) with what() of `missing` at
+  // the discovery deadline.
+  template <typename Ready, typename Missing>
+  void waitUntil(Ready ready, Missing missing) {
+    auto last_message = SteadyClock::now();
+    while (!ready()) {
+      checkStop();
+      if (SteadyClock::now() > discoveryDeadline()) {
+        throw DaemonError(3, "agent " + std::to_string(options_.agent_id) + ": after " +
+                                 std::to_string(options_.discovery_timeout_s) + " s " + missing() +
+                                 " (same --domain and --partition?)");
+      }
+      if (SteadyClock::now() - last_message > kWaitingMessagePeriod) {
+        info("still waiting: %s", missing().c_str());
+        last_message = SteadyClock::now();
+      }
+    }
+  }
+
+  // Every peer's participant is discovered and every endpoint this agent writes to or reads
+  // from is matched, so that nothing sent from step 0 on is lost (VOLATILE topics).
+  void waitForPeers() {
+    std::vector<std::string> names;
+    for (int id : ids_) {
+      if (id != options_.agent_id) names.push_back(agentParticipantName(id, options_.partition));
+    }
+    const bool lockstep = options_.mode == DaemonMode::kLockstep;
+    const bool recorder = lockstep || options_.wait_for_recorder;
+    if (recorder) names.push_back(recorderParticipantName(options_.partition));
+    std::vector<std::string> missing_names = names;
+    waitUntil(
+        [&] {
+          missing_names = participant_.waitForParticipants(names, kPollSlice);
+          return missing_names.empty();
+        },
+        [&] { return "participants not discovered: " + joined(missing_names); });
+    const int readers = trajectoryReaderCount(scenario_);
+    const int writers = static_cast<int>(ids_.size());
+    const bool listens = !core_.inNeighbours().empty();
+    waitUntil(
+        [&] {
+          bool matched = bus_.waitForMatchedReaders(readers, kPollSlice) >= readers;
+          if (listens)
+            matched = matched && bus_.waitForMatchedWriters(writers, kPollSlice) >= writers;
+          if (lockstep) {
+            matched = matched && done_writer_->waitForMatchedReaders(1, kPollSlice) >= 1 &&
+                      tick_reader_->waitForMatchedWriters(1, kPollSlice) >= 1;
+          }
+          if (recorder) matched = matched && log_writer_.waitForMatchedReaders(1, kPollSlice) >= 1;
+          return matched;
+        },
+        [&] {
+          std::string what = "trajectory endpoints matched: " +
+                             std::to_string(bus_.waitForMatchedReaders(readers, {})) + " of " +
+                             std::to_string(readers) + " readers";
+          if (listens) {
+            what += ", " + std::to_string(bus_.waitForMatchedWriters(writers, {})) + " of " +
+                    std::to_string(writers) + " writers";
+          }
+          if (recorder) what += "; the recorder's or clock's endpoints may be unmatched";
+          return what;
+        });
+    info("discovered %zu peers and matched in %.0f ms", names.size(), secondsSince(created_) * 1e3);
+  }
+
+  void checkMission() {
+    if (!mission_reader_) return;
+    std::vector<MissionMessage> received;
+    waitUntil(
+        [&] {
+          if (mission_reader_->waitForMessages(kPollSlice)) mission_reader_->take(&received);
+          return !received.empty();
+        },
+        [] { return std::string("no mission from the leader"); });
+    const std::string mismatch = missionMismatch(missionFromScenario(scenario_), received.back());
+    if (!mismatch.empty()) {
+      throw DaemonError(2, "agent " + std::to_string(options_.agent_id) +
+                               ": the leader's mission differs from scenario '" + scenario_.name +
+                               "': " + mismatch +
+                               "; start every agent with the same scenario file");
+    }
+    debug("mission from leader %d matches the scenario", received.back().leader_id);
+  }
+
+  // Takes what the bus received into the inbox. Lockstep keeps back packets sent at now_ns or
+  // later (a faster agent's next step) and orders the rest as the in-memory bus would.
+  void takeIn(std::int64_t now_ns, bool lockstep, std::vector<PacketEvent>* drops) {
+    bus_.receive(&staged_);
+    arriving_.clear();
+    if (lockstep) {
+      const auto later = std::stable_partition(
+          staged_.begin(), staged_.end(),
+          [&](const TrajectoryPacket& packet) { return packet.sent_ns < now_ns; });
+      arriving_.assign(std::make_move_iterator(staged_.begin()), std::make_move_iterator(later));
+      staged_.erase(staged_.begin(), later);
+      sortAsInMemoryBus(ids_, &arriving_);
+    } else {
+      arriving_.swap(staged_);
+      staged_.clear();
+    }
+    for (const TrajectoryPacket& packet : arriving_) inbox_.accept(packet);
+    inbox_.takeDropEvents(drops);
+  }
+
+  // One control step at simulated time now_ns: release, receive, step, publish. Fills log.
+  void controlStep(std::uint64_t n, std::int64_t now_ns, double delivery_timeout_s,
+                   AgentStepLog* log) {
+    AgentStepOutput out;
+    released_.clear();
+    inbox_.release(now_ns, &released_);
+    core_.receive(released_, now_ns, &out);
+    core_.step(n, now_ns, state_, &out);
+    watch_.observe(out.events);
+    for (const NeighbourWatch::Change& change : watch_.changes(now_ns)) {
+      if (change.silent) {
+        warn("no packet from agent %d for %.1f s: its plan only ages (agent lost?)",
+             change.neighbour_id, change.unheard_s);
+      } else {
+        info("agent %d heard again", change.neighbour_id);
+      }
+    }
+    // The writer keeps one sample per origin: a second copy of the same origin in one step
+    // (two leader plans relayed at once) waits until the first is acknowledged.
+    const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
+        std::chrono::duration<double>(delivery_timeout_s));
+    published_origins_.clear();
+    for (const TrajectoryPacket& packet : out.outgoing) {
+      if (!published_origins_.insert(packet.origin_id).second && !bus_.waitForDelivery(timeout)) {
+        ++delivery_timeouts_;
+      }
+      bus_.publish(packet);
+    }
+    if (options_.mode == DaemonMode::kLockstep && !bus_.waitForDelivery(timeout)) {
+      ++delivery_timeouts_;
+      warn("step %llu: packets not acknowledged within %.1f s (a reader gone?)",
+           static_cast<unsigned long long>(n), delivery_timeout_s);
+    }
+    if (n == 0) {
+      info("own packet: %d floats payload, %u bytes serialised (CDR)", out.report.payload_floats,
+           serializedSizeBytes(out.outgoing.back()));
+    }
+    state_ = core_.model().step(state_, out.input);
+
+    log->agent_id = options_.agent_id;
+    log->step = n;
+    log->final_record = false;
+    log->report = out.report;
+    log->events = std::move(out.events);
+    log->has_plan = options_.plan_every_steps > 0 &&
+                    n % static_cast<std::uint64_t>(options_.plan_every_steps) == 0;
+    if (log->has_plan) log->plan = out.plan;
+    log->mode = options_.mode;
+    log->delivery_timeout_count = delivery_timeouts_;
+    log->silent_neighbours = watch_.silent(now_ns);
+  }
+
+  void publishLog(const AgentStepLog& log) {
+    if (!log_writer_.write(log)) {
+      ++log_failures_;
+      warn("step %llu: the step log could not be written (recorder too slow?)",
+           static_cast<unsigned long long>(log.step));
+    }
+  }
+
+  // After the last step: the inbox drops of the last packets, then wait until the recorder
+  // acknowledged the log (it may be gone: then the wait just times out).
+  void finish(std::uint64_t steps, std::int64_t now_ns, bool lockstep) {
+    AgentStepLog log;
+    log.agent_id = options_.agent_id;
+    log.step = steps;
+    log.final_record = true;
+    log.mode = options_.mode;
+    takeIn(now_ns, lockstep, &log.arrival_drops);
+    log.overrun_count = overruns_;
+    log.delivery_timeout_count = delivery_timeouts_;
+    log.silent_neighbours = watch_.silent(now_ns);
+    publishLog(log);
+    log_writer_.waitForAcknowledgments(kFinalAcknowledgmentTimeout);
+    info("done: %llu steps, %llu overruns, %llu delivery timeouts",
+         static_cast<unsigned long long>(steps), static_cast<unsigned long long>(overruns_),
+         static_cast<unsigned long long>(delivery_timeouts_));
+  }
+
+  void runLockstep() {
+    const std::string clock_name = recorderParticipantName(options_.partition);
+    done_writer_->write(StepDone{options_.agent_id, kReadyStep});
+    info("ready; waiting for the clock's ticks");
+    std::uint64_t next_step = 0;
+    std::vector<ClockTick> ticks;
+    auto clock_last_seen = SteadyClock::now();
+    std::vector<PacketEvent> drops;
+    while (true) {
+      checkStop();
+      if (!tick_reader_->waitForMessages(kPollSlice)) {
+        if (participant_.waitForParticipants({clock_name}, {}).empty()) {
+          clock_last_seen = SteadyClock::now();
+        } else if (secondsSince(clock_last_seen) > options_.clock_timeout_s) {
+          throw DaemonError(3, "agent " + std::to_string(options_.agent_id) + ": the clock (" +
+                                   clock_name + ") is gone since " +
+                                   std::to_string(options_.clock_timeout_s) + " s at step " +
+                                   std::to_string(next_step));
+        }
+        continue;
+      }
+      ticks.clear();
+      tick_reader_->take(&ticks);
+      for (const ClockTick& tick : ticks) {
+        const std::int64_t now_ns = static_cast<std::int64_t>(tick.step) * sample_time_ns_;
+        if (tick.stamp_ns != now_ns) {
+          throw DaemonError(2, "agent " + std::to_string(options_.agent_id) + ": tick " +
+                                   std::to_string(tick.step) + " is stamped " +
+                                   std::to_string(tick.stamp_ns) + " ns, expected " +
+                                   std::to_string(now_ns) +
+                                   " ns: the clock runs another scenario's sample time");
+        }
+        if (tick.stop) {
+          finish(tick.step, now_ns, true);
+          return;
+        }
+        if (tick.step < next_step) continue;  // a repeat
+        if (tick.step > next_step) {
+          throw DaemonError(3, "agent " + std::to_string(options_.agent_id) + ": got tick " +
+                                   std::to_string(tick.step) + " while expecting " +
+                                   std::to_string(next_step));
+        }
+        const auto wall_start = SteadyClock::now();
+        AgentStepLog log;
+        takeIn(now_ns, true, &log.arrival_drops);
+        controlStep(tick.step, now_ns, options_.delivery_timeout_s, &log);
+        log.step_wall_time_s = secondsSince(wall_start);
+        publishLog(log);
+        done_writer_->write(StepDone{options_.agent_id, tick.step});
+        debug("step %llu done in %.1f ms", static_cast<unsigned long long>(tick.step),
+              log.step_wall_time_s * 1e3);
+        ++next_step;
+      }
+    }
+  }
+
+  std::int64_t sharedStart_unix_ns() {
+    if (options_.start_at_unix_ns != 0) return options_.start_at_unix_ns;
+    if (start_writer_) {
+      RunStart start;
+      start.start_unix_ns =
+          unixNow_ns() + static_cast<std::int64_t>(std::llround(options_.start_delay_s * 1e9));
+      start.leader_id = options_.agent_id;
+      start_writer_->write(start);
+      return start.start_unix_ns;
+    }
+    std::vector<RunStart> starts;
+    waitUntil(
+        [&] {
+          if (start_reader_->waitForMessages(kPollSlice)) start_reader_->take(&starts);
+          return !starts.empty();
+        },
+        [] { return std::string("no start time from the leader (dnmpc/run_start)"); });
+    return starts.back().start_unix_ns;
+  }
+
+  void runRealTime() {
+    const std::int64_t start_unix_ns = sharedStart_unix_ns();
+    const std::uint64_t steps = runStepCount(scenario_, options_.duration_s);
+    // The wall clock may step; ticks follow the steady clock from the start's offset now.
+    const SteadyClock::time_point start =
+        SteadyClock::now() + std::chrono::nanoseconds(start_unix_ns - unixNow_ns());
+    const auto period = std::chrono::nanoseconds(sample_time_ns_);
+    info("real time: %llu steps of %.3f s from %.3f s from now",
+         static_cast<unsigned long long>(steps), scenario_.horizon.sample_time_s,
+         std::chrono::duration<double>(start - SteadyClock::now()).count());
+    const double relay_wait_s = 0.25 * scenario_.horizon.sample_time_s;
+    for (std::uint64_t n = 0; n < steps; ++n) {
+      const SteadyClock::time_point tick = start + static_cast<std::int64_t>(n) * period;
+      while (SteadyClock::now() < tick) {
+        checkStop();
+        std::this_thread::sleep_until(std::min(tick, SteadyClock::now() + kPollSlice));
+      }
+      checkStop();
+      const auto wall_start = SteadyClock::now();
+      const std::int64_t now_ns = static_cast<std::int64_t>(n) * sample_time_ns_;
+      AgentStepLog log;
+      log.tick_lateness_s = std::chrono::duration<double>(wall_start - tick).count();
+      takeIn(now_ns, false, &log.arrival_drops);
+      controlStep(n, now_ns, relay_wait_s, &log);
+      const auto wall_end = SteadyClock::now();
+      log.step_wall_time_s = std::chrono::duration<double>(wall_end - wall_start).count();
+      log.overrun = wall_end > tick + period;
+      if (log.overrun) {
+        ++overruns_;
+        debug("step %llu overran: ended %.1f ms after its period",
+              static_cast<unsigned long long>(n),
+              std::chrono::duration<double>(wall_end - tick - period).count() * 1e3);
+      }
+      log.overrun_count = overruns_;
+      publishLog(log);
+    }
+    finish(steps, static_cast<std::int64_t>(steps) * sample_time_ns_, false);
+  }
+
+  const ScenarioSettings& scenario_;
+  DaemonOptions options_;
+  const std::atomic<bool>& stop_requested_;
+  SteadyClock::time_point created_;
+  std::int64_t sample_time_ns_;
+  std::vector<int> ids_;
+  bool is_leader_ = false;
+  bool has_mission_ = false;
+  DelayModel delays_;
+  AgentCore core_;
+  DelayInbox inbox_;
+  NeighbourWatch watch_;
+  State state_;
+  // DDS: the participant outlives every endpoint (declared first, destroyed last).
+  DdsParticipant participant_;
+  DdsTrajectoryBus bus_;
+  DdsWriter<AgentStepLog> log_writer_;
+  std::unique_ptr<DdsWriter<MissionMessage>> mission_writer_;
+  std::unique_ptr<DdsReader<MissionMessage>> mission_reader_;
+  std::unique_ptr<DdsReader<ClockTick>> tick_reader_;
+  std::unique_ptr<DdsWriter<StepDone>> done_writer_;
+  std::unique_ptr<DdsWriter<RunStart>> start_writer_;
+  std::unique_ptr<DdsReader<RunStart>> start_reader_;
+  // Scratch reused every step.
+  std::vector<TrajectoryPacket> staged_;
+  std::vector<TrajectoryPacket> arriving_;
+  std::vector<TrajectoryPacket> released_;
+  std::set<int> published_origins_;
+  std::uint64_t overruns_ = 0;
+  std::uint64_t delivery_timeouts_ = 0;
+  std::uint64_t log_failures_ = 0;
+};
+
+}  // namespace
+
+int runAgentDaemon(const ScenarioSettings& scenario, const DaemonOptions& options,
+                   const std::atomic<bool>& stop_requested) {
+  if (options.discovery_timeout_s <= 0.0) {
+    throw std::invalid_argument("discovery timeout " + std::to_string(options.discovery_timeout_s) +
+                                " s; expected > 0");
+  }
+  if (options.mode == DaemonMode::kLockstep && options.start_at_unix_ns != 0) {
+    throw std::invalid_argument("a start time is for real-time mode; lockstep follows the clock");
+  }
+  // Throws std::invalid_argument for an id that is not in the scenario.
+  agentById(scenario, options.agent_id);
+  Daemon daemon(scenario, options, stop_requested);
+  return daemon.run();
+}
+
+}  // namespace dnmpc

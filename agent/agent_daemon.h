@@ -1,0 +1,67 @@
+// One agent as its own process over Fast DDS (the composition root of dnmpc-agent): the
+// AgentCore with its Ipopt solver, a DelayInbox, the DDS trajectory bus filtered on the
+// in-neighbours, the mission (published by the leader, checked by the followers), the step
+// log for the recorder and, in lockstep, the clock protocol of agent/daemon_protocol.h. The
+// true vehicle state is simulated here (x+ = model.step(x, u)) from the scenario's initial
+// state, as agent/closed_loop.cc does, so a lockstep run reproduces it exactly.
+//
+// Real time: step n starts at the wall-clock tick start + n T (start chosen by the leader and
+// published on dnmpc/run_start, or given with start_at_unix_ns); the inbox releases what is due
+// at the tick's time n T, so real DDS latency adds on top of the drawn delay; a step that ends
+// after the next tick is an overrun, counted and logged (the next step then starts late).
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "common/dds/daemon_messages.h"
+#include "common/settings/scenario_settings.h"
+
+namespace dnmpc {
+
+enum class DaemonLogLevel { kQuiet = 0, kInfo = 1, kDebug = 2 };
+
+struct DaemonOptions {
+  int agent_id = -1;  // must be an agent of the scenario
+  DaemonMode mode = DaemonMode::kLockstep;
+  int domain_id = 0;                   // DDS domain
+  std::string partition;               // DDS partition; runs in different ones never meet
+  double discovery_timeout_s = 120.0;  // waiting for the peers (and the mission, the start)
+  double duration_s = -1.0;            // real time: run length (< 0: the scenario's)
+  std::int64_t start_at_unix_ns = 0;   // real time: step 0's wall time; 0: the leader's choice
+  double start_delay_s = 1.0;          // real time, leader: start this long after discovery
+  bool wait_for_recorder = false;      // real time: wait for dnmpc-record before starting
+                                       // (lockstep always waits for it: it is the clock)
+  // Ipopt max_cpu_time per solve: < 0 chooses 0 (no limit) in lockstep, where a time limit
+  // would break determinism, and 0.5 T in real time.
+  double max_solve_time_s = -1.0;
+  int plan_every_steps = 10;         // raw plan in the step log every n-th step (0: never)
+  double delivery_timeout_s = 10.0;  // lockstep: wait this long for acknowledgements (more
+                                     // than the 5 s lease, so a dead reader unmatches first)
+  double clock_timeout_s = 10.0;     // lockstep: give up when the clock is gone this long
+  DaemonLogLevel log_level = DaemonLogLevel::kInfo;
+  std::vector<std::string> ipopt_options;  // extra Ipopt name=value
+};
+
+// A failure with the exit code dnmpc-agent returns for it.
+class DaemonError : public std::runtime_error {
+ public:
+  // 2: configuration (scenario or mission mismatch); 3: peers missing or the clock gone.
+  DaemonError(int exit_code, const std::string& message)
+      : std::runtime_error(message), exit_code_(exit_code) {}
+  int exitCode() const { return exit_code_; }
+
+ private:
+  int exit_code_;
+};
+
+// Runs the agent until the run ends (lockstep: the clock's stop tick; real time: the last
+// step) or stop_requested becomes true. Returns 0; throws DaemonError, std::invalid_argument
+// (bad options) or DdsError. The scenario must be validated.
+int runAgentDaemon(const ScenarioSettings& scenario, const DaemonOptions& options,
+                   const std::atomic<bool>& stop_requested);
+
+}  // namespace dnmpc

@@ -1,0 +1,160 @@
+#include "agent/daemon_protocol.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <tuple>
+
+#include "common/settings/scenario_graph.h"
+
+namespace dnmpc {
+namespace {
+
+std::string withPartition(const std::string& base, const std::string& partition) {
+  return partition.empty() ? base : base + "@" + partition;
+}
+
+std::string point(const Vector2& p) {
+  std::ostringstream out;
+  out.precision(17);
+  out << "(" << p.x() << ", " << p.y() << ")";
+  return out.str();
+}
+
+}  // namespace
+
+std::string agentParticipantName(int agent_id, const std::string& partition) {
+  return withPartition("dnmpc_agent_" + std::to_string(agent_id), partition);
+}
+
+std::string recorderParticipantName(const std::string& partition) {
+  return withPartition("dnmpc_record", partition);
+}
+
+std::uint64_t runStepCount(const ScenarioSettings& scenario, double duration_s) {
+  const double run_s = duration_s >= 0.0 ? duration_s : scenario.duration_s;
+  return static_cast<std::uint64_t>(std::floor(run_s / scenario.horizon.sample_time_s + 1e-9));
+}
+
+std::int64_t sampleTimeNs(const ScenarioSettings& scenario) {
+  return static_cast<std::int64_t>(std::llround(scenario.horizon.sample_time_s * 1e9));
+}
+
+int trajectoryReaderCount(const ScenarioSettings& scenario) {
+  return static_cast<int>(
+      std::count_if(scenario.agents.begin(), scenario.agents.end(),
+                    [](const AgentSettings& agent) { return !agent.in_neighbours.empty(); }));
+}
+
+MissionMessage missionFromScenario(const ScenarioSettings& scenario) {
+  const int leader = leaderId(scenario);
+  if (leader < 0) {
+    throw std::invalid_argument("scenario '" + scenario.name +
+                                "' has no leader; a mission needs an agent with role leader");
+  }
+  MissionMessage mission;
+  mission.leader_id = leader;
+  mission.cruise_speed_mps = scenario.mission.cruise_speed_mps;
+  mission.waypoints_m = scenario.mission.waypoints_m;
+  for (const AgentSettings& agent : scenario.agents) {
+    mission.agent_ids.push_back(agent.id);
+    mission.formation_offsets_m.push_back(agent.formation_offset_m);
+  }
+  return mission;
+}
+
+std::string missionMismatch(const MissionMessage& expected, const MissionMessage& received) {
+  if (received.leader_id != expected.leader_id) {
+    return "leader id " + std::to_string(received.leader_id) + ", expected " +
+           std::to_string(expected.leader_id);
+  }
+  if (received.cruise_speed_mps != expected.cruise_speed_mps) {
+    return "cruise speed " + std::to_string(received.cruise_speed_mps) + " m/s, expected " +
+           std::to_string(expected.cruise_speed_mps) + " m/s";
+  }
+  if (received.waypoints_m.size() != expected.waypoints_m.size()) {
+    return std::to_string(received.waypoints_m.size()) + " waypoints, expected " +
+           std::to_string(expected.waypoints_m.size());
+  }
+  for (std::size_t i = 0; i < expected.waypoints_m.size(); ++i) {
+    if (received.waypoints_m[i] != expected.waypoints_m[i]) {
+      return "waypoint " + std::to_string(i) + " is " + point(received.waypoints_m[i]) +
+             ", expected " + point(expected.waypoints_m[i]);
+    }
+  }
+  if (received.agent_ids != expected.agent_ids ||
+      received.formation_offsets_m.size() != received.agent_ids.size()) {
+    std::string ids;
+    for (int id : received.agent_ids) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
+    std::string wanted;
+    for (int id : expected.agent_ids) wanted += (wanted.empty() ? "" : ", ") + std::to_string(id);
+    return "agents [" + ids + "] with " + std::to_string(received.formation_offsets_m.size()) +
+           " formation offsets, expected agents [" + wanted + "] with as many offsets";
+  }
+  for (std::size_t i = 0; i < expected.formation_offsets_m.size(); ++i) {
+    if (received.formation_offsets_m[i] != expected.formation_offsets_m[i]) {
+      return "formation offset of agent " + std::to_string(expected.agent_ids[i]) + " is " +
+             point(received.formation_offsets_m[i]) + ", expected " +
+             point(expected.formation_offsets_m[i]);
+    }
+  }
+  return "";
+}
+
+void sortAsInMemoryBus(const std::vector<int>& scenario_order,
+                       std::vector<TrajectoryPacket>* packets) {
+  auto rank = [&](int sender_id) {
+    const auto at = std::find(scenario_order.begin(), scenario_order.end(), sender_id);
+    return static_cast<std::size_t>(at - scenario_order.begin());  // unknown senders last
+  };
+  // AgentCore::receive appends relays in release order, in which accepted copies of one
+  // origin have increasing sequence numbers; step() appends the own packet last.
+  std::stable_sort(packets->begin(), packets->end(),
+                   [&](const TrajectoryPacket& a, const TrajectoryPacket& b) {
+                     const bool a_own = a.origin_id == a.sender_id && a.hop_count == 0;
+                     const bool b_own = b.origin_id == b.sender_id && b.hop_count == 0;
+                     return std::make_tuple(rank(a.sender_id), a_own, a.sequence) <
+                            std::make_tuple(rank(b.sender_id), b_own, b.sequence);
+                   });
+}
+
+NeighbourWatch::NeighbourWatch(std::vector<int> in_neighbours, double silence_threshold_s)
+    : in_neighbours_(std::move(in_neighbours)),
+      threshold_ns_(static_cast<std::int64_t>(std::llround(silence_threshold_s * 1e9))) {
+  for (int id : in_neighbours_) {
+    last_heard_ns_[id] = 0;
+    reported_silent_[id] = false;
+  }
+}
+
+void NeighbourWatch::observe(const std::vector<PacketEvent>& events) {
+  for (const PacketEvent& e : events) {
+    if (e.kind != PacketEventKind::kAccepted && e.kind != PacketEventKind::kDropped) continue;
+    const auto known = last_heard_ns_.find(e.sender_id);
+    if (known != last_heard_ns_.end()) known->second = std::max(known->second, e.time_ns);
+  }
+}
+
+std::vector<std::int32_t> NeighbourWatch::silent(std::int64_t now_ns) const {
+  std::vector<std::int32_t> result;
+  for (int id : in_neighbours_) {
+    if (now_ns - last_heard_ns_.at(id) > threshold_ns_) result.push_back(id);
+  }
+  return result;
+}
+
+std::vector<NeighbourWatch::Change> NeighbourWatch::changes(std::int64_t now_ns) {
+  std::vector<Change> result;
+  for (int id : in_neighbours_) {
+    const std::int64_t unheard_ns = now_ns - last_heard_ns_.at(id);
+    const bool silent_now = unheard_ns > threshold_ns_;
+    if (silent_now != reported_silent_[id]) {
+      reported_silent_[id] = silent_now;
+      result.push_back({id, silent_now, static_cast<double>(unheard_ns) * 1e-9});
+    }
+  }
+  return result;
+}
+
+}  // namespace dnmpc

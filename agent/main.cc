@@ -1,0 +1,117 @@
+// dnmpc-agent: one vehicle's daemon over Fast DDS (agent/agent_daemon.h).
+//   dnmpc-agent --scenario FILE --id N [--mode lockstep|realtime] [--domain D] [--partition P]
+//               [--discovery-timeout-s S] [--log-level quiet|info|debug] ...
+// Exit codes: 0 done or stopped by SIGINT/SIGTERM; 1 internal or DDS error; 2 bad command
+// line, scenario, agent id or a mission that differs from the leader's; 3 peers not found in
+// time or the lockstep clock gone.
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
+#include <exception>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "agent/agent_daemon.h"
+#include "common/dds/participant.h"
+#include "common/settings/scenario_error.h"
+#include "common/settings/scenario_validation.h"
+#include "common/settings/scenario_yaml.h"
+
+namespace {
+
+// A signal only sets the flag; the daemon sees it within 0.1 s and tears down in main.
+std::atomic<bool> g_stop_requested{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
+
+extern "C" void onStopSignal(int /*signal*/) { g_stop_requested.store(true); }
+
+void installStopHandlers() {
+  struct sigaction action {};
+  action.sa_handler = onStopSignal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"dnmpc-agent: one vehicle of a formation, as a Fast DDS daemon"};
+  std::string scenario_path;
+  dnmpc::DaemonOptions options;
+  std::string mode = "lockstep";
+  std::string log_level = "info";
+  app.add_option("--scenario", scenario_path, "scenario YAML file")->required();
+  app.add_option("--id", options.agent_id, "this agent's id in the scenario")->required();
+  app.add_option("--mode", mode, "lockstep (ticks from dnmpc-record --clock) or realtime")
+      ->check(CLI::IsMember({"lockstep", "realtime"}))
+      ->capture_default_str();
+  app.add_option("--domain", options.domain_id, "DDS domain id")
+      ->check(CLI::Range(0, dnmpc::kDdsMaxDomainId))
+      ->capture_default_str();
+  app.add_option("--partition", options.partition,
+                 "DDS partition: runs in different partitions never meet");
+  app.add_option("--discovery-timeout-s", options.discovery_timeout_s,
+                 "give up when the peers are not all there after this long")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--log-level", log_level, "quiet, info or debug")
+      ->check(CLI::IsMember({"quiet", "info", "debug"}))
+      ->capture_default_str();
+  app.add_option("--duration-s", options.duration_s,
+                 "real time: simulated time to run (default: the scenario's)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--start-at-unix-ns", options.start_at_unix_ns,
+                 "real time: wall time (CLOCK_REALTIME, ns) of step 0; default: the leader "
+                 "publishes one --start-delay-s after discovery");
+  app.add_option("--start-delay-s", options.start_delay_s,
+                 "real time, leader: start this long after every agent was discovered")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_flag("--wait-for-recorder", options.wait_for_recorder,
+               "real time: wait for dnmpc-record before starting (lockstep always does)");
+  app.add_option("--max-solve-time-s", options.max_solve_time_s,
+                 "Ipopt max_cpu_time per solve (default: none in lockstep, T/2 in real time)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--plan-every-steps", options.plan_every_steps,
+                 "send the raw plan to the recorder every n-th step (0: never)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--ipopt", options.ipopt_options, "extra Ipopt option name=value (repeatable)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    const int code = app.exit(error);
+    return code == 0 ? 0 : 2;
+  }
+  options.mode = mode == "realtime" ? dnmpc::DaemonMode::kRealTime : dnmpc::DaemonMode::kLockstep;
+  const std::map<std::string, dnmpc::DaemonLogLevel> levels = {
+      {"quiet", dnmpc::DaemonLogLevel::kQuiet},
+      {"info", dnmpc::DaemonLogLevel::kInfo},
+      {"debug", dnmpc::DaemonLogLevel::kDebug}};
+  options.log_level = levels.at(log_level);
+
+  installStopHandlers();
+  try {
+    dnmpc::ScenarioSettings scenario;
+    try {
+      scenario = dnmpc::loadScenarioFile(scenario_path);
+      dnmpc::validateScenario(scenario);
+    } catch (const dnmpc::ScenarioError& error) {
+      std::cerr << "dnmpc-agent: bad scenario: " << error.what() << "\n";
+      return 2;
+    }
+    return dnmpc::runAgentDaemon(scenario, options, g_stop_requested);
+  } catch (const dnmpc::DaemonError& error) {
+    std::cerr << "dnmpc-agent: " << error.what() << "\n";
+    return error.exitCode();
+  } catch (const std::invalid_argument& error) {
+    std::cerr << "dnmpc-agent: " << error.what() << "\n";
+    return 2;
+  } catch (const std::exception& error) {
+    std::cerr << "dnmpc-agent: " << error.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,50 @@
+// Messages between the agent daemons and the recorder that common/bus/packets.h does not
+// have: the per-step log record and the real-time start. Plain value types (no Fast DDS type);
+// conversions.h maps them onto idl/dnmpc.idl. They sit here because the multi-process run is
+// their only user; they could move to common/bus/packets.h beside AgentStepReport.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "common/bus/packets.h"
+#include "common/codec/encoded_trajectory.h"
+
+namespace dnmpc {
+
+// Lockstep: StepDone{id, kReadyStep} says "agent id discovered its peers and is ready for
+// tick 0" (StepDone has no other field to say it, and no step can have this index).
+inline constexpr std::uint64_t kReadyStep = std::numeric_limits<std::uint64_t>::max();
+
+enum class DaemonMode : std::uint8_t { kLockstep = 0, kRealTime = 1 };
+
+// Everything the recorder writes about one agent's step, as one sample so that it arrives
+// whole. The closed loop writes, per step n: every agent's step events, then every agent's
+// inbox drops of the packets sent at n; here the drops come with the next record (n + 1) or
+// with the final record, whose step is the number of steps run.
+struct AgentStepLog {
+  std::int32_t agent_id = 0;
+  std::uint64_t step = 0;
+  bool final_record = false;  // only arrival_drops is meaningful
+  AgentStepReport report;
+  std::vector<PacketEvent> events;         // AgentStepOutput::events of this step
+  std::vector<PacketEvent> arrival_drops;  // DelayInbox drops of packets sent at step - 1
+  bool has_plan = false;                   // plan holds the raw plan (every n-th step)
+  PlannedTrajectory plan;
+  DaemonMode mode = DaemonMode::kLockstep;
+  double tick_lateness_s = 0.0;                 // real time: step start minus its nominal tick
+  double step_wall_time_s = 0.0;                // tick to packets delivered (wall clock)
+  bool overrun = false;                         // real time: the step ended after the next tick
+  std::uint64_t overrun_count = 0;              // so far, this one included
+  std::uint64_t delivery_timeout_count = 0;     // lockstep: deliveries not acknowledged in time
+  std::vector<std::int32_t> silent_neighbours;  // in-neighbours unheard for > loss threshold
+};
+
+// Real time: the shared wall-clock start of step 0, chosen by the leader.
+struct RunStart {
+  std::int64_t start_unix_ns = 0;  // CLOCK_REALTIME
+  std::int32_t leader_id = 0;
+};
+
+}  // namespace dnmpc

@@ -73,7 +73,8 @@ AgentDesign designAgent(const ScenarioSettings& scenario, const AgentSettings& a
   }
   const VehicleModel model(agent.vehicle, scenario.horizon.sample_time_s);
   const TerminalIngredients terminal = designTerminalIngredients(
-      model, scenario.mission.cruise_speed_mps, design.state_weight, design.input_weight,
+      model, scenario.mission.cruise_speed_mps, design.state_weight,
+      scenario.weights.auxiliary_input_weight_scale * design.input_weight,
       design.neighbour_weight_sum, scenario.constraints.max_thrust_n,
       scenario.constraints.max_yaw_rate_radps, scenario.weights.terminal_method);
 

@@ -3,9 +3,12 @@
 # default. State order: (x_m, vx_mps, y_m, vy_mps, theta_rad, omega_radps).
 name: crossing
 description: >-
-  Four independent hovercraft start on a circle of radius 30 m at (30, 0), (-30, 0), (0, 30)
-  and (0, -30) and each flies through the origin to the antipodal point at 3 m/s. Without the
-  collision potential all four reach the origin at t = 10 s together.
+  Four independent hovercraft start near a circle of radius 30 m at (30, 1), (-30, -1),
+  (-1, 30) and (1, -30) and each flies past the origin to the antipodal point at 3 m/s, its
+  path 1 m to the right of the centre. Without the collision potential all four reach the
+  centre at t = 10 s together and pass within 2 m of each other. The 1 m offsets break the
+  exact symmetry (with paths through the origin every lateral push cancels and the agents can
+  only brake into a deadlock), as any real crossing does.
 duration_s: 25.0          # 20 s to the antipode, then straight on along the last segment
 
 # --- Agents -----------------------------------------------------------------------------------
@@ -15,24 +18,24 @@ duration_s: 25.0          # 20 s to the antipode, then straight on along the las
 agents:
   - id: 1
     role: independent
-    initial_state: [30.0, -3.0, 0.0, 0.0, 3.141592653589793, 0.0]    # heading west
+    initial_state: [30.0, -3.0, 1.0, 0.0, 3.141592653589793, 0.0]    # heading west
     in_neighbours: [2, 3, 4]
-    waypoints_m: [[30.0, 0.0], [-30.0, 0.0]]
+    waypoints_m: [[30.0, 1.0], [-30.0, 1.0]]
   - id: 2
     role: independent
-    initial_state: [-30.0, 3.0, 0.0, 0.0, 0.0, 0.0]                  # heading east
+    initial_state: [-30.0, 3.0, -1.0, 0.0, 0.0, 0.0]                  # heading east
     in_neighbours: [1, 3, 4]
-    waypoints_m: [[-30.0, 0.0], [30.0, 0.0]]
+    waypoints_m: [[-30.0, -1.0], [30.0, -1.0]]
   - id: 3
     role: independent
-    initial_state: [0.0, 0.0, 30.0, -3.0, -1.5707963267948966, 0.0]  # heading south
+    initial_state: [-1.0, 0.0, 30.0, -3.0, -1.5707963267948966, 0.0]  # heading south
     in_neighbours: [1, 2, 4]
-    waypoints_m: [[0.0, 30.0], [0.0, -30.0]]
+    waypoints_m: [[-1.0, 30.0], [-1.0, -30.0]]
   - id: 4
     role: independent
-    initial_state: [0.0, 0.0, -30.0, 3.0, 1.5707963267948966, 0.0]   # heading north
+    initial_state: [1.0, 0.0, -30.0, 3.0, 1.5707963267948966, 0.0]   # heading north
     in_neighbours: [1, 2, 3]
-    waypoints_m: [[0.0, -30.0], [0.0, 30.0]]
+    waypoints_m: [[1.0, -30.0], [1.0, 30.0]]
 
 # --- Mission ------------------------------------------------------------------------------------
 # No leader, so no mission path; the cruise speed is the independent agents' reference speed.
@@ -51,6 +54,7 @@ weights:
   neighbour_weight_scale: 0.25
   leader_neighbour_weight_scale: 0.2
   terminal_method: lqr
+  auxiliary_input_weight_scale: 10000.0  # k_f designed with R_aux = 1e4 R (gentle tail)
 constraints:
   max_thrust_n: 6.0
   max_yaw_rate_radps: 1.0
@@ -75,3 +79,7 @@ collision:
   safety_radius_m: 5.0     # R_min
   filter: spatial
   design_margin: 2.0
+  # The paper's J (1 + Phi) has no repulsion when J = 0, and these agents start exactly on their
+  # references: J_0 in (J + J_0)(1 + Phi) gives the potential its strength (README, errata).
+  potential_cost_floor: 10000.0
+  min_weight_ratio: 100.0  # lambda_max / lambda_min when Corollary 1's bound cannot be met

@@ -75,6 +75,7 @@ weights:
   neighbour_weight_scale: 0.25
   leader_neighbour_weight_scale: 0.2
   terminal_method: lqr     # terminal weight from the Lyapunov equation (lmi: Problem 2)
+  auxiliary_input_weight_scale: 10000.0  # k_f designed with R_aux = 1e4 R (gentle tail)
 
 # --- Constraints --------------------------------------------------------------------------------
 constraints:

@@ -12,3 +12,4 @@ endfunction()
 
 add_subdirectory(common)
 add_subdirectory(tools)
+add_subdirectory(agent)

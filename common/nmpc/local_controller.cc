@@ -1,5 +1,6 @@
 #include "common/nmpc/local_controller.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -31,6 +32,26 @@ LocalController::LocalController(const VehicleModel& model, const LocalControlle
   neighbour_positions_.resize(2, n + 1);
   filter_ = filterParameters(config_.collision, SpatialFilterDesign{0.0, config_.collision.min_weight_ratio,
                                                                     0.0, false, true});
+  State spinning = State::Zero();
+  spinning(kOmega) = 1.0;
+  yaw_decay_ = model_.step(spinning, Input::Zero())(kOmega);
+  yaw_gain_ = model_.step(State::Zero(), Input(0.5, -0.5))(kOmega);
+}
+
+Input LocalController::governYawRate(const Input& u, double yaw_rate_radps) const {
+  // The yaw channel is linear and decoupled: omega+ = a omega + b (u_R - u_L).
+  const double bound = config_.problem.max_yaw_rate_radps;
+  const double common = 0.5 * (u(kRight) + u(kLeft));
+  double differential = u(kRight) - u(kLeft);
+  const double next = yaw_decay_ * yaw_rate_radps + yaw_gain_ * differential;
+  if (next > bound) differential = (bound - yaw_decay_ * yaw_rate_radps) / yaw_gain_;
+  if (next < -bound) differential = (-bound - yaw_decay_ * yaw_rate_radps) / yaw_gain_;
+  const double thrust = config_.problem.max_thrust_n;
+  differential = std::clamp(differential, -2.0 * thrust, 2.0 * thrust);
+  // Keep the differential (the yaw bound) and give up common thrust if both do not fit.
+  const double room = thrust - 0.5 * std::abs(differential);
+  const double c = std::clamp(common, -room, room);
+  return Input(c + 0.5 * differential, c - 0.5 * differential);
 }
 
 Input LocalController::saturate(const Input& u) const {
@@ -86,7 +107,7 @@ void LocalController::buildData(const State& state, const StateSamples& goal,
   }
 }
 
-void LocalController::rollOutAuxiliaryLaw(const State& state, LocalPlan* plan) const {
+void LocalController::rollOut(const State& state, bool feedback, LocalPlan* plan) const {
   const int n = config_.problem.prediction_steps;
   plan->states.resize(kStateSize, n + 1);
   plan->inputs.resize(kInputSize, n);
@@ -94,12 +115,15 @@ void LocalController::rollOutAuxiliaryLaw(const State& state, LocalPlan* plan) c
   plan->states.col(0) = state;
   for (int k = 0; k < n; ++k) {
     const State x = plan->states.col(k);
-    const Input law = data_.reference_input.col(k) +
-                      config_.problem.terminal_gain *
-                          (headingFrame(data_.goal(kTheta, k)) * (x - data_.goal.col(k)));
-    // Free inputs are bounded variables; after N_c the program applies the law unsaturated
-    // (its bounds are soft), so the rollout does too and satisfies the program's dynamics.
-    const Input u = k < config_.problem.control_steps ? saturate(law) : law;
+    Input u = data_.reference_input.col(k);
+    if (feedback) {
+      // Saturated, with the heading error wrapped: far from cruise the linear law would
+      // otherwise chase a multiple of 2 pi.
+      State error = headingFrame(data_.goal(kTheta, k)) * (x - data_.goal.col(k));
+      error(kTheta) = wrapAngle(error(kTheta));
+      u += config_.problem.terminal_gain * error;
+    }
+    u = governYawRate(saturate(u), x(kOmega));
     plan->inputs.col(k) = u;
     plan->states.col(k + 1) = model_.step(x, u);
   }
@@ -114,10 +138,9 @@ void LocalController::shiftPlan(const LocalPlan& previous, const State& state,
   shifted->states.col(0) = state;
   shifted->inputs.leftCols(n - 1) = previous.inputs.rightCols(n - 1);
   const State last = previous.states.col(n);
-  Input u = data_.reference_input.col(n - 1) +
-            config_.problem.terminal_gain *
-                (headingFrame(data_.goal(kTheta, n)) * (last - data_.goal.col(n)));
-  if (n - 1 < config_.problem.control_steps) u = saturate(u);
+  const Input u = saturate(data_.reference_input.col(n - 1) +
+                           config_.problem.terminal_gain *
+                               (headingFrame(data_.goal(kTheta, n)) * (last - data_.goal.col(n))));
   shifted->inputs.col(n - 1) = u;
   shifted->states.col(n) = model_.step(last, u);
   shifted->slack = previous.slack;
@@ -161,7 +184,9 @@ ControlStep LocalController::step(const State& state, const StateSamples& goal,
   if (has_previous_plan_) {
     shiftPlan(previous_plan_, state, &warm);
   } else {
-    rollOutAuxiliaryLaw(state, &warm);
+    // First step: the reference input open loop, a smooth guess whatever the initial error
+    // (the high-gain law, saturated, can swing the heading around far from cruise).
+    rollOut(state, /*feedback=*/false, &warm);
   }
   std::vector<bool> force_on(neighbours.size(), false);
   out.collision_terms = scheduleCollisions(warm, neighbours, force_on);
@@ -202,11 +227,15 @@ ControlStep LocalController::step(const State& state, const StateSamples& goal,
     if (has_previous_plan_) {
       out.plan = warm;  // the shifted previous plan
     } else {
-      rollOutAuxiliaryLaw(state, &out.plan);
+      rollOut(state, /*feedback=*/true, &out.plan);
       out.fallback = FallbackReason::kNoPreviousPlan;
     }
   }
   out.applied_input = saturate(out.plan.inputs.col(0));
+  if (out.fallback != FallbackReason::kNone) {
+    // A fallback plan was made for another state: never let it break the yaw-rate bound.
+    out.applied_input = governYawRate(out.applied_input, state(kOmega));
+  }
   out.plan.inputs.col(0) = out.applied_input;
   out.cost = problem_.cost(out.plan);
   out.potential = problem_.potential(out.plan);

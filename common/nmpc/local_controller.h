@@ -65,13 +65,16 @@ class LocalController {
  private:
   void buildData(const State& state, const StateSamples& goal,
                  const std::vector<NeighbourInput>& neighbours);
-  // The auxiliary law rolled out from the state, saturated: first guess and last fallback.
-  void rollOutAuxiliaryLaw(const State& state, LocalPlan* plan) const;
+  // Rolls the model out from the state under the reference input, plus (feedback) the
+  // auxiliary law, saturated: the first guess (open loop) and the last-resort fallback (law).
+  void rollOut(const State& state, bool feedback, LocalPlan* plan) const;
   void shiftPlan(const LocalPlan& previous, const State& state, LocalPlan* shifted) const;
   // Schedules neighbours' collision terms from the positions of `reference`; returns count.
   int scheduleCollisions(const LocalPlan& reference, const std::vector<NeighbourInput>& neighbours,
                          const std::vector<bool>& force_on);
   Input saturate(const Input& u) const;
+  // Limits the differential thrust so that the next yaw rate stays within its bound.
+  Input governYawRate(const Input& u, double yaw_rate_radps) const;
 
   VehicleModel model_;
   LocalControllerConfig config_;
@@ -82,6 +85,8 @@ class LocalController {
   bool has_previous_plan_ = false;
   FilterParameters filter_;
   Eigen::VectorXd solution_;
+  double yaw_decay_ = 1.0;  // omega+ = yaw_decay_ omega + yaw_gain_ (u_R - u_L)
+  double yaw_gain_ = 0.0;
   // Scratch, sized once.
   PlanarSamples own_positions_;
   PlanarSamples neighbour_positions_;

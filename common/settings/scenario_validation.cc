@@ -273,6 +273,12 @@ void validateScenario(const ScenarioSettings& settings) {
   requireNonNegative("weights.leader_neighbour_weight_scale",
                      weights.leader_neighbour_weight_scale);
   requireOneOf("weights.terminal_method", weights.terminal_method, terminalMethodNames());
+  if (!(weights.auxiliary_input_weight_scale >= 1.0) ||
+      !std::isfinite(weights.auxiliary_input_weight_scale)) {
+    fail("weights.auxiliary_input_weight_scale",
+         "expected a finite number >= 1, got " +
+             std::to_string(weights.auxiliary_input_weight_scale));
+  }
 
   const ConstraintSettings& constraints = settings.constraints;
   requirePositive("constraints.max_thrust_n", constraints.max_thrust_n);

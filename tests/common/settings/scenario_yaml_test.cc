@@ -410,26 +410,35 @@ TEST(ShippedScenarioTest, PaperStrongIsStronglyConnected) {
   testing::expectSettingsEqual(strong_with_weak_graph, weak);
 }
 
-TEST(ShippedScenarioTest, CrossingAgentsMeetAtTheOriginWithoutAvoidance) {
+TEST(ShippedScenarioTest, CrossingAgentsMeetAtTheCentreWithoutAvoidance) {
   const ScenarioSettings settings = loadScenarioFile(scenarioPath("crossing.yaml"));
   ASSERT_EQ(settings.agents.size(), 4u);
   EXPECT_EQ(leaderId(settings), -1);
   EXPECT_NEAR(settings.duration_s, 25.0, 5.0);
+  EXPECT_GT(settings.collision.potential_cost_floor, 0.0);
   const Topology topology = scenarioTopology(settings);
+  std::vector<Vector2> at_centre;
   for (const AgentSettings& agent : settings.agents) {
     EXPECT_EQ(agent.role, AgentRole::kIndependent);
     EXPECT_EQ(topology.inNeighbours(agent.id).size(), 3u) << "all-to-all";
     const WaypointPath path = referencePath(settings, agent.id);
     ASSERT_EQ(path.waypoints().size(), 2u);
-    EXPECT_NEAR(path.waypoints()[0].norm(), 30.0, 1e-12);
-    EXPECT_LT((path.waypoints()[1] + path.waypoints()[0]).norm(), 1e-12) << "antipode";
+    EXPECT_NEAR(path.waypoints()[0].norm(), 30.0, 0.1);
+    // To the far side: 60 m straight on, 1 m to the right of the centre.
+    EXPECT_NEAR(path.totalLength(), 60.0, 1e-9);
+    EXPECT_NEAR((path.waypoints()[1] + path.waypoints()[0]).norm(), 2.0, 1e-9);
     EXPECT_EQ(path.cruiseSpeed(), 3.0);
-    // Everybody reaches the origin at the same time: a collision without the potential.
-    const State at_origin = path.referenceAt(10.0);
-    EXPECT_NEAR(at_origin(kX), 0.0, 1e-9);
-    EXPECT_NEAR(at_origin(kY), 0.0, 1e-9);
+    const State centre = path.referenceAt(10.0);
+    EXPECT_NEAR(std::hypot(centre(kX), centre(kY)), 1.0, 1e-9);
+    at_centre.emplace_back(centre(kX), centre(kY));
     // The initial state is the reference's: on the start point, moving along the path.
     EXPECT_LT((agent.initial_state - path.referenceAt(0.0)).norm(), 1e-12) << agent.id;
+  }
+  // Without avoidance they would all pass within R_min of each other at t = 10 s.
+  for (std::size_t i = 0; i < at_centre.size(); ++i) {
+    for (std::size_t j = i + 1; j < at_centre.size(); ++j) {
+      EXPECT_LT((at_centre[i] - at_centre[j]).norm(), settings.collision.safety_radius_m);
+    }
   }
 }
 
@@ -480,6 +489,7 @@ TEST(ScenarioRoundTripTest, EveryFieldAndAwkwardValuesRoundTrip) {
   settings.weights.neighbour_weight_scale = 0.1;
   settings.weights.leader_neighbour_weight_scale = 0.0;
   settings.weights.terminal_method = "lmi";
+  settings.weights.auxiliary_input_weight_scale = 250.0;
   settings.constraints.max_thrust_n = 5.5;
   settings.constraints.max_yaw_rate_radps = 0.9;
   settings.constraints.max_speed_mps = 30.0;

@@ -44,6 +44,8 @@ inline void expectSettingsEqual(const ScenarioSettings& actual, const ScenarioSe
   EXPECT_EQ(actual.weights.neighbour_weight_scale, expected.weights.neighbour_weight_scale);
   EXPECT_EQ(actual.weights.leader_neighbour_weight_scale,
             expected.weights.leader_neighbour_weight_scale);
+  EXPECT_EQ(actual.weights.auxiliary_input_weight_scale,
+            expected.weights.auxiliary_input_weight_scale);
   EXPECT_EQ(actual.weights.terminal_method, expected.weights.terminal_method);
   EXPECT_EQ(actual.constraints.max_thrust_n, expected.constraints.max_thrust_n);
   EXPECT_EQ(actual.constraints.max_yaw_rate_radps, expected.constraints.max_yaw_rate_radps);

@@ -1,0 +1,6 @@
+# Mirrors agent/.
+dnmpc_add_test(agent_test
+  SOURCES delay_inbox_test.cc agent_core_test.cc
+  LIBS dnmpc::agent dnmpc::settings_yaml)
+# The closed-loop outcome targets: tens of seconds of simulated flight, CPU heavy.
+dnmpc_add_test(closed_loop_test SOURCES closed_loop_test.cc LIBS dnmpc::agent dnmpc::settings_yaml)

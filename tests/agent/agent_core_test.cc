@@ -1,0 +1,125 @@
+// A bad packet is counted and dropped, never crashes an agent; relays forward the leader.
+#include "agent/agent_core.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+#include "common/ipopt/ipopt_solver.h"
+#include "common/settings/scenario_yaml.h"
+
+namespace dnmpc {
+namespace {
+
+ScenarioSettings paperWeak() {
+  const char* root = std::getenv("DNMPC_SOURCE_DIR");
+  return loadScenarioFile(std::string(root != nullptr ? root : ".") + "/scenarios/paper_weak.yaml");
+}
+
+// A straight plan of `origin` encoded with the raw codec, stamped at stamp_ns.
+TrajectoryPacket planPacket(int origin, int sender, int hop, std::uint64_t sequence,
+                            std::int64_t stamp_ns) {
+  PlannedTrajectory plan;
+  plan.stamp_ns = stamp_ns;
+  plan.sample_time_s = 0.1;
+  plan.states.setZero(kStateSize, 51);
+  for (int k = 0; k <= 50; ++k) {
+    plan.states(kX, k) = -20.0 + 0.3 * k;
+    plan.states(kVx, k) = 3.0;
+    plan.states(kY, k) = 5.0 * origin;
+  }
+  CodecSettings raw;
+  raw.kind = "raw";
+  TrajectoryPacket p;
+  p.origin_id = origin;
+  p.sender_id = sender;
+  p.hop_count = hop;
+  p.sequence = sequence;
+  p.sent_ns = stamp_ns;
+  p.trajectory = makeEncoder(raw)->encode(plan);
+  return p;
+}
+
+std::string verdict(const AgentStepOutput& out) {
+  const PacketEvent& e = out.events.front();  // a relay adds a "relayed" event after it
+  return e.kind == PacketEventKind::kAccepted ? "accepted" : e.reason;
+}
+
+class AgentCoreReceiveTest : public ::testing::Test {
+ protected:
+  std::string receive(AgentCore& core, const TrajectoryPacket& packet, std::int64_t now_ns) {
+    AgentStepOutput out;
+    core.receive({packet}, now_ns, &out);
+    last_ = out;
+    return verdict(out);
+  }
+  ScenarioSettings scenario_ = paperWeak();
+  AgentStepOutput last_;
+};
+
+TEST_F(AgentCoreReceiveTest, ValidatesEveryPacketAndDropsTheBadOnes) {
+  // A4 hears only A2 (and the leader through A2).
+  AgentCore core(scenario_, 4, std::make_unique<IpoptSolver>());
+  const std::int64_t now = 500'000'000;
+  EXPECT_EQ(receive(core, planPacket(9, 2, 0, 1, 0), now), "unknown_origin");
+  EXPECT_EQ(receive(core, planPacket(3, 3, 0, 1, 0), now), "not_in_neighbour");
+  EXPECT_EQ(receive(core, planPacket(1, 1, 0, 1, 0), now), "not_in_neighbour");
+  EXPECT_EQ(receive(core, planPacket(2, 2, -1, 1, 0), now), "bad_hop");
+  EXPECT_EQ(receive(core, planPacket(2, 2, 99, 1, 0), now), "bad_hop");
+  EXPECT_EQ(receive(core, planPacket(3, 2, 1, 1, 0), now), "bad_hop") << "only the leader is relayed";
+  EXPECT_EQ(receive(core, planPacket(2, 2, 0, 1, now + 1), now),
+            "malformed: stamp or send time in the future");
+
+  TrajectoryPacket nan_payload = planPacket(2, 2, 0, 1, 0);
+  nan_payload.trajectory.payload[17] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_EQ(receive(core, nan_payload, now).rfind("malformed: ", 0), 0u);
+  TrajectoryPacket short_payload = planPacket(2, 2, 0, 1, 0);
+  short_payload.trajectory.payload.pop_back();
+  EXPECT_EQ(receive(core, short_payload, now).rfind("malformed: ", 0), 0u);
+  TrajectoryPacket bad_codec = planPacket(2, 2, 0, 1, 0);
+  bad_codec.trajectory.codec = static_cast<CodecKind>(77);
+  EXPECT_EQ(receive(core, bad_codec, now).rfind("malformed: ", 0), 0u);
+
+  EXPECT_EQ(receive(core, planPacket(2, 2, 0, 3, 0), now), "accepted");
+  EXPECT_EQ(receive(core, planPacket(2, 2, 0, 3, 0), now), "duplicate");
+  EXPECT_EQ(receive(core, planPacket(2, 2, 0, 2, 0), now), "stale");
+  EXPECT_EQ(receive(core, planPacket(1, 2, 1, 4, 0), now), "accepted") << "relayed leader plan";
+
+  // After all that the agent still steps normally, with finite inputs within bounds.
+  AgentStepOutput out;
+  core.step(5, now, scenario_.agents[3].initial_state, &out);
+  EXPECT_TRUE(out.input.allFinite());
+  EXPECT_LE(out.input.cwiseAbs().maxCoeff(), scenario_.constraints.max_thrust_n + 1e-9);
+  ASSERT_FALSE(out.outgoing.empty());
+  EXPECT_EQ(out.outgoing.back().origin_id, 4);
+  EXPECT_EQ(out.outgoing.back().sequence, 5u);
+}
+
+TEST_F(AgentCoreReceiveTest, RelaysTheLeaderToAgentsThatHearItOnlyThroughThis) {
+  AgentCore a2(scenario_, 2, std::make_unique<IpoptSolver>());
+  EXPECT_TRUE(a2.relaysLeader());
+  const std::int64_t now = 300'000'000;
+  EXPECT_EQ(receive(a2, planPacket(1, 1, 0, 2, 100'000'000), now), "accepted");
+  ASSERT_EQ(last_.outgoing.size(), 1u);
+  const TrajectoryPacket& relay = last_.outgoing.front();
+  EXPECT_EQ(relay.origin_id, 1);
+  EXPECT_EQ(relay.sender_id, 2);
+  EXPECT_EQ(relay.hop_count, 1);
+  EXPECT_EQ(relay.sent_ns, now) << "the second hop's delay starts when the relay sends";
+  EXPECT_EQ(relay.trajectory.stamp_ns, 100'000'000) << "the plan's own stamp is kept";
+  // A3 relays to A5, A1 relays to nobody.
+  EXPECT_TRUE(AgentCore(scenario_, 3, std::make_unique<IpoptSolver>()).relaysLeader());
+  EXPECT_FALSE(AgentCore(scenario_, 1, std::make_unique<IpoptSolver>()).relaysLeader());
+  // A dropped leader packet is not relayed.
+  EXPECT_EQ(receive(a2, planPacket(1, 1, 0, 2, 100'000'000), now), "duplicate");
+  EXPECT_TRUE(last_.outgoing.empty());
+}
+
+TEST(AgentCoreTest, RejectsAnIdThatIsNotInTheScenario) {
+  EXPECT_THROW(AgentCore(paperWeak(), 42, std::make_unique<IpoptSolver>()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace dnmpc

@@ -1,0 +1,94 @@
+// Fallback: when the solver fails, the applied input is finite, within the thrust bounds and
+// keeps the yaw rate within its bound; the failure is reported, never hidden.
+#include "common/nmpc/local_controller.h"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "common/ipopt/ipopt_solver.h"
+
+namespace dnmpc {
+namespace {
+
+class FailingSolver final : public NlpSolver {
+ public:
+  SolveResult solve(NonlinearProgram& problem, Eigen::VectorXd* solution) override {
+    solution->setConstant(problem.dimensions().variables, std::numeric_limits<double>::quiet_NaN());
+    ++calls;
+    SolveResult r;
+    r.status = SolveStatus::kFailed;
+    r.message = "Restoration_Failed";
+    return r;
+  }
+  int calls = 0;
+};
+
+LocalControllerConfig smallConfig() {
+  LocalControllerConfig c;
+  c.problem.prediction_steps = 20;
+  c.problem.control_steps = 5;
+  c.problem.state_weight = Eigen::Matrix<double, 6, 1>(0.1, 0.1, 1, 0.1, 1, 0.1).asDiagonal();
+  c.problem.input_weight = 0.01 * InputWeight::Identity();
+  c.problem.terminal_weight = 10.0 * c.problem.state_weight;
+  c.problem.terminal_level = 1e3;
+  // A deliberately aggressive law: saturated, it would spin the vehicle without the governor.
+  c.problem.terminal_gain.setZero();
+  c.problem.terminal_gain(kRight, kY) = 30.0;
+  c.problem.terminal_gain(kLeft, kY) = -30.0;
+  c.collision.enabled = false;
+  return c;
+}
+
+StateSamples straightGoal(double t0, int n, double y) {
+  StateSamples goal = StateSamples::Zero(kStateSize, n + 1);
+  for (int k = 0; k <= n; ++k) {
+    goal(kX, k) = 3.0 * (t0 + 0.1 * k);
+    goal(kVx, k) = 3.0;
+    goal(kY, k) = y;
+  }
+  return goal;
+}
+
+TEST(LocalControllerTest, SolverFailuresFallBackToBoundedInputs) {
+  const VehicleModel model(VehicleParameters{}, 0.1);
+  auto solver = std::make_unique<FailingSolver>();
+  FailingSolver* failing = solver.get();
+  LocalController controller(model, smallConfig(), std::move(solver));
+  State x = State::Zero();
+  x(kVx) = 3.0;
+  for (int step = 0; step < 30; ++step) {
+    const ControlStep out = controller.step(x, straightGoal(0.1 * step, 20, -8.0), {});
+    EXPECT_EQ(out.solve.status, SolveStatus::kFailed);
+    EXPECT_EQ(out.fallback,
+              step == 0 ? FallbackReason::kNoPreviousPlan : FallbackReason::kNonFinite);
+    ASSERT_TRUE(out.applied_input.allFinite());
+    EXPECT_LE(out.applied_input.cwiseAbs().maxCoeff(), 6.0 + 1e-12);
+    x = model.step(x, out.applied_input);
+    EXPECT_LE(std::abs(x(kOmega)), 1.0 + 1e-9) << "step " << step;
+    EXPECT_TRUE(out.plan.states.allFinite());
+  }
+  EXPECT_EQ(failing->calls, 30);
+}
+
+TEST(LocalControllerTest, IpoptTracksAStraightReferenceWithinBounds) {
+  const VehicleModel model(VehicleParameters{}, 0.1);
+  LocalControllerConfig config = smallConfig();
+  config.problem.terminal_gain.setZero();
+  LocalController controller(model, config, std::make_unique<IpoptSolver>());
+  State x = State::Zero();
+  x(kVx) = 3.0;
+  x(kY) = 2.0;
+  for (int step = 0; step < 60; ++step) {
+    const ControlStep out = controller.step(x, straightGoal(0.1 * step, 20, 0.0), {});
+    EXPECT_TRUE(isConverged(out.solve.status)) << out.solve.message;
+    EXPECT_EQ(out.fallback, FallbackReason::kNone);
+    EXPECT_LE(out.applied_input.cwiseAbs().maxCoeff(), 6.0 + 1e-6);
+    x = model.step(x, out.applied_input);
+    EXPECT_LE(std::abs(x(kOmega)), 1.0 + 1e-6);
+  }
+  EXPECT_LT(std::abs(x(kY)), 0.2) << "converged onto the reference";
+}
+
+}  // namespace
+}  // namespace dnmpc

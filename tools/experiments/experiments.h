@@ -1,0 +1,56 @@
+// The experiments of dnmpc-experiment: each runs in-process closed loops with modified settings
+// and writes a table (NAME.md, NAME.csv), its series and a plot (NAME.png) into the out directory.
+//   filters  spatial vs average vs forgetting (and no potential): minimum separation, when
+//            repulsion starts and the separation then, on the crossing and paper scenarios
+//   codecs   rate-distortion of every codec size on recorded closed-loop plans, and the
+//            closed-loop effect of each codec
+//   delays   maximum delay swept from 0 to 10 T: formation error, separation, packets dropped
+//   wire     bytes per packet of each codec against raw, measured on closed loops
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "tools/experiments/experiment_support.h"
+
+namespace dnmpc::experiments {
+
+struct FiltersOptions {
+  std::string crossing_scenario = "scenarios/crossing.yaml";
+  std::string paper_scenario = "scenarios/paper_weak.yaml";
+  double crossing_duration_s = 20.0;   // the four meet at the origin near t = 10 s
+  double paper_duration_s = 20.0;      // the initial convergence; the first corner is at 30 s
+  std::vector<std::string> filters = {"spatial", "average", "forgetting", "off"};
+};
+int runFiltersExperiment(const ExperimentContext& context, const FiltersOptions& options);
+
+struct CodecsOptions {
+  std::string scenario = "scenarios/paper_weak.yaml";
+  std::string plans_directory;          // a run with plans.csv; empty: record one
+  double record_duration_s = 15.0;      // of the recording run (every plan kept)
+  int max_plans_per_agent = 150;        // consecutive plans re-encoded per agent
+  std::vector<double> nn_hidden = {2, 4, 6, 8, 10};
+  std::vector<double> chebyshev_coefficients = {4, 6, 8, 10, 12, 14, 16, 18, 20};
+  double closed_loop_duration_s = 20.0;
+  std::vector<std::string> closed_loop_codecs = {"nn", "chebyshev", "raw"};
+};
+int runCodecsExperiment(const ExperimentContext& context, const CodecsOptions& options);
+
+struct DelaysOptions {
+  std::string scenario = "scenarios/paper_weak.yaml";
+  double duration_s = 20.0;
+  std::vector<double> max_delay_steps = {0, 2, 4, 6, 8, 10};  // in units of T
+  double loss_threshold_s = -1.0;       // < 0: the scenario's
+};
+int runDelaysExperiment(const ExperimentContext& context, const DelaysOptions& options);
+
+struct WireOptions {
+  std::string scenario = "scenarios/paper_weak.yaml";
+  double duration_s = 5.0;
+  std::vector<std::string> codecs = {"nn", "chebyshev", "raw"};
+  std::vector<double> nn_hidden = {2, 4, 6, 8, 10};
+  std::vector<double> chebyshev_coefficients = {4, 8, 14, 20};
+};
+int runWireExperiment(const ExperimentContext& context, const WireOptions& options);
+
+}  // namespace dnmpc::experiments

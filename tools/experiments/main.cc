@@ -1,0 +1,136 @@
+// dnmpc-experiment NAME [options]: the experiments of tools/experiments/experiments.h.
+//   dnmpc-experiment filters --out DIR [--crossing-duration-s S] [--paper-duration-s S]
+//   dnmpc-experiment codecs  --out DIR [--plans RUN_DIR] [--closed-loop-duration-s S]
+//   dnmpc-experiment delays  --out DIR [--duration-s S] [--max-delay-steps 0,2,4,6,8,10]
+//   dnmpc-experiment wire    --out DIR [--duration-s S]
+// Exit codes: 0 done, 1 bad input or a failed run (message on stderr), 2 bad command line.
+#include <CLI/CLI.hpp>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include "tools/experiments/experiments.h"
+
+#ifndef DNMPC_SOURCE_DIR
+#define DNMPC_SOURCE_DIR "."
+#endif
+
+int main(int argc, char** argv) {
+  using namespace dnmpc::experiments;
+  CLI::App app{"dnmpc-experiment: closed-loop experiments with tables (markdown, CSV) and plots"};
+  app.require_subcommand(1);
+  ExperimentContext context;
+  context.log = &std::cerr;
+  context.out = &std::cout;
+  context.source_directory = DNMPC_SOURCE_DIR;
+  if (const char* env = std::getenv("DNMPC_SOURCE_DIR")) context.source_directory = env;
+  std::string out_directory = "experiments";
+  bool no_plots = false;
+  app.add_option("--out", out_directory, "output directory (a subdirectory per experiment)")
+      ->capture_default_str();
+  app.add_option("--source-dir", context.source_directory,
+                 "source tree: default scenario paths and the plotting script")
+      ->capture_default_str();
+  app.add_option("--python", context.python, "python with matplotlib")->capture_default_str();
+  app.add_flag("--no-plots", no_plots, "tables only");
+  app.add_flag("--quiet", context.quiet, "no progress lines");
+  app.add_option("--settle-time-s", context.metrics.settle_time_s,
+                 "formation error ignores t below this")
+      ->capture_default_str();
+
+  FiltersOptions filters;
+  CLI::App* filters_app = app.add_subcommand(
+      "filters", "spatial vs average vs forgetting filter: separation and when repulsion starts");
+  filters_app->add_option("--crossing", filters.crossing_scenario, "crossing scenario")
+      ->capture_default_str();
+  filters_app->add_option("--paper", filters.paper_scenario, "formation scenario")
+      ->capture_default_str();
+  filters_app->add_option("--crossing-duration-s", filters.crossing_duration_s)
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  filters_app->add_option("--paper-duration-s", filters.paper_duration_s)
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  std::string filter_list = "spatial,average,forgetting,off";
+  filters_app->add_option("--filters", filter_list, "collision.filter values; off: no potential")
+      ->capture_default_str();
+
+  CodecsOptions codecs;
+  std::string nn_sizes = "2,4,6,8,10", chebyshev_sizes = "4,6,8,10,12,14,16,18,20";
+  std::string closed_loop_codecs = "nn,chebyshev,raw";
+  CLI::App* codecs_app = app.add_subcommand(
+      "codecs", "rate-distortion on recorded plans and the closed-loop effect of each codec");
+  codecs_app->add_option("--scenario", codecs.scenario)->capture_default_str();
+  codecs_app->add_option("--plans", codecs.plans_directory,
+                         "run directory with plans.csv (default: record one)");
+  codecs_app->add_option("--record-duration-s", codecs.record_duration_s)
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  codecs_app->add_option("--max-plans-per-agent", codecs.max_plans_per_agent)
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  codecs_app->add_option("--nn-hidden", nn_sizes, "network sizes H")->capture_default_str();
+  codecs_app->add_option("--chebyshev", chebyshev_sizes, "coefficients per state K")
+      ->capture_default_str();
+  codecs_app->add_option("--closed-loop-duration-s", codecs.closed_loop_duration_s)
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  codecs_app->add_option("--closed-loop", closed_loop_codecs, "codec kinds run in closed loop")
+      ->capture_default_str();
+
+  DelaysOptions delays;
+  std::string delay_steps = "0,2,4,6,8,10";
+  CLI::App* delays_app =
+      app.add_subcommand("delays", "maximum delay from 0 to 10 T: formation, separation, drops");
+  delays_app->add_option("--scenario", delays.scenario)->capture_default_str();
+  delays_app->add_option("--duration-s", delays.duration_s)
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  delays_app->add_option("--max-delay-steps", delay_steps, "maximum delays in units of T")
+      ->capture_default_str();
+  delays_app->add_option("--loss-threshold-s", delays.loss_threshold_s,
+                         "override delay.loss_threshold_s (< 0: the scenario's)")
+      ->capture_default_str();
+
+  WireOptions wire;
+  std::string wire_codecs = "nn,chebyshev,raw";
+  CLI::App* wire_app = app.add_subcommand("wire", "bytes per packet of each codec against raw");
+  wire_app->add_option("--scenario", wire.scenario)->capture_default_str();
+  wire_app->add_option("--duration-s", wire.duration_s)
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  wire_app->add_option("--codecs", wire_codecs, "codec kinds run in closed loop")
+      ->capture_default_str();
+
+  CLI11_PARSE(app, argc, argv);
+  context.plots = !no_plots;
+  try {
+    const CLI::App* chosen = app.get_subcommands().front();
+    context.out_directory = out_directory + "/" + chosen->get_name();
+    std::filesystem::create_directories(context.out_directory);
+    if (filters_app->parsed()) {
+      filters.filters = parseNameList(filter_list);
+      return runFiltersExperiment(context, filters);
+    }
+    if (codecs_app->parsed()) {
+      codecs.nn_hidden = parseNumberList(nn_sizes, "--nn-hidden");
+      codecs.chebyshev_coefficients = parseNumberList(chebyshev_sizes, "--chebyshev");
+      codecs.closed_loop_codecs = parseNameList(closed_loop_codecs);
+      return runCodecsExperiment(context, codecs);
+    }
+    if (delays_app->parsed()) {
+      delays.max_delay_steps = parseNumberList(delay_steps, "--max-delay-steps");
+      return runDelaysExperiment(context, delays);
+    }
+    if (wire_app->parsed()) {
+      wire.codecs = parseNameList(wire_codecs);
+      return runWireExperiment(context, wire);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "dnmpc-experiment: " << e.what() << "\n";
+    return 1;
+  }
+  return 2;
+}

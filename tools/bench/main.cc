@@ -1,16 +1,19 @@
-// dnmpc-bench: benchmarks of the core, one subcommand each (codec; more to come).
+// dnmpc-bench: benchmarks of the core, one subcommand each (codec, nmpc).
 #include <CLI/CLI.hpp>
 #include <cstring>
 #include <iostream>
 #include <string>
 
 #include "tools/bench/codec_benchmark.h"
+#include "tools/bench/nmpc_benchmark.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"dnmpc-bench: benchmarks of the dnmpc core"};
   app.require_subcommand(1);
   dnmpc::bench::CodecBenchmarkOptions codec_options;
   CLI::App* codec_command = dnmpc::bench::addCodecBenchmarkCommand(&app, &codec_options);
+  dnmpc::bench::NmpcBenchmarkOptions nmpc_options;
+  CLI::App* nmpc_command = dnmpc::bench::addNmpcBenchmarkCommand(&app, &nmpc_options);
 
   // CLI11 would report an unknown subcommand as an unexpected argument; say what it is.
   if (argc >= 2 && argv[1][0] != '-') {
@@ -40,6 +43,9 @@ int main(int argc, char** argv) {
   try {
     if (codec_command->parsed()) {
       return dnmpc::bench::runCodecBenchmark(codec_options, std::cout, std::cerr);
+    }
+    if (nmpc_command->parsed()) {
+      return dnmpc::bench::runNmpcBenchmark(nmpc_options, std::cout, std::cerr);
     }
   } catch (const std::exception& error) {
     std::cerr << "dnmpc-bench: " << error.what() << "\n";

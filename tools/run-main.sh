@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# README command 1: installs what is missing, builds, and runs the main scenario: the paper's
+# section V set-up (scenarios/paper_weak.yaml) as one dnmpc-agent process per vehicle plus the
+# recorder over Fast DDS on loopback, then the report. Extra arguments go to dnmpc-launch
+# (e.g. --in-process, --duration-s 30, another scenario file).
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+"$root/tools/setup.sh"
+"$root/tools/build.sh" >/dev/null
+cd "$root"
+out="runs/paper_weak-$(date +%Y%m%d-%H%M%S)"
+if [ $# -gt 0 ] && [ "${1#-}" = "$1" ]; then scenario="$1"; shift; else scenario=scenarios/paper_weak.yaml; fi
+build/bin/dnmpc-launch "$scenario" --out "$out" "$@"
+# The multi-process launcher runs the report itself; --in-process runs do not.
+if [ ! -f "$out/metrics.json" ] && [ -x build/bin/dnmpc-report ]; then build/bin/dnmpc-report "$out"; fi
+echo "run directory: $out (metrics.json, report.md, figures/)"

@@ -59,6 +59,7 @@ LocalProblem::LocalProblem(const VehicleModel& model, const LocalProblemConfig& 
                                 std::to_string(control_) + " and " + std::to_string(horizon_));
   }
   tail_gain_.assign(horizon_ + 1, GainMatrix::Zero());
+  positions_.resize(2, horizon_ + 1);
   reshape(0);
 }
 
@@ -166,12 +167,9 @@ void LocalProblem::setData(const LocalProblemData& data, const LocalPlan& warm_s
   start_(cost_index_) = cost(start);
   for (int j = 0; j < collision_count_; ++j) {
     const NeighbourPotentialTerm& c = data_.collisions[j];
-    double sum = 0.0;
-    for (int k = 0; k <= horizon_; ++k) {
-      sum += c.weights(k) * smoothDistance(positionOf(start.states.col(k)), c.positions_m.col(k),
-                                           config_.distance_smoothing_m);
-    }
-    start_(distanceIndex(j)) = sum;
+    planarPositions(start.states, positions_);
+    start_(distanceIndex(j)) =
+        weightedDistance(positions_, c.positions_m, c.weights, config_.distance_smoothing_m);
   }
 }
 
@@ -237,13 +235,10 @@ double LocalProblem::costOf(const Eigen::Ref<const Eigen::VectorXd>& z) const {
 
 double LocalProblem::potential(const LocalPlan& plan) const {
   double phi = 0.0;
+  planarPositions(plan.states, positions_);
   for (const NeighbourPotentialTerm& c : data_.collisions) {
-    double sum = 0.0;
-    for (int k = 0; k <= horizon_; ++k) {
-      sum += c.weights(k) * smoothDistance(positionOf(plan.states.col(k)), c.positions_m.col(k),
-                                           config_.distance_smoothing_m);
-    }
-    phi += c.coefficient / sum;
+    phi += c.coefficient /
+           weightedDistance(positions_, c.positions_m, c.weights, config_.distance_smoothing_m);
   }
   return phi;
 }
@@ -364,12 +359,12 @@ void LocalProblem::constraints(const Eigen::Ref<const Eigen::VectorXd>& z,
   g(cost_row_) = z(cost_index_) - costOf(z);
   for (int j = 0; j < collision_count_; ++j) {
     const NeighbourPotentialTerm& c = data_.collisions[j];
-    double sum = 0.0;
-    for (int k = 0; k <= horizon_; ++k) {
-      sum += c.weights(k) * smoothDistance(positionOf(stateAt(z, k)), c.positions_m.col(k),
-                                           config_.distance_smoothing_m);
+    if (j == 0) {
+      for (int k = 0; k <= horizon_; ++k) positions_.col(k) = positionOf(stateAt(z, k));
     }
-    g(distance_row_ + j) = z(distanceIndex(j)) - sum;
+    g(distance_row_ + j) =
+        z(distanceIndex(j)) -
+        weightedDistance(positions_, c.positions_m, c.weights, config_.distance_smoothing_m);
   }
 }
 

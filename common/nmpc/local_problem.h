@@ -148,6 +148,7 @@ class LocalProblem final : public NonlinearProgram {
   int collision_count_ = -1;
   bool lifted_ = false;     // J lifted into s_J (only when a collision term is active)
   Eigen::MatrixXd lifted_block_;
+  mutable PlanarSamples positions_;  // scratch: own planned positions
   int slack_index_ = 0;
   int cost_index_ = 0;
   int yaw_row_ = 0;         // first soft yaw-rate row

@@ -289,6 +289,9 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
   std::vector<int> agent_checked(static_cast<std::size_t>(agents), 0);
   std::vector<int> agent_satisfied(static_cast<std::size_t>(agents), 0);
   std::vector<int> agent_full(static_cast<std::size_t>(agents), 0);
+  std::vector<int> agent_outside(static_cast<std::size_t>(agents), 0);
+  std::vector<int> agent_outside_satisfied(static_cast<std::size_t>(agents), 0);
+  int outside_full_satisfied = 0;
   for (int t = 0; t < times; ++t) {
     for (int a = 0; a < agents; ++a) {
       const AgentStepReport* r = grid.at(t, a);
@@ -313,6 +316,11 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
         ++full_satisfied;
         ++agent_full[a];
       }
+      if (c.outside_ball) {
+        ++agent_outside[a];
+        if (c.block_satisfied) ++agent_outside_satisfied[a];
+        if (c.satisfied) ++outside_full_satisfied;
+      }
     }
     if (any) {
       ++network_steps;
@@ -324,8 +332,24 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
     m.small_gain_full_fraction = static_cast<double>(full_satisfied) / checked;
     m.small_gain_network_fraction = static_cast<double>(network_satisfied) / network_steps;
   }
+  int outside = 0, outside_satisfied = 0;
+  for (int a = 0; a < agents; ++a) {
+    outside += agent_outside[a];
+    outside_satisfied += agent_outside_satisfied[a];
+  }
+  m.small_gain_outside_ball_steps = outside;
+  if (outside > 0) {
+    m.small_gain_outside_ball_fraction = static_cast<double>(outside_satisfied) / outside;
+    m.small_gain_outside_ball_full_fraction = static_cast<double>(outside_full_satisfied) / outside;
+  }
   for (int a = 0; a < agents; ++a) {
     AgentMetrics& am = m.agents[a];
+    am.small_gain_ball_value = network.agents[a].ball_value;
+    am.small_gain_outside_ball_steps = agent_outside[a];
+    if (agent_outside[a] > 0) {
+      am.small_gain_outside_ball_fraction =
+          static_cast<double>(agent_outside_satisfied[a]) / agent_outside[a];
+    }
     am.block = network.agents[a].block;
     am.neighbour_bound_w_max = network.agents[a].parameters.neighbour_bound;
     am.lambda_s_max = network.agents[a].parameters.lambda_s_max;

@@ -86,6 +86,9 @@ struct AgentMetrics {
   double lambda_s_max = 0.0;
   double small_gain_satisfied_fraction = kUndefined;  // Lemma 2 (in-block)
   double small_gain_full_fraction = kUndefined;       // eq. SGC_expanded over all neighbours
+  double small_gain_ball_value = 0.0;                 // c_i of small_gain.h
+  int small_gain_outside_ball_steps = 0;              // steps with V_i > c_i
+  double small_gain_outside_ball_fraction = kUndefined;  // Lemma 2 holds, among those steps
 };
 
 struct RunMetrics {
@@ -160,6 +163,10 @@ struct RunMetrics {
   double small_gain_satisfied_fraction = kUndefined;  // agent-steps, Lemma 2 (in-block)
   double small_gain_full_fraction = kUndefined;       // agent-steps, all in-neighbours
   double small_gain_network_fraction = kUndefined;    // steps at which every block holds
+  // Outside the ISpS ball (V_i > c_i, small_gain.h), where Theorem 3 asks for the condition:
+  int small_gain_outside_ball_steps = 0;               // agent-steps
+  double small_gain_outside_ball_fraction = kUndefined;  // of them, Lemma 2 holds
+  double small_gain_outside_ball_full_fraction = kUndefined;  // of them, all neighbours hold
   bool strongly_connected = false;
   std::vector<std::vector<int>> blocks;
 

@@ -94,6 +94,13 @@ SmallGainNetwork makeSmallGainNetwork(const Topology& topology,
                                 agent.neighbourhood_size, k);
       agent.edges.push_back(edge);
     }
+    double max_sqrt = 0.0, max_linear = 0.0;
+    for (const SmallGainEdge& edge : agent.edges) {
+      max_sqrt = std::max(max_sqrt, edge.gain.sqrt_coefficient);
+      max_linear = std::max(max_linear, edge.gain.linear_coefficient);
+    }
+    agent.ball_value = max_linear < 1.0 ? std::pow(max_sqrt / (1.0 - max_linear), 2)
+                                        : std::numeric_limits<double>::infinity();
     network.agents.push_back(std::move(agent));
   }
   return network;
@@ -163,6 +170,7 @@ void checkSmallGain(const SmallGainNetwork& network,
     // The max over an empty set is 0: an agent hearing nobody needs V_i > 0.
     check.satisfied = value > check.max_gain;
     check.block_satisfied = value > check.max_block_gain;
+    check.outside_ball = value > agent.ball_value;
     if (!check.block_satisfied) out->block_satisfied[agent.block] = false;
   }
   out->network_satisfied = std::all_of(out->block_satisfied.begin(), out->block_satisfied.end(),

@@ -16,6 +16,10 @@
 //    neighbours, lambda_Q,min^j the smallest eigenvalue of the neighbour's Q;
 //  - w_max^i bounds the neighbours' trajectories in the cost's error coordinates; the caller
 //    chooses it (run_metrics.h takes the largest neighbour error seen in the run).
+// Practical stability (ISpS): near V = 0 the sqrt term dominates, so the condition cannot hold
+// for small values: with V_j = V_i = V it needs sqrt(V) > a / (1 - b). The agent's ball value
+// c_i = (max_j a_ij / (1 - max_j b_ij))^2 marks where that begins; the checks also report whether
+// V_i lies outside it, where Theorem 3 asks the condition to hold.
 // Lemma 2: the gain matrix is brought to block-triangular form (Topology's strongly connected
 // blocks); each diagonal block must satisfy the condition over its own in-block neighbours, the
 // blocks taken in order. A block of one agent only needs V_i > 0. For a strongly connected
@@ -69,6 +73,7 @@ struct SmallGainAgent {
   int neighbourhood_size = 1;     // M^i
   SmallGainAgentParameters parameters;
   std::vector<SmallGainEdge> edges;  // one per in-neighbour, in the topology's order
+  double ball_value = 0.0;           // c_i above; 0 without neighbours, inf when max b >= 1
 };
 
 struct SmallGainNetwork {
@@ -107,6 +112,7 @@ struct SmallGainAgentCheck {
   int max_block_neighbour = -1;
   bool satisfied = false;         // eq. SGC_expanded over all in-neighbours: V_i > max_gain
   bool block_satisfied = false;   // Lemma 2, within the block: V_i > max_block_gain
+  bool outside_ball = false;      // V_i > the agent's ball_value
 };
 
 struct SmallGainStepCheck {

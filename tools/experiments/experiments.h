@@ -19,7 +19,7 @@ struct FiltersOptions {
   std::string crossing_scenario = "scenarios/crossing.yaml";
   std::string paper_scenario = "scenarios/paper_weak.yaml";
   double crossing_duration_s = 20.0;   // the four meet at the origin near t = 10 s
-  double paper_duration_s = 20.0;      // the initial convergence; the first corner is at 30 s
+  double paper_duration_s = 40.0;      // convergence and the first corner (t = 30 s)
   std::vector<std::string> filters = {"spatial", "average", "forgetting", "off"};
 };
 int runFiltersExperiment(const ExperimentContext& context, const FiltersOptions& options);
@@ -31,14 +31,14 @@ struct CodecsOptions {
   int max_plans_per_agent = 150;        // consecutive plans re-encoded per agent
   std::vector<double> nn_hidden = {2, 4, 6, 8, 10};
   std::vector<double> chebyshev_coefficients = {4, 6, 8, 10, 12, 14, 16, 18, 20};
-  double closed_loop_duration_s = 20.0;
+  double closed_loop_duration_s = 40.0;  // through the first corner
   std::vector<std::string> closed_loop_codecs = {"nn", "chebyshev", "raw"};
 };
 int runCodecsExperiment(const ExperimentContext& context, const CodecsOptions& options);
 
 struct DelaysOptions {
   std::string scenario = "scenarios/paper_weak.yaml";
-  double duration_s = 20.0;
+  double duration_s = 40.0;             // through the first corner
   std::vector<double> max_delay_steps = {0, 2, 4, 6, 8, 10};  // in units of T
   double loss_threshold_s = -1.0;       // < 0: the scenario's
 };

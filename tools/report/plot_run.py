@@ -28,6 +28,7 @@ import numpy as np  # noqa: E402
 from matplotlib.patches import FancyArrowPatch  # noqa: E402
 
 MARKER_EVERY_S = 5.0
+SNAPSHOT_EVERY_S = 10.0
 DPI = 130
 
 
@@ -99,14 +100,16 @@ def draw_topology(ax, info, colours):
 
 
 def figure_trajectories(run, info, traj, colours, out):
-    fig, ax = plt.subplots(figsize=(8.0, 7.0))
+    fig = plt.figure(figsize=(10.5, 7.2))
+    ax = fig.add_axes([0.07, 0.08, 0.66, 0.84])
     ids = [a["id"] for a in info["agents"]]
     t_all = traj["t_s"]
     marker_times = np.arange(0.0, t_all.max() + 1e-9, MARKER_EVERY_S)
     waypoints = np.array(info["mission_waypoints_m"], dtype=float).reshape(-1, 2)
+    handles = []
     if len(waypoints):
-        ax.plot(waypoints[:, 0], waypoints[:, 1], "k--", lw=0.8, alpha=0.5,
-                label="leader's waypoints")
+        handles += ax.plot(waypoints[:, 0], waypoints[:, 1], "k--", lw=0.8, alpha=0.5,
+                           label="leader's waypoints")
         ax.scatter(waypoints[:, 0], waypoints[:, 1], marker="s", s=40, facecolors="none",
                    edgecolors="k", zorder=3)
     for a in info["agents"]:
@@ -115,24 +118,41 @@ def figure_trajectories(run, info, traj, colours, out):
             ax.plot(w[:, 0], w[:, 1], ":", color=colours[a["id"]], lw=0.8, alpha=0.6)
             ax.scatter(w[:, 0], w[:, 1], marker="s", s=25, facecolors="none",
                        edgecolors=colours[a["id"]])
+    # Formation snapshots: the information graph's links drawn between the agents' positions
+    # every SNAPSHOT_EVERY_S, so the triangle (and its distortion at the corners) is visible.
+    snapshot_times = np.arange(0.0, t_all.max() + 1e-9, SNAPSHOT_EVERY_S)
+    tracks = {agent: by_agent(traj, agent) for agent in ids}
+    for tm in snapshot_times:
+        where = {}
+        for agent, d in tracks.items():
+            k = int(np.argmin(np.abs(d["t_s"] - tm)))
+            if abs(d["t_s"][k] - tm) < 0.51 * info["sample_time_s"]:
+                where[agent] = (d["x_m"][k], d["y_m"][k])
+        for source, target in info["edges"]:
+            if source in where and target in where:
+                (x0, y0), (x1, y1) = where[source], where[target]
+                ax.plot([x0, x1], [y0, y1], color="0.55", lw=0.6, alpha=0.6, zorder=1)
     for agent in ids:
-        d = by_agent(traj, agent)
-        ax.plot(d["x_m"], d["y_m"], color=colours[agent], lw=1.4, label=label(info, agent))
+        d = tracks[agent]
+        handles += ax.plot(d["x_m"], d["y_m"], color=colours[agent], lw=1.4,
+                           label=label(info, agent), zorder=2)
         idx = [int(np.argmin(np.abs(d["t_s"] - tm))) for tm in marker_times]
         ax.scatter(d["x_m"][idx], d["y_m"][idx], color=colours[agent], s=14, zorder=3)
         ax.scatter(d["x_m"][:1], d["y_m"][:1], marker="o", s=40, facecolors="white",
                    edgecolors=colours[agent], zorder=4)
-    # Formation snapshots every 10 s: the triangle the agents form.
+    handles += ax.plot([], [], color="0.55", lw=0.6,
+                       label=f"links every {SNAPSHOT_EVERY_S:g} s")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_aspect("equal", adjustable="datalim")
     ax.grid(alpha=0.3)
     ax.set_title(f"{info['scenario']}: trajectories (dots every {MARKER_EVERY_S:g} s, "
                  f"open circles at t = 0)")
-    ax.legend(loc="upper left", fontsize=8, framealpha=0.85)
-    inset = fig.add_axes([0.70, 0.12, 0.22, 0.22])
+    inset = fig.add_axes([0.755, 0.52, 0.23, 0.34])
     draw_topology(inset, info, colours)
-    fig.savefig(out, dpi=DPI, bbox_inches="tight")
+    fig.legend(handles=handles, loc="upper left", bbox_to_anchor=(0.75, 0.46), fontsize=8,
+               frameon=False)
+    fig.savefig(out, dpi=DPI)
     plt.close(fig)
 
 
@@ -186,11 +206,20 @@ def figure_small_gain(info, series, metrics, colours, out):
             if fails.any():
                 ax.scatter(t[fails], v[fails], color="r", s=8, zorder=3, label="violated")
         am = per_agent.get(agent, {})
+        ball = am.get("small_gain_ball_value")
+        if ball is not None and ball > 0:
+            ax.axhline(ball, color="0.5", ls=":", lw=1.0, label="ISpS ball c_i")
+            ax.legend(fontsize=7, loc="upper right")
         lemma = am.get("small_gain_satisfied_fraction")
         full = am.get("small_gain_full_fraction")
-        text = (f"A{agent}: Lemma 2 {100 * lemma:.1f} %, all neighbours {100 * full:.1f} %"
-                if lemma is not None and full is not None else f"A{agent}")
-        ax.set_title(text, fontsize=9)
+        block = next((b for b in info["blocks"] if agent in b), [agent])
+        where = "{" + ",".join(str(i) for i in block) + "}"
+        text = f"A{agent} in block {where}"
+        if lemma is not None and full is not None:
+            text += f": Lemma 2 holds {100 * lemma:.1f} %, all neighbours {100 * full:.1f} %"
+        if len(block) == 1:
+            text += "\n(alone in its block: Lemma 2 needs V > 0; dashed: gain from upstream)"
+        ax.set_title(text, fontsize=8.5)
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=7, loc="upper right")
     for k in range(len(ids), rows * cols):

@@ -74,6 +74,11 @@ std::string format(double value, const char* spec = "%.4g") {
   return buffer;
 }
 
+// "n/a" without a unit when there is no value.
+std::string withUnit(double value, const std::string& unit) {
+  return std::isfinite(value) ? format(value) + " " + unit : "n/a";
+}
+
 void putCsv(std::ostream& out, double value) {
   if (!std::isfinite(value)) return;  // empty field: no value
   char buffer[32];
@@ -184,13 +189,14 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunMetrics& m
                 format(m.separation_at_first_repulsion_m) + " m from its nearest agent"
           : "never");
   row("formation error RMS (settled, straight)",
-      format(m.formation_error_rms_m) + " m over " + std::to_string(m.formation_error_samples) +
+      withUnit(m.formation_error_rms_m, "m") + " over " + std::to_string(m.formation_error_samples) +
           " follower-steps (t >= " + format(m.settle_time_s) + " s, excluding [t_c - " +
           format(m.corner_lead_s) + ", t_c + " + format(m.corner_settle_s) + "] s at corners)");
-  row("formation error max in that window", format(m.formation_error_max_m) + " m");
+  row("formation error max in that window", withUnit(m.formation_error_max_m, "m"));
   row("formation error RMS after settling, corners included",
-      format(m.formation_error_rms_after_settle_m) + " m");
-  row("synchronisation time (all followers within 1 m)", format(m.synchronisation_time_s) + " s");
+      withUnit(m.formation_error_rms_after_settle_m, "m"));
+  row("synchronisation time (all followers within the sync threshold)",
+      withUnit(m.synchronisation_time_s, "s"));
   row("max input violation", format(m.max_input_violation_n) + " N");
   row("max yaw-rate violation", format(m.max_yaw_rate_violation_radps) + " rad/s");
   row("packets sent / relayed / delivered / dropped",
@@ -232,10 +238,15 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunMetrics& m
       format(100.0 * m.small_gain_full_fraction, "%.1f") + " %");
   row("steps at which every block holds", format(100.0 * m.small_gain_network_fraction, "%.1f") +
                                               " %");
+  row("small gain outside the ISpS ball V_i > c_i (Lemma 2 / all neighbours)",
+      format(100.0 * m.small_gain_outside_ball_fraction, "%.1f") + " % / " +
+          format(100.0 * m.small_gain_outside_ball_full_fraction, "%.1f") + " % of " +
+          std::to_string(m.small_gain_outside_ball_steps) + " agent-steps");
 
   md << "\n## Per agent\n\n| agent | role | block | formation RMS m | min sep m (with) | "
         "solve p50/p99 ms | fallbacks | CPU s | codec RMS m | first repulsion s (sep m) | "
-        "w_max | small gain % (all nbrs %) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "w_max | small gain % (all nbrs %) | ball c_i | outside ball: steps, holds % |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const AgentMetrics& a : m.agents) {
     md << "| " << a.id << " | " << a.role << " | " << a.block << " | "
        << format(a.formation_error_rms_m) << " | " << format(a.min_separation_m) << " ("
@@ -244,7 +255,9 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunMetrics& m
        << format(a.codec_position_rms_m) << " | " << format(a.first_repulsion_time_s) << " ("
        << format(a.separation_at_first_repulsion_m) << ") | " << format(a.neighbour_bound_w_max)
        << " | " << format(100.0 * a.small_gain_satisfied_fraction, "%.1f") << " ("
-       << format(100.0 * a.small_gain_full_fraction, "%.1f") << ") |\n";
+       << format(100.0 * a.small_gain_full_fraction, "%.1f") << ") | "
+       << format(a.small_gain_ball_value) << " | " << a.small_gain_outside_ball_steps << ", "
+       << format(100.0 * a.small_gain_outside_ball_fraction, "%.1f") << " |\n";
   }
 
   md << "\n## Small-gain condition\n\nTheorem T:SGC with Remark 1's gains, k = "
@@ -376,6 +389,9 @@ JsonValue metricsToJson(const RunMetrics& m, const SmallGainNetwork& network) {
   j.set("small_gain_satisfied_fraction", m.small_gain_satisfied_fraction);
   j.set("small_gain_full_fraction", m.small_gain_full_fraction);
   j.set("small_gain_network_fraction", m.small_gain_network_fraction);
+  j.set("small_gain_outside_ball_steps", m.small_gain_outside_ball_steps);
+  j.set("small_gain_outside_ball_fraction", m.small_gain_outside_ball_fraction);
+  j.set("small_gain_outside_ball_full_fraction", m.small_gain_outside_ball_full_fraction);
   j.set("strongly_connected", m.strongly_connected);
   JsonValue blocks = JsonValue::array();
   for (const auto& block : m.blocks) blocks.push(JsonValue::arrayOf(block));
@@ -418,6 +434,9 @@ JsonValue metricsToJson(const RunMetrics& m, const SmallGainNetwork& network) {
     agent.set("lambda_s_max", a.lambda_s_max);
     agent.set("small_gain_satisfied_fraction", a.small_gain_satisfied_fraction);
     agent.set("small_gain_full_fraction", a.small_gain_full_fraction);
+    agent.set("small_gain_ball_value", a.small_gain_ball_value);
+    agent.set("small_gain_outside_ball_steps", a.small_gain_outside_ball_steps);
+    agent.set("small_gain_outside_ball_fraction", a.small_gain_outside_ball_fraction);
     agents.push(agent);
   }
   j.set("agents", agents);

@@ -446,7 +446,8 @@ class Daemon {
       controlStep(n, now_ns, relay_wait_s, &log);
       const auto wall_end = SteadyClock::now();
       log.step_wall_time_s = std::chrono::duration<double>(wall_end - wall_start).count();
-      log.overrun = wall_end > tick + period;
+      log.overrun = wall_end - wall_start > period;
+      log.deadline_missed = wall_end > tick + period;
       if (log.overrun) {
         ++overruns_;
         debug("step %llu overran: ended %.1f ms after its period",

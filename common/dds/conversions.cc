@@ -227,6 +227,7 @@ void toIdl(const AgentStepLog& log, dnmpc_idl::AgentStepLog* idl) {
   idl->step_wall_time_s(log.step_wall_time_s);
   idl->overrun(log.overrun);
   idl->overrun_count(log.overrun_count);
+  idl->deadline_missed(log.deadline_missed);
   idl->delivery_timeout_count(log.delivery_timeout_count);
   idl->silent_neighbours().assign(log.silent_neighbours.begin(), log.silent_neighbours.end());
 }
@@ -251,6 +252,7 @@ void fromIdl(const dnmpc_idl::AgentStepLog& idl, AgentStepLog* log) {
   log->step_wall_time_s = idl.step_wall_time_s();
   log->overrun = idl.overrun();
   log->overrun_count = idl.overrun_count();
+  log->deadline_missed = idl.deadline_missed();
   log->delivery_timeout_count = idl.delivery_timeout_count();
   log->silent_neighbours.assign(idl.silent_neighbours().begin(), idl.silent_neighbours().end());
 }

@@ -33,10 +33,14 @@ struct AgentStepLog {
   bool has_plan = false;                   // plan holds the raw plan (every n-th step)
   PlannedTrajectory plan;
   DaemonMode mode = DaemonMode::kLockstep;
-  double tick_lateness_s = 0.0;                 // real time: step start minus its nominal tick
-  double step_wall_time_s = 0.0;                // tick to packets delivered (wall clock)
-  bool overrun = false;                         // real time: the step ended after the next tick
-  std::uint64_t overrun_count = 0;              // so far, this one included
+  double tick_lateness_s = 0.0;   // real time: step start minus its nominal tick
+  double step_wall_time_s = 0.0;  // tick to packets delivered (wall clock)
+  // Real time. An overrun is a step that took longer than T (from its start); a missed
+  // deadline is one that ended after the next tick, also because it started late after an
+  // overrun (the agent then runs late, never skips, until it has caught up).
+  bool overrun = false;
+  std::uint64_t overrun_count = 0;  // so far, this one included
+  bool deadline_missed = false;
   std::uint64_t delivery_timeout_count = 0;     // lockstep: deliveries not acknowledged in time
   std::vector<std::int32_t> silent_neighbours;  // in-neighbours unheard for > loss threshold
 };

@@ -1,2 +1,4 @@
 # tests of tools/
 add_subdirectory(report)
+add_subdirectory(record)
+add_subdirectory(launch)

@@ -1,3 +1,13 @@
+# Child processes and the multi-process run (also used by the multi-process tests).
+add_library(dnmpc_launch STATIC child_process.cc multi_process_run.cc)
+add_library(dnmpc::launch ALIAS dnmpc_launch)
+target_include_directories(dnmpc_launch PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(dnmpc_launch
+  PUBLIC dnmpc::settings dnmpc::dds
+  PRIVATE dnmpc::agent_daemon dnmpc_warnings)
+
 add_executable(dnmpc-launch main.cc)
-target_link_libraries(dnmpc-launch PRIVATE dnmpc::agent dnmpc::settings dnmpc::settings_yaml
-                                           CLI11::CLI11 dnmpc_warnings)
+target_link_libraries(dnmpc-launch PRIVATE dnmpc::agent dnmpc::launch dnmpc::settings
+                                           dnmpc::settings_yaml CLI11::CLI11 dnmpc_warnings)
+# dnmpc-launch runs the daemon and the recorder from its own directory.
+add_dependencies(dnmpc-launch dnmpc-agent dnmpc-record)

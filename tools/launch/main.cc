@@ -1,8 +1,12 @@
 // dnmpc-launch: runs a scenario and writes its run directory.
-//   dnmpc-launch [SCENARIO] --out DIR [--in-process] [--duration-s S]
-// --in-process runs every agent in this process over the in-memory bus (deterministic, the
-// reference for the multi-process runs).
+//   dnmpc-launch [SCENARIO] --out DIR [--mode lockstep|realtime] [--in-process] [--duration-s S]
+// By default one dnmpc-agent process per vehicle plus dnmpc-record (the lockstep clock) run
+// over Fast DDS on loopback (tools/launch/multi_process_run.h); --mode realtime ticks on the
+// wall clock and reports the overrun rate. --in-process runs every agent in this process over
+// the in-memory bus (deterministic, the reference for the multi-process runs).
 #include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -10,8 +14,27 @@
 #include <vector>
 
 #include "agent/closed_loop.h"
+#include "common/dds/participant.h"
 #include "common/settings/scenario_validation.h"
 #include "common/settings/scenario_yaml.h"
+#include "tools/launch/multi_process_run.h"
+
+namespace {
+
+// A signal only sets the flag; the multi-process loop forwards it to the children.
+std::atomic<bool> g_stop_requested{false};
+
+extern "C" void onStopSignal(int /*signal*/) { g_stop_requested.store(true); }
+
+void installStopHandlers() {
+  struct sigaction action {};
+  action.sa_handler = onStopSignal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"dnmpc-launch: run a formation scenario and write its run directory"};
@@ -23,8 +46,29 @@ int main(int argc, char** argv) {
   std::vector<std::string> ipopt_options;
   app.add_option("scenario", scenario_path, "scenario YAML file")->capture_default_str();
   app.add_option("--out", out_dir, "run directory to write (created)")->required();
-  app.add_flag("--in-process", in_process,
-               "run all agents in this process over the in-memory bus");
+  std::string mode = "lockstep";
+  int domain_id = -1;
+  std::string partition;
+  bool no_report = false;
+  double grace_period_s = 5.0;
+  double discovery_timeout_s = 60.0;
+  app.add_flag("--in-process", in_process, "run all agents in this process over the in-memory bus");
+  app.add_option("--mode", mode,
+                 "multi-process: lockstep (deterministic, clocked by dnmpc-record) or realtime")
+      ->check(CLI::IsMember({"lockstep", "realtime"}))
+      ->capture_default_str();
+  app.add_option("--domain", domain_id, "multi-process: DDS domain (default: random in 1..200)")
+      ->check(CLI::Range(0, dnmpc::kDdsMaxDomainId));
+  app.add_option("--partition", partition, "multi-process: DDS partition (default: random)");
+  app.add_option("--discovery-timeout-s", discovery_timeout_s,
+                 "multi-process: how long the agents and the clock wait for each other")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--grace-s", grace_period_s,
+                 "multi-process: after Ctrl-C, SIGKILL the children still running after this")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_flag("--no-report", no_report, "multi-process: do not run dnmpc-report at the end");
   app.add_option("--duration-s", duration_s, "simulated time, overrides the scenario's")
       ->check(CLI::PositiveNumber);
   app.add_flag("--quiet", quiet, "no progress line");
@@ -35,8 +79,21 @@ int main(int argc, char** argv) {
     const dnmpc::ScenarioSettings scenario = dnmpc::loadScenarioFile(scenario_path);
     dnmpc::validateScenario(scenario);
     if (!in_process) {
-      std::cerr << "dnmpc-launch: multi-process mode is not available yet; use --in-process\n";
-      return 2;
+      installStopHandlers();
+      dnmpc::MultiProcessOptions options;
+      options.scenario_path = scenario_path;
+      options.out_dir = out_dir;
+      options.mode =
+          mode == "realtime" ? dnmpc::DaemonMode::kRealTime : dnmpc::DaemonMode::kLockstep;
+      options.duration_s = duration_s;
+      options.domain_id = domain_id;
+      options.partition = partition;
+      options.progress = !quiet;
+      options.run_report = !no_report;
+      options.grace_period_s = grace_period_s;
+      options.discovery_timeout_s = discovery_timeout_s;
+      options.ipopt_options = ipopt_options;
+      return dnmpc::runMultiProcess(scenario, options, g_stop_requested);
     }
     dnmpc::ClosedLoopOptions options;
     options.duration_s = duration_s;

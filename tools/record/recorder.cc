@@ -136,8 +136,8 @@ class Recorder {
 
   void printProgress(bool last) {
     if (!options_.progress) return;
-    const std::uint64_t written = assembler_->nextStep();
-    if (!last && written % 10 != 0) return;
+    const std::uint64_t written = assembler_->stats().steps_written;
+    if (!last && (written == 0 || written % 10 != 0)) return;
     if (!last && written == printed_step_) return;
     printed_step_ = written;
     const double t_s = static_cast<double>(written) * scenario_.horizon.sample_time_s;
@@ -326,6 +326,13 @@ class Recorder {
         << "worst_solve_ms: " << stats.worst_solve_s * 1e3 << "\n"
         << "real_time_steps: " << stats.real_time_steps << "\n"
         << "overrun_steps: " << stats.overrun_steps << "\n"
+        << "deadline_miss_steps: " << stats.deadline_miss_steps << "\n"
+        << "mean_step_wall_ms: "
+        << (stats.real_time_steps > 0
+                ? 1e3 * stats.total_step_wall_s / static_cast<double>(stats.real_time_steps)
+                : 0.0)
+        << "\n"
+        << "worst_step_wall_ms: " << stats.worst_step_wall_s * 1e3 << "\n"
         << "overrun_rate: "
         << (stats.real_time_steps > 0 ? static_cast<double>(stats.overrun_steps) /
                                             static_cast<double>(stats.real_time_steps)

@@ -39,6 +39,9 @@ void RecordingAssembler::add(AgentStepLog log) {
     if (log.mode == DaemonMode::kRealTime) {
       ++stats_.real_time_steps;
       if (log.overrun) ++stats_.overrun_steps;
+      if (log.deadline_missed) ++stats_.deadline_miss_steps;
+      stats_.worst_step_wall_s = std::max(stats_.worst_step_wall_s, log.step_wall_time_s);
+      stats_.total_step_wall_s += log.step_wall_time_s;
     }
   }
   if (log.step < next_step_) {
@@ -92,7 +95,7 @@ void RecordingAssembler::writeStepRecord(const AgentStepLog& log) {
   out << ',';
   put(out, log.step_wall_time_s * 1e3);
   out << ',' << (log.overrun ? 1 : 0) << ',' << log.overrun_count << ','
-      << log.delivery_timeout_count << ',';
+      << (log.deadline_missed ? 1 : 0) << ',' << log.delivery_timeout_count << ',';
   for (std::size_t i = 0; i < log.silent_neighbours.size(); ++i) {
     out << (i == 0 ? "" : ";") << log.silent_neighbours[i];
   }
@@ -134,14 +137,22 @@ void RecordingAssembler::writeBlock(std::uint64_t step) {
 }
 
 void RecordingAssembler::writeComplete() {
+  bool wrote = false;
   while (true) {
     const auto block = held_.find(next_step_);
-    if (block == held_.end()) return;
+    if (block == held_.end()) break;
     const bool has_step_record =
         std::any_of(block->second.begin(), block->second.end(),
                     [](const auto& entry) { return !entry.second.log.final_record; });
-    if (!has_step_record || !blockComplete(next_step_)) return;
+    if (!has_step_record || !blockComplete(next_step_)) break;
     writeBlock(next_step_);
+    wrote = true;
+  }
+  // Whole steps on disk: a recorder that dies, or a reader of a live run, sees every step
+  // written so far.
+  if (wrote) {
+    writer_->flush();
+    if (daemon_csv_ != nullptr) daemon_csv_->flush();
   }
 }
 

@@ -27,17 +27,20 @@
 namespace dnmpc {
 
 inline constexpr const char* kDaemonStepsHeader =
-    "t_s,agent,step,mode,tick_lateness_ms,step_wall_ms,overrun,overrun_count,"
+    "t_s,agent,step,mode,tick_lateness_ms,step_wall_ms,overrun,overrun_count,deadline_missed,"
     "delivery_timeouts,silent_neighbours";
 
 struct RecordingStats {
   std::uint64_t records = 0;  // step records (final ones not counted)
   std::uint64_t final_records = 0;
-  std::uint64_t late_records = 0;       // arrived after their block was written
-  std::uint64_t duplicate_records = 0;  // ignored
-  std::uint64_t steps_written = 0;      // blocks with at least one step record
-  std::uint64_t real_time_steps = 0;    // step records made in real-time mode
-  std::uint64_t overrun_steps = 0;      // of which overran
+  std::uint64_t late_records = 0;         // arrived after their block was written
+  std::uint64_t duplicate_records = 0;    // ignored
+  std::uint64_t steps_written = 0;        // blocks with at least one step record
+  std::uint64_t real_time_steps = 0;      // step records made in real-time mode
+  std::uint64_t overrun_steps = 0;        // of which took longer than T
+  std::uint64_t deadline_miss_steps = 0;  // of which ended after the next tick
+  double worst_step_wall_s = 0.0;         // real-time steps, tick to packets published
+  double total_step_wall_s = 0.0;
   std::uint64_t delivery_timeouts = 0;  // the agents' last counts, summed
   double worst_solve_s = 0.0;
   std::map<int, std::uint64_t> records_per_agent;

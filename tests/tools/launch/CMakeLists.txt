@@ -1,0 +1,19 @@
+# The daemons' protocol rules (no DDS), then the multi-process scenario tests: real Fast DDS on
+# loopback, a random test domain and a partition per run, asserted on the recorded run
+# directories. They start several CPU-heavy processes each: RUN_SERIAL, generous TIMEOUT.
+dnmpc_add_test(daemon_protocol_test
+  SOURCES daemon_protocol_test.cc
+  LIBS dnmpc::agent_daemon)
+
+add_executable(multi_process_test multi_process_test.cc)
+target_link_libraries(multi_process_test PRIVATE dnmpc::launch dnmpc::agent dnmpc::settings_yaml
+                                                 GTest::gtest GTest::gtest_main dnmpc_warnings)
+set_target_properties(multi_process_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_compile_definitions(multi_process_test PRIVATE
+  DNMPC_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}"
+  DNMPC_AGENT_PATH="$<TARGET_FILE:dnmpc-agent>"
+  DNMPC_RECORD_PATH="$<TARGET_FILE:dnmpc-record>"
+  DNMPC_LAUNCH_PATH="$<TARGET_FILE:dnmpc-launch>")
+add_dependencies(multi_process_test dnmpc-agent dnmpc-record dnmpc-launch)
+gtest_discover_tests(multi_process_test DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "DNMPC_SOURCE_DIR=${PROJECT_SOURCE_DIR}" RUN_SERIAL TRUE TIMEOUT 600)

@@ -1,0 +1,123 @@
+// The rules the daemons, the recorder and the launcher share (agent/daemon_protocol.h).
+#include "agent/daemon_protocol.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <stdexcept>
+
+#include "common/settings/scenario_yaml.h"
+
+namespace dnmpc {
+namespace {
+
+ScenarioSettings paperWeak() {
+  const char* root = std::getenv("DNMPC_SOURCE_DIR");
+  return loadScenarioFile(std::string(root != nullptr ? root : ".") + "/scenarios/paper_weak.yaml");
+}
+
+TEST(DaemonProtocol, ParticipantNamesCarryThePartition) {
+  EXPECT_EQ(agentParticipantName(3, ""), "dnmpc_agent_3");
+  EXPECT_EQ(agentParticipantName(3, "run7"), "dnmpc_agent_3@run7");
+  EXPECT_EQ(recorderParticipantName(""), "dnmpc_record");
+  EXPECT_EQ(recorderParticipantName("run7"), "dnmpc_record@run7");
+}
+
+TEST(DaemonProtocol, StepCountAndSampleTimeAsTheClosedLoop) {
+  ScenarioSettings scenario = paperWeak();
+  EXPECT_EQ(runStepCount(scenario, -1.0), 800u);  // 80 s at T = 0.1 s
+  EXPECT_EQ(runStepCount(scenario, 3.0), 30u);    // 3.0 / 0.1 is 29.999... in doubles
+  EXPECT_EQ(runStepCount(scenario, 0.05), 0u);
+  EXPECT_EQ(sampleTimeNs(scenario), 100'000'000);
+  EXPECT_EQ(trajectoryReaderCount(scenario), 5);
+  scenario.agents[0].in_neighbours.clear();
+  EXPECT_EQ(trajectoryReaderCount(scenario), 4);
+}
+
+TEST(DaemonProtocol, MissionComesFromTheScenarioAndMismatchesAreNamed) {
+  const ScenarioSettings scenario = paperWeak();
+  const MissionMessage mission = missionFromScenario(scenario);
+  EXPECT_EQ(mission.leader_id, 1);
+  EXPECT_EQ(mission.agent_ids, (std::vector<std::int32_t>{1, 2, 3, 4, 5}));
+  ASSERT_EQ(mission.formation_offsets_m.size(), 5u);
+  EXPECT_EQ(mission.formation_offsets_m[3], scenario.agents[3].formation_offset_m);
+  EXPECT_EQ(missionMismatch(mission, mission), "");
+
+  MissionMessage other = mission;
+  other.waypoints_m[2].y() += 1.0;
+  EXPECT_NE(missionMismatch(mission, other).find("waypoint 2"), std::string::npos);
+  other = mission;
+  other.cruise_speed_mps = 4.0;
+  EXPECT_NE(missionMismatch(mission, other).find("cruise speed"), std::string::npos);
+  other = mission;
+  other.formation_offsets_m[4].x() = 0.0;
+  EXPECT_NE(missionMismatch(mission, other).find("formation offset of agent 5"), std::string::npos);
+  other = mission;
+  other.agent_ids.pop_back();
+  EXPECT_NE(missionMismatch(mission, other).find("agents [1, 2, 3, 4]"), std::string::npos);
+  other = mission;
+  other.leader_id = 2;
+  EXPECT_NE(missionMismatch(mission, other).find("leader id 2"), std::string::npos);
+
+  ScenarioSettings leaderless = scenario;
+  for (AgentSettings& agent : leaderless.agents) agent.role = AgentRole::kIndependent;
+  EXPECT_THROW(missionFromScenario(leaderless), std::invalid_argument);
+}
+
+TrajectoryPacket packet(int origin, int sender, int hop, std::uint64_t sequence) {
+  TrajectoryPacket p;
+  p.origin_id = origin;
+  p.sender_id = sender;
+  p.hop_count = hop;
+  p.sequence = sequence;
+  return p;
+}
+
+TEST(DaemonProtocol, ArrivalsAreOrderedAsTheInMemoryBusDeliversThem) {
+  // Senders in scenario order (5, 2, 3); each sender's relays (sequence order) before its own.
+  std::vector<TrajectoryPacket> packets = {packet(3, 3, 0, 7), packet(1, 2, 1, 6),
+                                           packet(2, 2, 0, 7), packet(1, 2, 1, 5),
+                                           packet(5, 5, 0, 7), packet(9, 9, 0, 1)};
+  sortAsInMemoryBus({5, 2, 3}, &packets);
+  ASSERT_EQ(packets.size(), 6u);
+  EXPECT_EQ(packets[0].sender_id, 5);
+  EXPECT_EQ(packets[1].sequence, 5u);  // sender 2's relays first, in sequence order
+  EXPECT_EQ(packets[2].sequence, 6u);
+  EXPECT_EQ(packets[3].origin_id, 2);  // then its own
+  EXPECT_EQ(packets[4].sender_id, 3);
+  EXPECT_EQ(packets[5].sender_id, 9);  // an unknown sender last
+}
+
+PacketEvent heard(PacketEventKind kind, int sender, std::int64_t time_ns) {
+  PacketEvent e;
+  e.kind = kind;
+  e.sender_id = sender;
+  e.origin_id = sender;
+  e.time_ns = time_ns;
+  return e;
+}
+
+TEST(DaemonProtocol, ANeighbourUnheardForLongerThanTheThresholdIsSilent) {
+  NeighbourWatch watch({2, 3}, 1.5);
+  EXPECT_TRUE(watch.silent(1'000'000'000).empty());
+  watch.observe({heard(PacketEventKind::kAccepted, 2, 1'000'000'000),
+                 heard(PacketEventKind::kDropped, 3, 1'100'000'000),
+                 heard(PacketEventKind::kSent, 2, 9'000'000'000),        // not hearing
+                 heard(PacketEventKind::kAccepted, 7, 9'000'000'000)});  // not a neighbour
+  EXPECT_TRUE(watch.silent(2'500'000'000).empty());
+  EXPECT_EQ(watch.silent(2'550'000'000), (std::vector<std::int32_t>{2}));
+  const std::vector<NeighbourWatch::Change> first = watch.changes(2'700'000'000);
+  ASSERT_EQ(first.size(), 2u);
+  EXPECT_EQ(first[0].neighbour_id, 2);
+  EXPECT_TRUE(first[0].silent);
+  EXPECT_NEAR(first[0].unheard_s, 1.7, 1e-9);
+  EXPECT_TRUE(watch.changes(2'800'000'000).empty());  // reported once
+  watch.observe({heard(PacketEventKind::kAccepted, 2, 2'900'000'000)});
+  const std::vector<NeighbourWatch::Change> back = watch.changes(2'900'000'000);
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].neighbour_id, 2);
+  EXPECT_FALSE(back[0].silent);
+}
+
+}  // namespace
+}  // namespace dnmpc

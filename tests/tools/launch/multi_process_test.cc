@@ -1,0 +1,421 @@
+// Multi-process scenario tests: dnmpc-agent daemons and dnmpc-record over real Fast DDS on
+// loopback (a test domain, a fresh partition per run), asserted on the recorded run
+// directories, never on the programs' output. The reference is the in-process closed loop
+// (runClosedLoop) of the same scenario: a lockstep DDS run must write the same bytes.
+// Durations are short (a few seconds of simulated time) to keep the suite fast.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "agent/closed_loop.h"
+#include "common/settings/scenario_yaml.h"
+#include "tests/common/dds/dds_test_support.h"
+#include "tests/common/dds/process_inspection.h"
+#include "tools/launch/child_process.h"
+
+namespace dnmpc {
+namespace {
+
+using std::chrono::milliseconds;
+using std::chrono::seconds;
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// A CSV file as rows of fields, header dropped; a last line still being written (no newline
+// yet) is left out.
+std::vector<std::vector<std::string>> readCsv(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    if (in.eof()) break;
+    std::vector<std::string> fields;
+    std::stringstream row(line);
+    for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
+    if (!line.empty() && line.back() == ',') fields.emplace_back();
+    rows.push_back(fields);
+  }
+  return rows;
+}
+
+// "key: value" lines of recorder_summary.yaml.
+std::map<std::string, std::string> readSummary(const std::string& directory) {
+  std::map<std::string, std::string> values;
+  std::ifstream in(directory + "/recorder_summary.yaml");
+  for (std::string line; std::getline(in, line);) {
+    const std::size_t colon = line.find(": ");
+    if (!line.empty() && line[0] != '#' && colon != std::string::npos) {
+      values[line.substr(0, colon)] = line.substr(colon + 2);
+    }
+  }
+  return values;
+}
+
+// Fastrtps files in /dev/shm that appeared and that no process holds: leftovers.
+std::set<std::string> leftoverSharedMemory(const std::set<std::string>& before) {
+  const std::set<std::string> in_use = testing::sharedMemoryInUseByAnyProcess();
+  std::set<std::string> leftovers;
+  for (const std::string& name : testing::sharedMemoryEntries()) {
+    if (before.count(name) == 0 && in_use.count(name) == 0 &&
+        name.find("fastrtps") != std::string::npos) {
+      leftovers.insert(name);
+    }
+  }
+  return leftovers;
+}
+
+class MultiProcessTest : public ::testing::Test {
+ protected:
+  static std::string root() {
+    static const std::string path = [] {
+      const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                        ("dnmpc_multi_process_" + std::to_string(::getpid()));
+      std::filesystem::remove_all(dir);
+      std::filesystem::create_directories(dir);
+      return dir.string();
+    }();
+    return path;
+  }
+
+  // The run directories stay for inspection when a test failed.
+  static void TearDownTestSuite() {
+    if (!::testing::UnitTest::GetInstance()->Failed()) std::filesystem::remove_all(root());
+  }
+
+  // paper_weak.yaml with another duration, written where the processes can read it.
+  static std::string writeScenario(const std::string& name, double duration_s,
+                                   ScenarioSettings* settings = nullptr) {
+    ScenarioSettings scenario = loadScenarioFile(testing::sourcePath("scenarios/paper_weak.yaml"));
+    scenario.duration_s = duration_s;
+    const std::string path = root() + "/" + name + ".yaml";
+    std::ofstream(path) << scenarioToYaml(scenario);
+    if (settings != nullptr) *settings = scenario;
+    return path;
+  }
+
+  // A fresh partition per run: a run never sees the participants of an earlier one.
+  static std::string freshPartition() {
+    static int runs = 0;
+    return testing::testPartition() + "_" + std::to_string(++runs);
+  }
+
+  static std::string domain() { return std::to_string(testing::testDomainId()); }
+
+  // The in-process closed loop's run directory for a scenario file (computed once per file).
+  static std::string reference(const std::string& scenario_path) {
+    static std::map<std::string, std::string> done;
+    auto found = done.find(scenario_path);
+    if (found != done.end()) return found->second;
+    const std::string directory = scenario_path + ".in_process";
+    ClosedLoopOptions options;
+    options.run_directory = directory;
+    runClosedLoop(loadScenarioFile(scenario_path), options);
+    done[scenario_path] = directory;
+    return directory;
+  }
+
+  static std::unique_ptr<ChildProcess> startRecorder(const std::string& scenario_path,
+                                                     const std::string& out_dir,
+                                                     const std::string& partition, bool clock) {
+    ChildSpec spec;
+    spec.name = "recorder";
+    spec.argv = {DNMPC_RECORD_PATH,
+                 "--scenario",
+                 scenario_path,
+                 "--out",
+                 out_dir,
+                 "--domain",
+                 domain(),
+                 "--partition",
+                 partition,
+                 "--discovery-timeout-s",
+                 "90"};
+    if (clock) spec.argv.push_back("--clock");
+    spec.output_path = out_dir + ".record.log";
+    return std::make_unique<ChildProcess>(spec);
+  }
+
+  static std::unique_ptr<ChildProcess> startAgent(const std::string& scenario_path, int id,
+                                                  const std::string& partition,
+                                                  const std::string& log_path,
+                                                  const std::vector<std::string>& extra = {}) {
+    ChildSpec spec;
+    spec.name = "agent " + std::to_string(id);
+    spec.argv = {DNMPC_AGENT_PATH,
+                 "--scenario",
+                 scenario_path,
+                 "--id",
+                 std::to_string(id),
+                 "--domain",
+                 domain(),
+                 "--partition",
+                 partition,
+                 "--discovery-timeout-s",
+                 "90"};
+    spec.argv.insert(spec.argv.end(), extra.begin(), extra.end());
+    spec.output_path = log_path;
+    return std::make_unique<ChildProcess>(spec);
+  }
+
+  // dnmpc-launch in multi-process mode; returns its exit code.
+  static int launch(const std::string& scenario_path, const std::string& out_dir,
+                    const std::vector<std::string>& extra = {}) {
+    ChildSpec spec;
+    spec.name = "dnmpc-launch";
+    spec.argv = {DNMPC_LAUNCH_PATH, scenario_path, "--out",  out_dir,       "--quiet",
+                 "--no-report",     "--domain",    domain(), "--partition", freshPartition()};
+    spec.argv.insert(spec.argv.end(), extra.begin(), extra.end());
+    spec.output_path = out_dir + ".launch.log";
+    ChildProcess process(spec);
+    EXPECT_TRUE(process.waitFor(std::chrono::minutes(5))) << "dnmpc-launch did not end";
+    return process.exitCode().value_or(-1);
+  }
+
+  // Rows of trajectories.csv per agent id.
+  static std::map<int, int> rowsPerAgent(const std::string& directory) {
+    std::map<int, int> rows;
+    for (const auto& row : readCsv(directory + "/trajectories.csv")) ++rows[std::stoi(row[1])];
+    return rows;
+  }
+};
+
+// The recorded outcome of the paper scenario: bounds and separation, from trajectories.csv.
+void expectPhysicalOutcome(const ScenarioSettings& scenario, const std::string& directory) {
+  std::map<std::string, std::vector<std::vector<double>>> by_time;
+  double worst_input = 0.0;
+  double worst_yaw_rate = 0.0;
+  for (const auto& row : readCsv(directory + "/trajectories.csv")) {
+    ASSERT_EQ(row.size(), 10u);
+    std::vector<double> values;
+    for (const std::string& field : row) values.push_back(std::stod(field));
+    worst_input = std::max({worst_input, std::abs(values[8]), std::abs(values[9])});
+    worst_yaw_rate = std::max(worst_yaw_rate, std::abs(values[7]));
+    by_time[row[0]].push_back(values);
+  }
+  double separation_m = 1e300;
+  for (const auto& [t, agents] : by_time) {
+    for (std::size_t i = 0; i < agents.size(); ++i) {
+      for (std::size_t j = i + 1; j < agents.size(); ++j) {
+        separation_m = std::min(
+            separation_m, std::hypot(agents[i][2] - agents[j][2], agents[i][4] - agents[j][4]));
+      }
+    }
+  }
+  EXPECT_LE(worst_input, scenario.constraints.max_thrust_n + 1e-6);
+  EXPECT_LE(worst_yaw_rate, scenario.constraints.max_yaw_rate_radps + 1e-6);
+  EXPECT_GT(separation_m, scenario.collision.safety_radius_m);
+  ::testing::Test::RecordProperty("min_separation_m", std::to_string(separation_m));
+}
+
+int fallbackCount(const std::string& directory) {
+  int fallbacks = 0;
+  for (const auto& row : readCsv(directory + "/steps.csv")) fallbacks += std::stoi(row[7]);
+  return fallbacks;
+}
+
+// steps.csv without its wall-clock columns (solve_ms, codec_fit_ms, step_cpu_ms).
+std::vector<std::vector<std::string>> deterministicStepColumns(const std::string& directory) {
+  std::vector<std::vector<std::string>> rows = readCsv(directory + "/steps.csv");
+  for (auto& row : rows) {
+    row[6].clear();
+    row[15].clear();
+    row[19].clear();
+  }
+  return rows;
+}
+
+TEST_F(MultiProcessTest, PaperScenarioAsFiveProcessesGivesTheInProcessRun) {
+  ScenarioSettings scenario;
+  const std::string scenario_path = writeScenario("paper_2s", 2.0, &scenario);
+  const std::string in_process = reference(scenario_path);
+  const std::set<std::string> shm_before = testing::sharedMemoryEntries();
+  const std::string run = root() + "/launch_lockstep";
+  ASSERT_EQ(launch(scenario_path, run), 0) << readFile(run + ".launch.log");
+
+  // Every agent has every step, and the deterministic files are the in-process run's bytes.
+  EXPECT_EQ(rowsPerAgent(run), (std::map<int, int>{{1, 20}, {2, 20}, {3, 20}, {4, 20}, {5, 20}}));
+  for (const char* file : {"trajectories.csv", "packets.csv", "plans.csv"}) {
+    EXPECT_EQ(readFile(run + "/" + file), readFile(in_process + "/" + file)) << file;
+  }
+  EXPECT_EQ(deterministicStepColumns(run), deterministicStepColumns(in_process));
+  EXPECT_EQ(fallbackCount(run), fallbackCount(in_process));
+  EXPECT_EQ(readFile(run + "/scenario.yaml"), readFile(in_process + "/scenario.yaml"));
+  expectPhysicalOutcome(scenario, run);
+
+  const std::map<std::string, std::string> summary = readSummary(run);
+  EXPECT_EQ(summary.at("records"), "100");
+  EXPECT_EQ(summary.at("agents_lost"), "[]");
+  RecordProperty("discovery_together_s", summary.at("discovery_s"));
+  RecordProperty("lockstep_wall_s_per_sim_s", summary.at("wall_s_per_sim_s"));
+  // Clean shutdown leaves nothing in /dev/shm (the loopback profile is UDP only).
+  EXPECT_TRUE(leftoverSharedMemory(shm_before).empty());
+}
+
+TEST_F(MultiProcessTest, TwoLockstepRunsAreByteIdentical) {
+  const std::string scenario_path = writeScenario("paper_2s", 2.0);
+  const std::string first = root() + "/deterministic_1";
+  const std::string second = root() + "/deterministic_2";
+  ASSERT_EQ(launch(scenario_path, first), 0) << readFile(first + ".launch.log");
+  ASSERT_EQ(launch(scenario_path, second), 0) << readFile(second + ".launch.log");
+  for (const char* file : {"trajectories.csv", "packets.csv", "plans.csv"}) {
+    const std::string bytes = readFile(first + "/" + file);
+    EXPECT_GT(bytes.size(), 100u) << file;
+    EXPECT_EQ(bytes, readFile(second + "/" + file)) << file;
+  }
+  EXPECT_EQ(readFile(first + "/trajectories.csv"),
+            readFile(reference(scenario_path) + "/trajectories.csv"));
+}
+
+TEST_F(MultiProcessTest, AgentsStartedSecondsApartStillMakeACompleteRun) {
+  const std::string scenario_path = writeScenario("paper_2s", 2.0);
+  const std::string run = root() + "/staggered";
+  const std::string partition = freshPartition();
+  std::vector<std::unique_ptr<ChildProcess>> children;
+  children.push_back(startRecorder(scenario_path, run, partition, true));
+  const std::map<int, int> start_delay_s = {{1, 0}, {2, 0}, {3, 1}, {4, 2}, {5, 2}};
+  const auto started = std::chrono::steady_clock::now();
+  for (const auto& [id, delay_s] : start_delay_s) {
+    std::this_thread::sleep_until(started + seconds(delay_s));
+    children.push_back(
+        startAgent(scenario_path, id, partition, run + ".agent_" + std::to_string(id) + ".log"));
+  }
+  for (auto& child : children) {
+    ASSERT_TRUE(child->waitFor(std::chrono::minutes(3))) << child->name();
+    EXPECT_EQ(child->exitCode(), 0) << child->name();
+  }
+  EXPECT_EQ(rowsPerAgent(run), (std::map<int, int>{{1, 20}, {2, 20}, {3, 20}, {4, 20}, {5, 20}}));
+  EXPECT_EQ(readFile(run + "/trajectories.csv"),
+            readFile(reference(scenario_path) + "/trajectories.csv"));
+  // The clock's wait for the last agent (2 s late) bounds the discovery time from below.
+  const std::map<std::string, std::string> summary = readSummary(run);
+  EXPECT_GE(std::stod(summary.at("discovery_s")), 2.0);
+  RecordProperty("discovery_staggered_s", summary.at("discovery_s"));
+}
+
+TEST_F(MultiProcessTest, AKilledAgentIsDroppedAndTheOthersFinish) {
+  const std::string scenario_path = writeScenario("paper_4s", 4.0);
+  const std::string run = root() + "/killed";
+  const std::string partition = freshPartition();
+  auto recorder = startRecorder(scenario_path, run, partition, true);
+  std::map<int, std::unique_ptr<ChildProcess>> agents;
+  for (int id = 1; id <= 5; ++id) {
+    agents[id] =
+        startAgent(scenario_path, id, partition, run + ".agent_" + std::to_string(id) + ".log");
+  }
+  // Kill agent 3 (A1, A2 and A5 hear it; it relays the leader to A5) once step 10 is recorded.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
+  while (rowsPerAgent(run)[3] < 10) {
+    ASSERT_LT(std::chrono::steady_clock::now(), deadline) << "the run did not get to step 10";
+    ASSERT_TRUE(agents[3]->running());
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  agents[3]->signal(SIGKILL);
+  ASSERT_TRUE(agents[3]->waitFor(seconds(10)));
+  EXPECT_TRUE(agents[3]->killedBySignal());
+  for (int id : {1, 2, 4, 5}) {
+    ASSERT_TRUE(agents[id]->waitFor(std::chrono::minutes(3))) << id;
+    EXPECT_EQ(agents[id]->exitCode(), 0) << id;
+  }
+  ASSERT_TRUE(recorder->waitFor(seconds(60)));
+  EXPECT_EQ(recorder->exitCode(), 0);
+
+  // The others ran to the end; what agent 3 reported before it died was kept.
+  const std::map<int, int> rows = rowsPerAgent(run);
+  for (int id : {1, 2, 4, 5}) EXPECT_EQ(rows.at(id), 40) << id;
+  EXPECT_GE(rows.at(3), 10);
+  EXPECT_LT(rows.at(3), 40);
+  EXPECT_EQ(readSummary(run).at("agents_lost"), "[3]");
+
+  // Its packets stopped arriving; A1, A2 and A5 report it silent at the end.
+  const double killed_after_s = 0.1 * rows.at(3);
+  for (const auto& row : readCsv(run + "/packets.csv")) {
+    if (row[1] == "accepted" && row[4] == "3") {
+      EXPECT_LE(std::stod(row[0]), killed_after_s + 0.6 + 1e-9) << "a packet of dead agent 3";
+    }
+  }
+  std::map<int, std::string> last_silent;
+  for (const auto& row : readCsv(run + "/daemon.csv")) last_silent[std::stoi(row[1])] = row[10];
+  for (int id : {1, 2, 5}) EXPECT_NE(last_silent[id].find('3'), std::string::npos) << id;
+  EXPECT_EQ(last_silent[4], "");
+}
+
+TEST_F(MultiProcessTest, RealTimeRunRecordsEveryStepAndCountsOverruns) {
+  const std::string scenario_path = writeScenario("paper_2s", 2.0);
+  const std::string run = root() + "/realtime";
+  ASSERT_EQ(launch(scenario_path, run, {"--mode", "realtime"}), 0) << readFile(run + ".launch.log");
+  EXPECT_EQ(rowsPerAgent(run), (std::map<int, int>{{1, 20}, {2, 20}, {3, 20}, {4, 20}, {5, 20}}));
+  const std::map<std::string, std::string> summary = readSummary(run);
+  EXPECT_EQ(summary.at("mode"), "realtime");
+  EXPECT_EQ(summary.at("real_time_steps"), "100");
+  // An overrun (a step longer than T) always misses its deadline (the next tick); a late
+  // start after one can miss it too.
+  int overruns = 0;
+  int deadline_misses = 0;
+  for (const auto& row : readCsv(run + "/daemon.csv")) {
+    EXPECT_EQ(row[3], "realtime");
+    const bool overrun = row[6] == "1";
+    const bool missed = row[8] == "1";
+    EXPECT_TRUE(!overrun || missed) << "t = " << row[0] << " agent " << row[1];
+    overruns += overrun ? 1 : 0;
+    deadline_misses += missed ? 1 : 0;
+  }
+  EXPECT_EQ(std::to_string(overruns), summary.at("overrun_steps"));
+  EXPECT_EQ(std::to_string(deadline_misses), summary.at("deadline_miss_steps"));
+  RecordProperty("realtime_overrun_rate", summary.at("overrun_rate"));
+}
+
+TEST_F(MultiProcessTest, BadScenarioOrIdExitsWithCode2) {
+  const std::string scenario_path = writeScenario("paper_2s", 2.0);
+  auto bad_id = startAgent(scenario_path, 9, freshPartition(), root() + "/bad_id.log");
+  auto bad_file =
+      startAgent(root() + "/missing.yaml", 1, freshPartition(), root() + "/bad_file.log");
+  ASSERT_TRUE(bad_id->waitFor(seconds(30)));
+  ASSERT_TRUE(bad_file->waitFor(seconds(30)));
+  EXPECT_EQ(bad_id->exitCode(), 2);
+  EXPECT_EQ(bad_file->exitCode(), 2);
+}
+
+TEST_F(MultiProcessTest, AFollowerWithAnotherMissionRefusesToRun) {
+  // Two agents in real time (no recorder needed): the follower's file moves a waypoint.
+  ScenarioSettings scenario = loadScenarioFile(testing::sourcePath("scenarios/paper_weak.yaml"));
+  scenario.agents.resize(2);
+  scenario.agents[0].in_neighbours = {2};
+  scenario.agents[1].in_neighbours = {1};
+  scenario.duration_s = 0.3;
+  const std::string leader_path = root() + "/pair_leader.yaml";
+  std::ofstream(leader_path) << scenarioToYaml(scenario);
+  scenario.mission.waypoints_m[1].x() += 1.0;
+  const std::string follower_path = root() + "/pair_follower.yaml";
+  std::ofstream(follower_path) << scenarioToYaml(scenario);
+  const std::string partition = freshPartition();
+  auto leader =
+      startAgent(leader_path, 1, partition, root() + "/pair_1.log", {"--mode", "realtime"});
+  auto follower =
+      startAgent(follower_path, 2, partition, root() + "/pair_2.log", {"--mode", "realtime"});
+  ASSERT_TRUE(follower->waitFor(seconds(60)));
+  EXPECT_EQ(follower->exitCode(), 2);
+  EXPECT_NE(readFile(root() + "/pair_2.log").find("waypoint 1"), std::string::npos);
+  ASSERT_TRUE(leader->waitFor(seconds(60)));
+}
+
+}  // namespace
+}  // namespace dnmpc

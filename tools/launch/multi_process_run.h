@@ -1,0 +1,39 @@
+// dnmpc-launch's multi-process mode: one dnmpc-agent per vehicle plus dnmpc-record (the clock
+// too, in lockstep), the binaries next to dnmpc-launch, on a random DDS domain and partition
+// so that two launches never meet. The recorder's progress line is the launcher's (it shares
+// stderr); each agent's output goes to DIR/logs/agent_<id>.log and the recorder's summary to
+// DIR/logs/record.log. A stop request (Ctrl-C) is forwarded as SIGINT to every child, then
+// SIGKILL after a grace period. At the end every child's exit status is reported, and
+// dnmpc-report DIR runs if that program is next to the launcher.
+#pragma once
+
+#include <atomic>
+#include <string>
+#include <vector>
+
+#include "common/dds/daemon_messages.h"
+#include "common/settings/scenario_settings.h"
+
+namespace dnmpc {
+
+struct MultiProcessOptions {
+  std::string scenario_path;  // passed to every child as it is
+  std::string out_dir;        // run directory
+  DaemonMode mode = DaemonMode::kLockstep;
+  double duration_s = -1.0;                // < 0: the scenario's
+  int domain_id = -1;                      // < 0: random in 1..200
+  std::string partition;                   // empty: random
+  std::string bin_dir;                     // empty: the launcher's own directory
+  bool progress = true;                    // recorder's progress line on stderr
+  bool run_report = true;                  // dnmpc-report DIR at the end, if it exists
+  double grace_period_s = 5.0;             // after SIGINT, before SIGKILL
+  double discovery_timeout_s = 60.0;       // for the agents and the clock
+  std::vector<std::string> ipopt_options;  // passed to every agent
+};
+
+// Returns the launcher's exit code: 0 when every child exited 0, 1 when one failed, 130 when
+// interrupted. Throws std::runtime_error when a program is missing or cannot be started.
+int runMultiProcess(const ScenarioSettings& scenario, const MultiProcessOptions& options,
+                    const std::atomic<bool>& stop_requested);
+
+}  // namespace dnmpc

@@ -46,6 +46,13 @@ std::string joined(const std::vector<std::string>& names) {
   return result;
 }
 
+// "2.5" rather than std::to_string's "2.500000".
+std::string secondsText(double seconds) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", seconds);
+  return text;
+}
+
 IpoptSettings solverSettings(const ScenarioSettings& scenario, const DaemonOptions& options) {
   IpoptSettings settings;
   settings.extra_options = options.ipopt_options;
@@ -170,7 +177,7 @@ class Daemon {
       checkStop();
       if (SteadyClock::now() > discoveryDeadline()) {
         throw DaemonError(3, "agent " + std::to_string(options_.agent_id) + ": after " +
-                                 std::to_string(options_.discovery_timeout_s) + " s " + missing() +
+                                 secondsText(options_.discovery_timeout_s) + " s " + missing() +
                                  " (same --domain and --partition?)");
       }
       if (SteadyClock::now() - last_message > kWaitingMessagePeriod) {
@@ -360,7 +367,7 @@ class Daemon {
         } else if (secondsSince(clock_last_seen) > options_.clock_timeout_s) {
           throw DaemonError(3, "agent " + std::to_string(options_.agent_id) + ": the clock (" +
                                    clock_name + ") is gone since " +
-                                   std::to_string(options_.clock_timeout_s) + " s at step " +
+                                   secondsText(options_.clock_timeout_s) + " s at step " +
                                    std::to_string(next_step));
         }
         continue;
@@ -498,7 +505,7 @@ class Daemon {
 int runAgentDaemon(const ScenarioSettings& scenario, const DaemonOptions& options,
                    const std::atomic<bool>& stop_requested) {
   if (options.discovery_timeout_s <= 0.0) {
-    throw std::invalid_argument("discovery timeout " + std::to_string(options.discovery_timeout_s) +
+    throw std::invalid_argument("discovery timeout " + secondsText(options.discovery_timeout_s) +
                                 " s; expected > 0");
   }
   if (options.mode == DaemonMode::kLockstep && options.start_at_unix_ns != 0) {

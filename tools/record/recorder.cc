@@ -28,6 +28,13 @@ double secondsSince(SteadyClock::time_point start) {
   return std::chrono::duration<double>(SteadyClock::now() - start).count();
 }
 
+// "2.5" rather than std::to_string's "2.500000".
+std::string secondsText(double seconds) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", seconds);
+  return text;
+}
+
 struct Interrupted {};
 
 class Recorder {
@@ -184,7 +191,7 @@ class Recorder {
         for (int id : ids_) {
           if (ready.count(id) == 0) missing += (missing.empty() ? "" : ", ") + std::to_string(id);
         }
-        note((late ? "gave up after " + std::to_string(options_.discovery_timeout_s) + " s: "
+        note((late ? "gave up after " + secondsText(options_.discovery_timeout_s) + " s: "
                    : std::string("waiting: ")) +
              "agents not ready: " + (missing.empty() ? "none" : missing) + "; clock readers " +
              std::to_string(tick_writer_->matchedReaderCount()) + " of " + std::to_string(agents));
@@ -215,7 +222,7 @@ class Recorder {
         if (secondsSince(tick_sent) > options_.step_timeout_s) {
           for (int id : waiting) {
             giveUp(id, "step " + std::to_string(n) + " not done " +
-                           std::to_string(options_.step_timeout_s) + " s after its tick");
+                           secondsText(options_.step_timeout_s) + " s after its tick");
           }
           continue;
         }

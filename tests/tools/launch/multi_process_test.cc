@@ -383,6 +383,41 @@ TEST_F(MultiProcessTest, RealTimeRunRecordsEveryStepAndCountsOverruns) {
   RecordProperty("realtime_overrun_rate", summary.at("overrun_rate"));
 }
 
+TEST_F(MultiProcessTest, CtrlCStopsEveryProcessCleanlyAndKeepsWhatWasRecorded) {
+  const std::string scenario_path = writeScenario("paper_4s", 4.0);
+  const std::set<std::string> shm_before = testing::sharedMemoryEntries();
+  const std::string run = root() + "/interrupted";
+  ChildSpec spec;
+  spec.name = "dnmpc-launch";
+  spec.argv = {DNMPC_LAUNCH_PATH, scenario_path, "--out",  run,           "--quiet",
+               "--no-report",     "--domain",    domain(), "--partition", freshPartition()};
+  spec.output_path = run + ".launch.log";
+  ChildProcess launcher(spec);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
+  while (rowsPerAgent(run)[5] < 5) {
+    ASSERT_LT(std::chrono::steady_clock::now(), deadline) << readFile(run + ".launch.log");
+    ASSERT_TRUE(launcher.running()) << readFile(run + ".launch.log");
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  launcher.signal(SIGINT);  // what a terminal's Ctrl-C sends to the launcher alone
+  ASSERT_TRUE(launcher.waitFor(seconds(60)));
+  EXPECT_EQ(launcher.exitCode(), 130);
+  // Every child stopped on the forwarded SIGINT: the agents say so in their logs, the
+  // recorder wrote its summary (it does after its last write).
+  for (int id = 1; id <= 5; ++id) {
+    const std::string agent_log = readFile(run + "/logs/agent_" + std::to_string(id) + ".log");
+    EXPECT_NE(agent_log.find("stopped by a signal"), std::string::npos) << agent_log;
+  }
+  EXPECT_FALSE(readSummary(run).empty());
+  // The recorder wrote what it had: at least the steps seen before the interrupt, none twice.
+  const std::map<int, int> rows = rowsPerAgent(run);
+  for (int id = 1; id <= 5; ++id) {
+    EXPECT_GE(rows.at(id), 5) << id;
+    EXPECT_LT(rows.at(id), 40) << id;
+  }
+  EXPECT_TRUE(leftoverSharedMemory(shm_before).empty());
+}
+
 TEST_F(MultiProcessTest, BadScenarioOrIdExitsWithCode2) {
   const std::string scenario_path = writeScenario("paper_2s", 2.0);
   auto bad_id = startAgent(scenario_path, 9, freshPartition(), root() + "/bad_id.log");

@@ -86,6 +86,7 @@ class Daemon {
         bus_(participant_, options.agent_id,
              std::vector<std::int32_t>(core_.inNeighbours().begin(), core_.inNeighbours().end())),
         log_writer_(participant_) {
+    joined_ = SteadyClock::now();
     for (const AgentSettings& agent : scenario.agents) ids_.push_back(agent.id);
     is_leader_ = core_.settings().role == AgentRole::kLeader;
     has_mission_ = leaderId(scenario) >= 0;
@@ -197,10 +198,22 @@ class Daemon {
     const bool lockstep = options_.mode == DaemonMode::kLockstep;
     const bool recorder = lockstep || options_.wait_for_recorder;
     if (recorder) names.push_back(recorderParticipantName(options_.partition));
+    // A second daemon with this id would double every packet and step report.
+    const std::string own_name = agentParticipantName(options_.agent_id, options_.partition);
+    auto refuse_a_twin = [&] {
+      for (const DiscoveredParticipant& peer : participant_.discoveredParticipants()) {
+        if (peer.name == own_name) {
+          throw DaemonError(2, "agent " + std::to_string(options_.agent_id) +
+                                   ": another participant named " + own_name +
+                                   " runs in this domain and partition; start each id once");
+        }
+      }
+    };
     std::vector<std::string> missing_names = names;
     waitUntil(
         [&] {
           missing_names = participant_.waitForParticipants(names, kPollSlice);
+          refuse_a_twin();
           return missing_names.empty();
         },
         [&] { return "participants not discovered: " + joined(missing_names); });
@@ -230,7 +243,8 @@ class Daemon {
           if (recorder) what += "; the recorder's or clock's endpoints may be unmatched";
           return what;
         });
-    info("discovered %zu peers and matched in %.0f ms", names.size(), secondsSince(created_) * 1e3);
+    info("discovered %zu peers and matched %.0f ms after joining the domain (%.0f ms after start)",
+         names.size(), secondsSince(joined_) * 1e3, secondsSince(created_) * 1e3);
   }
 
   void checkMission() {
@@ -300,10 +314,15 @@ class Daemon {
       }
       bus_.publish(packet);
     }
-    if (options_.mode == DaemonMode::kLockstep && !bus_.waitForDelivery(timeout)) {
-      ++delivery_timeouts_;
-      warn("step %llu: packets not acknowledged within %.1f s (a reader gone?)",
-           static_cast<unsigned long long>(n), delivery_timeout_s);
+    if (options_.mode == DaemonMode::kLockstep) {
+      const auto delivery_start = SteadyClock::now();
+      if (!bus_.waitForDelivery(timeout)) {
+        ++delivery_timeouts_;
+        warn("step %llu: packets not acknowledged within %.1f s (a reader gone?)",
+             static_cast<unsigned long long>(n), delivery_timeout_s);
+      }
+      debug("step %llu: packets acknowledged after %.2f ms", static_cast<unsigned long long>(n),
+            secondsSince(delivery_start) * 1e3);
     }
     if (n == 0) {
       info("own packet: %d floats payload, %u bytes serialised (CDR)", out.report.payload_floats,
@@ -471,6 +490,7 @@ class Daemon {
   DaemonOptions options_;
   const std::atomic<bool>& stop_requested_;
   SteadyClock::time_point created_;
+  SteadyClock::time_point joined_;  // participant and first endpoints created
   std::int64_t sample_time_ns_;
   std::vector<int> ids_;
   bool is_leader_ = false;

@@ -104,6 +104,7 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
   s.formation_error_m = Eigen::MatrixXd::Constant(times, agents, kNan);
   s.formation_window.assign(static_cast<std::size_t>(times), false);
   s.own_error_norm = Eigen::MatrixXd::Constant(times, agents, kNan);
+  s.goal_position_error_m = Eigen::MatrixXd::Constant(times, agents, kNan);
   s.nearest_separation_m = Eigen::MatrixXd::Constant(times, agents, kNan);
   s.min_separation_m = Eigen::VectorXd::Constant(times, kNan);
   s.small_gain_value = Eigen::MatrixXd::Constant(times, agents, kNan);
@@ -249,6 +250,7 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
         State error = r->state - *goal;
         error(kTheta) = wrapAngle(error(kTheta));
         s.own_error_norm(t, a) = error.norm();
+        s.goal_position_error_m(t, a) = std::hypot(error(kX), error(kY));
       }
     }
     if (followers_seen && all_synchronised && std::isnan(m.synchronisation_time_s)) {

@@ -181,6 +181,7 @@ struct RunSeries {
   Eigen::MatrixXd formation_error_m;     // followers' position error against the formation goal
   std::vector<bool> formation_window;    // the step counts in formation_error_rms_m
   Eigen::MatrixXd own_error_norm;        // |x_i - g_i| (full state, heading wrapped)
+  Eigen::MatrixXd goal_position_error_m; // |p_i - p(g_i)|: distance from the own goal position
   Eigen::MatrixXd nearest_separation_m;  // distance to the nearest other agent
   Eigen::VectorXd min_separation_m;      // over all pairs
   Eigen::MatrixXd small_gain_value;      // V_i (the cost J)

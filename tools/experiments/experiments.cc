@@ -55,6 +55,49 @@ std::string codecLabel(const CodecSettings& codec) {
   return codec.kind;
 }
 
+// When repulsion shows in the motion: the first step, from the first step with a collision term
+// on, at which an agent that has had one is more than threshold_m from its own goal position.
+struct Evasion {
+  double time_s = NAN;
+  double separation_m = NAN;  // that agent's distance to its nearest agent then
+};
+
+Evasion firstEvasion(const RunOutcome& run, double threshold_m) {
+  const RunSeries& s = run.analysis.series;
+  std::map<std::int64_t, std::vector<int>> repelling_ids;
+  for (const AgentStepReport& r : run.data.steps) {
+    if (r.collision_terms > 0 || r.potential > 0.0) repelling_ids[r.stamp_ns].push_back(r.agent_id);
+  }
+  std::vector<bool> has_repelled(s.agent_ids.size(), false);
+  Evasion evasion;
+  for (std::size_t t = 0; t < s.times_s.size(); ++t) {
+    const auto stamp = static_cast<std::int64_t>(std::llround(s.times_s[t] * 1e9));
+    const auto found = repelling_ids.find(stamp);
+    if (found != repelling_ids.end()) {
+      for (int id : found->second) {
+        const auto index = std::find(s.agent_ids.begin(), s.agent_ids.end(), id);
+        has_repelled[static_cast<std::size_t>(index - s.agent_ids.begin())] = true;
+      }
+    }
+    for (std::size_t a = 0; a < s.agent_ids.size(); ++a) {
+      const auto row = static_cast<Eigen::Index>(t);
+      const auto col = static_cast<Eigen::Index>(a);
+      if (has_repelled[a] && s.goal_position_error_m(row, col) > threshold_m) {
+        evasion.time_s = s.times_s[t];
+        evasion.separation_m = s.nearest_separation_m(row, col);
+        return evasion;
+      }
+    }
+  }
+  return evasion;
+}
+
+double maxPotential(const RunData& data) {
+  double phi = 0.0;
+  for (const AgentStepReport& r : data.steps) phi = std::max(phi, r.potential);
+  return phi;
+}
+
 }  // namespace
 
 // --- filters -------------------------------------------------------------------------------
@@ -64,7 +107,8 @@ int runFiltersExperiment(const ExperimentContext& context, const FiltersOptions&
   table.title = "Collision filters: spatial (Corollary 1) vs simple average vs time-based forgetting";
   table.columns = {"scenario", "filter", "duration_s", "min_separation_m", "pair", "at_s",
                    "collisions", "first_repulsion_s", "separation_at_repulsion_m",
-                   "repelling_agent_steps", "formation_error_rms_m", "fallbacks", "wall_s"};
+                   "evasion_s", "separation_at_evasion_m", "phi_max", "repelling_agent_steps",
+                   "formation_error_rms_m", "fallbacks", "wall_s"};
   std::ofstream series(context.out_directory + "/filters_series.csv", std::ios::trunc);
   series << "scenario,filter,t_s,min_separation_m,repelling_agents\n";
   const std::vector<std::pair<std::string, double>> scenarios = {
@@ -84,11 +128,13 @@ int runFiltersExperiment(const ExperimentContext& context, const FiltersOptions&
       const RunOutcome run = runAndAnalyse(context, scenario, "filters_" + scenario.name,
                                            duration_s);
       const RunMetrics& m = run.analysis.metrics;
+      const Evasion evasion = firstEvasion(run, options.evasion_threshold_m);
       table.rows.push_back({base.name, filter, cell(m.sim_duration_s), cell(m.min_separation_m),
                             pairName(m), cell(m.min_separation_time_s),
                             cell(static_cast<long long>(m.collisions)),
                             cell(m.first_repulsion_time_s),
-                            cell(m.separation_at_first_repulsion_m),
+                            cell(m.separation_at_first_repulsion_m), cell(evasion.time_s),
+                            cell(evasion.separation_m), cell(maxPotential(run.data)),
                             cell(static_cast<long long>(m.collision_term_steps)),
                             cell(m.formation_error_rms_m),
                             cell(static_cast<long long>(m.solver_fallbacks)),
@@ -108,7 +154,12 @@ int runFiltersExperiment(const ExperimentContext& context, const FiltersOptions&
       "min_separation_m: closest approach of any pair (true positions, every step); collisions: "
       "runs of consecutive steps with a pair below R_min; first_repulsion_s: first step at which "
       "any agent's accepted plan has a collision term (an indicator 1(R_min - d_k > 0) is on) "
-      "or Phi > 0, separation_at_repulsion_m: that agent's distance to its nearest agent then; "
+      "or Phi > 0, separation_at_repulsion_m: that agent's distance to its nearest agent then "
+      "(the indicator does not depend on the filter, so these agree across filters); "
+      "evasion_s: from then on, the first step at which an agent that has had a collision term "
+      "is more than " + cell(options.evasion_threshold_m) + " m from its own goal position (its "
+      "reference, or its formation goal, which also moves at corners), separation_at_evasion_m: "
+      "its distance to its nearest agent then; phi_max: largest Phi of an accepted plan; "
       "repelling_agent_steps: agent-steps with a collision term; off: collision.enabled = false. "
       "Formation error: metrics window of run_metrics.h.";
   writeTable(context, "filters", table);

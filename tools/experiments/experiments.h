@@ -21,6 +21,7 @@ struct FiltersOptions {
   double crossing_duration_s = 20.0;   // the four meet at the origin near t = 10 s
   double paper_duration_s = 40.0;      // convergence and the first corner (t = 30 s)
   std::vector<std::string> filters = {"spatial", "average", "forgetting", "off"};
+  double evasion_threshold_m = 1.0;    // deviation from the own goal that counts as evading
 };
 int runFiltersExperiment(const ExperimentContext& context, const FiltersOptions& options);
 

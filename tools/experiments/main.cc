@@ -53,6 +53,10 @@ int main(int argc, char** argv) {
   filters_app->add_option("--paper-duration-s", filters.paper_duration_s)
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  filters_app->add_option("--evasion-threshold-m", filters.evasion_threshold_m,
+                          "deviation from the own goal that counts as evading")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   std::string filter_list = "spatial,average,forgetting,off";
   filters_app->add_option("--filters", filter_list, "collision.filter values; off: no potential")
       ->capture_default_str();

@@ -54,30 +54,43 @@ def plot_filters(out):
                 k = first[0]
                 ax.scatter([t[k]], [d[k]], color=colours[f], marker="v", s=50, zorder=4,
                            edgecolors="k", lw=0.5)
+            row = next(r for r in table if r["scenario"] == scenario and r["filter"] == f)
+            evasion = number(row.get("evasion_s"))
+            if not math.isnan(evasion) and len(t):
+                k = int(np.argmin(np.abs(t - evasion)))
+                ax.scatter([t[k]], [d[k]], facecolors="none", edgecolors=colours[f],
+                           marker="o", s=70, lw=1.5, zorder=4)
         ax.axhline(R_MIN_M, color="r", ls="--", lw=1.0, label="R_min")
         ax.set_ylim(bottom=0.0)
         ax.set_xlabel("t [s]")
         ax.set_ylabel("minimum separation [m]")
-        ax.set_title(f"{scenario}: closest pair (triangle: repulsion starts)")
+        ax.set_title(f"{scenario}: closest pair\n(triangle: collision term on; circle: evasion "
+                     f"> 1 m off the goal)", fontsize=10)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
         ax = axes[1][c]
         sub = [r for r in table if r["scenario"] == scenario]
         x = np.arange(len(sub))
         ax.bar(x - 0.2, [number(r["min_separation_m"]) for r in sub], width=0.4,
-               color=[colours[r["filter"]] for r in sub], label="minimum separation [m]")
-        ax.bar(x + 0.2, [number(r["separation_at_repulsion_m"]) for r in sub], width=0.4,
+               color=[colours[r["filter"]] for r in sub], label="minimum separation")
+        evasion = [number(r.get("separation_at_evasion_m")) for r in sub]
+        ax.bar(x + 0.2, [0 if math.isnan(e) else e for e in evasion], width=0.4,
                color=[colours[r["filter"]] for r in sub], alpha=0.45, hatch="//",
-               label="separation when repulsion starts [m]")
+               label="separation when evasion starts")
+        top = max([number(r["min_separation_m"]) for r in sub] +
+                  [e for e in evasion if not math.isnan(e)] + [R_MIN_M])
         for k, r in enumerate(sub):
-            t = number(r["first_repulsion_s"])
-            ax.text(k + 0.2, max(number(r["separation_at_repulsion_m"]), 0) + 0.3,
-                    "never" if math.isnan(t) else f"t={t:.1f}s", ha="center", fontsize=7)
-        ax.axhline(R_MIN_M, color="r", ls="--", lw=1.0)
+            t = number(r.get("evasion_s"))
+            e = evasion[k]
+            ax.text(k + 0.2, (0 if math.isnan(e) else e) + 0.02 * top,
+                    "no evasion" if math.isnan(t) else f"t={t:.1f} s", ha="center",
+                    fontsize=7)
+        ax.axhline(R_MIN_M, color="r", ls="--", lw=1.0, label="R_min")
+        ax.set_ylim(0, top * 1.25)
         ax.set_xticks(x)
         ax.set_xticklabels([r["filter"] for r in sub])
-        ax.set_ylabel("m")
-        ax.legend(fontsize=7)
+        ax.set_ylabel("separation [m]")
+        ax.legend(fontsize=7, loc="upper right", ncol=3)
         ax.grid(alpha=0.3, axis="y")
     fig.suptitle("Collision filters: spatial vs average vs forgetting")
     fig.tight_layout()
@@ -114,15 +127,22 @@ def plot_codecs(out):
     ax1.legend(fontsize=7)
     if loop:
         x = np.arange(len(loop))
-        ax2.bar(x - 0.2, [number(r["formation_error_rms_m"]) for r in loop], width=0.4,
-                label="formation error RMS [m]")
-        ax2.bar(x + 0.2, [number(r["min_separation_m"]) for r in loop], width=0.4,
-                label="minimum separation [m]")
-        ax2.axhline(R_MIN_M, color="r", ls="--", lw=1.0, label="R_min")
+        ax2.bar(x - 0.2, [1e3 * number(r["formation_error_rms_m"]) for r in loop], width=0.4,
+                color="C0", label="formation error RMS, settled straight [mm]")
+        ax2.set_ylabel("formation error RMS [mm]", color="C0")
+        right = ax2.twinx()
+        right.bar(x + 0.2, [number(r["min_separation_m"]) for r in loop], width=0.4,
+                  color="C1", label="minimum separation [m]")
+        right.axhline(R_MIN_M, color="r", ls="--", lw=1.0, label="R_min")
+        right.set_ylabel("minimum separation [m]", color="C1")
+        right.set_ylim(0, max([number(r["min_separation_m"]) for r in loop] + [R_MIN_M]) * 1.3)
+        ax2.set_ylim(0, max(1e3 * number(r["formation_error_rms_m"]) for r in loop) * 1.3)
         ax2.set_xticks(x)
         ax2.set_xticklabels([r["codec"] for r in loop], fontsize=8)
         ax2.set_title("closed loop")
-        ax2.legend(fontsize=7)
+        lines = ax2.get_legend_handles_labels()
+        more = right.get_legend_handles_labels()
+        ax2.legend(lines[0] + more[0], lines[1] + more[1], fontsize=7, loc="upper center")
         ax2.grid(alpha=0.3, axis="y")
     fig.suptitle("Trajectory codecs")
     fig.tight_layout()
@@ -138,6 +158,7 @@ def plot_delays(out):
                  label="settled, straight")
     axes[0].plot(x, [number(r["formation_error_rms_after_settle_m"]) for r in table], "s--",
                  label="after settling")
+    axes[0].set_yscale("log")
     axes[0].set_ylabel("formation error RMS [m]")
     axes[0].legend(fontsize=8)
     axes[1].plot(x, [number(r["min_separation_m"]) for r in table], "o-")
@@ -150,7 +171,7 @@ def plot_delays(out):
     other = np.array([number(r["dropped"]) for r in table]) - late - stale
     axes[2].bar(x, late, width=0.8, label="late (older than the loss threshold)")
     axes[2].bar(x, stale, width=0.8, bottom=late, label="stale (overtaken)")
-    axes[2].bar(x, other, width=0.8, bottom=late + stale, label="other")
+    axes[2].bar(x, other, width=0.8, bottom=late + stale, label="other (duplicates of relayed copies)")
     axes[2].set_ylabel("packets dropped")
     axes[2].legend(fontsize=7)
     for ax in axes:

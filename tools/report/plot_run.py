@@ -246,7 +246,7 @@ def figure_separation(info, series, colours, out):
     ax1.set_ylabel("separation [m]")
     ax1.set_ylim(bottom=0.0)
     ax1.grid(alpha=0.3)
-    ax1.legend(fontsize=7, ncol=3)
+    ax1.legend(fontsize=7, ncol=3, loc="best")
     window = first["formation_window"] > 0.5
     has_followers = False
     for agent in ids:
@@ -261,7 +261,7 @@ def figure_separation(info, series, colours, out):
                          transform=ax2.get_xaxis_transform(),
                          label="settled and straight (counted)")
         ax2.set_ylabel("formation error [m]")
-        ax2.legend(fontsize=7, ncol=3)
+        ax2.legend(fontsize=7, ncol=3, loc="best")
     else:
         ax2.text(0.5, 0.5, "no followers: no formation error", ha="center",
                  transform=ax2.transAxes)

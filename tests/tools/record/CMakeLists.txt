@@ -6,3 +6,5 @@ dnmpc_add_test(recording_assembler_test
 dnmpc_add_test(step_log_conversion_test
   SOURCES step_log_conversion_test.cc
   LIBS dnmpc::dds dnmpc::codec)
+target_compile_definitions(step_log_conversion_test PRIVATE
+  DNMPC_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")

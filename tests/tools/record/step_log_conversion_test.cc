@@ -11,6 +11,7 @@
 #include "common/dds/conversions.h"
 #include "common/dds/endpoints.h"
 #include "common/settings/scenario_settings.h"
+#include "tests/common/dds/dds_test_support.h"
 
 namespace dnmpc {
 namespace {
@@ -244,6 +245,22 @@ TEST(TrajectoryPacketConversion, WireSizeOfARealPapersCodecPacket) {
   EXPECT_EQ(bytes, 4u + 52u + 4u * floats + 8u);
   ::testing::Test::RecordProperty("nn_packet_serialized_bytes", std::to_string(bytes));
   ::testing::Test::RecordProperty("nn_packet_floats", std::to_string(floats));
+}
+
+// A real-time agent may run without a recorder: its KEEP_ALL step-log writer must then drop
+// what nobody will acknowledge rather than fill its history and block every step.
+TEST(AgentStepLogWriter, WithoutReadersItNeverFillsUp) {
+  DdsParticipant participant(testing::testParticipantOptions("lonely_agent"));
+  DdsWriter<AgentStepLog> writer(participant);
+  AgentStepLog log;
+  log.agent_id = 1;
+  log.report = fullReport();
+  int refused = 0;
+  for (int step = 0; step < 2 * kDdsReliableDepthPerAgent + 10; ++step) {
+    log.step = static_cast<std::uint64_t>(step);
+    if (!writer.write(log)) ++refused;
+  }
+  EXPECT_EQ(refused, 0);
 }
 
 }  // namespace

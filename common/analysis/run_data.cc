@@ -40,8 +40,10 @@ class CsvReader {
       split(line, &fields_);
       if (fields_.size() != header_.size()) {
         fail(line_number_, 0, "",
-             "expected " + std::to_string(header_.size()) + " comma-separated fields as in the "
-             "header, found " + std::to_string(fields_.size()));
+             "expected " + std::to_string(header_.size()) +
+                 " comma-separated fields as in the "
+                 "header, found " +
+                 std::to_string(fields_.size()));
       }
       return true;
     }
@@ -132,7 +134,7 @@ class CsvReader {
   std::vector<std::string> fields_;
 };
 
-const std::vector<std::string> kStateColumns = {"x_m",  "vx_mps",    "y_m",
+const std::vector<std::string> kStateColumns = {"x_m",    "vx_mps",    "y_m",
                                                 "vy_mps", "theta_rad", "omega_radps"};
 const std::vector<std::string> kInputColumns = {"u_right_n", "u_left_n"};
 
@@ -157,8 +159,7 @@ std::int64_t secondsToNanoseconds(double seconds) {
   return static_cast<std::int64_t>(std::llround(seconds * 1e9));
 }
 
-std::vector<AgentStepReport> readTrajectoriesCsv(std::istream& in,
-                                                 const std::string& source_name) {
+std::vector<AgentStepReport> readTrajectoriesCsv(std::istream& in, const std::string& source_name) {
   std::vector<std::string> required = {"t_s", "agent"};
   required.insert(required.end(), kStateColumns.begin(), kStateColumns.end());
   required.insert(required.end(), kInputColumns.begin(), kInputColumns.end());
@@ -178,10 +179,26 @@ std::vector<AgentStepReport> readTrajectoriesCsv(std::istream& in,
 void readStepsCsv(std::istream& in, const std::string& source_name,
                   std::vector<AgentStepReport>* reports) {
   CsvReader csv(in, source_name,
-                {"t_s", "agent", "cost", "potential", "solver_status", "iterations", "solve_ms",
-                 "fallback", "fallback_reason", "solves", "collision_terms", "plan_slack",
-                 "filter_bound_met", "codec_max_error_m", "codec_rms_m", "codec_fit_ms",
-                 "payload_floats", "overhead_floats", "wire_bytes", "step_cpu_ms"});
+                {"t_s",
+                 "agent",
+                 "cost",
+                 "potential",
+                 "solver_status",
+                 "iterations",
+                 "solve_ms",
+                 "fallback",
+                 "fallback_reason",
+                 "solves",
+                 "collision_terms",
+                 "plan_slack",
+                 "filter_bound_met",
+                 "codec_max_error_m",
+                 "codec_rms_m",
+                 "codec_fit_ms",
+                 "payload_floats",
+                 "overhead_floats",
+                 "wire_bytes",
+                 "step_cpu_ms"});
   std::size_t row = 0;
   while (csv.next()) {
     if (row >= reports->size()) {

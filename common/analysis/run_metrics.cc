@@ -168,7 +168,8 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
     }
   }
   m.collisions = static_cast<int>(m.collision_events.size());
-  m.collision_pairs = static_cast<int>(std::count(pair_collided.begin(), pair_collided.end(), true));
+  m.collision_pairs =
+      static_cast<int>(std::count(pair_collided.begin(), pair_collided.end(), true));
 
   // --- Constraint violations -----------------------------------------------------------------
   for (const AgentStepReport& r : run.steps) {
@@ -431,9 +432,9 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
   m.raw_floats = kStateSize * scenario.horizon.prediction_steps;
   m.raw_wire_bytes = wireBytes(kStateSize * (scenario.horizon.prediction_steps + 1), 0);
   if (!packet_sizes.empty()) {
-    const auto most = std::max_element(
-        packet_sizes.begin(), packet_sizes.end(),
-        [](const auto& x, const auto& y) { return x.second < y.second; });
+    const auto most =
+        std::max_element(packet_sizes.begin(), packet_sizes.end(),
+                         [](const auto& x, const auto& y) { return x.second < y.second; });
     m.payload_floats = most->first.first;
     m.overhead_floats = most->first.second;
     m.compression_factor =
@@ -449,8 +450,12 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
   for (const PacketEvent& e : run.packets) {
     const int a = grid.agentIndex(e.agent_id);
     switch (e.kind) {
-      case PacketEventKind::kSent: ++m.packets_sent; break;
-      case PacketEventKind::kRelayed: ++m.packets_relayed; break;
+      case PacketEventKind::kSent:
+        ++m.packets_sent;
+        break;
+      case PacketEventKind::kRelayed:
+        ++m.packets_relayed;
+        break;
       case PacketEventKind::kAccepted:
         ++m.packets_delivered;
         delays.push_back(e.age_s);

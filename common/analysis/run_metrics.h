@@ -31,13 +31,12 @@
 //   leader's and independent agents' own reference; heading wrapped).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <limits>
 #include <map>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "common/analysis/run_data.h"
 #include "common/analysis/small_gain.h"
@@ -66,28 +65,28 @@ struct CollisionEvent {
 struct AgentMetrics {
   int id = 0;
   std::string role;
-  int block = 0;                                  // strongly connected block (small_gain.h)
-  double formation_error_rms_m = kUndefined;      // followers only, same window as the run's
-  double formation_error_max_m = kUndefined;      // in the window
-  double min_separation_m = kUndefined;           // to any other agent
-  int nearest_agent = -1;                         // at that moment
+  int block = 0;                              // strongly connected block (small_gain.h)
+  double formation_error_rms_m = kUndefined;  // followers only, same window as the run's
+  double formation_error_max_m = kUndefined;  // in the window
+  double min_separation_m = kUndefined;       // to any other agent
+  int nearest_agent = -1;                     // at that moment
   double solve_ms_p50 = 0.0;
   double solve_ms_p99 = 0.0;
   int solver_fallbacks = 0;
-  double cpu_s = 0.0;                             // sum of step CPU time
+  double cpu_s = 0.0;  // sum of step CPU time
   double codec_position_rms_m = 0.0;
-  int collision_term_steps = 0;                   // steps with a collision term active
+  int collision_term_steps = 0;  // steps with a collision term active
   double first_repulsion_time_s = kUndefined;
   double separation_at_first_repulsion_m = kUndefined;
-  std::int64_t packets_accepted = 0;              // at this agent
+  std::int64_t packets_accepted = 0;  // at this agent
   std::int64_t packets_dropped = 0;
-  double mean_delay_s = kUndefined;               // of the packets it accepted
-  double neighbour_bound_w_max = 0.0;             // small gain w_max^i
+  double mean_delay_s = kUndefined;    // of the packets it accepted
+  double neighbour_bound_w_max = 0.0;  // small gain w_max^i
   double lambda_s_max = 0.0;
-  double small_gain_satisfied_fraction = kUndefined;  // Lemma 2 (in-block)
-  double small_gain_full_fraction = kUndefined;       // eq. SGC_expanded over all neighbours
-  double small_gain_ball_value = 0.0;                 // c_i of small_gain.h
-  int small_gain_outside_ball_steps = 0;              // steps with V_i > c_i
+  double small_gain_satisfied_fraction = kUndefined;     // Lemma 2 (in-block)
+  double small_gain_full_fraction = kUndefined;          // eq. SGC_expanded over all neighbours
+  double small_gain_ball_value = 0.0;                    // c_i of small_gain.h
+  int small_gain_outside_ball_steps = 0;                 // steps with V_i > c_i
   double small_gain_outside_ball_fraction = kUndefined;  // Lemma 2 holds, among those steps
 };
 
@@ -114,33 +113,33 @@ struct RunMetrics {
 
   double formation_error_rms_m = kUndefined;
   double formation_error_max_m = kUndefined;
-  int formation_error_samples = 0;                 // (follower, step) samples in the window
+  int formation_error_samples = 0;                         // (follower, step) samples in the window
   double formation_error_rms_after_settle_m = kUndefined;  // t >= settle, corners included
   double synchronisation_time_s = kUndefined;
-  double settle_time_s = 0.0;                      // the window actually used
+  double settle_time_s = 0.0;  // the window actually used
   double corner_lead_s = 0.0;
   double corner_settle_s = 0.0;
   std::vector<double> corner_times_s;
 
-  std::int64_t packets_sent = 0;                   // own packets (one per agent and step)
+  std::int64_t packets_sent = 0;  // own packets (one per agent and step)
   std::int64_t packets_relayed = 0;
-  std::int64_t packets_delivered = 0;              // accepted receptions
-  std::int64_t packets_dropped = 0;                // dropped receptions
+  std::int64_t packets_delivered = 0;                // accepted receptions
+  std::int64_t packets_dropped = 0;                  // dropped receptions
   std::map<std::string, std::int64_t> drop_reasons;  // reason up to the first ':'
   double mean_delay_s = kUndefined;
   double max_delay_s = kUndefined;
   double delay_p50_s = kUndefined;
   double delay_p95_s = kUndefined;
-  std::map<int, double> mean_delay_by_hop_s;       // hop count of the accepted copy
+  std::map<int, double> mean_delay_by_hop_s;  // hop count of the accepted copy
 
-  std::string codec;                               // scenario codec.kind
+  std::string codec;  // scenario codec.kind
   int payload_floats = 0;
   int overhead_floats = 0;
-  int raw_floats = 0;                              // n N_p, the paper's uncompressed count
-  double compression_factor = kUndefined;          // overhead included
+  int raw_floats = 0;                      // n N_p, the paper's uncompressed count
+  double compression_factor = kUndefined;  // overhead included
   double compression_factor_payload_only = kUndefined;
   double wire_bytes_mean = 0.0;
-  int raw_wire_bytes = 0;                          // a raw-codec packet of the same horizon
+  int raw_wire_bytes = 0;  // a raw-codec packet of the same horizon
   double codec_position_rms_m = 0.0;
   double codec_max_error_m = 0.0;
   double codec_fit_ms_p50 = 0.0;
@@ -157,20 +156,20 @@ struct RunMetrics {
   double first_repulsion_time_s = kUndefined;
   double separation_at_first_repulsion_m = kUndefined;
   int first_repulsion_agent = -1;
-  int collision_term_steps = 0;                    // agent-steps with a collision term
+  int collision_term_steps = 0;  // agent-steps with a collision term
 
   double small_gain_k = 0.0;
   double small_gain_satisfied_fraction = kUndefined;  // agent-steps, Lemma 2 (in-block)
   double small_gain_full_fraction = kUndefined;       // agent-steps, all in-neighbours
   double small_gain_network_fraction = kUndefined;    // steps at which every block holds
   // Outside the ISpS ball (V_i > c_i, small_gain.h), where Theorem 3 asks for the condition:
-  int small_gain_outside_ball_steps = 0;               // agent-steps
-  double small_gain_outside_ball_fraction = kUndefined;  // of them, Lemma 2 holds
+  int small_gain_outside_ball_steps = 0;                      // agent-steps
+  double small_gain_outside_ball_fraction = kUndefined;       // of them, Lemma 2 holds
   double small_gain_outside_ball_full_fraction = kUndefined;  // of them, all neighbours hold
   bool strongly_connected = false;
   std::vector<std::vector<int>> blocks;
 
-  std::vector<AgentMetrics> agents;                // scenario order
+  std::vector<AgentMetrics> agents;  // scenario order
 };
 
 // Time series behind the figures: rows are the grid's steps, columns the scenario's agents;
@@ -178,15 +177,15 @@ struct RunMetrics {
 struct RunSeries {
   std::vector<double> times_s;
   std::vector<int> agent_ids;
-  Eigen::MatrixXd formation_error_m;     // followers' position error against the formation goal
-  std::vector<bool> formation_window;    // the step counts in formation_error_rms_m
-  Eigen::MatrixXd own_error_norm;        // |x_i - g_i| (full state, heading wrapped)
-  Eigen::MatrixXd goal_position_error_m; // |p_i - p(g_i)|: distance from the own goal position
-  Eigen::MatrixXd nearest_separation_m;  // distance to the nearest other agent
-  Eigen::VectorXd min_separation_m;      // over all pairs
-  Eigen::MatrixXd small_gain_value;      // V_i (the cost J)
-  Eigen::MatrixXd small_gain_max_gain;   // max_j gamma_ij(V_j) over in-neighbours
-  Eigen::MatrixXd small_gain_block_gain; // the same over in-block in-neighbours
+  Eigen::MatrixXd formation_error_m;      // followers' position error against the formation goal
+  std::vector<bool> formation_window;     // the step counts in formation_error_rms_m
+  Eigen::MatrixXd own_error_norm;         // |x_i - g_i| (full state, heading wrapped)
+  Eigen::MatrixXd goal_position_error_m;  // |p_i - p(g_i)|: distance from the own goal position
+  Eigen::MatrixXd nearest_separation_m;   // distance to the nearest other agent
+  Eigen::VectorXd min_separation_m;       // over all pairs
+  Eigen::MatrixXd small_gain_value;       // V_i (the cost J)
+  Eigen::MatrixXd small_gain_max_gain;    // max_j gamma_ij(V_j) over in-neighbours
+  Eigen::MatrixXd small_gain_block_gain;  // the same over in-block in-neighbours
 };
 
 struct RunAnalysis {

@@ -50,8 +50,8 @@ SmallGainFunction remarkOneGain(int prediction_steps, double neighbour_bound_w_m
               std::to_string(lambda_q_min_neighbour));
   require(neighbourhood_size >= 1, "small gain: the neighbourhood size M must be >= 1, got " +
                                        std::to_string(neighbourhood_size));
-  require(std::isfinite(k) && k > 0.0, "small gain: k must be finite and > 0, got " +
-                                           std::to_string(k));
+  require(std::isfinite(k) && k > 0.0,
+          "small gain: k must be finite and > 0, got " + std::to_string(k));
   SmallGainFunction gain;
   gain.sqrt_coefficient = static_cast<double>(prediction_steps - 1) * neighbour_bound_w_max *
                           lambda_s_max / ((k + 1.0) * std::sqrt(lambda_q_min_neighbour));
@@ -88,10 +88,9 @@ SmallGainNetwork makeSmallGainNetwork(const Topology& topology,
       edge.neighbour_id = neighbour_id;
       edge.neighbour_index = topology.indexOf(neighbour_id);
       edge.same_block = block_of[edge.neighbour_index] == agent.block;
-      edge.gain = remarkOneGain(prediction_steps, agent.parameters.neighbour_bound,
-                                agent.parameters.lambda_s_max,
-                                parameters[edge.neighbour_index].lambda_q_min,
-                                agent.neighbourhood_size, k);
+      edge.gain = remarkOneGain(
+          prediction_steps, agent.parameters.neighbour_bound, agent.parameters.lambda_s_max,
+          parameters[edge.neighbour_index].lambda_q_min, agent.neighbourhood_size, k);
       agent.edges.push_back(edge);
     }
     double max_sqrt = 0.0, max_linear = 0.0;
@@ -128,9 +127,9 @@ SmallGainNetwork designSmallGainNetwork(const ScenarioSettings& scenario,
     SmallGainAgentParameters p;
     p.lambda_q_min = lambda_q_min;
     for (int j : agent.in_neighbours) {
-      p.lambda_s_max = std::max(
-          p.lambda_s_max, largestEigenvalue(interactionWeight(scenario, agent,
-                                                              agentById(scenario, j))));
+      p.lambda_s_max =
+          std::max(p.lambda_s_max,
+                   largestEigenvalue(interactionWeight(scenario, agent, agentById(scenario, j))));
     }
     const auto bound = neighbour_bounds.find(agent.id);
     require(bound != neighbour_bounds.end(),

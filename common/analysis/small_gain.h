@@ -26,10 +26,9 @@
 // network there is one block and the two checks coincide.
 #pragma once
 
+#include <Eigen/Core>
 #include <map>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "common/core/types.h"
 #include "common/graph/topology.h"
@@ -42,7 +41,7 @@ inline constexpr double kPaperSmallGainK = 5e3;
 
 // gamma(r) = sqrt_coefficient sqrt(r) + linear_coefficient r, for r >= 0.
 struct SmallGainFunction {
-  double sqrt_coefficient = 0.0;  // a
+  double sqrt_coefficient = 0.0;    // a
   double linear_coefficient = 0.0;  // b
   double operator()(double r) const;
 };
@@ -61,16 +60,16 @@ struct SmallGainAgentParameters {
 };
 
 struct SmallGainEdge {
-  int neighbour_id = 0;       // j
-  int neighbour_index = 0;    // j's index in the topology
-  bool same_block = false;    // j is in i's strongly connected block (Lemma 2)
-  SmallGainFunction gain;     // gamma_ij
+  int neighbour_id = 0;     // j
+  int neighbour_index = 0;  // j's index in the topology
+  bool same_block = false;  // j is in i's strongly connected block (Lemma 2)
+  SmallGainFunction gain;   // gamma_ij
 };
 
 struct SmallGainAgent {
   int id = 0;
-  int block = 0;                  // index into SmallGainNetwork::blocks
-  int neighbourhood_size = 1;     // M^i
+  int block = 0;               // index into SmallGainNetwork::blocks
+  int neighbourhood_size = 1;  // M^i
   SmallGainAgentParameters parameters;
   std::vector<SmallGainEdge> edges;  // one per in-neighbour, in the topology's order
   double ball_value = 0.0;           // c_i above; 0 without neighbours, inf when max b >= 1
@@ -79,8 +78,8 @@ struct SmallGainAgent {
 struct SmallGainNetwork {
   double k = kPaperSmallGainK;
   int prediction_steps = 1;
-  std::vector<SmallGainAgent> agents;        // in topology index order
-  std::vector<std::vector<int>> blocks;      // Topology::stronglyConnectedBlocks(), as ids
+  std::vector<SmallGainAgent> agents;    // in topology index order
+  std::vector<std::vector<int>> blocks;  // Topology::stronglyConnectedBlocks(), as ids
   bool strongly_connected = false;
 };
 
@@ -104,15 +103,15 @@ SmallGainNetwork designSmallGainNetwork(const ScenarioSettings& scenario,
                                         double k = kPaperSmallGainK);
 
 struct SmallGainAgentCheck {
-  bool has_value = false;         // V_i known at this step; the fields below need it
-  double value = 0.0;             // V_i
-  double max_gain = 0.0;          // max over in-neighbours with a value of gamma_ij(V_j)
-  int max_gain_neighbour = -1;    // its id, -1 when no neighbour had a value
-  double max_block_gain = 0.0;    // the same over in-block in-neighbours
+  bool has_value = false;       // V_i known at this step; the fields below need it
+  double value = 0.0;           // V_i
+  double max_gain = 0.0;        // max over in-neighbours with a value of gamma_ij(V_j)
+  int max_gain_neighbour = -1;  // its id, -1 when no neighbour had a value
+  double max_block_gain = 0.0;  // the same over in-block in-neighbours
   int max_block_neighbour = -1;
-  bool satisfied = false;         // eq. SGC_expanded over all in-neighbours: V_i > max_gain
-  bool block_satisfied = false;   // Lemma 2, within the block: V_i > max_block_gain
-  bool outside_ball = false;      // V_i > the agent's ball_value
+  bool satisfied = false;        // eq. SGC_expanded over all in-neighbours: V_i > max_gain
+  bool block_satisfied = false;  // Lemma 2, within the block: V_i > max_block_gain
+  bool outside_ball = false;     // V_i > the agent's ball_value
 };
 
 struct SmallGainStepCheck {
@@ -124,7 +123,7 @@ struct SmallGainStepCheck {
 // One step. values(k) is V of agent k (network order); NaN marks an agent without a value at
 // this step: it is not checked and does not count as a neighbour. Allocates only when out's
 // sizes change.
-void checkSmallGain(const SmallGainNetwork& network, const Eigen::Ref<const Eigen::VectorXd>& values,
-                    SmallGainStepCheck* out);
+void checkSmallGain(const SmallGainNetwork& network,
+                    const Eigen::Ref<const Eigen::VectorXd>& values, SmallGainStepCheck* out);
 
 }  // namespace dnmpc

@@ -1,13 +1,13 @@
 #include "tools/experiments/experiment_support.h"
 
+#include <sys/wait.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-
-#include <sys/wait.h>
 
 #include "common/analysis/run_data.h"
 #include "common/settings/scenario_validation.h"

@@ -14,28 +14,27 @@ namespace dnmpc::experiments {
 
 // Settings every experiment takes from the command line.
 struct ExperimentContext {
-  std::string out_directory;             // the experiment writes here (created)
-  std::string source_directory;          // for default scenario paths and the plot script
+  std::string out_directory;     // the experiment writes here (created)
+  std::string source_directory;  // for default scenario paths and the plot script
   std::string python = "/usr/bin/python3";
-  bool quiet = false;                    // no progress lines
+  bool quiet = false;  // no progress lines
   bool plots = true;
   MetricsOptions metrics;
-  std::ostream* log = nullptr;           // progress and warnings (stderr in main)
-  std::ostream* out = nullptr;           // tables (stdout in main)
+  std::ostream* log = nullptr;  // progress and warnings (stderr in main)
+  std::ostream* out = nullptr;  // tables (stdout in main)
 };
 
 struct RunOutcome {
   std::string directory;
   RunAnalysis analysis;
-  RunData data;              // the run read back from its directory
+  RunData data;  // the run read back from its directory
   double wall_time_s = 0.0;
 };
 
 // Validates the scenario, runs it for duration_s (< 0: its own) into out_directory/run_name,
 // reads the directory back, analyses it and writes its metrics.json. Progress goes to the log.
 RunOutcome runAndAnalyse(const ExperimentContext& context, const ScenarioSettings& scenario,
-                         const std::string& run_name, double duration_s,
-                         int plan_every_steps = 0);
+                         const std::string& run_name, double duration_s, int plan_every_steps = 0);
 
 // A results table: written as NAME.csv and NAME.md in the out directory, and printed.
 struct Table {

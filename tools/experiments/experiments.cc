@@ -51,7 +51,8 @@ CodecSettings codecWithSize(const CodecSettings& base, const std::string& kind, 
 
 std::string codecLabel(const CodecSettings& codec) {
   if (codec.kind == "nn") return "nn H=" + std::to_string(codec.nn_hidden_neurons);
-  if (codec.kind == "chebyshev") return "chebyshev K=" + std::to_string(codec.chebyshev_coefficients);
+  if (codec.kind == "chebyshev")
+    return "chebyshev K=" + std::to_string(codec.chebyshev_coefficients);
   return codec.kind;
 }
 
@@ -104,11 +105,24 @@ double maxPotential(const RunData& data) {
 
 int runFiltersExperiment(const ExperimentContext& context, const FiltersOptions& options) {
   Table table;
-  table.title = "Collision filters: spatial (Corollary 1) vs simple average vs time-based forgetting";
-  table.columns = {"scenario", "filter", "duration_s", "min_separation_m", "pair", "at_s",
-                   "collisions", "first_repulsion_s", "separation_at_repulsion_m",
-                   "evasion_s", "separation_at_evasion_m", "phi_max", "repelling_agent_steps",
-                   "formation_error_rms_m", "fallbacks", "wall_s"};
+  table.title =
+      "Collision filters: spatial (Corollary 1) vs simple average vs time-based forgetting";
+  table.columns = {"scenario",
+                   "filter",
+                   "duration_s",
+                   "min_separation_m",
+                   "pair",
+                   "at_s",
+                   "collisions",
+                   "first_repulsion_s",
+                   "separation_at_repulsion_m",
+                   "evasion_s",
+                   "separation_at_evasion_m",
+                   "phi_max",
+                   "repelling_agent_steps",
+                   "formation_error_rms_m",
+                   "fallbacks",
+                   "wall_s"};
   std::ofstream series(context.out_directory + "/filters_series.csv", std::ios::trunc);
   series << "scenario,filter,t_s,min_separation_m,repelling_agents\n";
   const std::vector<std::pair<std::string, double>> scenarios = {
@@ -125,20 +139,17 @@ int runFiltersExperiment(const ExperimentContext& context, const FiltersOptions&
       }
       scenario.name = base.name + "_" + filter;
       progressLine(context, "filters: " + base.name + " with filter " + filter);
-      const RunOutcome run = runAndAnalyse(context, scenario, "filters_" + scenario.name,
-                                           duration_s);
+      const RunOutcome run =
+          runAndAnalyse(context, scenario, "filters_" + scenario.name, duration_s);
       const RunMetrics& m = run.analysis.metrics;
       const Evasion evasion = firstEvasion(run, options.evasion_threshold_m);
-      table.rows.push_back({base.name, filter, cell(m.sim_duration_s), cell(m.min_separation_m),
-                            pairName(m), cell(m.min_separation_time_s),
-                            cell(static_cast<long long>(m.collisions)),
-                            cell(m.first_repulsion_time_s),
-                            cell(m.separation_at_first_repulsion_m), cell(evasion.time_s),
-                            cell(evasion.separation_m), cell(maxPotential(run.data)),
-                            cell(static_cast<long long>(m.collision_term_steps)),
-                            cell(m.formation_error_rms_m),
-                            cell(static_cast<long long>(m.solver_fallbacks)),
-                            cell(run.wall_time_s, 3)});
+      table.rows.push_back(
+          {base.name, filter, cell(m.sim_duration_s), cell(m.min_separation_m), pairName(m),
+           cell(m.min_separation_time_s), cell(static_cast<long long>(m.collisions)),
+           cell(m.first_repulsion_time_s), cell(m.separation_at_first_repulsion_m),
+           cell(evasion.time_s), cell(evasion.separation_m), cell(maxPotential(run.data)),
+           cell(static_cast<long long>(m.collision_term_steps)), cell(m.formation_error_rms_m),
+           cell(static_cast<long long>(m.solver_fallbacks)), cell(run.wall_time_s, 3)});
       const std::map<std::int64_t, int> repelling = repellingAgents(run.data);
       const RunSeries& s = run.analysis.series;
       for (std::size_t t = 0; t < s.times_s.size(); ++t) {
@@ -157,7 +168,9 @@ int runFiltersExperiment(const ExperimentContext& context, const FiltersOptions&
       "or Phi > 0, separation_at_repulsion_m: that agent's distance to its nearest agent then "
       "(the indicator does not depend on the filter, so these agree across filters); "
       "evasion_s: from then on, the first step at which an agent that has had a collision term "
-      "is more than " + cell(options.evasion_threshold_m) + " m from its own goal position (its "
+      "is more than " +
+      cell(options.evasion_threshold_m) +
+      " m from its own goal position (its "
       "reference, or its formation goal, which also moves at corners), separation_at_evasion_m: "
       "its distance to its nearest agent then; phi_max: largest Phi of an accepted plan; "
       "repelling_agent_steps: agent-steps with a collision term; off: collision.enabled = false. "
@@ -195,9 +208,10 @@ int runCodecsExperiment(const ExperimentContext& context, const CodecsOptions& o
 
   Table rd;
   rd.title = "Rate-distortion on recorded closed-loop plans (" + base.name + ")";
-  rd.columns = {"codec", "size", "payload_floats", "overhead_floats", "floats",
-                "compression_factor", "wire_bytes", "position_rms_m", "plan_max_error_p95_m",
-                "max_error_m", "fit_ms_p50", "plans"};
+  rd.columns = {"codec",           "size",           "payload_floats",
+                "overhead_floats", "floats",         "compression_factor",
+                "wire_bytes",      "position_rms_m", "plan_max_error_p95_m",
+                "max_error_m",     "fit_ms_p50",     "plans"};
   for (const CodecSettings& codec : configs) {
     progressLine(context, "codecs: re-encoding with " + codecLabel(codec));
     double squares = 0.0;
@@ -224,19 +238,17 @@ int runCodecsExperiment(const ExperimentContext& context, const CodecsOptions& o
                              : codec.kind == "chebyshev"
                                  ? std::to_string(codec.chebyshev_coefficients)
                                  : "-";
-    rd.rows.push_back({codec.kind, size, cell(static_cast<long long>(payload)),
-                       cell(static_cast<long long>(overhead)),
-                       cell(static_cast<long long>(payload + overhead)),
-                       cell(compressionFactor(payload, overhead, horizon_steps), 3),
-                       cell(static_cast<long long>(wire)),
-                       cell(plans > 0 ? std::sqrt(squares / plans) : NAN),
-                       cell(quantile(plan_max, 0.95)),
-                       cell(plan_max.empty() ? NAN
-                                             : *std::max_element(plan_max.begin(), plan_max.end())),
-                       cell(quantile(fit_ms, 0.5), 3), cell(static_cast<long long>(plans))});
+    rd.rows.push_back(
+        {codec.kind, size, cell(static_cast<long long>(payload)),
+         cell(static_cast<long long>(overhead)), cell(static_cast<long long>(payload + overhead)),
+         cell(compressionFactor(payload, overhead, horizon_steps), 3),
+         cell(static_cast<long long>(wire)), cell(plans > 0 ? std::sqrt(squares / plans) : NAN),
+         cell(quantile(plan_max, 0.95)),
+         cell(plan_max.empty() ? NAN : *std::max_element(plan_max.begin(), plan_max.end())),
+         cell(quantile(fit_ms, 0.5), 3), cell(static_cast<long long>(plans))});
   }
-  rd.notes = "Plans: " + plans_directory +
-             "/plans.csv, up to " + std::to_string(options.max_plans_per_agent) +
+  rd.notes = "Plans: " + plans_directory + "/plans.csv, up to " +
+             std::to_string(options.max_plans_per_agent) +
              " consecutive plans per agent, each codec warm-started along the sequence as in the "
              "closed loop. Errors at the plan's samples (decoded float32 packet); size: H hidden "
              "neurons (nn) or K coefficients per state (chebyshev). compression_factor: the "
@@ -245,9 +257,17 @@ int runCodecsExperiment(const ExperimentContext& context, const CodecsOptions& o
 
   Table loop;
   loop.title = "Closed-loop effect of the codec (" + base.name + ")";
-  loop.columns = {"codec", "floats", "wire_bytes_mean", "codec_position_rms_m",
-                  "formation_error_rms_m", "formation_error_rms_after_settle_m",
-                  "min_separation_m", "collisions", "fallbacks", "cpu_s_per_sim_s", "duration_s"};
+  loop.columns = {"codec",
+                  "floats",
+                  "wire_bytes_mean",
+                  "codec_position_rms_m",
+                  "formation_error_rms_m",
+                  "formation_error_rms_after_settle_m",
+                  "min_separation_m",
+                  "collisions",
+                  "fallbacks",
+                  "cpu_s_per_sim_s",
+                  "duration_s"};
   for (const std::string& kind : options.closed_loop_codecs) {
     ScenarioSettings scenario = base;
     scenario.codec.kind = kind;
@@ -265,8 +285,8 @@ int runCodecsExperiment(const ExperimentContext& context, const CodecsOptions& o
                          cell(m.cpu_s_per_sim_s, 3), cell(m.sim_duration_s)});
   }
   loop.notes = "Same scenario, seed and delays; only codec.kind changes (nn: H = " +
-               std::to_string(base.codec.nn_hidden_neurons) + ", chebyshev: K = " +
-               std::to_string(base.codec.chebyshev_coefficients) + ").";
+               std::to_string(base.codec.nn_hidden_neurons) +
+               ", chebyshev: K = " + std::to_string(base.codec.chebyshev_coefficients) + ").";
   writeTable(context, "codecs_closed_loop", loop);
   plotExperiment(context, "codecs");
   return 0;
@@ -279,10 +299,20 @@ int runDelaysExperiment(const ExperimentContext& context, const DelaysOptions& o
   const double sample_time_s = base.horizon.sample_time_s;
   Table table;
   table.title = "Maximum delay swept from 0 to 10 T (" + base.name + ")";
-  table.columns = {"max_delay_T", "max_delay_s", "mean_delay_s", "max_accepted_age_s",
-                   "delivered", "dropped", "dropped_late", "dropped_stale",
-                   "formation_error_rms_m", "formation_error_rms_after_settle_m",
-                   "min_separation_m", "collisions", "fallbacks", "synchronisation_s"};
+  table.columns = {"max_delay_T",
+                   "max_delay_s",
+                   "mean_delay_s",
+                   "max_accepted_age_s",
+                   "delivered",
+                   "dropped",
+                   "dropped_late",
+                   "dropped_stale",
+                   "formation_error_rms_m",
+                   "formation_error_rms_after_settle_m",
+                   "min_separation_m",
+                   "collisions",
+                   "fallbacks",
+                   "synchronisation_s"};
   for (double steps : options.max_delay_steps) {
     if (!(steps >= 0.0)) throw std::invalid_argument("--max-delay-steps: expected values >= 0");
     ScenarioSettings scenario = base;
@@ -298,8 +328,8 @@ int runDelaysExperiment(const ExperimentContext& context, const DelaysOptions& o
     }
     if (options.loss_threshold_s >= 0.0) scenario.delay.loss_threshold_s = options.loss_threshold_s;
     scenario.name = base.name + "_delay" + cell(steps, 3) + "T";
-    progressLine(context, "delays: max delay " + cell(steps, 3) + " T = " + cell(max_delay_s) +
-                              " s");
+    progressLine(context,
+                 "delays: max delay " + cell(steps, 3) + " T = " + cell(max_delay_s) + " s");
     const RunOutcome run =
         runAndAnalyse(context, scenario, "delays_" + scenario.name, options.duration_s);
     const RunMetrics& m = run.analysis.metrics;
@@ -334,9 +364,15 @@ int runWireExperiment(const ExperimentContext& context, const WireOptions& optio
   const ScenarioSettings base = loadScenarioFile(scenarioPath(context, options.scenario));
   Table loop;
   loop.title = "Bytes on the wire per packet, closed loop (" + base.name + ")";
-  loop.columns = {"codec", "payload_floats", "overhead_floats", "wire_bytes_per_packet",
-                  "vs_raw", "compression_factor", "packets_sent_and_relayed",
-                  "bytes_per_sim_s", "codec_position_rms_m"};
+  loop.columns = {"codec",
+                  "payload_floats",
+                  "overhead_floats",
+                  "wire_bytes_per_packet",
+                  "vs_raw",
+                  "compression_factor",
+                  "packets_sent_and_relayed",
+                  "bytes_per_sim_s",
+                  "codec_position_rms_m"};
   std::string plans_directory;
   std::vector<RunMetrics> measured;
   std::vector<std::pair<std::int64_t, std::int64_t>> traffic;  // packets, bytes
@@ -380,8 +416,8 @@ int runWireExperiment(const ExperimentContext& context, const WireOptions& optio
   Table sizes;
   sizes.title = "Packet size of every codec configuration (N_p = " +
                 std::to_string(base.horizon.prediction_steps) + ")";
-  sizes.columns = {"codec", "payload_floats", "overhead_floats", "wire_bytes", "vs_raw",
-                   "compression_factor"};
+  sizes.columns = {"codec",      "payload_floats", "overhead_floats",
+                   "wire_bytes", "vs_raw",         "compression_factor"};
   const std::vector<bench::PlanSequence> sequences =
       bench::readRecordedPlansFromRun(plans_directory, base.horizon.sample_time_s);
   if (sequences.empty() || sequences.front().plans.empty()) {
@@ -397,8 +433,7 @@ int runWireExperiment(const ExperimentContext& context, const WireOptions& optio
   const int raw_wire = wireBytes(makeEncoder(codecWithSize(base.codec, "raw", 0))->encode(plan));
   for (const CodecSettings& codec : configs) {
     const EncodedTrajectory encoded = makeEncoder(codec)->encode(plan);
-    sizes.rows.push_back({codecLabel(codec),
-                          cell(static_cast<long long>(encoded.payload.size())),
+    sizes.rows.push_back({codecLabel(codec), cell(static_cast<long long>(encoded.payload.size())),
                           cell(static_cast<long long>(encoded.normalisation.size())),
                           cell(static_cast<long long>(wireBytes(encoded))),
                           cell(static_cast<double>(wireBytes(encoded)) / raw_wire, 3),

@@ -18,18 +18,18 @@ namespace dnmpc::experiments {
 struct FiltersOptions {
   std::string crossing_scenario = "scenarios/crossing.yaml";
   std::string paper_scenario = "scenarios/paper_weak.yaml";
-  double crossing_duration_s = 20.0;   // the four meet at the origin near t = 10 s
-  double paper_duration_s = 40.0;      // convergence and the first corner (t = 30 s)
+  double crossing_duration_s = 20.0;  // the four meet at the origin near t = 10 s
+  double paper_duration_s = 40.0;     // convergence and the first corner (t = 30 s)
   std::vector<std::string> filters = {"spatial", "average", "forgetting", "off"};
-  double evasion_threshold_m = 1.0;    // deviation from the own goal that counts as evading
+  double evasion_threshold_m = 1.0;  // deviation from the own goal that counts as evading
 };
 int runFiltersExperiment(const ExperimentContext& context, const FiltersOptions& options);
 
 struct CodecsOptions {
   std::string scenario = "scenarios/paper_weak.yaml";
-  std::string plans_directory;          // a run with plans.csv; empty: record one
-  double record_duration_s = 15.0;      // of the recording run (every plan kept)
-  int max_plans_per_agent = 150;        // consecutive plans re-encoded per agent
+  std::string plans_directory;      // a run with plans.csv; empty: record one
+  double record_duration_s = 15.0;  // of the recording run (every plan kept)
+  int max_plans_per_agent = 150;    // consecutive plans re-encoded per agent
   std::vector<double> nn_hidden = {2, 4, 6, 8, 10};
   std::vector<double> chebyshev_coefficients = {4, 6, 8, 10, 12, 14, 16, 18, 20};
   double closed_loop_duration_s = 40.0;  // through the first corner
@@ -39,9 +39,9 @@ int runCodecsExperiment(const ExperimentContext& context, const CodecsOptions& o
 
 struct DelaysOptions {
   std::string scenario = "scenarios/paper_weak.yaml";
-  double duration_s = 40.0;             // through the first corner
+  double duration_s = 40.0;                                   // through the first corner
   std::vector<double> max_delay_steps = {0, 2, 4, 6, 8, 10};  // in units of T
-  double loss_threshold_s = -1.0;       // < 0: the scenario's
+  double loss_threshold_s = -1.0;                             // < 0: the scenario's
 };
 int runDelaysExperiment(const ExperimentContext& context, const DelaysOptions& options);
 

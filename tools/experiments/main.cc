@@ -53,8 +53,9 @@ int main(int argc, char** argv) {
   filters_app->add_option("--paper-duration-s", filters.paper_duration_s)
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  filters_app->add_option("--evasion-threshold-m", filters.evasion_threshold_m,
-                          "deviation from the own goal that counts as evading")
+  filters_app
+      ->add_option("--evasion-threshold-m", filters.evasion_threshold_m,
+                   "deviation from the own goal that counts as evading")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   std::string filter_list = "spatial,average,forgetting,off";
@@ -94,8 +95,9 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   delays_app->add_option("--max-delay-steps", delay_steps, "maximum delays in units of T")
       ->capture_default_str();
-  delays_app->add_option("--loss-threshold-s", delays.loss_threshold_s,
-                         "override delay.loss_threshold_s (< 0: the scenario's)")
+  delays_app
+      ->add_option("--loss-threshold-s", delays.loss_threshold_s,
+                   "override delay.loss_threshold_s (< 0: the scenario's)")
       ->capture_default_str();
 
   WireOptions wire;

@@ -68,11 +68,21 @@ void appendString(std::string* out, const std::string& text) {
   out->push_back('"');
   for (char ch : text) {
     switch (ch) {
-      case '"': *out += "\\\""; break;
-      case '\\': *out += "\\\\"; break;
-      case '\n': *out += "\\n"; break;
-      case '\t': *out += "\\t"; break;
-      case '\r': *out += "\\r"; break;
+      case '"':
+        *out += "\\\"";
+        break;
+      case '\\':
+        *out += "\\\\";
+        break;
+      case '\n':
+        *out += "\\n";
+        break;
+      case '\t':
+        *out += "\\t";
+        break;
+      case '\r':
+        *out += "\\r";
+        break;
       default:
         if (static_cast<unsigned char>(ch) < 0x20) {
           char buffer[8];
@@ -96,8 +106,12 @@ void newline(std::string* out, int indent, int depth) {
 
 void JsonValue::dumpTo(std::string* out, int indent, int depth) const {
   switch (type_) {
-    case Type::kNull: *out += "null"; return;
-    case Type::kBool: *out += bool_ ? "true" : "false"; return;
+    case Type::kNull:
+      *out += "null";
+      return;
+    case Type::kBool:
+      *out += bool_ ? "true" : "false";
+      return;
     case Type::kNumber: {
       if (!std::isfinite(number_)) {
         *out += "null";
@@ -108,7 +122,9 @@ void JsonValue::dumpTo(std::string* out, int indent, int depth) const {
       *out += buffer;
       return;
     }
-    case Type::kString: appendString(out, string_); return;
+    case Type::kString:
+      appendString(out, string_);
+      return;
     case Type::kArray: {
       // Arrays of scalars stay on one line: they are coordinates, pairs and short lists.
       bool scalars = true;
@@ -181,9 +197,8 @@ class Parser {
   }
 
   void skipSpace() {
-    while (position_ < text_.size() &&
-           (text_[position_] == ' ' || text_[position_] == '\n' || text_[position_] == '\t' ||
-            text_[position_] == '\r')) {
+    while (position_ < text_.size() && (text_[position_] == ' ' || text_[position_] == '\n' ||
+                                        text_[position_] == '\t' || text_[position_] == '\r')) {
       ++position_;
     }
   }
@@ -224,9 +239,15 @@ class Parser {
         if (position_ >= text_.size()) fail("unterminated escape");
         const char escaped = text_[position_++];
         switch (escaped) {
-          case 'n': out.push_back('\n'); break;
-          case 't': out.push_back('\t'); break;
-          case 'r': out.push_back('\r'); break;
+          case 'n':
+            out.push_back('\n');
+            break;
+          case 't':
+            out.push_back('\t');
+            break;
+          case 'r':
+            out.push_back('\r');
+            break;
           case 'u': {
             if (position_ + 4 > text_.size()) fail("short \\u escape");
             const long code = std::strtol(text_.substr(position_, 4).c_str(), nullptr, 16);
@@ -234,7 +255,8 @@ class Parser {
             out.push_back(code < 0x80 ? static_cast<char>(code) : '?');
             break;
           }
-          default: out.push_back(escaped);
+          default:
+            out.push_back(escaped);
         }
       } else {
         out.push_back(ch);

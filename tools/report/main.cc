@@ -9,8 +9,7 @@
 #include "tools/report/report.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "dnmpc-report: metrics.json, the paper's figures and report.md for a run directory"};
+  CLI::App app{"dnmpc-report: metrics.json, the paper's figures and report.md for a run directory"};
   dnmpc::report::ReportOptions options;
   options.executable_path = argc > 0 ? argv[0] : "";
   bool no_plots = false;

@@ -1,5 +1,7 @@
 #include "tools/report/report.h"
 
+#include <sys/wait.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -7,8 +9,6 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-
-#include <sys/wait.h>
 
 #include "common/analysis/run_data.h"
 #include "common/settings/scenario_graph.h"
@@ -163,9 +163,9 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunMetrics& m
   std::ostringstream md;
   md << "# Run report: " << scenario.name << "\n\n";
   if (!scenario.description.empty()) md << scenario.description << "\n\n";
-  md << "Simulated " << format(m.sim_duration_s) << " s (" << m.steps << " steps of T = "
-     << format(m.sample_time_s) << " s), " << m.agent_count << " agents, codec `" << m.codec
-     << "`, collision filter `" << scenario.collision.filter << "`"
+  md << "Simulated " << format(m.sim_duration_s) << " s (" << m.steps
+     << " steps of T = " << format(m.sample_time_s) << " s), " << m.agent_count
+     << " agents, codec `" << m.codec << "`, collision filter `" << scenario.collision.filter << "`"
      << (scenario.collision.enabled ? "" : " (collision potential disabled)") << ", delays "
      << scenario.delay.distribution << " in [" << format(scenario.delay.min_delay_s) << ", "
      << format(scenario.delay.max_delay_s) << "] s per hop. Definitions of every number: "
@@ -177,8 +177,8 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunMetrics& m
   };
   row("minimum separation", format(m.min_separation_m) + " m (agents " +
                                 std::to_string(m.min_separation_pair[0]) + "-" +
-                                std::to_string(m.min_separation_pair[1]) + " at t = " +
-                                format(m.min_separation_time_s) + " s)");
+                                std::to_string(m.min_separation_pair[1]) +
+                                " at t = " + format(m.min_separation_time_s) + " s)");
   row("collisions (runs of steps with a pair < R_min = " + format(m.safety_radius_m) + " m)",
       std::to_string(m.collisions) + " in " + std::to_string(m.collision_pairs) + " pairs, " +
           std::to_string(m.collision_samples) + " pair-steps");
@@ -189,7 +189,8 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunMetrics& m
                 format(m.separation_at_first_repulsion_m) + " m from its nearest agent"
           : "never");
   row("formation error RMS (settled, straight)",
-      withUnit(m.formation_error_rms_m, "m") + " over " + std::to_string(m.formation_error_samples) +
+      withUnit(m.formation_error_rms_m, "m") + " over " +
+          std::to_string(m.formation_error_samples) +
           " follower-steps (t >= " + format(m.settle_time_s) + " s, excluding [t_c - " +
           format(m.corner_lead_s) + ", t_c + " + format(m.corner_settle_s) + "] s at corners)");
   row("formation error max in that window", withUnit(m.formation_error_max_m, "m"));
@@ -207,22 +208,21 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunMetrics& m
     reasons += (reasons.empty() ? "" : ", ") + reason + " " + std::to_string(count);
   }
   row("drop reasons", reasons.empty() ? "none" : reasons);
-  row("delay of accepted packets (mean / p95 / max)",
-      format(m.mean_delay_s) + " / " + format(m.delay_p95_s) + " / " + format(m.max_delay_s) +
-          " s");
-  row("payload floats (+ overhead) vs raw n N_p",
-      std::to_string(m.payload_floats) + " (+" + std::to_string(m.overhead_floats) + ") vs " +
-          std::to_string(m.raw_floats));
+  row("delay of accepted packets (mean / p95 / max)", format(m.mean_delay_s) + " / " +
+                                                          format(m.delay_p95_s) + " / " +
+                                                          format(m.max_delay_s) + " s");
+  row("payload floats (+ overhead) vs raw n N_p", std::to_string(m.payload_floats) + " (+" +
+                                                      std::to_string(m.overhead_floats) + ") vs " +
+                                                      std::to_string(m.raw_floats));
   row("compression factor (overhead included / payload only)",
       format(100.0 * m.compression_factor, "%.1f") + " % / " +
           format(100.0 * m.compression_factor_payload_only, "%.1f") + " %");
   row("wire bytes per packet (raw codec)",
       format(m.wire_bytes_mean) + " (" + std::to_string(m.raw_wire_bytes) + ")");
-  row("codec position error RMS / max", format(m.codec_position_rms_m) + " / " +
-                                            format(m.codec_max_error_m) + " m");
-  row("solve time p50 / p99 / max",
-      format(m.solve_ms_p50) + " / " + format(m.solve_ms_p99) + " / " + format(m.solve_ms_max) +
-          " ms");
+  row("codec position error RMS / max",
+      format(m.codec_position_rms_m) + " / " + format(m.codec_max_error_m) + " m");
+  row("solve time p50 / p99 / max", format(m.solve_ms_p50) + " / " + format(m.solve_ms_p99) +
+                                        " / " + format(m.solve_ms_max) + " ms");
   row("solver fallbacks", std::to_string(m.solver_fallbacks) + " of " +
                               std::to_string(m.steps * m.agent_count) + " agent-steps");
   std::string statuses;
@@ -232,12 +232,12 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunMetrics& m
   row("solver status", statuses);
   row("CPU seconds per simulated second", format(m.cpu_s_per_sim_s));
   row("small gain satisfied (Lemma 2, agent-steps)",
-      format(100.0 * m.small_gain_satisfied_fraction, "%.1f") + " % (k = " +
-          format(m.small_gain_k) + ")");
+      format(100.0 * m.small_gain_satisfied_fraction, "%.1f") +
+          " % (k = " + format(m.small_gain_k) + ")");
   row("small gain over all in-neighbours (eq. SGC_expanded)",
       format(100.0 * m.small_gain_full_fraction, "%.1f") + " %");
-  row("steps at which every block holds", format(100.0 * m.small_gain_network_fraction, "%.1f") +
-                                              " %");
+  row("steps at which every block holds",
+      format(100.0 * m.small_gain_network_fraction, "%.1f") + " %");
   row("small gain outside the ISpS ball V_i > c_i (Lemma 2 / all neighbours)",
       format(100.0 * m.small_gain_outside_ball_fraction, "%.1f") + " % / " +
           format(100.0 * m.small_gain_outside_ball_full_fraction, "%.1f") + " % of " +
@@ -275,8 +275,8 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunMetrics& m
   for (const SmallGainAgent& agent : network.agents) {
     for (const SmallGainEdge& e : agent.edges) {
       md << "| " << agent.id << " | " << e.neighbour_id << " | " << (e.same_block ? "yes" : "no")
-         << " | " << format(e.gain.sqrt_coefficient) << " | "
-         << format(e.gain.linear_coefficient) << " |\n";
+         << " | " << format(e.gain.sqrt_coefficient) << " | " << format(e.gain.linear_coefficient)
+         << " |\n";
     }
   }
 
@@ -490,7 +490,8 @@ ReportResult writeReport(const ReportOptions& options, std::ostream& log) {
   const RunMetrics& m = result.analysis.metrics;
   writeText(dir + "/metrics.json", metricsToJson(m, result.analysis.small_gain).dump());
   fs::create_directories(dir + "/report_data", error);
-  if (error) throw std::runtime_error("cannot create '" + dir + "/report_data': " + error.message());
+  if (error)
+    throw std::runtime_error("cannot create '" + dir + "/report_data': " + error.message());
   writeSeriesCsv(dir + "/report_data/series.csv", result.analysis.series);
   writeText(dir + "/report_data/plot_info.json", plotInfo(scenario, m).dump());
   log << "dnmpc-report: wrote " << dir << "/metrics.json\n";
@@ -501,8 +502,9 @@ ReportResult writeReport(const ReportOptions& options, std::ostream& log) {
     const std::string script =
         options.plot_script.empty() ? findPlotScript(options.executable_path) : options.plot_script;
     if (script.empty() || !fs::is_regular_file(script, error)) {
-      result.plot_note = "the plotting script tools/report/plot_run.py was not found (give "
-                         "--plot-script).";
+      result.plot_note =
+          "the plotting script tools/report/plot_run.py was not found (give "
+          "--plot-script).";
     } else if (!pythonHasMatplotlib(options.python)) {
       result.plot_note = options.python +
                          " cannot import matplotlib and numpy (Debian: apt-get install "
@@ -512,8 +514,8 @@ ReportResult writeReport(const ReportOptions& options, std::ostream& log) {
       const int status = runCommand(
           shellQuote(options.python) + " " + shellQuote(script) + " " + shellQuote(dir), &output);
       if (status != 0) {
-        result.plot_note = "the plotting script failed (exit " + std::to_string(status) +
-                           "): " + output;
+        result.plot_note =
+            "the plotting script failed (exit " + std::to_string(status) + "): " + output;
         result.exit_code = 3;
       } else {
         result.plots_made = true;
@@ -525,11 +527,13 @@ ReportResult writeReport(const ReportOptions& options, std::ostream& log) {
       }
       if (!output.empty()) log << output;
     }
-    if (!result.plots_made) log << "dnmpc-report: warning: no figures: " << result.plot_note << "\n";
+    if (!result.plots_made)
+      log << "dnmpc-report: warning: no figures: " << result.plot_note << "\n";
   }
   writeText(dir + "/report.md", reportMarkdown(scenario, m, result.analysis.small_gain, result));
   log << "dnmpc-report: wrote " << dir << "/report.md";
-  if (result.plots_made) log << " and " << result.figures.size() << " figures in " << dir << "/figures";
+  if (result.plots_made)
+    log << " and " << result.figures.size() << " figures in " << dir << "/figures";
   log << "\n";
   return result;
 }

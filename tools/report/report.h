@@ -19,20 +19,20 @@ namespace dnmpc::report {
 
 struct ReportOptions {
   std::string run_directory;
-  std::string scenario_path;            // empty: RUN_DIR/scenario.yaml
-  bool plots = true;                    // false: no figures (and no python)
+  std::string scenario_path;                // empty: RUN_DIR/scenario.yaml
+  bool plots = true;                        // false: no figures (and no python)
   std::string python = "/usr/bin/python3";  // Debian's, which has matplotlib
-  std::string plot_script;              // empty: findPlotScript(executable_path)
-  std::string executable_path;          // argv[0], to find the script beside the build
+  std::string plot_script;                  // empty: findPlotScript(executable_path)
+  std::string executable_path;              // argv[0], to find the script beside the build
   MetricsOptions metrics;
 };
 
 struct ReportResult {
   RunAnalysis analysis;
   bool plots_made = false;
-  std::string plot_note;                // why there are no figures, if there are none
-  std::vector<std::string> figures;     // file names under RUN_DIR/figures
-  int exit_code = 0;                    // 0, or 3 when the plotting script itself failed
+  std::string plot_note;             // why there are no figures, if there are none
+  std::vector<std::string> figures;  // file names under RUN_DIR/figures
+  int exit_code = 0;                 // 0, or 3 when the plotting script itself failed
 };
 
 // The metrics as the JSON object written to metrics.json (NaN becomes null).

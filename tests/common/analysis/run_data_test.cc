@@ -90,8 +90,9 @@ TEST(RunDataTest, AMissingColumnIsNamed) {
 
 TEST(RunDataTest, WrongFieldCountAndUnknownEventAreRejected) {
   std::istringstream short_row(std::string(kTrajectoriesHeader) + "\n0,1,0,0\n");
-  EXPECT_NE(errorOf([&] { readTrajectoriesCsv(short_row, "t.csv"); })
-                .find("t.csv:2: expected 10 comma-separated fields"),
+  EXPECT_NE(errorOf([&] {
+              readTrajectoriesCsv(short_row, "t.csv");
+            }).find("t.csv:2: expected 10 comma-separated fields"),
             std::string::npos);
   std::istringstream packets(std::string(kPacketsHeader) + "\n0,lost,1,1,1,0,0,0,413,\n");
   EXPECT_EQ(errorOf([&] { readPacketsCsv(packets, "p.csv"); }),
@@ -106,15 +107,15 @@ TEST(RunDataTest, StepsMustPairWithTrajectories) {
   EXPECT_EQ(errorOf([&] { readStepsCsv(other_agent, "s.csv", &reports); }),
             "s.csv:2:2: (agent) expected agent 1 as in trajectories.csv, found 2");
   std::istringstream empty(std::string(kStepsHeader) + "\n");
-  EXPECT_NE(errorOf([&] { readStepsCsv(empty, "s.csv", &reports); })
-                .find("has 0 rows but trajectories.csv has 1"),
+  EXPECT_NE(errorOf([&] {
+              readStepsCsv(empty, "s.csv", &reports);
+            }).find("has 0 rows but trajectories.csv has 1"),
             std::string::npos);
 }
 
 TEST(RunDataTest, AMissingDirectoryIsNamed) {
   const std::string message = errorOf([] { readRunDirectory("/nonexistent/run"); });
-  EXPECT_NE(message.find("/nonexistent/run/trajectories.csv: cannot be opened"),
-            std::string::npos)
+  EXPECT_NE(message.find("/nonexistent/run/trajectories.csv: cannot be opened"), std::string::npos)
       << message;
 }
 

@@ -23,8 +23,8 @@ std::string sourceDirectory() {
 class ClosedLoopMetricsTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    scenario_ = new ScenarioSettings(loadScenarioFile(sourceDirectory() +
-                                                      "/scenarios/paper_weak.yaml"));
+    scenario_ =
+        new ScenarioSettings(loadScenarioFile(sourceDirectory() + "/scenarios/paper_weak.yaml"));
     validateScenario(*scenario_);
     directory_ = new std::string(testing::freshDirectory("closed_loop_metrics"));
     ClosedLoopOptions options;
@@ -72,8 +72,8 @@ TEST_F(ClosedLoopMetricsTest, SeparationAndCpuAgreeWithTheReports) {
     cpu_s += a.step_cpu_time_s;
     for (const AgentStepReport& b : result_->reports) {
       if (a.stamp_ns != b.stamp_ns || a.agent_id >= b.agent_id) continue;
-      min_separation = std::min(min_separation, std::hypot(a.state(kX) - b.state(kX),
-                                                           a.state(kY) - b.state(kY)));
+      min_separation = std::min(min_separation,
+                                std::hypot(a.state(kX) - b.state(kX), a.state(kY) - b.state(kY)));
     }
   }
   EXPECT_NEAR(m.min_separation_m, min_separation, 1e-9);
@@ -97,8 +97,8 @@ TEST_F(ClosedLoopMetricsTest, CodecNumbersAreThePapers) {
   EXPECT_EQ(m.payload_floats, 84);  // 6-6-6 network
   EXPECT_EQ(m.raw_floats, 300);     // 6 x 50
   EXPECT_NEAR(m.compression_factor_payload_only, 0.72, 1e-12);
-  EXPECT_NEAR(m.compression_factor,
-              1.0 - static_cast<double>(84 + m.overhead_floats) / 300.0, 1e-12);
+  EXPECT_NEAR(m.compression_factor, 1.0 - static_cast<double>(84 + m.overhead_floats) / 300.0,
+              1e-12);
   EXPECT_GT(m.wire_bytes_mean, 0.0);
   EXPECT_LT(m.wire_bytes_mean, m.raw_wire_bytes);
 }

@@ -51,7 +51,7 @@ TEST(RunMetricsTest, FormationErrorAgainstTheLeadersTrueTrajectory) {
   EXPECT_EQ(m.formation_error_samples, 10);
   ASSERT_EQ(m.corner_times_s.size(), 1u);
   EXPECT_DOUBLE_EQ(m.corner_times_s[0], 50.0);
-  EXPECT_DOUBLE_EQ(m.corner_lead_s, 1.0);  // N_p T = 10 x 0.1 s
+  EXPECT_DOUBLE_EQ(m.corner_lead_s, 1.0);                      // N_p T = 10 x 0.1 s
   EXPECT_TRUE(std::isnan(m.agents[0].formation_error_rms_m));  // the leader has none
   EXPECT_NEAR(m.agents[1].formation_error_rms_m, 3.0, 1e-9);
   EXPECT_TRUE(std::isnan(m.synchronisation_time_s));  // never within 1 m
@@ -88,7 +88,7 @@ TEST(RunMetricsTest, PacketsDelaysCodecAndCpu) {
   EXPECT_EQ(m.agents[1].packets_dropped, 2);
   EXPECT_EQ(m.payload_floats, 84);
   EXPECT_EQ(m.overhead_floats, 6);
-  EXPECT_EQ(m.raw_floats, 60);                       // n N_p = 6 x 10
+  EXPECT_EQ(m.raw_floats, 60);  // n N_p = 6 x 10
   EXPECT_NEAR(m.compression_factor, 1.0 - 90.0 / 60.0, 1e-12);
   EXPECT_NEAR(m.compression_factor_payload_only, 1.0 - 84.0 / 60.0, 1e-12);
   EXPECT_DOUBLE_EQ(m.wire_bytes_mean, 413.0);

@@ -60,8 +60,8 @@ SmallGainNetwork handNetwork() {
   p.lambda_s_max = 0.01;
   p.lambda_q_min = 0.25;
   p.neighbour_bound = 1.0;
-  return makeSmallGainNetwork(paperWeakTopology(), std::vector<SmallGainAgentParameters>(5, p),
-                              5, 1.0);
+  return makeSmallGainNetwork(paperWeakTopology(), std::vector<SmallGainAgentParameters>(5, p), 5,
+                              1.0);
 }
 
 TEST(SmallGainTest, NetworkFollowsTheBlockDecomposition) {
@@ -108,8 +108,8 @@ TEST(SmallGainTest, LemmaTwoHoldsWhereTheFullConditionFailsAcrossBlocks) {
   EXPECT_EQ(check.agents[3].max_gain_neighbour, 2);
   EXPECT_EQ(check.agents[4].max_gain_neighbour, 3);
   EXPECT_TRUE(check.network_satisfied);
-  EXPECT_TRUE(check.agents[0].outside_ball);   // 1 > 0.0017
-  EXPECT_TRUE(check.agents[3].outside_ball);   // 0.01 > 0.0017
+  EXPECT_TRUE(check.agents[0].outside_ball);  // 1 > 0.0017
+  EXPECT_TRUE(check.agents[3].outside_ball);  // 0.01 > 0.0017
   checkSmallGain(network, (Eigen::VectorXd(5) << 1.0, 1.0, 1.0, 0.001, 0.01).finished(), &check);
   EXPECT_FALSE(check.agents[3].outside_ball);  // 0.001 < 0.0017
 }
@@ -136,7 +136,7 @@ TEST(SmallGainTest, MissingValuesAreSkipped) {
   EXPECT_FALSE(check.agents[2].has_value);
   EXPECT_EQ(check.agents[0].max_gain_neighbour, 2);  // A3 has no value
   EXPECT_EQ(check.agents[4].max_gain_neighbour, -1);
-  EXPECT_TRUE(check.agents[4].satisfied);             // nobody to compare with: V_5 > 0
+  EXPECT_TRUE(check.agents[4].satisfied);  // nobody to compare with: V_5 > 0
   EXPECT_TRUE(check.network_satisfied);
 }
 

@@ -1,13 +1,13 @@
 #include "tools/report/report.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 
 #include "common/settings/scenario_yaml.h"
 #include "tests/common/analysis/synthetic_run.h"
@@ -42,8 +42,8 @@ ReportOptions optionsFor(const std::string& dir) {
 
 // Runs the dnmpc-report executable; returns its exit status, output in *output.
 int runReportExecutable(const std::string& arguments, std::string* output) {
-  FILE* pipe = popen((std::string(DNMPC_REPORT_EXECUTABLE) + " " + arguments + " 2>&1").c_str(),
-                     "r");
+  FILE* pipe =
+      popen((std::string(DNMPC_REPORT_EXECUTABLE) + " " + arguments + " 2>&1").c_str(), "r");
   if (pipe == nullptr) return -1;
   char buffer[512];
   while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) output->append(buffer);
@@ -59,14 +59,33 @@ TEST(ReportTest, MetricsJsonHasEveryKey) {
   const ReportResult result = writeReport(options, log);
   EXPECT_EQ(result.exit_code, 0);
   const JsonValue metrics = parseJson(readFile(dir + "/metrics.json"), "metrics.json");
-  for (const char* key :
-       {"sim_duration_s", "min_separation_m", "min_separation_pair", "collisions",
-        "max_input_violation_n", "max_yaw_rate_violation_radps", "formation_error_rms_m",
-        "packets_sent", "packets_delivered", "packets_dropped", "mean_delay_s", "max_delay_s",
-        "payload_floats", "raw_floats", "compression_factor", "wire_bytes_mean",
-        "codec_position_rms_m", "solve_ms_p50", "solve_ms_p99", "solver_fallbacks",
-        "cpu_s_per_sim_s", "small_gain_satisfied_fraction", "agents", "drop_reasons",
-        "solver_status_counts", "formation_error_window", "small_gain_edges"}) {
+  for (const char* key : {"sim_duration_s",
+                          "min_separation_m",
+                          "min_separation_pair",
+                          "collisions",
+                          "max_input_violation_n",
+                          "max_yaw_rate_violation_radps",
+                          "formation_error_rms_m",
+                          "packets_sent",
+                          "packets_delivered",
+                          "packets_dropped",
+                          "mean_delay_s",
+                          "max_delay_s",
+                          "payload_floats",
+                          "raw_floats",
+                          "compression_factor",
+                          "wire_bytes_mean",
+                          "codec_position_rms_m",
+                          "solve_ms_p50",
+                          "solve_ms_p99",
+                          "solver_fallbacks",
+                          "cpu_s_per_sim_s",
+                          "small_gain_satisfied_fraction",
+                          "agents",
+                          "drop_reasons",
+                          "solver_status_counts",
+                          "formation_error_window",
+                          "small_gain_edges"}) {
     EXPECT_TRUE(metrics.contains(key)) << key;
   }
   // The hand-computed values of the synthetic pair survive the JSON.
@@ -107,15 +126,14 @@ TEST(ReportTest, FiguresWhenMatplotlibIsThere) {
   std::ostringstream log;
   const ReportResult result = writeReport(optionsFor(dir), log);
   ASSERT_TRUE(result.plots_made) << result.plot_note << log.str();
-  for (const char* figure : {"fig1_trajectories.png", "fig2_states.png", "fig3_small_gain.png",
-                             "separation.png", "delays.png", "codec_error.png",
-                             "solve_times.png"}) {
+  for (const char* figure :
+       {"fig1_trajectories.png", "fig2_states.png", "fig3_small_gain.png", "separation.png",
+        "delays.png", "codec_error.png", "solve_times.png"}) {
     const fs::path path = fs::path(dir) / "figures" / figure;
     ASSERT_TRUE(fs::is_regular_file(path)) << path;
     EXPECT_GT(fs::file_size(path), 1000u) << path;
   }
-  EXPECT_NE(readFile(dir + "/report.md").find("](figures/fig3_small_gain.png)"),
-            std::string::npos);
+  EXPECT_NE(readFile(dir + "/report.md").find("](figures/fig3_small_gain.png)"), std::string::npos);
 }
 
 TEST(ReportTest, ExecutableNamesFileLineAndColumnOfBadInput) {

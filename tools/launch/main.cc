@@ -69,6 +69,11 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_flag("--no-report", no_report, "multi-process: do not run dnmpc-report at the end");
+  double max_solve_time_s = -1.0;
+  app.add_option("--max-solve-time-s", max_solve_time_s,
+                 "multi-process: Ipopt CPU-time limit per solve (default: none in lockstep, "
+                 "T/2 in real time; 0: none)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--duration-s", duration_s, "simulated time, overrides the scenario's")
       ->check(CLI::PositiveNumber);
   app.add_flag("--quiet", quiet, "no progress line");
@@ -93,6 +98,7 @@ int main(int argc, char** argv) {
       options.grace_period_s = grace_period_s;
       options.discovery_timeout_s = discovery_timeout_s;
       options.ipopt_options = ipopt_options;
+      options.max_solve_time_s = max_solve_time_s;
       return dnmpc::runMultiProcess(scenario, options, g_stop_requested);
     }
     dnmpc::ClosedLoopOptions options;

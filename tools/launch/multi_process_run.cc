@@ -108,6 +108,10 @@ int runMultiProcess(const ScenarioSettings& scenario, const MultiProcessOptions&
         spec.argv.insert(spec.argv.end(), {"--duration-s", numberText(options.duration_s)});
       }
     }
+    if (options.max_solve_time_s >= 0.0) {
+      spec.argv.insert(spec.argv.end(),
+                       {"--max-solve-time-s", numberText(options.max_solve_time_s)});
+    }
     for (const std::string& option : options.ipopt_options) {
       spec.argv.insert(spec.argv.end(), {"--ipopt", option});
     }

@@ -29,6 +29,7 @@ struct MultiProcessOptions {
   double grace_period_s = 5.0;             // after SIGINT, before SIGKILL
   double discovery_timeout_s = 60.0;       // for the agents and the clock
   std::vector<std::string> ipopt_options;  // passed to every agent
+  double max_solve_time_s = -1.0;          // >= 0: every agent's --max-solve-time-s
 };
 
 // Returns the launcher's exit code: 0 when every child exited 0, 1 when one failed, 130 when

@@ -1,5 +1,6 @@
 // The metrics of a real (short) closed loop: runClosedLoop on the paper's scenario, its run
 // directory read back and analysed, every number cross-checked against the in-memory result.
+// One test case: ctest runs each case in its own process, and the closed loop is the cost.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -54,23 +55,21 @@ std::string* ClosedLoopMetricsTest::directory_ = nullptr;
 ClosedLoopResult* ClosedLoopMetricsTest::result_ = nullptr;
 RunAnalysis* ClosedLoopMetricsTest::analysis_ = nullptr;
 
-TEST_F(ClosedLoopMetricsTest, CountsMatchTheClosedLoop) {
-  const RunMetrics& m = analysis_->metrics;
-  EXPECT_EQ(static_cast<std::uint64_t>(m.steps), result_->steps);
+void countsMatchTheClosedLoop(const RunMetrics& m, const ClosedLoopResult* result) {
+  EXPECT_EQ(static_cast<std::uint64_t>(m.steps), result->steps);
   EXPECT_EQ(m.agent_count, 5);
-  EXPECT_DOUBLE_EQ(m.sim_duration_s, result_->sim_duration_s);
-  EXPECT_EQ(static_cast<std::uint64_t>(m.packets_sent), result_->packets_sent);
-  EXPECT_EQ(static_cast<std::uint64_t>(m.packets_delivered), result_->packets_accepted);
-  EXPECT_EQ(static_cast<std::uint64_t>(m.packets_dropped), result_->packets_dropped);
+  EXPECT_DOUBLE_EQ(m.sim_duration_s, result->sim_duration_s);
+  EXPECT_EQ(static_cast<std::uint64_t>(m.packets_sent), result->packets_sent);
+  EXPECT_EQ(static_cast<std::uint64_t>(m.packets_delivered), result->packets_accepted);
+  EXPECT_EQ(static_cast<std::uint64_t>(m.packets_dropped), result->packets_dropped);
   EXPECT_EQ(m.packets_sent, m.steps * 5);  // one own packet per agent and step
 }
 
-TEST_F(ClosedLoopMetricsTest, SeparationAndCpuAgreeWithTheReports) {
-  const RunMetrics& m = analysis_->metrics;
+void separationAndCpuAgreeWithTheReports(const RunMetrics& m, const ClosedLoopResult* result) {
   double min_separation = INFINITY, cpu_s = 0.0;
-  for (const AgentStepReport& a : result_->reports) {
+  for (const AgentStepReport& a : result->reports) {
     cpu_s += a.step_cpu_time_s;
-    for (const AgentStepReport& b : result_->reports) {
+    for (const AgentStepReport& b : result->reports) {
       if (a.stamp_ns != b.stamp_ns || a.agent_id >= b.agent_id) continue;
       min_separation = std::min(min_separation,
                                 std::hypot(a.state(kX) - b.state(kX), a.state(kY) - b.state(kY)));
@@ -78,22 +77,20 @@ TEST_F(ClosedLoopMetricsTest, SeparationAndCpuAgreeWithTheReports) {
   }
   EXPECT_NEAR(m.min_separation_m, min_separation, 1e-9);
   // The files carry CPU milliseconds with 12 significant digits.
-  EXPECT_NEAR(m.cpu_s_per_sim_s, cpu_s / result_->sim_duration_s, 1e-6);
+  EXPECT_NEAR(m.cpu_s_per_sim_s, cpu_s / result->sim_duration_s, 1e-6);
   EXPECT_GT(m.cpu_s_per_sim_s, 0.0);
 }
 
-TEST_F(ClosedLoopMetricsTest, DelaysLieInTheScenariosBounds) {
-  const RunMetrics& m = analysis_->metrics;
+void delaysLieInTheScenariosBounds(const RunMetrics& m, const ScenarioSettings* scenario) {
   ASSERT_GT(m.packets_delivered, 0);
   // U[T, 6T] per hop, released on the receiver's step grid; relays add hops; nothing older
   // than the loss threshold is accepted.
-  EXPECT_GE(m.mean_delay_s, scenario_->delay.min_delay_s - 1e-9);
-  EXPECT_LE(m.max_delay_s, scenario_->delay.loss_threshold_s + 1e-9);
-  EXPECT_LE(m.mean_delay_by_hop_s.at(0), scenario_->delay.max_delay_s + 0.1 + 1e-9);
+  EXPECT_GE(m.mean_delay_s, scenario->delay.min_delay_s - 1e-9);
+  EXPECT_LE(m.max_delay_s, scenario->delay.loss_threshold_s + 1e-9);
+  EXPECT_LE(m.mean_delay_by_hop_s.at(0), scenario->delay.max_delay_s + 0.1 + 1e-9);
 }
 
-TEST_F(ClosedLoopMetricsTest, CodecNumbersAreThePapers) {
-  const RunMetrics& m = analysis_->metrics;
+void codecNumbersAreThePapers(const RunMetrics& m) {
   EXPECT_EQ(m.payload_floats, 84);  // 6-6-6 network
   EXPECT_EQ(m.raw_floats, 300);     // 6 x 50
   EXPECT_NEAR(m.compression_factor_payload_only, 0.72, 1e-12);
@@ -103,8 +100,7 @@ TEST_F(ClosedLoopMetricsTest, CodecNumbersAreThePapers) {
   EXPECT_LT(m.wire_bytes_mean, m.raw_wire_bytes);
 }
 
-TEST_F(ClosedLoopMetricsTest, FormationAndSmallGainAreDefined) {
-  const RunMetrics& m = analysis_->metrics;
+void formationAndSmallGainAreDefined(const RunMetrics& m) {
   EXPECT_GT(m.formation_error_samples, 0);
   EXPECT_TRUE(std::isfinite(m.formation_error_rms_m));
   EXPECT_GE(m.formation_error_rms_m, 0.0);
@@ -116,6 +112,30 @@ TEST_F(ClosedLoopMetricsTest, FormationAndSmallGainAreDefined) {
   EXPECT_FALSE(m.strongly_connected);
   ASSERT_EQ(m.blocks.size(), 3u);
   EXPECT_EQ(m.blocks.back(), (std::vector<int>{1, 2, 3}));
+}
+
+TEST_F(ClosedLoopMetricsTest, MetricsOfATwoSecondPaperRun) {
+  const RunMetrics& m = analysis_->metrics;
+  {
+    SCOPED_TRACE("counts match the closed loop");
+    countsMatchTheClosedLoop(m, result_);
+  }
+  {
+    SCOPED_TRACE("separation and CPU agree with the reports");
+    separationAndCpuAgreeWithTheReports(m, result_);
+  }
+  {
+    SCOPED_TRACE("delays lie in the scenario's bounds");
+    delaysLieInTheScenariosBounds(m, scenario_);
+  }
+  {
+    SCOPED_TRACE("codec numbers are the paper's");
+    codecNumbersAreThePapers(m);
+  }
+  {
+    SCOPED_TRACE("formation and small gain are defined");
+    formationAndSmallGainAreDefined(m);
+  }
 }
 
 }  // namespace

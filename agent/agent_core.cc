@@ -139,6 +139,8 @@ AgentCore::AgentCore(const ScenarioSettings& scenario, int agent_id,
 
 std::string AgentCore::validate(const TrajectoryPacket& packet, std::int64_t now_ns) const {
   if (agents_by_id_.count(packet.origin_id) == 0) return "unknown_origin";
+  // A relay forwards the leader's plan to all its out-neighbours, the leader among them.
+  if (packet.origin_id == agent_.id) return "own_plan";
   const std::vector<int>& in = topology_.inNeighbours(agent_.id);
   if (std::find(in.begin(), in.end(), packet.sender_id) == in.end()) return "not_in_neighbour";
   if (packet.hop_count < 0 || packet.hop_count >= topology_.size()) return "bad_hop";

@@ -61,7 +61,8 @@ struct PacketEvent {
   std::int32_t hop_count = 0;
   double age_s = 0.0;               // time_ns - plan stamp: the delay the receiver estimates
   std::int32_t wire_bytes = 0;
-  std::string reason;               // for kDropped: late | stale | duplicate | malformed: ... | unknown_origin | not_in_neighbour | bad_hop
+  std::string reason;               // for kDropped: late | stale | duplicate | own_plan |
+                                    // malformed: ... | unknown_origin | not_in_neighbour | bad_hop
 };
 
 }  // namespace dnmpc

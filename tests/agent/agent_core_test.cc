@@ -115,6 +115,9 @@ TEST_F(AgentCoreReceiveTest, RelaysTheLeaderToAgentsThatHearItOnlyThroughThis) {
   // A dropped leader packet is not relayed.
   EXPECT_EQ(receive(a2, planPacket(1, 1, 0, 2, 100'000'000), now), "duplicate");
   EXPECT_TRUE(last_.outgoing.empty());
+  // The leader hears its own plan relayed back by A2: dropped, not stored.
+  AgentCore a1(scenario_, 1, std::make_unique<IpoptSolver>());
+  EXPECT_EQ(receive(a1, planPacket(1, 2, 1, 2, 100'000'000), now), "own_plan");
 }
 
 TEST(AgentCoreTest, RejectsAnIdThatIsNotInTheScenario) {

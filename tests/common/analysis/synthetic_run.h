@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cstdint>
+#include <unistd.h>
+
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -19,7 +21,9 @@ inline std::int64_t nanoseconds(double seconds) {
 
 // A fresh directory under the system temp dir, removed first if it exists.
 inline std::string freshDirectory(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("dnmpc_" + name);
+  // Per process: ctest runs every case of a suite as its own process, in parallel.
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("dnmpc_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();

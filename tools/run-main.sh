@@ -10,7 +10,5 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 out="runs/paper_weak-$(date +%Y%m%d-%H%M%S)"
 if [ $# -gt 0 ] && [ "${1#-}" = "$1" ]; then scenario="$1"; shift; else scenario=scenarios/paper_weak.yaml; fi
-build/bin/dnmpc-launch "$scenario" --out "$out" "$@"
-# The multi-process launcher runs the report itself; --in-process runs do not.
-if [ ! -f "$out/metrics.json" ] && [ -x build/bin/dnmpc-report ]; then build/bin/dnmpc-report "$out"; fi
+build/bin/dnmpc-launch "$scenario" --out "$out" "$@"   # runs dnmpc-report at the end
 echo "run directory: $out (metrics.json, report.md, figures/)"

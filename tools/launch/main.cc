@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
                  "multi-process: after Ctrl-C, SIGKILL the children still running after this")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  app.add_flag("--no-report", no_report, "multi-process: do not run dnmpc-report at the end");
+  app.add_flag("--no-report", no_report, "do not run dnmpc-report at the end");
   double max_solve_time_s = -1.0;
   app.add_option("--max-solve-time-s", max_solve_time_s,
                  "multi-process: Ipopt CPU-time limit per solve (default: none in lockstep, "
@@ -118,6 +118,8 @@ int main(int argc, char** argv) {
     std::printf("%s: %llu steps of %zu agents in %.1f s wall; run directory %s\n",
                 scenario.name.c_str(), static_cast<unsigned long long>(result.steps),
                 scenario.agents.size(), result.wall_time_s, out_dir.c_str());
+    std::fflush(stdout);
+    if (!no_report && !dnmpc::runReportIfPresent("", out_dir)) return 1;
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "dnmpc-launch: " << e.what() << "\n";

@@ -52,6 +52,19 @@ std::map<std::string, std::string> readSummary(const std::string& path) {
 
 }  // namespace
 
+bool runReportIfPresent(const std::string& bin_dir, const std::string& out_dir) {
+  const std::string report_program = (bin_dir.empty() ? executableDirectory() : bin_dir) +
+                                     "/dnmpc-report";
+  if (::access(report_program.c_str(), X_OK) != 0) return true;
+  ChildProcess report(ChildSpec{"dnmpc-report", {report_program, out_dir}, "", false});
+  report.waitFor(std::chrono::hours(1));
+  if (!report.exitCode() || *report.exitCode() != 0) {
+    std::fprintf(stderr, "dnmpc-launch: dnmpc-report %s\n", report.statusText().c_str());
+    return false;
+  }
+  return true;
+}
+
 int runMultiProcess(const ScenarioSettings& scenario, const MultiProcessOptions& options,
                     const std::atomic<bool>& stop_requested) {
   const std::string bin_dir = options.bin_dir.empty() ? executableDirectory() : options.bin_dir;
@@ -204,14 +217,8 @@ int runMultiProcess(const ScenarioSettings& scenario, const MultiProcessOptions&
   }
   std::fflush(stdout);
 
-  const std::string report_program = bin_dir + "/dnmpc-report";
-  if (options.run_report && !interrupted && ::access(report_program.c_str(), X_OK) == 0) {
-    ChildProcess report(ChildSpec{"dnmpc-report", {report_program, options.out_dir}, "", false});
-    report.waitFor(std::chrono::hours(1));
-    if (!report.exitCode() || *report.exitCode() != 0) {
-      std::fprintf(stderr, "dnmpc-launch: dnmpc-report %s\n", report.statusText().c_str());
-      failed = true;
-    }
+  if (options.run_report && !interrupted && !runReportIfPresent(bin_dir, options.out_dir)) {
+    failed = true;
   }
   if (interrupted) return 130;
   return failed ? 1 : 0;

@@ -34,6 +34,10 @@ struct MultiProcessOptions {
 
 // Returns the launcher's exit code: 0 when every child exited 0, 1 when one failed, 130 when
 // interrupted. Throws std::runtime_error when a program is missing or cannot be started.
+// Runs dnmpc-report DIR if it is in bin_dir (empty: next to this executable). False only if
+// it ran and failed.
+bool runReportIfPresent(const std::string& bin_dir, const std::string& out_dir);
+
 int runMultiProcess(const ScenarioSettings& scenario, const MultiProcessOptions& options,
                     const std::atomic<bool>& stop_requested);
 

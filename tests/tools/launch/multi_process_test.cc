@@ -449,6 +449,8 @@ TEST_F(MultiProcessTest, AFollowerWithAnotherMissionRefusesToRun) {
   ASSERT_TRUE(follower->waitFor(seconds(60)));
   EXPECT_EQ(follower->exitCode(), 2);
   EXPECT_NE(readFile(root() + "/pair_2.log").find("waypoint 1"), std::string::npos);
+  // The leader may still be waiting for its (now gone) peer: stop it like a user would.
+  if (!leader->waitFor(seconds(5))) leader->signal(SIGINT);
   ASSERT_TRUE(leader->waitFor(seconds(60)));
 }
 

@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
   context.out = &std::cout;
   context.source_directory = DNMPC_SOURCE_DIR;
   if (const char* env = std::getenv("DNMPC_SOURCE_DIR")) context.source_directory = env;
-  std::string out_directory = "experiments";
+  std::string out_directory = "runs/experiments";  // runs/ is ignored by git
   bool no_plots = false;
   app.add_option("--out", out_directory, "output directory (a subdirectory per experiment)")
       ->capture_default_str();

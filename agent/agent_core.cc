@@ -9,6 +9,7 @@
 
 #include "common/codec/codec_size.h"
 #include "common/graph/formation.h"
+#include "common/settings/scenario_graph.h"
 #include "common/terminal/terminal_ingredients.h"
 
 namespace dnmpc {
@@ -45,20 +46,6 @@ const AgentSettings* leaderOf(const ScenarioSettings& scenario) {
   return nullptr;
 }
 
-// S_ij of section V: 0.25 Q between followers, 0.2 of that for the leader's neighbours. A
-// follower's leader enters through its goal (g = w_1 + a), so not again as a neighbour term;
-// independent agents use neighbours for collision avoidance only.
-StateMatrix interactionWeight(const ScenarioSettings& scenario, const AgentSettings& i,
-                              const AgentSettings& j, const StateMatrix& q) {
-  const WeightSettings& w = scenario.weights;
-  if (j.role != AgentRole::kFollower) return StateMatrix::Zero();
-  if (i.role == AgentRole::kFollower) return w.neighbour_weight_scale * q;
-  if (i.role == AgentRole::kLeader) {
-    return w.leader_neighbour_weight_scale * w.neighbour_weight_scale * q;
-  }
-  return StateMatrix::Zero();
-}
-
 }  // namespace
 
 AgentDesign designAgent(const ScenarioSettings& scenario, const AgentSettings& agent,
@@ -69,7 +56,7 @@ AgentDesign designAgent(const ScenarioSettings& scenario, const AgentSettings& a
   design.neighbour_weight_sum.setZero();
   for (int j : topology.inNeighbours(agent.id)) {
     design.neighbour_weight_sum +=
-        interactionWeight(scenario, agent, findAgent(scenario, j), design.state_weight);
+        interactionWeight(scenario, agent, findAgent(scenario, j));
   }
   const VehicleModel model(agent.vehicle, scenario.horizon.sample_time_s);
   const TerminalIngredients terminal = designTerminalIngredients(
@@ -234,7 +221,7 @@ void AgentCore::buildNeighbours(double time_s) {
     NeighbourInput& input = neighbours_[used++];
     input.id = j;
     resample(plan->second.trajectory, time_s, t_s, n, &input.plan);
-    input.weight = interactionWeight(scenario_, agent_, other, design_.state_weight);
+    input.weight = interactionWeight(scenario_, agent_, other);
     input.alignment_m.resize(2, n + 1);
     const bool formation = agent_.role != AgentRole::kIndependent &&
                            other.role != AgentRole::kIndependent;

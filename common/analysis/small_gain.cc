@@ -105,18 +105,6 @@ SmallGainNetwork makeSmallGainNetwork(const Topology& topology,
   return network;
 }
 
-StateMatrix interactionWeight(const ScenarioSettings& scenario, const AgentSettings& agent,
-                              const AgentSettings& neighbour) {
-  const WeightSettings& w = scenario.weights;
-  const StateMatrix q = w.state_weight_diag.asDiagonal();
-  if (neighbour.role != AgentRole::kFollower) return StateMatrix::Zero();
-  if (agent.role == AgentRole::kFollower) return w.neighbour_weight_scale * q;
-  if (agent.role == AgentRole::kLeader) {
-    return w.leader_neighbour_weight_scale * w.neighbour_weight_scale * q;
-  }
-  return StateMatrix::Zero();
-}
-
 SmallGainNetwork designSmallGainNetwork(const ScenarioSettings& scenario,
                                         const std::map<int, double>& neighbour_bounds, double k) {
   const Topology topology = scenarioTopology(scenario);

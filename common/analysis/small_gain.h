@@ -32,6 +32,7 @@
 
 #include "common/core/types.h"
 #include "common/graph/topology.h"
+#include "common/settings/scenario_graph.h"
 #include "common/settings/scenario_settings.h"
 
 namespace dnmpc {
@@ -89,12 +90,7 @@ SmallGainNetwork makeSmallGainNetwork(const Topology& topology,
                                       const std::vector<SmallGainAgentParameters>& parameters,
                                       int prediction_steps, double k = kPaperSmallGainK);
 
-// S^ij of section V as the agent core uses it (agent/agent_core.cc): neighbour_weight_scale Q
-// between followers, leader_neighbour_weight_scale of that when the leader hears a follower,
-// zero otherwise (a follower's leader enters through its goal; independent agents have no
-// formation terms).
-StateMatrix interactionWeight(const ScenarioSettings& scenario, const AgentSettings& agent,
-                              const AgentSettings& neighbour);
+// The S^ij are the agent core's: interactionWeight in common/settings/scenario_graph.h.
 
 // The network of a scenario: weights and horizon from its settings, w_max^i from
 // neighbour_bounds (by agent id; every agent must be there, else std::invalid_argument).

@@ -22,6 +22,18 @@ int leaderId(const ScenarioSettings& settings) {
   return -1;
 }
 
+StateMatrix interactionWeight(const ScenarioSettings& settings, const AgentSettings& agent,
+                              const AgentSettings& neighbour) {
+  const WeightSettings& w = settings.weights;
+  if (neighbour.role != AgentRole::kFollower) return StateMatrix::Zero();
+  const StateMatrix q = w.state_weight_diag.asDiagonal();
+  if (agent.role == AgentRole::kFollower) return w.neighbour_weight_scale * q;
+  if (agent.role == AgentRole::kLeader) {
+    return w.leader_neighbour_weight_scale * w.neighbour_weight_scale * q;
+  }
+  return StateMatrix::Zero();
+}
+
 const AgentSettings& agentById(const ScenarioSettings& settings, int agent_id) {
   for (const AgentSettings& agent : settings.agents) {
     if (agent.id == agent_id) return agent;

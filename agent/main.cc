@@ -5,37 +5,18 @@
 // line, scenario, agent id or a mission that differs from the leader's; 3 peers not found in
 // time or the lockstep clock gone.
 #include <CLI/CLI.hpp>
-#include <atomic>
-#include <csignal>
 #include <exception>
 #include <iostream>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "common/core/stop_signal.h"
 #include "agent/agent_daemon.h"
 #include "common/dds/participant.h"
 #include "common/settings/scenario_error.h"
 #include "common/settings/scenario_validation.h"
 #include "common/settings/scenario_yaml.h"
-
-namespace {
-
-// A signal only sets the flag; the daemon sees it within 0.1 s and tears down in main.
-std::atomic<bool> g_stop_requested{false};
-static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
-
-extern "C" void onStopSignal(int /*signal*/) { g_stop_requested.store(true); }
-
-void installStopHandlers() {
-  struct sigaction action {};
-  action.sa_handler = onStopSignal;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"dnmpc-agent: one vehicle of a formation, as a Fast DDS daemon"};
@@ -93,7 +74,7 @@ int main(int argc, char** argv) {
       {"debug", dnmpc::DaemonLogLevel::kDebug}};
   options.log_level = levels.at(log_level);
 
-  installStopHandlers();
+  dnmpc::installStopHandlers();
   try {
     dnmpc::ScenarioSettings scenario;
     try {
@@ -103,7 +84,7 @@ int main(int argc, char** argv) {
       std::cerr << "dnmpc-agent: bad scenario: " << error.what() << "\n";
       return 2;
     }
-    return dnmpc::runAgentDaemon(scenario, options, g_stop_requested);
+    return dnmpc::runAgentDaemon(scenario, options, dnmpc::g_stop_requested);
   } catch (const dnmpc::DaemonError& error) {
     std::cerr << "dnmpc-agent: " << error.what() << "\n";
     return error.exitCode();

@@ -5,36 +5,18 @@
 // wall clock and reports the overrun rate. --in-process runs every agent in this process over
 // the in-memory bus (deterministic, the reference for the multi-process runs).
 #include <CLI/CLI.hpp>
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include "common/core/stop_signal.h"
 #include "agent/closed_loop.h"
 #include "common/dds/participant.h"
 #include "common/settings/scenario_validation.h"
 #include "common/settings/scenario_yaml.h"
 #include "tools/launch/multi_process_run.h"
-
-namespace {
-
-// A signal only sets the flag; the multi-process loop forwards it to the children.
-std::atomic<bool> g_stop_requested{false};
-
-extern "C" void onStopSignal(int /*signal*/) { g_stop_requested.store(true); }
-
-void installStopHandlers() {
-  struct sigaction action {};
-  action.sa_handler = onStopSignal;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"dnmpc-launch: run a formation scenario and write its run directory"};
@@ -84,7 +66,7 @@ int main(int argc, char** argv) {
     const dnmpc::ScenarioSettings scenario = dnmpc::loadScenarioFile(scenario_path);
     dnmpc::validateScenario(scenario);
     if (!in_process) {
-      installStopHandlers();
+      dnmpc::installStopHandlers();
       dnmpc::MultiProcessOptions options;
       options.scenario_path = scenario_path;
       options.out_dir = out_dir;
@@ -99,7 +81,7 @@ int main(int argc, char** argv) {
       options.discovery_timeout_s = discovery_timeout_s;
       options.ipopt_options = ipopt_options;
       options.max_solve_time_s = max_solve_time_s;
-      return dnmpc::runMultiProcess(scenario, options, g_stop_requested);
+      return dnmpc::runMultiProcess(scenario, options, dnmpc::g_stop_requested);
     }
     dnmpc::ClosedLoopOptions options;
     options.duration_s = duration_s;

@@ -4,33 +4,16 @@
 // Exit codes: 0 done (also after SIGINT/SIGTERM: what was received is written); 1 internal,
 // DDS or file error; 2 bad command line or scenario; 3 the agents were not all ready in time.
 #include <CLI/CLI.hpp>
-#include <atomic>
-#include <csignal>
 #include <exception>
 #include <iostream>
 #include <string>
 
+#include "common/core/stop_signal.h"
 #include "common/dds/participant.h"
 #include "common/settings/scenario_error.h"
 #include "common/settings/scenario_validation.h"
 #include "common/settings/scenario_yaml.h"
 #include "tools/record/recorder.h"
-
-namespace {
-
-std::atomic<bool> g_stop_requested{false};
-
-extern "C" void onStopSignal(int /*signal*/) { g_stop_requested.store(true); }
-
-void installStopHandlers() {
-  struct sigaction action {};
-  action.sa_handler = onStopSignal;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"dnmpc-record: record a multi-process run (and be its lockstep clock)"};
@@ -65,7 +48,7 @@ int main(int argc, char** argv) {
     const int code = app.exit(error);
     return code == 0 ? 0 : 2;
   }
-  installStopHandlers();
+  dnmpc::installStopHandlers();
   try {
     dnmpc::ScenarioSettings scenario;
     try {
@@ -75,7 +58,7 @@ int main(int argc, char** argv) {
       std::cerr << "dnmpc-record: bad scenario: " << error.what() << "\n";
       return 2;
     }
-    return dnmpc::runRecorder(scenario, options, g_stop_requested);
+    return dnmpc::runRecorder(scenario, options, dnmpc::g_stop_requested);
   } catch (const std::invalid_argument& error) {
     std::cerr << "dnmpc-record: " << error.what() << "\n";
     return 2;

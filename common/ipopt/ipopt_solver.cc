@@ -8,6 +8,8 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include "common/ipopt/ma27_compatible.h"
+
 namespace dnmpc {
 namespace {
 
@@ -176,7 +178,19 @@ IpoptSolver::IpoptSolver(const IpoptSettings& settings) : impl_(std::make_unique
   if (settings.max_cpu_time_s > 0.0) options.SetNumericValue("max_cpu_time", settings.max_cpu_time_s);
   options.SetIntegerValue("print_level", settings.print_level);
   options.SetStringValue("sb", "yes");  // no banner
-  options.SetStringValue("linear_solver", settings.linear_solver);
+  if (settings.linear_solver == "ldlt") {
+    // Our sparse LDL^T through Ipopt's MA27 interface (common/ipopt/ma27_compatible.h).
+    installMa27CompatibleLdlt();
+    options.SetStringValue("linear_solver", "ma27");
+    // Our zero-pivot tolerance (see ma27_compatible.cc), fixed: raising it on an inaccurate
+    // solve declares good pivots zero and stalls Ipopt, so Ipopt perturbs the matrix instead.
+    // Measured on paper_weak (40 s): 1e-12 converged every solve; 1e-14 and 1e-10 left 15 and
+    // 18 solves at the iteration limit (README, "Linear solver").
+    options.SetNumericValue("ma27_pivtol", settings.zero_pivot_tolerance);
+    options.SetNumericValue("ma27_pivtolmax", settings.zero_pivot_tolerance);
+  } else {
+    options.SetStringValue("linear_solver", settings.linear_solver);
+  }
   options.SetStringValue("hessian_approximation", "exact");
   // A warm start is close to the solution: do not push it far into the interior.
   options.SetNumericValue("bound_push", 1e-6);
@@ -196,7 +210,9 @@ IpoptSolver::IpoptSolver(const IpoptSettings& settings) : impl_(std::make_unique
     const double number = std::strtod(value.c_str(), &end);
     const bool numeric = end != value.c_str() && *end == '\0';
     const bool integer = numeric && value.find_first_of(".eE") == std::string::npos;
-    const bool ok = integer   ? options.SetIntegerValue(name, static_cast<int>(number))
+    // "0" may name an integer or a real option: try the integer, then the real.
+    const bool ok = integer ? (options.SetIntegerValue(name, static_cast<int>(number)) ||
+                               options.SetNumericValue(name, number))
                     : numeric ? options.SetNumericValue(name, number)
                               : options.SetStringValue(name, value);
     if (!ok) throw std::invalid_argument("IpoptSolver: Ipopt rejected option '" + option + "'");

@@ -18,7 +18,11 @@ struct IpoptSettings {
   double max_cpu_time_s = 0.0;         // Ipopt `max_cpu_time` when > 0 (real-time mode only:
                                        // a time limit makes runs non-deterministic)
   int print_level = 0;                 // Ipopt `print_level`
-  std::string linear_solver = "mumps";
+  // "ldlt": our sparse LDL^T (common/linsolve) via Ipopt's MA27 interface; or any Ipopt
+  // `linear_solver` value that this Ipopt has ("mumps").
+  std::string linear_solver = "ldlt";
+  double zero_pivot_tolerance = 1e-12; // "ldlt" only: a pivot keeping less than this fraction of
+                                       // the terms it is computed from counts as zero
   bool warm_start_multipliers = false; // reuse the previous duals (measured: see README)
   double initial_barrier = 1e-3;       // Ipopt `mu_init`: small, since the start is a warm start
   std::string barrier_strategy = "monotone";  // Ipopt `mu_strategy`

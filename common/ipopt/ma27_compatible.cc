@@ -1,0 +1,305 @@
+#include "common/ipopt/ma27_compatible.h"
+
+#include <HSLLoader.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <mutex>
+#include <vector>
+
+#include "common/linsolve/sparse_ldlt.h"
+
+namespace dnmpc {
+namespace {
+
+// MA27's INFO entries that Ipopt reads (0-based here).
+constexpr int kFlag = 0;          // 0 ok, 3 rank deficient, < 0 error
+constexpr int kError = 1;         // rank when kFlag == 3; required size when -3 / -4
+constexpr int kRealsNeeded = 4;   // recommended LA after the analysis
+constexpr int kIntsNeeded = 5;    // recommended LIW after the analysis
+constexpr int kRealsUsed = 8;
+constexpr int kIntsUsed = 9;
+constexpr int kNegativeEigenvalues = 14;
+constexpr int kInfoSize = 20;
+
+constexpr int kMagic = 0x4c444c54;  // "LDLT": marks IKEEP / IW contents written by us
+constexpr int kHeader = 8;          // IW: magic, n, nz, nnz(A), nnz(L), order checksum, 0, 0
+// CNTL(1), MA27's pivot tolerance, is our zero-pivot test: a pivot that keeps less than CNTL(1) of
+// the terms it is computed from counts as a zero eigenvalue (a rank deficiency for Ipopt, which
+// then perturbs the matrix). Ipopt sets it from `ma27_pivtol` and raises it towards
+// `ma27_pivtolmax` when its solutions are inaccurate.
+double zeroPivotTolerance(const double* cntl) {
+  const double value = cntl[0];
+  return std::isfinite(value) ? std::clamp(value, 1e-16, 0.5) : 1e-8;
+}
+
+// IKEEP (3n ints, kept by Ipopt across factorisations): the elimination order, then the rows
+// that the order delays until a neighbour is gone, then the magic number.
+int* keptOrder(int* ikeep) { return ikeep; }
+int* keptDelayed(int* ikeep, int n) { return ikeep + n; }
+int& keptMagic(int* ikeep, int n) { return ikeep[2 * n]; }
+
+int checksum(const int* order, int n) {
+  std::uint32_t sum = 2166136261u;
+  for (int k = 0; k < n; ++k) sum = (sum ^ static_cast<std::uint32_t>(order[k])) * 16777619u;
+  return static_cast<int>(sum & 0x7fffffffu);
+}
+
+// Offsets of the arrays in IW and A for given sizes.
+struct Layout {
+  std::int64_t n, nz, nnz_a, nnz_l;
+  // IW
+  std::int64_t order() const { return kHeader; }
+  std::int64_t ap() const { return order() + n; }
+  std::int64_t ai() const { return ap() + n + 1; }
+  std::int64_t slot() const { return ai() + nnz_a; }
+  std::int64_t lp() const { return slot() + nz; }
+  std::int64_t li() const { return lp() + n + 1; }
+  std::int64_t parent() const { return li() + nnz_l; }
+  std::int64_t iwork() const { return parent() + n; }
+  std::int64_t ints() const { return iwork() + 4 * n; }
+  // A: the caller's values first
+  std::int64_t ax() const { return nz; }
+  std::int64_t lx() const { return ax() + nnz_a; }
+  std::int64_t d() const { return lx() + nnz_l; }
+  std::int64_t d_inverse() const { return d() + n; }
+  std::int64_t fwork() const { return d_inverse() + n; }
+  std::int64_t reals() const { return fwork() + n; }
+};
+
+int clampToInt(std::int64_t value) {
+  return static_cast<int>(std::min<std::int64_t>(value, 0x7fffffff));
+}
+
+// The permuted upper triangle of the pattern for `order` and the slot of every entry.
+struct PermutedPattern {
+  std::vector<int> ap, ai, slot;
+};
+
+PermutedPattern permutePattern(int n, int nz, const int* irn, const int* icn, const int* order) {
+  std::vector<int> position(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) position[order[k]] = k;
+  std::vector<int> count(static_cast<std::size_t>(n) + 1, 0);
+  std::vector<int> entry_row(static_cast<std::size_t>(nz)), entry_col(static_cast<std::size_t>(nz));
+  for (int e = 0; e < nz; ++e) {
+    const int a = position[irn[e] - 1];
+    const int b = position[icn[e] - 1];
+    entry_row[e] = std::min(a, b);
+    entry_col[e] = std::max(a, b);
+    ++count[entry_col[e] + 1];
+  }
+  std::vector<int> start(static_cast<std::size_t>(n) + 1, 0);
+  for (int k = 0; k < n; ++k) start[k + 1] = start[k] + count[k + 1];
+  std::vector<int> rows(static_cast<std::size_t>(nz));
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (int e = 0; e < nz; ++e) rows[fill[entry_col[e]]++] = entry_row[e];
+  PermutedPattern pattern;
+  pattern.ap.assign(static_cast<std::size_t>(n) + 1, 0);
+  pattern.ai.reserve(static_cast<std::size_t>(nz));
+  for (int k = 0; k < n; ++k) {
+    const auto first = rows.begin() + start[k];
+    const auto last = rows.begin() + start[k + 1];
+    std::sort(first, last);
+    pattern.ai.insert(pattern.ai.end(), first, std::unique(first, last));
+    pattern.ap[k + 1] = static_cast<int>(pattern.ai.size());
+  }
+  pattern.slot.resize(static_cast<std::size_t>(nz));
+  for (int e = 0; e < nz; ++e) {
+    const int k = entry_col[e];
+    const auto first = pattern.ai.begin() + pattern.ap[k];
+    const auto last = pattern.ai.begin() + pattern.ap[k + 1];
+    pattern.slot[e] = static_cast<int>(std::lower_bound(first, last, entry_row[e]) -
+                                       pattern.ai.begin());
+  }
+  return pattern;
+}
+
+// Orders the pattern with the given delayed rows into IKEEP; returns false on a bad index.
+bool orderInto(int n, int nz, const int* irn, const int* icn, const std::vector<char>& delayed,
+               int* ikeep) {
+  linsolve::SymmetricGraph graph;
+  if (!linsolve::buildGraph(n, nz, irn, icn, 1, &graph)) return false;
+  const std::vector<int> order = linsolve::minimumDegreeOrder(graph, delayed);
+  std::copy(order.begin(), order.end(), keptOrder(ikeep));
+  for (int i = 0; i < n; ++i) keptDelayed(ikeep, n)[i] = delayed[i] ? 1 : 0;
+  keptMagic(ikeep, n) = kMagic;
+  return true;
+}
+
+// Nonzeros of L for the order in IKEEP (0 fill estimate on failure).
+std::int64_t factorNonzeros(int n, int nz, const int* irn, const int* icn, const int* order,
+                            PermutedPattern* pattern_out, std::vector<int>* counts,
+                            std::vector<int>* parent) {
+  PermutedPattern pattern = permutePattern(n, nz, irn, icn, order);
+  std::vector<int> work(static_cast<std::size_t>(n));
+  counts->assign(static_cast<std::size_t>(n), 0);
+  parent->assign(static_cast<std::size_t>(n), -1);
+  const std::int64_t nonzeros = linsolve::eliminationTree(
+      n, pattern.ap.data(), pattern.ai.data(), work.data(), counts->data(), parent->data());
+  *pattern_out = std::move(pattern);
+  return nonzeros;
+}
+
+void fail(int* info, int flag, int error) {
+  info[kFlag] = flag;
+  info[kError] = error;
+}
+
+}  // namespace
+
+namespace ma27 {
+
+void initialise(int* icntl, double* cntl) {
+  std::fill(icntl, icntl + 30, 0);
+  std::fill(cntl, cntl + 5, 0.0);
+  cntl[0] = 1e-8;  // zero-pivot tolerance (Ipopt overrides it with ma27_pivtol)
+}
+
+void analyse(int* n_in, int* nz_in, const int* irn, const int* icn, int* /*iw*/, int* /*liw*/,
+             int* ikeep, int* /*iw1*/, int* nsteps, int* iflag, int* /*icntl*/, double* /*cntl*/,
+             int* info, double* ops) {
+  std::fill(info, info + kInfoSize, 0);
+  const int n = *n_in;
+  const int nz = *nz_in;
+  *iflag = 0;
+  if (n < 1 || nz < 0) {
+    fail(info, -1, n);
+    return;
+  }
+  // Rows without a diagonal entry in the pattern have a zero diagonal whatever the values.
+  std::vector<char> delayed(static_cast<std::size_t>(n), 1);
+  for (int e = 0; e < nz; ++e) {
+    if (irn[e] == icn[e] && irn[e] >= 1 && irn[e] <= n) delayed[irn[e] - 1] = 0;
+  }
+  if (!orderInto(n, nz, irn, icn, delayed, ikeep)) {
+    fail(info, 1, 0);  // an index out of range (Ipopt stops with a message)
+    return;
+  }
+  PermutedPattern pattern;
+  std::vector<int> counts, parent;
+  const std::int64_t nnz_l =
+      factorNonzeros(n, nz, irn, icn, keptOrder(ikeep), &pattern, &counts, &parent);
+  // Room for a re-ordering at the first factorisation (numerically zero diagonals).
+  const Layout layout{n, nz, static_cast<std::int64_t>(pattern.ai.size()), 2 * nnz_l + n};
+  info[kRealsNeeded] = clampToInt(layout.reals());
+  info[kIntsNeeded] = clampToInt(layout.ints());
+  *nsteps = 1;
+  double flops = 0.0;
+  for (const int c : counts) flops += static_cast<double>(c) * static_cast<double>(c);
+  *ops = flops;
+}
+
+void factorize(int* n_in, int* nz_in, const int* irn, const int* icn, double* a, int* la, int* iw,
+               int* liw, int* ikeep, int* /*nsteps*/, int* maxfrt, int* /*iw1*/, int* /*icntl*/,
+               double* cntl, int* info) {
+  std::fill(info, info + kInfoSize, 0);
+  const int n = *n_in;
+  const int nz = *nz_in;
+  if (n < 1 || nz < 0 || keptMagic(ikeep, n) != kMagic) {
+    fail(info, -1, n);
+    return;
+  }
+  // Rows whose diagonal is zero in these values must wait for a neighbour; if the order does
+  // not already delay them all, order again (Ipopt's KKT with delta_c = 0 has a zero block).
+  std::vector<double> diagonal(static_cast<std::size_t>(n), 0.0);
+  for (int e = 0; e < nz; ++e) {
+    if (irn[e] == icn[e]) diagonal[irn[e] - 1] += a[e];
+  }
+  std::vector<char> delayed(static_cast<std::size_t>(n), 0);
+  bool reorder = false;
+  for (int i = 0; i < n; ++i) {
+    delayed[i] = keptDelayed(ikeep, n)[i] != 0 || diagonal[i] == 0.0;
+    if (delayed[i] && keptDelayed(ikeep, n)[i] == 0) reorder = true;
+  }
+  if (reorder && !orderInto(n, nz, irn, icn, delayed, ikeep)) {
+    fail(info, 1, 0);
+    return;
+  }
+  const int* order = keptOrder(ikeep);
+  const int order_sum = checksum(order, n);
+  const bool symbolic_valid = *liw >= kHeader && iw[0] == kMagic && iw[1] == n && iw[2] == nz &&
+                              iw[5] == order_sum;
+  Layout layout{n, nz, 0, 0};
+  if (symbolic_valid) {
+    layout.nnz_a = iw[3];
+    layout.nnz_l = iw[4];
+    if (layout.ints() > *liw) {
+      fail(info, -3, clampToInt(layout.ints()));
+      return;
+    }
+  } else {
+    PermutedPattern pattern;
+    std::vector<int> counts, parent;
+    const std::int64_t nnz_l = factorNonzeros(n, nz, irn, icn, order, &pattern, &counts, &parent);
+    if (nnz_l < 0) {
+      fail(info, -1, n);
+      return;
+    }
+    layout.nnz_a = static_cast<std::int64_t>(pattern.ai.size());
+    layout.nnz_l = nnz_l;
+    if (layout.ints() > *liw) {
+      fail(info, -3, clampToInt(layout.ints()));
+      return;
+    }
+    iw[0] = 0;  // invalid until complete
+    iw[1] = n;
+    iw[2] = nz;
+    iw[3] = clampToInt(layout.nnz_a);
+    iw[4] = clampToInt(layout.nnz_l);
+    iw[5] = order_sum;
+    iw[6] = 0;
+    iw[7] = 0;
+    std::copy(order, order + n, iw + layout.order());
+    std::copy(pattern.ap.begin(), pattern.ap.end(), iw + layout.ap());
+    std::copy(pattern.ai.begin(), pattern.ai.end(), iw + layout.ai());
+    std::copy(pattern.slot.begin(), pattern.slot.end(), iw + layout.slot());
+    int* lp = iw + layout.lp();
+    lp[0] = 0;
+    for (int k = 0; k < n; ++k) lp[k + 1] = lp[k] + counts[k];
+    std::copy(parent.begin(), parent.end(), iw + layout.parent());
+    iw[0] = kMagic;
+  }
+  if (layout.reals() > *la) {
+    fail(info, -4, clampToInt(layout.reals()));
+    return;
+  }
+  const int* ap = iw + layout.ap();
+  const int* ai = iw + layout.ai();
+  const int* slot = iw + layout.slot();
+  double* ax = a + layout.ax();
+  std::fill(ax, ax + layout.nnz_a, 0.0);
+  for (int e = 0; e < nz; ++e) ax[slot[e]] += a[e];
+  const linsolve::Inertia inertia = linsolve::factorize(
+      n, ap, ai, ax, iw + layout.lp(), iw + layout.parent(), zeroPivotTolerance(cntl),
+      iw + layout.li(), a + layout.lx(), a + layout.d(), a + layout.d_inverse(),
+      iw + layout.iwork(), a + layout.fwork());
+  *maxfrt = n;  // Ipopt hands solve() a work array W of this length
+  info[kNegativeEigenvalues] = inertia.negative;
+  info[kRealsUsed] = clampToInt(layout.reals());
+  info[kIntsUsed] = clampToInt(layout.ints());
+  if (inertia.zero > 0) fail(info, 3, n - inertia.zero);
+}
+
+void solve(int* n_in, double* a, int* /*la*/, int* iw, int* /*liw*/, double* w, int* /*maxfrt*/,
+           double* rhs, int* /*iw1*/, int* /*nsteps*/, int* /*icntl*/, double* /*cntl*/) {
+  const int n = *n_in;
+  if (iw[0] != kMagic || iw[1] != n) return;  // not factorised by us: leave the right side
+  const Layout layout{n, iw[2], iw[3], iw[4]};
+  const int* order = iw + layout.order();
+  for (int k = 0; k < n; ++k) w[k] = rhs[order[k]];
+  linsolve::solveInPlace(n, iw + layout.lp(), iw + layout.li(), a + layout.lx(),
+                         a + layout.d_inverse(), w);
+  for (int k = 0; k < n; ++k) rhs[order[k]] = w[k];
+}
+
+}  // namespace ma27
+
+void installMa27CompatibleLdlt() {
+  static std::once_flag installed;
+  std::call_once(installed, [] {
+    LSL_setMA27(&ma27::analyse, &ma27::factorize, &ma27::solve, &ma27::initialise);
+  });
+}
+
+}  // namespace dnmpc

@@ -1,0 +1,284 @@
+#include "common/linsolve/sparse_ldlt.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+#include <set>
+#include <utility>
+
+namespace dnmpc::linsolve {
+
+bool buildGraph(int n, int entries, const int* rows, const int* cols, int base,
+                SymmetricGraph* graph) {
+  std::vector<int> degree(static_cast<std::size_t>(n) + 1, 0);
+  for (int e = 0; e < entries; ++e) {
+    const int i = rows[e] - base;
+    const int j = cols[e] - base;
+    if (i < 0 || j < 0 || i >= n || j >= n) return false;
+    if (i != j) {
+      ++degree[i];
+      ++degree[j];
+    }
+  }
+  SymmetricGraph result;
+  result.size = n;
+  result.start.assign(static_cast<std::size_t>(n) + 1, 0);
+  for (int i = 0; i < n; ++i) result.start[i + 1] = result.start[i] + degree[i];
+  result.adjacent.resize(static_cast<std::size_t>(result.start[n]));
+  std::vector<int> fill(result.start.begin(), result.start.end() - 1);
+  for (int e = 0; e < entries; ++e) {
+    const int i = rows[e] - base;
+    const int j = cols[e] - base;
+    if (i == j) continue;
+    result.adjacent[fill[i]++] = j;
+    result.adjacent[fill[j]++] = i;
+  }
+  // Sort and drop duplicates per node, then compact.
+  int write = 0;
+  for (int i = 0; i < n; ++i) {
+    const auto first = result.adjacent.begin() + result.start[i];
+    const auto last = result.adjacent.begin() + result.start[i + 1];
+    std::sort(first, last);
+    const auto unique_end = std::unique(first, last);
+    const int begin = write;
+    for (auto it = first; it != unique_end; ++it) result.adjacent[write++] = *it;
+    result.start[i] = begin;
+  }
+  result.start[n] = write;
+  result.adjacent.resize(static_cast<std::size_t>(write));
+  *graph = std::move(result);
+  return true;
+}
+
+std::vector<int> minimumDegreeOrder(const SymmetricGraph& graph, const std::vector<char>& delayed) {
+  const int n = graph.size;
+  std::vector<std::vector<int>> adjacency(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    adjacency[i].assign(graph.adjacent.begin() + graph.start[i],
+                        graph.adjacent.begin() + graph.start[i + 1]);
+  }
+  // Candidates by (degree, index): the eligible ones, and the delayed ones (used only when no
+  // eligible node is left).
+  using Candidates = std::set<std::pair<std::size_t, int>>;
+  Candidates eligible, waiting;
+  std::vector<char> is_waiting(static_cast<std::size_t>(n), 0);
+  for (int i = 0; i < n; ++i) {
+    is_waiting[i] = i < static_cast<int>(delayed.size()) && delayed[i] != 0;
+    (is_waiting[i] ? waiting : eligible).emplace(adjacency[i].size(), i);
+  }
+  std::vector<int> order;
+  order.reserve(static_cast<std::size_t>(n));
+  std::vector<int> merged;
+  for (int step = 0; step < n; ++step) {
+    Candidates& from = eligible.empty() ? waiting : eligible;
+    const int best = from.begin()->second;
+    from.erase(from.begin());
+    is_waiting[best] = 0;
+    order.push_back(best);
+    const std::vector<int> clique = std::move(adjacency[best]);
+    adjacency[best].clear();
+    // The neighbours of `best` become a clique: adj(q) <- adj(q) U clique minus {best, q}; each
+    // of them is now eligible (its diagonal has a Schur complement term).
+    for (const int q : clique) {
+      (is_waiting[q] ? waiting : eligible).erase({adjacency[q].size(), q});
+      is_waiting[q] = 0;
+      merged.clear();
+      std::set_union(adjacency[q].begin(), adjacency[q].end(), clique.begin(), clique.end(),
+                     std::back_inserter(merged));
+      merged.erase(std::remove_if(merged.begin(), merged.end(),
+                                  [&](int v) { return v == q || v == best; }),
+                   merged.end());
+      adjacency[q].swap(merged);
+      eligible.emplace(adjacency[q].size(), q);
+    }
+  }
+  return order;
+}
+
+std::int64_t eliminationTree(int n, const int* ap, const int* ai, int* work, int* column_counts,
+                             int* parent) {
+  for (int i = 0; i < n; ++i) {
+    work[i] = -1;
+    column_counts[i] = 0;
+    parent[i] = -1;
+  }
+  for (int k = 0; k < n; ++k) {
+    work[k] = k;
+    for (int p = ap[k]; p < ap[k + 1]; ++p) {
+      int i = ai[p];
+      if (i > k) return -1;
+      // Walk up the tree from i until a node already visited for row k: each node on the way
+      // gets an entry L(k, i).
+      while (work[i] != k) {
+        if (parent[i] == -1) parent[i] = k;
+        ++column_counts[i];
+        work[i] = k;
+        i = parent[i];
+      }
+    }
+  }
+  std::int64_t total = 0;
+  for (int i = 0; i < n; ++i) total += column_counts[i];
+  return total;
+}
+
+Inertia factorize(int n, const int* ap, const int* ai, const double* ax, const int* lp,
+                  const int* parent, double zero_pivot_tolerance, int* li,
+                  double* lx, double* d, double* d_inverse, int* iwork, double* fwork) {
+  int* marked = iwork;            // n: row pattern markers for the current row
+  int* pattern = iwork + n;       // n: nonzero columns of row k of L, in topological order
+  int* stack = iwork + 2 * n;     // n: path buffer while walking the tree
+  int* next_slot = iwork + 3 * n; // n: next free position in each column of L
+  double* y = fwork;              // n: the sparse row being eliminated
+  for (int i = 0; i < n; ++i) {
+    marked[i] = 0;
+    y[i] = 0.0;
+    next_slot[i] = lp[i];
+  }
+  Inertia inertia;
+  for (int k = 0; k < n; ++k) {
+    // Scatter column k of the upper triangle (= row k of the lower) and find the pattern of
+    // row k of L by walking the elimination tree from each entry.
+    double diagonal = 0.0;
+    double magnitude = 0.0;  // |a_kk| + sum |l_kc y_c|: what d_k is computed from
+    int pattern_size = 0;
+    for (int p = ap[k]; p < ap[k + 1]; ++p) {
+      const int i = ai[p];
+      if (i == k) {
+        diagonal += ax[p];
+        continue;
+      }
+      y[i] += ax[p];
+      if (marked[i]) continue;
+      int depth = 0;
+      for (int node = i; node != -1 && node < k && !marked[node]; node = parent[node]) {
+        marked[node] = 1;
+        stack[depth++] = node;
+      }
+      while (depth > 0) pattern[pattern_size++] = stack[--depth];
+    }
+    const double ax_diagonal = diagonal;
+    // Eliminate: the pattern holds the columns in an order where each comes after its
+    // descendants when read backwards.
+    for (int t = pattern_size - 1; t >= 0; --t) {
+      const int c = pattern[t];
+      const double y_c = y[c];
+      const int end = next_slot[c];
+      for (int p = lp[c]; p < end; ++p) y[li[p]] -= lx[p] * y_c;
+      const double l_kc = y_c * d_inverse[c];
+      li[end] = k;
+      lx[end] = l_kc;
+      diagonal -= y_c * l_kc;
+      magnitude += std::abs(y_c * l_kc);
+      next_slot[c] = end + 1;
+      y[c] = 0.0;
+      marked[c] = 0;
+    }
+    d[k] = diagonal;
+    // Zero when nothing is left or when cancellation has eaten all but a fraction
+    // zero_pivot_tolerance of the terms: the pivot then carries no reliable digit.
+    magnitude += std::abs(ax_diagonal);
+    if (!(std::abs(diagonal) > zero_pivot_tolerance * magnitude) || !std::isfinite(diagonal)) {
+      ++inertia.zero;
+      d_inverse[k] = 0.0;
+    } else {
+      d_inverse[k] = 1.0 / diagonal;
+      if (diagonal > 0.0) {
+        ++inertia.positive;
+      } else {
+        ++inertia.negative;
+      }
+    }
+  }
+  return inertia;
+}
+
+void solveInPlace(int n, const int* lp, const int* li, const double* lx, const double* d_inverse,
+                  double* x) {
+  for (int k = 0; k < n; ++k) {
+    const double x_k = x[k];
+    for (int p = lp[k]; p < lp[k + 1]; ++p) x[li[p]] -= lx[p] * x_k;
+  }
+  for (int k = 0; k < n; ++k) x[k] *= d_inverse[k];
+  for (int k = n - 1; k >= 0; --k) {
+    double sum = x[k];
+    for (int p = lp[k]; p < lp[k + 1]; ++p) sum -= lx[p] * x[li[p]];
+    x[k] = sum;
+  }
+}
+
+bool SparseLdlt::analyse(int n, const std::vector<int>& rows, const std::vector<int>& cols,
+                         const std::vector<char>& delayed) {
+  const int entries = static_cast<int>(rows.size());
+  if (cols.size() != rows.size()) return false;
+  SymmetricGraph graph;
+  if (!buildGraph(n, entries, rows.data(), cols.data(), 0, &graph)) return false;
+  n_ = n;
+  order_ = minimumDegreeOrder(graph, delayed);
+  position_.assign(static_cast<std::size_t>(n), 0);
+  for (int k = 0; k < n; ++k) position_[order_[k]] = k;
+  // Permuted upper triangle: entry (i, j) goes to column max(p_i, p_j), row min(p_i, p_j);
+  // duplicates share one slot.
+  entry_row_.resize(static_cast<std::size_t>(entries));
+  entry_col_.resize(static_cast<std::size_t>(entries));
+  std::vector<std::vector<int>> column_rows(static_cast<std::size_t>(n));
+  for (int e = 0; e < entries; ++e) {
+    const int a = position_[rows[e]];
+    const int b = position_[cols[e]];
+    entry_row_[e] = std::min(a, b);
+    entry_col_[e] = std::max(a, b);
+    column_rows[entry_col_[e]].push_back(entry_row_[e]);
+  }
+  ap_.assign(static_cast<std::size_t>(n) + 1, 0);
+  ai_.clear();
+  for (int k = 0; k < n; ++k) {
+    std::vector<int>& list = column_rows[k];
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+    ai_.insert(ai_.end(), list.begin(), list.end());
+    ap_[k + 1] = static_cast<int>(ai_.size());
+  }
+  entry_slot_.resize(static_cast<std::size_t>(entries));
+  for (int e = 0; e < entries; ++e) {
+    const int k = entry_col_[e];
+    const auto first = ai_.begin() + ap_[k];
+    const auto last = ai_.begin() + ap_[k + 1];
+    entry_slot_[e] = static_cast<int>(std::lower_bound(first, last, entry_row_[e]) - ai_.begin());
+  }
+  std::vector<int> counts(static_cast<std::size_t>(n));
+  parent_.assign(static_cast<std::size_t>(n), -1);
+  iwork_.assign(4 * static_cast<std::size_t>(n), 0);
+  const std::int64_t nonzeros =
+      eliminationTree(n, ap_.data(), ai_.data(), iwork_.data(), counts.data(), parent_.data());
+  if (nonzeros < 0) return false;
+  lp_.assign(static_cast<std::size_t>(n) + 1, 0);
+  for (int k = 0; k < n; ++k) lp_[k + 1] = lp_[k] + counts[k];
+  li_.assign(static_cast<std::size_t>(nonzeros), 0);
+  lx_.assign(static_cast<std::size_t>(nonzeros), 0.0);
+  ax_.assign(ai_.size(), 0.0);
+  d_.assign(static_cast<std::size_t>(n), 0.0);
+  d_inverse_.assign(static_cast<std::size_t>(n), 0.0);
+  fwork_.assign(static_cast<std::size_t>(n), 0.0);
+  return true;
+}
+
+Inertia SparseLdlt::factorize(const std::vector<double>& values, double zero_pivot_tolerance) {
+  std::fill(ax_.begin(), ax_.end(), 0.0);
+  for (std::size_t e = 0; e < entry_slot_.size() && e < values.size(); ++e) {
+    ax_[entry_slot_[e]] += values[e];
+  }
+  return linsolve::factorize(n_, ap_.data(), ai_.data(), ax_.data(), lp_.data(), parent_.data(),
+                             zero_pivot_tolerance, li_.data(), lx_.data(),
+                             d_.data(), d_inverse_.data(), iwork_.data(), fwork_.data());
+}
+
+std::vector<double> SparseLdlt::solve(const std::vector<double>& b) const {
+  std::vector<double> permuted(static_cast<std::size_t>(n_));
+  for (int k = 0; k < n_; ++k) permuted[k] = b[order_[k]];
+  solveInPlace(n_, lp_.data(), li_.data(), lx_.data(), d_inverse_.data(), permuted.data());
+  std::vector<double> x(static_cast<std::size_t>(n_));
+  for (int k = 0; k < n_; ++k) x[order_[k]] = permuted[k];
+  return x;
+}
+
+}  // namespace dnmpc::linsolve

@@ -1,0 +1,98 @@
+// Sparse LDL^T factorisation of symmetric indefinite matrices with 1x1 pivots in a fixed order,
+// for the small KKT systems of the interior-point method (a few hundred to a few thousand rows,
+// banded by the horizon). Pure std; the Ipopt adapter (common/ipopt/ma27_compatible.cc) stores
+// everything in the caller's arrays, so the kernels below work on raw storage.
+//
+// Why a fixed order is enough here: Ipopt regularises the KKT matrix itself (delta_w on the
+// Hessian block, delta_c on the constraint block) until its inertia is right, so the pivots we
+// meet are those of a (nearly) quasi-definite matrix, for which LDL^T exists in any order once
+// every zero-diagonal row (a constraint row when delta_c = 0) is eliminated after one of its
+// neighbours. The ordering does that; a pivot that is still tiny is reported as a zero
+// eigenvalue, which makes Ipopt perturb the matrix (as it does for a singular MA27 factor).
+//
+// Storage: the matrix is handed over in the upper triangle of its permuted form, compressed by
+// columns (column k holds the rows i <= k), L is unit lower triangular stored by columns without
+// its diagonal, D is diagonal. The algorithm is the up-looking row-by-row LDL^T driven by the
+// elimination tree (Davis, "Direct Methods for Sparse Linear Systems", ch. 4).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace dnmpc::linsolve {
+
+// Adjacency of a symmetric pattern: the neighbours of node i (never i itself), each edge once
+// in both directions, sorted.
+struct SymmetricGraph {
+  int size = 0;
+  std::vector<int> start;     // size + 1 offsets into adjacent
+  std::vector<int> adjacent;  // neighbour lists
+};
+
+// The pattern of the entries (rows[e], cols[e]), e < entries, of an n x n symmetric matrix whose
+// indices start at `base` (1 for Fortran). Either triangle or both; duplicates and diagonal
+// entries are fine. Returns false (graph untouched) when an index is out of range.
+bool buildGraph(int n, int entries, const int* rows, const int* cols, int base,
+                SymmetricGraph* graph);
+
+// Minimum-degree elimination order on the explicit elimination graph: order[k] is the node
+// eliminated k-th. A node with delayed[i] != 0 becomes eligible only once one of its neighbours
+// has been eliminated (its diagonal then carries a Schur complement term); if only delayed nodes
+// are left, the one of least degree goes. Ties go to the lower index: deterministic.
+std::vector<int> minimumDegreeOrder(const SymmetricGraph& graph, const std::vector<char>& delayed);
+
+// Elimination tree and column counts of L for the permuted upper triangle (ap, ai). parent[k] is
+// -1 for a root. work: n ints. Returns the number of nonzeros of L, or -1 if an entry lies
+// below the diagonal.
+std::int64_t eliminationTree(int n, const int* ap, const int* ai, int* work, int* column_counts,
+                             int* parent);
+
+struct Inertia {
+  int positive = 0;
+  int negative = 0;
+  int zero = 0;  // pivots lost to cancellation: |d_k| <= tol * (|a_kk| + sum_c |l_kc y_c|)
+};
+
+// Numeric LDL^T. lp[0..n] must hold the column pointers from the column counts (lp[k+1] = lp[k] +
+// counts[k]); li/lx receive L, d the pivots, d_inverse their inverses (0 for a zero pivot, so a
+// solve stays finite). A pivot is zero when cancellation leaves less than zero_pivot_tolerance of
+// the terms it is computed from (a dual pivot -sum l^2 d of a constraint row never cancels, so
+// large barrier terms alone do not make it "zero"). iwork: 4n ints, fwork: n doubles.
+Inertia factorize(int n, const int* ap, const int* ai, const double* ax, const int* lp,
+                  const int* parent, double zero_pivot_tolerance, int* li,
+                  double* lx, double* d, double* d_inverse, int* iwork, double* fwork);
+
+// Solves L D L^T x = b in place (x holds b on entry), in the permuted numbering.
+void solveInPlace(int n, const int* lp, const int* li, const double* lx, const double* d_inverse,
+                  double* x);
+
+// The whole pipeline with its own storage, for callers that are not bound to a foreign
+// interface (and for the tests): analyse a pattern once, factorise many value sets, solve.
+class SparseLdlt {
+ public:
+  // Entries (rows[e], cols[e]) with 0-based indices; either triangle or both. delayed[i] != 0
+  // marks rows with a structurally or numerically zero diagonal (see minimumDegreeOrder).
+  // Returns false on an index out of range.
+  bool analyse(int n, const std::vector<int>& rows, const std::vector<int>& cols,
+               const std::vector<char>& delayed);
+  // values[e] belongs to entry e of analyse(); duplicates are summed.
+  Inertia factorize(const std::vector<double>& values, double zero_pivot_tolerance = 1e-12);
+  // Solves A x = b for the last factorised values.
+  std::vector<double> solve(const std::vector<double>& b) const;
+
+  int size() const { return n_; }
+  std::int64_t factorNonzeros() const { return static_cast<std::int64_t>(li_.size()); }
+  const std::vector<int>& order() const { return order_; }
+
+ private:
+  int n_ = 0;
+  std::vector<int> order_;          // order_[k]: original index of pivot k
+  std::vector<int> position_;       // inverse of order_
+  std::vector<int> entry_slot_;     // entry e -> index into ax_ (its permuted upper position)
+  std::vector<int> entry_row_;      // entry e -> permuted (row, column) of its slot
+  std::vector<int> entry_col_;
+  std::vector<int> ap_, ai_, lp_, li_, parent_, iwork_;
+  std::vector<double> ax_, lx_, d_, d_inverse_, fwork_;
+};
+
+}  // namespace dnmpc::linsolve

@@ -1,0 +1,158 @@
+// Our LDL^T behind MA27's calling convention, driven the way Ipopt's MA27 interface drives it
+// (analyse, size the arrays from INFO(5)/INFO(6), factorise, read INFO(15), solve in place), and
+// Ipopt with it against Ipopt with MUMPS on the same NMPC problems.
+#include "common/ipopt/ma27_compatible.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <vector>
+
+#include "common/ipopt/ipopt_solver.h"
+#include "common/nmpc/local_controller.h"
+
+namespace dnmpc {
+namespace {
+
+// [H J^T; J 0] with H = diag(4, 3, -1) + couplings and J = [1 1 0; 0 1 1], given as 1-based
+// lower-triangle triplets with one entry split in two (Ipopt's triplets may repeat).
+struct Kkt {
+  int n = 5;
+  std::vector<int> irn = {1, 2, 2, 3, 3, 4, 4, 5, 5, 1, 4, 5};
+  std::vector<int> icn = {1, 1, 2, 2, 3, 1, 2, 2, 3, 1, 4, 5};
+  std::vector<double> values = {2.0, 0.5, 3.0, 0.2, -1.0, 1.0, 1.0, 1.0, 1.0, 2.0, 0.0, 0.0};
+  Eigen::MatrixXd dense() const {
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
+    for (std::size_t e = 0; e < irn.size(); ++e) {
+      a(irn[e] - 1, icn[e] - 1) += values[e];
+      if (irn[e] != icn[e]) a(icn[e] - 1, irn[e] - 1) += values[e];
+    }
+    return a;
+  }
+};
+
+struct Ma27Run {
+  int icntl[30];
+  double cntl[5];
+  int info[20];
+  std::vector<int> ikeep, iw;
+  std::vector<double> a;
+  int nsteps = 0, maxfrt = 0;
+};
+
+void analyse(const Kkt& k, Ma27Run* run) {
+  ma27::initialise(run->icntl, run->cntl);
+  run->cntl[0] = 1e-12;
+  int n = k.n, nz = static_cast<int>(k.irn.size()), iflag = 0;
+  run->ikeep.assign(3 * n, 0);
+  std::vector<int> iw(2 * (2 * nz + 3 * n + 1)), iw1(2 * n);
+  int liw = static_cast<int>(iw.size());
+  double ops = 0.0;
+  ma27::analyse(&n, &nz, k.irn.data(), k.icn.data(), iw.data(), &liw, run->ikeep.data(),
+                iw1.data(), &run->nsteps, &iflag, run->icntl, run->cntl, run->info, &ops);
+}
+
+int factorize(const Kkt& k, Ma27Run* run) {
+  int n = k.n, nz = static_cast<int>(k.irn.size());
+  std::copy(k.values.begin(), k.values.end(), run->a.begin());
+  int la = static_cast<int>(run->a.size()), liw = static_cast<int>(run->iw.size());
+  std::vector<int> iw1(2 * n);
+  ma27::factorize(&n, &nz, k.irn.data(), k.icn.data(), run->a.data(), &la, run->iw.data(), &liw,
+                  run->ikeep.data(), &run->nsteps, &run->maxfrt, iw1.data(), run->icntl,
+                  run->cntl, run->info);
+  return run->info[0];
+}
+
+TEST(Ma27CompatibleTest, FactorisesWithInertiaAndSolvesLikeIpoptUsesIt) {
+  const Kkt kkt;
+  Ma27Run run;
+  analyse(kkt, &run);
+  ASSERT_EQ(run.info[0], 0);
+  ASSERT_GT(run.info[4], 0);
+  ASSERT_GT(run.info[5], 0);
+  run.a.assign(5 * run.info[4], 0.0);  // Ipopt's default la_init_factor / liw_init_factor: 5
+  run.iw.assign(5 * run.info[5], 0);
+  ASSERT_EQ(factorize(kkt, &run), 0);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(kkt.dense());
+  EXPECT_EQ(run.info[14], (eigen.eigenvalues().array() < 0.0).count());
+  EXPECT_EQ(run.maxfrt, kkt.n);
+  // Two right-hand sides in a row on the same factor.
+  for (int r = 0; r < 2; ++r) {
+    Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(kkt.n, 1.0 + r, 5.0 - r);
+    Eigen::VectorXd x = b;
+    std::vector<double> w(run.maxfrt);
+    std::vector<int> iw1(run.nsteps);
+    int n = kkt.n, la = static_cast<int>(run.a.size()), liw = static_cast<int>(run.iw.size());
+    ma27::solve(&n, run.a.data(), &la, run.iw.data(), &liw, w.data(), &run.maxfrt, x.data(),
+                iw1.data(), &run.nsteps, run.icntl, run.cntl);
+    EXPECT_LT((kkt.dense() * x - b).norm(), 1e-12 * b.norm());
+  }
+}
+
+TEST(Ma27CompatibleTest, AsksForMoreMemoryAndReportsSingularity) {
+  Kkt kkt;
+  Ma27Run run;
+  analyse(kkt, &run);
+  run.a.assign(kkt.irn.size(), 0.0);  // room for the values only
+  run.iw.assign(5 * run.info[5], 0);
+  EXPECT_EQ(factorize(kkt, &run), -4);
+  const int needed = run.info[1];
+  EXPECT_GT(needed, static_cast<int>(kkt.irn.size()));
+  run.a.assign(needed, 0.0);
+  run.iw.assign(8, 0);  // too small for the structure
+  EXPECT_EQ(factorize(kkt, &run), -3);
+  run.iw.assign(run.info[1], 0);
+  EXPECT_EQ(factorize(kkt, &run), 0);
+  // Make the matrix singular: the third variable and its constraint row vanish.
+  for (std::size_t e = 0; e < kkt.irn.size(); ++e) {
+    if (kkt.irn[e] == 3 || kkt.icn[e] == 3 || kkt.irn[e] == 5) kkt.values[e] = 0.0;
+  }
+  EXPECT_EQ(factorize(kkt, &run), 3);
+  EXPECT_LT(run.info[1], kkt.n) << "the rank";
+}
+
+LocalControllerConfig straightLineConfig() {
+  LocalControllerConfig c;
+  c.problem.prediction_steps = 20;
+  c.problem.control_steps = 5;
+  c.problem.state_weight = Eigen::Matrix<double, 6, 1>(0.1, 0.1, 1, 0.1, 1, 0.1).asDiagonal();
+  c.problem.input_weight = 0.01 * InputWeight::Identity();
+  c.problem.terminal_weight = 10.0 * c.problem.state_weight;
+  c.problem.terminal_level = 1e3;
+  c.problem.terminal_gain.setZero();
+  c.collision.enabled = false;
+  return c;
+}
+
+TEST(Ma27CompatibleTest, IpoptWithOurLdltMatchesIpoptWithMumps) {
+  const VehicleModel model(VehicleParameters{}, 0.1);
+  IpoptSettings ldlt;
+  ldlt.linear_solver = "ldlt";
+  IpoptSettings mumps;
+  mumps.linear_solver = "mumps";
+  LocalController with_ldlt(model, straightLineConfig(), std::make_unique<IpoptSolver>(ldlt));
+  LocalController with_mumps(model, straightLineConfig(), std::make_unique<IpoptSolver>(mumps));
+  State x = State::Zero();
+  x(kVx) = 3.0;
+  x(kY) = 2.0;
+  x(kTheta) = 0.3;
+  for (int step = 0; step < 30; ++step) {
+    StateSamples goal = StateSamples::Zero(kStateSize, 21);
+    for (int k = 0; k <= 20; ++k) {
+      goal(kX, k) = 3.0 * 0.1 * (step + k);
+      goal(kVx, k) = 3.0;
+    }
+    const ControlStep a = with_ldlt.step(x, goal, {});
+    const ControlStep b = with_mumps.step(x, goal, {});
+    ASSERT_TRUE(isConverged(a.solve.status)) << a.solve.message << " at step " << step;
+    ASSERT_TRUE(isConverged(b.solve.status)) << b.solve.message << " at step " << step;
+    // Two solutions to tol = 1e-6 differ by ~1e-4 N here (inputs of several N).
+    EXPECT_LT((a.applied_input - b.applied_input).cwiseAbs().maxCoeff(), 1e-3) << "step " << step;
+    // Both stop at tol = 1e-6 on the optimality error: the objectives agree to about that.
+    EXPECT_NEAR(a.solve.objective, b.solve.objective, 1e-5 * (1.0 + std::abs(b.solve.objective)));
+    x = model.step(x, a.applied_input);
+  }
+}
+
+}  // namespace
+}  // namespace dnmpc

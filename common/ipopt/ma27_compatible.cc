@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <list>
 #include <mutex>
 #include <vector>
 
@@ -115,12 +116,55 @@ PermutedPattern permutePattern(int n, int nz, const int* irn, const int* icn, co
   return pattern;
 }
 
+// Ipopt builds a new linear solver for every solve, and an NMPC agent solves the same sparsity
+// pattern over and over: the orders of the most recent patterns are kept (process-wide, exact
+// comparison of the pattern, so a hit is the order the computation would give).
+class OrderCache {
+ public:
+  // The order for the pattern and delayed rows; false on an index out of range.
+  bool find(int n, int nz, const int* irn, const int* icn, const std::vector<char>& delayed,
+            std::vector<int>* order) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    for (auto it = entries_.begin(); it != entries_.end(); ++it) {
+      if (it->n == n && static_cast<int>(it->irn.size()) == nz && it->delayed == delayed &&
+          std::equal(it->irn.begin(), it->irn.end(), irn) &&
+          std::equal(it->icn.begin(), it->icn.end(), icn)) {
+        *order = it->order;
+        if (it != entries_.begin()) entries_.splice(entries_.begin(), entries_, it);
+        return true;
+      }
+    }
+    linsolve::SymmetricGraph graph;
+    if (!linsolve::buildGraph(n, nz, irn, icn, 1, &graph)) return false;
+    *order = linsolve::minimumDegreeOrder(graph, delayed);
+    entries_.push_front(Entry{n, std::vector<int>(irn, irn + nz), std::vector<int>(icn, icn + nz),
+                              delayed, *order});
+    if (entries_.size() > kCapacity) entries_.pop_back();
+    return true;
+  }
+
+ private:
+  static constexpr std::size_t kCapacity = 64;  // a few patterns per agent, many agents
+  struct Entry {
+    int n;
+    std::vector<int> irn, icn;
+    std::vector<char> delayed;
+    std::vector<int> order;
+  };
+  std::mutex mutex_;
+  std::list<Entry> entries_;
+};
+
+OrderCache& orderCache() {
+  static OrderCache cache;
+  return cache;
+}
+
 // Orders the pattern with the given delayed rows into IKEEP; returns false on a bad index.
 bool orderInto(int n, int nz, const int* irn, const int* icn, const std::vector<char>& delayed,
                int* ikeep) {
-  linsolve::SymmetricGraph graph;
-  if (!linsolve::buildGraph(n, nz, irn, icn, 1, &graph)) return false;
-  const std::vector<int> order = linsolve::minimumDegreeOrder(graph, delayed);
+  std::vector<int> order;
+  if (!orderCache().find(n, nz, irn, icn, delayed, &order)) return false;
   std::copy(order.begin(), order.end(), keptOrder(ikeep));
   for (int i = 0; i < n; ++i) keptDelayed(ikeep, n)[i] = delayed[i] ? 1 : 0;
   keptMagic(ikeep, n) = kMagic;

@@ -2,3 +2,4 @@
 add_subdirectory(report)
 add_subdirectory(record)
 add_subdirectory(launch)
+add_subdirectory(bench)

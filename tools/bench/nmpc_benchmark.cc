@@ -41,6 +41,10 @@ CLI::App* addNmpcBenchmarkCommand(CLI::App* app, NmpcBenchmarkOptions* options) 
       ->check(CLI::PositiveNumber);
   command->add_option("--json", options->json_path, "also write the JSON object to this file");
   command->add_option("--ipopt", options->ipopt_options, "extra Ipopt option name=value (repeatable)");
+  command->add_option("--linear-solver", options->linear_solver,
+                      "KKT factorisation: ldlt (ours, via Ipopt's MA27 interface) or mumps")
+      ->check(CLI::IsMember({"ldlt", "mumps"}))
+      ->capture_default_str();
   return command;
 }
 
@@ -50,6 +54,7 @@ int runNmpcBenchmark(const NmpcBenchmarkOptions& options, std::ostream& out, std
   ClosedLoopOptions loop;
   loop.duration_s = options.duration_s;
   loop.solver.extra_options = options.ipopt_options;
+  loop.solver.linear_solver = options.linear_solver;
   loop.progress = [&err](const ClosedLoopProgress& p) {
     if (p.step % 20 != 0 && p.step != p.steps) return;
     char line[160];
@@ -89,14 +94,14 @@ int runNmpcBenchmark(const NmpcBenchmarkOptions& options, std::ostream& out, std
   char table[2048];
   std::snprintf(
       table, sizeof table,
-      "scenario %s: %zu agents, %.1f s simulated, %zu solves, %.1f s wall\n"
+      "scenario %s: %zu agents, %.1f s simulated, %zu solves, %.1f s wall, linear solver %s\n"
       "  CPU s per simulated s, all agents (solve + codec + decode): %.3f   (process total %.3f)\n"
       "  codec fit share of that: %.3f CPU s per simulated s\n"
       "  solve ms   p50 %.2f  p95 %.2f  p99 %.2f  max %.2f\n"
       "  iterations mean %.2f  p50 %.0f  p99 %.0f  max %.0f\n"
       "  fallbacks %d   re-solves with the potential switched on %d   steps with collision terms %d\n",
       scenario.name.c_str(), scenario.agents.size(), sim_s, result.reports.size(),
-      result.wall_time_s, cpu_per_sim_s, process_cpu_s / sim_s, codec_s / sim_s,
+      result.wall_time_s, options.linear_solver.c_str(), cpu_per_sim_s, process_cpu_s / sim_s, codec_s / sim_s,
       percentile(solve_ms, 0.5), percentile(solve_ms, 0.95), percentile(solve_ms, 0.99),
       percentile(solve_ms, 1.0), mean_iterations, percentile(iterations, 0.5),
       percentile(iterations, 0.99), percentile(iterations, 1.0), fallbacks, resolves,
@@ -112,7 +117,8 @@ int runNmpcBenchmark(const NmpcBenchmarkOptions& options, std::ostream& out, std
   std::ostringstream json;
   json << "{\"scenario\":\"" << scenario.name << "\",\"agents\":" << scenario.agents.size()
        << ",\"sim_duration_s\":" << sim_s << ",\"solves\":" << result.reports.size()
-       << ",\"wall_time_s\":" << result.wall_time_s << ",\"cpu_s_per_sim_s\":" << cpu_per_sim_s
+       << ",\"wall_time_s\":" << result.wall_time_s << ",\"linear_solver\":\""
+       << options.linear_solver << "\"" << ",\"cpu_s_per_sim_s\":" << cpu_per_sim_s
        << ",\"process_cpu_s_per_sim_s\":" << process_cpu_s / sim_s
        << ",\"codec_cpu_s_per_sim_s\":" << codec_s / sim_s
        << ",\"solve_ms_p50\":" << percentile(solve_ms, 0.5)

@@ -15,6 +15,7 @@ struct NmpcBenchmarkOptions {
   double duration_s = -1.0;               // < 0: the scenario's
   std::string json_path;                  // also write the JSON object here
   std::vector<std::string> ipopt_options; // extra Ipopt options name=value
+  std::string linear_solver = "ldlt";     // IpoptSettings::linear_solver: ldlt or mumps
 };
 
 CLI::App* addNmpcBenchmarkCommand(CLI::App* app, NmpcBenchmarkOptions* options);

@@ -108,3 +108,6 @@ collision:
   design_margin: 2.0       # b_bar > 1
   min_weight_ratio: 10.0
   forgetting_factor: 0.95
+  # J_0 as in paper_weak.yaml (see there; the settings test keeps the two scenarios equal but
+  # for the topology): J_0 = 0 gave 4.15 m (A1, A3 at 58.9 s), J_0 = 1e5 gives 5.48 m.
+  potential_cost_floor: 100000.0

@@ -59,17 +59,22 @@ void expectConstraintsHold(const ScenarioSettings& scenario, const ClosedLoopRes
   EXPECT_LE(worst_yaw_rate, scenario.constraints.max_yaw_rate_radps + 1e-6);
 }
 
-TEST(ClosedLoopTest, PaperWeakScenarioFliesInFormationThroughATurnWithoutCollision) {
+TEST(ClosedLoopTest, PaperWeakScenarioFliesInFormationThroughBothTurnsWithoutCollision) {
   ScenarioSettings scenario = loadScenarioFile(scenarioPath("paper_weak.yaml"));
   validateScenario(scenario);
+  // The scenario's full 80 s: both right-angle turns, at 30 s and at 60 s (the closer one).
   ClosedLoopOptions options;
-  options.duration_s = 40.0;  // the first straight leg, the right-angle turn at 30 s, and on
+  options.duration_s = scenario.duration_s;
   const ClosedLoopResult result = runClosedLoop(scenario, options);
   const ByStep steps = byStep(result, scenario.horizon.sample_time_s);
-  ASSERT_EQ(steps.size(), 400u);
+  ASSERT_EQ(steps.size(), static_cast<std::size_t>(std::lround(scenario.duration_s /
+                                                                 scenario.horizon.sample_time_s)));
+  ASSERT_GE(scenario.duration_s, 70.0) << "the run must include the second corner";
 
   const double r_min = scenario.collision.safety_radius_m;
-  EXPECT_GE(minimumSeparation(steps), 0.8 * r_min);
+  const double separation = minimumSeparation(steps);
+  EXPECT_GE(separation, 0.8 * r_min);
+  RecordProperty("min_separation_m", std::to_string(separation));
   expectConstraintsHold(scenario, result);
 
   // Formation error on the first straight segment once settled: from 12 s until the leader,

@@ -59,8 +59,13 @@ void expectConstraintsHold(const ScenarioSettings& scenario, const ClosedLoopRes
   EXPECT_LE(worst_yaw_rate, scenario.constraints.max_yaw_rate_radps + 1e-6);
 }
 
-TEST(ClosedLoopTest, PaperWeakScenarioFliesInFormationThroughBothTurnsWithoutCollision) {
+// Two delay seeds: the scenario's (1) and 2, on which the run without the cost floor J_0 came to
+// 3.99 m at the second corner (seed 1 without it: 4.12 m), so the test tells the fix apart.
+class PaperWeakClosedLoopTest : public ::testing::TestWithParam<unsigned> {};
+
+TEST_P(PaperWeakClosedLoopTest, FliesInFormationThroughBothTurnsWithoutCollision) {
   ScenarioSettings scenario = loadScenarioFile(scenarioPath("paper_weak.yaml"));
+  scenario.delay.seed = GetParam();
   validateScenario(scenario);
   // The scenario's full 80 s: both right-angle turns, at 30 s and at 60 s (the closer one).
   ClosedLoopOptions options;
@@ -104,6 +109,8 @@ TEST(ClosedLoopTest, PaperWeakScenarioFliesInFormationThroughBothTurnsWithoutCol
   EXPECT_LE(fallbacks, static_cast<int>(result.reports.size()) / 100) << "fallbacks are counted";
   EXPECT_GT(result.packets_accepted, 0u);
 }
+
+INSTANTIATE_TEST_SUITE_P(DelaySeeds, PaperWeakClosedLoopTest, ::testing::Values(1u, 2u));
 
 ClosedLoopResult runCrossing(bool potential, ScenarioSettings* scenario) {
   *scenario = loadScenarioFile(scenarioPath("crossing.yaml"));

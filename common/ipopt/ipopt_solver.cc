@@ -184,8 +184,8 @@ IpoptSolver::IpoptSolver(const IpoptSettings& settings) : impl_(std::make_unique
     options.SetStringValue("linear_solver", "ma27");
     // Our zero-pivot tolerance (see ma27_compatible.cc), fixed: raising it on an inaccurate
     // solve declares good pivots zero and stalls Ipopt, so Ipopt perturbs the matrix instead.
-    // Measured on paper_weak (40 s): 1e-12 converged every solve; 1e-14 and 1e-10 left 15 and
-    // 18 solves at the iteration limit (README, "Linear solver").
+    // Measured on paper_weak (40 s, 2000 solves): 1e-12 left 1 solve at the iteration limit,
+    // 1e-14 and 1e-10 left 16 and 17 (README, "Linear solver").
     options.SetNumericValue("ma27_pivtol", settings.zero_pivot_tolerance);
     options.SetNumericValue("ma27_pivtolmax", settings.zero_pivot_tolerance);
   } else {

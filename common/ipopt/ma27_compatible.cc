@@ -248,6 +248,10 @@ void factorize(int* n_in, int* nz_in, const int* irn, const int* icn, double* a,
   // not already delay them all, order again (Ipopt's KKT with delta_c = 0 has a zero block).
   std::vector<double> diagonal(static_cast<std::size_t>(n), 0.0);
   for (int e = 0; e < nz; ++e) {
+    if (irn[e] < 1 || irn[e] > n || icn[e] < 1 || icn[e] > n) {
+      fail(info, 1, 0);  // an index out of range (the analysis rejects the same)
+      return;
+    }
     if (irn[e] == icn[e]) diagonal[irn[e] - 1] += a[e];
   }
   std::vector<char> delayed(static_cast<std::size_t>(n), 0);

@@ -109,6 +109,9 @@ TEST(Ma27CompatibleTest, AsksForMoreMemoryAndReportsSingularity) {
   }
   EXPECT_EQ(factorize(kkt, &run), 3);
   EXPECT_LT(run.info[1], kkt.n) << "the rank";
+  // An index out of range is refused, not read.
+  kkt.irn[0] = kkt.n + 1;
+  EXPECT_EQ(factorize(kkt, &run), 1);
 }
 
 LocalControllerConfig straightLineConfig() {

@@ -3,6 +3,7 @@
 #include <HSLLoader.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <list>
@@ -25,7 +26,7 @@ constexpr int kNegativeEigenvalues = 14;
 constexpr int kInfoSize = 20;
 
 constexpr int kMagic = 0x4c444c54;  // "LDLT": marks IKEEP / IW contents written by us
-constexpr int kHeader = 8;          // IW: magic, n, nz, nnz(A), nnz(L), order checksum, 0, 0
+constexpr int kHeader = 8;  // IW: magic, n, nz, nnz(A), nnz(L), order checksum, analysis id, 0
 // CNTL(1), MA27's pivot tolerance, is our zero-pivot test: a pivot that keeps less than CNTL(1) of
 // the terms it is computed from counts as a zero eigenvalue (a rank deficiency for Ipopt, which
 // then perturbs the matrix). Ipopt sets it from `ma27_pivtol` and raises it towards
@@ -36,10 +37,22 @@ double zeroPivotTolerance(const double* cntl) {
 }
 
 // IKEEP (3n ints, kept by Ipopt across factorisations): the elimination order, then the rows
-// that the order delays until a neighbour is gone, then the magic number.
+// that the order delays until a neighbour is gone, then the magic number and (n >= 2) the id of
+// the analysis. IW and A are fresh arrays from Ipopt after every analysis and after every request
+// for more memory; freed memory can still hold an earlier solver's structure, so the structure in
+// IW is trusted only when it carries this analysis' id (and the current order's checksum).
 int* keptOrder(int* ikeep) { return ikeep; }
 int* keptDelayed(int* ikeep, int n) { return ikeep + n; }
 int& keptMagic(int* ikeep, int n) { return ikeep[2 * n]; }
+int keptAnalysisId(const int* ikeep, int n) { return n >= 2 ? ikeep[2 * n + 1] : 0; }
+
+// Unique (per process) ids of analyses, never 0.
+int nextAnalysisId() {
+  static std::atomic<int> counter{0};
+  int id = 0;
+  while (id == 0) id = (counter.fetch_add(1, std::memory_order_relaxed) + 1) & 0x7fffffff;
+  return id;
+}
 
 int checksum(const int* order, int n) {
   std::uint32_t sum = 2166136261u;
@@ -220,6 +233,7 @@ void analyse(int* n_in, int* nz_in, const int* irn, const int* icn, int* /*iw*/,
     fail(info, 1, 0);  // an index out of range (Ipopt stops with a message)
     return;
   }
+  if (n >= 2) ikeep[2 * n + 1] = nextAnalysisId();
   PermutedPattern pattern;
   std::vector<int> counts, parent;
   const std::int64_t nnz_l =
@@ -266,8 +280,10 @@ void factorize(int* n_in, int* nz_in, const int* irn, const int* icn, double* a,
   }
   const int* order = keptOrder(ikeep);
   const int order_sum = checksum(order, n);
-  const bool symbolic_valid = *liw >= kHeader && iw[0] == kMagic && iw[1] == n && iw[2] == nz &&
-                              iw[5] == order_sum;
+  const int analysis_id = keptAnalysisId(ikeep, n);
+  const bool symbolic_valid = analysis_id != 0 && *liw >= kHeader && iw[0] == kMagic &&
+                              iw[1] == n && iw[2] == nz && iw[5] == order_sum &&
+                              iw[6] == analysis_id;
   Layout layout{n, nz, 0, 0};
   if (symbolic_valid) {
     layout.nnz_a = iw[3];
@@ -296,7 +312,7 @@ void factorize(int* n_in, int* nz_in, const int* irn, const int* icn, double* a,
     iw[3] = clampToInt(layout.nnz_a);
     iw[4] = clampToInt(layout.nnz_l);
     iw[5] = order_sum;
-    iw[6] = 0;
+    iw[6] = analysis_id;
     iw[7] = 0;
     std::copy(order, order + n, iw + layout.order());
     std::copy(pattern.ap.begin(), pattern.ap.end(), iw + layout.ap());

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <vector>
 
 #include "common/ipopt/ipopt_solver.h"
@@ -112,6 +113,48 @@ TEST(Ma27CompatibleTest, AsksForMoreMemoryAndReportsSingularity) {
   // An index out of range is refused, not read.
   kkt.irn[0] = kkt.n + 1;
   EXPECT_EQ(factorize(kkt, &run), 1);
+}
+
+// Solves with the factor in run and returns the residual norm against the dense matrix.
+double residualAfterSolve(const Kkt& kkt, Ma27Run* run) {
+  Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(kkt.n, 1.0, 2.0);
+  Eigen::VectorXd x = b;
+  std::vector<double> w(run->maxfrt);
+  std::vector<int> iw1(std::max(run->nsteps, 1));
+  int n = kkt.n, la = static_cast<int>(run->a.size()), liw = static_cast<int>(run->iw.size());
+  ma27::solve(&n, run->a.data(), &la, run->iw.data(), &liw, w.data(), &run->maxfrt, x.data(),
+              iw1.data(), &run->nsteps, run->icntl, run->cntl);
+  return (kkt.dense() * x - b).norm();
+}
+
+TEST(Ma27CompatibleTest, StructureLeftInReusedMemoryByAnotherAnalysisIsNotTrusted) {
+  // Paths 1-2-3 and 1-3-2 have the same size, entry count and elimination order (1, 2, 3) but
+  // different patterns. Ipopt's arrays are fresh after each analysis, and freed memory may
+  // still hold the first solver's IW: the second factorisation must not reuse that structure.
+  Kkt first;
+  first.n = 3;
+  first.irn = {1, 2, 3, 2, 3};
+  first.icn = {1, 2, 3, 1, 2};
+  first.values = {4.0, 5.0, 6.0, 1.0, 2.0};
+  Kkt second = first;
+  second.irn = {1, 2, 3, 3, 3};
+  second.icn = {1, 2, 3, 1, 2};
+  second.values = {4.0, 5.0, 6.0, 3.0, -1.0};
+  Ma27Run a;
+  analyse(first, &a);
+  a.a.assign(5 * a.info[4], 0.0);
+  a.iw.assign(5 * a.info[5], 0);
+  ASSERT_EQ(factorize(first, &a), 0);
+  EXPECT_LT(residualAfterSolve(first, &a), 1e-12);
+  Ma27Run b;
+  analyse(second, &b);
+  ASSERT_EQ(std::vector<int>(b.ikeep.begin(), b.ikeep.begin() + 3),
+            std::vector<int>(a.ikeep.begin(), a.ikeep.begin() + 3))
+      << "the premise: both patterns get the same order";
+  b.a.assign(a.a.size(), 0.0);
+  b.iw = a.iw;  // stale content: the first solver's structure, magic number and checksum
+  ASSERT_EQ(factorize(second, &b), 0);
+  EXPECT_LT(residualAfterSolve(second, &b), 1e-12);
 }
 
 LocalControllerConfig straightLineConfig() {

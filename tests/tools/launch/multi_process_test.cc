@@ -384,7 +384,9 @@ TEST_F(MultiProcessTest, RealTimeRunRecordsEveryStepAndCountsOverruns) {
 }
 
 TEST_F(MultiProcessTest, CtrlCStopsEveryProcessCleanlyAndKeepsWhatWasRecorded) {
-  const std::string scenario_path = writeScenario("paper_4s", 4.0);
+  // 20 s (200 steps): long enough that the interrupt always lands mid-run (a 4 s run could
+  // finish its 40 steps before the signal arrived once the solves got faster).
+  const std::string scenario_path = writeScenario("paper_20s", 20.0);
   const std::set<std::string> shm_before = testing::sharedMemoryEntries();
   const std::string run = root() + "/interrupted";
   ChildSpec spec;
@@ -413,7 +415,7 @@ TEST_F(MultiProcessTest, CtrlCStopsEveryProcessCleanlyAndKeepsWhatWasRecorded) {
   const std::map<int, int> rows = rowsPerAgent(run);
   for (int id = 1; id <= 5; ++id) {
     EXPECT_GE(rows.at(id), 5) << id;
-    EXPECT_LT(rows.at(id), 40) << id;
+    EXPECT_LT(rows.at(id), 200) << id;
   }
   EXPECT_TRUE(leftoverSharedMemory(shm_before).empty());
 }

@@ -16,10 +16,10 @@ namespace dnmpc {
 namespace {
 
 // MA27's INFO entries that Ipopt reads (0-based here).
-constexpr int kFlag = 0;          // 0 ok, 3 rank deficient, < 0 error
-constexpr int kError = 1;         // rank when kFlag == 3; required size when -3 / -4
-constexpr int kRealsNeeded = 4;   // recommended LA after the analysis
-constexpr int kIntsNeeded = 5;    // recommended LIW after the analysis
+constexpr int kFlag = 0;         // 0 ok, 3 rank deficient, < 0 error
+constexpr int kError = 1;        // rank when kFlag == 3; required size when -3 / -4
+constexpr int kRealsNeeded = 4;  // recommended LA after the analysis
+constexpr int kIntsNeeded = 5;   // recommended LIW after the analysis
 constexpr int kRealsUsed = 8;
 constexpr int kIntsUsed = 9;
 constexpr int kNegativeEigenvalues = 14;
@@ -86,49 +86,6 @@ int clampToInt(std::int64_t value) {
   return static_cast<int>(std::min<std::int64_t>(value, 0x7fffffff));
 }
 
-// The permuted upper triangle of the pattern for `order` and the slot of every entry.
-struct PermutedPattern {
-  std::vector<int> ap, ai, slot;
-};
-
-PermutedPattern permutePattern(int n, int nz, const int* irn, const int* icn, const int* order) {
-  std::vector<int> position(static_cast<std::size_t>(n));
-  for (int k = 0; k < n; ++k) position[order[k]] = k;
-  std::vector<int> count(static_cast<std::size_t>(n) + 1, 0);
-  std::vector<int> entry_row(static_cast<std::size_t>(nz)), entry_col(static_cast<std::size_t>(nz));
-  for (int e = 0; e < nz; ++e) {
-    const int a = position[irn[e] - 1];
-    const int b = position[icn[e] - 1];
-    entry_row[e] = std::min(a, b);
-    entry_col[e] = std::max(a, b);
-    ++count[entry_col[e] + 1];
-  }
-  std::vector<int> start(static_cast<std::size_t>(n) + 1, 0);
-  for (int k = 0; k < n; ++k) start[k + 1] = start[k] + count[k + 1];
-  std::vector<int> rows(static_cast<std::size_t>(nz));
-  std::vector<int> fill(start.begin(), start.end() - 1);
-  for (int e = 0; e < nz; ++e) rows[fill[entry_col[e]]++] = entry_row[e];
-  PermutedPattern pattern;
-  pattern.ap.assign(static_cast<std::size_t>(n) + 1, 0);
-  pattern.ai.reserve(static_cast<std::size_t>(nz));
-  for (int k = 0; k < n; ++k) {
-    const auto first = rows.begin() + start[k];
-    const auto last = rows.begin() + start[k + 1];
-    std::sort(first, last);
-    pattern.ai.insert(pattern.ai.end(), first, std::unique(first, last));
-    pattern.ap[k + 1] = static_cast<int>(pattern.ai.size());
-  }
-  pattern.slot.resize(static_cast<std::size_t>(nz));
-  for (int e = 0; e < nz; ++e) {
-    const int k = entry_col[e];
-    const auto first = pattern.ai.begin() + pattern.ap[k];
-    const auto last = pattern.ai.begin() + pattern.ap[k + 1];
-    pattern.slot[e] = static_cast<int>(std::lower_bound(first, last, entry_row[e]) -
-                                       pattern.ai.begin());
-  }
-  return pattern;
-}
-
 // Ipopt builds a new linear solver for every solve, and an NMPC agent solves the same sparsity
 // pattern over and over: the orders of the most recent patterns are kept (process-wide, exact
 // comparison of the pattern, so a hit is the order the computation would give).
@@ -184,18 +141,11 @@ bool orderInto(int n, int nz, const int* irn, const int* icn, const std::vector<
   return true;
 }
 
-// Nonzeros of L for the order in IKEEP (0 fill estimate on failure).
-std::int64_t factorNonzeros(int n, int nz, const int* irn, const int* icn, const int* order,
-                            PermutedPattern* pattern_out, std::vector<int>* counts,
-                            std::vector<int>* parent) {
-  PermutedPattern pattern = permutePattern(n, nz, irn, icn, order);
-  std::vector<int> work(static_cast<std::size_t>(n));
-  counts->assign(static_cast<std::size_t>(n), 0);
-  parent->assign(static_cast<std::size_t>(n), -1);
-  const std::int64_t nonzeros = linsolve::eliminationTree(
-      n, pattern.ap.data(), pattern.ai.data(), work.data(), counts->data(), parent->data());
-  *pattern_out = std::move(pattern);
-  return nonzeros;
+// The symbolic factor for the order in IKEEP (false on a bad index).
+bool symbolicFor(int n, int nz, const int* irn, const int* icn, const int* order,
+                 linsolve::SymbolicFactor* symbolic) {
+  return linsolve::analyseSymbolic(n, nz, irn, icn, 1, std::vector<int>(order, order + n),
+                                   symbolic);
 }
 
 void fail(int* info, int flag, int error) {
@@ -234,17 +184,22 @@ void analyse(int* n_in, int* nz_in, const int* irn, const int* icn, int* /*iw*/,
     return;
   }
   if (n >= 2) ikeep[2 * n + 1] = nextAnalysisId();
-  PermutedPattern pattern;
-  std::vector<int> counts, parent;
-  const std::int64_t nnz_l =
-      factorNonzeros(n, nz, irn, icn, keptOrder(ikeep), &pattern, &counts, &parent);
+  linsolve::SymbolicFactor symbolic;
+  if (!symbolicFor(n, nz, irn, icn, keptOrder(ikeep), &symbolic)) {
+    fail(info, 1, 0);
+    return;
+  }
   // Room for a re-ordering at the first factorisation (numerically zero diagonals).
-  const Layout layout{n, nz, static_cast<std::int64_t>(pattern.ai.size()), 2 * nnz_l + n};
+  const std::int64_t nnz_l = symbolic.factorNonzeros();
+  const Layout layout{n, nz, static_cast<std::int64_t>(symbolic.ai.size()), 2 * nnz_l + n};
   info[kRealsNeeded] = clampToInt(layout.reals());
   info[kIntsNeeded] = clampToInt(layout.ints());
   *nsteps = 1;
   double flops = 0.0;
-  for (const int c : counts) flops += static_cast<double>(c) * static_cast<double>(c);
+  for (int k = 0; k < n; ++k) {
+    const double count = symbolic.lp[k + 1] - symbolic.lp[k];
+    flops += count * count;
+  }
   *ops = flops;
 }
 
@@ -260,7 +215,9 @@ void factorize(int* n_in, int* nz_in, const int* irn, const int* icn, double* a,
   }
   // Rows whose diagonal is zero in these values must wait for a neighbour; if the order does
   // not already delay them all, order again (Ipopt's KKT with delta_c = 0 has a zero block).
-  std::vector<double> diagonal(static_cast<std::size_t>(n), 0.0);
+  // Reused per thread: no allocation per factorisation once the size is reached.
+  thread_local std::vector<double> diagonal;
+  diagonal.assign(static_cast<std::size_t>(n), 0.0);
   for (int e = 0; e < nz; ++e) {
     if (irn[e] < 1 || irn[e] > n || icn[e] < 1 || icn[e] > n) {
       fail(info, 1, 0);  // an index out of range (the analysis rejects the same)
@@ -268,15 +225,16 @@ void factorize(int* n_in, int* nz_in, const int* irn, const int* icn, double* a,
     }
     if (irn[e] == icn[e]) diagonal[irn[e] - 1] += a[e];
   }
-  std::vector<char> delayed(static_cast<std::size_t>(n), 0);
+  const int* kept_delayed = keptDelayed(ikeep, n);
   bool reorder = false;
-  for (int i = 0; i < n; ++i) {
-    delayed[i] = keptDelayed(ikeep, n)[i] != 0 || diagonal[i] == 0.0;
-    if (delayed[i] && keptDelayed(ikeep, n)[i] == 0) reorder = true;
-  }
-  if (reorder && !orderInto(n, nz, irn, icn, delayed, ikeep)) {
-    fail(info, 1, 0);
-    return;
+  for (int i = 0; i < n && !reorder; ++i) reorder = diagonal[i] == 0.0 && kept_delayed[i] == 0;
+  if (reorder) {
+    std::vector<char> delayed(static_cast<std::size_t>(n), 0);
+    for (int i = 0; i < n; ++i) delayed[i] = kept_delayed[i] != 0 || diagonal[i] == 0.0;
+    if (!orderInto(n, nz, irn, icn, delayed, ikeep)) {
+      fail(info, 1, 0);
+      return;
+    }
   }
   const int* order = keptOrder(ikeep);
   const int order_sum = checksum(order, n);
@@ -293,15 +251,13 @@ void factorize(int* n_in, int* nz_in, const int* irn, const int* icn, double* a,
       return;
     }
   } else {
-    PermutedPattern pattern;
-    std::vector<int> counts, parent;
-    const std::int64_t nnz_l = factorNonzeros(n, nz, irn, icn, order, &pattern, &counts, &parent);
-    if (nnz_l < 0) {
+    linsolve::SymbolicFactor symbolic;
+    if (!symbolicFor(n, nz, irn, icn, order, &symbolic)) {
       fail(info, -1, n);
       return;
     }
-    layout.nnz_a = static_cast<std::int64_t>(pattern.ai.size());
-    layout.nnz_l = nnz_l;
+    layout.nnz_a = static_cast<std::int64_t>(symbolic.ai.size());
+    layout.nnz_l = symbolic.factorNonzeros();
     if (layout.ints() > *liw) {
       fail(info, -3, clampToInt(layout.ints()));
       return;
@@ -315,13 +271,11 @@ void factorize(int* n_in, int* nz_in, const int* irn, const int* icn, double* a,
     iw[6] = analysis_id;
     iw[7] = 0;
     std::copy(order, order + n, iw + layout.order());
-    std::copy(pattern.ap.begin(), pattern.ap.end(), iw + layout.ap());
-    std::copy(pattern.ai.begin(), pattern.ai.end(), iw + layout.ai());
-    std::copy(pattern.slot.begin(), pattern.slot.end(), iw + layout.slot());
-    int* lp = iw + layout.lp();
-    lp[0] = 0;
-    for (int k = 0; k < n; ++k) lp[k + 1] = lp[k] + counts[k];
-    std::copy(parent.begin(), parent.end(), iw + layout.parent());
+    std::copy(symbolic.ap.begin(), symbolic.ap.end(), iw + layout.ap());
+    std::copy(symbolic.ai.begin(), symbolic.ai.end(), iw + layout.ai());
+    std::copy(symbolic.entry_slot.begin(), symbolic.entry_slot.end(), iw + layout.slot());
+    std::copy(symbolic.lp.begin(), symbolic.lp.end(), iw + layout.lp());
+    std::copy(symbolic.parent.begin(), symbolic.parent.end(), iw + layout.parent());
     iw[0] = kMagic;
   }
   if (layout.reals() > *la) {

@@ -85,9 +85,9 @@ std::vector<int> minimumDegreeOrder(const SymmetricGraph& graph, const std::vect
       merged.clear();
       std::set_union(adjacency[q].begin(), adjacency[q].end(), clique.begin(), clique.end(),
                      std::back_inserter(merged));
-      merged.erase(std::remove_if(merged.begin(), merged.end(),
-                                  [&](int v) { return v == q || v == best; }),
-                   merged.end());
+      merged.erase(
+          std::remove_if(merged.begin(), merged.end(), [&](int v) { return v == q || v == best; }),
+          merged.end());
       adjacency[q].swap(merged);
       eligible.emplace(adjacency[q].size(), q);
     }
@@ -123,13 +123,13 @@ std::int64_t eliminationTree(int n, const int* ap, const int* ai, int* work, int
 }
 
 Inertia factorize(int n, const int* ap, const int* ai, const double* ax, const int* lp,
-                  const int* parent, double zero_pivot_tolerance, int* li,
-                  double* lx, double* d, double* d_inverse, int* iwork, double* fwork) {
-  int* marked = iwork;            // n: row pattern markers for the current row
-  int* pattern = iwork + n;       // n: nonzero columns of row k of L, in topological order
-  int* stack = iwork + 2 * n;     // n: path buffer while walking the tree
-  int* next_slot = iwork + 3 * n; // n: next free position in each column of L
-  double* y = fwork;              // n: the sparse row being eliminated
+                  const int* parent, double zero_pivot_tolerance, int* li, double* lx, double* d,
+                  double* d_inverse, int* iwork, double* fwork) {
+  int* marked = iwork;             // n: row pattern markers for the current row
+  int* pattern = iwork + n;        // n: nonzero columns of row k of L, in topological order
+  int* stack = iwork + 2 * n;      // n: path buffer while walking the tree
+  int* next_slot = iwork + 3 * n;  // n: next free position in each column of L
+  double* y = fwork;               // n: the sparse row being eliminated
   for (int i = 0; i < n; ++i) {
     marked[i] = 0;
     y[i] = 0.0;
@@ -207,75 +207,96 @@ void solveInPlace(int n, const int* lp, const int* li, const double* lx, const d
   }
 }
 
+bool analyseSymbolic(int n, int entries, const int* rows, const int* cols, int base,
+                     const std::vector<int>& order, SymbolicFactor* symbolic) {
+  if (n < 0 || entries < 0 || static_cast<int>(order.size()) != n) return false;
+  std::vector<int> position(static_cast<std::size_t>(n), -1);
+  for (int k = 0; k < n; ++k) {
+    if (order[k] < 0 || order[k] >= n || position[order[k]] >= 0) return false;
+    position[order[k]] = k;
+  }
+  // Entry e lands in column max(p_i, p_j), row min(p_i, p_j) of the permuted upper triangle.
+  std::vector<int> entry_row(static_cast<std::size_t>(entries));
+  std::vector<int> entry_col(static_cast<std::size_t>(entries));
+  std::vector<int> start(static_cast<std::size_t>(n) + 1, 0);
+  for (int e = 0; e < entries; ++e) {
+    const int i = rows[e] - base;
+    const int j = cols[e] - base;
+    if (i < 0 || j < 0 || i >= n || j >= n) return false;
+    entry_row[e] = std::min(position[i], position[j]);
+    entry_col[e] = std::max(position[i], position[j]);
+    ++start[entry_col[e] + 1];
+  }
+  for (int k = 0; k < n; ++k) start[k + 1] += start[k];
+  std::vector<int> column_rows(static_cast<std::size_t>(entries));
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (int e = 0; e < entries; ++e) column_rows[fill[entry_col[e]]++] = entry_row[e];
+  SymbolicFactor result;
+  result.ap.assign(static_cast<std::size_t>(n) + 1, 0);
+  result.ai.reserve(static_cast<std::size_t>(entries));
+  for (int k = 0; k < n; ++k) {
+    const auto first = column_rows.begin() + start[k];
+    const auto last = column_rows.begin() + start[k + 1];
+    std::sort(first, last);
+    result.ai.insert(result.ai.end(), first, std::unique(first, last));
+    result.ap[k + 1] = static_cast<int>(result.ai.size());
+  }
+  result.entry_slot.resize(static_cast<std::size_t>(entries));
+  for (int e = 0; e < entries; ++e) {
+    const auto first = result.ai.begin() + result.ap[entry_col[e]];
+    const auto last = result.ai.begin() + result.ap[entry_col[e] + 1];
+    result.entry_slot[e] =
+        static_cast<int>(std::lower_bound(first, last, entry_row[e]) - result.ai.begin());
+  }
+  std::vector<int> counts(static_cast<std::size_t>(n));
+  result.parent.assign(static_cast<std::size_t>(n), -1);
+  std::vector<int> work(static_cast<std::size_t>(n));
+  const std::int64_t nonzeros = eliminationTree(n, result.ap.data(), result.ai.data(), work.data(),
+                                                counts.data(), result.parent.data());
+  if (nonzeros < 0 || nonzeros > 0x7fffffff) return false;
+  result.lp.assign(static_cast<std::size_t>(n) + 1, 0);
+  for (int k = 0; k < n; ++k) result.lp[k + 1] = result.lp[k] + counts[k];
+  *symbolic = std::move(result);
+  return true;
+}
+
 bool SparseLdlt::analyse(int n, const std::vector<int>& rows, const std::vector<int>& cols,
                          const std::vector<char>& delayed) {
   const int entries = static_cast<int>(rows.size());
   if (cols.size() != rows.size()) return false;
   SymmetricGraph graph;
   if (!buildGraph(n, entries, rows.data(), cols.data(), 0, &graph)) return false;
+  std::vector<int> order = minimumDegreeOrder(graph, delayed);
+  SymbolicFactor symbolic;
+  if (!analyseSymbolic(n, entries, rows.data(), cols.data(), 0, order, &symbolic)) return false;
   n_ = n;
-  order_ = minimumDegreeOrder(graph, delayed);
-  position_.assign(static_cast<std::size_t>(n), 0);
-  for (int k = 0; k < n; ++k) position_[order_[k]] = k;
-  // Permuted upper triangle: entry (i, j) goes to column max(p_i, p_j), row min(p_i, p_j);
-  // duplicates share one slot.
-  entry_row_.resize(static_cast<std::size_t>(entries));
-  entry_col_.resize(static_cast<std::size_t>(entries));
-  std::vector<std::vector<int>> column_rows(static_cast<std::size_t>(n));
-  for (int e = 0; e < entries; ++e) {
-    const int a = position_[rows[e]];
-    const int b = position_[cols[e]];
-    entry_row_[e] = std::min(a, b);
-    entry_col_[e] = std::max(a, b);
-    column_rows[entry_col_[e]].push_back(entry_row_[e]);
-  }
-  ap_.assign(static_cast<std::size_t>(n) + 1, 0);
-  ai_.clear();
-  for (int k = 0; k < n; ++k) {
-    std::vector<int>& list = column_rows[k];
-    std::sort(list.begin(), list.end());
-    list.erase(std::unique(list.begin(), list.end()), list.end());
-    ai_.insert(ai_.end(), list.begin(), list.end());
-    ap_[k + 1] = static_cast<int>(ai_.size());
-  }
-  entry_slot_.resize(static_cast<std::size_t>(entries));
-  for (int e = 0; e < entries; ++e) {
-    const int k = entry_col_[e];
-    const auto first = ai_.begin() + ap_[k];
-    const auto last = ai_.begin() + ap_[k + 1];
-    entry_slot_[e] = static_cast<int>(std::lower_bound(first, last, entry_row_[e]) - ai_.begin());
-  }
-  std::vector<int> counts(static_cast<std::size_t>(n));
-  parent_.assign(static_cast<std::size_t>(n), -1);
-  iwork_.assign(4 * static_cast<std::size_t>(n), 0);
-  const std::int64_t nonzeros =
-      eliminationTree(n, ap_.data(), ai_.data(), iwork_.data(), counts.data(), parent_.data());
-  if (nonzeros < 0) return false;
-  lp_.assign(static_cast<std::size_t>(n) + 1, 0);
-  for (int k = 0; k < n; ++k) lp_[k + 1] = lp_[k] + counts[k];
-  li_.assign(static_cast<std::size_t>(nonzeros), 0);
-  lx_.assign(static_cast<std::size_t>(nonzeros), 0.0);
-  ax_.assign(ai_.size(), 0.0);
-  d_.assign(static_cast<std::size_t>(n), 0.0);
-  d_inverse_.assign(static_cast<std::size_t>(n), 0.0);
-  fwork_.assign(static_cast<std::size_t>(n), 0.0);
+  order_ = std::move(order);
+  symbolic_ = std::move(symbolic);
+  const std::size_t size = static_cast<std::size_t>(n);
+  li_.assign(static_cast<std::size_t>(symbolic_.factorNonzeros()), 0);
+  lx_.assign(li_.size(), 0.0);
+  ax_.assign(symbolic_.ai.size(), 0.0);
+  d_.assign(size, 0.0);
+  d_inverse_.assign(size, 0.0);
+  iwork_.assign(4 * size, 0);
+  fwork_.assign(size, 0.0);
   return true;
 }
 
 Inertia SparseLdlt::factorize(const std::vector<double>& values, double zero_pivot_tolerance) {
   std::fill(ax_.begin(), ax_.end(), 0.0);
-  for (std::size_t e = 0; e < entry_slot_.size() && e < values.size(); ++e) {
-    ax_[entry_slot_[e]] += values[e];
-  }
-  return linsolve::factorize(n_, ap_.data(), ai_.data(), ax_.data(), lp_.data(), parent_.data(),
-                             zero_pivot_tolerance, li_.data(), lx_.data(),
-                             d_.data(), d_inverse_.data(), iwork_.data(), fwork_.data());
+  const std::vector<int>& slot = symbolic_.entry_slot;
+  for (std::size_t e = 0; e < slot.size() && e < values.size(); ++e) ax_[slot[e]] += values[e];
+  return linsolve::factorize(n_, symbolic_.ap.data(), symbolic_.ai.data(), ax_.data(),
+                             symbolic_.lp.data(), symbolic_.parent.data(), zero_pivot_tolerance,
+                             li_.data(), lx_.data(), d_.data(), d_inverse_.data(), iwork_.data(),
+                             fwork_.data());
 }
 
 std::vector<double> SparseLdlt::solve(const std::vector<double>& b) const {
   std::vector<double> permuted(static_cast<std::size_t>(n_));
   for (int k = 0; k < n_; ++k) permuted[k] = b[order_[k]];
-  solveInPlace(n_, lp_.data(), li_.data(), lx_.data(), d_inverse_.data(), permuted.data());
+  solveInPlace(n_, symbolic_.lp.data(), li_.data(), lx_.data(), d_inverse_.data(), permuted.data());
   std::vector<double> x(static_cast<std::size_t>(n_));
   for (int k = 0; k < n_; ++k) x[order_[k]] = permuted[k];
   return x;

@@ -47,6 +47,23 @@ std::vector<int> minimumDegreeOrder(const SymmetricGraph& graph, const std::vect
 std::int64_t eliminationTree(int n, const int* ap, const int* ai, int* work, int* column_counts,
                              int* parent);
 
+// Everything about L that the values do not change, for one elimination order: the permuted
+// upper triangle of the pattern, where each entry's value goes, and L's column pointers and
+// elimination tree.
+struct SymbolicFactor {
+  std::vector<int> ap, ai;      // permuted upper triangle by columns (rows i <= k in column k)
+  std::vector<int> entry_slot;  // entry e -> its position in ai (duplicates share one)
+  std::vector<int> lp;          // column pointers of L (n + 1)
+  std::vector<int> parent;      // elimination tree (-1: root)
+  int factorNonzeros() const { return lp.empty() ? 0 : lp.back(); }
+};
+
+// The symbolic factor of the entries (rows[e], cols[e]) (indices from `base`, either triangle,
+// duplicates allowed) for order[k] = the node eliminated k-th. Returns false on an index out of
+// range, an order that is not a permutation, or a factor too large for int indices.
+bool analyseSymbolic(int n, int entries, const int* rows, const int* cols, int base,
+                     const std::vector<int>& order, SymbolicFactor* symbolic);
+
 struct Inertia {
   int positive = 0;
   int negative = 0;
@@ -59,8 +76,8 @@ struct Inertia {
 // the terms it is computed from (a dual pivot -sum l^2 d of a constraint row never cancels, so
 // large barrier terms alone do not make it "zero"). iwork: 4n ints, fwork: n doubles.
 Inertia factorize(int n, const int* ap, const int* ai, const double* ax, const int* lp,
-                  const int* parent, double zero_pivot_tolerance, int* li,
-                  double* lx, double* d, double* d_inverse, int* iwork, double* fwork);
+                  const int* parent, double zero_pivot_tolerance, int* li, double* lx, double* d,
+                  double* d_inverse, int* iwork, double* fwork);
 
 // Solves L D L^T x = b in place (x holds b on entry), in the permuted numbering.
 void solveInPlace(int n, const int* lp, const int* li, const double* lx, const double* d_inverse,
@@ -81,17 +98,14 @@ class SparseLdlt {
   std::vector<double> solve(const std::vector<double>& b) const;
 
   int size() const { return n_; }
-  std::int64_t factorNonzeros() const { return static_cast<std::int64_t>(li_.size()); }
+  std::int64_t factorNonzeros() const { return symbolic_.factorNonzeros(); }
   const std::vector<int>& order() const { return order_; }
 
  private:
   int n_ = 0;
-  std::vector<int> order_;          // order_[k]: original index of pivot k
-  std::vector<int> position_;       // inverse of order_
-  std::vector<int> entry_slot_;     // entry e -> index into ax_ (its permuted upper position)
-  std::vector<int> entry_row_;      // entry e -> permuted (row, column) of its slot
-  std::vector<int> entry_col_;
-  std::vector<int> ap_, ai_, lp_, li_, parent_, iwork_;
+  std::vector<int> order_;  // order_[k]: original index of pivot k
+  SymbolicFactor symbolic_;
+  std::vector<int> li_, iwork_;
   std::vector<double> ax_, lx_, d_, d_inverse_, fwork_;
 };
 

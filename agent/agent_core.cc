@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -122,6 +123,38 @@ AgentCore::AgentCore(const ScenarioSettings& scenario, int agent_id,
   const int n = scenario_.horizon.prediction_steps;
   goal_.resize(kStateSize, n + 1);
   leader_samples_.resize(kStateSize, n + 1);
+}
+
+bool AgentCore::sensingEnabled(const ScenarioSettings& scenario) {
+  return scenario.collision.enabled && scenario.collision.mode == "constraints" &&
+         scenario.collision.sensing_radius_m > 0.0;
+}
+
+void AgentCore::sense(const std::vector<VehicleStateSample>& samples) {
+  for (const VehicleStateSample& sample : samples) {
+    if (sample.agent_id == agent_.id) continue;  // the own state, echoed by a transport
+    if (agents_by_id_.count(sample.agent_id) == 0 || !sample.state.allFinite()) {
+      ++sensing_drops_;
+      continue;
+    }
+    auto found = sensed_.find(sample.agent_id);
+    if (found == sensed_.end()) {
+      VehicleStateSample none;
+      none.stamp_ns = std::numeric_limits<std::int64_t>::min();
+      none.agent_id = sample.agent_id;
+      found = sensed_.emplace(sample.agent_id, std::array<VehicleStateSample, 2>{none, none}).first;
+    }
+    std::array<VehicleStateSample, 2>& kept = found->second;
+    if (sample.stamp_ns == kept[0].stamp_ns || sample.stamp_ns == kept[1].stamp_ns) continue;
+    if (sample.stamp_ns > kept[0].stamp_ns) {
+      kept[1] = kept[0];
+      kept[0] = sample;
+    } else if (sample.stamp_ns > kept[1].stamp_ns) {
+      kept[1] = sample;
+    } else {
+      ++sensing_drops_;  // older than both kept samples
+    }
+  }
 }
 
 std::string AgentCore::validate(const TrajectoryPacket& packet, std::int64_t now_ns) const {
@@ -266,6 +299,9 @@ void AgentCore::step(std::uint64_t step_index, std::int64_t now_ns, const State&
 
   AgentStepReport& r = out->report;
   const ControlStep& c = out->control;
+  out->own_state.agent_id = agent_.id;
+  out->own_state.stamp_ns = now_ns;
+  out->own_state.state = state;
   r.agent_id = agent_.id;
   r.stamp_ns = now_ns;
   r.state = state;

@@ -5,6 +5,7 @@
 // lockstep runs compute the same numbers.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -30,6 +31,7 @@ struct AgentStepOutput {
   PlannedTrajectory plan;                   // the own plan as planned (before encoding)
   std::vector<TrajectoryPacket> outgoing;   // relayed copies first, then the own packet
   std::vector<PacketEvent> events;          // sent, relayed, accepted and dropped packets
+  VehicleStateSample own_state;             // the state this step started from, for sensing
 };
 
 // The per-agent cost weights and terminal ingredients derived from a scenario.
@@ -58,6 +60,16 @@ class AgentCore {
   // Packets released by the inbox at now_ns, in release order.
   void receive(const std::vector<TrajectoryPacket>& packets, std::int64_t now_ns,
                AgentStepOutput* out);
+  // Sensed states of other agents (any agent, any order; the own and unknown ids, non-finite
+  // states and samples older than the kept ones are ignored, counted in sensingDrops()). A
+  // step at now_ns uses, per agent, the newest sample stamped strictly before now_ns and
+  // within collision.sensing_radius_m, so the order in which samples of the current step
+  // arrive never matters (lockstep runs stay deterministic).
+  void sense(const std::vector<VehicleStateSample>& samples);
+  std::uint64_t sensingDrops() const { return sensing_drops_; }
+  // Whether this scenario uses sensed states at all (constraint mode with a sensing radius):
+  // transports need not carry them otherwise.
+  static bool sensingEnabled(const ScenarioSettings& scenario);
   // The control step at now_ns from the measured state.
   void step(std::uint64_t step_index, std::int64_t now_ns, const State& state,
             AgentStepOutput* out);
@@ -83,6 +95,10 @@ class AgentCore {
   std::vector<int> relay_targets_;             // out-neighbours that hear the leader through us
   std::map<int, const AgentSettings*> agents_by_id_;
   std::map<int, KnownPlan> known_;             // latest accepted plan per origin
+  // The two newest sensed samples per agent (newest first): a step uses the newest one
+  // stamped before it.
+  std::map<int, std::array<VehicleStateSample, 2>> sensed_;
+  std::uint64_t sensing_drops_ = 0;
   AgentDesign design_;
   LocalController controller_;
   std::unique_ptr<TrajectoryEncoder> encoder_;

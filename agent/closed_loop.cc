@@ -56,6 +56,8 @@ ClosedLoopResult runClosedLoop(const ScenarioSettings& scenario, const ClosedLoo
   std::vector<TrajectoryPacket> released;
   std::vector<TrajectoryPacket> arrived;
   std::vector<PacketEvent> drops;
+  const bool sensing = AgentCore::sensingEnabled(scenario);
+  std::vector<VehicleStateSample> sensed;
   for (std::uint64_t n = 0; n < steps; ++n) {
     const std::int64_t now_ns = static_cast<std::int64_t>(n) * sample_time_ns;
     // Every agent steps on what its inbox releases now; what they publish becomes visible
@@ -79,8 +81,13 @@ ClosedLoopResult runClosedLoop(const ScenarioSettings& scenario, const ClosedLoo
       }
       progress.worst_solve_ms = std::max(progress.worst_solve_ms, out.report.solve_time_s * 1e3);
       result.reports.push_back(out.report);
+      if (sensing) sensed.push_back(out.own_state);
       agent.state = agent.core->model().step(agent.state, out.input);
     }
+    // Sensed states of this step reach everybody before the next one (the daemons publish
+    // them with their packets; an agent uses only states stamped before its step).
+    for (Agent& agent : agents) agent.core->sense(sensed);
+    sensed.clear();
     for (Agent& agent : agents) {
       arrived.clear();
       agent.bus->receive(&arrived);

@@ -22,6 +22,14 @@ struct TrajectoryPacket {
   EncodedTrajectory trajectory;   // stamp, sample time, horizon, codec data, error bound
 };
 
+// One agent's measured vehicle state at a simulated time: what nearby agents sense for
+// collision avoidance (whether or not a communication link exists), published once per step.
+struct VehicleStateSample {
+  std::int32_t agent_id = 0;
+  std::int64_t stamp_ns = 0;        // simulated time of the measurement
+  State state = State::Zero();      // (x, vx, y, vy, theta, omega)
+};
+
 // What an agent reports after each step (recorder, lockstep clock, report).
 struct AgentStepReport {
   std::int32_t agent_id = 0;

@@ -103,6 +103,30 @@ struct CollisionSettings {
   // reference (J = 0) feels no repulsion; a constant J_0 leaves the optimum unchanged when no
   // neighbour is on collision course.
   double potential_cost_floor = 0.0;
+
+  // How separation is kept. "potential": the paper's (J + J_0)(1 + Phi) above, a soft penalty.
+  // "constraints": for every nearby agent, ||p_i(k) - p_j(k)|| >= R_min + margin_j(k) over the
+  // horizon as half-planes re-linearised at each step's warm start, with an exact-penalty slack
+  // (common/nmpc/local_problem.h); the potential is then off.
+  std::string mode = "potential";
+  // Constraint mode. The margin of neighbour j at prediction step k is the codec's error
+  // bound (carried by the packet) + plan_age_margin_mps * (age of j's plan) for a decoded
+  // plan, or prediction_margin_mps * (time since j's sensed state) for a constant-velocity
+  // prediction of an agent whose plan is missing or too old.
+  double plan_age_margin_mps = 1.0;
+  double prediction_margin_mps = 0.5;
+  double max_margin_m = 2.5;             // cap on the age/prediction part of a margin
+  // Agents within this distance are sensed (position and velocity, one step old) whether or
+  // not a communication link exists; 0: only agents with a plan count.
+  double sensing_radius_m = 40.0;
+  // A neighbour gets constraint rows when the warm start comes within R_min + margin + this.
+  double activation_distance_m = 10.0;
+  // Exact penalty per metre of slack (one slack per neighbour, over the whole horizon).
+  double constraint_penalty = 1e4;
+  // Pass on the right: each half-plane's normal (from the neighbour towards the agent) is
+  // turned counter-clockwise by this angle, so two vehicles that meet head on both give way
+  // to their right (a rule, as at sea); 0: exact tangent half-planes.
+  double passing_bias_rad = 0.3;
 };
 
 struct ScenarioSettings {

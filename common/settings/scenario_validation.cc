@@ -232,6 +232,11 @@ const std::vector<std::string>& collisionFilterNames() {
   return names;
 }
 
+const std::vector<std::string>& collisionModeNames() {
+  static const std::vector<std::string> names{"potential", "constraints"};
+  return names;
+}
+
 std::string agentRoleName(AgentRole role) {
   switch (role) {
     case AgentRole::kLeader:
@@ -321,6 +326,19 @@ void validateScenario(const ScenarioSettings& settings) {
          "expected a factor in (0, 1], got " + numberText(collision.forgetting_factor));
   }
   requireNonNegative("collision.potential_cost_floor", collision.potential_cost_floor);
+  requireOneOf("collision.mode", collision.mode, collisionModeNames());
+  requireNonNegative("collision.plan_age_margin_mps", collision.plan_age_margin_mps);
+  requireNonNegative("collision.prediction_margin_mps", collision.prediction_margin_mps);
+  requireNonNegative("collision.max_margin_m", collision.max_margin_m);
+  requireNonNegative("collision.sensing_radius_m", collision.sensing_radius_m);
+  requireNonNegative("collision.activation_distance_m", collision.activation_distance_m);
+  requirePositive("collision.constraint_penalty", collision.constraint_penalty);
+  requireFinite("collision.passing_bias_rad", collision.passing_bias_rad);
+  if (!(std::abs(collision.passing_bias_rad) < 1.5)) {
+    fail("collision.passing_bias_rad",
+         "expected an angle in (-1.5, 1.5) rad (the half-plane must still face the neighbour), "
+         "got " + numberText(collision.passing_bias_rad));
+  }
 
   validateAgents(settings);
 }

@@ -17,6 +17,7 @@ const std::vector<std::string>& terminalMethodNames();     // weights.terminal_m
 const std::vector<std::string>& delayDistributionNames();  // delay.distribution
 const std::vector<std::string>& codecKindNames();          // codec.kind
 const std::vector<std::string>& collisionFilterNames();    // collision.filter
+const std::vector<std::string>& collisionModeNames();      // collision.mode
 
 // "leader" | "follower" | "independent".
 std::string agentRoleName(AgentRole role);

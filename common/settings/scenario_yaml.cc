@@ -431,6 +431,14 @@ const std::vector<Field<CollisionSettings>>& fieldsOf<CollisionSettings>() {
       field("min_weight_ratio", &S::min_weight_ratio),
       field("forgetting_factor", &S::forgetting_factor),
       field("potential_cost_floor", &S::potential_cost_floor),
+      field("mode", &S::mode),
+      field("plan_age_margin_mps", &S::plan_age_margin_mps),
+      field("prediction_margin_mps", &S::prediction_margin_mps),
+      field("max_margin_m", &S::max_margin_m),
+      field("sensing_radius_m", &S::sensing_radius_m),
+      field("activation_distance_m", &S::activation_distance_m),
+      field("constraint_penalty", &S::constraint_penalty),
+      field("passing_bias_rad", &S::passing_bias_rad),
   };
   return fields;
 }

@@ -46,6 +46,19 @@ void fromIdl(const std::vector<dnmpc_idl::PacketEventRecord>& idl,
   for (std::size_t i = 0; i < idl.size(); ++i) fromIdl(idl[i], &(*events)[i]);
 }
 
+void toIdl(const State& state, dnmpc_idl::VehicleState* idl) {
+  idl->x_m(state(kX));
+  idl->vx_mps(state(kVx));
+  idl->y_m(state(kY));
+  idl->vy_mps(state(kVy));
+  idl->theta_rad(state(kTheta));
+  idl->omega_radps(state(kOmega));
+}
+
+void fromIdl(const dnmpc_idl::VehicleState& idl, State* state) {
+  *state << idl.x_m(), idl.vx_mps(), idl.y_m(), idl.vy_mps(), idl.theta_rad(), idl.omega_radps();
+}
+
 }  // namespace
 
 void toIdl(const TrajectoryPacket& packet, dnmpc_idl::TrajectoryPacket* idl) {
@@ -81,16 +94,22 @@ void fromIdl(const dnmpc_idl::TrajectoryPacket& idl, TrajectoryPacket* packet) {
   trajectory.error_bound_m = idl.error_bound_m();
 }
 
+void toIdl(const VehicleStateSample& sample, dnmpc_idl::VehicleStateSample* idl) {
+  idl->agent_id(sample.agent_id);
+  idl->stamp_ns(sample.stamp_ns);
+  toIdl(sample.state, &idl->state());
+}
+
+void fromIdl(const dnmpc_idl::VehicleStateSample& idl, VehicleStateSample* sample) {
+  sample->agent_id = idl.agent_id();
+  sample->stamp_ns = idl.stamp_ns();
+  fromIdl(idl.state(), &sample->state);
+}
+
 void toIdl(const AgentStepReport& report, dnmpc_idl::AgentStepReport* idl) {
   idl->agent_id(report.agent_id);
   idl->stamp_ns(report.stamp_ns);
-  dnmpc_idl::VehicleState& state = idl->state();
-  state.x_m(report.state(kX));
-  state.vx_mps(report.state(kVx));
-  state.y_m(report.state(kY));
-  state.vy_mps(report.state(kVy));
-  state.theta_rad(report.state(kTheta));
-  state.omega_radps(report.state(kOmega));
+  toIdl(report.state, &idl->state());
   idl->input().right_thrust_n(report.input(kRight));
   idl->input().left_thrust_n(report.input(kLeft));
   idl->cost(report.cost);
@@ -116,9 +135,7 @@ void toIdl(const AgentStepReport& report, dnmpc_idl::AgentStepReport* idl) {
 void fromIdl(const dnmpc_idl::AgentStepReport& idl, AgentStepReport* report) {
   report->agent_id = idl.agent_id();
   report->stamp_ns = idl.stamp_ns();
-  const dnmpc_idl::VehicleState& state = idl.state();
-  report->state << state.x_m(), state.vx_mps(), state.y_m(), state.vy_mps(), state.theta_rad(),
-      state.omega_radps();
+  fromIdl(idl.state(), &report->state);
   report->input << idl.input().right_thrust_n(), idl.input().left_thrust_n();
   report->cost = idl.cost();
   report->potential = idl.potential();

@@ -15,6 +15,10 @@ namespace dnmpc {
 void toIdl(const TrajectoryPacket& packet, dnmpc_idl::TrajectoryPacket* idl);
 void fromIdl(const dnmpc_idl::TrajectoryPacket& idl, TrajectoryPacket* packet);
 
+// A non-finite state is copied as it is: the consumer (AgentCore::sense) counts and drops it.
+void toIdl(const VehicleStateSample& sample, dnmpc_idl::VehicleStateSample* idl);
+void fromIdl(const dnmpc_idl::VehicleStateSample& idl, VehicleStateSample* sample);
+
 void toIdl(const AgentStepReport& report, dnmpc_idl::AgentStepReport* idl);
 void fromIdl(const dnmpc_idl::AgentStepReport& idl, AgentStepReport* report);
 

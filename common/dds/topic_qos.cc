@@ -66,6 +66,7 @@ constexpr auto kKeepLast = HistoryQosPolicyKind::KEEP_LAST_HISTORY_QOS;
 constexpr auto kKeepAll = HistoryQosPolicyKind::KEEP_ALL_HISTORY_QOS;
 
 constexpr std::int32_t kTrajectoryReaderDepthPerOrigin = 4;
+constexpr std::int32_t kVehicleStateDepthPerAgent = 2;
 
 }  // namespace
 
@@ -75,6 +76,14 @@ DataWriterQos trajectoryWriterQos() {
 
 DataReaderQos trajectoryReaderQos() {
   return readerQos(kReliable, kVolatile, kKeepLast, kTrajectoryReaderDepthPerOrigin, kDdsMaxAgents);
+}
+
+DataWriterQos vehicleStateWriterQos() {
+  return writerQos(kReliable, kVolatile, kKeepLast, kVehicleStateDepthPerAgent, kDdsMaxAgents);
+}
+
+DataReaderQos vehicleStateReaderQos() {
+  return readerQos(kReliable, kVolatile, kKeepLast, kVehicleStateDepthPerAgent, kDdsMaxAgents);
 }
 
 DataWriterQos missionWriterQos() { return writerQos(kReliable, kTransientLocal, kKeepLast, 1, 1); }

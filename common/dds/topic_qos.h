@@ -29,6 +29,15 @@ eprosima::fastdds::dds::DataWriterQos trajectoryWriterQos();
 // from several senders at once, and the listener drains the history immediately anyway.
 eprosima::fastdds::dds::DataReaderQos trajectoryReaderQos();
 
+// Vehicle states: latest states per vehicle (keyed by agent). RELIABLE with KEEP_LAST 2 per
+// instance: a state is repaired while it is among the two newest, which is all a consumer
+// uses (AgentCore::sense keeps the newest two, a step the newest stamped before it), and the
+// writer never blocks; lockstep waits for the acknowledgement of each step's state before
+// reporting the step done, so no state is ever replaced unacknowledged there. VOLATILE: a
+// late joiner needs only the next state.
+eprosima::fastdds::dds::DataWriterQos vehicleStateWriterQos();
+eprosima::fastdds::dds::DataReaderQos vehicleStateReaderQos();
+
 // Mission: RELIABLE + TRANSIENT_LOCAL, KEEP_LAST 1: published once, late joiners get it.
 eprosima::fastdds::dds::DataWriterQos missionWriterQos();
 eprosima::fastdds::dds::DataReaderQos missionReaderQos();

@@ -24,6 +24,16 @@ struct TopicTraits<TrajectoryPacket> {
   static eprosima::fastdds::dds::DataReaderQos readerQos() { return trajectoryReaderQos(); }
 };
 
+// Measured vehicle states (idl/dnmpc.idl: VehicleStateSample), one instance per agent.
+template <>
+struct TopicTraits<VehicleStateSample> {
+  using IdlType = dnmpc_idl::VehicleStateSample;
+  using PubSubType = dnmpc_idl::VehicleStateSamplePubSubType;
+  static constexpr const char* kTopicName = "dnmpc/vehicle_state";
+  static eprosima::fastdds::dds::DataWriterQos writerQos() { return vehicleStateWriterQos(); }
+  static eprosima::fastdds::dds::DataReaderQos readerQos() { return vehicleStateReaderQos(); }
+};
+
 template <>
 struct TopicTraits<AgentStepReport> {
   using IdlType = dnmpc_idl::AgentStepReport;

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include "common/dds/endpoints.h"
 
 namespace dnmpc {
@@ -130,6 +133,51 @@ TEST(AgentStepReportConversion, RoundTripKeepsEveryField) {
     EXPECT_EQ(back.solve_time_s, report.solve_time_s);
     EXPECT_EQ(back.fallback, report.fallback);
   }
+}
+
+TEST(VehicleStateSampleConversion, RoundTripKeepsEveryField) {
+  VehicleStateSample sample;
+  sample.agent_id = 42;
+  sample.stamp_ns = -9'876'543'210'123ll;
+  sample.state << 1.5, -2.25, 3.0e6, 4.125, -3.1, 0.0625;
+
+  dnmpc_idl::VehicleStateSample idl;
+  toIdl(sample, &idl);
+  EXPECT_EQ(idl.agent_id(), 42);
+  EXPECT_EQ(idl.stamp_ns(), sample.stamp_ns);
+  EXPECT_EQ(idl.state().x_m(), 1.5);  // order x, vx, y, vy, theta, omega
+  EXPECT_EQ(idl.state().vx_mps(), -2.25);
+  EXPECT_EQ(idl.state().y_m(), 3.0e6);
+  EXPECT_EQ(idl.state().vy_mps(), 4.125);
+  EXPECT_EQ(idl.state().theta_rad(), -3.1);
+  EXPECT_EQ(idl.state().omega_radps(), 0.0625);
+  for (const VehicleStateSample& back : {throughCdr(sample), [&] {
+                                           VehicleStateSample converted;
+                                           fromIdl(idl, &converted);
+                                           return converted;
+                                         }()}) {
+    EXPECT_EQ(back.agent_id, sample.agent_id);
+    EXPECT_EQ(back.stamp_ns, sample.stamp_ns);
+    EXPECT_EQ(back.state, sample.state);  // bit-exact: lockstep runs compare bytes
+  }
+}
+
+TEST(VehicleStateSampleConversion, NonFiniteStatesArriveAsSent) {
+  // Validation is the consumer's (AgentCore::sense counts and drops them).
+  VehicleStateSample sample;
+  sample.agent_id = -1;
+  sample.state << std::numeric_limits<double>::quiet_NaN(), 0.0,
+      std::numeric_limits<double>::infinity(), 0.0, 0.0, -0.0;
+  const VehicleStateSample back = throughCdr(sample);
+  EXPECT_EQ(back.agent_id, -1);
+  EXPECT_TRUE(std::isnan(back.state(kX)));
+  EXPECT_TRUE(std::isinf(back.state(kY)));
+  EXPECT_TRUE(std::signbit(back.state(kOmega)));
+}
+
+TEST(VehicleStateSampleConversion, WireSizeIsFixed) {
+  // Encapsulation 4, agent id 4 (+4 pad), stamp 8, six doubles 48: 68 bytes.
+  EXPECT_EQ(serializedSizeBytes(VehicleStateSample{}), 68u);
 }
 
 TEST(MissionMessageConversion, RoundTripKeepsEveryField) {

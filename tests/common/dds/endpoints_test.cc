@@ -166,6 +166,44 @@ TEST(DdsEndpoints, RecorderGetsEveryStepReportOfEveryAgent) {
   EXPECT_EQ(distinct.size(), reports.size());
 }
 
+TEST(DdsEndpoints, VehicleStatesOfSixteenAgentsArriveWithTheNewestOfEach) {
+  // One instance per agent beyond Fast DDS's default 10; KEEP_LAST 2 may replace an older
+  // unacknowledged state, but the newest of every agent arrives.
+  constexpr int kAgentCount = 16;
+  constexpr int kStepsPerAgent = 5;
+  DdsParticipant vehicles(testParticipantOptions("vehicles"));
+  DdsParticipant sensing(testParticipantOptions("sensing_agent"));
+  DdsWriter<VehicleStateSample> writer(vehicles);
+  DdsReader<VehicleStateSample> reader(sensing);
+  ASSERT_EQ(writer.waitForMatchedReaders(1, kDiscoveryTimeout), 1);
+  ASSERT_EQ(reader.waitForMatchedWriters(1, kDiscoveryTimeout), 1);
+  for (int step = 0; step < kStepsPerAgent; ++step) {
+    for (int agent_id = 1; agent_id <= kAgentCount; ++agent_id) {
+      VehicleStateSample sample;
+      sample.agent_id = agent_id;
+      sample.stamp_ns = step * 100'000'000ll;
+      sample.state << agent_id, step, -agent_id, 0.0, 0.5, 0.0;
+      ASSERT_TRUE(writer.write(sample));
+    }
+  }
+  EXPECT_TRUE(writer.waitForAcknowledgments(kDiscoveryTimeout));
+  constexpr std::int64_t kLast = (kStepsPerAgent - 1) * 100'000'000ll;
+  auto newest_of_each = [&](const std::vector<VehicleStateSample>& taken) {
+    std::set<std::int32_t> agents;
+    for (const VehicleStateSample& sample : taken) {
+      if (sample.stamp_ns == kLast) agents.insert(sample.agent_id);
+    }
+    return agents.size() == std::size_t{kAgentCount};
+  };
+  const auto received = takeUntil(reader, newest_of_each, kDiscoveryTimeout);
+  EXPECT_TRUE(newest_of_each(received));
+  for (const VehicleStateSample& sample : received) {
+    EXPECT_EQ(sample.state(kX), sample.agent_id);
+    EXPECT_EQ(sample.state(kVx) * 100'000'000.0, static_cast<double>(sample.stamp_ns));
+  }
+  EXPECT_EQ(reader.droppedCount(), 0u);
+}
+
 TEST(DdsEndpoints, LargePayloadIsFragmentedAndArrivesWhole) {
   // 20000 floats (80 kB) exceed a UDP datagram and the preallocated sample size.
   DdsParticipant sender(testParticipantOptions("large_sender"));

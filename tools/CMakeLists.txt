@@ -1,4 +1,5 @@
 # programs
+add_subdirectory(scenario)
 add_subdirectory(bench)
 add_subdirectory(launch)
 add_subdirectory(record)

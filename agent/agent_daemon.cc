@@ -76,6 +76,7 @@ class Daemon {
         stop_requested_(stop_requested),
         created_(SteadyClock::now()),
         sample_time_ns_(sampleTimeNs(scenario)),
+        sensing_(AgentCore::sensingEnabled(scenario)),
         delays_(scenario.delay),
         core_(scenario, options.agent_id,
               std::make_unique<IpoptSolver>(solverSettings(scenario, options))),
@@ -96,6 +97,11 @@ class Daemon {
       mission_writer_->write(missionFromScenario(scenario));
     } else if (has_mission_) {
       mission_reader_ = std::make_unique<DdsReader<MissionMessage>>(participant_);
+    }
+    if (sensing_) {
+      // Every agent senses every other one (the core keeps those within the sensing radius).
+      state_writer_ = std::make_unique<DdsWriter<VehicleStateSample>>(participant_);
+      state_reader_ = std::make_unique<DdsReader<VehicleStateSample>>(participant_);
     }
     if (options.mode == DaemonMode::kLockstep) {
       tick_reader_ = std::make_unique<DdsReader<ClockTick>>(participant_);
@@ -230,6 +236,12 @@ class Daemon {
                       tick_reader_->waitForMatchedWriters(1, kPollSlice) >= 1;
           }
           if (recorder) matched = matched && log_writer_.waitForMatchedReaders(1, kPollSlice) >= 1;
+          if (sensing_) {
+            // Every agent (this one included) writes and reads vehicle states.
+            matched = matched &&
+                      state_writer_->waitForMatchedReaders(writers, kPollSlice) >= writers &&
+                      state_reader_->waitForMatchedWriters(writers, kPollSlice) >= writers;
+          }
           return matched;
         },
         [&] {
@@ -238,6 +250,13 @@ class Daemon {
                              std::to_string(readers) + " readers";
           if (listens) {
             what += ", " + std::to_string(bus_.waitForMatchedWriters(writers, {})) + " of " +
+                    std::to_string(writers) + " writers";
+          }
+          if (sensing_) {
+            what += "; vehicle state endpoints matched: " +
+                    std::to_string(state_writer_->waitForMatchedReaders(writers, {})) + " of " +
+                    std::to_string(writers) + " readers, " +
+                    std::to_string(state_reader_->waitForMatchedWriters(writers, {})) + " of " +
                     std::to_string(writers) + " writers";
           }
           if (recorder) what += "; the recorder's or clock's endpoints may be unmatched";
@@ -286,14 +305,33 @@ class Daemon {
     inbox_.takeDropEvents(drops);
   }
 
-  // One control step at simulated time now_ns: release, receive, step, publish. Fills log.
+  // Hands every vehicle state received so far to the core, which drops and counts bad ones.
+  void senseArrivedStates() {
+    sensed_.clear();
+    state_reader_->take(&sensed_);
+    for (const VehicleStateSample& sample : sensed_) {
+      if (sample.agent_id != options_.agent_id) ++states_from_others_;
+    }
+    core_.sense(sensed_);
+  }
+
+  // One control step at simulated time now_ns: sense, release, receive, step, publish. Fills
+  // log.
   void controlStep(std::uint64_t n, std::int64_t now_ns, double delivery_timeout_s,
                    AgentStepLog* log) {
     AgentStepOutput out;
+    // Every state that arrived, before the plans as in agent/closed_loop.cc. The core uses
+    // per agent the newest state stamped before now_ns, so states of this step that a faster
+    // agent already sent change nothing (nor does the order of arrival).
+    if (sensing_) senseArrivedStates();
     released_.clear();
     inbox_.release(now_ns, &released_);
     core_.receive(released_, now_ns, &out);
     core_.step(n, now_ns, state_, &out);
+    if (sensing_ && !state_writer_->write(out.own_state)) {
+      ++state_publish_failures_;
+      warn("step %llu: the vehicle state could not be written", static_cast<unsigned long long>(n));
+    }
     watch_.observe(out.events);
     for (const NeighbourWatch::Change& change : watch_.changes(now_ns)) {
       if (change.silent) {
@@ -315,14 +353,25 @@ class Daemon {
       bus_.publish(packet);
     }
     if (options_.mode == DaemonMode::kLockstep) {
+      // Packets and the vehicle state share one deadline: everybody has both before the next
+      // tick. Each of the two that is not acknowledged in time counts as a delivery timeout.
       const auto delivery_start = SteadyClock::now();
+      const auto deadline = delivery_start + timeout;
       if (!bus_.waitForDelivery(timeout)) {
         ++delivery_timeouts_;
         warn("step %llu: packets not acknowledged within %.1f s (a reader gone?)",
              static_cast<unsigned long long>(n), delivery_timeout_s);
       }
-      debug("step %llu: packets acknowledged after %.2f ms", static_cast<unsigned long long>(n),
-            secondsSince(delivery_start) * 1e3);
+      if (sensing_ && !state_writer_->waitForAcknowledgments(
+                          std::max(std::chrono::nanoseconds::zero(),
+                                   std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                       deadline - SteadyClock::now())))) {
+        ++delivery_timeouts_;
+        warn("step %llu: vehicle state not acknowledged within %.1f s (a reader gone?)",
+             static_cast<unsigned long long>(n), delivery_timeout_s);
+      }
+      debug("step %llu: packets%s acknowledged after %.2f ms", static_cast<unsigned long long>(n),
+            sensing_ ? " and vehicle state" : "", secondsSince(delivery_start) * 1e3);
     }
     if (n == 0) {
       info("own packet: %d floats payload, %u bytes serialised (CDR)", out.report.payload_floats,
@@ -368,6 +417,21 @@ class Daemon {
     info("done: %llu steps, %llu overruns, %llu delivery timeouts",
          static_cast<unsigned long long>(steps), static_cast<unsigned long long>(overruns_),
          static_cast<unsigned long long>(delivery_timeouts_));
+    if (sensing_) {
+      // The states of the last step too (in lockstep all of them arrived: acknowledged before
+      // the stop tick), so that the counts cover the whole run. From others: every sample not
+      // stamped with the own id, bad ones included; sensing drops: unknown agents, non-finite
+      // states, older than the kept ones (AgentCore::sense); queue drops: more samples than
+      // the reader queues untaken.
+      senseArrivedStates();
+      info(
+          "vehicle states: %llu from others, %llu sensing drops, %llu queue drops, "
+          "%llu not written",
+          static_cast<unsigned long long>(states_from_others_),
+          static_cast<unsigned long long>(core_.sensingDrops()),
+          static_cast<unsigned long long>(state_reader_->droppedCount()),
+          static_cast<unsigned long long>(state_publish_failures_));
+    }
   }
 
   void runLockstep() {
@@ -492,6 +556,7 @@ class Daemon {
   SteadyClock::time_point created_;
   SteadyClock::time_point joined_;  // participant and first endpoints created
   std::int64_t sample_time_ns_;
+  bool sensing_;  // AgentCore::sensingEnabled: vehicle states travel on dnmpc/vehicle_state
   std::vector<int> ids_;
   bool is_leader_ = false;
   bool has_mission_ = false;
@@ -508,16 +573,21 @@ class Daemon {
   std::unique_ptr<DdsReader<MissionMessage>> mission_reader_;
   std::unique_ptr<DdsReader<ClockTick>> tick_reader_;
   std::unique_ptr<DdsWriter<StepDone>> done_writer_;
+  std::unique_ptr<DdsWriter<VehicleStateSample>> state_writer_;  // null unless sensing_
+  std::unique_ptr<DdsReader<VehicleStateSample>> state_reader_;  // null unless sensing_
   std::unique_ptr<DdsWriter<RunStart>> start_writer_;
   std::unique_ptr<DdsReader<RunStart>> start_reader_;
   // Scratch reused every step.
   std::vector<TrajectoryPacket> staged_;
   std::vector<TrajectoryPacket> arriving_;
   std::vector<TrajectoryPacket> released_;
+  std::vector<VehicleStateSample> sensed_;
   std::set<int> published_origins_;
   std::uint64_t overruns_ = 0;
   std::uint64_t delivery_timeouts_ = 0;
   std::uint64_t log_failures_ = 0;
+  std::uint64_t state_publish_failures_ = 0;
+  std::uint64_t states_from_others_ = 0;
 };
 
 }  // namespace

@@ -3,7 +3,9 @@
 // in-neighbours, the mission (published by the leader, checked by the followers), the step
 // log for the recorder and, in lockstep, the clock protocol of agent/daemon_protocol.h. The
 // true vehicle state is simulated here (x+ = model.step(x, u)) from the scenario's initial
-// state, as agent/closed_loop.cc does, so a lockstep run reproduces it exactly.
+// state, as agent/closed_loop.cc does, so a lockstep run reproduces it exactly. When the
+// scenario senses nearby agents (AgentCore::sensingEnabled), each step also publishes the state
+// it started from on dnmpc/vehicle_state and hands every state received to AgentCore::sense.
 //
 // Real time: step n starts at the wall-clock tick start + n T (start chosen by the leader and
 // published on dnmpc/run_start, or given with start_at_unix_ns); the inbox releases what is due

@@ -8,9 +8,10 @@
 //   2. the clock (dnmpc-record --clock) sends ClockTick{n, n T} once every agent is ready
 //      (n = 0) or has sent StepDone{id, n - 1} and its AgentStepLog for n - 1;
 //   3. at tick n an agent takes in the packets sent before n T (DelayInbox::accept, in the
-//      in-memory bus's order), releases what is due at n T, runs AgentCore receive and step,
-//      publishes its packets and waits until its readers acknowledged them, then publishes
-//      its AgentStepLog and StepDone{id, n};
+//      in-memory bus's order), releases what is due at n T, runs AgentCore sense (when
+//      AgentCore::sensingEnabled: every vehicle state received), receive and step, publishes
+//      its packets (and its vehicle state of n T) and waits until its readers acknowledged
+//      them, then publishes its AgentStepLog and StepDone{id, n};
 //   4. after the last step the clock sends ClockTick{steps, steps T, stop = true}; every agent
 //      takes in the last packets, publishes its final AgentStepLog (the inbox drops) and exits.
 //   An agent whose participant leaves discovery (clean exit, or its lease of 5 s expiring after

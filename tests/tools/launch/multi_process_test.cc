@@ -12,6 +12,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <set>
@@ -20,7 +21,9 @@
 #include <thread>
 #include <vector>
 
+#include "agent/agent_core.h"
 #include "agent/closed_loop.h"
+#include "common/dds/endpoints.h"
 #include "common/settings/scenario_yaml.h"
 #include "tests/common/dds/dds_test_support.h"
 #include "tests/common/dds/process_inspection.h"
@@ -105,6 +108,20 @@ class MultiProcessTest : public ::testing::Test {
   static std::string writeScenario(const std::string& name, double duration_s,
                                    ScenarioSettings* settings = nullptr) {
     ScenarioSettings scenario = loadScenarioFile(testing::sourcePath("scenarios/paper_weak.yaml"));
+    scenario.duration_s = duration_s;
+    const std::string path = root() + "/" + name + ".yaml";
+    std::ofstream(path) << scenarioToYaml(scenario);
+    if (settings != nullptr) *settings = scenario;
+    return path;
+  }
+
+  // crossing.yaml (four independent agents, all-to-all) in collision mode "constraints", where
+  // the daemons carry their vehicle states on dnmpc/vehicle_state (AgentCore::sense), with
+  // another duration.
+  static std::string writeConstraintCrossing(const std::string& name, double duration_s,
+                                             ScenarioSettings* settings = nullptr) {
+    ScenarioSettings scenario = loadScenarioFile(testing::sourcePath("scenarios/crossing.yaml"));
+    scenario.collision.mode = "constraints";
     scenario.duration_s = duration_s;
     const std::string path = root() + "/" + name + ".yaml";
     std::ofstream(path) << scenarioToYaml(scenario);
@@ -270,6 +287,104 @@ TEST_F(MultiProcessTest, PaperScenarioAsFiveProcessesGivesTheInProcessRun) {
   EXPECT_TRUE(leftoverSharedMemory(shm_before).empty());
 }
 
+// Sensed states travel between the processes: with the sensing path active, a lockstep run is
+// still the in-process run's bytes (the core uses only states stamped before each step, so
+// arrival order cannot matter, and every state of step n is acknowledged before tick n + 1).
+TEST_F(MultiProcessTest, ConstraintModeCrossingAsFourProcessesGivesTheInProcessRun) {
+  ScenarioSettings scenario;
+  const std::string scenario_path =
+      writeConstraintCrossing("crossing_constraints_3s", 3.0, &scenario);
+  ASSERT_TRUE(AgentCore::sensingEnabled(scenario));
+  const std::string in_process = reference(scenario_path);
+  const std::string run = root() + "/crossing_constraints_lockstep";
+  ASSERT_EQ(launch(scenario_path, run), 0) << readFile(run + ".launch.log");
+
+  EXPECT_EQ(rowsPerAgent(run), (std::map<int, int>{{1, 30}, {2, 30}, {3, 30}, {4, 30}}));
+  for (const char* file : {"trajectories.csv", "packets.csv", "plans.csv"}) {
+    EXPECT_EQ(readFile(run + "/" + file), readFile(in_process + "/" + file)) << file;
+  }
+  EXPECT_EQ(deterministicStepColumns(run), deterministicStepColumns(in_process));
+  EXPECT_EQ(readSummary(run).at("agents_lost"), "[]");
+  for (int id = 1; id <= 4; ++id) {
+    const std::string agent_log = readFile(run + "/logs/agent_" + std::to_string(id) + ".log");
+    EXPECT_NE(agent_log.find("0 delivery timeouts"), std::string::npos) << agent_log;
+    // Every state of the other three agents' 30 steps arrived, none was dropped.
+    EXPECT_NE(agent_log.find("vehicle states: 90 from others, 0 sensing drops, 0 queue drops, "
+                             "0 not written"),
+              std::string::npos)
+        << agent_log;
+  }
+}
+
+// Vehicle states of an unknown agent and non-finite states, injected into a lockstep run by
+// a participant of the test: every daemon counts and drops them, none crashes, and the run
+// is still the in-process run's bytes.
+TEST_F(MultiProcessTest, BadVehicleStatesAreDroppedAndTheRunIsUnchanged) {
+  const std::string scenario_path = writeConstraintCrossing("crossing_constraints_3s", 3.0);
+  const std::string in_process = reference(scenario_path);
+  const std::string run = root() + "/crossing_bad_states";
+  const std::string partition = freshPartition();
+  ParticipantOptions options;
+  options.domain_id = testing::testDomainId();
+  options.name = "dnmpc_bad_states@" + partition;
+  options.partition = partition;
+  DdsParticipant injector(options);  // the loopback-only QoS built in code
+
+  ChildSpec spec;
+  spec.name = "dnmpc-launch";
+  spec.argv = {DNMPC_LAUNCH_PATH, scenario_path, "--out",  run,           "--quiet",
+               "--no-report",     "--domain",    domain(), "--partition", partition};
+  spec.output_path = run + ".launch.log";
+  ChildProcess launcher(spec);
+  // The writer joins once the run is under way, so that it never stands in for an agent's
+  // writer in the daemons' wait for their peers.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
+  while (rowsPerAgent(run)[1] < 1) {
+    ASSERT_LT(std::chrono::steady_clock::now(), deadline) << readFile(run + ".launch.log");
+    ASSERT_TRUE(launcher.running()) << readFile(run + ".launch.log");
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  DdsWriter<VehicleStateSample> writer(injector);
+  int written = 0;
+  for (std::int64_t stamp_ns = 0; launcher.running(); stamp_ns += 100'000'000) {
+    if (writer.matchedReaderCount() < 4) {
+      std::this_thread::sleep_for(milliseconds(5));
+      continue;
+    }
+    VehicleStateSample unknown;
+    unknown.agent_id = 99;
+    unknown.stamp_ns = stamp_ns;
+    unknown.state << 0.0, 0.0, 0.0, 0.0, 0.0, 0.0;  // on the crossing's centre
+    VehicleStateSample not_finite;
+    not_finite.agent_id = 2;
+    not_finite.stamp_ns = stamp_ns + 1;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    not_finite.state << nan, 0.0, nan, 0.0, 0.0, 0.0;
+    VehicleStateSample infinite = not_finite;
+    infinite.agent_id = 3;
+    infinite.state << 1.0, 0.0, 1.0, 0.0, std::numeric_limits<double>::infinity(), 0.0;
+    for (const VehicleStateSample& bad : {unknown, not_finite, infinite}) {
+      if (writer.write(bad)) ++written;
+    }
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  ASSERT_TRUE(launcher.waitFor(std::chrono::minutes(3))) << "dnmpc-launch did not end";
+  ASSERT_EQ(launcher.exitCode(), 0) << readFile(run + ".launch.log");
+  ASSERT_GT(written, 0) << "the run ended before the injector's writer matched";
+
+  EXPECT_EQ(rowsPerAgent(run), (std::map<int, int>{{1, 30}, {2, 30}, {3, 30}, {4, 30}}));
+  EXPECT_EQ(readFile(run + "/trajectories.csv"), readFile(in_process + "/trajectories.csv"));
+  EXPECT_EQ(readFile(run + "/packets.csv"), readFile(in_process + "/packets.csv"));
+  // Every daemon counted drops (agents 2 and 3 ignore the states stamped with their own id).
+  for (int id = 1; id <= 4; ++id) {
+    const std::string agent_log = readFile(run + "/logs/agent_" + std::to_string(id) + ".log");
+    const std::size_t at = agent_log.find(" from others, ");
+    ASSERT_NE(at, std::string::npos) << agent_log;
+    EXPECT_GT(std::stoull(agent_log.substr(at + 14)), 0u) << agent_log;  // sensing drops
+  }
+  RecordProperty("bad_vehicle_states_written", std::to_string(written));
+}
+
 TEST_F(MultiProcessTest, TwoLockstepRunsAreByteIdentical) {
   const std::string scenario_path = writeScenario("paper_2s", 2.0);
   const std::string first = root() + "/deterministic_1";
@@ -381,6 +496,19 @@ TEST_F(MultiProcessTest, RealTimeRunRecordsEveryStepAndCountsOverruns) {
   EXPECT_EQ(std::to_string(overruns), summary.at("overrun_steps"));
   EXPECT_EQ(std::to_string(deadline_misses), summary.at("deadline_miss_steps"));
   RecordProperty("realtime_overrun_rate", summary.at("overrun_rate"));
+}
+
+// Real time with sensing: the daemons use whatever vehicle states arrived and finish.
+TEST_F(MultiProcessTest, ConstraintModeRealTimeRunRecordsEveryStep) {
+  const std::string scenario_path = writeConstraintCrossing("crossing_constraints_2s", 2.0);
+  const std::string run = root() + "/crossing_constraints_realtime";
+  ASSERT_EQ(launch(scenario_path, run, {"--mode", "realtime"}), 0) << readFile(run + ".launch.log");
+  EXPECT_EQ(rowsPerAgent(run), (std::map<int, int>{{1, 20}, {2, 20}, {3, 20}, {4, 20}}));
+  EXPECT_EQ(readSummary(run).at("real_time_steps"), "80");
+  for (int id = 1; id <= 4; ++id) {
+    const std::string agent_log = readFile(run + "/logs/agent_" + std::to_string(id) + ".log");
+    EXPECT_NE(agent_log.find("vehicle states: "), std::string::npos) << agent_log;
+  }
 }
 
 TEST_F(MultiProcessTest, CtrlCStopsEveryProcessCleanlyAndKeepsWhatWasRecorded) {

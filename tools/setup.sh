@@ -6,7 +6,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config git
-  libeigen3-dev libsuitesparse-dev libyaml-cpp-dev libcli11-dev
+  libeigen3-dev libsuitesparse-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   coinor-libipopt-dev
   libfastrtps-dev fastddsgen fastdds-tools
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -1,5 +1,5 @@
 # dnmpc-bench: one executable, one subcommand per benchmark (codec_benchmark.h: `codec`,
-# nmpc_benchmark.h: `nmpc`).
+# nmpc_benchmark.h: `nmpc`, collision_benchmark.h: `collision`).
 add_library(dnmpc_bench_codec STATIC codec_benchmark.cc recorded_plans.cc synthetic_plans.cc)
 add_library(dnmpc::bench_codec ALIAS dnmpc_bench_codec)
 target_include_directories(dnmpc_bench_codec PUBLIC ${PROJECT_SOURCE_DIR})
@@ -7,6 +7,16 @@ target_link_libraries(dnmpc_bench_codec
   PUBLIC dnmpc::codec dnmpc::core
   PRIVATE CLI11::CLI11 dnmpc_warnings)
 
+# The collision success-rate benchmark over generated crossings (also linked by its test).
+add_library(dnmpc_bench_collision STATIC collision_benchmark.cc)
+add_library(dnmpc::bench_collision ALIAS dnmpc_bench_collision)
+target_include_directories(dnmpc_bench_collision PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(dnmpc_bench_collision
+  PUBLIC dnmpc::bus dnmpc::settings CLI11::CLI11
+  PRIVATE dnmpc::agent dnmpc::analysis dnmpc::scenario_generator dnmpc::settings_yaml
+          nlohmann_json::nlohmann_json dnmpc_warnings)
+
 add_executable(dnmpc-bench main.cc nmpc_benchmark.cc)
-target_link_libraries(dnmpc-bench PRIVATE dnmpc::bench_codec dnmpc::agent dnmpc::settings
+target_link_libraries(dnmpc-bench PRIVATE dnmpc::bench_codec dnmpc::bench_collision dnmpc::agent
+                                          dnmpc::scenario_generator dnmpc::settings
                                           dnmpc::settings_yaml CLI11::CLI11 dnmpc_warnings)

@@ -1,11 +1,13 @@
-// dnmpc-bench: benchmarks of the core, one subcommand each (codec, nmpc).
+// dnmpc-bench: benchmarks of the core, one subcommand each (codec, nmpc, collision).
 #include <CLI/CLI.hpp>
 #include <cstring>
 #include <iostream>
 #include <string>
 
 #include "tools/bench/codec_benchmark.h"
+#include "tools/bench/collision_benchmark.h"
 #include "tools/bench/nmpc_benchmark.h"
+#include "tools/scenario/scenario_generator.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"dnmpc-bench: benchmarks of the dnmpc core"};
@@ -14,6 +16,9 @@ int main(int argc, char** argv) {
   CLI::App* codec_command = dnmpc::bench::addCodecBenchmarkCommand(&app, &codec_options);
   dnmpc::bench::NmpcBenchmarkOptions nmpc_options;
   CLI::App* nmpc_command = dnmpc::bench::addNmpcBenchmarkCommand(&app, &nmpc_options);
+  dnmpc::bench::CollisionBenchmarkOptions collision_options;
+  CLI::App* collision_command =
+      dnmpc::bench::addCollisionBenchmarkCommand(&app, &collision_options);
 
   // CLI11 would report an unknown subcommand as an unexpected argument; say what it is.
   if (argc >= 2 && argv[1][0] != '-') {
@@ -47,6 +52,12 @@ int main(int argc, char** argv) {
     if (nmpc_command->parsed()) {
       return dnmpc::bench::runNmpcBenchmark(nmpc_options, std::cout, std::cerr);
     }
+    if (collision_command->parsed()) {
+      return dnmpc::bench::runCollisionBenchmark(collision_options, std::cout, std::cerr);
+    }
+  } catch (const dnmpc::scenario::ScenarioGeneratorError& error) {
+    std::cerr << "dnmpc-bench: " << error.what() << "\n";
+    return 2;  // a flag value the generator cannot use (e.g. too many agents for the radius)
   } catch (const std::exception& error) {
     std::cerr << "dnmpc-bench: " << error.what() << "\n";
     return 1;

@@ -219,15 +219,21 @@ void AgentCore::receive(const std::vector<TrajectoryPacket>& packets, std::int64
   }
 }
 
-void AgentCore::buildGoal(double time_s) {
+void AgentCore::buildGoal(double time_s, const State& state) {
   const double t_s = scenario_.horizon.sample_time_s;
   const int n = scenario_.horizon.prediction_steps;
-  if (agent_.role == AgentRole::kIndependent) {
-    own_path_->fillReference(time_s, t_s, goal_);
-    return;
-  }
-  if (agent_.role == AgentRole::kLeader) {
-    mission_path_->fillReference(time_s, t_s, goal_);
+  if (agent_.role == AgentRole::kIndependent || agent_.role == AgentRole::kLeader) {
+    const WaypointPath& path = agent_.role == AgentRole::kLeader ? *mission_path_ : *own_path_;
+    double reference_time_s = time_s;
+    const double lead_m = scenario_.mission.max_reference_lead_m;
+    if (lead_m > 0.0) {
+      // Held at most lead_m ahead of the vehicle's progress along its path, never back.
+      const double progress_s = path.progressTime(Vector2(state(kX), state(kY)));
+      reference_time_s = std::min(time_s, progress_s + lead_m / path.cruiseSpeed());
+      reference_time_s = std::max(reference_time_s, reference_time_s_);
+      reference_time_s_ = reference_time_s;
+    }
+    path.fillReference(reference_time_s, t_s, goal_);
     return;
   }
   // Follower: the leader's decoded plan (directly or relayed), else its mission reference
@@ -241,7 +247,9 @@ void AgentCore::buildGoal(double time_s) {
   formationGoalSamples(leader_samples_, agent_.formation_offset_m - leader_offset_m_, goal_);
 }
 
-void AgentCore::buildNeighbours(double time_s) {
+void AgentCore::buildNeighbours(double time_s, const State& state) {
+  const CollisionSettings& collision = scenario_.collision;
+  const bool constraint_mode = collision.enabled && collision.mode == "constraints";
   const double t_s = scenario_.horizon.sample_time_s;
   const int n = scenario_.horizon.prediction_steps;
   const std::vector<int>& in = topology_.inNeighbours(agent_.id);
@@ -264,16 +272,63 @@ void AgentCore::buildNeighbours(double time_s) {
                                         goal_(kTheta, k))
                     : Vector2::Zero();
     }
+    if (constraint_mode) {
+      // The plan is as good as the codec's bound, and the neighbour has re-planned for as
+      // long as the packet travelled (README, "Collision constraints": at most
+      // plan_age_margin_mps of drift per second of age).
+      const double age_s = std::max(0.0, time_s - plan->second.trajectory.startTime_s());
+      const double margin = plan->second.trajectory.errorBound_m() +
+                            std::min(collision.max_margin_m, collision.plan_age_margin_mps * age_s);
+      input.margin_m.setConstant(n + 1, margin);
+    } else {
+      input.margin_m.resize(0);
+    }
   }
   neighbours_.resize(used);
+  if (!constraint_mode || collision.sensing_radius_m <= 0.0) return;
+
+  // Every other agent within the sensing radius counts, link or not: predicted at constant
+  // velocity from its newest sensed state before now, with a margin growing with the
+  // prediction time.
+  const std::int64_t now_ns = static_cast<std::int64_t>(std::llround(time_s * 1e9));
+  const Vector2 own(state(kX), state(kY));
+  for (const auto& [id, kept] : sensed_) {
+    if (std::find(in.begin(), in.end(), id) != in.end() && known_.count(id) != 0) continue;
+    const VehicleStateSample* sample = nullptr;
+    for (const VehicleStateSample& candidate : kept) {
+      if (candidate.stamp_ns < now_ns && candidate.stamp_ns != std::numeric_limits<std::int64_t>::min()) {
+        sample = &candidate;
+        break;
+      }
+    }
+    if (sample == nullptr) continue;
+    const State& x = sample->state;
+    if ((Vector2(x(kX), x(kY)) - own).norm() > collision.sensing_radius_m) continue;
+    NeighbourInput input;
+    input.id = id;
+    input.plan.resize(kStateSize, n + 1);
+    input.alignment_m.setZero(2, n + 1);
+    input.margin_m.resize(n + 1);
+    const double stamp_s = static_cast<double>(sample->stamp_ns) * 1e-9;
+    for (int k = 0; k <= n; ++k) {
+      const double ahead_s = time_s + k * t_s - stamp_s;
+      State predicted = x;
+      predicted(kX) += x(kVx) * ahead_s;
+      predicted(kY) += x(kVy) * ahead_s;
+      predicted(kOmega) = 0.0;
+      input.plan.col(k) = predicted;
+      input.margin_m(k) = std::min(collision.max_margin_m, collision.prediction_margin_mps * ahead_s);
+    }
+    neighbours_.push_back(std::move(input));
+  }
 }
 
 void AgentCore::step(std::uint64_t step_index, std::int64_t now_ns, const State& state,
                      AgentStepOutput* out) {
   const double cpu_start = threadCpuTime_s();
   const double time_s = static_cast<double>(now_ns) * 1e-9;
-  buildGoal(time_s);
-  buildNeighbours(time_s);
+  buildGoal(time_s, state);
+  buildNeighbours(time_s, state);
   out->control = controller_.step(state, goal_, neighbours_);
   out->input = out->control.applied_input;
 

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -81,8 +82,9 @@ class AgentCore {
   };
   // Empty string when accepted, else the drop reason.
   std::string validate(const TrajectoryPacket& packet, std::int64_t now_ns) const;
-  void buildGoal(double time_s);
-  void buildNeighbours(double time_s);
+  void buildGoal(double time_s, const State& state);
+  // In-neighbours with a plan, then (constraint mode) agents only sensed near `state`.
+  void buildNeighbours(double time_s, const State& state);
 
   ScenarioSettings scenario_;
   AgentSettings agent_;
@@ -99,6 +101,8 @@ class AgentCore {
   // stamped before it.
   std::map<int, std::array<VehicleStateSample, 2>> sensed_;
   std::uint64_t sensing_drops_ = 0;
+  // mission.max_reference_lead_m > 0: the time the own reference has reached (never back).
+  double reference_time_s_ = -std::numeric_limits<double>::infinity();
   AgentDesign design_;
   LocalController controller_;
   std::unique_ptr<TrajectoryEncoder> encoder_;

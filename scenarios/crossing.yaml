@@ -1,14 +1,16 @@
-# Four independent agents on collision courses: a test of the collision potential alone.
+# Four independent agents on exactly symmetric collision courses, kept apart by separation
+# constraints (collision.mode constraints). crossing_potential.yaml is the paper's potential on
+# the same crossing, which needs 1 m offsets to break the symmetry.
 # Keys are the field names of common/settings/scenario_settings.h; a missing key keeps its
 # default. State order: (x_m, vx_mps, y_m, vy_mps, theta_rad, omega_radps).
 name: crossing
 description: >-
-  Four independent hovercraft start near a circle of radius 30 m at (30, 1), (-30, -1),
-  (-1, 30) and (1, -30) and each flies past the origin to the antipodal point at 3 m/s, its
-  path 1 m to the right of the centre. Without the collision potential all four reach the
-  centre at t = 10 s together and pass within 2 m of each other. The 1 m offsets break the
-  exact symmetry (with paths through the origin every lateral push cancels and the agents can
-  only brake into a deadlock), as any real crossing does.
+  Four independent hovercraft start on a circle of radius 30 m at (30, 0), (-30, 0), (0, 30)
+  and (0, -30) and each flies through the origin to the antipodal point at 3 m/s. Without
+  collision avoidance all four reach the centre at t = 10 s together. The crossing is exactly
+  symmetric: every agent keeps R_min plus its margins from every other by half-planes, and the
+  pass-on-the-right rule (collision.passing_offset_m) tells them all to give way to their
+  right, so they circle the centre like a roundabout instead of braking into a deadlock.
 duration_s: 25.0          # 20 s to the antipode, then straight on along the last segment
 
 # --- Agents -----------------------------------------------------------------------------------
@@ -18,30 +20,34 @@ duration_s: 25.0          # 20 s to the antipode, then straight on along the las
 agents:
   - id: 1
     role: independent
-    initial_state: [30.0, -3.0, 1.0, 0.0, 3.141592653589793, 0.0]    # heading west
+    initial_state: [30.0, -3.0, 0.0, 0.0, 3.141592653589793, 0.0]    # heading west
     in_neighbours: [2, 3, 4]
-    waypoints_m: [[30.0, 1.0], [-30.0, 1.0]]
+    waypoints_m: [[30.0, 0.0], [-30.0, 0.0]]
   - id: 2
     role: independent
-    initial_state: [-30.0, 3.0, -1.0, 0.0, 0.0, 0.0]                  # heading east
+    initial_state: [-30.0, 3.0, 0.0, 0.0, 0.0, 0.0]                  # heading east
     in_neighbours: [1, 3, 4]
-    waypoints_m: [[-30.0, -1.0], [30.0, -1.0]]
+    waypoints_m: [[-30.0, 0.0], [30.0, 0.0]]
   - id: 3
     role: independent
-    initial_state: [-1.0, 0.0, 30.0, -3.0, -1.5707963267948966, 0.0]  # heading south
+    initial_state: [0.0, 0.0, 30.0, -3.0, -1.5707963267948966, 0.0]  # heading south
     in_neighbours: [1, 2, 4]
-    waypoints_m: [[-1.0, 30.0], [-1.0, -30.0]]
+    waypoints_m: [[0.0, 30.0], [0.0, -30.0]]
   - id: 4
     role: independent
-    initial_state: [1.0, 0.0, -30.0, 3.0, 1.5707963267948966, 0.0]   # heading north
+    initial_state: [0.0, 0.0, -30.0, 3.0, 1.5707963267948966, 0.0]   # heading north
     in_neighbours: [1, 2, 3]
-    waypoints_m: [[1.0, -30.0], [1.0, 30.0]]
+    waypoints_m: [[0.0, -30.0], [0.0, 30.0]]
 
 # --- Mission ------------------------------------------------------------------------------------
 # No leader, so no mission path; the cruise speed is the independent agents' reference speed.
 mission:
   waypoints_m: []
   cruise_speed_mps: 3.0
+  # 0: the reference runs on the clock, as in the paper. > 0 makes it wait for a vehicle held
+  # up by others (no sprint afterwards), but then an exactly symmetric crowd can settle into a
+  # standoff (README, "Collision constraints").
+  max_reference_lead_m: 0.0
 
 # --- Horizon, weights, constraints: the paper's section V values -------------------------------
 horizon:
@@ -73,13 +79,15 @@ delay:
 codec:
   kind: nn
 
-# --- Collision potential: the point of this scenario -------------------------------------------
+# --- Collision avoidance: the point of this scenario -------------------------------------------
 collision:
   enabled: true
   safety_radius_m: 5.0     # R_min
-  filter: spatial
-  design_margin: 2.0
-  # The paper's J (1 + Phi) has no repulsion when J = 0, and these agents start exactly on their
-  # references: J_0 in (J + J_0)(1 + Phi) gives the potential its strength (README, errata).
-  potential_cost_floor: 10000.0
-  min_weight_ratio: 100.0  # lambda_max / lambda_min when Corollary 1's bound cannot be met
+  mode: constraints        # ||p_i(k) - p_j(k)|| >= R_min + margin_j(k) as half-planes, every step
+  plan_age_margin_mps: 1.0    # margin per second of a plan's age (the neighbour re-plans meanwhile)
+  prediction_margin_mps: 0.5  # margin per second ahead of a sensed agent's constant-velocity guess
+  max_margin_m: 2.5           # cap on those two parts of a margin (the codec's bound adds to it)
+  sensing_radius_m: 40.0      # agents this near count with or without a link
+  activation_distance_m: 10.0 # constraint rows once the warm start comes this near R_min + margin
+  constraint_penalty: 10000.0 # exact penalty per metre of slack and row
+  passing_offset_m: 2.0       # pass on the right

@@ -1,6 +1,7 @@
 #include "common/graph/waypoint_path.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -52,6 +53,26 @@ int WaypointPath::segmentAt(double t_s) const {
       std::upper_bound(cumulative_length_m_.begin(), cumulative_length_m_.end(), arc_m);
   const int segment = static_cast<int>(end - cumulative_length_m_.begin()) - 1;
   return std::clamp(segment, 0, last_segment);
+}
+
+double WaypointPath::progressTime(const Vector2& position_m) const {
+  const int last_segment = static_cast<int>(segment_direction_.size()) - 1;
+  double best_distance = std::numeric_limits<double>::infinity();
+  double best_arc_m = 0.0;
+  for (int segment = 0; segment <= last_segment; ++segment) {
+    const double length = cumulative_length_m_[segment + 1] - cumulative_length_m_[segment];
+    double along = (position_m - waypoints_m_[segment]).dot(segment_direction_[segment]);
+    const double low = segment == 0 ? -std::numeric_limits<double>::infinity() : 0.0;
+    const double high = segment == last_segment ? std::numeric_limits<double>::infinity() : length;
+    along = std::clamp(along, low, high);
+    const double distance =
+        (waypoints_m_[segment] + along * segment_direction_[segment] - position_m).norm();
+    if (distance < best_distance) {
+      best_distance = distance;
+      best_arc_m = cumulative_length_m_[segment] + along;
+    }
+  }
+  return best_arc_m / cruise_speed_mps_;
 }
 
 State WaypointPath::referenceAt(double t_s) const {

@@ -32,6 +32,9 @@ class WaypointPath {
   // The segment the reference is on at time t (0 before the start, the last one after the end).
   int segmentAt(double t_s) const;
 
+  // The time at which the reference passes the point of the path nearest to position (the
+  // first and last segments extended beyond their ends). Allocates nothing.
+  double progressTime(const Vector2& position_m) const;
   // The reference state (x, vx, y, vy, theta, omega) at time t. Allocates nothing.
   State referenceAt(double t_s) const;
   // Column k of reference = referenceAt(t0_s + k * sample_time_s), for every column given

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "common/core/angles.h"
@@ -36,6 +37,13 @@ LocalController::LocalController(const VehicleModel& model, const LocalControlle
   spinning(kOmega) = 1.0;
   yaw_decay_ = model_.step(spinning, Input::Zero())(kOmega);
   yaw_gain_ = model_.step(State::Zero(), Input(0.5, -0.5))(kOmega);
+  if (config_.collision.mode != "potential" && config_.collision.mode != "constraints") {
+    throw std::invalid_argument(
+        "LocalController: collision.mode must be potential or constraints, got '" +
+        config_.collision.mode + "'");
+  }
+  constraint_mode_ = config_.collision.enabled && config_.collision.mode == "constraints";
+  data_.separation_penalty = config_.collision.constraint_penalty;
 }
 
 Input LocalController::governYawRate(const Input& u, double yaw_rate_radps) const {
@@ -146,10 +154,67 @@ void LocalController::shiftPlan(const LocalPlan& previous, const State& state,
   shifted->slack = previous.slack;
 }
 
+double LocalController::marginAt(const NeighbourInput& neighbour, int k) const {
+  return neighbour.margin_m.size() > k ? neighbour.margin_m(k) : 0.0;
+}
+
+double LocalController::clearance(const LocalPlan& plan, const NeighbourInput& neighbour) const {
+  double worst = std::numeric_limits<double>::infinity();
+  for (int k = 1; k < plan.states.cols(); ++k) {
+    const double distance = std::hypot(plan.states(kX, k) - neighbour.plan(kX, k),
+                                       plan.states(kY, k) - neighbour.plan(kY, k));
+    worst = std::min(worst, distance - config_.collision.safety_radius_m - marginAt(neighbour, k));
+  }
+  return worst;
+}
+
+int LocalController::scheduleSeparations(const LocalPlan& reference,
+                                         const std::vector<NeighbourInput>& neighbours,
+                                         const std::vector<bool>& force_on) {
+  data_.separations.clear();
+  separated_.assign(neighbours.size(), false);
+  const int n = config_.problem.prediction_steps;
+  const double radius = config_.collision.safety_radius_m;
+  // The pass-on-the-right offset fades in with the relative speed (no preference between
+  // vehicles that move together); at 0.5 m/s it has half its size.
+  constexpr double kHalfOffsetSpeed = 0.5;
+  for (std::size_t j = 0; j < neighbours.size(); ++j) {
+    const NeighbourInput& other = neighbours[j];
+    if (!force_on[j] && clearance(reference, other) > config_.collision.activation_distance_m) {
+      continue;
+    }
+    SeparationConstraint c;
+    c.neighbour_id = other.id;
+    c.normals.resize(2, n + 1);
+    c.lower_m.resize(n + 1);
+    const Vector2 initial(reference.states(kX, 0) - other.plan(kX, 0),
+                          reference.states(kY, 0) - other.plan(kY, 0));
+    for (int k = 0; k <= n; ++k) {
+      const Vector2 q(other.plan(kX, k), other.plan(kY, k));
+      Vector2 d = Vector2(reference.states(kX, k), reference.states(kY, k)) - q;
+      const Vector2 relative_velocity(reference.states(kVx, k) - other.plan(kVx, k),
+                                      reference.states(kVy, k) - other.plan(kVy, k));
+      const double speed = relative_velocity.norm();
+      if (speed > 1e-9) {
+        const Vector2 right(relative_velocity.y() / speed, -relative_velocity.x() / speed);
+        d += config_.collision.passing_offset_m * speed / (speed + kHalfOffsetSpeed) * right;
+      }
+      if (d.norm() < 1e-6) d = initial;
+      if (d.norm() < 1e-6) d = Vector2(1.0, 0.0);  // coincident: any side, deterministically
+      c.normals.col(k) = d.normalized();
+      c.lower_m(k) = c.normals.col(k).dot(q) + radius + marginAt(other, k);
+    }
+    data_.separations.push_back(std::move(c));
+    separated_[j] = true;
+  }
+  return static_cast<int>(data_.separations.size());
+}
+
 int LocalController::scheduleCollisions(const LocalPlan& reference,
                                         const std::vector<NeighbourInput>& neighbours,
                                         const std::vector<bool>& force_on) {
   data_.collisions.clear();
+  if (constraint_mode_) return scheduleSeparations(reference, neighbours, force_on);
   if (!config_.collision.enabled) return 0;
   planarPositions(reference.states, own_positions_);
   scheduled_.resize(neighbours.size());
@@ -201,6 +266,13 @@ ControlStep LocalController::step(const State& state, const StateSamples& goal,
     bool again = false;
     planarPositions(out.plan.states, own_positions_);
     for (std::size_t j = 0; j < neighbours.size(); ++j) {
+      if (constraint_mode_) {
+        // A neighbour left out came inside R_min + margin: constrain it too (the others'
+        // rows stay, re-linearised at the solution).
+        force_on[j] = separated_[j];
+        if (!separated_[j] && clearance(out.plan, neighbours[j]) < 0.0) force_on[j] = again = true;
+        continue;
+      }
       planarPositions(neighbours[j].plan, neighbour_positions_);
       const double closest = (own_positions_ - neighbour_positions_).colwise().norm().minCoeff();
       const bool active = scheduled_.size() > j && scheduled_[j].on_collision_course;

@@ -28,6 +28,10 @@ struct NeighbourInput {
   StateSamples plan;                                  // decoded, delay-corrected, 6 x (N_p + 1)
   Eigen::Matrix<double, 2, Eigen::Dynamic> alignment_m;  // a_ij,k in the world frame (2 x (N_p+1))
   StateMatrix weight = StateMatrix::Zero();           // S_ij; zero: collision avoidance only
+  // Constraint mode: the separation margin on top of R_min at each sample (N_p + 1): codec
+  // error bound and plan age for a decoded plan, growing prediction margin for an agent only
+  // sensed (its plan then is a constant-velocity prediction). Empty: zero margin.
+  Eigen::VectorXd margin_m;
 };
 
 enum class FallbackReason : int {
@@ -46,7 +50,8 @@ struct ControlStep {
   FallbackReason fallback = FallbackReason::kNone;
   double cost = 0.0;                    // J of the plan (the paper's V)
   double potential = 0.0;               // Phi of the plan
-  int collision_terms = 0;              // neighbours on collision course
+  int collision_terms = 0;              // neighbours on collision course (potential) or under
+                                        // separation constraints (constraints mode)
   SpatialFilterDesign filter_design;    // a_bar_t and the ratio used this step
 };
 
@@ -72,6 +77,13 @@ class LocalController {
   // Schedules neighbours' collision terms from the positions of `reference`; returns count.
   int scheduleCollisions(const LocalPlan& reference, const std::vector<NeighbourInput>& neighbours,
                          const std::vector<bool>& force_on);
+  // Constraint mode: half-planes for the neighbours that the reference comes near (or that
+  // force_on names), linearised at the reference's positions; returns the count.
+  int scheduleSeparations(const LocalPlan& reference, const std::vector<NeighbourInput>& neighbours,
+                          const std::vector<bool>& force_on);
+  double marginAt(const NeighbourInput& neighbour, int k) const;
+  // Closest approach to a neighbour of a plan, minus R_min + margin: < 0 is a violation.
+  double clearance(const LocalPlan& plan, const NeighbourInput& neighbour) const;
   Input saturate(const Input& u) const;
   // Limits the differential thrust so that the next yaw rate stays within its bound.
   Input governYawRate(const Input& u, double yaw_rate_radps) const;
@@ -84,6 +96,8 @@ class LocalController {
   LocalPlan previous_plan_;
   bool has_previous_plan_ = false;
   FilterParameters filter_;
+  bool constraint_mode_ = false;  // collision.mode == "constraints", parsed once
+  std::vector<bool> separated_;   // per neighbour: under separation constraints this solve
   Eigen::VectorXd solution_;
   double yaw_decay_ = 1.0;  // omega+ = yaw_decay_ omega + yaw_gain_ (u_R - u_L)
   double yaw_gain_ = 0.0;

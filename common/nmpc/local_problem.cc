@@ -60,20 +60,23 @@ LocalProblem::LocalProblem(const VehicleModel& model, const LocalProblemConfig& 
   }
   tail_gain_.assign(horizon_ + 1, GainMatrix::Zero());
   positions_.resize(2, horizon_ + 1);
-  reshape(0);
+  reshape(0, 0);
 }
 
 int LocalProblem::stateOffset(int k) const { return 2 * std::min(k, control_) + 6 * (k - 1); }
 int LocalProblem::inputOffset(int k) const { return 8 * k; }
 
-void LocalProblem::reshape(int collision_count) {
-  if (collision_count == collision_count_) return;
+void LocalProblem::reshape(int collision_count, int separation_count) {
+  if (collision_count == collision_count_ && separation_count == separation_count_) return;
   collision_count_ = collision_count;
+  separation_count_ = separation_count;
   const int tail = config_.soft_tail_constraints ? horizon_ - control_ : 0;
   slack_index_ = 2 * control_ + 6 * horizon_;
   lifted_ = collision_count > 0;
   cost_index_ = slack_index_ + 1;
   dimensions_.variables = lifted_ ? cost_index_ + 1 + collision_count : slack_index_ + 1;
+  separation_slack_index_ = dimensions_.variables;
+  dimensions_.variables += separation_count * horizon_;
 
   yaw_row_ = 6 * horizon_;
   tail_input_row_ = yaw_row_ + 2 * tail;
@@ -81,13 +84,16 @@ void LocalProblem::reshape(int collision_count) {
   cost_row_ = terminal_row_ + 1;
   distance_row_ = cost_row_ + 1;
   dimensions_.constraints = lifted_ ? distance_row_ + collision_count : terminal_row_ + 1;
+  separation_row_ = dimensions_.constraints;
+  dimensions_.constraints += separation_count * horizon_;
 
   dimensions_.jacobian_nonzeros = 6 * horizon_ + 36 * (horizon_ - 1) + 12 * control_  // dynamics
                                   + 4 * tail                                          // yaw
                                   + 28 * tail                                         // tail inputs
                                   + 7                                                 // terminal
                                   + (lifted_ ? 1 + 2 * control_ + 6 * horizon_ : 0)   // cost
-                                  + collision_count * (1 + 2 * horizon_);             // distances
+                                  + collision_count * (1 + 2 * horizon_)              // distances
+                                  + separation_count * 3 * horizon_;                  // separations
 
   hessian_block_start_.assign(horizon_ + 1, 0);
   int count = 3;  // u_0
@@ -129,12 +135,23 @@ void LocalProblem::setData(const LocalProblemData& data, const LocalPlan& warm_s
     requireShape("collision positions", c.positions_m.rows(), c.positions_m.cols(), 2, horizon_ + 1);
     requireShape("collision weights", c.weights.rows(), c.weights.cols(), horizon_ + 1, 1);
   }
+  for (const SeparationConstraint& c : data.separations) {
+    requireShape("separation normals", c.normals.rows(), c.normals.cols(), 2, horizon_ + 1);
+    requireShape("separation bounds", c.lower_m.rows(), c.lower_m.cols(), horizon_ + 1, 1);
+    if (!c.normals.allFinite() || !c.lower_m.allFinite()) {
+      throw std::invalid_argument("LocalProblem: separation constraint of neighbour " +
+                                  std::to_string(c.neighbour_id) + " is not finite");
+    }
+  }
+  if (!(data.separation_penalty > 0.0)) {
+    throw std::invalid_argument("LocalProblem: separation_penalty must be > 0");
+  }
   requireShape("warm-start states", warm_start.states.rows(), warm_start.states.cols(), kStateSize,
                horizon_ + 1);
   requireShape("warm-start inputs", warm_start.inputs.rows(), warm_start.inputs.cols(), kInputSize,
                horizon_);
   data_ = data;
-  reshape(static_cast<int>(data.collisions.size()));
+  reshape(static_cast<int>(data.collisions.size()), static_cast<int>(data.separations.size()));
 
   for (int k = control_; k <= horizon_; ++k) {
     tail_gain_[k].noalias() = config_.terminal_gain * headingFrame(data_.goal(kTheta, k));
@@ -163,6 +180,14 @@ void LocalProblem::setData(const LocalProblemData& data, const LocalPlan& warm_s
   slack = std::max(slack, terminal_error.dot(terminal_weight_world_ * terminal_error) -
                               config_.terminal_level);
   start_(slack_index_) = slack + 1e-6;
+  // Separation slacks that make the warm start feasible for the half-planes.
+  for (int j = 0; j < separation_count_; ++j) {
+    const SeparationConstraint& c = data_.separations[j];
+    for (int k = 1; k <= horizon_; ++k) {
+      const double need = c.lower_m(k) - c.normals.col(k).dot(positionOf(start.states.col(k)));
+      start_(separationSlackIndex(j, k)) = std::max(0.0, need) + 1e-6;
+    }
+  }
   if (!lifted_) return;
   start_(cost_index_) = cost(start);
   for (int j = 0; j < collision_count_; ++j) {
@@ -200,6 +225,12 @@ void LocalProblem::fromVector(const Eigen::Ref<const Eigen::VectorXd>& z, LocalP
   for (int k = 0; k <= horizon_; ++k) plan->states.col(k) = stateAt(z, k);
   for (int k = 0; k < horizon_; ++k) plan->inputs.col(k) = inputAt(z, k);
   plan->slack = z(slack_index_);
+  plan->separation_slack_m = 0.0;
+  for (int j = 0; j < separation_count_; ++j) {
+    for (int k = 1; k <= horizon_; ++k) {
+      plan->separation_slack_m = std::max(plan->separation_slack_m, z(separationSlackIndex(j, k)));
+    }
+  }
 }
 
 double LocalProblem::cost(const LocalPlan& plan) const {
@@ -233,6 +264,16 @@ double LocalProblem::costOf(const Eigen::Ref<const Eigen::VectorXd>& z) const {
   return j + terminal_error.dot(terminal_weight_world_ * terminal_error);
 }
 
+double LocalProblem::separationViolation(const LocalPlan& plan) const {
+  double worst = -kInfinity;
+  for (const SeparationConstraint& c : data_.separations) {
+    for (int k = 1; k <= horizon_; ++k) {
+      worst = std::max(worst, c.lower_m(k) - c.normals.col(k).dot(positionOf(plan.states.col(k))));
+    }
+  }
+  return worst;
+}
+
 double LocalProblem::potential(const LocalPlan& plan) const {
   double phi = 0.0;
   planarPositions(plan.states, positions_);
@@ -260,6 +301,9 @@ void LocalProblem::bounds(Eigen::Ref<Eigen::VectorXd> variable_lower,
   variable_lower(slack_index_) = 0.0;
   if (lifted_) variable_lower(cost_index_) = 0.0;
   for (int j = 0; j < collision_count_; ++j) variable_lower(distanceIndex(j)) = 1e-9;
+  for (int j = 0; j < separation_count_; ++j) {
+    for (int k = 1; k <= horizon_; ++k) variable_lower(separationSlackIndex(j, k)) = 0.0;
+  }
 
   constraint_lower.setZero();
   constraint_upper.setZero();
@@ -279,22 +323,33 @@ void LocalProblem::bounds(Eigen::Ref<Eigen::VectorXd> variable_lower,
   }
   constraint_lower(terminal_row_) = -kInfinity;
   constraint_upper(terminal_row_) = config_.terminal_level;
+  for (int j = 0; j < separation_count_; ++j) {
+    for (int k = 1; k <= horizon_; ++k) {
+      constraint_lower(separationRow(j, k)) = data_.separations[j].lower_m(k);
+      constraint_upper(separationRow(j, k)) = kInfinity;
+    }
+  }
 }
 
 double LocalProblem::objective(const Eigen::Ref<const Eigen::VectorXd>& z) {
-  if (!lifted_) return costOf(z) + config_.soft_constraint_penalty * z(slack_index_);
+  const int slacks = separation_count_ * horizon_;
+  const double separation =
+      data_.separation_penalty * z.segment(separation_slack_index_, slacks).sum();
+  if (!lifted_) return costOf(z) + config_.soft_constraint_penalty * z(slack_index_) + separation;
   double factor = 1.0;
   for (int j = 0; j < collision_count_; ++j) {
     factor += data_.collisions[j].coefficient / z(distanceIndex(j));
   }
   return (z(cost_index_) + config_.potential_cost_floor) * factor +
-         config_.soft_constraint_penalty * z(slack_index_);
+         config_.soft_constraint_penalty * z(slack_index_) + separation;
 }
 
 void LocalProblem::objectiveGradient(const Eigen::Ref<const Eigen::VectorXd>& z,
                                      Eigen::Ref<Eigen::VectorXd> gradient) {
   gradient.setZero();
   gradient(slack_index_) = config_.soft_constraint_penalty;
+  gradient.segment(separation_slack_index_, separation_count_ * horizon_)
+      .setConstant(data_.separation_penalty);
   if (!lifted_) {
     for (int k = 0; k < control_; ++k) {
       gradient.segment<kInputSize>(inputOffset(k)) =
@@ -355,6 +410,14 @@ void LocalProblem::constraints(const Eigen::Ref<const Eigen::VectorXd>& z,
   const State terminal_error = stateAt(z, horizon_) - data_.goal.col(horizon_);
   const double terminal = terminal_error.dot(terminal_weight_world_ * terminal_error);
   g(terminal_row_) = terminal - slack;
+  for (int j = 0; j < separation_count_; ++j) {
+    const SeparationConstraint& c = data_.separations[j];
+    for (int k = 1; k <= horizon_; ++k) {
+      const int offset = stateOffset(k);
+      g(separationRow(j, k)) = c.normals(0, k) * z(offset + kX) + c.normals(1, k) * z(offset + kY) +
+                               z(separationSlackIndex(j, k));
+    }
+  }
   if (!lifted_) return;
   g(cost_row_) = z(cost_index_) - costOf(z);
   for (int j = 0; j < collision_count_; ++j) {
@@ -416,6 +479,13 @@ void LocalProblem::jacobianStructure(Eigen::Ref<Eigen::VectorXi> rows,
     for (int k = 1; k <= horizon_; ++k) {
       add(distance_row_ + j, stateOffset(k) + kX);
       add(distance_row_ + j, stateOffset(k) + kY);
+    }
+  }
+  for (int j = 0; j < separation_count_; ++j) {
+    for (int k = 1; k <= horizon_; ++k) {
+      add(separationRow(j, k), stateOffset(k) + kX);
+      add(separationRow(j, k), stateOffset(k) + kY);
+      add(separationRow(j, k), separationSlackIndex(j, k));
     }
   }
   if (n != dimensions_.jacobian_nonzeros) {
@@ -481,6 +551,14 @@ void LocalProblem::jacobianValues(const Eigen::Ref<const Eigen::VectorXd>& z,
           positionOf(stateAt(z, k)), coll.positions_m.col(k), config_.distance_smoothing_m);
       values(n++) = -coll.weights(k) * d.gradient(0);
       values(n++) = -coll.weights(k) * d.gradient(1);
+    }
+  }
+  for (int j = 0; j < separation_count_; ++j) {
+    const SeparationConstraint& c = data_.separations[j];
+    for (int k = 1; k <= horizon_; ++k) {
+      values(n++) = c.normals(0, k);
+      values(n++) = c.normals(1, k);
+      values(n++) = 1.0;
     }
   }
 }

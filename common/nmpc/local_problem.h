@@ -13,6 +13,8 @@
 // after N_c and the tail's input bounds are softened by one slack sigma >= 0 with an exact
 // penalty, so the problem is always feasible; sigma > 0 is reported. Input bounds on the free
 // inputs and the yaw-rate bound up to N_c are hard, so applied inputs never violate them.
+// In constraint mode (SeparationConstraint) each nearby agent adds N_p linear rows and one
+// slacks with an exact penalty: no Hessian entry, and the potential is off.
 #pragma once
 
 #include <vector>
@@ -54,6 +56,20 @@ struct NeighbourTerm {
   StateMatrix weight = StateMatrix::Zero();  // S_ij
 };
 
+// Separation from one nearby agent as half-planes (collision.mode = constraints): for
+// k = 1..N_p, normal_k . p_k + s >= lower_k, with p_k the own planned position, normal_k a unit
+// vector from the neighbour's predicted position q_k towards the agent, lower_k =
+// normal_k . q_k + R_min + margin_k, and s_k >= 0 one slack per row with the exact penalty
+// separation_penalty * s_k (one slack per neighbour would let a row that cannot hold, e.g.
+// at k = 1 when the vehicle is already inside the margin, relax every other row too). Any unit normal works: the half-plane {p : n . (p - q) >= r} lies
+// outside the disc of radius r about q, so a plan with s = 0 keeps the true distance. The
+// controller re-linearises (chooses the normals) at every step's warm start.
+struct SeparationConstraint {
+  int neighbour_id = 0;
+  Eigen::Matrix<double, 2, Eigen::Dynamic> normals;  // 2 x (N_p + 1), unit; column 0 unused
+  Eigen::VectorXd lower_m;                           // N_p + 1; entry 0 unused
+};
+
 // Everything one solve needs besides the decision variables.
 struct LocalProblemData {
   State initial_state = State::Zero();  // x_0
@@ -62,6 +78,9 @@ struct LocalProblemData {
   std::vector<NeighbourTerm> neighbours;
   // Neighbours on collision course only (scheduled with scheduleNeighbourTerm): c_j / D_j.
   std::vector<NeighbourPotentialTerm> collisions;
+  // Nearby agents under separation constraints (constraint mode), with their penalty.
+  std::vector<SeparationConstraint> separations;
+  double separation_penalty = 1e4;      // per metre of slack and row
 };
 
 // Decision variables as trajectories.
@@ -69,6 +88,9 @@ struct LocalPlan {
   StateSamples states;   // x_0..x_N
   InputSamples inputs;   // u_0..u_{N-1} (tail from the auxiliary law)
   double slack = 0.0;    // sigma
+  // Largest separation slack [m] over the constrained neighbours: how far inside R_min +
+  // margin the plan had to go (0 when every separation constraint holds).
+  double separation_slack_m = 0.0;
 };
 
 // Rotation of (x, y) and (vx, vy) into a frame of the given heading; theta and omega unchanged.
@@ -81,6 +103,9 @@ class LocalProblem final : public NonlinearProgram {
   // Sets the data of the next solve and its starting point; reshapes the program when the
   // number of collision terms changes (allocation only then).
   void setData(const LocalProblemData& data, const LocalPlan& warm_start);
+  // The separation constraints' worst violation by a plan [m]: max over neighbours and k of
+  // lower_k - normal_k . p_k (<= 0 when all hold).
+  double separationViolation(const LocalPlan& plan) const;
   const LocalProblemData& data() const { return data_; }
   const LocalProblemConfig& config() const { return config_; }
 
@@ -121,11 +146,15 @@ class LocalProblem final : public NonlinearProgram {
   bool lifted() const { return lifted_; }
   int costIndex() const { return cost_index_; }  // valid when lifted()
   int distanceIndex(int j) const { return cost_index_ + 1 + j; }
+  int separationSlackIndex(int j, int k) const {  // k = 1..N_p
+    return separation_slack_index_ + j * horizon_ + (k - 1);
+  }
+  int separationRow(int j, int k) const { return separation_row_ + j * horizon_ + (k - 1); }
 
  private:
   using StageMatrix = StateInputHessian;  // (x_k, u_k)
 
-  void reshape(int collision_count);
+  void reshape(int collision_count, int separation_count);
   State stateAt(const Eigen::Ref<const Eigen::VectorXd>& z, int k) const;
   Input inputAt(const Eigen::Ref<const Eigen::VectorXd>& z, int k) const;  // law for k >= N_c
   double costOf(const Eigen::Ref<const Eigen::VectorXd>& z) const;  // J
@@ -156,6 +185,9 @@ class LocalProblem final : public NonlinearProgram {
   int terminal_row_ = 0;
   int cost_row_ = 0;
   int distance_row_ = 0;
+  int separation_count_ = -1;
+  int separation_slack_index_ = 0;  // after every other variable
+  int separation_row_ = 0;          // after every other row
   NlpDimensions dimensions_;
   // Hessian layout: one dense block per stage, then the (s_J, D) block.
   std::vector<int> hessian_block_start_;  // per stage, index into values

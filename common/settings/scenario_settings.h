@@ -38,6 +38,11 @@ struct AgentSettings {
 struct MissionSettings {
   std::vector<Vector2> waypoints_m;    // at least two, consecutive ones distinct
   double cruise_speed_mps = 3.0;       // reference speed along the path (> 0, < v_max)
+  // > 0: the reference of an agent that tracks waypoints (leader, independent) stays at most
+  // this far ahead of the point of its path nearest to the vehicle, and never moves back, so
+  // a vehicle held up (in a crowd) resumes at cruise speed instead of sprinting after a
+  // reference that ran away. 0: the reference runs on the clock alone (the paper).
+  double max_reference_lead_m = 0.0;
 };
 
 struct HorizonSettings {
@@ -121,12 +126,13 @@ struct CollisionSettings {
   double sensing_radius_m = 40.0;
   // A neighbour gets constraint rows when the warm start comes within R_min + margin + this.
   double activation_distance_m = 10.0;
-  // Exact penalty per metre of slack (one slack per neighbour, over the whole horizon).
+  // Exact penalty per metre of slack (one slack per neighbour and prediction step).
   double constraint_penalty = 1e4;
-  // Pass on the right: each half-plane's normal (from the neighbour towards the agent) is
-  // turned counter-clockwise by this angle, so two vehicles that meet head on both give way
-  // to their right (a rule, as at sea); 0: exact tangent half-planes.
-  double passing_bias_rad = 0.3;
+  // Pass on the right: the relative position from which each half-plane's normal is taken is
+  // shifted by this distance to the right of the relative velocity, so two vehicles that meet
+  // head on (or a whole symmetric crowd) both give way to their right, a rule as at sea, and
+  // a warm start that passes through the neighbour still gives consistent half-planes.
+  double passing_offset_m = 2.0;
 };
 
 struct ScenarioSettings {

@@ -183,6 +183,7 @@ void validateAgents(const ScenarioSettings& settings) {
                                          numberText(settings.constraints.max_speed_mps) + ", got " +
                                          numberText(mission.cruise_speed_mps));
   }
+  requireNonNegative("mission.max_reference_lead_m", mission.max_reference_lead_m);
 
   if (leader_index < 0) return;
   std::vector<int> ids;
@@ -333,12 +334,7 @@ void validateScenario(const ScenarioSettings& settings) {
   requireNonNegative("collision.sensing_radius_m", collision.sensing_radius_m);
   requireNonNegative("collision.activation_distance_m", collision.activation_distance_m);
   requirePositive("collision.constraint_penalty", collision.constraint_penalty);
-  requireFinite("collision.passing_bias_rad", collision.passing_bias_rad);
-  if (!(std::abs(collision.passing_bias_rad) < 1.5)) {
-    fail("collision.passing_bias_rad",
-         "expected an angle in (-1.5, 1.5) rad (the half-plane must still face the neighbour), "
-         "got " + numberText(collision.passing_bias_rad));
-  }
+  requireNonNegative("collision.passing_offset_m", collision.passing_offset_m);
 
   validateAgents(settings);
 }

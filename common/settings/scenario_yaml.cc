@@ -357,6 +357,7 @@ const std::vector<Field<MissionSettings>>& fieldsOf<MissionSettings>() {
   static const std::vector<Field<S>> fields{
       field("waypoints_m", &S::waypoints_m),
       field("cruise_speed_mps", &S::cruise_speed_mps),
+      field("max_reference_lead_m", &S::max_reference_lead_m),
   };
   return fields;
 }
@@ -438,7 +439,7 @@ const std::vector<Field<CollisionSettings>>& fieldsOf<CollisionSettings>() {
       field("sensing_radius_m", &S::sensing_radius_m),
       field("activation_distance_m", &S::activation_distance_m),
       field("constraint_penalty", &S::constraint_penalty),
-      field("passing_bias_rad", &S::passing_bias_rad),
+      field("passing_offset_m", &S::passing_offset_m),
   };
   return fields;
 }

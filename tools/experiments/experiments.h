@@ -16,7 +16,7 @@
 namespace dnmpc::experiments {
 
 struct FiltersOptions {
-  std::string crossing_scenario = "scenarios/crossing.yaml";
+  std::string crossing_scenario = "scenarios/crossing_potential.yaml";
   std::string paper_scenario = "scenarios/paper_weak.yaml";
   double crossing_duration_s = 20.0;  // the four meet at the origin near t = 10 s
   double paper_duration_s = 40.0;     // convergence and the first corner (t = 30 s)

@@ -20,6 +20,7 @@ struct SweepCase {
   int collisions;
   bool terminal;  // non-zero terminal gain and weight
   bool tail_constraints = true;
+  int separations = 0;  // constraint mode: half-plane rows with one slack each
 };
 
 class LocalProblemDerivatives : public ::testing::TestWithParam<SweepCase> {
@@ -63,6 +64,15 @@ class LocalProblemDerivatives : public ::testing::TestWithParam<SweepCase> {
       term.coefficient = 2.0 + j;
       data.collisions.push_back(term);
     }
+    for (int j = 0; j < c.separations; ++j) {
+      SeparationConstraint term;
+      term.neighbour_id = 10 + j;
+      term.normals = Eigen::Matrix2Xd::Random(2, n + 1);
+      term.normals.colwise().normalize();
+      term.lower_m = Eigen::VectorXd::Random(n + 1) * 5.0;
+      data.separations.push_back(term);
+    }
+    data.separation_penalty = 50.0;
     LocalPlan warm;
     warm.states = StateSamples::Random(kStateSize, n + 1) * 5.0;
     warm.inputs = InputSamples::Random(kInputSize, n) * 3.0;
@@ -75,6 +85,9 @@ class LocalProblemDerivatives : public ::testing::TestWithParam<SweepCase> {
     z_(problem_->slackIndex()) = 0.3;
     if (problem_->lifted()) z_(problem_->costIndex()) = 7.0;
     for (int j = 0; j < c.collisions; ++j) z_(problem_->distanceIndex(j)) = 20.0 + 3.0 * j;
+    for (int j = 0; j < c.separations; ++j) {
+      for (int k = 1; k <= n; ++k) z_(problem_->separationSlackIndex(j, k)) = 0.2 + j + 0.01 * k;
+    }
   }
 
   Eigen::MatrixXd denseJacobian(const Eigen::VectorXd& z) {
@@ -156,9 +169,16 @@ TEST_P(LocalProblemDerivatives, LiftedCostMatchesDirectEvaluation) {
   problem_->startingPoint(z);
   LocalPlan plan;
   problem_->fromVector(z, &plan);
-  const double expected = (problem_->cost(plan) + problem_->config().potential_cost_floor) *
+  double expected = (problem_->cost(plan) + problem_->config().potential_cost_floor) *
                               (1.0 + problem_->potential(plan)) +
                           problem_->config().soft_constraint_penalty * z(problem_->slackIndex());
+  double separation = 0.0;
+  for (std::size_t j = 0; j < problem_->data().separations.size(); ++j) {
+    for (int k = 1; k <= problem_->config().prediction_steps; ++k) {
+      separation += z(problem_->separationSlackIndex(static_cast<int>(j), k));
+    }
+  }
+  expected += problem_->data().separation_penalty * separation;
   EXPECT_NEAR(problem_->objective(z), expected, 1e-9 * (1.0 + std::abs(expected)));
 }
 
@@ -170,7 +190,9 @@ INSTANTIATE_TEST_SUITE_P(
                       SweepCase{"CollisionPotential", 8, 3, 0, 2, false},
                       SweepCase{"Everything", 10, 4, 2, 3, true},
                       SweepCase{"PaperHorizons", 50, 15, 2, 1, true},
-                      SweepCase{"NoTailConstraints", 10, 4, 1, 2, true, false}),
+                      SweepCase{"NoTailConstraints", 10, 4, 1, 2, true, false},
+                      SweepCase{"SeparationConstraints", 8, 3, 1, 0, true, true, 2},
+                      SweepCase{"SeparationsWithEverything", 12, 4, 2, 2, true, true, 3}),
     [](const ::testing::TestParamInfo<SweepCase>& info) { return info.param.name; });
 
 }  // namespace

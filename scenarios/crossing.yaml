@@ -91,3 +91,9 @@ collision:
   activation_distance_m: 10.0 # constraint rows once the warm start comes this near R_min + margin
   constraint_penalty: 10000.0 # exact penalty per metre of slack and row
   passing_offset_m: 2.0       # pass on the right
+  # The potential's settings of crossing_potential.yaml, used when mode is potential (the
+  # benchmark's other mode on the same crossings); ignored by the constraints.
+  filter: spatial
+  design_margin: 2.0
+  potential_cost_floor: 10000.0
+  min_weight_ratio: 100.0

@@ -18,5 +18,5 @@ target_link_libraries(dnmpc_bench_collision
 
 add_executable(dnmpc-bench main.cc nmpc_benchmark.cc)
 target_link_libraries(dnmpc-bench PRIVATE dnmpc::bench_codec dnmpc::bench_collision dnmpc::agent
-                                          dnmpc::scenario_generator dnmpc::settings
+                                          dnmpc::analysis dnmpc::scenario_generator dnmpc::settings
                                           dnmpc::settings_yaml CLI11::CLI11 dnmpc_warnings)

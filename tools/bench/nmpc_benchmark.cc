@@ -2,26 +2,19 @@
 
 #include <sys/resource.h>
 
-#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
 
 #include "agent/closed_loop.h"
+#include "common/analysis/run_metrics.h"
 #include "common/nmpc/nonlinear_program.h"
 #include "common/settings/scenario_validation.h"
 #include "common/settings/scenario_yaml.h"
 
 namespace dnmpc::bench {
 namespace {
-
-double percentile(std::vector<double> values, double fraction) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const auto index = static_cast<std::size_t>(fraction * static_cast<double>(values.size() - 1) + 0.5);
-  return values[std::min(index, values.size() - 1)];
-}
 
 double processCpuTime_s() {
   rusage usage{};
@@ -102,15 +95,15 @@ int runNmpcBenchmark(const NmpcBenchmarkOptions& options, std::ostream& out, std
       "  fallbacks %d   re-solves with the potential switched on %d   steps with collision terms %d\n",
       scenario.name.c_str(), scenario.agents.size(), sim_s, result.reports.size(),
       result.wall_time_s, options.linear_solver.c_str(), cpu_per_sim_s, process_cpu_s / sim_s, codec_s / sim_s,
-      percentile(solve_ms, 0.5), percentile(solve_ms, 0.95), percentile(solve_ms, 0.99),
-      percentile(solve_ms, 1.0), mean_iterations, percentile(iterations, 0.5),
-      percentile(iterations, 0.99), percentile(iterations, 1.0), fallbacks, resolves,
+      quantile(solve_ms, 0.5), quantile(solve_ms, 0.95), quantile(solve_ms, 0.99),
+      quantile(solve_ms, 1.0), mean_iterations, quantile(iterations, 0.5),
+      quantile(iterations, 0.99), quantile(iterations, 1.0), fallbacks, resolves,
       collision_steps);
   out << table << "  statuses:";
   for (const auto& [name, count] : statuses) out << " " << name << "=" << count;
   out << "\n";
   const bool cpu_met = cpu_per_sim_s <= 0.5;
-  const bool p99_met = percentile(solve_ms, 0.99) <= 50.0;
+  const bool p99_met = quantile(solve_ms, 0.99) <= 50.0;
   out << "  target cpu_s_per_sim_s <= 0.5: " << (cpu_met ? "met" : "missed") << "\n"
       << "  target solve_ms_p99 <= 50: " << (p99_met ? "met" : "missed") << "\n";
 
@@ -121,12 +114,12 @@ int runNmpcBenchmark(const NmpcBenchmarkOptions& options, std::ostream& out, std
        << options.linear_solver << "\"" << ",\"cpu_s_per_sim_s\":" << cpu_per_sim_s
        << ",\"process_cpu_s_per_sim_s\":" << process_cpu_s / sim_s
        << ",\"codec_cpu_s_per_sim_s\":" << codec_s / sim_s
-       << ",\"solve_ms_p50\":" << percentile(solve_ms, 0.5)
-       << ",\"solve_ms_p95\":" << percentile(solve_ms, 0.95)
-       << ",\"solve_ms_p99\":" << percentile(solve_ms, 0.99)
-       << ",\"solve_ms_max\":" << percentile(solve_ms, 1.0)
+       << ",\"solve_ms_p50\":" << quantile(solve_ms, 0.5)
+       << ",\"solve_ms_p95\":" << quantile(solve_ms, 0.95)
+       << ",\"solve_ms_p99\":" << quantile(solve_ms, 0.99)
+       << ",\"solve_ms_max\":" << quantile(solve_ms, 1.0)
        << ",\"iterations_mean\":" << mean_iterations
-       << ",\"iterations_max\":" << percentile(iterations, 1.0) << ",\"fallbacks\":" << fallbacks
+       << ",\"iterations_max\":" << quantile(iterations, 1.0) << ",\"fallbacks\":" << fallbacks
        << ",\"resolves\":" << resolves << ",\"statuses\":{";
   bool first = true;
   for (const auto& [name, count] : statuses) {

@@ -42,6 +42,7 @@ struct CollisionRun {
   ScenarioSettings scenario;  // not sent back by workers
   std::string scenario_name;
   double duration_s = 0.0;
+  bool done = false;  // scored (a run that failed or whose worker died is not)
   CollisionRunScore score;
   double wall_time_s = 0.0;
 };
@@ -130,6 +131,12 @@ void runOne(CollisionRun* run) {
   const ClosedLoopResult result = runClosedLoop(run->scenario, loop);
   run->score = scoreCollisionRun(run->scenario, result.reports);
   run->wall_time_s = result.wall_time_s;
+  run->done = true;
+}
+
+std::string failureText(const CollisionRun& run, const std::string& what) {
+  return "N=" + std::to_string(run.agents) + " " + run.mode + " seed " + std::to_string(run.seed) +
+         ": " + what;
 }
 
 // Writes all of text to fd; false on an error.
@@ -167,22 +174,28 @@ bool writeAll(int fd, const std::string& text) {
 }
 
 // Runs every run, in this process (jobs == 1) or in `jobs` forked workers; on_done is called in
-// this process once per finished run, in the order they finish.
-void runAll(std::vector<CollisionRun>* runs, int jobs,
-            const std::function<void(const CollisionRun&)>& on_done) {
+// this process once per finished run, in the order they finish. Returns what failed (runs that
+// threw, workers that died); the other runs are still done.
+std::vector<std::string> runAll(std::vector<CollisionRun>* runs, int jobs,
+                                const std::function<void(const CollisionRun&)>& on_done) {
   std::vector<std::string> failures;
   if (jobs <= 1 || runs->size() <= 1) {
     for (CollisionRun& run : *runs) {
-      runOne(&run);
-      on_done(run);
+      try {
+        runOne(&run);
+        on_done(run);
+      } catch (const std::exception& error) {
+        failures.push_back(failureText(run, error.what()));
+      }
     }
-    return;
+    return failures;
   }
   jobs = std::min<int>(jobs, static_cast<int>(runs->size()));
   std::fflush(nullptr);
   std::vector<pollfd> pipes;
   std::vector<pid_t> children;
   std::vector<std::string> buffers(static_cast<std::size_t>(jobs));
+  std::vector<bool> reported(runs->size(), false);
   for (int w = 0; w < jobs; ++w) {
     int fds[2];
     if (::pipe(fds) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
@@ -218,16 +231,16 @@ void runAll(std::vector<CollisionRun>* runs, int jobs,
       for (std::size_t end; (end = buffers[w].find('\n')) != std::string::npos;) {
         const json line = json::parse(buffers[w].substr(0, end));
         buffers[w].erase(0, end + 1);
-        const int index = line.at("index").get<int>();
+        CollisionRun& run = (*runs)[line.at("index").get<std::size_t>()];
+        reported[static_cast<std::size_t>(run.index)] = true;
         if (line.contains("error")) {
-          failures.push_back("run " + std::to_string(index) + ": " +
-                             line.at("error").get<std::string>());
+          failures.push_back(failureText(run, line.at("error").get<std::string>()));
           continue;
         }
-        CollisionRun& run = (*runs)[static_cast<std::size_t>(index)];
         const CollisionRun received = runFromJson(line);
         run.score = received.score;
         run.wall_time_s = received.wall_time_s;
+        run.done = true;
         on_done(run);
       }
     }
@@ -243,11 +256,12 @@ void runAll(std::vector<CollisionRun>* runs, int jobs,
                                               : "exited with " + std::to_string(WEXITSTATUS(status))));
     }
   }
-  if (!failures.empty()) {
-    std::string message = "collision benchmark: " + std::to_string(failures.size()) + " failure(s)";
-    for (const std::string& f : failures) message += "; " + f;
-    throw std::runtime_error(message);
+  for (const CollisionRun& run : *runs) {
+    if (!reported[static_cast<std::size_t>(run.index)]) {
+      failures.push_back(failureText(run, "no result (its worker stopped first)"));
+    }
   }
+  return failures;
 }
 
 struct CollisionSummary {
@@ -274,6 +288,7 @@ std::vector<CollisionSummary> summarise(const std::vector<CollisionRun>& runs) {
   std::vector<CollisionSummary> summaries;
   std::map<std::pair<int, std::string>, std::size_t> slot;
   for (const CollisionRun& run : runs) {
+    if (!run.done) continue;
     const auto key = std::make_pair(run.agents, run.mode);
     if (slot.count(key) == 0) {
       slot[key] = summaries.size();
@@ -516,7 +531,7 @@ int runCollisionBenchmark(const CollisionBenchmarkOptions& options, std::ostream
   const auto start = std::chrono::steady_clock::now();
   int done = 0;
   const int width = static_cast<int>(std::to_string(runs.size()).size());
-  runAll(&runs, options.jobs, [&](const CollisionRun& run) {
+  const std::vector<std::string> failures = runAll(&runs, options.jobs, [&](const CollisionRun& run) {
     ++done;
     const double elapsed_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -541,8 +556,11 @@ int runCollisionBenchmark(const CollisionBenchmarkOptions& options, std::ostream
                    {"goal_tolerance_m", scoring.goal_tolerance_m},
                    {"deep_intrusion_fraction", scoring.deep_intrusion_fraction},
                    {"runs", json::array()},
-                   {"summary", json::array()}};
-  for (const CollisionRun& run : runs) document["runs"].push_back(runToJson(run));
+                   {"summary", json::array()},
+                   {"failures", failures}};
+  for (const CollisionRun& run : runs) {
+    if (run.done) document["runs"].push_back(runToJson(run));
+  }
   for (const CollisionSummary& s : summaries) document["summary"].push_back(summaryToJson(s));
   const std::filesystem::path parent = std::filesystem::path(options.json_path).parent_path();
   std::error_code ignored;  // a failure shows as the file not opening
@@ -555,7 +573,8 @@ int runCollisionBenchmark(const CollisionBenchmarkOptions& options, std::ostream
     return 1;
   }
   out << "wrote " << options.json_path << "\n";
-  return 0;
+  for (const std::string& failure : failures) err << "dnmpc-bench: failed: " << failure << "\n";
+  return failures.empty() ? 0 : 1;
 }
 
 }  // namespace dnmpc::bench

@@ -73,8 +73,9 @@ CollisionRunScore scoreCollisionRun(const ScenarioSettings& scenario,
                                     const CollisionScoreOptions& options = {});
 
 CLI::App* addCollisionBenchmarkCommand(CLI::App* app, CollisionBenchmarkOptions* options);
-// Throws scenario::ScenarioGeneratorError for an N the radius cannot hold (a usage error) and
-// std::runtime_error when a run or a worker fails.
+// Throws scenario::ScenarioGeneratorError for an N the radius cannot hold (a usage error). A run
+// that throws, or a worker that dies, is listed under "failures" in the JSON and on stderr; the
+// table and JSON hold the runs that finished, and the result is 1.
 int runCollisionBenchmark(const CollisionBenchmarkOptions& options, std::ostream& out,
                           std::ostream& err);
 

@@ -274,11 +274,12 @@ void AgentCore::buildNeighbours(double time_s, const State& state) {
     }
     if (constraint_mode) {
       // The plan is as good as the codec's bound, and the neighbour has re-planned for as
-      // long as the packet travelled (README, "Collision constraints": at most
-      // plan_age_margin_mps of drift per second of age).
+      // long as the packet travelled (README, "Collision constraints": the drift model).
       const double age_s = std::max(0.0, time_s - plan->second.trajectory.startTime_s());
+      const double drift = collision.plan_age_margin_mps * age_s +
+                           0.5 * collision.plan_age_margin_mps2 * age_s * age_s;
       const double margin = plan->second.trajectory.errorBound_m() +
-                            std::min(collision.max_margin_m, collision.plan_age_margin_mps * age_s);
+                            std::min(collision.max_margin_m, drift);
       input.margin_m.setConstant(n + 1, margin);
     } else {
       input.margin_m.resize(0);
@@ -371,6 +372,7 @@ void AgentCore::step(std::uint64_t step_index, std::int64_t now_ns, const State&
   r.solves = c.solves;
   r.collision_terms = c.collision_terms;
   r.plan_slack = c.plan.slack;
+  r.separation_slack_m = c.plan.separation_slack_m;
   r.filter_bound_met = c.filter_design.bound_met;
   r.codec_max_error_m = stats.max_position_error_m;
   r.codec_rms_m = stats.position_rms_m;

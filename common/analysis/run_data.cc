@@ -191,6 +191,7 @@ void readStepsCsv(std::istream& in, const std::string& source_name,
                  "solves",
                  "collision_terms",
                  "plan_slack",
+                 "separation_slack_m",
                  "filter_bound_met",
                  "codec_max_error_m",
                  "codec_rms_m",
@@ -225,6 +226,7 @@ void readStepsCsv(std::istream& in, const std::string& source_name,
     r.solves = csv.int32("solves");
     r.collision_terms = csv.int32("collision_terms");
     r.plan_slack = csv.number("plan_slack");
+    r.separation_slack_m = csv.number("separation_slack_m");
     r.filter_bound_met = csv.flag("filter_bound_met");
     r.codec_max_error_m = csv.number("codec_max_error_m");
     r.codec_rms_m = csv.number("codec_rms_m");

@@ -382,6 +382,10 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
       ++m.fallback_reason_counts[toString(static_cast<FallbackReason>(r.fallback_reason))];
     }
     ++m.solver_status_counts[toString(static_cast<SolveStatus>(r.solver_status))];
+    m.plan_slack_max = std::max(m.plan_slack_max, r.plan_slack);
+    m.plan_slack_steps += r.plan_slack > 1e-6 ? 1 : 0;
+    m.separation_slack_max_m = std::max(m.separation_slack_max_m, r.separation_slack_m);
+    m.separation_slack_steps += r.separation_slack_m > 1e-6 ? 1 : 0;
     cpu_s += r.step_cpu_time_s;
     am.cpu_s += r.step_cpu_time_s;
     codec_sum += r.codec_rms_m * r.codec_rms_m;

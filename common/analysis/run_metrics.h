@@ -149,6 +149,11 @@ struct RunMetrics {
   double solve_ms_max = 0.0;
   double iterations_mean = 0.0;
   int solver_fallbacks = 0;
+  // Soft constraints: the terminal-set slack sigma and (constraint mode) the separation slack.
+  double plan_slack_max = 0.0;
+  int plan_slack_steps = 0;             // agent-steps with sigma > 1e-6
+  double separation_slack_max_m = 0.0;
+  int separation_slack_steps = 0;       // agent-steps with a separation slack > 1e-6 m
   std::map<std::string, int> solver_status_counts;
   std::map<std::string, int> fallback_reason_counts;
   double cpu_s_per_sim_s = 0.0;

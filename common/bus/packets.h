@@ -46,6 +46,7 @@ struct AgentStepReport {
   std::int32_t solves = 0;          // 2 when a re-solve switched the potential on
   std::int32_t collision_terms = 0; // neighbours on collision course in the accepted plan
   double plan_slack = 0.0;          // sigma: > 0 when the plan leaves the terminal set
+  double separation_slack_m = 0.0;  // constraint mode: largest separation slack of the plan [m]
   bool filter_bound_met = false;    // Theorem T:Collav's weight-ratio condition held
   double codec_max_error_m = 0.0;   // max position error of the own encoded plan
   double codec_rms_m = 0.0;         // RMS position error of the own encoded plan

@@ -122,6 +122,7 @@ void toIdl(const AgentStepReport& report, dnmpc_idl::AgentStepReport* idl) {
   idl->solves(report.solves);
   idl->collision_terms(report.collision_terms);
   idl->plan_slack(report.plan_slack);
+  idl->separation_slack_m(report.separation_slack_m);
   idl->filter_bound_met(report.filter_bound_met);
   idl->codec_max_error_m(report.codec_max_error_m);
   idl->codec_rms_m(report.codec_rms_m);
@@ -147,6 +148,7 @@ void fromIdl(const dnmpc_idl::AgentStepReport& idl, AgentStepReport* report) {
   report->solves = idl.solves();
   report->collision_terms = idl.collision_terms();
   report->plan_slack = idl.plan_slack();
+  report->separation_slack_m = idl.separation_slack_m();
   report->filter_bound_met = idl.filter_bound_met();
   report->codec_max_error_m = idl.codec_max_error_m();
   report->codec_rms_m = idl.codec_rms_m();

@@ -80,6 +80,8 @@ void RunWriter::writeStep(const AgentStepReport& r) {
   steps_ << ',' << (r.fallback ? 1 : 0) << ',' << r.fallback_reason << ',' << r.solves << ','
          << r.collision_terms << ',';
   put(steps_, r.plan_slack);
+  steps_ << ',';
+  put(steps_, r.separation_slack_m);
   steps_ << ',' << (r.filter_bound_met ? 1 : 0) << ',';
   put(steps_, r.codec_max_error_m);
   steps_ << ',';

@@ -115,10 +115,13 @@ struct CollisionSettings {
   // (common/nmpc/local_problem.h); the potential is then off.
   std::string mode = "potential";
   // Constraint mode. The margin of neighbour j at prediction step k is the codec's error
-  // bound (carried by the packet) + plan_age_margin_mps * (age of j's plan) for a decoded
-  // plan, or prediction_margin_mps * (time since j's sensed state) for a constant-velocity
-  // prediction of an agent whose plan is missing or too old.
+  // bound (carried by the packet) + plan_age_margin_mps * a + plan_age_margin_mps2 * a^2 / 2
+  // for a decoded plan of age a (the neighbour has re-planned meanwhile: the drift of a plan
+  // from the flown path grows about quadratically with its age, README), or
+  // prediction_margin_mps * (time since j's sensed state) for a constant-velocity prediction of
+  // an agent without a plan.
   double plan_age_margin_mps = 1.0;
+  double plan_age_margin_mps2 = 0.0;
   double prediction_margin_mps = 0.5;
   double max_margin_m = 2.5;             // cap on the age/prediction part of a margin
   // Agents within this distance are sensed (position and velocity, one step old) whether or

@@ -329,6 +329,7 @@ void validateScenario(const ScenarioSettings& settings) {
   requireNonNegative("collision.potential_cost_floor", collision.potential_cost_floor);
   requireOneOf("collision.mode", collision.mode, collisionModeNames());
   requireNonNegative("collision.plan_age_margin_mps", collision.plan_age_margin_mps);
+  requireNonNegative("collision.plan_age_margin_mps2", collision.plan_age_margin_mps2);
   requireNonNegative("collision.prediction_margin_mps", collision.prediction_margin_mps);
   requireNonNegative("collision.max_margin_m", collision.max_margin_m);
   requireNonNegative("collision.sensing_radius_m", collision.sensing_radius_m);

@@ -434,6 +434,7 @@ const std::vector<Field<CollisionSettings>>& fieldsOf<CollisionSettings>() {
       field("potential_cost_floor", &S::potential_cost_floor),
       field("mode", &S::mode),
       field("plan_age_margin_mps", &S::plan_age_margin_mps),
+      field("plan_age_margin_mps2", &S::plan_age_margin_mps2),
       field("prediction_margin_mps", &S::prediction_margin_mps),
       field("max_margin_m", &S::max_margin_m),
       field("sensing_radius_m", &S::sensing_radius_m),

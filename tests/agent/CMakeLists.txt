@@ -4,3 +4,6 @@ dnmpc_add_test(agent_test
   LIBS dnmpc::agent dnmpc::settings_yaml)
 # The closed-loop outcome targets: tens of seconds of simulated flight, CPU heavy.
 dnmpc_add_test(closed_loop_test SOURCES closed_loop_test.cc LIBS dnmpc::agent dnmpc::settings_yaml)
+# Constraint-mode crossings in closed loop, scored by the collision benchmark's definition.
+dnmpc_add_test(collision_constraints_test SOURCES collision_constraints_test.cc
+  LIBS dnmpc::agent dnmpc::settings_yaml dnmpc::bench_collision)

@@ -78,7 +78,8 @@ TEST_P(PaperWeakClosedLoopTest, FliesInFormationThroughBothTurnsWithoutCollision
 
   const double r_min = scenario.collision.safety_radius_m;
   const double separation = minimumSeparation(steps);
-  EXPECT_GE(separation, 0.8 * r_min);
+  // What the README claims for the paper scenarios: no pair ever inside R_min.
+  EXPECT_GE(separation, r_min);
   RecordProperty("min_separation_m", std::to_string(separation));
   expectConstraintsHold(scenario, result);
 
@@ -113,7 +114,7 @@ TEST_P(PaperWeakClosedLoopTest, FliesInFormationThroughBothTurnsWithoutCollision
 INSTANTIATE_TEST_SUITE_P(DelaySeeds, PaperWeakClosedLoopTest, ::testing::Values(1u, 2u));
 
 ClosedLoopResult runCrossing(bool potential, ScenarioSettings* scenario) {
-  *scenario = loadScenarioFile(scenarioPath("crossing.yaml"));
+  *scenario = loadScenarioFile(scenarioPath("crossing_potential.yaml"));
   scenario->collision.enabled = potential;
   validateScenario(*scenario);
   ClosedLoopOptions options;

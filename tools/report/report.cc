@@ -225,6 +225,10 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunMetrics& m
                                         " / " + format(m.solve_ms_max) + " ms");
   row("solver fallbacks", std::to_string(m.solver_fallbacks) + " of " +
                               std::to_string(m.steps * m.agent_count) + " agent-steps");
+  row("terminal-set slack max (agent-steps > 0)",
+      format(m.plan_slack_max) + " (" + std::to_string(m.plan_slack_steps) + ")");
+  row("separation slack max (agent-steps > 0)",
+      format(m.separation_slack_max_m) + " m (" + std::to_string(m.separation_slack_steps) + ")");
   std::string statuses;
   for (const auto& [status, count] : m.solver_status_counts) {
     statuses += (statuses.empty() ? "" : ", ") + status + " " + std::to_string(count);
@@ -378,6 +382,10 @@ JsonValue metricsToJson(const RunMetrics& m, const SmallGainNetwork& network) {
   j.set("solve_ms_max", m.solve_ms_max);
   j.set("iterations_mean", m.iterations_mean);
   j.set("solver_fallbacks", m.solver_fallbacks);
+  j.set("plan_slack_max", m.plan_slack_max);
+  j.set("plan_slack_steps", m.plan_slack_steps);
+  j.set("separation_slack_max_m", m.separation_slack_max_m);
+  j.set("separation_slack_steps", m.separation_slack_steps);
   j.set("solver_status_counts", countsObject(m.solver_status_counts));
   j.set("fallback_reason_counts", countsObject(m.fallback_reason_counts));
   j.set("cpu_s_per_sim_s", m.cpu_s_per_sim_s);

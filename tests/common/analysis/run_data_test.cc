@@ -75,8 +75,8 @@ TEST(RunDataTest, ABadNumberNamesFileLineAndColumn) {
   std::vector<AgentStepReport> reports = readTrajectoriesCsv(trajectories, "t.csv");
   ASSERT_EQ(reports.size(), 2u);
   std::istringstream steps(std::string(kStepsHeader) +
-                           "\n0,1,1,0,0,1,1,0,0,1,0,0,0,0,0,0,84,6,413,1\n"
-                           "0.1,1,abc,0,0,1,1,0,0,1,0,0,0,0,0,0,84,6,413,1\n");
+                           "\n0,1,1,0,0,1,1,0,0,1,0,0,0,0,0,0,0,84,6,413,1\n"
+                           "0.1,1,abc,0,0,1,1,0,0,1,0,0,0,0,0,0,0,84,6,413,1\n");
   EXPECT_EQ(errorOf([&] { readStepsCsv(steps, "steps.csv", &reports); }),
             "steps.csv:3:3: (cost) expected a number, found 'abc'");
 }
@@ -103,7 +103,7 @@ TEST(RunDataTest, StepsMustPairWithTrajectories) {
   std::istringstream trajectories(std::string(kTrajectoriesHeader) + "\n0,1,0,0,0,0,0,0,0,0\n");
   std::vector<AgentStepReport> reports = readTrajectoriesCsv(trajectories, "t.csv");
   std::istringstream other_agent(std::string(kStepsHeader) +
-                                 "\n0,2,1,0,0,1,1,0,0,1,0,0,0,0,0,0,84,6,413,1\n");
+                                 "\n0,2,1,0,0,1,1,0,0,1,0,0,0,0,0,0,0,84,6,413,1\n");
   EXPECT_EQ(errorOf([&] { readStepsCsv(other_agent, "s.csv", &reports); }),
             "s.csv:2:2: (agent) expected agent 1 as in trajectories.csv, found 2");
   std::istringstream empty(std::string(kStepsHeader) + "\n");

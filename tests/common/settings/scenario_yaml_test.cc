@@ -273,6 +273,14 @@ const std::vector<BadFileCase>& badFileCases() {
       {"ConsecutiveEqualMissionWaypoints", "[[0, 0], [90, 0], [90, 90]]",
        "[[0, 0], [90, 0], [90, 0]]", "mission.waypoints_m[2]", "[[0, 0], [90, 0], [90, 0]]",
        "equals the previous waypoint (90, 0); consecutive waypoints must differ"},
+      {"UnknownCollisionMode", "  filter: spatial", "  filter: spatial\n  mode: repulsion",
+       "collision.mode", "mode: repulsion", "unknown value 'repulsion'; expected one of"},
+      {"NegativeSensingRadius", "  filter: spatial", "  filter: spatial\n  sensing_radius_m: -1",
+       "collision.sensing_radius_m", "sensing_radius_m: -1", "expected a number >= 0, got -1"},
+      {"ZeroConstraintPenalty", "  filter: spatial", "  filter: spatial\n  constraint_penalty: 0",
+       "collision.constraint_penalty", "constraint_penalty: 0", "expected a positive number, got 0"},
+      {"NegativeReferenceLead", "  cruise_speed_mps: 3.0", "  cruise_speed_mps: 3.0\n  max_reference_lead_m: -2",
+       "mission.max_reference_lead_m", "max_reference_lead_m: -2", "expected a number >= 0, got -2"},
       {"NonPositiveCruiseSpeed", "  cruise_speed_mps: 3.0", "  cruise_speed_mps: 0",
        "mission.cruise_speed_mps", "cruise_speed_mps:", "expected a positive number, got 0"},
       {"CruiseSpeedNotBelowMaxSpeed", "  cruise_speed_mps: 3.0", "  cruise_speed_mps: 40",
@@ -411,7 +419,7 @@ TEST(ShippedScenarioTest, PaperStrongIsStronglyConnected) {
 }
 
 TEST(ShippedScenarioTest, CrossingAgentsMeetAtTheCentreWithoutAvoidance) {
-  const ScenarioSettings settings = loadScenarioFile(scenarioPath("crossing.yaml"));
+  const ScenarioSettings settings = loadScenarioFile(scenarioPath("crossing_potential.yaml"));
   ASSERT_EQ(settings.agents.size(), 4u);
   EXPECT_EQ(leaderId(settings), -1);
   EXPECT_NEAR(settings.duration_s, 25.0, 5.0);
@@ -443,7 +451,8 @@ TEST(ShippedScenarioTest, CrossingAgentsMeetAtTheCentreWithoutAvoidance) {
 }
 
 TEST(ScenarioRoundTripTest, ShippedScenariosRoundTrip) {
-  for (const char* file : {"paper_weak.yaml", "paper_strong.yaml", "crossing.yaml"}) {
+  for (const char* file : {"paper_weak.yaml", "paper_strong.yaml", "crossing.yaml",
+                           "crossing_potential.yaml", "crossing8.yaml"}) {
     const ScenarioSettings loaded = loadScenarioFile(scenarioPath(file));
     const std::string yaml = scenarioToYaml(loaded);
     const ScenarioSettings again = parseScenario(yaml, std::string(file) + " as run");
@@ -481,6 +490,7 @@ TEST(ScenarioRoundTripTest, EveryFieldAndAwkwardValuesRoundTrip) {
   settings.agents = {leader, follower, independent};
   settings.mission.waypoints_m = {Vector2(0, 0), Vector2(0.1, 0.2)};
   settings.mission.cruise_speed_mps = 2.9;
+  settings.mission.max_reference_lead_m = 6.5;
   settings.horizon.sample_time_s = 0.05;
   settings.horizon.prediction_steps = 33;
   settings.horizon.control_steps = 33;
@@ -510,6 +520,15 @@ TEST(ScenarioRoundTripTest, EveryFieldAndAwkwardValuesRoundTrip) {
   settings.collision.min_weight_ratio = 1.0;
   settings.collision.forgetting_factor = 0.9;
   settings.collision.potential_cost_floor = 0.25;
+  settings.collision.mode = "constraints";
+  settings.collision.plan_age_margin_mps = 0.7;
+  settings.collision.plan_age_margin_mps2 = 4.5;
+  settings.collision.prediction_margin_mps = 0.3;
+  settings.collision.max_margin_m = 1.25;
+  settings.collision.sensing_radius_m = 25.0;
+  settings.collision.activation_distance_m = 7.5;
+  settings.collision.constraint_penalty = 123.0;
+  settings.collision.passing_offset_m = 1.5;
 
   const std::string yaml = scenarioToYaml(settings);
   const ScenarioSettings again = parseScenario(yaml, "as run");

@@ -36,6 +36,7 @@ inline void expectSettingsEqual(const ScenarioSettings& actual, const ScenarioSe
   }
   EXPECT_EQ(actual.mission.waypoints_m, expected.mission.waypoints_m);
   EXPECT_EQ(actual.mission.cruise_speed_mps, expected.mission.cruise_speed_mps);
+  EXPECT_EQ(actual.mission.max_reference_lead_m, expected.mission.max_reference_lead_m);
   EXPECT_EQ(actual.horizon.sample_time_s, expected.horizon.sample_time_s);
   EXPECT_EQ(actual.horizon.prediction_steps, expected.horizon.prediction_steps);
   EXPECT_EQ(actual.horizon.control_steps, expected.horizon.control_steps);
@@ -67,6 +68,15 @@ inline void expectSettingsEqual(const ScenarioSettings& actual, const ScenarioSe
   EXPECT_EQ(actual.collision.min_weight_ratio, expected.collision.min_weight_ratio);
   EXPECT_EQ(actual.collision.forgetting_factor, expected.collision.forgetting_factor);
   EXPECT_EQ(actual.collision.potential_cost_floor, expected.collision.potential_cost_floor);
+  EXPECT_EQ(actual.collision.mode, expected.collision.mode);
+  EXPECT_EQ(actual.collision.plan_age_margin_mps, expected.collision.plan_age_margin_mps);
+  EXPECT_EQ(actual.collision.plan_age_margin_mps2, expected.collision.plan_age_margin_mps2);
+  EXPECT_EQ(actual.collision.prediction_margin_mps, expected.collision.prediction_margin_mps);
+  EXPECT_EQ(actual.collision.max_margin_m, expected.collision.max_margin_m);
+  EXPECT_EQ(actual.collision.sensing_radius_m, expected.collision.sensing_radius_m);
+  EXPECT_EQ(actual.collision.activation_distance_m, expected.collision.activation_distance_m);
+  EXPECT_EQ(actual.collision.constraint_penalty, expected.collision.constraint_penalty);
+  EXPECT_EQ(actual.collision.passing_offset_m, expected.collision.passing_offset_m);
 }
 
 }  // namespace dnmpc::testing

@@ -42,6 +42,20 @@ std::string readFile(const std::string& path) {
   return text.str();
 }
 
+// The index of a named column in a CSV file's header (-1: none).
+int columnIndex(const std::string& path, const std::string& name) {
+  std::ifstream in(path);
+  std::string header;
+  std::getline(in, header);
+  std::stringstream fields(header);
+  int index = 0;
+  for (std::string field; std::getline(fields, field, ','); ++index) {
+    if (field == name) return index;
+  }
+  ADD_FAILURE() << path << " has no column " << name;
+  return -1;
+}
+
 // A CSV file as rows of fields, header dropped; a last line still being written (no newline
 // yet) is left out.
 std::vector<std::vector<std::string>> readCsv(const std::string& path) {
@@ -245,17 +259,19 @@ void expectPhysicalOutcome(const ScenarioSettings& scenario, const std::string& 
 
 int fallbackCount(const std::string& directory) {
   int fallbacks = 0;
-  for (const auto& row : readCsv(directory + "/steps.csv")) fallbacks += std::stoi(row[7]);
+  const int column = columnIndex(directory + "/steps.csv", "fallback");
+  for (const auto& row : readCsv(directory + "/steps.csv")) fallbacks += std::stoi(row.at(column));
   return fallbacks;
 }
 
 // steps.csv without its wall-clock columns (solve_ms, codec_fit_ms, step_cpu_ms).
 std::vector<std::vector<std::string>> deterministicStepColumns(const std::string& directory) {
-  std::vector<std::vector<std::string>> rows = readCsv(directory + "/steps.csv");
+  const std::string path = directory + "/steps.csv";
+  std::vector<std::vector<std::string>> rows = readCsv(path);
+  const int wall_clock[] = {columnIndex(path, "solve_ms"), columnIndex(path, "codec_fit_ms"),
+                            columnIndex(path, "step_cpu_ms")};
   for (auto& row : rows) {
-    row[6].clear();
-    row[15].clear();
-    row[19].clear();
+    for (int column : wall_clock) row.at(column).clear();
   }
   return rows;
 }

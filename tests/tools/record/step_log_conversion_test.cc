@@ -59,6 +59,7 @@ AgentStepReport fullReport() {
   r.solves = 2;
   r.collision_terms = 1;
   r.plan_slack = 1e-3;
+  r.separation_slack_m = 0.25;
   r.filter_bound_met = true;
   r.codec_max_error_m = 0.02;
   r.codec_rms_m = 0.01;
@@ -85,6 +86,7 @@ void expectEqual(const AgentStepReport& a, const AgentStepReport& b) {
   EXPECT_EQ(a.solves, b.solves);
   EXPECT_EQ(a.collision_terms, b.collision_terms);
   EXPECT_EQ(a.plan_slack, b.plan_slack);
+  EXPECT_EQ(a.separation_slack_m, b.separation_slack_m);
   EXPECT_EQ(a.filter_bound_met, b.filter_bound_met);
   EXPECT_EQ(a.codec_max_error_m, b.codec_max_error_m);
   EXPECT_EQ(a.codec_rms_m, b.codec_rms_m);

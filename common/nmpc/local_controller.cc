@@ -44,6 +44,7 @@ LocalController::LocalController(const VehicleModel& model, const LocalControlle
   }
   constraint_mode_ = config_.collision.enabled && config_.collision.mode == "constraints";
   data_.separation_penalty = config_.collision.constraint_penalty;
+  data_.separation_penalty_ratio = config_.collision.constraint_penalty_ratio;
 }
 
 Input LocalController::governYawRate(const Input& u, double yaw_rate_radps) const {

@@ -143,8 +143,9 @@ void LocalProblem::setData(const LocalProblemData& data, const LocalPlan& warm_s
                                   std::to_string(c.neighbour_id) + " is not finite");
     }
   }
-  if (!(data.separation_penalty > 0.0)) {
-    throw std::invalid_argument("LocalProblem: separation_penalty must be > 0");
+  if (!(data.separation_penalty > 0.0) || !(data.separation_penalty_ratio >= 1.0)) {
+    throw std::invalid_argument(
+        "LocalProblem: separation_penalty must be > 0 and separation_penalty_ratio >= 1");
   }
   requireShape("warm-start states", warm_start.states.rows(), warm_start.states.cols(), kStateSize,
                horizon_ + 1);
@@ -264,6 +265,11 @@ double LocalProblem::costOf(const Eigen::Ref<const Eigen::VectorXd>& z) const {
   return j + terminal_error.dot(terminal_weight_world_ * terminal_error);
 }
 
+double LocalProblem::separationPenalty(int k) const {
+  const double weight = horizon_ > 1 ? static_cast<double>(horizon_ - k) / (horizon_ - 1) : 1.0;
+  return data_.separation_penalty * (1.0 + (data_.separation_penalty_ratio - 1.0) * weight);
+}
+
 double LocalProblem::separationViolation(const LocalPlan& plan) const {
   double worst = -kInfinity;
   for (const SeparationConstraint& c : data_.separations) {
@@ -332,9 +338,10 @@ void LocalProblem::bounds(Eigen::Ref<Eigen::VectorXd> variable_lower,
 }
 
 double LocalProblem::objective(const Eigen::Ref<const Eigen::VectorXd>& z) {
-  const int slacks = separation_count_ * horizon_;
-  const double separation =
-      data_.separation_penalty * z.segment(separation_slack_index_, slacks).sum();
+  double separation = 0.0;
+  for (int j = 0; j < separation_count_; ++j) {
+    for (int k = 1; k <= horizon_; ++k) separation += separationPenalty(k) * z(separationSlackIndex(j, k));
+  }
   if (!lifted_) return costOf(z) + config_.soft_constraint_penalty * z(slack_index_) + separation;
   double factor = 1.0;
   for (int j = 0; j < collision_count_; ++j) {
@@ -348,8 +355,9 @@ void LocalProblem::objectiveGradient(const Eigen::Ref<const Eigen::VectorXd>& z,
                                      Eigen::Ref<Eigen::VectorXd> gradient) {
   gradient.setZero();
   gradient(slack_index_) = config_.soft_constraint_penalty;
-  gradient.segment(separation_slack_index_, separation_count_ * horizon_)
-      .setConstant(data_.separation_penalty);
+  for (int j = 0; j < separation_count_; ++j) {
+    for (int k = 1; k <= horizon_; ++k) gradient(separationSlackIndex(j, k)) = separationPenalty(k);
+  }
   if (!lifted_) {
     for (int k = 0; k < control_; ++k) {
       gradient.segment<kInputSize>(inputOffset(k)) =

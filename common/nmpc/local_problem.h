@@ -80,7 +80,10 @@ struct LocalProblemData {
   std::vector<NeighbourPotentialTerm> collisions;
   // Nearby agents under separation constraints (constraint mode), with their penalty.
   std::vector<SeparationConstraint> separations;
-  double separation_penalty = 1e4;      // per metre of slack and row
+  double separation_penalty = 1e4;      // per metre of slack and row, at the last row
+  // The penalty falls linearly from ratio x separation_penalty at k = 1 to separation_penalty
+  // at k = N_p: a violation soon costs more than one far ahead, which later steps re-plan.
+  double separation_penalty_ratio = 1.0;
 };
 
 // Decision variables as trajectories.
@@ -150,6 +153,7 @@ class LocalProblem final : public NonlinearProgram {
     return separation_slack_index_ + j * horizon_ + (k - 1);
   }
   int separationRow(int j, int k) const { return separation_row_ + j * horizon_ + (k - 1); }
+  double separationPenalty(int k) const;  // k = 1..N_p
 
  private:
   using StageMatrix = StateInputHessian;  // (x_k, u_k)

@@ -131,6 +131,9 @@ struct CollisionSettings {
   double activation_distance_m = 10.0;
   // Exact penalty per metre of slack (one slack per neighbour and prediction step).
   double constraint_penalty = 1e4;
+  // The penalty at the first prediction step over the one at the last (linear in between,
+  // >= 1): a violation soon costs more than one far ahead, which later steps re-plan.
+  double constraint_penalty_ratio = 1.0;
   // Pass on the right: the relative position from which each half-plane's normal is taken is
   // shifted by this distance to the right of the relative velocity, so two vehicles that meet
   // head on (or a whole symmetric crowd) both give way to their right, a rule as at sea, and

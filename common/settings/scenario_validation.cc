@@ -335,6 +335,12 @@ void validateScenario(const ScenarioSettings& settings) {
   requireNonNegative("collision.sensing_radius_m", collision.sensing_radius_m);
   requireNonNegative("collision.activation_distance_m", collision.activation_distance_m);
   requirePositive("collision.constraint_penalty", collision.constraint_penalty);
+  requireFinite("collision.constraint_penalty_ratio", collision.constraint_penalty_ratio);
+  if (!(collision.constraint_penalty_ratio >= 1.0)) {
+    fail("collision.constraint_penalty_ratio",
+         "expected a ratio >= 1 (first prediction step over the last), got " +
+             numberText(collision.constraint_penalty_ratio));
+  }
   requireNonNegative("collision.passing_offset_m", collision.passing_offset_m);
 
   validateAgents(settings);

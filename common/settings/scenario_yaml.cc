@@ -440,6 +440,7 @@ const std::vector<Field<CollisionSettings>>& fieldsOf<CollisionSettings>() {
       field("sensing_radius_m", &S::sensing_radius_m),
       field("activation_distance_m", &S::activation_distance_m),
       field("constraint_penalty", &S::constraint_penalty),
+      field("constraint_penalty_ratio", &S::constraint_penalty_ratio),
       field("passing_offset_m", &S::passing_offset_m),
   };
   return fields;

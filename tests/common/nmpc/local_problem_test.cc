@@ -73,6 +73,7 @@ class LocalProblemDerivatives : public ::testing::TestWithParam<SweepCase> {
       data.separations.push_back(term);
     }
     data.separation_penalty = 50.0;
+    data.separation_penalty_ratio = 4.0;
     LocalPlan warm;
     warm.states = StateSamples::Random(kStateSize, n + 1) * 5.0;
     warm.inputs = InputSamples::Random(kInputSize, n) * 3.0;
@@ -175,10 +176,11 @@ TEST_P(LocalProblemDerivatives, LiftedCostMatchesDirectEvaluation) {
   double separation = 0.0;
   for (std::size_t j = 0; j < problem_->data().separations.size(); ++j) {
     for (int k = 1; k <= problem_->config().prediction_steps; ++k) {
-      separation += z(problem_->separationSlackIndex(static_cast<int>(j), k));
+      separation +=
+          problem_->separationPenalty(k) * z(problem_->separationSlackIndex(static_cast<int>(j), k));
     }
   }
-  expected += problem_->data().separation_penalty * separation;
+  expected += separation;
   EXPECT_NEAR(problem_->objective(z), expected, 1e-9 * (1.0 + std::abs(expected)));
 }
 

@@ -528,6 +528,7 @@ TEST(ScenarioRoundTripTest, EveryFieldAndAwkwardValuesRoundTrip) {
   settings.collision.sensing_radius_m = 25.0;
   settings.collision.activation_distance_m = 7.5;
   settings.collision.constraint_penalty = 123.0;
+  settings.collision.constraint_penalty_ratio = 7.0;
   settings.collision.passing_offset_m = 1.5;
 
   const std::string yaml = scenarioToYaml(settings);

@@ -76,6 +76,7 @@ inline void expectSettingsEqual(const ScenarioSettings& actual, const ScenarioSe
   EXPECT_EQ(actual.collision.sensing_radius_m, expected.collision.sensing_radius_m);
   EXPECT_EQ(actual.collision.activation_distance_m, expected.collision.activation_distance_m);
   EXPECT_EQ(actual.collision.constraint_penalty, expected.collision.constraint_penalty);
+  EXPECT_EQ(actual.collision.constraint_penalty_ratio, expected.collision.constraint_penalty_ratio);
   EXPECT_EQ(actual.collision.passing_offset_m, expected.collision.passing_offset_m);
 }
 

@@ -18,6 +18,23 @@ State stateOf(double x, double vx, double y, double vy, double theta) {
   return state;
 }
 
+// progressTime inverts referenceAt for points on the path, and projects points beside it onto
+// the nearest segment (the first and last extended beyond their ends).
+TEST(WaypointPathTest, ProgressTimeIsTheTimeOfTheNearestPointOfThePath) {
+  const WaypointPath path = squareMission();
+  for (double t : {0.0, 7.5, 29.9, 30.0, 45.0, 75.0}) {
+    const State r = path.referenceAt(t);
+    EXPECT_NEAR(path.progressTime(Vector2(r(kX), r(kY))), t, 1e-9) << t;
+  }
+  // 4 m to the right of the first segment at x = 30 m: 10 s; on the second segment at y = 60 m,
+  // 2 m outside the square: 30 s + 20 s.
+  EXPECT_NEAR(path.progressTime(Vector2(30.0, -4.0)), 10.0, 1e-9);
+  EXPECT_NEAR(path.progressTime(Vector2(92.0, 60.0)), 50.0, 1e-9);
+  // Before the start and past the end.
+  EXPECT_NEAR(path.progressTime(Vector2(-6.0, 1.0)), -2.0, 1e-9);
+  EXPECT_NEAR(path.progressTime(Vector2(-9.0, 91.0)), 93.0, 1e-9);
+}
+
 TEST(WaypointPathTest, StartsAtTheFirstWaypointAtCruiseSpeed) {
   const WaypointPath path = squareMission();
   EXPECT_LT((path.referenceAt(0.0) - stateOf(0, 3, 0, 0, 0)).norm(), 1e-12);

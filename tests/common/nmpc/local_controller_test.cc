@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 
 #include "common/ipopt/ipopt_solver.h"
@@ -88,6 +89,57 @@ TEST(LocalControllerTest, IpoptTracksAStraightReferenceWithinBounds) {
     EXPECT_LE(std::abs(x(kOmega)), 1.0 + 1e-6);
   }
   EXPECT_LT(std::abs(x(kY)), 0.2) << "converged onto the reference";
+}
+
+// Constraint mode, one neighbour head on (predicted at constant velocity, no formation term):
+// the plan keeps R_min + margin at every k whenever its slack is zero (the half-planes are
+// sufficient), and the agent gives way to its right (south, flying east).
+TEST(LocalControllerTest, SeparationConstraintsKeepTheDistanceAndPassOnTheRight) {
+  LocalControllerConfig c;
+  const int n = 40;
+  c.problem.prediction_steps = n;
+  c.problem.control_steps = n;
+  c.problem.state_weight = Eigen::Matrix<double, 6, 1>(0.1, 0.1, 1, 0.1, 1, 0.1).asDiagonal();
+  c.problem.input_weight = 0.01 * InputWeight::Identity();
+  c.problem.terminal_weight.setZero();
+  c.problem.terminal_gain.setZero();
+  c.problem.terminal_level = 1e6;
+  c.collision.enabled = true;
+  c.collision.mode = "constraints";
+  c.collision.safety_radius_m = 5.0;
+  const double margin = 0.5;
+  const VehicleModel model(VehicleParameters{}, 0.1);
+  LocalController controller(model, c, std::make_unique<IpoptSolver>(IpoptSettings{}));
+
+  State x = State::Zero();
+  x(kVx) = 3.0;
+  NeighbourInput other;
+  other.id = 2;
+  other.plan = StateSamples::Zero(kStateSize, n + 1);
+  for (int k = 0; k <= n; ++k) {
+    other.plan(kX, k) = 20.0 - 3.0 * 0.1 * k;  // meets the agent at t = 3.3 s
+    other.plan(kVx, k) = -3.0;
+    other.plan(kTheta, k) = 3.14159265358979;
+  }
+  other.alignment_m.setZero(2, n + 1);
+  other.margin_m.setConstant(n + 1, margin);
+  const ControlStep out = controller.step(x, straightGoal(0.0, n, 0.0), {other});
+
+  ASSERT_TRUE(isConverged(out.solve.status)) << out.solve.message;
+  EXPECT_EQ(out.collision_terms, 1);
+  ASSERT_LT(out.plan.separation_slack_m, 1e-6);
+  double closest = 1e300;
+  int closest_k = 0;
+  for (int k = 1; k <= n; ++k) {
+    const double d = std::hypot(out.plan.states(kX, k) - other.plan(kX, k),
+                                out.plan.states(kY, k) - other.plan(kY, k));
+    EXPECT_GE(d, c.collision.safety_radius_m + margin - 1e-6) << "k = " << k;
+    if (d < closest) {
+      closest = d;
+      closest_k = k;
+    }
+  }
+  EXPECT_LT(out.plan.states(kY, closest_k), -1.0) << "passes on its right (south)";
 }
 
 }  // namespace

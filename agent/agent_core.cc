@@ -121,6 +121,7 @@ AgentCore::AgentCore(const ScenarioSettings& scenario, int agent_id,
     own_path_.emplace(agent_.waypoints_m, scenario_.mission.cruise_speed_mps);
   }
   const int n = scenario_.horizon.prediction_steps;
+  constraint_mode_ = scenario_.collision.enabled && scenario_.collision.mode == "constraints";
   goal_.resize(kStateSize, n + 1);
   leader_samples_.resize(kStateSize, n + 1);
 }
@@ -247,9 +248,9 @@ void AgentCore::buildGoal(double time_s, const State& state) {
   formationGoalSamples(leader_samples_, agent_.formation_offset_m - leader_offset_m_, goal_);
 }
 
-void AgentCore::buildNeighbours(double time_s, const State& state) {
+void AgentCore::buildNeighbours(std::int64_t now_ns, const State& state) {
   const CollisionSettings& collision = scenario_.collision;
-  const bool constraint_mode = collision.enabled && collision.mode == "constraints";
+  const double time_s = static_cast<double>(now_ns) * 1e-9;
   const double t_s = scenario_.horizon.sample_time_s;
   const int n = scenario_.horizon.prediction_steps;
   const std::vector<int>& in = topology_.inNeighbours(agent_.id);
@@ -272,7 +273,7 @@ void AgentCore::buildNeighbours(double time_s, const State& state) {
                                         goal_(kTheta, k))
                     : Vector2::Zero();
     }
-    if (constraint_mode) {
+    if (constraint_mode_) {
       // The plan is as good as the codec's bound, and the neighbour has re-planned for as
       // long as the packet travelled (README, "Collision constraints": the drift model).
       const double age_s = std::max(0.0, time_s - plan->second.trajectory.startTime_s());
@@ -286,12 +287,11 @@ void AgentCore::buildNeighbours(double time_s, const State& state) {
     }
   }
   neighbours_.resize(used);
-  if (!constraint_mode || collision.sensing_radius_m <= 0.0) return;
+  if (!constraint_mode_ || collision.sensing_radius_m <= 0.0) return;
 
   // Every other agent within the sensing radius counts, link or not: predicted at constant
   // velocity from its newest sensed state before now, with a margin growing with the
   // prediction time.
-  const std::int64_t now_ns = static_cast<std::int64_t>(std::llround(time_s * 1e9));
   const Vector2 own(state(kX), state(kY));
   for (const auto& [id, kept] : sensed_) {
     if (std::find(in.begin(), in.end(), id) != in.end() && known_.count(id) != 0) continue;
@@ -329,7 +329,7 @@ void AgentCore::step(std::uint64_t step_index, std::int64_t now_ns, const State&
   const double cpu_start = threadCpuTime_s();
   const double time_s = static_cast<double>(now_ns) * 1e-9;
   buildGoal(time_s, state);
-  buildNeighbours(time_s, state);
+  buildNeighbours(now_ns, state);
   out->control = controller_.step(state, goal_, neighbours_);
   out->input = out->control.applied_input;
 

@@ -84,7 +84,7 @@ class AgentCore {
   std::string validate(const TrajectoryPacket& packet, std::int64_t now_ns) const;
   void buildGoal(double time_s, const State& state);
   // In-neighbours with a plan, then (constraint mode) agents only sensed near `state`.
-  void buildNeighbours(double time_s, const State& state);
+  void buildNeighbours(std::int64_t now_ns, const State& state);
 
   ScenarioSettings scenario_;
   AgentSettings agent_;
@@ -101,6 +101,7 @@ class AgentCore {
   // stamped before it.
   std::map<int, std::array<VehicleStateSample, 2>> sensed_;
   std::uint64_t sensing_drops_ = 0;
+  bool constraint_mode_ = false;  // collision.mode == "constraints" (and enabled), parsed once
   // mission.max_reference_lead_m > 0: the time the own reference has reached (never back).
   double reference_time_s_ = -std::numeric_limits<double>::infinity();
   AgentDesign design_;

@@ -270,16 +270,6 @@ double LocalProblem::separationPenalty(int k) const {
   return data_.separation_penalty * (1.0 + (data_.separation_penalty_ratio - 1.0) * weight);
 }
 
-double LocalProblem::separationViolation(const LocalPlan& plan) const {
-  double worst = -kInfinity;
-  for (const SeparationConstraint& c : data_.separations) {
-    for (int k = 1; k <= horizon_; ++k) {
-      worst = std::max(worst, c.lower_m(k) - c.normals.col(k).dot(positionOf(plan.states.col(k))));
-    }
-  }
-  return worst;
-}
-
 double LocalProblem::potential(const LocalPlan& plan) const {
   double phi = 0.0;
   planarPositions(plan.states, positions_);

@@ -106,9 +106,6 @@ class LocalProblem final : public NonlinearProgram {
   // Sets the data of the next solve and its starting point; reshapes the program when the
   // number of collision terms changes (allocation only then).
   void setData(const LocalProblemData& data, const LocalPlan& warm_start);
-  // The separation constraints' worst violation by a plan [m]: max over neighbours and k of
-  // lower_k - normal_k . p_k (<= 0 when all hold).
-  double separationViolation(const LocalPlan& plan) const;
   const LocalProblemData& data() const { return data_; }
   const LocalProblemConfig& config() const { return config_; }
 

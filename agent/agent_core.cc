@@ -9,6 +9,7 @@
 #include <string>
 
 #include "common/codec/codec_size.h"
+#include "common/core/time_arithmetic.h"
 #include "common/graph/formation.h"
 #include "common/settings/scenario_graph.h"
 #include "common/terminal/terminal_ingredients.h"
@@ -71,6 +72,7 @@ AgentDesign designAgent(const ScenarioSettings& scenario, const AgentSettings& a
   c.problem.control_steps = scenario.horizon.control_steps;
   c.problem.state_weight = design.state_weight;
   c.problem.input_weight = design.input_weight;
+  c.problem.reference_frame_cost = scenario.weights.cost_frame == "reference";
   c.problem.terminal_gain = terminal.gain;
   c.problem.terminal_weight = terminal.terminal_weight;
   c.problem.terminal_level = terminal.level;
@@ -172,10 +174,38 @@ std::string AgentCore::validate(const TrajectoryPacket& packet, std::int64_t now
       packet.sent_ns < packet.trajectory.stamp_ns) {
     return "malformed: stamp or send time in the future";
   }
+  // The inbox releases nothing older than the loss threshold; twice that cannot be genuine.
+  if (elapsed_s(now_ns, packet.trajectory.stamp_ns) > 2.0 * scenario_.delay.loss_threshold_s) {
+    return "bad_stamp";
+  }
   const auto known = known_.find(packet.origin_id);
   if (known != known_.end()) {
     if (packet.sequence == known->second.sequence) return "duplicate";
     if (packet.sequence < known->second.sequence) return "stale";
+  }
+  return "";
+}
+
+std::string AgentCore::implausibility(int origin_id, const DecodedTrajectory& plan) const {
+  const double max_speed_mps = kPlausibleSpeedFactor * scenario_.constraints.max_speed_mps;
+  for (int k = 0; k <= plan.horizonSteps(); ++k) {
+    const State x = plan.sample(plan.startTime_s() + k * plan.sampleTime_s());
+    if (!x.allFinite()) return "a state that is not finite";
+    if (std::hypot(x(kX), x(kY)) > kPlausibleRange_m) return "a position farther than 1e6 m";
+    if (std::hypot(x(kVx), x(kVy)) > max_speed_mps) {
+      return "a speed above 1.5 x constraints.max_speed_mps";
+    }
+  }
+  const auto known = known_.find(origin_id);
+  if (known == known_.end()) return "";
+  // The new plan starts where the vehicle is; the last accepted one predicted that place.
+  const double t = plan.startTime_s();
+  const State now = plan.sample(t);
+  const State before = known->second.trajectory.sample(t);
+  const double jump_m = std::hypot(now(kX) - before(kX), now(kY) - before(kY));
+  const double allowed_m = kPlausibleJump_m + max_speed_mps * std::abs(t - known->second.trajectory.startTime_s());
+  if (jump_m > allowed_m) {
+    return "starts " + std::to_string(jump_m) + " m from where the last accepted plan put it";
   }
   return "";
 }
@@ -190,13 +220,16 @@ void AgentCore::receive(const std::vector<TrajectoryPacket>& packets, std::int64
     event.sender_id = packet.sender_id;
     event.sequence = packet.sequence;
     event.hop_count = packet.hop_count;
-    event.age_s = static_cast<double>(now_ns - packet.trajectory.stamp_ns) * 1e-9;
+    event.age_s = elapsed_s(now_ns, packet.trajectory.stamp_ns);
     event.wire_bytes = wireBytes(packet.trajectory);
     event.reason = validate(packet, now_ns);
     if (event.reason.empty()) {
       DecodeResult decoded = decodeTrajectory(packet.trajectory);
       if (!decoded.trajectory) {
         event.reason = "malformed: " + decoded.error;
+      } else if (std::string why = implausibility(packet.origin_id, *decoded.trajectory);
+                 !why.empty()) {
+        event.reason = "implausible: " + why;
       } else {
         known_.insert_or_assign(packet.origin_id,
                                 KnownPlan{std::move(*decoded.trajectory), packet.sequence});

@@ -82,6 +82,16 @@ class AgentCore {
   };
   // Empty string when accepted, else the drop reason.
   std::string validate(const TrajectoryPacket& packet, std::int64_t now_ns) const;
+  // Why a decoded plan cannot be a vehicle's (empty when it can): a state that is not finite, a
+  // position beyond kPlausibleRange_m, a speed above kPlausibleSpeedFactor x max_speed_mps at a
+  // sample, or a start farther from where the origin's last accepted plan put it than
+  // kPlausibleJump_m plus that speed times the time between the plans. Checked before a plan is
+  // used or relayed, so one forged plan can neither steer the agents nor, with a high sequence
+  // number, lock the genuine ones out as stale.
+  std::string implausibility(int origin_id, const DecodedTrajectory& plan) const;
+  static constexpr double kPlausibleSpeedFactor = 1.5;  // (the message says 1.5)
+  static constexpr double kPlausibleRange_m = 1e6;
+  static constexpr double kPlausibleJump_m = 10.0;
   void buildGoal(double time_s, const State& state);
   // In-neighbours with a plan, then (constraint mode) agents only sensed near `state`.
   void buildNeighbours(std::int64_t now_ns, const State& state);

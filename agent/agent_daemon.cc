@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdarg>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <set>
@@ -296,12 +297,19 @@ class Daemon {
           [&](const TrajectoryPacket& packet) { return packet.sent_ns < now_ns; });
       arriving_.assign(std::make_move_iterator(staged_.begin()), std::make_move_iterator(later));
       staged_.erase(staged_.begin(), later);
+      // What stays staged for a later step must be genuine: a packet from the far future would
+      // be kept for ever. The inbox drops and logs it now.
+      const auto bad = std::stable_partition(
+          staged_.begin(), staged_.end(),
+          [&](const TrajectoryPacket& packet) { return inbox_.stampProblem(packet, now_ns) == nullptr; });
+      for (auto it = bad; it != staged_.end(); ++it) inbox_.accept(*it, now_ns);
+      staged_.erase(bad, staged_.end());
       sortAsInMemoryBus(ids_, &arriving_);
     } else {
       arriving_.swap(staged_);
       staged_.clear();
     }
-    for (const TrajectoryPacket& packet : arriving_) inbox_.accept(packet);
+    for (const TrajectoryPacket& packet : arriving_) inbox_.accept(packet, now_ns);
     inbox_.takeDropEvents(drops);
   }
 
@@ -414,9 +422,10 @@ class Daemon {
     log.silent_neighbours = watch_.silent(now_ns);
     publishLog(log);
     log_writer_.waitForAcknowledgments(kFinalAcknowledgmentTimeout);
-    info("done: %llu steps, %llu overruns, %llu delivery timeouts",
+    info("done: %llu steps, %llu overruns, %llu delivery timeouts, %llu ticks dropped",
          static_cast<unsigned long long>(steps), static_cast<unsigned long long>(overruns_),
-         static_cast<unsigned long long>(delivery_timeouts_));
+         static_cast<unsigned long long>(delivery_timeouts_),
+         static_cast<unsigned long long>(ticks_dropped_));
     if (sensing_) {
       // The states of the last step too (in lockstep all of them arrived: acknowledged before
       // the stop tick), so that the counts cover the whole run. From others: every sample not
@@ -459,22 +468,28 @@ class Daemon {
       tick_reader_->take(&ticks);
       for (const ClockTick& tick : ticks) {
         const std::int64_t now_ns = static_cast<std::int64_t>(tick.step) * sample_time_ns_;
-        if (tick.stamp_ns != now_ns) {
-          throw DaemonError(2, "agent " + std::to_string(options_.agent_id) + ": tick " +
-                                   std::to_string(tick.step) + " is stamped " +
-                                   std::to_string(tick.stamp_ns) + " ns, expected " +
-                                   std::to_string(now_ns) +
-                                   " ns: the clock runs another scenario's sample time");
+        // Any participant can write a tick: one that is not the next step, or is stamped with
+        // another sample time, is dropped and counted (it once ended every agent), with a
+        // warning the first times so that a clock running another scenario is still noticed.
+        const bool out_of_order = tick.step != next_step && !(tick.stop && tick.step >= next_step);
+        if (tick.step < next_step && !tick.stop) continue;  // a repeat
+        if (out_of_order || tick.stamp_ns != now_ns ||
+            tick.step > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max() /
+                                                   sample_time_ns_)) {
+          ++ticks_dropped_;
+          if (ticks_dropped_ <= 5) {
+            warn("dropped tick %llu stamped %lld ns while expecting tick %llu at %lld ns (%llu "
+                 "dropped; another scenario's clock, or a stranger on the domain?)",
+                 static_cast<unsigned long long>(tick.step), static_cast<long long>(tick.stamp_ns),
+                 static_cast<unsigned long long>(next_step),
+                 static_cast<long long>(static_cast<std::int64_t>(next_step) * sample_time_ns_),
+                 static_cast<unsigned long long>(ticks_dropped_));
+          }
+          continue;
         }
         if (tick.stop) {
           finish(tick.step, now_ns, true);
           return;
-        }
-        if (tick.step < next_step) continue;  // a repeat
-        if (tick.step > next_step) {
-          throw DaemonError(3, "agent " + std::to_string(options_.agent_id) + ": got tick " +
-                                   std::to_string(tick.step) + " while expecting " +
-                                   std::to_string(next_step));
         }
         const auto wall_start = SteadyClock::now();
         AgentStepLog log;
@@ -585,6 +600,7 @@ class Daemon {
   std::set<int> published_origins_;
   std::uint64_t overruns_ = 0;
   std::uint64_t delivery_timeouts_ = 0;
+  std::uint64_t ticks_dropped_ = 0;  // out of order or mis-stamped (runLockstep)
   std::uint64_t log_failures_ = 0;
   std::uint64_t state_publish_failures_ = 0;
   std::uint64_t states_from_others_ = 0;

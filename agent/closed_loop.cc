@@ -91,7 +91,7 @@ ClosedLoopResult runClosedLoop(const ScenarioSettings& scenario, const ClosedLoo
     for (Agent& agent : agents) {
       arrived.clear();
       agent.bus->receive(&arrived);
-      for (const TrajectoryPacket& packet : arrived) agent.inbox->accept(packet);
+      for (const TrajectoryPacket& packet : arrived) agent.inbox->accept(packet, now_ns);
       drops.clear();
       agent.inbox->takeDropEvents(&drops);
       for (const PacketEvent& e : drops) {

@@ -15,15 +15,22 @@ class DelayInbox {
  public:
   DelayInbox(int receiver_id, const DelayModel& model);
 
-  // Takes a packet from the bus (whenever it physically arrived). Returns false if it is
-  // dropped at once because it would be released past the loss threshold.
-  bool accept(const TrajectoryPacket& packet);
+  // Takes a packet from the bus (whenever it physically arrived) at the receiver's time now_ns.
+  // Returns false if it is dropped at once: "bad_stamp" (stampProblem), or "late" because it
+  // would be released past the loss threshold.
+  bool accept(const TrajectoryPacket& packet, std::int64_t now_ns);
+  // Why a packet's stamps cannot be genuine at the receiver's time now_ns, or nullptr: the send
+  // time more than the loss threshold away from now (either way: a packet from the future would
+  // otherwise wait in the inbox for ever), or the plan stamped after its send time or more than
+  // the loss threshold before it. Overflow-safe for any int64 stamps.
+  const char* stampProblem(const TrajectoryPacket& packet, std::int64_t now_ns) const;
   // Moves every packet due at or before now_ns to out, ordered by (release time, origin,
   // sequence, sender), so the order never depends on arrival order.
   void release(std::int64_t now_ns, std::vector<TrajectoryPacket>* out);
 
   std::size_t pending() const { return pending_.size(); }
   std::uint64_t droppedLate() const { return dropped_late_; }
+  std::uint64_t droppedBadStamp() const { return dropped_bad_stamp_; }
   // Drops recorded since the last call (for the packet log).
   void takeDropEvents(std::vector<PacketEvent>* out);
 
@@ -37,6 +44,7 @@ class DelayInbox {
   std::vector<Pending> pending_;
   std::vector<PacketEvent> drop_events_;
   std::uint64_t dropped_late_ = 0;
+  std::uint64_t dropped_bad_stamp_ = 0;
 };
 
 }  // namespace dnmpc

@@ -94,7 +94,13 @@ EncodedTrajectory NeuralNetworkEncoder::encode(const PlannedTrajectory& plan, En
       tau_(k) = normalisedTime(static_cast<double>(k), static_cast<double>(horizon_steps));
     }
   }
+  // The fit sees each state relative to its mean over the window, added back into the output
+  // bias b2 below: the ridge on b2 then does not depend on where the plan lies or which way it
+  // heads, so a translated or rotated plan gets the same fit (with position-sized biases it
+  // did not, and the closed loop with this codec depended on the compass direction).
   targets_ = unwrapped_.transpose();
+  target_mean_ = targets_.colwise().mean().transpose();
+  targets_.rowwise() -= target_mean_.transpose();
   fit_.setProblem(tau_, targets_, options_.state_weights);
   fit_.setSlopeLimit(horizon_steps / options_.min_transition_steps);
 
@@ -140,6 +146,7 @@ EncodedTrajectory NeuralNetworkEncoder::encode(const PlannedTrajectory& plan, En
   }
   fit_.cost(theta_);
   fit_.coefficients(&coefficients_);
+  coefficients_.row(hidden) += target_mean_.transpose();
 
   EncodedTrajectory encoded = codec_internal::encodedHeader(plan, CodecKind::kNeuralNetwork);
   int index = 0;

@@ -59,7 +59,8 @@ class NeuralNetworkEncoder final : public TrajectoryEncoder {
   double previous_duration_s_ = 0.0;
   // Workspace.
   StateSamples unwrapped_;
-  Eigen::MatrixXd targets_;
+  Eigen::MatrixXd targets_;  // the plan's samples minus target_mean_
+  State target_mean_ = State::Zero();
   Eigen::VectorXd tau_;
   Eigen::VectorXd theta_, best_theta_, warm_theta_;
   Eigen::VectorXd input_weight_share_;  // W1(j, k) for every k

@@ -159,9 +159,24 @@ void LocalProblem::setData(const LocalProblemData& data, const LocalPlan& warm_s
   }
   const StateMatrix frame = headingFrame(data_.goal(kTheta, horizon_));
   terminal_weight_world_.noalias() = frame.transpose() * config_.terminal_weight * frame;
-  StateMatrix stage = config_.state_weight;
-  for (const NeighbourTerm& n : data_.neighbours) stage += n.weight;
-  stage_state_hessian_ = 2.0 * stage;
+  // Stage weights in the reference's frame T_k (along-track, cross-track): T_k' Q T_k, and
+  // likewise each S_ij; at heading 0 they are the paper's Q and S_ij.
+  const int neighbour_count = static_cast<int>(data_.neighbours.size());
+  stage_state_weight_.resize(horizon_);
+  neighbour_weight_.resize(static_cast<std::size_t>(neighbour_count) * horizon_);
+  stage_state_hessian_.resize(horizon_);
+  for (int k = 0; k < horizon_; ++k) {
+    const StateMatrix t =
+        config_.reference_frame_cost ? headingFrame(data_.goal(kTheta, k)) : StateMatrix::Identity();
+    stage_state_weight_[k].noalias() = t.transpose() * config_.state_weight * t;
+    StateMatrix stage = stage_state_weight_[k];
+    for (int j = 0; j < neighbour_count; ++j) {
+      StateMatrix& w = neighbour_weight_[static_cast<std::size_t>(j) * horizon_ + k];
+      w.noalias() = t.transpose() * data_.neighbours[j].weight * t;
+      stage += w;
+    }
+    stage_state_hessian_[k] = 2.0 * stage;
+  }
 
   // Starting point: the warm start, with the lifted variables consistent with it.
   toVector(warm_start, start_);
@@ -234,33 +249,28 @@ void LocalProblem::fromVector(const Eigen::Ref<const Eigen::VectorXd>& z, LocalP
   }
 }
 
+double LocalProblem::stageCost(int k, const State& x, const Input& u) const {
+  const State error = x - data_.goal.col(k);
+  const Input input_error = u - data_.reference_input.col(k);
+  double j = error.dot(stage_state_weight_[k] * error) +
+             input_error.dot(config_.input_weight * input_error);
+  for (std::size_t n = 0; n < data_.neighbours.size(); ++n) {
+    const State e = x - data_.neighbours[n].target.col(k);
+    j += e.dot(neighbourWeight(static_cast<int>(n), k) * e);
+  }
+  return j;
+}
+
 double LocalProblem::cost(const LocalPlan& plan) const {
   double j = 0.0;
-  for (int k = 0; k < horizon_; ++k) {
-    const State error = plan.states.col(k) - data_.goal.col(k);
-    const Input input_error = plan.inputs.col(k) - data_.reference_input.col(k);
-    j += error.dot(config_.state_weight * error) + input_error.dot(config_.input_weight * input_error);
-    for (const NeighbourTerm& n : data_.neighbours) {
-      const State e = plan.states.col(k) - n.target.col(k);
-      j += e.dot(n.weight * e);
-    }
-  }
+  for (int k = 0; k < horizon_; ++k) j += stageCost(k, plan.states.col(k), plan.inputs.col(k));
   const State terminal_error = plan.states.col(horizon_) - data_.goal.col(horizon_);
   return j + terminal_error.dot(terminal_weight_world_ * terminal_error);
 }
 
 double LocalProblem::costOf(const Eigen::Ref<const Eigen::VectorXd>& z) const {
   double j = 0.0;
-  for (int k = 0; k < horizon_; ++k) {
-    const State x = stateAt(z, k);
-    const State error = x - data_.goal.col(k);
-    const Input input_error = inputAt(z, k) - data_.reference_input.col(k);
-    j += error.dot(config_.state_weight * error) + input_error.dot(config_.input_weight * input_error);
-    for (const NeighbourTerm& n : data_.neighbours) {
-      const State e = x - n.target.col(k);
-      j += e.dot(n.weight * e);
-    }
-  }
+  for (int k = 0; k < horizon_; ++k) j += stageCost(k, stateAt(z, k), inputAt(z, k));
   const State terminal_error = stateAt(z, horizon_) - data_.goal.col(horizon_);
   return j + terminal_error.dot(terminal_weight_world_ * terminal_error);
 }
@@ -372,9 +382,10 @@ void LocalProblem::objectiveGradient(const Eigen::Ref<const Eigen::VectorXd>& z,
 State LocalProblem::costStateGradient(const Eigen::Ref<const Eigen::VectorXd>& z, int k) const {
   const State x = stateAt(z, k);
   if (k == horizon_) return 2.0 * terminal_weight_world_ * (x - data_.goal.col(k));
-  State gradient = 2.0 * config_.state_weight * (x - data_.goal.col(k));
-  for (const NeighbourTerm& n : data_.neighbours) {
-    gradient.noalias() += 2.0 * n.weight * (x - n.target.col(k));
+  State gradient = 2.0 * stage_state_weight_[k] * (x - data_.goal.col(k));
+  for (std::size_t n = 0; n < data_.neighbours.size(); ++n) {
+    gradient.noalias() +=
+        2.0 * neighbourWeight(static_cast<int>(n), k) * (x - data_.neighbours[n].target.col(k));
   }
   if (k >= control_) {
     const Input input_error = auxiliaryInput(k, x) - data_.reference_input.col(k);
@@ -603,7 +614,7 @@ void LocalProblem::hessianValues(const Eigen::Ref<const Eigen::VectorXd>& z,
       contractedStepHessian(model_, x, inputAt(z, k),
                             multipliers.segment<kStateSize>(6 * k), &dynamics);
       stage -= dynamics;
-      stage.topLeftCorner<kStateSize, kStateSize>() += cost_scale * stage_state_hessian_;
+      stage.topLeftCorner<kStateSize, kStateSize>() += cost_scale * stage_state_hessian_[k];
       stage.bottomRightCorner<kInputSize, kInputSize>() += cost_scale * input_hessian;
     } else {
       stage.topLeftCorner<kStateSize, kStateSize>() +=

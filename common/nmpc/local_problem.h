@@ -3,8 +3,10 @@
 // Multiple shooting over N_p steps; inputs u_0..u_{N_c-1} are free, later inputs follow the
 // auxiliary law u_k = u_ref,k + K T(psi_k) (x_k - g_k) (K designed about cruise, applied in
 // the goal's frame T(psi_k), the dynamics being rotation equivariant). Cost (eq. cost1/colav_cost):
-//   J = sum_{k<N_p} |x_k - g_k|^2_Q + |u_k - u_ref,k|^2_R + sum_j |x_k - w_jk + a_ijk|^2_{S_ij}
+//   J = sum_{k<N_p} |x_k - g_k|^2_{Q_k} + |u_k - u_ref,k|^2_R + sum_j |x_k - w_jk + a_ijk|^2_{S_ij,k}
 //       + |x_N - g_N|^2_{Q_f,N},   minimised as (J + J_0)(1 + Phi),  Phi = sum_j c_j / D_j
+// with every weight in the goal's frame, Q_k = T(psi_k)' Q T(psi_k) (the paper's Q at heading 0),
+// so the whole problem is equivariant under rotations of the plane.
 // (J_0 = potential_cost_floor, 0 in the paper's eq. colav_cost).
 // To keep the Hessian sparse, J and each D_j = sum_k lambda_jk d_jk are lifted into auxiliary
 // variables with equality constraints: the product then couples only (s_J, D_1..D_m), and
@@ -35,6 +37,10 @@ struct LocalProblemConfig {
   InputWeight input_weight = InputWeight::Identity();      // R
   GainMatrix terminal_gain = GainMatrix::Zero();           // K (about cruise, goal frame)
   StateMatrix terminal_weight = StateMatrix::Identity();   // Q_f (goal frame)
+  // Q and S_ij weigh the error in the reference's frame T(psi_k) (along-track, cross-track),
+  // as K and Q_f already do, so the controller is the same at every heading; false weighs world
+  // x and y (the paper as printed: identical at heading 0, not under rotation).
+  bool reference_frame_cost = true;
   double terminal_level = 1.0;            // a: X_f = {e : e' Q_f e <= a}
   double max_thrust_n = 6.0;
   double max_yaw_rate_radps = 1.0;
@@ -159,6 +165,11 @@ class LocalProblem final : public NonlinearProgram {
   State stateAt(const Eigen::Ref<const Eigen::VectorXd>& z, int k) const;
   Input inputAt(const Eigen::Ref<const Eigen::VectorXd>& z, int k) const;  // law for k >= N_c
   double costOf(const Eigen::Ref<const Eigen::VectorXd>& z) const;  // J
+  // Stage k < N_p of J: |x - g_k|^2_{Q_k} + |u - u_ref,k|^2_R + sum_j |x - target_jk|^2_{S_ij,k}.
+  double stageCost(int k, const State& x, const Input& u) const;
+  const StateMatrix& neighbourWeight(int j, int k) const {
+    return neighbour_weight_[static_cast<std::size_t>(j) * horizon_ + k];
+  }
   // Gradient of J wrt x_k (k = 1..N_p) and u_k (k < N_c).
   State costStateGradient(const Eigen::Ref<const Eigen::VectorXd>& z, int k) const;
 
@@ -172,7 +183,10 @@ class LocalProblem final : public NonlinearProgram {
   // Per-stage constants, rebuilt by setData.
   std::vector<GainMatrix, Eigen::aligned_allocator<GainMatrix>> tail_gain_;       // L_k = K T_k
   StateMatrix terminal_weight_world_ = StateMatrix::Identity();                    // T_N' Q_f T_N
-  StateMatrix stage_state_hessian_ = StateMatrix::Zero();                          // 2 (Q + sum S)
+  using StateMatrices = std::vector<StateMatrix, Eigen::aligned_allocator<StateMatrix>>;
+  StateMatrices stage_state_weight_;   // Q_k = T_k' Q T_k, k < N_p
+  StateMatrices neighbour_weight_;     // S_ij,k = T_k' S_ij T_k, index j * N_p + k
+  StateMatrices stage_state_hessian_;  // 2 (Q_k + sum_j S_ij,k)
 
   // Layout.
   int collision_count_ = -1;

@@ -61,6 +61,10 @@ struct WeightSettings {
   double neighbour_weight_scale = 0.25;        // S^ij = scale * Q
   double leader_neighbour_weight_scale = 0.2;  // S^1j = scale * S^ij
   std::string terminal_method = "lqr";         // "lqr" (Lyapunov equation) | "lmi" (Problem 2)
+  // Frame of Q and S_ij: "reference" weighs the error along and across the reference's heading
+  // (the controller is the same in every direction; at heading 0 it is the paper's Q), "world"
+  // weighs world x and y (the paper as printed).
+  std::string cost_frame = "reference";
   // The auxiliary law k_f and Q_f are designed with R_aux = scale * R (>= 1). Q_f then still
   // satisfies the Lyapunov inequality with R itself, and a gentler K keeps the law's tail well
   // behaved far from cruise: with scale 1 the solver often hit its iteration limit.

@@ -218,6 +218,11 @@ const std::vector<std::string>& terminalMethodNames() {
   return names;
 }
 
+const std::vector<std::string>& costFrameNames() {
+  static const std::vector<std::string> names{"reference", "world"};
+  return names;
+}
+
 const std::vector<std::string>& delayDistributionNames() {
   static const std::vector<std::string> names{"uniform", "fixed", "none"};
   return names;
@@ -279,6 +284,7 @@ void validateScenario(const ScenarioSettings& settings) {
   requireNonNegative("weights.leader_neighbour_weight_scale",
                      weights.leader_neighbour_weight_scale);
   requireOneOf("weights.terminal_method", weights.terminal_method, terminalMethodNames());
+  requireOneOf("weights.cost_frame", weights.cost_frame, costFrameNames());
   if (!(weights.auxiliary_input_weight_scale >= 1.0) ||
       !std::isfinite(weights.auxiliary_input_weight_scale)) {
     fail("weights.auxiliary_input_weight_scale",

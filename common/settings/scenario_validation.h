@@ -14,6 +14,7 @@ namespace dnmpc {
 // The accepted strings of the string-valued enum fields.
 const std::vector<std::string>& agentRoleNames();          // leader, follower, independent
 const std::vector<std::string>& terminalMethodNames();     // weights.terminal_method
+const std::vector<std::string>& costFrameNames();          // weights.cost_frame
 const std::vector<std::string>& delayDistributionNames();  // delay.distribution
 const std::vector<std::string>& codecKindNames();          // codec.kind
 const std::vector<std::string>& collisionFilterNames();    // collision.filter

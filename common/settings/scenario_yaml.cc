@@ -382,6 +382,7 @@ const std::vector<Field<WeightSettings>>& fieldsOf<WeightSettings>() {
       field("neighbour_weight_scale", &S::neighbour_weight_scale),
       field("leader_neighbour_weight_scale", &S::leader_neighbour_weight_scale),
       field("terminal_method", &S::terminal_method),
+      field("cost_frame", &S::cost_frame),
       field("auxiliary_input_weight_scale", &S::auxiliary_input_weight_scale),
   };
   return fields;

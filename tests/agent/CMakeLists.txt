@@ -7,3 +7,6 @@ dnmpc_add_test(closed_loop_test SOURCES closed_loop_test.cc LIBS dnmpc::agent dn
 # Constraint-mode crossings in closed loop, scored by the collision benchmark's definition.
 dnmpc_add_test(collision_constraints_test SOURCES collision_constraints_test.cc
   LIBS dnmpc::agent dnmpc::settings_yaml dnmpc::bench_collision)
+# Rotated and mirrored copies of the paper scenario fly the transformed run (frame invariance).
+dnmpc_add_test(frame_invariance_test SOURCES frame_invariance_test.cc
+  LIBS dnmpc::agent dnmpc::settings_yaml dnmpc::scenario_generator dnmpc::bench_frame)

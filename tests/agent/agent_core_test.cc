@@ -97,6 +97,53 @@ TEST_F(AgentCoreReceiveTest, ValidatesEveryPacketAndDropsTheBadOnes) {
   EXPECT_EQ(out.outgoing.back().sequence, 5u);
 }
 
+// The attacks of the hostile-participant table that reach the core: a forged leader plan far
+// away with a high sequence number, absurd weights, a stamp of INT64_MIN. Each is dropped with
+// its reason, nothing is relayed, and the genuine plans that follow are still accepted.
+TEST_F(AgentCoreReceiveTest, DropsPlansNoVehicleCouldFlyAndKeepsTheGenuineOnes) {
+  AgentCore core(scenario_, 2, std::make_unique<IpoptSolver>());  // hears 1 and 3, relays 1
+  const std::int64_t now = 1'000'000'000;
+  EXPECT_EQ(receive(core, planPacket(1, 1, 0, 1, 500'000'000), now), "accepted");
+
+  TrajectoryPacket far = planPacket(1, 1, 0, 1'000'000, 600'000'000);
+  {
+    PlannedTrajectory plan;
+    plan.stamp_ns = 600'000'000;
+    plan.sample_time_s = 0.1;
+    plan.states.setZero(kStateSize, 51);
+    for (int k = 0; k <= 50; ++k) {
+      plan.states(kX, k) = 400.0 + 0.3 * k;
+      plan.states(kVx, k) = 3.0;
+    }
+    CodecSettings raw;
+    raw.kind = "raw";
+    far.trajectory = makeEncoder(raw)->encode(plan);
+  }
+  const std::string verdict_far = receive(core, far, now);
+  EXPECT_EQ(verdict_far.rfind("implausible: starts ", 0), 0u) << verdict_far;
+  EXPECT_EQ(last_.events.size(), 1u) << "an implausible plan is not relayed";
+
+  TrajectoryPacket huge = planPacket(1, 1, 0, 2'000'000, 600'000'000);
+  for (float& w : huge.trajectory.payload) w = 3e38f;
+  const std::string verdict_huge = receive(core, huge, now);
+  EXPECT_EQ(verdict_huge.rfind("implausible: ", 0), 0u) << verdict_huge;
+
+  TrajectoryPacket fast = planPacket(3, 3, 0, 5, 600'000'000);
+  for (std::size_t i = 1; i < fast.trajectory.payload.size(); i += kStateSize) {
+    fast.trajectory.payload[i] = 100.0f;  // vx = 100 m/s > 1.5 x 40 m/s
+  }
+  EXPECT_EQ(receive(core, fast, now), "implausible: a speed above 1.5 x constraints.max_speed_mps");
+
+  TrajectoryPacket ancient = planPacket(3, 3, 0, 6, 0);
+  ancient.trajectory.stamp_ns = std::numeric_limits<std::int64_t>::min();
+  EXPECT_EQ(receive(core, ancient, now), "bad_stamp");
+  EXPECT_TRUE(std::isfinite(last_.events.front().age_s));
+
+  // The genuine leader's next plan: not locked out by the forged sequence numbers.
+  EXPECT_EQ(receive(core, planPacket(1, 1, 0, 2, 600'000'000), now), "accepted");
+  EXPECT_EQ(receive(core, planPacket(3, 3, 0, 1, 600'000'000), now), "accepted");
+}
+
 TEST_F(AgentCoreReceiveTest, RelaysTheLeaderToAgentsThatHearItOnlyThroughThis) {
   AgentCore a2(scenario_, 2, std::make_unique<IpoptSolver>());
   EXPECT_TRUE(a2.relaysLeader());

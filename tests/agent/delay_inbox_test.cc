@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <set>
 
 namespace dnmpc {
@@ -68,7 +70,7 @@ TEST(DelayInboxTest, ReleasesAtSendTimePlusDelayInAFixedOrder) {
   // Accepted in reverse order of sequence: released by release time, not arrival.
   for (int seq = 9; seq >= 0; --seq) {
     const std::int64_t t = seq * 100'000'000LL;
-    ASSERT_TRUE(inbox.accept(packet(1, 1, seq, t, t)));
+    ASSERT_TRUE(inbox.accept(packet(1, 1, seq, t, t), 900'000'000LL));
   }
   std::vector<TrajectoryPacket> out;
   std::int64_t previous_release = -1;
@@ -93,7 +95,7 @@ TEST(DelayInboxTest, DropsPacketsPastTheLossThreshold) {
   const DelayModel model(settings);
   DelayInbox inbox(2, model);
   // A relayed copy sent 0.45 s after its stamp: any hop delay >= 0.1 s makes it older than 0.5 s.
-  EXPECT_FALSE(inbox.accept(packet(1, 3, 5, 0, 450'000'000LL)));
+  EXPECT_FALSE(inbox.accept(packet(1, 3, 5, 0, 450'000'000LL), 450'000'000LL));
   EXPECT_EQ(inbox.droppedLate(), 1u);
   std::vector<PacketEvent> events;
   inbox.takeDropEvents(&events);
@@ -102,6 +104,45 @@ TEST(DelayInboxTest, DropsPacketsPastTheLossThreshold) {
   EXPECT_EQ(events[0].reason, "late");
   EXPECT_GT(events[0].age_s, 0.5);
   EXPECT_EQ(inbox.pending(), 0u);
+}
+
+// Stamps from a hostile participant: anything outside the loss threshold around the receiver's
+// clock, or a plan stamped after its send time, is dropped and logged at once as bad_stamp,
+// never queued (a packet stamped an hour ahead used to wait in the inbox for ever) and never
+// overflows (INT64_MIN gave an age of -9.2e9 s that passed).
+TEST(DelayInboxTest, DropsImpossibleStampsAtOnce) {
+  const DelayModel model(paperDelays());
+  DelayInbox inbox(2, model);
+  const std::int64_t now = 10'000'000'000LL;
+  const std::int64_t hour = 3'600'000'000'000LL;
+  constexpr std::int64_t kMin = std::numeric_limits<std::int64_t>::min();
+  constexpr std::int64_t kMax = std::numeric_limits<std::int64_t>::max();
+  const std::vector<TrajectoryPacket> hostile = {
+      packet(1, 1, 1, kMin, now),            // plan from the beginning of time
+      packet(1, 1, 2, kMin, kMin),           // both stamps
+      packet(1, 1, 3, now + hour, now + hour),  // an hour ahead
+      packet(1, 1, 4, kMax, kMax),
+      packet(1, 1, 5, now, now - 2 * hour),  // sent before it was planned
+      packet(1, 1, 6, now - hour, now),      // planned an hour before it was sent
+  };
+  for (const TrajectoryPacket& p : hostile) {
+    EXPECT_EQ(inbox.stampProblem(p, now), std::string("bad_stamp")) << p.sequence;
+    EXPECT_FALSE(inbox.accept(p, now)) << p.sequence;
+  }
+  EXPECT_EQ(inbox.pending(), 0u);
+  EXPECT_EQ(inbox.droppedBadStamp(), hostile.size());
+  std::vector<PacketEvent> events;
+  inbox.takeDropEvents(&events);
+  ASSERT_EQ(events.size(), hostile.size());
+  for (const PacketEvent& e : events) {
+    EXPECT_EQ(e.reason, "bad_stamp");
+    EXPECT_TRUE(std::isfinite(e.age_s));
+    EXPECT_EQ(e.time_ns, now);
+  }
+  // A genuine packet sent just now, or by an agent a step ahead (real time), is kept.
+  EXPECT_EQ(inbox.stampProblem(packet(1, 1, 7, now - 300'000'000LL, now), now), nullptr);
+  EXPECT_EQ(inbox.stampProblem(packet(1, 1, 8, now + 100'000'000LL, now + 100'000'000LL), now),
+            nullptr);
 }
 
 }  // namespace

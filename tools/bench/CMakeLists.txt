@@ -1,5 +1,6 @@
 # dnmpc-bench: one executable, one subcommand per benchmark (codec_benchmark.h: `codec`,
-# nmpc_benchmark.h: `nmpc`, collision_benchmark.h: `collision`).
+# nmpc_benchmark.h: `nmpc`, collision_benchmark.h: `collision`,
+# frame_benchmark.h: `frame`).
 add_library(dnmpc_bench_codec STATIC codec_benchmark.cc recorded_plans.cc synthetic_plans.cc)
 add_library(dnmpc::bench_codec ALIAS dnmpc_bench_codec)
 target_include_directories(dnmpc_bench_codec PUBLIC ${PROJECT_SOURCE_DIR})
@@ -16,7 +17,16 @@ target_link_libraries(dnmpc_bench_collision
   PRIVATE dnmpc::agent dnmpc::analysis dnmpc::scenario_generator dnmpc::settings_yaml
           nlohmann_json::nlohmann_json dnmpc_warnings)
 
+# Direction dependence of a run (also linked by the frame-invariance test).
+add_library(dnmpc_bench_frame STATIC frame_benchmark.cc)
+add_library(dnmpc::bench_frame ALIAS dnmpc_bench_frame)
+target_include_directories(dnmpc_bench_frame PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(dnmpc_bench_frame
+  PUBLIC dnmpc::agent dnmpc::scenario_generator CLI11::CLI11
+  PRIVATE dnmpc::settings_yaml dnmpc_warnings)
+
 add_executable(dnmpc-bench main.cc nmpc_benchmark.cc)
-target_link_libraries(dnmpc-bench PRIVATE dnmpc::bench_codec dnmpc::bench_collision dnmpc::agent
+target_link_libraries(dnmpc-bench PRIVATE dnmpc::bench_codec dnmpc::bench_collision
+                                          dnmpc::bench_frame dnmpc::agent
                                           dnmpc::analysis dnmpc::scenario_generator dnmpc::settings
                                           dnmpc::settings_yaml CLI11::CLI11 dnmpc_warnings)

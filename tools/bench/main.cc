@@ -1,4 +1,4 @@
-// dnmpc-bench: benchmarks of the core, one subcommand each (codec, nmpc, collision).
+// dnmpc-bench: benchmarks of the core, one subcommand each (codec, nmpc, collision, frame).
 #include <CLI/CLI.hpp>
 #include <cstring>
 #include <iostream>
@@ -6,6 +6,7 @@
 
 #include "tools/bench/codec_benchmark.h"
 #include "tools/bench/collision_benchmark.h"
+#include "tools/bench/frame_benchmark.h"
 #include "tools/bench/nmpc_benchmark.h"
 #include "tools/scenario/scenario_generator.h"
 
@@ -19,6 +20,8 @@ int main(int argc, char** argv) {
   dnmpc::bench::CollisionBenchmarkOptions collision_options;
   CLI::App* collision_command =
       dnmpc::bench::addCollisionBenchmarkCommand(&app, &collision_options);
+  dnmpc::bench::FrameBenchmarkOptions frame_options;
+  CLI::App* frame_command = dnmpc::bench::addFrameBenchmarkCommand(&app, &frame_options);
 
   // CLI11 would report an unknown subcommand as an unexpected argument; say what it is.
   if (argc >= 2 && argv[1][0] != '-') {
@@ -54,6 +57,9 @@ int main(int argc, char** argv) {
     }
     if (collision_command->parsed()) {
       return dnmpc::bench::runCollisionBenchmark(collision_options, std::cout, std::cerr);
+    }
+    if (frame_command->parsed()) {
+      return dnmpc::bench::runFrameBenchmark(frame_options, std::cout, std::cerr);
     }
   } catch (const dnmpc::scenario::ScenarioGeneratorError& error) {
     std::cerr << "dnmpc-bench: " << error.what() << "\n";

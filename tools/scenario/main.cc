@@ -2,6 +2,7 @@
 //   dnmpc-scenario random-crossing --agents N --radius-m R --seed S [--base FILE] [--out FILE]
 //   dnmpc-scenario formation --agents N --shape wedge|line|grid --topology chain|k-nearest|all
 //                            [--k K] --seed S [--spacing-m D] [--base FILE] [--out FILE]
+//   dnmpc-scenario transform --base FILE [--rotate-deg D] [--mirror] [--out FILE]
 // Exit codes: 0 written, 1 the output could not be written, 2 a bad command line (the message
 // names the flag, the value and what was expected).
 #include <CLI/CLI.hpp>
@@ -153,12 +154,31 @@ int main(int argc, char** argv) {
   formation_command->add_option("--name", formation.name,
                                 "scenario name (default: formation_<shape>_<topology>_n<N>_s<S>)");
 
+  dnmpc::scenario::TransformOptions transform;
+  double rotate_deg = 0.0;
+  std::string transform_base;
+  std::string transform_out;
+  CLI::App* transform_command = app.add_subcommand(
+      "transform",
+      "the base scenario moved rigidly: mirrored (y -> -y) and/or rotated about the origin, to "
+      "check that a run does not depend on the compass direction");
+  transform_command->add_option("--base", transform_base, "scenario to transform")->required();
+  transform_command->add_option("--rotate-deg", rotate_deg,
+                                "counter-clockwise rotation about the origin, degrees")
+      ->check(realNumber("a finite angle in degrees"));
+  transform_command->add_flag("--mirror", transform.mirror,
+                              "mirror y -> -y before rotating (formation offsets too)");
+  transform_command->add_option("--out", transform_out, "file to write (default: stdout)");
+  transform_command->add_option("--name", transform.name,
+                                "scenario name (default: <base name>_rot<D>[_mirror])");
+
   // CLI11 would report an unknown subcommand as an unexpected argument; say what it is.
   const std::string first = argc >= 2 ? argv[1] : "";
   if (!first.empty() && first[0] != '-' && first != crossing_command->get_name() &&
-      first != formation_command->get_name()) {
+      first != formation_command->get_name() && first != transform_command->get_name()) {
     std::cerr << "dnmpc-scenario: unknown subcommand \"" << argv[1]
-              << "\"; expected random-crossing or formation (see dnmpc-scenario --help)\n";
+              << "\"; expected random-crossing, formation or transform (see dnmpc-scenario "
+                 "--help)\n";
     return 2;
   }
   try {
@@ -178,6 +198,10 @@ int main(int argc, char** argv) {
     if (crossing_command->parsed()) {
       generated = dnmpc::scenario::randomCrossing(loadBase(crossing_base), crossing);
       out_path = crossing_out;
+    } else if (transform_command->parsed()) {
+      transform.rotation_rad = rotate_deg * 3.14159265358979323846 / 180.0;
+      generated = dnmpc::scenario::transformScenario(loadBase(transform_base), transform);
+      out_path = transform_out;
     } else {
       formation.shape = dnmpc::scenario::formationShapeFromName(shape);
       formation.topology = dnmpc::scenario::formationTopologyFromName(topology);

@@ -335,6 +335,57 @@ GeneratedScenario formation(const ScenarioSettings& base, const FormationOptions
   return {settings, relayWarnings(settings)};
 }
 
+State transformState(const State& state, const TransformOptions& options) {
+  State s = state;
+  if (options.mirror) {
+    s(kY) = -s(kY);
+    s(kVy) = -s(kVy);
+    s(kTheta) = -s(kTheta);
+    s(kOmega) = -s(kOmega);
+  }
+  const double c = std::cos(options.rotation_rad);
+  const double n = std::sin(options.rotation_rad);
+  const double x = s(kX), y = s(kY), vx = s(kVx), vy = s(kVy);
+  s(kX) = c * x - n * y;
+  s(kY) = n * x + c * y;
+  s(kVx) = c * vx - n * vy;
+  s(kVy) = n * vx + c * vy;
+  s(kTheta) += options.rotation_rad;
+  return s;
+}
+
+GeneratedScenario transformScenario(const ScenarioSettings& base, const TransformOptions& options) {
+  if (!std::isfinite(options.rotation_rad)) {
+    throw ScenarioGeneratorError("--rotate-deg", "--rotate-deg: expected a finite angle");
+  }
+  const auto point = [&](const Vector2& p) {
+    State s = State::Zero();
+    s(kX) = p.x();
+    s(kY) = p.y();
+    s = transformState(s, options);
+    return Vector2(s(kX), s(kY));
+  };
+  ScenarioSettings settings = base;
+  for (Vector2& p : settings.mission.waypoints_m) p = point(p);
+  for (AgentSettings& agent : settings.agents) {
+    agent.initial_state = transformState(agent.initial_state, options);
+    for (Vector2& p : agent.waypoints_m) p = point(p);
+    if (options.mirror) agent.formation_offset_m.y() = -agent.formation_offset_m.y();
+  }
+  if (!options.name.empty()) {
+    settings.name = options.name;
+  } else {
+    settings.name = base.name + "_rot" + numberText(options.rotation_rad * 180.0 / kPi) +
+                    (options.mirror ? "_mirror" : "");
+  }
+  settings.description = base.description + " Transformed: " +
+                         (options.mirror ? "mirrored (y -> -y), then " : "") + "rotated by " +
+                         numberText(options.rotation_rad * 180.0 / kPi) +
+                         " degrees about the origin (dnmpc-scenario transform).";
+  validateScenario(settings);
+  return {settings, {}};
+}
+
 double minimumStartSeparation(const ScenarioSettings& settings) {
   double separation_m = std::numeric_limits<double>::infinity();
   for (std::size_t a = 0; a < settings.agents.size(); ++a) {

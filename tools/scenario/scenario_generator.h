@@ -92,6 +92,25 @@ struct GeneratedScenario {
 GeneratedScenario randomCrossing(const ScenarioSettings& base, const RandomCrossingOptions& options);
 GeneratedScenario formation(const ScenarioSettings& base, const FormationOptions& options);
 
+// A rigid motion of the plane applied to a whole scenario: first the mirror (y -> -y), then the
+// rotation about the origin. Initial states (positions, velocities, headings, yaw rates), the
+// mission's and the agents' waypoints move; formation offsets stay (they are in the leader's
+// body frame; the mirror flips their y). Everything else is the base's. A controller that does
+// not depend on the compass direction flies the transformed scenario as the original,
+// transformed (the pass-on-the-right rule of collision.mode = constraints is, by design, not
+// mirror symmetric).
+struct TransformOptions {
+  double rotation_rad = 0.0;  // counter-clockwise, finite
+  bool mirror = false;
+  std::string name;           // empty: <base name>_rot<degrees>[_mirror]
+};
+
+// Throws ScenarioGeneratorError naming --rotate-deg for a non-finite rotation.
+GeneratedScenario transformScenario(const ScenarioSettings& base, const TransformOptions& options);
+
+// The same transform on a state (x, vx, y, vy, theta, omega), for comparing runs.
+State transformState(const State& state, const TransformOptions& options);
+
 // Smallest distance between two agents' initial positions (infinity for fewer than two agents).
 double minimumStartSeparation(const ScenarioSettings& settings);
 

@@ -60,21 +60,22 @@ TEST(NeuralNetworkEncoderTest, WarmStartFollowsAShiftingPlanCheaplyAndAsWell) {
 }
 
 TEST(NeuralNetworkEncoderTest, FallbackRescuesAPoorWarmFit) {
-  // One LM iteration from a straight plan's weights cannot fit a turn; the fallback's cold
-  // fits can. Without the fallback (threshold at infinity) the error stays large.
+  // One LM iteration from a turning plan's weights cannot fit a speed-up (from a straight plan's
+  // it fits a turn well since the fit sees states relative to their window means); the
+  // fallback's cold fits can. Without the fallback (threshold at infinity) the error stays large.
   NeuralNetworkEncoderOptions options;
   options.max_iterations = 1;
   options.fallback_iterations = 120;
   NeuralNetworkEncoder with_fallback(options);
   options.fallback_position_rms_m = std::numeric_limits<double>::infinity();
   NeuralNetworkEncoder without_fallback(options);
-  const PlannedTrajectory straight = makePlan(PlanShape::kStraight);
-  const PlannedTrajectory turning = makePlan(PlanShape::kTurning, 3);
-  with_fallback.encode(straight);
-  without_fallback.encode(straight);
+  const PlannedTrajectory turning = makePlan(PlanShape::kTurning);
+  const PlannedTrajectory accelerating = makePlan(PlanShape::kAccelerating, 3);
+  with_fallback.encode(turning);
+  without_fallback.encode(turning);
   EncodeStats rescued, poor;
-  with_fallback.encode(turning, &rescued);
-  without_fallback.encode(turning, &poor);
+  with_fallback.encode(accelerating, &rescued);
+  without_fallback.encode(accelerating, &poor);
   EXPECT_TRUE(rescued.used_fallback);
   EXPECT_FALSE(poor.used_fallback);
   EXPECT_GT(poor.position_rms_m, options.fallback_position_rms_m == 0 ? 0.0 : 0.02);

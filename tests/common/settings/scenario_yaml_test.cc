@@ -241,6 +241,8 @@ const std::vector<BadFileCase>& badFileCases() {
        "delay.distribution", "distribution: gaussian", "expected one of uniform, fixed, none"},
       {"UnknownTerminalMethod", "  terminal_method: lqr", "  terminal_method: mpc",
        "weights.terminal_method", "terminal_method: mpc", "expected one of lqr, lmi"},
+      {"UnknownCostFrame", "  terminal_method: lqr", "  terminal_method: lqr\n  cost_frame: body",
+       "weights.cost_frame", "cost_frame: body", "expected one of reference, world"},
       // Agents and topology.
       {"DuplicateAgentId", "  - id: 3", "  - id: 2", "agents[2].id", "- id: 2",
        "duplicate agent id 2 (also agents[1].id)", 2},
@@ -499,6 +501,7 @@ TEST(ScenarioRoundTripTest, EveryFieldAndAwkwardValuesRoundTrip) {
   settings.weights.neighbour_weight_scale = 0.1;
   settings.weights.leader_neighbour_weight_scale = 0.0;
   settings.weights.terminal_method = "lmi";
+  settings.weights.cost_frame = "world";
   settings.weights.auxiliary_input_weight_scale = 250.0;
   settings.constraints.max_thrust_n = 5.5;
   settings.constraints.max_yaw_rate_radps = 0.9;

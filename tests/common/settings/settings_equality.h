@@ -48,6 +48,7 @@ inline void expectSettingsEqual(const ScenarioSettings& actual, const ScenarioSe
   EXPECT_EQ(actual.weights.auxiliary_input_weight_scale,
             expected.weights.auxiliary_input_weight_scale);
   EXPECT_EQ(actual.weights.terminal_method, expected.weights.terminal_method);
+  EXPECT_EQ(actual.weights.cost_frame, expected.weights.cost_frame);
   EXPECT_EQ(actual.constraints.max_thrust_n, expected.constraints.max_thrust_n);
   EXPECT_EQ(actual.constraints.max_yaw_rate_radps, expected.constraints.max_yaw_rate_radps);
   EXPECT_EQ(actual.constraints.max_speed_mps, expected.constraints.max_speed_mps);

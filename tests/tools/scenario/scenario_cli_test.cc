@@ -123,7 +123,12 @@ TEST(ScenarioCliTest, RefusesBadFlagValuesNamingFlagValueAndExpectation) {
       {formation + "--agents 5 --spacing-m 7", {"--spacing-m 7", "expected", "7.5 m"}},
       {formation + "--agents 5 --base scenarios/crossing.yaml",
        {"--base", "crossing", "mission.waypoints_m", "expected"}},
-      {"shuffle --agents 3", {"unknown subcommand", "shuffle", "random-crossing or formation"}},
+      {"transform --rotate-deg 90", {"--base", "required"}},
+      {"transform --base scenarios/paper_weak.yaml --rotate-deg east",
+       {"--rotate-deg", "east", "expected a finite angle"}},
+      {"transform --base scenarios/paper_weak.yaml --rotate-deg nan",
+       {"--rotate-deg", "expected a finite angle"}},
+      {"shuffle --agents 3", {"unknown subcommand", "shuffle", "random-crossing, formation or transform"}},
   };
   for (const BadFlag& bad : cases) {
     std::string out, err;

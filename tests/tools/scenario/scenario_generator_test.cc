@@ -296,5 +296,76 @@ TEST(FormationTest, RefusesBadOptionsNamingTheFlag) {
   EXPECT_EQ(formationTopologyFromName("k-nearest"), FormationTopology::kKNearest);
 }
 
+// A rotation moves every position, velocity, heading and waypoint, keeps the formation offsets
+// (leader's body frame) and the distances; the file loads back.
+TEST(TransformTest, RotationMovesTheWorldFrameAndKeepsTheBodyFrame) {
+  TransformOptions rotate;
+  rotate.rotation_rad = kPi / 2.0;
+  const ScenarioSettings& base = paperBase();
+  const ScenarioSettings moved = writtenAndLoaded(transformScenario(base, rotate).settings);
+  ASSERT_EQ(moved.agents.size(), base.agents.size());
+  EXPECT_EQ(moved.name, base.name + "_rot90");
+  for (std::size_t a = 0; a < base.agents.size(); ++a) {
+    const State& x = base.agents[a].initial_state;
+    const State& y = moved.agents[a].initial_state;
+    EXPECT_NEAR(y(kX), -x(kY), 1e-12);
+    EXPECT_NEAR(y(kY), x(kX), 1e-12);
+    EXPECT_NEAR(y(kVx), -x(kVy), 1e-12);
+    EXPECT_NEAR(y(kVy), x(kVx), 1e-12);
+    EXPECT_NEAR(y(kTheta), x(kTheta) + kPi / 2.0, 1e-12);
+    EXPECT_EQ(moved.agents[a].formation_offset_m, base.agents[a].formation_offset_m);
+  }
+  ASSERT_EQ(moved.mission.waypoints_m.size(), base.mission.waypoints_m.size());
+  for (std::size_t w = 0; w < base.mission.waypoints_m.size(); ++w) {
+    EXPECT_NEAR(moved.mission.waypoints_m[w].x(), -base.mission.waypoints_m[w].y(), 1e-12);
+    EXPECT_NEAR(moved.mission.waypoints_m[w].y(), base.mission.waypoints_m[w].x(), 1e-12);
+  }
+  EXPECT_NEAR(minimumStartSeparation(moved), minimumStartSeparation(base), 1e-9);
+}
+
+// Independent agents' own waypoints move too; four quarter turns come back to the start.
+TEST(TransformTest, FourQuarterTurnsAreTheIdentity) {
+  TransformOptions quarter;
+  quarter.rotation_rad = kPi / 2.0;
+  ScenarioSettings s = crossingBase();
+  for (int turn = 0; turn < 4; ++turn) s = transformScenario(s, quarter).settings;
+  for (std::size_t a = 0; a < s.agents.size(); ++a) {
+    State expected = crossingBase().agents[a].initial_state;
+    expected(kTheta) += 2.0 * kPi;
+    EXPECT_LT((s.agents[a].initial_state - expected).norm(), 1e-12) << a;
+    for (std::size_t w = 0; w < s.agents[a].waypoints_m.size(); ++w) {
+      EXPECT_LT((s.agents[a].waypoints_m[w] - crossingBase().agents[a].waypoints_m[w]).norm(), 1e-12);
+    }
+  }
+}
+
+// The mirror flips y in the world and in the body frame: headings and yaw rates change sign.
+TEST(TransformTest, MirrorFlipsYHeadingsAndOffsets) {
+  TransformOptions mirror;
+  mirror.mirror = true;
+  const ScenarioSettings& base = paperBase();
+  const ScenarioSettings moved = transformScenario(base, mirror).settings;
+  EXPECT_EQ(moved.name, base.name + "_rot0_mirror");
+  for (std::size_t a = 0; a < base.agents.size(); ++a) {
+    const State& x = base.agents[a].initial_state;
+    const State& y = moved.agents[a].initial_state;
+    EXPECT_EQ(y(kX), x(kX));
+    EXPECT_EQ(y(kY), -x(kY));
+    EXPECT_EQ(y(kTheta), -x(kTheta));
+    EXPECT_EQ(moved.agents[a].formation_offset_m.y(), -base.agents[a].formation_offset_m.y());
+  }
+}
+
+TEST(TransformTest, RefusesANonFiniteAngleNamingTheFlag) {
+  TransformOptions bad;
+  bad.rotation_rad = std::nan("");
+  try {
+    transformScenario(paperBase(), bad);
+    FAIL() << "no error";
+  } catch (const ScenarioGeneratorError& error) {
+    EXPECT_EQ(error.option(), "--rotate-deg");
+  }
+}
+
 }  // namespace
 }  // namespace dnmpc::scenario

@@ -203,7 +203,8 @@ std::string AgentCore::implausibility(int origin_id, const DecodedTrajectory& pl
   const State now = plan.sample(t);
   const State before = known->second.trajectory.sample(t);
   const double jump_m = std::hypot(now(kX) - before(kX), now(kY) - before(kY));
-  const double allowed_m = kPlausibleJump_m + max_speed_mps * std::abs(t - known->second.trajectory.startTime_s());
+  const double allowed_m =
+      kPlausibleJump_m + max_speed_mps * std::abs(t - known->second.trajectory.startTime_s());
   if (jump_m > allowed_m) {
     return "starts " + std::to_string(jump_m) + " m from where the last accepted plan put it";
   }

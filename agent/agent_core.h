@@ -89,7 +89,7 @@ class AgentCore {
   // used or relayed, so one forged plan can neither steer the agents nor, with a high sequence
   // number, lock the genuine ones out as stale.
   std::string implausibility(int origin_id, const DecodedTrajectory& plan) const;
-  static constexpr double kPlausibleSpeedFactor = 1.5;  // (the message says 1.5)
+  static constexpr double kPlausibleSpeedFactor = 1.5;  // the drop reason spells it out
   static constexpr double kPlausibleRange_m = 1e6;
   static constexpr double kPlausibleJump_m = 10.0;
   void buildGoal(double time_s, const State& state);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <limits>
 
+#include "common/core/time_arithmetic.h"
+
 namespace dnmpc {
 namespace {
 
@@ -28,7 +30,7 @@ void fromIdl(const std::vector<dnmpc_idl::Point2>& idl, std::vector<Vector2>* po
 // Rounded to the microsecond and saturated to 32 bits (+-35 min): a relay never holds a
 // plan that long, the inbox drops it as late long before.
 std::int32_t sentOffset_us(const TrajectoryPacket& packet) {
-  const std::int64_t offset_ns = packet.sent_ns - packet.trajectory.stamp_ns;
+  const std::int64_t offset_ns = saturatingSub_ns(packet.sent_ns, packet.trajectory.stamp_ns);
   const std::int64_t offset_us = (offset_ns >= 0 ? offset_ns + 500 : offset_ns - 500) / 1000;
   return static_cast<std::int32_t>(
       std::clamp<std::int64_t>(offset_us, std::numeric_limits<std::int32_t>::min(),
@@ -84,7 +86,9 @@ void fromIdl(const dnmpc_idl::TrajectoryPacket& idl, TrajectoryPacket* packet) {
   packet->hop_count = idl.hop_count();
   packet->sequence = idl.sequence_number();
   trajectory.stamp_ns = idl.stamp_ns();
-  packet->sent_ns = trajectory.stamp_ns + static_cast<std::int64_t>(idl.sent_offset_us()) * 1000;
+  // Saturated: the stamp comes from the network (INT64_MAX plus an offset must not overflow).
+  packet->sent_ns =
+      saturatingAdd_ns(trajectory.stamp_ns, static_cast<std::int64_t>(idl.sent_offset_us()) * 1000);
   trajectory.sample_time_s = idl.sample_time_s();
   trajectory.horizon_steps = idl.horizon_steps();
   // Any wire id is kept as it is (the enum holds every uint8): the decoder rejects unknown ones.

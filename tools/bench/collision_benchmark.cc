@@ -456,8 +456,12 @@ CLI::App* addCollisionBenchmarkCommand(CLI::App* app, CollisionBenchmarkOptions*
       ->delimiter(',')
       ->check(CLI::Range(2, scenario::kMaxGeneratedAgents))
       ->capture_default_str();
-  command->add_option("--seeds", options->seeds, "seeds 1..S per (N, mode)")
+  command->add_option("--seeds", options->seeds, "number of seeds S per (N, mode)")
       ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  command->add_option("--first-seed", options->first_seed,
+                      "seeds F..F+S-1 (other crossings than the ones a setting was chosen on)")
+      ->check(CLI::Range(1, 1000000000))
       ->capture_default_str();
   command->add_option("--radius-m", options->radius_m,
                       "crossing radius: one for every N, or one per --agents value (default: 30 m "
@@ -501,7 +505,7 @@ int runCollisionBenchmark(const CollisionBenchmarkOptions& options, std::ostream
                             : options.radius_m.size() == 1 ? options.radius_m[0]
                                                            : options.radius_m[n];
     for (const std::string& mode : options.modes) {
-      for (int seed = 1; seed <= options.seeds; ++seed) {
+      for (int seed = options.first_seed; seed < options.first_seed + options.seeds; ++seed) {
         scenario::RandomCrossingOptions crossing;
         crossing.agents = agents;
         crossing.radius_m = radius_m;
@@ -525,7 +529,7 @@ int runCollisionBenchmark(const CollisionBenchmarkOptions& options, std::ostream
   }
   err << "collision benchmark: " << runs.size() << " runs (" << options.agents.size()
       << " agent counts x " << options.modes.size() << " modes x " << options.seeds
-      << " seeds) on " << options.base_path << ", " << options.jobs << " job(s)\n"
+      << " seeds from " << options.first_seed << ") on " << options.base_path << ", " << options.jobs << " job(s)\n"
       << std::flush;
 
   const auto start = std::chrono::steady_clock::now();
@@ -551,6 +555,7 @@ int runCollisionBenchmark(const CollisionBenchmarkOptions& options, std::ostream
   json document = {{"benchmark", "collision"},
                    {"base", options.base_path},
                    {"seeds", options.seeds},
+                   {"first_seed", options.first_seed},
                    {"duration_s", number(options.duration_s > 0.0 ? options.duration_s : kNan)},
                    {"jobs", options.jobs},
                    {"goal_tolerance_m", scoring.goal_tolerance_m},

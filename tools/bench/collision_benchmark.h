@@ -1,6 +1,7 @@
 // `dnmpc-bench collision`: the collision success rate over random crossings. For every N in
-// --agents, every mode in --modes (collision.mode) and seeds 1..--seeds it generates a random
-// crossing (tools/scenario/scenario_generator.h) on the base scenario, runs the in-process
+// --agents, every mode in --modes (collision.mode) and --seeds seeds from --first-seed (default
+// 1) it generates a random crossing (tools/scenario/scenario_generator.h) on the base scenario,
+// runs the in-process
 // closed loop (runClosedLoop) and scores the run (scoreCollisionRun). Prints one progress line
 // per run on stderr and a Markdown table per (N, mode) on stdout, and writes every run and the
 // summary as JSON (--json). --jobs J runs J forked worker processes, worker w taking runs
@@ -28,7 +29,8 @@ namespace dnmpc::bench {
 struct CollisionBenchmarkOptions {
   std::string base_path = "scenarios/crossing.yaml";  // every section but the agents
   std::vector<int> agents = {4, 8, 12, 16};
-  int seeds = 20;                                     // seeds 1..seeds
+  int seeds = 20;                                     // seeds first_seed..first_seed+seeds-1
+  int first_seed = 1;
   // Empty: defaultCrossingRadius_m(N); one value: every N; else one per --agents entry.
   std::vector<double> radius_m;
   std::vector<std::string> modes = {"potential", "constraints"};

@@ -27,6 +27,7 @@
 #include "common/settings/scenario_yaml.h"
 #include "tests/common/dds/dds_test_support.h"
 #include "tests/common/dds/process_inspection.h"
+#include "tests/tools/launch/plain_dds_intruder.h"
 #include "tools/launch/child_process.h"
 
 namespace dnmpc {
@@ -399,6 +400,100 @@ TEST_F(MultiProcessTest, BadVehicleStatesAreDroppedAndTheRunIsUnchanged) {
     EXPECT_GT(std::stoull(agent_log.substr(at + 14)), 0u) << agent_log;  // sensing drops
   }
   RecordProperty("bad_vehicle_states_written", std::to_string(written));
+}
+
+// The hostile-participant table of issue 11, replayed against a running five-agent lockstep
+// formation by an outsider written with the plain Fast DDS API (PlainDdsIntruder): copies of
+// genuine plans forged into a leader plan 400 m away with a high sequence number, a stamp of
+// INT64_MIN, a stamp an hour ahead, weights of 3e38, and clock ticks far ahead of the run. Every one is dropped and logged with its reason, no agent exits, every
+// step is recorded, and the trajectories are the in-process run's bytes: nothing changed them.
+TEST_F(MultiProcessTest, HostileParticipantChangesNothingAndEveryAttackIsDropped) {
+  const std::string scenario_path = writeScenario("paper_6s", 6.0);
+  const std::string in_process = reference(scenario_path);
+  const std::string run = root() + "/hostile";
+  const std::string partition = freshPartition();
+  ChildSpec spec;
+  spec.name = "dnmpc-launch";
+  spec.argv = {DNMPC_LAUNCH_PATH, scenario_path, "--out",  run,           "--quiet",
+               "--no-report",     "--domain",    domain(), "--partition", partition};
+  spec.output_path = run + ".launch.log";
+  ChildProcess launcher(spec);
+  // The intruder joins once the run is under way (as the injector above).
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
+  while (rowsPerAgent(run)[1] < 1) {
+    ASSERT_LT(std::chrono::steady_clock::now(), deadline) << readFile(run + ".launch.log");
+    ASSERT_TRUE(launcher.running()) << readFile(run + ".launch.log");
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  testing::PlainDdsIntruder intruder(testing::testDomainId(), partition);
+  constexpr std::uint64_t kForged = 1'000'000;  // above any genuine sequence number
+  const std::int64_t hour_ns = 3'600'000'000'000LL;
+  int rounds = 0;
+  int written = 0;
+  int ticks = 0;
+  while (launcher.running() && rounds < 8) {
+    std::this_thread::sleep_for(milliseconds(50));
+    const auto leader = intruder.newestDirectPlan(1);
+    const auto a2 = intruder.newestDirectPlan(2);
+    const auto a3 = intruder.newestDirectPlan(3);
+    if (!leader || !a2 || !a3 || intruder.planReaders() < 5) continue;
+    ++rounds;
+    const std::uint64_t base = kForged * static_cast<std::uint64_t>(rounds);
+    // The leader 400 m east: the network codec's output bias of x (payload 13 H + 0, H = 6).
+    dnmpc_idl::TrajectoryPacket far = *leader;
+    far.sequence_number(base + far.sequence_number());
+    far.payload().at(78) += 400.0f;
+    // Agent 2's plan stamped at the beginning of time, and an hour ahead.
+    dnmpc_idl::TrajectoryPacket ancient = *a2;
+    ancient.sequence_number(base + 1 + ancient.sequence_number());
+    ancient.stamp_ns(std::numeric_limits<std::int64_t>::min());
+    dnmpc_idl::TrajectoryPacket future = *a2;
+    future.sequence_number(base + 2 + future.sequence_number());
+    future.stamp_ns(future.stamp_ns() + hour_ns);
+    // Agent 3's plan with every weight at 3e38.
+    dnmpc_idl::TrajectoryPacket huge = *a3;
+    huge.sequence_number(base + 3 + huge.sequence_number());
+    for (float& w : huge.payload()) w = 3e38f;
+    for (const auto& forged : {far, ancient, future, huge}) written += intruder.writePlan(forged) ? 1 : 0;
+    if (intruder.tickReaders() >= 5) {
+      dnmpc_idl::ClockTick ahead;
+      ahead.step(100'000 + rounds);
+      ahead.stamp_ns(static_cast<std::int64_t>(ahead.step()) * 100'000'000LL);
+      ticks += intruder.writeTick(ahead) ? 1 : 0;
+    }
+  }
+  ASSERT_TRUE(launcher.waitFor(std::chrono::minutes(3))) << "dnmpc-launch did not end";
+  ASSERT_EQ(launcher.exitCode(), 0) << readFile(run + ".launch.log");
+  ASSERT_GT(written, 0) << "the run ended before the intruder matched";
+  ASSERT_GT(ticks, 0) << "the run ended before the intruder's tick writer matched";
+
+  EXPECT_EQ(rowsPerAgent(run), (std::map<int, int>{{1, 60}, {2, 60}, {3, 60}, {4, 60}, {5, 60}}));
+  EXPECT_EQ(readFile(run + "/trajectories.csv"), readFile(in_process + "/trajectories.csv"));
+  // Every forged packet that reached an agent was dropped, with the reason of its attack.
+  const std::string path = run + "/packets.csv";
+  const int kind = columnIndex(path, "event");
+  const int sequence = columnIndex(path, "sequence");
+  const int reason = columnIndex(path, "reason");
+  std::map<std::string, int> forged_reasons;
+  for (const auto& row : readCsv(path)) {
+    if (std::stoull(row.at(sequence)) < kForged) continue;
+    EXPECT_EQ(row.at(kind), "dropped") << "a forged packet was " << row.at(kind);
+    const std::string why = row.at(reason);
+    forged_reasons[why.substr(0, why.find(':'))] += 1;
+  }
+  EXPECT_GT(forged_reasons["bad_stamp"], 0);
+  EXPECT_GT(forged_reasons["implausible"], 0);
+  for (const auto& [why, count] : forged_reasons) {
+    RecordProperty("forged_dropped_" + why, std::to_string(count));
+  }
+  // Every agent dropped and counted the intruder's ticks, and none exited early.
+  for (int id = 1; id <= 5; ++id) {
+    const std::string agent_log = readFile(run + "/logs/agent_" + std::to_string(id) + ".log");
+    const std::size_t at = agent_log.find(" ticks dropped");
+    ASSERT_NE(at, std::string::npos) << agent_log;
+    const std::size_t start = agent_log.rfind(' ', at - 1) + 1;
+    EXPECT_GT(std::stoull(agent_log.substr(start, at - start)), 0u) << agent_log;
+  }
 }
 
 TEST_F(MultiProcessTest, TwoLockstepRunsAreByteIdentical) {

@@ -1,0 +1,131 @@
+#include "tests/tools/launch/plain_dds_intruder.h"
+
+#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <memory>
+#include <stdexcept>
+
+#include "idl/dnmpcPubSubTypes.h"
+
+namespace dnmpc::testing {
+namespace {
+
+using namespace eprosima::fastdds::dds;
+using eprosima::fastrtps::rtps::IPLocator;
+using eprosima::fastrtps::rtps::Locator_t;
+
+Locator_t loopback() {
+  Locator_t locator;
+  locator.kind = LOCATOR_KIND_UDPv4;
+  IPLocator::setIPv4(locator, 127, 0, 0, 1);
+  return locator;
+}
+
+}  // namespace
+
+PlainDdsIntruder::PlainDdsIntruder(int domain_id, const std::string& partition) {
+  DomainParticipantQos qos;
+  qos.name("intruder");
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->interfaceWhiteList = {"127.0.0.1"};
+  udp->maxInitialPeersRange = 64;
+  qos.transport().use_builtin_transports = false;
+  qos.transport().user_transports.push_back(udp);
+  auto& builtin = qos.wire_protocol().builtin;
+  builtin.metatrafficMulticastLocatorList.clear();
+  builtin.metatrafficUnicastLocatorList.clear();
+  builtin.metatrafficUnicastLocatorList.push_back(loopback());
+  builtin.initialPeersList.clear();
+  builtin.initialPeersList.push_back(loopback());
+  qos.wire_protocol().default_multicast_locator_list.clear();
+  qos.wire_protocol().default_unicast_locator_list.clear();
+  qos.wire_protocol().default_unicast_locator_list.push_back(loopback());
+  participant_ = DomainParticipantFactory::get_instance()->create_participant(
+      static_cast<DomainId_t>(domain_id), qos);
+  if (participant_ == nullptr) throw std::runtime_error("intruder: no participant");
+
+  TypeSupport plan_type(new dnmpc_idl::TrajectoryPacketPubSubType());
+  TypeSupport tick_type(new dnmpc_idl::ClockTickPubSubType());
+  plan_type.register_type(participant_);
+  tick_type.register_type(participant_);
+  plan_topic_ = participant_->create_topic("dnmpc/trajectory", plan_type.get_type_name(),
+                                           TOPIC_QOS_DEFAULT);
+  tick_topic_ = participant_->create_topic("dnmpc/clock_tick", tick_type.get_type_name(),
+                                           TOPIC_QOS_DEFAULT);
+
+  PublisherQos publisher_qos;
+  publisher_qos.partition().push_back(partition.c_str());
+  SubscriberQos subscriber_qos;
+  subscriber_qos.partition().push_back(partition.c_str());
+  publisher_ = participant_->create_publisher(publisher_qos);
+  subscriber_ = participant_->create_subscriber(subscriber_qos);
+
+  // Stock QoS apart from what matching needs: reliable (the agents' readers are), volatile.
+  DataWriterQos writer_qos = DATAWRITER_QOS_DEFAULT;
+  writer_qos.reliability().kind = RELIABLE_RELIABILITY_QOS;
+  writer_qos.durability().kind = VOLATILE_DURABILITY_QOS;
+  plan_writer_ = publisher_->create_datawriter(plan_topic_, writer_qos);
+  tick_writer_ = publisher_->create_datawriter(tick_topic_, writer_qos);
+  DataReaderQos reader_qos = DATAREADER_QOS_DEFAULT;
+  reader_qos.reliability().kind = RELIABLE_RELIABILITY_QOS;
+  reader_qos.durability().kind = VOLATILE_DURABILITY_QOS;
+  plan_reader_ = subscriber_->create_datareader(plan_topic_, reader_qos);
+  if (plan_topic_ == nullptr || tick_topic_ == nullptr || plan_writer_ == nullptr ||
+      tick_writer_ == nullptr || plan_reader_ == nullptr) {
+    throw std::runtime_error("intruder: an entity could not be created");
+  }
+}
+
+PlainDdsIntruder::~PlainDdsIntruder() {
+  if (participant_ == nullptr) return;
+  participant_->delete_contained_entities();
+  DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+int PlainDdsIntruder::planReaders() const {
+  PublicationMatchedStatus status;
+  plan_writer_->get_publication_matched_status(status);
+  return status.current_count;
+}
+
+int PlainDdsIntruder::tickReaders() const {
+  PublicationMatchedStatus status;
+  tick_writer_->get_publication_matched_status(status);
+  return status.current_count;
+}
+
+std::optional<dnmpc_idl::TrajectoryPacket> PlainDdsIntruder::newestDirectPlan(int origin_id) {
+  dnmpc_idl::TrajectoryPacket sample;
+  SampleInfo info;
+  while (plan_reader_->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data || sample.hop_count() != 0) continue;
+    if (info.sample_identity.writer_guid() == plan_writer_->guid()) continue;  // our own forgery
+    auto& newest = newest_[sample.origin_id()];
+    if (sample.sequence_number() >= newest.sequence_number()) newest = sample;
+  }
+  const auto found = newest_.find(origin_id);
+  if (found == newest_.end() || found->second.sequence_number() == 0) return std::nullopt;
+  return found->second;
+}
+
+bool PlainDdsIntruder::writePlan(dnmpc_idl::TrajectoryPacket packet) {
+  return plan_writer_->write(&packet);
+}
+
+bool PlainDdsIntruder::writeTick(const dnmpc_idl::ClockTick& tick) {
+  dnmpc_idl::ClockTick copy = tick;
+  return tick_writer_->write(&copy);
+}
+
+}  // namespace dnmpc::testing

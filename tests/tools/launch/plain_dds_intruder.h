@@ -1,0 +1,56 @@
+// An outsider on the domain, written with the plain Fast DDS API and the types fastddsgen
+// generates from idl/dnmpc.idl, as anybody with the IDL could: none of the project's DDS code
+// (participant, QoS, conversions). It joins a run's partition with stock endpoint QoS (reliable,
+// volatile), reads the genuine plans and writes forged plans and clock ticks.
+// Network safety: UDPv4 on 127.0.0.1 only, unicast initial peers, no multicast locator.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "idl/dnmpc.h"
+
+namespace eprosima::fastdds::dds {
+class DomainParticipant;
+class Publisher;
+class Subscriber;
+class Topic;
+class DataWriter;
+class DataReader;
+}  // namespace eprosima::fastdds::dds
+
+namespace dnmpc::testing {
+
+class PlainDdsIntruder {
+ public:
+  PlainDdsIntruder(int domain_id, const std::string& partition);
+  ~PlainDdsIntruder();
+  PlainDdsIntruder(const PlainDdsIntruder&) = delete;
+  PlainDdsIntruder& operator=(const PlainDdsIntruder&) = delete;
+
+  // Readers matched by the plan writer and the tick writer.
+  int planReaders() const;
+  int tickReaders() const;
+  // Takes what arrived; returns the newest genuine plan sent by its origin (hop 0), if any.
+  std::optional<dnmpc_idl::TrajectoryPacket> newestDirectPlan(int origin_id);
+
+  bool writePlan(dnmpc_idl::TrajectoryPacket packet);
+  bool writeTick(const dnmpc_idl::ClockTick& tick);
+
+ private:
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  eprosima::fastdds::dds::Topic* plan_topic_ = nullptr;
+  eprosima::fastdds::dds::Topic* tick_topic_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* plan_writer_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* tick_writer_ = nullptr;
+  eprosima::fastdds::dds::DataReader* plan_reader_ = nullptr;
+  std::map<int, dnmpc_idl::TrajectoryPacket> newest_;
+};
+
+}  // namespace dnmpc::testing

@@ -133,10 +133,14 @@ bool AgentCore::sensingEnabled(const ScenarioSettings& scenario) {
          scenario.collision.sensing_radius_m > 0.0;
 }
 
-void AgentCore::sense(const std::vector<VehicleStateSample>& samples) {
+void AgentCore::sense(const std::vector<VehicleStateSample>& samples, std::int64_t now_ns) {
+  const double window_s = scenario_.delay.loss_threshold_s;
   for (const VehicleStateSample& sample : samples) {
     if (sample.agent_id == agent_.id) continue;  // the own state, echoed by a transport
-    if (agents_by_id_.count(sample.agent_id) == 0 || !sample.state.allFinite()) {
+    // A stamp far from the receiver's clock cannot be genuine; two from the future would
+    // otherwise hold both kept slots and hide the agent's real states for ever.
+    if (agents_by_id_.count(sample.agent_id) == 0 || !sample.state.allFinite() ||
+        std::abs(elapsed_s(sample.stamp_ns, now_ns)) > window_s) {
       ++sensing_drops_;
       continue;
     }

@@ -61,12 +61,13 @@ class AgentCore {
   // Packets released by the inbox at now_ns, in release order.
   void receive(const std::vector<TrajectoryPacket>& packets, std::int64_t now_ns,
                AgentStepOutput* out);
-  // Sensed states of other agents (any agent, any order; the own and unknown ids, non-finite
-  // states and samples older than the kept ones are ignored, counted in sensingDrops()). A
+  // Sensed states of other agents at the receiver's time now_ns (any agent, any order; the own
+  // and unknown ids, non-finite states, stamps more than delay.loss_threshold_s from now_ns and
+  // samples older than the kept ones are ignored, counted in sensingDrops()). A
   // step at now_ns uses, per agent, the newest sample stamped strictly before now_ns and
   // within collision.sensing_radius_m, so the order in which samples of the current step
   // arrive never matters (lockstep runs stay deterministic).
-  void sense(const std::vector<VehicleStateSample>& samples);
+  void sense(const std::vector<VehicleStateSample>& samples, std::int64_t now_ns);
   std::uint64_t sensingDrops() const { return sensing_drops_; }
   // Whether this scenario uses sensed states at all (constraint mode with a sensing radius):
   // transports need not carry them otherwise.

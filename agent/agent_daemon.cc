@@ -314,13 +314,13 @@ class Daemon {
   }
 
   // Hands every vehicle state received so far to the core, which drops and counts bad ones.
-  void senseArrivedStates() {
+  void senseArrivedStates(std::int64_t now_ns) {
     sensed_.clear();
     state_reader_->take(&sensed_);
     for (const VehicleStateSample& sample : sensed_) {
       if (sample.agent_id != options_.agent_id) ++states_from_others_;
     }
-    core_.sense(sensed_);
+    core_.sense(sensed_, now_ns);
   }
 
   // One control step at simulated time now_ns: sense, release, receive, step, publish. Fills
@@ -331,7 +331,7 @@ class Daemon {
     // Every state that arrived, before the plans as in agent/closed_loop.cc. The core uses
     // per agent the newest state stamped before now_ns, so states of this step that a faster
     // agent already sent change nothing (nor does the order of arrival).
-    if (sensing_) senseArrivedStates();
+    if (sensing_) senseArrivedStates(now_ns);
     released_.clear();
     inbox_.release(now_ns, &released_);
     core_.receive(released_, now_ns, &out);
@@ -432,7 +432,7 @@ class Daemon {
       // stamped with the own id, bad ones included; sensing drops: unknown agents, non-finite
       // states, older than the kept ones (AgentCore::sense); queue drops: more samples than
       // the reader queues untaken.
-      senseArrivedStates();
+      senseArrivedStates(now_ns);
       info(
           "vehicle states: %llu from others, %llu sensing drops, %llu queue drops, "
           "%llu not written",

@@ -86,7 +86,7 @@ ClosedLoopResult runClosedLoop(const ScenarioSettings& scenario, const ClosedLoo
     }
     // Sensed states of this step reach everybody before the next one (the daemons publish
     // them with their packets; an agent uses only states stamped before its step).
-    for (Agent& agent : agents) agent.core->sense(sensed);
+    for (Agent& agent : agents) agent.core->sense(sensed, now_ns);
     sensed.clear();
     for (Agent& agent : agents) {
       arrived.clear();

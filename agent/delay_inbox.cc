@@ -49,6 +49,13 @@ bool DelayInbox::accept(const TrajectoryPacket& packet, std::int64_t now_ns) {
     ++dropped_late_;
     return drop(release_ns, age_s, "late");
   }
+  const auto same_origin = std::count_if(pending_.begin(), pending_.end(), [&](const Pending& p) {
+    return p.packet.origin_id == packet.origin_id;
+  });
+  if (static_cast<std::size_t>(same_origin) >= kMaxPendingPerOrigin) {
+    ++dropped_full_;
+    return drop(now_ns, age_s, "inbox_full");
+  }
   pending_.push_back({release_ns, packet});
   return true;
 }

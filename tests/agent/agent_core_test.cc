@@ -144,6 +144,27 @@ TEST_F(AgentCoreReceiveTest, DropsPlansNoVehicleCouldFlyAndKeepsTheGenuineOnes) 
   EXPECT_EQ(receive(core, planPacket(3, 3, 0, 1, 600'000'000), now), "accepted");
 }
 
+// Sensed states stamped far from the receiver's clock are dropped and counted: two from the
+// future would otherwise take both kept slots of an agent and hide its real states.
+TEST(AgentCoreSenseTest, DropsStatesStampedFarFromTheClock) {
+  const ScenarioSettings scenario = paperWeak();
+  AgentCore core(scenario, 2, std::make_unique<IpoptSolver>());
+  const std::int64_t now = 5'000'000'000;
+  VehicleStateSample future;
+  future.agent_id = 3;
+  future.stamp_ns = now + 3'600'000'000'000LL;
+  VehicleStateSample later_future = future;
+  later_future.stamp_ns += 1;
+  VehicleStateSample ancient = future;
+  ancient.stamp_ns = std::numeric_limits<std::int64_t>::min();
+  core.sense({future, later_future, ancient}, now);
+  EXPECT_EQ(core.sensingDrops(), 3u);
+  VehicleStateSample genuine = future;
+  genuine.stamp_ns = now;
+  core.sense({genuine}, now);
+  EXPECT_EQ(core.sensingDrops(), 3u) << "a state stamped now is kept";
+}
+
 TEST_F(AgentCoreReceiveTest, RelaysTheLeaderToAgentsThatHearItOnlyThroughThis) {
   AgentCore a2(scenario_, 2, std::make_unique<IpoptSolver>());
   EXPECT_TRUE(a2.relaysLeader());

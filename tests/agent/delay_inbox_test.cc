@@ -145,5 +145,27 @@ TEST(DelayInboxTest, DropsImpossibleStampsAtOnce) {
             nullptr);
 }
 
+// A flood from one origin fills only its own share of the inbox; the others still get in.
+TEST(DelayInboxTest, BoundsThePacketsWaitingPerOrigin) {
+  const DelayModel model(paperDelays());
+  DelayInbox inbox(2, model);
+  const std::int64_t now = 10'000'000'000LL;
+  const std::size_t flood = DelayInbox::kMaxPendingPerOrigin + 36;
+  std::size_t accepted = 0;
+  for (std::uint64_t seq = 0; seq < flood; ++seq) accepted += inbox.accept(packet(3, 3, seq, now, now), now);
+  EXPECT_EQ(accepted, DelayInbox::kMaxPendingPerOrigin);
+  EXPECT_EQ(inbox.droppedFull(), flood - DelayInbox::kMaxPendingPerOrigin);
+  EXPECT_TRUE(inbox.accept(packet(1, 1, 0, now, now), now)) << "another origin still gets in";
+  std::vector<PacketEvent> events;
+  inbox.takeDropEvents(&events);
+  ASSERT_EQ(events.size(), flood - DelayInbox::kMaxPendingPerOrigin);
+  EXPECT_EQ(events.front().reason, "inbox_full");
+  // Released packets free their places.
+  std::vector<TrajectoryPacket> out;
+  inbox.release(now + 1'000'000'000LL, &out);
+  EXPECT_EQ(out.size(), DelayInbox::kMaxPendingPerOrigin + 1);
+  EXPECT_TRUE(inbox.accept(packet(3, 3, flood, now, now), now));
+}
+
 }  // namespace
 }  // namespace dnmpc

@@ -8,7 +8,9 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/tools/setup.sh"
 "$root/tools/build.sh" >/dev/null
 cd "$root"
-out="runs/paper_weak-$(date +%Y%m%d-%H%M%S)"
 if [ $# -gt 0 ] && [ "${1#-}" = "$1" ]; then scenario="$1"; shift; else scenario=scenarios/paper_weak.yaml; fi
+# The run directory is named after the scenario file it flies.
+name="$(basename "$scenario")"
+out="runs/${name%.*}-$(date +%Y%m%d-%H%M%S)"
 build/bin/dnmpc-launch "$scenario" --out "$out" "$@"   # runs dnmpc-report at the end
 echo "run directory: $out (metrics.json, report.md, figures/)"

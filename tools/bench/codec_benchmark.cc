@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "common/codec/codec.h"
+#include "tools/bench/bench_json.h"
 #include "tools/bench/recorded_plans.h"
 #include "tools/bench/synthetic_plans.h"
 
@@ -121,42 +122,29 @@ std::unique_ptr<TrajectoryEncoder> makeBenchmarkEncoder(const std::string& codec
   return makeEncoder(settings);
 }
 
-// Emits numbers JSON can hold (non-finite values become null).
-std::string jsonNumber(double value) {
-  if (!std::isfinite(value)) return "null";
-  char text[64];
-  std::snprintf(text, sizeof(text), "%.6g", value);
-  return text;
-}
-
-std::string jsonString(const std::string& text) {
-  std::string quoted = "\"";
-  for (const char c : text) {
-    if (c == '"' || c == '\\') quoted += '\\';
-    quoted += c;
-  }
-  return quoted + "\"";
-}
-
-void writeSummaryJson(std::ostream& out, const Summary& s) {
-  out << "{\"plans\": " << s.plans << ", \"payload_floats\": " << jsonNumber(s.payload_floats)
-      << ", \"overhead_floats\": " << jsonNumber(s.overhead_floats)
-      << ", \"wire_bytes\": " << jsonNumber(s.wire_bytes)
-      << ", \"compression_factor\": " << jsonNumber(s.compression_factor)
-      << ", \"fit_time_median_ms\": " << jsonNumber(s.fit_time_median_ms)
-      << ", \"fit_time_p95_ms\": " << jsonNumber(s.fit_time_p95_ms)
-      << ", \"fit_cpu_time_median_ms\": " << jsonNumber(s.fit_cpu_median_ms)
-      << ", \"position_rms_median_m\": " << jsonNumber(s.rms_median_m)
-      << ", \"position_rms_p95_m\": " << jsonNumber(s.rms_p95_m)
-      << ", \"position_rms_max_m\": " << jsonNumber(s.rms_max_m)
-      << ", \"max_position_error_m\": " << jsonNumber(s.max_error_m)
-      << ", \"midpoint_error_median_m\": "
-      << (s.midpoint_error_median_m < 0 ? "null" : jsonNumber(s.midpoint_error_median_m))
-      << ", \"midpoint_error_max_m\": "
-      << (s.midpoint_error_max_m < 0 ? "null" : jsonNumber(s.midpoint_error_max_m))
-      << ", \"iterations_mean\": " << jsonNumber(s.iterations_mean)
-      << ", \"fallbacks\": " << s.fallbacks << ", \"decode_failures\": " << s.decode_failures
-      << "}";
+BenchJson summaryJson(const Summary& s) {
+  BenchJson j;
+  j["plans"] = s.plans;
+  j["payload_floats"] = jsonNumber(s.payload_floats);
+  j["overhead_floats"] = jsonNumber(s.overhead_floats);
+  j["wire_bytes"] = jsonNumber(s.wire_bytes);
+  j["compression_factor"] = jsonNumber(s.compression_factor);
+  j["fit_time_median_ms"] = jsonNumber(s.fit_time_median_ms);
+  j["fit_time_p95_ms"] = jsonNumber(s.fit_time_p95_ms);
+  j["fit_cpu_time_median_ms"] = jsonNumber(s.fit_cpu_median_ms);
+  j["position_rms_median_m"] = jsonNumber(s.rms_median_m);
+  j["position_rms_p95_m"] = jsonNumber(s.rms_p95_m);
+  j["position_rms_max_m"] = jsonNumber(s.rms_max_m);
+  j["max_position_error_m"] = jsonNumber(s.max_error_m);
+  // < 0: not measured (no midpoints for this family).
+  j["midpoint_error_median_m"] =
+      s.midpoint_error_median_m < 0 ? BenchJson(nullptr) : jsonNumber(s.midpoint_error_median_m);
+  j["midpoint_error_max_m"] =
+      s.midpoint_error_max_m < 0 ? BenchJson(nullptr) : jsonNumber(s.midpoint_error_max_m);
+  j["iterations_mean"] = jsonNumber(s.iterations_mean);
+  j["fallbacks"] = s.fallbacks;
+  j["decode_failures"] = s.decode_failures;
+  return j;
 }
 
 double threadCpuTime_s() {
@@ -383,42 +371,38 @@ int runCodecBenchmark(const CodecBenchmarkOptions& options, std::ostream& out, s
     out << line;
   }
 
-  std::ostringstream json;
-  json << "{\"benchmark\": \"codec\", \"seed\": " << options.seed
-       << ", \"count_per_family\": " << options.count
-       << ", \"synthetic_horizon_steps\": " << kHorizonSteps
-       << ", \"synthetic_sample_time_s\": " << jsonNumber(kSyntheticSampleTime_s)
-       << ", \"packet_header_bytes\": " << kPacketHeaderBytes
-       << ", \"nn_hidden_neurons\": " << options.codec.nn_hidden_neurons
-       << ", \"nn_max_iterations\": " << options.codec.nn_max_iterations
-       << ", \"chebyshev_coefficients\": " << options.codec.chebyshev_coefficients
-       << ", \"codecs\": {";
-  for (std::size_t c = 0; c < options.codecs.size(); ++c) {
-    const std::string& codec = options.codecs[c];
-    json << (c ? ", " : "") << jsonString(codec) << ": {";
-    bool first = true;
+  BenchJson json;
+  json["benchmark"] = "codec";
+  json["seed"] = options.seed;
+  json["count_per_family"] = options.count;
+  json["synthetic_horizon_steps"] = kHorizonSteps;
+  json["synthetic_sample_time_s"] = jsonNumber(kSyntheticSampleTime_s);
+  json["packet_header_bytes"] = kPacketHeaderBytes;
+  json["nn_hidden_neurons"] = options.codec.nn_hidden_neurons;
+  json["nn_max_iterations"] = options.codec.nn_max_iterations;
+  json["chebyshev_coefficients"] = options.codec.chebyshev_coefficients;
+  json["codecs"] = BenchJson::object();
+  for (const std::string& codec : options.codecs) {
+    BenchJson& by_family = json["codecs"][codec];
+    by_family = BenchJson::object();
     for (const std::string& family : families) {
       const Summary& s = summaries[codec][family];
-      if (s.plans == 0) continue;
-      json << (first ? "" : ", ") << jsonString(family) << ": ";
-      writeSummaryJson(json, s);
-      first = false;
+      if (s.plans > 0) by_family[family] = summaryJson(s);
     }
-    json << "}";
   }
-  json << "}, \"targets\": [";
-  for (std::size_t t = 0; t < targets.size(); ++t) {
-    json << (t ? ", " : "") << "{\"codec\": " << jsonString(targets[t].codec)
-         << ", \"metric\": " << jsonString(targets[t].metric)
-         << ", \"limit\": " << jsonNumber(targets[t].limit)
-         << ", \"value\": " << jsonNumber(targets[t].value)
-         << ", \"met\": " << (targets[t].value <= targets[t].limit ? "true" : "false") << "}";
+  json["targets"] = BenchJson::array();
+  for (const Target& t : targets) {
+    json["targets"].push_back({{"codec", t.codec},
+                               {"metric", t.metric},
+                               {"limit", jsonNumber(t.limit)},
+                               {"value", jsonNumber(t.value)},
+                               {"met", t.value <= t.limit}});
   }
-  json << "]}\n";
-  out << json.str();
+  const std::string text = json.dump() + "\n";
+  out << text;
   if (!options.json_path.empty()) {
     std::ofstream file(options.json_path);
-    file << json.str();
+    file << text;
     if (!file) {
       err << "dnmpc-bench codec: cannot write " << options.json_path << "\n";
       return 1;

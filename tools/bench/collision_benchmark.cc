@@ -23,12 +23,13 @@
 #include "common/settings/scenario_graph.h"
 #include "common/settings/scenario_validation.h"
 #include "common/settings/scenario_yaml.h"
+#include "tools/bench/bench_json.h"
 #include "tools/scenario/scenario_generator.h"
 
 namespace dnmpc::bench {
 namespace {
 
-using json = nlohmann::ordered_json;  // keys in the order written
+using json = BenchJson;
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
@@ -48,7 +49,7 @@ struct CollisionRun {
 };
 
 // JSON has no NaN: null both ways.
-json number(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
+json number(double value) { return jsonNumber(value); }
 double numberFrom(const json& value) { return value.is_null() ? kNan : value.get<double>(); }
 
 json numbers(const std::vector<double>& values) {

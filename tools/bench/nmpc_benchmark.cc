@@ -12,6 +12,7 @@
 #include "common/nmpc/nonlinear_program.h"
 #include "common/settings/scenario_validation.h"
 #include "common/settings/scenario_yaml.h"
+#include "tools/bench/bench_json.h"
 
 namespace dnmpc::bench {
 namespace {
@@ -107,34 +108,35 @@ int runNmpcBenchmark(const NmpcBenchmarkOptions& options, std::ostream& out, std
   out << "  target cpu_s_per_sim_s <= 0.5: " << (cpu_met ? "met" : "missed") << "\n"
       << "  target solve_ms_p99 <= 50: " << (p99_met ? "met" : "missed") << "\n";
 
-  std::ostringstream json;
-  json << "{\"scenario\":\"" << scenario.name << "\",\"agents\":" << scenario.agents.size()
-       << ",\"sim_duration_s\":" << sim_s << ",\"solves\":" << result.reports.size()
-       << ",\"wall_time_s\":" << result.wall_time_s << ",\"linear_solver\":\""
-       << options.linear_solver << "\"" << ",\"cpu_s_per_sim_s\":" << cpu_per_sim_s
-       << ",\"process_cpu_s_per_sim_s\":" << process_cpu_s / sim_s
-       << ",\"codec_cpu_s_per_sim_s\":" << codec_s / sim_s
-       << ",\"solve_ms_p50\":" << quantile(solve_ms, 0.5)
-       << ",\"solve_ms_p95\":" << quantile(solve_ms, 0.95)
-       << ",\"solve_ms_p99\":" << quantile(solve_ms, 0.99)
-       << ",\"solve_ms_max\":" << quantile(solve_ms, 1.0)
-       << ",\"iterations_mean\":" << mean_iterations
-       << ",\"iterations_max\":" << quantile(iterations, 1.0) << ",\"fallbacks\":" << fallbacks
-       << ",\"resolves\":" << resolves << ",\"statuses\":{";
-  bool first = true;
-  for (const auto& [name, count] : statuses) {
-    json << (first ? "" : ",") << "\"" << name << "\":" << count;
-    first = false;
-  }
-  json << "}}";
-  out << json.str() << "\n";
+  BenchJson json;
+  json["scenario"] = scenario.name;
+  json["agents"] = scenario.agents.size();
+  json["sim_duration_s"] = jsonNumber(sim_s);
+  json["solves"] = result.reports.size();
+  json["wall_time_s"] = jsonNumber(result.wall_time_s);
+  json["linear_solver"] = options.linear_solver;
+  json["cpu_s_per_sim_s"] = jsonNumber(cpu_per_sim_s);
+  json["process_cpu_s_per_sim_s"] = jsonNumber(process_cpu_s / sim_s);
+  json["codec_cpu_s_per_sim_s"] = jsonNumber(codec_s / sim_s);
+  json["solve_ms_p50"] = jsonNumber(quantile(solve_ms, 0.5));
+  json["solve_ms_p95"] = jsonNumber(quantile(solve_ms, 0.95));
+  json["solve_ms_p99"] = jsonNumber(quantile(solve_ms, 0.99));
+  json["solve_ms_max"] = jsonNumber(quantile(solve_ms, 1.0));
+  json["iterations_mean"] = jsonNumber(mean_iterations);
+  json["iterations_max"] = jsonNumber(quantile(iterations, 1.0));
+  json["fallbacks"] = fallbacks;
+  json["resolves"] = resolves;
+  json["statuses"] = BenchJson::object();
+  for (const auto& [name, count] : statuses) json["statuses"][name] = count;
+  const std::string text = json.dump();
+  out << text << "\n";
   if (!options.json_path.empty()) {
     std::ofstream file(options.json_path);
     if (!file) {
       err << "dnmpc-bench: cannot write " << options.json_path << "\n";
       return 1;
     }
-    file << json.str() << "\n";
+    file << text << "\n";
   }
   return 0;
 }

@@ -1,11 +1,11 @@
 # dnmpc-report: metrics, figures (plot_run.py under /usr/bin/python3) and report.md of a run.
-add_library(dnmpc_report STATIC json.cc report.cc)
+add_library(dnmpc_report STATIC report.cc)
 add_library(dnmpc::report ALIAS dnmpc_report)
 target_include_directories(dnmpc_report PUBLIC ${PROJECT_SOURCE_DIR})
 # The plotting script is found in the source tree this was configured from.
 target_compile_definitions(dnmpc_report PRIVATE DNMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(dnmpc_report
-  PUBLIC dnmpc::analysis dnmpc::settings
+  PUBLIC dnmpc::analysis dnmpc::settings nlohmann_json::nlohmann_json
   PRIVATE dnmpc::settings_yaml dnmpc_warnings)
 
 add_executable(dnmpc-report main.cc)

@@ -24,17 +24,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
-JsonValue idPair(int a, int b) {
-  JsonValue pair = JsonValue::array();
-  pair.push(a);
-  pair.push(b);
+Json idPair(int a, int b) {
+  Json pair = Json::array();
+  pair.push_back(a);
+  pair.push_back(b);
   return pair;
 }
 
 template <typename Map>
-JsonValue countsObject(const Map& counts) {
-  JsonValue object = JsonValue::object();
-  for (const auto& [key, count] : counts) object.set(key, JsonValue(static_cast<double>(count)));
+Json countsObject(const Map& counts) {
+  Json object = Json::object();
+  for (const auto& [key, count] : counts) object[key] = count;
   return object;
 }
 
@@ -116,45 +116,45 @@ void writeSeriesCsv(const std::string& path, const RunSeries& s) {
   if (!out) throw std::runtime_error("error while writing '" + path + "'");
 }
 
-JsonValue vectorJson(const Vector2& v) {
-  JsonValue a = JsonValue::array();
-  a.push(v.x());
-  a.push(v.y());
+Json vectorJson(const Vector2& v) {
+  Json a = Json::array();
+  a.push_back(v.x());
+  a.push_back(v.y());
   return a;
 }
 
-JsonValue plotInfo(const ScenarioSettings& scenario, const RunMetrics& m) {
-  JsonValue info = JsonValue::object();
-  info.set("scenario", scenario.name);
-  info.set("sample_time_s", scenario.horizon.sample_time_s);
-  info.set("safety_radius_m", scenario.collision.safety_radius_m);
-  info.set("max_thrust_n", scenario.constraints.max_thrust_n);
-  info.set("max_yaw_rate_radps", scenario.constraints.max_yaw_rate_radps);
-  info.set("leader", leaderId(scenario));
-  info.set("small_gain_k", m.small_gain_k);
-  info.set("strongly_connected", m.strongly_connected);
-  JsonValue agents = JsonValue::array();
-  JsonValue edges = JsonValue::array();
+Json plotInfo(const ScenarioSettings& scenario, const RunMetrics& m) {
+  Json info = Json::object();
+  info["scenario"] = scenario.name;
+  info["sample_time_s"] = scenario.horizon.sample_time_s;
+  info["safety_radius_m"] = scenario.collision.safety_radius_m;
+  info["max_thrust_n"] = scenario.constraints.max_thrust_n;
+  info["max_yaw_rate_radps"] = scenario.constraints.max_yaw_rate_radps;
+  info["leader"] = leaderId(scenario);
+  info["small_gain_k"] = m.small_gain_k;
+  info["strongly_connected"] = m.strongly_connected;
+  Json agents = Json::array();
+  Json edges = Json::array();
   for (const AgentSettings& a : scenario.agents) {
-    JsonValue agent = JsonValue::object();
-    agent.set("id", a.id);
-    agent.set("role", agentRoleName(a.role));
-    agent.set("formation_offset_m", vectorJson(a.formation_offset_m));
-    JsonValue waypoints = JsonValue::array();
-    for (const Vector2& w : a.waypoints_m) waypoints.push(vectorJson(w));
-    agent.set("waypoints_m", waypoints);
-    agents.push(agent);
-    for (int j : a.in_neighbours) edges.push(idPair(j, a.id));  // j -> i: i receives j
+    Json agent = Json::object();
+    agent["id"] = a.id;
+    agent["role"] = agentRoleName(a.role);
+    agent["formation_offset_m"] = vectorJson(a.formation_offset_m);
+    Json waypoints = Json::array();
+    for (const Vector2& w : a.waypoints_m) waypoints.push_back(vectorJson(w));
+    agent["waypoints_m"] = waypoints;
+    agents.push_back(agent);
+    for (int j : a.in_neighbours) edges.push_back(idPair(j, a.id));  // j -> i: i receives j
   }
-  info.set("agents", agents);
-  info.set("edges", edges);
-  JsonValue waypoints = JsonValue::array();
-  for (const Vector2& w : scenario.mission.waypoints_m) waypoints.push(vectorJson(w));
-  info.set("mission_waypoints_m", waypoints);
-  info.set("corner_times_s", JsonValue::arrayOf(m.corner_times_s));
-  JsonValue blocks = JsonValue::array();
-  for (const auto& block : m.blocks) blocks.push(JsonValue::arrayOf(block));
-  info.set("blocks", blocks);
+  info["agents"] = agents;
+  info["edges"] = edges;
+  Json waypoints = Json::array();
+  for (const Vector2& w : scenario.mission.waypoints_m) waypoints.push_back(vectorJson(w));
+  info["mission_waypoints_m"] = waypoints;
+  info["corner_times_s"] = Json(m.corner_times_s);
+  Json blocks = Json::array();
+  for (const auto& block : m.blocks) blocks.push_back(Json(block));
+  info["blocks"] = blocks;
   return info;
 }
 
@@ -308,146 +308,146 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunMetrics& m
 
 }  // namespace
 
-JsonValue metricsToJson(const RunMetrics& m, const SmallGainNetwork& network) {
-  JsonValue j = JsonValue::object();
-  j.set("scenario", m.scenario);
-  j.set("sim_duration_s", m.sim_duration_s);
-  j.set("sample_time_s", m.sample_time_s);
-  j.set("steps", m.steps);
-  j.set("agent_count", m.agent_count);
-  j.set("safety_radius_m", m.safety_radius_m);
-  j.set("min_separation_m", m.min_separation_m);
-  j.set("min_separation_pair", idPair(m.min_separation_pair[0], m.min_separation_pair[1]));
-  j.set("min_separation_time_s", m.min_separation_time_s);
-  j.set("collisions", m.collisions);
-  j.set("collisions_definition",
-        "maximal runs of consecutive steps during which one pair's separation is < "
-        "safety_radius_m, summed over pairs");
-  j.set("collision_pairs", m.collision_pairs);
-  j.set("collision_samples", m.collision_samples);
-  JsonValue events = JsonValue::array();
+Json metricsToJson(const RunMetrics& m, const SmallGainNetwork& network) {
+  Json j = Json::object();
+  j["scenario"] = m.scenario;
+  j["sim_duration_s"] = m.sim_duration_s;
+  j["sample_time_s"] = m.sample_time_s;
+  j["steps"] = m.steps;
+  j["agent_count"] = m.agent_count;
+  j["safety_radius_m"] = m.safety_radius_m;
+  j["min_separation_m"] = m.min_separation_m;
+  j["min_separation_pair"] = idPair(m.min_separation_pair[0], m.min_separation_pair[1]);
+  j["min_separation_time_s"] = m.min_separation_time_s;
+  j["collisions"] = m.collisions;
+  j["collisions_definition"] =
+      "maximal runs of consecutive steps during which one pair's separation is < "
+      "safety_radius_m, summed over pairs";
+  j["collision_pairs"] = m.collision_pairs;
+  j["collision_samples"] = m.collision_samples;
+  Json events = Json::array();
   for (const CollisionEvent& e : m.collision_events) {
-    JsonValue event = JsonValue::object();
-    event.set("pair", idPair(e.agent_a, e.agent_b));
-    event.set("start_s", e.start_s);
-    event.set("end_s", e.end_s);
-    event.set("min_separation_m", e.min_separation_m);
-    events.push(event);
+    Json event = Json::object();
+    event["pair"] = idPair(e.agent_a, e.agent_b);
+    event["start_s"] = e.start_s;
+    event["end_s"] = e.end_s;
+    event["min_separation_m"] = e.min_separation_m;
+    events.push_back(event);
   }
-  j.set("collision_events", events);
-  j.set("max_input_violation_n", m.max_input_violation_n);
-  j.set("max_yaw_rate_violation_radps", m.max_yaw_rate_violation_radps);
-  j.set("input_violation_samples", m.input_violation_samples);
-  j.set("yaw_rate_violation_samples", m.yaw_rate_violation_samples);
-  j.set("formation_error_rms_m", m.formation_error_rms_m);
-  j.set("formation_error_max_m", m.formation_error_max_m);
-  j.set("formation_error_samples", m.formation_error_samples);
-  j.set("formation_error_rms_after_settle_m", m.formation_error_rms_after_settle_m);
-  JsonValue window = JsonValue::object();
-  window.set("settle_time_s", m.settle_time_s);
-  window.set("corner_lead_s", m.corner_lead_s);
-  window.set("corner_settle_s", m.corner_settle_s);
-  window.set("corner_times_s", JsonValue::arrayOf(m.corner_times_s));
-  window.set("definition",
-             "followers' position error against the formation goal from the leader's true "
-             "state; steps with t >= settle_time_s outside [t_c - corner_lead_s, t_c + "
-             "corner_settle_s] for every corner time t_c of the mission path");
-  j.set("formation_error_window", window);
-  j.set("synchronisation_time_s", m.synchronisation_time_s);
-  j.set("packets_sent", m.packets_sent);
-  j.set("packets_relayed", m.packets_relayed);
-  j.set("packets_delivered", m.packets_delivered);
-  j.set("packets_dropped", m.packets_dropped);
-  j.set("drop_reasons", countsObject(m.drop_reasons));
-  j.set("mean_delay_s", m.mean_delay_s);
-  j.set("max_delay_s", m.max_delay_s);
-  j.set("delay_p50_s", m.delay_p50_s);
-  j.set("delay_p95_s", m.delay_p95_s);
-  JsonValue by_hop = JsonValue::object();
-  for (const auto& [hop, delay] : m.mean_delay_by_hop_s) by_hop.set(std::to_string(hop), delay);
-  j.set("mean_delay_by_hop_s", by_hop);
-  j.set("codec", m.codec);
-  j.set("payload_floats", m.payload_floats);
-  j.set("overhead_floats", m.overhead_floats);
-  j.set("raw_floats", m.raw_floats);
-  j.set("compression_factor", m.compression_factor);
-  j.set("compression_factor_payload_only", m.compression_factor_payload_only);
-  j.set("wire_bytes_mean", m.wire_bytes_mean);
-  j.set("raw_wire_bytes", m.raw_wire_bytes);
-  j.set("codec_position_rms_m", m.codec_position_rms_m);
-  j.set("codec_max_error_m", m.codec_max_error_m);
-  j.set("codec_fit_ms_p50", m.codec_fit_ms_p50);
-  j.set("solve_ms_p50", m.solve_ms_p50);
-  j.set("solve_ms_p99", m.solve_ms_p99);
-  j.set("solve_ms_max", m.solve_ms_max);
-  j.set("iterations_mean", m.iterations_mean);
-  j.set("solver_fallbacks", m.solver_fallbacks);
-  j.set("plan_slack_max", m.plan_slack_max);
-  j.set("plan_slack_steps", m.plan_slack_steps);
-  j.set("separation_slack_max_m", m.separation_slack_max_m);
-  j.set("separation_slack_steps", m.separation_slack_steps);
-  j.set("solver_status_counts", countsObject(m.solver_status_counts));
-  j.set("fallback_reason_counts", countsObject(m.fallback_reason_counts));
-  j.set("cpu_s_per_sim_s", m.cpu_s_per_sim_s);
-  j.set("first_repulsion_time_s", m.first_repulsion_time_s);
-  j.set("separation_at_first_repulsion_m", m.separation_at_first_repulsion_m);
-  j.set("first_repulsion_agent", m.first_repulsion_agent);
-  j.set("collision_term_steps", m.collision_term_steps);
-  j.set("small_gain_k", m.small_gain_k);
-  j.set("small_gain_satisfied_fraction", m.small_gain_satisfied_fraction);
-  j.set("small_gain_full_fraction", m.small_gain_full_fraction);
-  j.set("small_gain_network_fraction", m.small_gain_network_fraction);
-  j.set("small_gain_outside_ball_steps", m.small_gain_outside_ball_steps);
-  j.set("small_gain_outside_ball_fraction", m.small_gain_outside_ball_fraction);
-  j.set("small_gain_outside_ball_full_fraction", m.small_gain_outside_ball_full_fraction);
-  j.set("strongly_connected", m.strongly_connected);
-  JsonValue blocks = JsonValue::array();
-  for (const auto& block : m.blocks) blocks.push(JsonValue::arrayOf(block));
-  j.set("blocks", blocks);
-  JsonValue gains = JsonValue::array();
+  j["collision_events"] = events;
+  j["max_input_violation_n"] = m.max_input_violation_n;
+  j["max_yaw_rate_violation_radps"] = m.max_yaw_rate_violation_radps;
+  j["input_violation_samples"] = m.input_violation_samples;
+  j["yaw_rate_violation_samples"] = m.yaw_rate_violation_samples;
+  j["formation_error_rms_m"] = m.formation_error_rms_m;
+  j["formation_error_max_m"] = m.formation_error_max_m;
+  j["formation_error_samples"] = m.formation_error_samples;
+  j["formation_error_rms_after_settle_m"] = m.formation_error_rms_after_settle_m;
+  Json window = Json::object();
+  window["settle_time_s"] = m.settle_time_s;
+  window["corner_lead_s"] = m.corner_lead_s;
+  window["corner_settle_s"] = m.corner_settle_s;
+  window["corner_times_s"] = Json(m.corner_times_s);
+  window["definition"] =
+      "followers' position error against the formation goal from the leader's true "
+      "state; steps with t >= settle_time_s outside [t_c - corner_lead_s, t_c + "
+      "corner_settle_s] for every corner time t_c of the mission path";
+  j["formation_error_window"] = window;
+  j["synchronisation_time_s"] = m.synchronisation_time_s;
+  j["packets_sent"] = m.packets_sent;
+  j["packets_relayed"] = m.packets_relayed;
+  j["packets_delivered"] = m.packets_delivered;
+  j["packets_dropped"] = m.packets_dropped;
+  j["drop_reasons"] = countsObject(m.drop_reasons);
+  j["mean_delay_s"] = m.mean_delay_s;
+  j["max_delay_s"] = m.max_delay_s;
+  j["delay_p50_s"] = m.delay_p50_s;
+  j["delay_p95_s"] = m.delay_p95_s;
+  Json by_hop = Json::object();
+  for (const auto& [hop, delay] : m.mean_delay_by_hop_s) by_hop[std::to_string(hop)] = delay;
+  j["mean_delay_by_hop_s"] = by_hop;
+  j["codec"] = m.codec;
+  j["payload_floats"] = m.payload_floats;
+  j["overhead_floats"] = m.overhead_floats;
+  j["raw_floats"] = m.raw_floats;
+  j["compression_factor"] = m.compression_factor;
+  j["compression_factor_payload_only"] = m.compression_factor_payload_only;
+  j["wire_bytes_mean"] = m.wire_bytes_mean;
+  j["raw_wire_bytes"] = m.raw_wire_bytes;
+  j["codec_position_rms_m"] = m.codec_position_rms_m;
+  j["codec_max_error_m"] = m.codec_max_error_m;
+  j["codec_fit_ms_p50"] = m.codec_fit_ms_p50;
+  j["solve_ms_p50"] = m.solve_ms_p50;
+  j["solve_ms_p99"] = m.solve_ms_p99;
+  j["solve_ms_max"] = m.solve_ms_max;
+  j["iterations_mean"] = m.iterations_mean;
+  j["solver_fallbacks"] = m.solver_fallbacks;
+  j["plan_slack_max"] = m.plan_slack_max;
+  j["plan_slack_steps"] = m.plan_slack_steps;
+  j["separation_slack_max_m"] = m.separation_slack_max_m;
+  j["separation_slack_steps"] = m.separation_slack_steps;
+  j["solver_status_counts"] = countsObject(m.solver_status_counts);
+  j["fallback_reason_counts"] = countsObject(m.fallback_reason_counts);
+  j["cpu_s_per_sim_s"] = m.cpu_s_per_sim_s;
+  j["first_repulsion_time_s"] = m.first_repulsion_time_s;
+  j["separation_at_first_repulsion_m"] = m.separation_at_first_repulsion_m;
+  j["first_repulsion_agent"] = m.first_repulsion_agent;
+  j["collision_term_steps"] = m.collision_term_steps;
+  j["small_gain_k"] = m.small_gain_k;
+  j["small_gain_satisfied_fraction"] = m.small_gain_satisfied_fraction;
+  j["small_gain_full_fraction"] = m.small_gain_full_fraction;
+  j["small_gain_network_fraction"] = m.small_gain_network_fraction;
+  j["small_gain_outside_ball_steps"] = m.small_gain_outside_ball_steps;
+  j["small_gain_outside_ball_fraction"] = m.small_gain_outside_ball_fraction;
+  j["small_gain_outside_ball_full_fraction"] = m.small_gain_outside_ball_full_fraction;
+  j["strongly_connected"] = m.strongly_connected;
+  Json blocks = Json::array();
+  for (const auto& block : m.blocks) blocks.push_back(Json(block));
+  j["blocks"] = blocks;
+  Json gains = Json::array();
   for (const SmallGainAgent& agent : network.agents) {
     for (const SmallGainEdge& e : agent.edges) {
-      JsonValue edge = JsonValue::object();
-      edge.set("agent", agent.id);
-      edge.set("neighbour", e.neighbour_id);
-      edge.set("same_block", e.same_block);
-      edge.set("sqrt_coefficient", e.gain.sqrt_coefficient);
-      edge.set("linear_coefficient", e.gain.linear_coefficient);
-      gains.push(edge);
+      Json edge = Json::object();
+      edge["agent"] = agent.id;
+      edge["neighbour"] = e.neighbour_id;
+      edge["same_block"] = e.same_block;
+      edge["sqrt_coefficient"] = e.gain.sqrt_coefficient;
+      edge["linear_coefficient"] = e.gain.linear_coefficient;
+      gains.push_back(edge);
     }
   }
-  j.set("small_gain_edges", gains);
-  JsonValue agents = JsonValue::array();
+  j["small_gain_edges"] = gains;
+  Json agents = Json::array();
   for (const AgentMetrics& a : m.agents) {
-    JsonValue agent = JsonValue::object();
-    agent.set("id", a.id);
-    agent.set("role", a.role);
-    agent.set("block", a.block);
-    agent.set("formation_error_rms_m", a.formation_error_rms_m);
-    agent.set("formation_error_max_m", a.formation_error_max_m);
-    agent.set("min_separation_m", a.min_separation_m);
-    agent.set("nearest_agent", a.nearest_agent);
-    agent.set("solve_ms_p50", a.solve_ms_p50);
-    agent.set("solve_ms_p99", a.solve_ms_p99);
-    agent.set("solver_fallbacks", a.solver_fallbacks);
-    agent.set("cpu_s", a.cpu_s);
-    agent.set("codec_position_rms_m", a.codec_position_rms_m);
-    agent.set("collision_term_steps", a.collision_term_steps);
-    agent.set("first_repulsion_time_s", a.first_repulsion_time_s);
-    agent.set("separation_at_first_repulsion_m", a.separation_at_first_repulsion_m);
-    agent.set("packets_accepted", a.packets_accepted);
-    agent.set("packets_dropped", a.packets_dropped);
-    agent.set("mean_delay_s", a.mean_delay_s);
-    agent.set("neighbour_bound_w_max", a.neighbour_bound_w_max);
-    agent.set("lambda_s_max", a.lambda_s_max);
-    agent.set("small_gain_satisfied_fraction", a.small_gain_satisfied_fraction);
-    agent.set("small_gain_full_fraction", a.small_gain_full_fraction);
-    agent.set("small_gain_ball_value", a.small_gain_ball_value);
-    agent.set("small_gain_outside_ball_steps", a.small_gain_outside_ball_steps);
-    agent.set("small_gain_outside_ball_fraction", a.small_gain_outside_ball_fraction);
-    agents.push(agent);
+    Json agent = Json::object();
+    agent["id"] = a.id;
+    agent["role"] = a.role;
+    agent["block"] = a.block;
+    agent["formation_error_rms_m"] = a.formation_error_rms_m;
+    agent["formation_error_max_m"] = a.formation_error_max_m;
+    agent["min_separation_m"] = a.min_separation_m;
+    agent["nearest_agent"] = a.nearest_agent;
+    agent["solve_ms_p50"] = a.solve_ms_p50;
+    agent["solve_ms_p99"] = a.solve_ms_p99;
+    agent["solver_fallbacks"] = a.solver_fallbacks;
+    agent["cpu_s"] = a.cpu_s;
+    agent["codec_position_rms_m"] = a.codec_position_rms_m;
+    agent["collision_term_steps"] = a.collision_term_steps;
+    agent["first_repulsion_time_s"] = a.first_repulsion_time_s;
+    agent["separation_at_first_repulsion_m"] = a.separation_at_first_repulsion_m;
+    agent["packets_accepted"] = a.packets_accepted;
+    agent["packets_dropped"] = a.packets_dropped;
+    agent["mean_delay_s"] = a.mean_delay_s;
+    agent["neighbour_bound_w_max"] = a.neighbour_bound_w_max;
+    agent["lambda_s_max"] = a.lambda_s_max;
+    agent["small_gain_satisfied_fraction"] = a.small_gain_satisfied_fraction;
+    agent["small_gain_full_fraction"] = a.small_gain_full_fraction;
+    agent["small_gain_ball_value"] = a.small_gain_ball_value;
+    agent["small_gain_outside_ball_steps"] = a.small_gain_outside_ball_steps;
+    agent["small_gain_outside_ball_fraction"] = a.small_gain_outside_ball_fraction;
+    agents.push_back(agent);
   }
-  j.set("agents", agents);
+  j["agents"] = agents;
   return j;
 }
 
@@ -496,12 +496,12 @@ ReportResult writeReport(const ReportOptions& options, std::ostream& log) {
   ReportResult result;
   result.analysis = analyseRun(scenario, run, options.metrics);
   const RunMetrics& m = result.analysis.metrics;
-  writeText(dir + "/metrics.json", metricsToJson(m, result.analysis.small_gain).dump());
+  writeText(dir + "/metrics.json", metricsToJson(m, result.analysis.small_gain).dump(2));
   fs::create_directories(dir + "/report_data", error);
   if (error)
     throw std::runtime_error("cannot create '" + dir + "/report_data': " + error.message());
   writeSeriesCsv(dir + "/report_data/series.csv", result.analysis.series);
-  writeText(dir + "/report_data/plot_info.json", plotInfo(scenario, m).dump());
+  writeText(dir + "/report_data/plot_info.json", plotInfo(scenario, m).dump(2));
   log << "dnmpc-report: wrote " << dir << "/metrics.json\n";
 
   if (!options.plots) {

@@ -13,7 +13,7 @@
 
 #include "common/analysis/run_metrics.h"
 #include "common/settings/scenario_settings.h"
-#include "tools/report/json.h"
+#include <nlohmann/json.hpp>
 
 namespace dnmpc::report {
 
@@ -35,8 +35,12 @@ struct ReportResult {
   int exit_code = 0;                 // 0, or 3 when the plotting script itself failed
 };
 
+// metrics.json and plot_info.json: keys in the order written. nlohmann writes NaN and infinity
+// as null, which is what these files want (JSON has no NaN; readers take null as "not measured").
+using Json = nlohmann::ordered_json;
+
 // The metrics as the JSON object written to metrics.json (NaN becomes null).
-JsonValue metricsToJson(const RunMetrics& metrics, const SmallGainNetwork& network);
+Json metricsToJson(const RunMetrics& metrics, const SmallGainNetwork& network);
 
 // The plotting script: beside the source tree this executable was configured from
 // (DNMPC_SOURCE_DIR at build time), or ../../tools/report/plot_run.py from the executable's

@@ -11,7 +11,6 @@
 
 #include "common/settings/scenario_yaml.h"
 #include "tests/common/analysis/synthetic_run.h"
-#include "tools/report/json.h"
 
 namespace dnmpc::report {
 namespace {
@@ -58,7 +57,7 @@ TEST(ReportTest, MetricsJsonHasEveryKey) {
   std::ostringstream log;
   const ReportResult result = writeReport(options, log);
   EXPECT_EQ(result.exit_code, 0);
-  const JsonValue metrics = parseJson(readFile(dir + "/metrics.json"), "metrics.json");
+  const Json metrics = Json::parse(readFile(dir + "/metrics.json"));
   for (const char* key : {"sim_duration_s",
                           "min_separation_m",
                           "min_separation_pair",
@@ -89,13 +88,15 @@ TEST(ReportTest, MetricsJsonHasEveryKey) {
     EXPECT_TRUE(metrics.contains(key)) << key;
   }
   // The hand-computed values of the synthetic pair survive the JSON.
-  EXPECT_NEAR(metrics.at("min_separation_m").asNumber(), std::sqrt(109.0), 1e-9);
-  EXPECT_NEAR(metrics.at("formation_error_rms_m").asNumber(), 3.0, 1e-9);
-  EXPECT_NEAR(metrics.at("mean_delay_s").asNumber(), 0.3, 1e-12);
-  EXPECT_DOUBLE_EQ(metrics.at("packets_dropped").asNumber(), 2.0);
-  EXPECT_DOUBLE_EQ(metrics.at("drop_reasons").at("late").asNumber(), 1.0);
-  EXPECT_DOUBLE_EQ(metrics.at("min_separation_pair")[1].asNumber(), 2.0);
-  EXPECT_TRUE(metrics.at("synchronisation_time_s").isNull());  // NaN is written as null
+  EXPECT_NEAR(metrics.at("min_separation_m").get<double>(), std::sqrt(109.0), 1e-9);
+  EXPECT_NEAR(metrics.at("formation_error_rms_m").get<double>(), 3.0, 1e-9);
+  EXPECT_NEAR(metrics.at("mean_delay_s").get<double>(), 0.3, 1e-12);
+  EXPECT_DOUBLE_EQ(metrics.at("packets_dropped").get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(metrics.at("drop_reasons").at("late").get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(metrics.at("min_separation_pair")[1].get<double>(), 2.0);
+  EXPECT_TRUE(metrics.at("synchronisation_time_s").is_null());  // NaN is written as null
+  // Keys in the order the report writes them.
+  EXPECT_EQ(metrics.begin().key(), "scenario");
   EXPECT_EQ(metrics.at("agents").size(), 2u);
   EXPECT_TRUE(fs::is_regular_file(dir + "/report_data/series.csv"));
   EXPECT_TRUE(fs::is_regular_file(dir + "/report_data/plot_info.json"));
@@ -166,35 +167,6 @@ TEST(ReportTest, ExecutableRejectsABadScenarioWithItsLine) {
   output.clear();
   EXPECT_EQ(runReportExecutable("--help", &output), 0);
   EXPECT_NE(output.find("--small-gain-k"), std::string::npos);
-}
-
-TEST(JsonTest, DumpAndParseRoundTrip) {
-  JsonValue object = JsonValue::object();
-  object.set("number", 1.5);
-  object.set("nan", std::numeric_limits<double>::quiet_NaN());
-  object.set("text", "a \"quoted\"\nline");
-  object.set("list", JsonValue::arrayOf(std::vector<int>{1, 2, 3}));
-  JsonValue nested = JsonValue::object();
-  nested.set("flag", true);
-  object.set("nested", nested);
-  object.set("number", 2.5);  // replaces in place
-  const JsonValue back = parseJson(object.dump());
-  EXPECT_EQ(back.members().front().first, "number");
-  EXPECT_DOUBLE_EQ(back.at("number").asNumber(), 2.5);
-  EXPECT_TRUE(back.at("nan").isNull());
-  EXPECT_EQ(back.at("text").asString(), "a \"quoted\"\nline");
-  EXPECT_DOUBLE_EQ(back.at("list")[2].asNumber(), 3.0);
-  EXPECT_TRUE(back.at("nested").at("flag").asBool());
-  EXPECT_THROW(back.at("missing"), std::out_of_range);
-}
-
-TEST(JsonTest, ParseErrorsNameLineAndColumn) {
-  try {
-    parseJson("{\n  \"a\": 1,\n  \"b\" 2\n}", "x.json");
-    FAIL() << "no error";
-  } catch (const std::invalid_argument& error) {
-    EXPECT_EQ(std::string(error.what()), "x.json:3:7: expected ':' after a key");
-  }
 }
 
 }  // namespace

@@ -6,7 +6,8 @@
 //   gamma_ij(r) = a sqrt(r) + b r,
 //   a = (N_p - 1) w_max^i lambda_S,max^i / ((k + 1) sqrt(lambda_Q,min^j)),
 //   b = (M^i - 1) lambda_S,max^i / ((k + 1) lambda_Q,min^j).
-// Conventions the paper leaves open (documented in tools/report/README_SECTION.md):
+// Conventions the paper leaves open (README, "The paper's claims beside what this project
+// measures"):
 //  - the neighbours of i are its in-neighbours, the agents whose plans it receives: gamma_ij is
 //    the influence of j's trajectory on i's cost, nonzero exactly where the connectivity matrix
 //    Gamma of common/graph/topology.h has gamma_ij = 1;

@@ -49,13 +49,17 @@ mission:
   # standoff (README, "Collision constraints").
   max_reference_lead_m: 0.0
 
-# --- Horizon, weights, constraints: the paper's section V values -------------------------------
+# --- Horizon, weights, constraints: the paper's section V values, but for Q ---------------------
 horizon:
   sample_time_s: 0.1       # T
   prediction_steps: 50     # N_p
   control_steps: 15        # N_c
 weights:
-  state_weight_diag: [0.1, 0.1, 1.0, 0.1, 1.0, 0.1]   # Q = 0.1 diag(1, 1, 10, 1, 10, 1)
+  # In the reference's frame (weights.cost_frame: reference): along-track x, cross-track y. The
+  # paper's Q weighs cross-track 10 times along-track; a crossing crowd then resists swerving and
+  # brakes into its constraints. Cross-track = along-track = 0.1 (README, "Collision success
+  # rate"): 24 of 30 unseen crossings (seeds 11-20, N = 4, 8, 12) against 20 of 30.
+  state_weight_diag: [0.1, 0.1, 0.1, 0.1, 1.0, 0.1]
   input_weight_diag: [0.01, 0.01]                     # R = 0.01 diag(1, 1)
   neighbour_weight_scale: 0.25
   leader_neighbour_weight_scale: 0.2

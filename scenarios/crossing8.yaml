@@ -110,11 +110,12 @@ horizon:
   prediction_steps: 50
   control_steps: 15
 weights:
-  state_weight_diag: [0.1, 0.1, 1, 0.1, 1, 0.1]
+  state_weight_diag: [0.1, 0.1, 0.1, 0.1, 1, 0.1]
   input_weight_diag: [0.01, 0.01]
   neighbour_weight_scale: 0.25
   leader_neighbour_weight_scale: 0.2
   terminal_method: "lqr"
+  cost_frame: "reference"
   auxiliary_input_weight_scale: 10000
 constraints:
   max_thrust_n: 6
@@ -142,9 +143,11 @@ collision:
   potential_cost_floor: 10000
   mode: "constraints"
   plan_age_margin_mps: 1
+  plan_age_margin_mps2: 0
   prediction_margin_mps: 0.5
   max_margin_m: 2.5
   sensing_radius_m: 40
   activation_distance_m: 10
   constraint_penalty: 10000
+  constraint_penalty_ratio: 1
   passing_offset_m: 2

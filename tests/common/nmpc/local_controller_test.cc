@@ -25,6 +25,19 @@ class FailingSolver final : public NlpSolver {
   int calls = 0;
 };
 
+// Ends every solve at the iteration limit with the (finite) starting point: not converged.
+class StallingSolver final : public NlpSolver {
+ public:
+  SolveResult solve(NonlinearProgram& problem, Eigen::VectorXd* solution) override {
+    solution->resize(problem.dimensions().variables);
+    problem.startingPoint(*solution);
+    SolveResult r;
+    r.status = SolveStatus::kMaxIterations;
+    r.message = "Maximum_Iterations_Exceeded";
+    return r;
+  }
+};
+
 LocalControllerConfig smallConfig() {
   LocalControllerConfig c;
   c.problem.prediction_steps = 20;
@@ -70,6 +83,30 @@ TEST(LocalControllerTest, SolverFailuresFallBackToBoundedInputs) {
     EXPECT_TRUE(out.plan.states.allFinite());
   }
   EXPECT_EQ(failing->calls, 30);
+}
+
+// A finite solve that did not converge: the shifted previous plan is applied (kSolverFailed),
+// after the auxiliary law at the first step (kNoPreviousPlan).
+TEST(LocalControllerTest, UnconvergedSolvesApplyTheShiftedPreviousPlan) {
+  const VehicleModel model(VehicleParameters{}, 0.1);
+  LocalController controller(model, smallConfig(), std::make_unique<StallingSolver>());
+  State x = State::Zero();
+  x(kVx) = 3.0;
+  ControlStep previous;
+  for (int step = 0; step < 5; ++step) {
+    const ControlStep out = controller.step(x, straightGoal(0.1 * step, 20, -2.0), {});
+    EXPECT_EQ(out.solve.status, SolveStatus::kMaxIterations);
+    EXPECT_EQ(out.fallback,
+              step == 0 ? FallbackReason::kNoPreviousPlan : FallbackReason::kSolverFailed);
+    EXPECT_LE(out.applied_input.cwiseAbs().maxCoeff(), 6.0 + 1e-12);
+    if (step > 0) {
+      for (int k = 1; k + 1 < previous.plan.inputs.cols(); ++k) {
+        EXPECT_EQ(out.plan.inputs.col(k), previous.plan.inputs.col(k + 1)) << "k = " << k;
+      }
+    }
+    previous = out;
+    x = model.step(x, out.applied_input);
+  }
 }
 
 TEST(LocalControllerTest, IpoptTracksAStraightReferenceWithinBounds) {

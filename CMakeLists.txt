@@ -13,6 +13,12 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(DNMPC_BUILD_TESTS "Build the GoogleTest suite" ON)
+# tools/fuzz.sh: clang with libFuzzer and AddressSanitizer over the whole tree, fuzz executables.
+option(DNMPC_LIBFUZZER "Build the libFuzzer targets (clang only)" OFF)
+if(DNMPC_LIBFUZZER)
+  add_compile_options(-fsanitize=fuzzer-no-link,address -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)

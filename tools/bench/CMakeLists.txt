@@ -6,7 +6,7 @@ add_library(dnmpc::bench_codec ALIAS dnmpc_bench_codec)
 target_include_directories(dnmpc_bench_codec PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dnmpc_bench_codec
   PUBLIC dnmpc::codec dnmpc::core
-  PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json dnmpc_warnings)
+  PRIVATE dnmpc::analysis CLI11::CLI11 nlohmann_json::nlohmann_json dnmpc_warnings)
 
 # The collision success-rate benchmark over generated crossings (also linked by its test).
 add_library(dnmpc_bench_collision STATIC collision_benchmark.cc)

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/analysis/run_metrics.h"  // quantile: the one percentile of the project
 #include "common/codec/codec.h"
 #include "tools/bench/bench_json.h"
 #include "tools/bench/recorded_plans.h"
@@ -57,17 +58,6 @@ struct Summary {
   int fallbacks = 0;
   int decode_failures = 0;
 };
-
-// Linear interpolation between order statistics; q in [0, 1].
-double quantile(std::vector<double> values, double q) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const double position = q * static_cast<double>(values.size() - 1);
-  const std::size_t lower = static_cast<std::size_t>(std::floor(position));
-  const std::size_t upper = std::min(lower + 1, values.size() - 1);
-  const double fraction = position - static_cast<double>(lower);
-  return values[lower] + fraction * (values[upper] - values[lower]);
-}
 
 Summary summarise(const std::vector<PlanResult>& results) {
   Summary summary;

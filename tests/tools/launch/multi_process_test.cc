@@ -223,6 +223,26 @@ class MultiProcessTest : public ::testing::Test {
     return process.exitCode().value_or(-1);
   }
 
+  // dnmpc-launch in the given partition, returned once the recorder has the first step (null if
+  // it ended or took over 2 minutes): a participant of the test that joins then never stands
+  // in for an agent's endpoint in the daemons' wait for their peers.
+  static std::unique_ptr<ChildProcess> launchUnderWay(const std::string& scenario_path,
+                                                      const std::string& run,
+                                                      const std::string& partition) {
+    ChildSpec spec;
+    spec.name = "dnmpc-launch";
+    spec.argv = {DNMPC_LAUNCH_PATH, scenario_path, "--out",  run,           "--quiet",
+                 "--no-report",     "--domain",    domain(), "--partition", partition};
+    spec.output_path = run + ".launch.log";
+    auto launcher = std::make_unique<ChildProcess>(spec);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
+    while (rowsPerAgent(run)[1] < 1) {
+      if (std::chrono::steady_clock::now() > deadline || !launcher->running()) return nullptr;
+      std::this_thread::sleep_for(milliseconds(20));
+    }
+    return launcher;
+  }
+
   // Rows of trajectories.csv per agent id.
   static std::map<int, int> rowsPerAgent(const std::string& directory) {
     std::map<int, int> rows;
@@ -357,20 +377,9 @@ TEST_F(MultiProcessTest, BadVehicleStatesAreDroppedAndTheRunIsUnchanged) {
   options.partition = partition;
   DdsParticipant injector(options);  // the loopback-only QoS built in code
 
-  ChildSpec spec;
-  spec.name = "dnmpc-launch";
-  spec.argv = {DNMPC_LAUNCH_PATH, scenario_path, "--out",  run,           "--quiet",
-               "--no-report",     "--domain",    domain(), "--partition", partition};
-  spec.output_path = run + ".launch.log";
-  ChildProcess launcher(spec);
-  // The writer joins once the run is under way, so that it never stands in for an agent's
-  // writer in the daemons' wait for their peers.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
-  while (rowsPerAgent(run)[1] < 1) {
-    ASSERT_LT(std::chrono::steady_clock::now(), deadline) << readFile(run + ".launch.log");
-    ASSERT_TRUE(launcher.running()) << readFile(run + ".launch.log");
-    std::this_thread::sleep_for(milliseconds(20));
-  }
+  std::unique_ptr<ChildProcess> started = launchUnderWay(scenario_path, run, partition);
+  ASSERT_TRUE(started) << readFile(run + ".launch.log");
+  ChildProcess& launcher = *started;
   DdsWriter<VehicleStateSample> writer(injector);
   int written = 0;
   for (std::int64_t stamp_ns = 0; launcher.running(); stamp_ns += 100'000'000) {
@@ -422,19 +431,9 @@ TEST_F(MultiProcessTest, HostileParticipantChangesNothingAndEveryAttackIsDropped
   const std::string in_process = reference(scenario_path);
   const std::string run = root() + "/hostile";
   const std::string partition = freshPartition();
-  ChildSpec spec;
-  spec.name = "dnmpc-launch";
-  spec.argv = {DNMPC_LAUNCH_PATH, scenario_path, "--out",  run,           "--quiet",
-               "--no-report",     "--domain",    domain(), "--partition", partition};
-  spec.output_path = run + ".launch.log";
-  ChildProcess launcher(spec);
-  // The intruder joins once the run is under way (as the injector above).
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
-  while (rowsPerAgent(run)[1] < 1) {
-    ASSERT_LT(std::chrono::steady_clock::now(), deadline) << readFile(run + ".launch.log");
-    ASSERT_TRUE(launcher.running()) << readFile(run + ".launch.log");
-    std::this_thread::sleep_for(milliseconds(20));
-  }
+  std::unique_ptr<ChildProcess> started = launchUnderWay(scenario_path, run, partition);
+  ASSERT_TRUE(started) << readFile(run + ".launch.log");
+  ChildProcess& launcher = *started;
   testing::PlainDdsIntruder intruder(testing::testDomainId(), partition);
   constexpr std::uint64_t kForged = 1'000'000;  // above any genuine sequence number
   const std::int64_t hour_ns = 3'600'000'000'000LL;

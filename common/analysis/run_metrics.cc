@@ -340,6 +340,15 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
     outside += agent_outside[a];
     outside_satisfied += agent_outside_satisfied[a];
   }
+  // The cycle condition up to the largest cost of the run (nothing to check without a cost).
+  double largest_value = 0.0;
+  for (int t = 0; t < times; ++t) {
+    for (int a = 0; a < agents; ++a) {
+      const double v = s.small_gain_value(t, a);
+      if (std::isfinite(v)) largest_value = std::max(largest_value, v);
+    }
+  }
+  if (largest_value > 0.0) m.small_gain_cycles = checkSmallGainCycles(network, largest_value);
   m.small_gain_outside_ball_steps = outside;
   if (outside > 0) {
     m.small_gain_outside_ball_fraction = static_cast<double>(outside_satisfied) / outside;

@@ -40,6 +40,7 @@
 
 #include "common/analysis/run_data.h"
 #include "common/analysis/small_gain.h"
+#include "common/analysis/small_gain_cycles.h"
 #include "common/settings/scenario_settings.h"
 
 namespace dnmpc {
@@ -173,6 +174,9 @@ struct RunMetrics {
   double small_gain_outside_ball_full_fraction = kUndefined;  // of them, all neighbours hold
   bool strongly_connected = false;
   std::vector<std::vector<int>> blocks;
+  // The cycle condition with the same (Remark 1) gains, small_gain_cycles.h, on (0, R] with R
+  // the largest V_i of the run: every simple cycle within a block and its offset r*.
+  SmallGainCycleCheck small_gain_cycles;
 
   std::vector<AgentMetrics> agents;  // scenario order
 };

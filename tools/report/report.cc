@@ -235,10 +235,25 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunMetrics& m
   }
   row("solver status", statuses);
   row("CPU seconds per simulated second", format(m.cpu_s_per_sim_s));
-  row("small gain satisfied (Lemma 2, agent-steps)",
+  {
+    // The cycle condition, each cycle with its offset (small_gain_cycles.h).
+    const SmallGainCycleCheck& c = m.small_gain_cycles;
+    std::string cycles;
+    for (const SmallGainCycle& cycle : c.cycles) {
+      std::string ids;
+      for (int id : cycle.agents) ids += (ids.empty() ? "" : "-") + std::to_string(id);
+      cycles += (cycles.empty() ? "" : ", ") + ids + (cycle.holds ? " holds above " : " fails, r* ") +
+                format(cycle.offset);
+    }
+    row("small gain, cycle condition (Remark 1 gains, on (r*, max V = " + format(c.upper) + "])",
+        c.cycles.empty() ? std::string("no cycle (no block of two or more)")
+                         : (c.all_hold() ? "every cycle holds: " : "a cycle fails: ") + cycles +
+                               (c.truncated ? " (list truncated)" : ""));
+  }
+  row("small gain pointwise, eq. SGC_expanded within blocks (Lemma 2, agent-steps)",
       format(100.0 * m.small_gain_satisfied_fraction, "%.1f") +
           " % (k = " + format(m.small_gain_k) + ")");
-  row("small gain over all in-neighbours (eq. SGC_expanded)",
+  row("small gain pointwise over all in-neighbours (eq. SGC_expanded)",
       format(100.0 * m.small_gain_full_fraction, "%.1f") + " %");
   row("steps at which every block holds",
       format(100.0 * m.small_gain_network_fraction, "%.1f") + " %");
@@ -401,6 +416,21 @@ Json metricsToJson(const RunMetrics& m, const SmallGainNetwork& network) {
   j["small_gain_outside_ball_fraction"] = m.small_gain_outside_ball_fraction;
   j["small_gain_outside_ball_full_fraction"] = m.small_gain_outside_ball_full_fraction;
   j["strongly_connected"] = m.strongly_connected;
+  Json cycles = Json::object();
+  cycles["check"] =
+      "cycle condition (max aggregator) with the Remark 1 gains: every simple cycle's composed "
+      "gain below the identity on (offset, upper]";
+  cycles["upper"] = m.small_gain_cycles.upper;
+  cycles["all_hold"] = m.small_gain_cycles.all_hold();
+  cycles["truncated"] = m.small_gain_cycles.truncated;
+  cycles["cycles"] = Json::array();
+  for (const SmallGainCycle& c : m.small_gain_cycles.cycles) {
+    cycles["cycles"].push_back({{"agents", c.agents},
+                                {"holds", c.holds},
+                                {"offset", c.offset},
+                                {"linear_product", c.linear_product}});
+  }
+  j["small_gain_cycles"] = cycles;
   Json blocks = Json::array();
   for (const auto& block : m.blocks) blocks.push_back(Json(block));
   j["blocks"] = blocks;

@@ -2,7 +2,7 @@
 # hand-computed values, the small-gain check on hand-computed cases (pure, fast) and the metrics
 # of a real 2 s closed loop (Ipopt, a few seconds).
 dnmpc_add_test(analysis_test
-  SOURCES run_data_test.cc run_metrics_test.cc small_gain_test.cc
+  SOURCES run_data_test.cc run_metrics_test.cc small_gain_test.cc small_gain_cycles_test.cc
   LIBS dnmpc::analysis dnmpc::rundir dnmpc::graph)
 
 dnmpc_add_test(analysis_closed_loop_test

@@ -467,15 +467,20 @@ class Daemon {
       ticks.clear();
       tick_reader_->take(&ticks);
       for (const ClockTick& tick : ticks) {
-        const std::int64_t now_ns = static_cast<std::int64_t>(tick.step) * sample_time_ns_;
+        // A step whose time would not fit in int64 nanoseconds is no step of any run.
+        const bool representable =
+            tick.step <= static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max() /
+                                                    sample_time_ns_);
+        const std::int64_t now_ns =
+            representable ? static_cast<std::int64_t>(tick.step) * sample_time_ns_ : 0;
         // Any participant can write a tick: one that is not the next step, or is stamped with
         // another sample time, is dropped and counted (it once ended every agent), with a
         // warning the first times so that a clock running another scenario is still noticed.
-        const bool out_of_order = tick.step != next_step && !(tick.stop && tick.step >= next_step);
+        // (The stop tick ends the run whatever its step, as before; DDS Security is what will
+        // keep strangers from writing one.)
         if (tick.step < next_step && !tick.stop) continue;  // a repeat
-        if (out_of_order || tick.stamp_ns != now_ns ||
-            tick.step > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max() /
-                                                   sample_time_ns_)) {
+        const bool out_of_order = tick.step != next_step && !tick.stop;
+        if (!representable || out_of_order || tick.stamp_ns != now_ns) {
           ++ticks_dropped_;
           if (ticks_dropped_ <= 5) {
             warn("dropped tick %llu stamped %lld ns while expecting tick %llu at %lld ns (%llu "

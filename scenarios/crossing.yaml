@@ -93,7 +93,10 @@ collision:
   max_margin_m: 2.5           # cap on those two parts of a margin (the codec's bound adds to it)
   sensing_radius_m: 40.0      # agents this near count with or without a link
   activation_distance_m: 10.0 # constraint rows once the warm start comes this near R_min + margin
-  constraint_penalty: 10000.0 # exact penalty per metre of slack and row
+  constraint_penalty: 10000.0 # exact penalty per metre of slack and row, at k = N_p
+  # ... falling from 10 x that at k = 1: a violation soon costs more than one far ahead (README,
+  # "Collision success rate": N = 12, 17 of 20 unseen crossings against 13 of 20).
+  constraint_penalty_ratio: 10.0
   passing_offset_m: 2.0       # pass on the right
   # The potential's settings of crossing_potential.yaml, used when mode is potential (the
   # benchmark's other mode on the same crossings); ignored by the constraints.

@@ -149,5 +149,5 @@ collision:
   sensing_radius_m: 40
   activation_distance_m: 10
   constraint_penalty: 10000
-  constraint_penalty_ratio: 1
+  constraint_penalty_ratio: 10
   passing_offset_m: 2

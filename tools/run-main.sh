@@ -6,11 +6,17 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/tools/setup.sh"
-"$root/tools/build.sh" >/dev/null
+DNMPC_BUILD_PROGRESS=1 "$root/tools/build.sh"
 cd "$root"
 if [ $# -gt 0 ] && [ "${1#-}" = "$1" ]; then scenario="$1"; shift; else scenario=scenarios/paper_weak.yaml; fi
 # The run directory is named after the scenario file it flies.
 name="$(basename "$scenario")"
 out="runs/${name%.*}-$(date +%Y%m%d-%H%M%S)"
+# Two runs started in the same second get two directories.
+if [ -e "$out" ]; then
+  n=2
+  while [ -e "$out-$n" ]; do n=$((n + 1)); done
+  out="$out-$n"
+fi
 build/bin/dnmpc-launch "$scenario" --out "$out" "$@"   # runs dnmpc-report at the end
 echo "run directory: $out (metrics.json, report.md, figures/)"

@@ -123,14 +123,17 @@ AgentCore::AgentCore(const ScenarioSettings& scenario, int agent_id,
     own_path_.emplace(agent_.waypoints_m, scenario_.mission.cruise_speed_mps);
   }
   const int n = scenario_.horizon.prediction_steps;
-  constraint_mode_ = scenario_.collision.enabled && scenario_.collision.mode == "constraints";
+  constraint_mode_ = constraintMode(scenario_);
   goal_.resize(kStateSize, n + 1);
   leader_samples_.resize(kStateSize, n + 1);
 }
 
+bool AgentCore::constraintMode(const ScenarioSettings& scenario) {
+  return scenario.collision.enabled && scenario.collision.mode == "constraints";
+}
+
 bool AgentCore::sensingEnabled(const ScenarioSettings& scenario) {
-  return scenario.collision.enabled && scenario.collision.mode == "constraints" &&
-         scenario.collision.sensing_radius_m > 0.0;
+  return constraintMode(scenario) && scenario.collision.sensing_radius_m > 0.0;
 }
 
 void AgentCore::sense(const std::vector<VehicleStateSample>& samples, std::int64_t now_ns) {

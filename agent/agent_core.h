@@ -72,6 +72,8 @@ class AgentCore {
   // Whether this scenario uses sensed states at all (constraint mode with a sensing radius):
   // transports need not carry them otherwise.
   static bool sensingEnabled(const ScenarioSettings& scenario);
+  // collision.mode == "constraints" with collision enabled.
+  static bool constraintMode(const ScenarioSettings& scenario);
   // The control step at now_ns from the measured state.
   void step(std::uint64_t step_index, std::int64_t now_ns, const State& state,
             AgentStepOutput* out);

@@ -112,17 +112,20 @@ std::string fuzzPacket(const std::uint8_t* data, std::size_t size) {
   // A fresh agent per input, so that an input's verdict depends on its bytes alone (libFuzzer
   // replays single inputs), with the genuine plans of its in-neighbours already known: a
   // forgery then meets the sequence and plausibility checks of a running agent.
+  static const std::vector<TrajectoryPacket> known = [] {
+    const std::vector<std::uint8_t> genuine = genuinePacketBytes();
+    std::vector<TrajectoryPacket> plans;
+    for (int origin : {1, 3}) {
+      plans.push_back(packetFrom(genuine.data(), genuine.size()));
+      plans.back().origin_id = origin;
+      plans.back().sender_id = origin;
+      plans.back().sequence = 50;
+    }
+    return plans;
+  }();
   AgentCore core(paperWeak(), 2, std::make_unique<IpoptSolver>());
   {
     AgentStepOutput warm_up;
-    std::vector<TrajectoryPacket> known;
-    for (int origin : {1, 3}) {
-      const std::vector<std::uint8_t> genuine = genuinePacketBytes();
-      known.push_back(packetFrom(genuine.data(), genuine.size()));
-      known.back().origin_id = origin;
-      known.back().sender_id = origin;
-      known.back().sequence = 50;
-    }
     core.receive(known, kNow_ns, &warm_up);
   }
   const TrajectoryPacket packet = packetFrom(data, size);

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "common/core/crash_report.h"
 #include "common/core/stop_signal.h"
 #include "agent/agent_daemon.h"
 #include "common/dds/participant.h"
@@ -75,6 +76,7 @@ int main(int argc, char** argv) {
   options.log_level = levels.at(log_level);
 
   dnmpc::installStopHandlers();
+  dnmpc::installCrashReporter("dnmpc-agent");
   try {
     dnmpc::ScenarioSettings scenario;
     try {

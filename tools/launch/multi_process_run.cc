@@ -193,7 +193,10 @@ int runMultiProcess(const ScenarioSettings& scenario, const MultiProcessOptions&
     if (!ok && i > 0) {
       const std::string log =
           logs_dir + "/agent_" + std::to_string(scenario.agents[i - 1].id) + ".log";
-      std::fprintf(stderr, "  last lines of %s:\n%s", log.c_str(), tailOfFile(log, 5).c_str());
+      // A crash's backtrace (common/core/crash_report.h) is the last 30 or so lines.
+      const bool killed = child.statusText().find("signal") != std::string::npos;
+      std::fprintf(stderr, "  last lines of %s:\n%s", log.c_str(),
+                   tailOfFile(log, killed ? 40 : 5).c_str());
     }
   }
   const std::map<std::string, std::string> summary =

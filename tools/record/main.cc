@@ -8,6 +8,7 @@
 #include <iostream>
 #include <string>
 
+#include "common/core/crash_report.h"
 #include "common/core/stop_signal.h"
 #include "common/dds/participant.h"
 #include "common/settings/scenario_error.h"
@@ -49,6 +50,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   dnmpc::installStopHandlers();
+  dnmpc::installCrashReporter("dnmpc-record");
   try {
     dnmpc::ScenarioSettings scenario;
     try {

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/codec/codec_layout.h"
 #include "common/codec/codec_size.h"
 #include "common/core/time_arithmetic.h"
 #include "common/graph/formation.h"
@@ -123,6 +124,14 @@ AgentCore::AgentCore(const ScenarioSettings& scenario, int agent_id,
     own_path_.emplace(agent_.waypoints_m, scenario_.mission.cruise_speed_mps);
   }
   const int n = scenario_.horizon.prediction_steps;
+  if (const int floats = payloadFloats(scenario_.codec, n); floats > kMaxPayloadFloats) {
+    throw std::invalid_argument(
+        "codec.kind " + scenario_.codec.kind + " with horizon.prediction_steps = " +
+        std::to_string(n) + ", codec.chebyshev_coefficients = " +
+        std::to_string(scenario_.codec.chebyshev_coefficients) + " needs " +
+        std::to_string(floats) + " payload floats; a packet carries at most " +
+        std::to_string(kMaxPayloadFloats) + " (idl/dnmpc.idl)");
+  }
   constraint_mode_ = constraintMode(scenario_);
   goal_.resize(kStateSize, n + 1);
   leader_samples_.resize(kStateSize, n + 1);

@@ -19,6 +19,12 @@ namespace dnmpc {
 
 inline constexpr int kNetworkTrendFloats = 6;
 
+// The bounds of the payload and normalisation sequences in idl/dnmpc.idl (keep them equal):
+// raw samples fit up to N_p = 681, the network up to its kMaxHiddenNeurons. decodeTrajectory
+// refuses larger sequences, AgentCore a scenario whose codec would need more.
+inline constexpr int kMaxPayloadFloats = 4096;
+inline constexpr int kMaxNormalisationFloats = 64;
+
 // tau of local time local_time_s in a window of duration_s.
 inline double normalisedTime(double local_time_s, double duration_s) {
   return 2.0 * local_time_s / duration_s - 1.0;

@@ -82,6 +82,12 @@ DecodeResult DecodedTrajectoryBuilder::build(const EncodedTrajectory& encoded) {
 
   const long long payload_size = static_cast<long long>(encoded.payload.size());
   const long long normalisation_size = static_cast<long long>(encoded.normalisation.size());
+  if (payload_size > kMaxPayloadFloats || normalisation_size > kMaxNormalisationFloats) {
+    return fail("payload and normalisation: expected at most " +
+                std::to_string(kMaxPayloadFloats) + " and " +
+                std::to_string(kMaxNormalisationFloats) + " floats (idl/dnmpc.idl), found " +
+                std::to_string(payload_size) + " and " + std::to_string(normalisation_size));
+  }
   int hidden_neurons = 0;
   int coefficient_count = 0;
   switch (encoded.codec) {

@@ -5,6 +5,7 @@
 #include "common/codec/chebyshev_encoder.h"
 #include "common/codec/neural_network_encoder.h"
 #include "common/codec/raw_encoder.h"
+#include "common/codec/tanh_network.h"
 
 namespace dnmpc {
 
@@ -21,6 +22,14 @@ std::unique_ptr<TrajectoryEncoder> makeEncoder(const CodecSettings& settings) {
     return std::make_unique<ChebyshevEncoder>(settings.chebyshev_coefficients);
   }
   if (settings.kind == "raw") return std::make_unique<RawEncoder>();
+  throw std::invalid_argument("codec.kind must be \"nn\", \"chebyshev\" or \"raw\", got \"" +
+                              settings.kind + "\"");
+}
+
+int payloadFloats(const CodecSettings& settings, int prediction_steps) {
+  if (settings.kind == "nn") return TanhNetwork::parameterCount(settings.nn_hidden_neurons);
+  if (settings.kind == "chebyshev") return kStateSize * settings.chebyshev_coefficients;
+  if (settings.kind == "raw") return kStateSize * (prediction_steps + 1);
   throw std::invalid_argument("codec.kind must be \"nn\", \"chebyshev\" or \"raw\", got \"" +
                               settings.kind + "\"");
 }

@@ -30,7 +30,8 @@ void setCommon(ReliabilityQosPolicyKind reliability, DurabilityQosPolicyKind dur
   qos->resource_limits().max_instances = max_instances;
   qos->resource_limits().max_samples_per_instance = depth_per_instance;
   qos->resource_limits().max_samples = max_instances * depth_per_instance;
-  // Preallocate a few samples and grow: unbounded sequences make the maximum size unknown.
+  // Preallocate a few samples and grow: unbounded sequences make the maximum size unknown
+  // (every type but the plans, which override this below).
   qos->resource_limits().allocated_samples = std::min(max_instances * depth_per_instance, 64);
   qos->endpoint().history_memory_policy =
       eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
@@ -70,12 +71,20 @@ constexpr std::int32_t kVehicleStateDepthPerAgent = 2;
 
 }  // namespace
 
+// Plans have a bounded type (idl/dnmpc.idl): the histories preallocate its maximum size, so a
+// sample larger than the type allows is refused by Fast DDS, by the writer (write fails) and by
+// the reader (the change is discarded before it is taken), whoever sent it.
 DataWriterQos trajectoryWriterQos() {
-  return writerQos(kReliable, kVolatile, kKeepLast, 1, kDdsMaxAgents);
+  DataWriterQos qos = writerQos(kReliable, kVolatile, kKeepLast, 1, kDdsMaxAgents);
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_MEMORY_MODE;
+  return qos;
 }
 
 DataReaderQos trajectoryReaderQos() {
-  return readerQos(kReliable, kVolatile, kKeepLast, kTrajectoryReaderDepthPerOrigin, kDdsMaxAgents);
+  DataReaderQos qos =
+      readerQos(kReliable, kVolatile, kKeepLast, kTrajectoryReaderDepthPerOrigin, kDdsMaxAgents);
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_MEMORY_MODE;
+  return qos;
 }
 
 DataWriterQos vehicleStateWriterQos() {

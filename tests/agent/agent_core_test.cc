@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <limits>
 
+#include "common/codec/codec_layout.h"
+#include "common/codec/trajectory_encoder.h"
 #include "common/ipopt/ipopt_solver.h"
 #include "common/settings/scenario_yaml.h"
 
@@ -190,6 +192,24 @@ TEST_F(AgentCoreReceiveTest, RelaysTheLeaderToAgentsThatHearItOnlyThroughThis) {
 
 TEST(AgentCoreTest, RejectsAnIdThatIsNotInTheScenario) {
   EXPECT_THROW(AgentCore(paperWeak(), 42, std::make_unique<IpoptSolver>()), std::invalid_argument);
+}
+
+// A packet carries at most kMaxPayloadFloats (idl/dnmpc.idl): raw samples fit N_p = 681.
+TEST(AgentCoreTest, RefusesACodecWhosePlansExceedThePacketsBound) {
+  ScenarioSettings scenario = paperWeak();
+  scenario.codec.kind = "raw";
+  scenario.horizon.prediction_steps = 682;
+  try {
+    AgentCore core(scenario, 1, std::make_unique<IpoptSolver>());
+    ADD_FAILURE() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("horizon.prediction_steps = 682"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("needs 4098 payload floats"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("at most 4096"), std::string::npos) << error.what();
+  }
+  scenario.horizon.prediction_steps = 681;  // 4092 floats: the longest raw horizon that fits
+  EXPECT_EQ(payloadFloats(scenario.codec, 681), 4092);
+  EXPECT_LE(payloadFloats(scenario.codec, 681), kMaxPayloadFloats);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "common/codec/codec.h"
+#include "common/codec/codec_layout.h"
 #include "tests/common/codec/test_plans.h"
 
 namespace dnmpc {
@@ -95,6 +96,9 @@ TEST_P(DecodeValidationTest, RejectsWrongPayloadSizes) {
   mutate([](EncodedTrajectory* e) { e->payload.pop_back(); }, "payload", "one float fewer");
   mutate([](EncodedTrajectory* e) { e->payload.resize(1u << 22, 0.0f); }, "payload",
          "huge payload");
+  // The IDL's bound, whatever the codec and horizon claim.
+  mutate([](EncodedTrajectory* e) { e->payload.resize(kMaxPayloadFloats + 1, 0.0f); },
+         "at most 4096", "one float beyond the type's bound");
   if (GetParam() == "nn") {
     // 13 H + 6 with H beyond the limit.
     mutate(
@@ -109,6 +113,8 @@ TEST_P(DecodeValidationTest, RejectsWrongPayloadSizes) {
 TEST_P(DecodeValidationTest, RejectsWrongNormalisationSizes) {
   mutate([](EncodedTrajectory* e) { e->normalisation.push_back(1.0f); }, "normalisation",
          "one float more");
+  mutate([](EncodedTrajectory* e) { e->normalisation.resize(kMaxNormalisationFloats + 1, 1.0f); },
+         "at most 4096 and 64", "one float beyond the type's bound");
   if (GetParam() == "nn") {
     mutate([](EncodedTrajectory* e) { e->normalisation.pop_back(); }, "normalisation",
            "one float fewer");

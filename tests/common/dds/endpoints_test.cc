@@ -6,6 +6,20 @@
 
 #include <memory>
 #include <set>
+#include <thread>
+
+#include <fastcdr/Cdr.h>
+#include <fastcdr/FastBuffer.h>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/topic/TopicDataType.hpp>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+
+#include <cstring>
+#include <functional>
+
+#include "idl/dnmpcPubSubTypes.h"
+
+#include "common/codec/codec_layout.h"
 
 #include "tests/common/dds/dds_test_support.h"
 
@@ -204,14 +218,14 @@ TEST(DdsEndpoints, VehicleStatesOfSixteenAgentsArriveWithTheNewestOfEach) {
   EXPECT_EQ(reader.droppedCount(), 0u);
 }
 
-TEST(DdsEndpoints, LargePayloadIsFragmentedAndArrivesWhole) {
-  // 20000 floats (80 kB) exceed a UDP datagram and the preallocated sample size.
+TEST(DdsEndpoints, APlanAtTheTypesBoundArrivesWhole) {
   DdsParticipant sender(testParticipantOptions("large_sender"));
   DdsParticipant receiver(testParticipantOptions("large_receiver"));
   DdsWriter<TrajectoryPacket> writer(sender);
   DdsReader<TrajectoryPacket> reader(receiver);
   ASSERT_EQ(writer.waitForMatchedReaders(1, kDiscoveryTimeout), 1);
-  TrajectoryPacket packet = packetFrom(9, 1, 20000);
+  TrajectoryPacket packet = packetFrom(9, 1, kMaxPayloadFloats);
+  packet.trajectory.normalisation.assign(kMaxNormalisationFloats, 2.0f);
   for (std::size_t i = 0; i < packet.trajectory.payload.size(); ++i) {
     packet.trajectory.payload[i] = static_cast<float>(i);
   }
@@ -220,6 +234,120 @@ TEST(DdsEndpoints, LargePayloadIsFragmentedAndArrivesWhole) {
       reader, [](const auto& taken) { return !taken.empty(); }, kDiscoveryTimeout);
   ASSERT_EQ(received.size(), 1u);
   EXPECT_EQ(received[0].trajectory.payload, packet.trajectory.payload);
+  EXPECT_EQ(received[0].trajectory.normalisation, packet.trajectory.normalisation);
+}
+
+// A stranger's plan type: the name of dnmpc's, but unbounded, as an older or edited IDL would
+// make it. Its samples are CDR bytes prepared by the test; the key is the genuine type's.
+struct RawPlan {
+  std::vector<char> cdr;  // encapsulation header and body
+  eprosima::fastrtps::rtps::InstanceHandle_t key;
+};
+
+class UnboundedPlanType : public eprosima::fastdds::dds::TopicDataType {
+ public:
+  UnboundedPlanType() {
+    setName(dnmpc_idl::TrajectoryPacketPubSubType().getName());
+    m_typeSize = 64;  // a guess: the stock memory policy grows the buffers
+    m_isGetKeyDefined = true;
+  }
+  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
+    const RawPlan& plan = *static_cast<RawPlan*>(data);
+    if (payload->max_size < plan.cdr.size()) return false;
+    std::memcpy(payload->data, plan.cdr.data(), plan.cdr.size());
+    payload->length = static_cast<std::uint32_t>(plan.cdr.size());
+    payload->encapsulation = plan.cdr[1] == 0 ? CDR_BE : CDR_LE;
+    return true;
+  }
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t*, void*) override {
+    return false;
+  }
+  std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
+    const std::size_t size = static_cast<RawPlan*>(data)->cdr.size();
+    return [size] { return static_cast<std::uint32_t>(size); };
+  }
+  void* createData() override { return new RawPlan(); }
+  void deleteData(void* data) override { delete static_cast<RawPlan*>(data); }
+  bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle,
+              bool /*force_md5*/) override {
+    *handle = static_cast<RawPlan*>(data)->key;
+    return true;
+  }
+};
+
+// The CDR bytes of `packet` with the genuine type's layout, however long its sequences.
+RawPlan rawPlan(const TrajectoryPacket& packet) {
+  dnmpc_idl::TrajectoryPacket idl;
+  toIdl(packet, &idl);
+  RawPlan plan;
+  plan.cdr.resize(4096 + 4 * (idl.payload().size() + idl.normalisation().size()));
+  eprosima::fastcdr::FastBuffer buffer(plan.cdr.data(), plan.cdr.size());
+  eprosima::fastcdr::Cdr cdr(buffer, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN,
+                             eprosima::fastcdr::Cdr::DDS_CDR);
+  cdr.serialize_encapsulation();
+  idl.serialize(cdr);
+  plan.cdr.resize(cdr.getSerializedDataLength());
+  dnmpc_idl::TrajectoryPacket key_only;
+  key_only.origin_id(packet.origin_id);
+  dnmpc_idl::TrajectoryPacketPubSubType().getKey(&key_only, &plan.key);
+  return plan;
+}
+
+// The plan type is bounded (idl/dnmpc.idl), so its serialized size has a maximum that the plan
+// readers preallocate (common/dds/topic_qos.cc). The IDL's own type cannot even write a larger
+// sample; a stranger with an unbounded type of the same name can, and the reader refuses it
+// before it is taken, while the stranger's samples within the bound still arrive.
+// Intra-process delivery (Fast DDS's default within one process) would hand the writer's
+// sample over without the reader's pool: off here, so that the bytes travel as between hosts.
+TEST(DdsEndpoints, APlanLargerThanTheTypesBoundIsRefusedByWriterAndReader) {
+  using eprosima::fastrtps::LibrarySettingsAttributes;
+  using eprosima::fastrtps::xmlparser::XMLProfileManager;
+  const LibrarySettingsAttributes before = XMLProfileManager::library_settings();
+  LibrarySettingsAttributes off = before;
+  off.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+  XMLProfileManager::library_settings(off);
+  struct Restore {
+    LibrarySettingsAttributes settings;
+    ~Restore() { XMLProfileManager::library_settings(settings); }
+  } restore{before};
+
+  DdsParticipant sender(testParticipantOptions("oversize_sender"));
+  DdsParticipant stranger(testParticipantOptions("oversize_stranger"));
+  DdsParticipant receiver(testParticipantOptions("oversize_receiver"));
+  DdsWriter<TrajectoryPacket> own_writer(sender);
+  eprosima::fastdds::dds::TypeSupport unbounded(new UnboundedPlanType());
+  eprosima::fastdds::dds::Topic* topic =
+      stranger.topic(TopicTraits<TrajectoryPacket>::kTopicName, unbounded);
+  eprosima::fastdds::dds::DataWriterQos stock = eprosima::fastdds::dds::DATAWRITER_QOS_DEFAULT;
+  stock.reliability().kind = eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;
+  ASSERT_EQ(stock.endpoint().history_memory_policy,
+            eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE);
+  eprosima::fastdds::dds::DataWriter* stranger_writer =
+      stranger.publisher()->create_datawriter(topic, stock);
+  ASSERT_NE(stranger_writer, nullptr);
+  DdsReader<TrajectoryPacket> reader(receiver);
+  ASSERT_EQ(own_writer.waitForMatchedReaders(1, kDiscoveryTimeout), 1);
+  ASSERT_EQ(reader.waitForMatchedWriters(2, kDiscoveryTimeout), 2);
+
+  // The bounded type's maximum counts both sequences full: beyond it, the own writer refuses.
+  TrajectoryPacket beyond = packetFrom(7, 1, kMaxPayloadFloats + 1);
+  beyond.trajectory.normalisation.assign(kMaxNormalisationFloats, 1.0f);
+  EXPECT_FALSE(own_writer.write(beyond));
+  RawPlan oversize = rawPlan(packetFrom(8, 1, 100000));  // 400 kB, fragmented
+  EXPECT_TRUE(stranger_writer->write(&oversize));
+  RawPlan beyond_raw = rawPlan(beyond);
+  EXPECT_TRUE(stranger_writer->write(&beyond_raw));
+  RawPlan small = rawPlan(packetFrom(9, 1));
+  EXPECT_TRUE(stranger_writer->write(&small));
+  const auto received = takeUntil(
+      reader, [](const auto& taken) { return !taken.empty(); }, kDiscoveryTimeout);
+  // Give a refused sample the time the delivered one took to arrive, and some.
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  std::vector<TrajectoryPacket> all = received;
+  reader.take(&all);
+  ASSERT_EQ(all.size(), 1u);
+  EXPECT_EQ(all[0].origin_id, 9);
+  stranger.publisher()->delete_datawriter(stranger_writer);
 }
 
 }  // namespace

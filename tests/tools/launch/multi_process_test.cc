@@ -424,8 +424,10 @@ TEST_F(MultiProcessTest, BadVehicleStatesAreDroppedAndTheRunIsUnchanged) {
 // The hostile-participant table of issue 11, replayed against a running five-agent lockstep
 // formation by an outsider written with the plain Fast DDS API (PlainDdsIntruder): copies of
 // genuine plans forged into a leader plan 400 m away with a high sequence number, a stamp of
-// INT64_MIN, a stamp an hour ahead, weights of 3e38, and clock ticks far ahead of the run. Every one is dropped and logged with its reason, no agent exits, every
-// step is recorded, and the trajectories are the in-process run's bytes: nothing changed them.
+// INT64_MIN, a stamp an hour ahead, weights of 3e38, a payload of 100 000 floats, and clock
+// ticks far ahead of the run. Every one is dropped (logged with its reason; the oversize plan is
+// refused by the bounded type before it is sent), no agent exits, every step is recorded, and the trajectories are
+// the in-process run's bytes: nothing changed them.
 TEST_F(MultiProcessTest, HostileParticipantChangesNothingAndEveryAttackIsDropped) {
   const std::string scenario_path = writeScenario("paper_6s", 6.0);
   const std::string in_process = reference(scenario_path);
@@ -439,6 +441,7 @@ TEST_F(MultiProcessTest, HostileParticipantChangesNothingAndEveryAttackIsDropped
   const std::int64_t hour_ns = 3'600'000'000'000LL;
   int rounds = 0;
   int written = 0;
+  int oversize_written = 0;
   int ticks = 0;
   while (launcher.running() && rounds < 8) {
     std::this_thread::sleep_for(milliseconds(50));
@@ -463,7 +466,12 @@ TEST_F(MultiProcessTest, HostileParticipantChangesNothingAndEveryAttackIsDropped
     dnmpc_idl::TrajectoryPacket huge = *a3;
     huge.sequence_number(base + 3 + huge.sequence_number());
     for (float& w : huge.payload()) w = 3e38f;
+    // Agent 2's plan with 100 000 floats (400 kB): beyond the type's bound (idl/dnmpc.idl).
+    dnmpc_idl::TrajectoryPacket oversize = *a2;
+    oversize.sequence_number(base + 4 + oversize.sequence_number());
+    oversize.payload().assign(100'000, 1.0f);
     for (const auto& forged : {far, ancient, future, huge}) written += intruder.writePlan(forged) ? 1 : 0;
+    oversize_written += intruder.writePlan(oversize) ? 1 : 0;
     if (intruder.tickReaders() >= 5) {
       dnmpc_idl::ClockTick ahead;
       ahead.step(100'000 + rounds);
@@ -474,6 +482,10 @@ TEST_F(MultiProcessTest, HostileParticipantChangesNothingAndEveryAttackIsDropped
   ASSERT_TRUE(launcher.waitFor(std::chrono::minutes(3))) << "dnmpc-launch did not end";
   ASSERT_EQ(launcher.exitCode(), 0) << readFile(run + ".launch.log");
   ASSERT_GT(written, 0) << "the run ended before the intruder matched";
+  // The IDL's bounded type cannot serialise the oversize plan: the intruder's own writer
+  // refuses it (a stranger with an unbounded type is refused by the readers instead:
+  // tests/common/dds/endpoints_test.cc).
+  EXPECT_EQ(oversize_written, 0);
   ASSERT_GT(ticks, 0) << "the run ended before the intruder's tick writer matched";
 
   EXPECT_EQ(rowsPerAgent(run), (std::map<int, int>{{1, 60}, {2, 60}, {3, 60}, {4, 60}, {5, 60}}));
@@ -492,6 +504,8 @@ TEST_F(MultiProcessTest, HostileParticipantChangesNothingAndEveryAttackIsDropped
   }
   EXPECT_GT(forged_reasons["bad_stamp"], 0);
   EXPECT_GT(forged_reasons["implausible"], 0);
+  // No oversize plan reached an agent (decoded, it would be dropped as "malformed: payload").
+  EXPECT_EQ(forged_reasons.count("malformed"), 0u);
   for (const auto& [why, count] : forged_reasons) {
     RecordProperty("forged_dropped_" + why, std::to_string(count));
   }

@@ -5,11 +5,10 @@
 //
 // The topology is enforced on the DDS side with a content-filtered topic: a DDS-SQL filter
 // "sender_id = %0 OR sender_id = %1 ..." whose parameters are the in-neighbour ids (the
-// DDS-SQL filter needs the type's TypeObject, hence fastddsgen -typeobject). Readers announce
-// their filter in discovery, so Fast DDS (2.6+) can evaluate it on the writer side, when the
-// writer has room for the reader's filter (topic_qos.h reserves one per agent) and the link
-// is not intra-process, and non-neighbours' packets are not even sent; otherwise the reader
-// evaluates it. Either way they never reach the queue. An agent with no in-neighbours (a
+// DDS-SQL filter needs the type's TypeObject, hence fastddsgen -typeobject). The reader
+// evaluates it: non-neighbours' packets arrive and never reach the queue. (Fast DDS could
+// evaluate it on the writer side and not send them, but its 2.9 writer-side filtering races
+// with readers leaving and can crash the writer: common/dds/topic_qos.cc.) An agent with no in-neighbours (a
 // leader) creates no reader at all. Matching is unaffected: every trajectory reader matches
 // every trajectory writer.
 #pragma once

@@ -46,9 +46,14 @@ DataWriterQos writerQos(ReliabilityQosPolicyKind reliability, DurabilityQosPolic
   DataWriterQos qos;
   setCommon(reliability, durability, history, depth_per_instance, max_instances, &qos);
   qos.reliable_writer_qos().times.heartbeatPeriod = toDuration(kDdsHeartbeatPeriod);
-  // Writer-side filtering of content-filtered readers needs room for one filter per reader.
+  // No writer-side filtering: content-filtered readers filter what they receive. Fast DDS 2.9
+  // adds and removes a writer's reader filters from its discovery thread without the writer's
+  // lock, while write() evaluates them under it: a filtered reader that leaves while a plan is
+  // written can make the writer read a freed filter and die of SIGSEGV (measured: 5 of 5 runs
+  // of DdsTrajectoryBus.FilteredReadersComingAndGoingDoNotDisturbAWritingAgent crashed with
+  // it on; CI lost an agent of a real-time run to it as the other agents left).
   qos.writer_resource_limits().reader_filters_allocation =
-      eprosima::fastrtps::ResourceLimitedContainerConfig(0, kDdsMaxAgents, 1);
+      eprosima::fastrtps::ResourceLimitedContainerConfig(0, 0, 0);
   return qos;
 }
 

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <random>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <string>
 
 #include "common/dds/participant.h"
@@ -49,5 +50,26 @@ inline std::string sourcePath(const std::string& relative_path) {
 }
 
 inline constexpr std::chrono::seconds kDiscoveryTimeout{5};
+
+// Within its scope, participants of this process talk through their transports as between
+// processes: Fast DDS's intra-process delivery (its default) hands samples over directly,
+// bypassing the readers' payload pools and the writers' content filters.
+class IntraprocessDeliveryOff {
+ public:
+  IntraprocessDeliveryOff()
+      : before_(eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings()) {
+    eprosima::fastrtps::LibrarySettingsAttributes off = before_;
+    off.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+    eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(off);
+  }
+  ~IntraprocessDeliveryOff() {
+    eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(before_);
+  }
+  IntraprocessDeliveryOff(const IntraprocessDeliveryOff&) = delete;
+  IntraprocessDeliveryOff& operator=(const IntraprocessDeliveryOff&) = delete;
+
+ private:
+  eprosima::fastrtps::LibrarySettingsAttributes before_;
+};
 
 }  // namespace dnmpc::testing

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <thread>
 
 #include "tests/common/dds/dds_test_support.h"
 
@@ -79,7 +81,7 @@ TEST(DdsTrajectoryBus, NeighboursReceiveAndTheFilterDropsNonNeighbours) {
   agent2.publish(planOf(1, 2, 10));  // relay of the leader's plan
   agent3.publish(planOf(3, 3, 30));
   agent4.publish(planOf(4, 4, 40));
-  // Every matched reader acknowledged (or was filtered out on the writer side): whatever was
+  // Every matched reader acknowledged: whatever was
   // going to arrive has arrived, so absences below are the filter's doing, not timing.
   for (DdsTrajectoryBus* bus : {&agent1, &agent2, &agent3, &agent4}) {
     ASSERT_TRUE(bus->waitForDelivery(kDiscoveryTimeout)) << bus->agentId();
@@ -106,6 +108,46 @@ TEST(DdsTrajectoryBus, NeighboursReceiveAndTheFilterDropsNonNeighbours) {
   EXPECT_EQ(next[0].trajectory.payload, planOf(3, 3, 31).trajectory.payload);
   EXPECT_EQ(agent4.publishFailureCount(), 0u);
   EXPECT_EQ(agent4.droppedCount(), 0u);
+}
+
+// Agents that leave and join while another writes: Fast DDS 2.9 changes a writer's table of
+// content filters from its discovery thread without the writer's lock (writer-side
+// filtering), so a write racing a filtered reader's removal could read a freed node and crash
+// the writer (it did, once, in CI: an agent of a real-time run died of SIGSEGV while the others
+// left). The plan writers filter nothing on the writer side (common/dds/topic_qos.cc), so this
+// churn of filtered readers leaves the writer running, and the readers still get what they
+// filter for.
+TEST(DdsTrajectoryBus, FilteredReadersComingAndGoingDoNotDisturbAWritingAgent) {
+  const testing::IntraprocessDeliveryOff between_processes;  // as the agents' daemons are
+  DdsParticipant writing(testParticipantOptions("churn_writer"));
+  DdsTrajectoryBus agent1(writing, 1, {});
+  std::atomic<bool> stop{false};
+  std::atomic<std::uint64_t> written{0};
+  std::thread writer([&] {
+    std::uint64_t sequence = 0;
+    while (!stop) {
+      agent1.publish(planOf(1, 1, ++sequence));
+      written = sequence;
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+  });
+  constexpr int kRounds = 40;
+  int rounds_that_heard = 0;
+  for (int round = 0; round < kRounds; ++round) {
+    DdsParticipant joining(testParticipantOptions("churn_reader_" + std::to_string(round)));
+    // Two filtered readers per participant, one hearing agent 1 and one not.
+    DdsTrajectoryBus hears(joining, 2, {1});
+    DdsTrajectoryBus deaf(joining, 3, {4});
+    if (!receiveUntilCount(hears, 1).empty()) ++rounds_that_heard;
+    std::vector<TrajectoryPacket> none;
+    deaf.receive(&none);
+    EXPECT_TRUE(none.empty()) << round;
+  }
+  stop = true;
+  writer.join();
+  EXPECT_EQ(rounds_that_heard, kRounds);
+  EXPECT_GT(written.load(), static_cast<std::uint64_t>(kRounds));
+  EXPECT_EQ(agent1.publishFailureCount(), 0u);
 }
 
 TEST(DdsTrajectoryBus, ConsecutivePlansOfOneOriginAllArriveWhenReceivedInTime) {

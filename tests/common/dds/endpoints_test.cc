@@ -12,7 +12,6 @@
 #include <fastcdr/FastBuffer.h>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
-#include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include <cstring>
 #include <functional>
@@ -297,19 +296,8 @@ RawPlan rawPlan(const TrajectoryPacket& packet) {
 // readers preallocate (common/dds/topic_qos.cc). The IDL's own type cannot even write a larger
 // sample; a stranger with an unbounded type of the same name can, and the reader refuses it
 // before it is taken, while the stranger's samples within the bound still arrive.
-// Intra-process delivery (Fast DDS's default within one process) would hand the writer's
-// sample over without the reader's pool: off here, so that the bytes travel as between hosts.
 TEST(DdsEndpoints, APlanLargerThanTheTypesBoundIsRefusedByWriterAndReader) {
-  using eprosima::fastrtps::LibrarySettingsAttributes;
-  using eprosima::fastrtps::xmlparser::XMLProfileManager;
-  const LibrarySettingsAttributes before = XMLProfileManager::library_settings();
-  LibrarySettingsAttributes off = before;
-  off.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
-  XMLProfileManager::library_settings(off);
-  struct Restore {
-    LibrarySettingsAttributes settings;
-    ~Restore() { XMLProfileManager::library_settings(settings); }
-  } restore{before};
+  const testing::IntraprocessDeliveryOff between_processes;
 
   DdsParticipant sender(testParticipantOptions("oversize_sender"));
   DdsParticipant stranger(testParticipantOptions("oversize_stranger"));

@@ -1,6 +1,7 @@
 # programs
 add_subdirectory(scenario)
 add_subdirectory(bench)
+add_subdirectory(keys)
 add_subdirectory(launch)
 add_subdirectory(record)
 add_subdirectory(report)

@@ -9,6 +9,7 @@ add_library(dnmpc_dds
   conversions.cc
   participant.cc
   topic_qos.cc
+  security.cc
   dds_trajectory_bus.cc)
 add_library(dnmpc::dds ALIAS dnmpc_dds)
 target_include_directories(dnmpc_dds PUBLIC ${PROJECT_SOURCE_DIR})

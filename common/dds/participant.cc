@@ -16,6 +16,7 @@
 #include <utility>
 
 #include "common/dds/dds_error.h"
+#include "common/dds/security.h"
 
 namespace dnmpc {
 namespace {
@@ -232,9 +233,13 @@ DdsParticipant::DdsParticipant(const ParticipantOptions& options)
     throw std::invalid_argument("DDS domain id " + std::to_string(options.domain_id) +
                                 " is out of range; expected 0.." + std::to_string(kDdsMaxDomainId));
   }
-  const DomainParticipantQos qos = options.profiles_file.empty()
-                                       ? loopbackParticipantQos(options.name)
-                                       : qosFromProfilesFile(options.profiles_file, options.name);
+  DomainParticipantQos qos = options.profiles_file.empty()
+                                 ? loopbackParticipantQos(options.name)
+                                 : qosFromProfilesFile(options.profiles_file, options.name);
+  if (!options.keystore.empty()) {
+    // Throws std::invalid_argument naming a missing or malformed file.
+    applySecurity(keystoreFiles(options.keystore, options.identity), &qos);
+  }
 
   // Only discovery callbacks go to the participant listener; endpoint statuses go to the
   // endpoints' own listeners.
@@ -247,6 +252,12 @@ DdsParticipant::DdsParticipant(const ParticipantOptions& options)
                    (options.profiles_file.empty()
                         ? std::string(" (loopback QoS)")
                         : " (profile file " + options.profiles_file + ")") +
+                   (options.keystore.empty()
+                        ? std::string()
+                        : " with identity '" + options.identity + "' of keystore " +
+                              options.keystore +
+                              " (a certificate or permissions signed by another CA, expired, or "
+                              "permissions for another subject?)") +
                    "; see the Fast DDS log above");
   }
 

@@ -52,6 +52,11 @@ struct ParticipantOptions {
   // Publisher/subscriber partition; endpoints in different partitions never match, which
   // keeps two runs on one machine and domain apart. Empty: the default partition.
   std::string partition;
+  // DDS Security (common/dds/security.h): empty keystore, none. Otherwise the participant
+  // authenticates as `identity` of that keystore, may do what its permissions allow, and
+  // meets only participants certified by the same identity CA.
+  std::string keystore;
+  std::string identity;
 };
 
 // Options with profiles_file taken from FASTRTPS_DEFAULT_PROFILES_FILE when it is set.

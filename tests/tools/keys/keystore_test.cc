@@ -1,0 +1,189 @@
+// The keystore of a scenario (tools/keys/keystore.h) and DDS Security with it over loopback:
+// the permissions follow the roles, keys are private, nothing is overwritten, secured
+// participants talk while an unsecured one hears nothing, a permission not granted is refused,
+// and a broken keystore is reported with the file at fault.
+#include "tools/keys/keystore.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "common/dds/dds_error.h"
+#include "common/dds/endpoints.h"
+#include "common/dds/security.h"
+#include "common/settings/scenario_yaml.h"
+#include "tests/common/dds/dds_test_support.h"
+
+namespace dnmpc {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::kDiscoveryTimeout;
+using testing::testParticipantOptions;
+
+bool contains(const std::vector<std::string>& topics, const std::string& name) {
+  return std::find(topics.begin(), topics.end(), name) != topics.end();
+}
+
+const KeystoreIdentity& identityNamed(const std::vector<KeystoreIdentity>& all,
+                                      const std::string& name) {
+  const auto found = std::find_if(all.begin(), all.end(),
+                                  [&](const KeystoreIdentity& i) { return i.name == name; });
+  if (found == all.end()) throw std::runtime_error("no identity " + name);
+  return *found;
+}
+
+ScenarioSettings paperWeak() {
+  return loadScenarioFile(testing::sourcePath("scenarios/paper_weak.yaml"));
+}
+
+// One keystore for the whole test process (openssl takes ~0.1 s per identity), removed at exit.
+const std::string& sharedKeystore() {
+  struct Directory {
+    std::string path = "/tmp/dnmpc_keystore_test_" + std::to_string(::getpid());
+    Directory() {
+      fs::remove_all(path);
+      KeystoreOptions options;
+      options.quiet = true;
+      createKeystore(path, keystoreIdentities(paperWeak()), options);
+    }
+    ~Directory() { fs::remove_all(path); }
+  };
+  static const Directory directory;
+  return directory.path;
+}
+
+ParticipantOptions securedOptions(const std::string& name, const std::string& identity) {
+  ParticipantOptions options = testParticipantOptions(name);
+  options.keystore = sharedKeystore();
+  options.identity = identity;
+  return options;
+}
+
+TrajectoryPacket planOf(int origin_id) {
+  TrajectoryPacket packet;
+  packet.origin_id = packet.sender_id = origin_id;
+  packet.sequence = 1;
+  packet.trajectory.codec = CodecKind::kRaw;
+  packet.trajectory.payload.assign(84, 1.5f);
+  return packet;
+}
+
+TEST(Keystore, PermissionsFollowTheRolesOfTheScenario) {
+  const std::vector<KeystoreIdentity> all = keystoreIdentities(paperWeak());
+  ASSERT_EQ(all.size(), 7u);  // five agents, the recorder, an operator
+  const std::string mission = "dnmpc/mission";
+  const KeystoreIdentity& leader = identityNamed(all, "agent_1");
+  const KeystoreIdentity& follower = identityNamed(all, "agent_4");
+  const KeystoreIdentity& recorder = identityNamed(all, "recorder");
+  const KeystoreIdentity& operator_identity = identityNamed(all, "operator");
+  EXPECT_TRUE(contains(leader.publish, mission));
+  EXPECT_FALSE(contains(follower.publish, mission));
+  EXPECT_TRUE(contains(follower.subscribe, mission));
+  EXPECT_TRUE(contains(operator_identity.publish, mission));
+  EXPECT_EQ(recorder.publish, (std::vector<std::string>{"dnmpc/clock_tick"}));
+  for (const KeystoreIdentity& identity : all) {
+    EXPECT_EQ(contains(identity.publish, "dnmpc/clock_tick"), identity.name == "recorder")
+        << identity.name;
+  }
+  const std::string xml = permissionsXml(follower);
+  EXPECT_NE(xml.find("<subject_name>CN=dnmpc agent_4,O=dnmpc,C=ZZ</subject_name>"),
+            std::string::npos);
+  EXPECT_NE(xml.find("<default>DENY</default>"), std::string::npos);
+}
+
+TEST(Keystore, KeysArePrivateAndNothingIsOverwritten) {
+  const std::string& directory = sharedKeystore();
+  for (const auto& entry : fs::recursive_directory_iterator(directory)) {
+    const fs::perms perms = fs::status(entry.path()).permissions();
+    EXPECT_EQ(perms & (fs::perms::group_all | fs::perms::others_all), fs::perms::none)
+        << entry.path();
+  }
+  EXPECT_TRUE(fs::exists(directory + "/private/identity_ca_key.pem"));
+  const auto before = fs::last_write_time(directory + "/agent_1/key.pem");
+  KeystoreOptions options;
+  options.quiet = true;
+  EXPECT_THROW(createKeystore(directory, keystoreIdentities(paperWeak()), options),
+               std::invalid_argument);
+  EXPECT_EQ(fs::last_write_time(directory + "/agent_1/key.pem"), before);
+}
+
+// Two agents of the keystore exchange a plan; a participant without a certificate on the same
+// domain and partition matches neither of them and receives nothing.
+TEST(Keystore, SecuredParticipantsTalkAndAnUnsecuredOneHearsNothing) {
+  DdsParticipant agent1(securedOptions("secure_agent_1", "agent_1"));
+  DdsParticipant agent2(securedOptions("secure_agent_2", "agent_2"));
+  // Two outsiders (one would match its own writer with its own reader).
+  DdsParticipant listening(testParticipantOptions("outsider_listening"));
+  DdsParticipant forging(testParticipantOptions("outsider_forging"));
+  DdsWriter<TrajectoryPacket> writer(agent1);
+  DdsReader<TrajectoryPacket> reader(agent2);
+  DdsReader<TrajectoryPacket> eavesdropper(listening);
+  DdsWriter<TrajectoryPacket> forger(forging);
+  ASSERT_EQ(writer.waitForMatchedReaders(1, kDiscoveryTimeout), 1);
+  ASSERT_TRUE(writer.write(planOf(1)));
+  std::vector<TrajectoryPacket> received;
+  const auto deadline = std::chrono::steady_clock::now() + kDiscoveryTimeout;
+  while (received.empty() && std::chrono::steady_clock::now() < deadline) {
+    reader.waitForMessages(std::chrono::milliseconds(50));
+    reader.take(&received);
+  }
+  ASSERT_EQ(received.size(), 1u);
+  EXPECT_EQ(received[0].trajectory.payload, planOf(1).trajectory.payload);
+  // The outsider's forgery goes nowhere and it hears nothing, even given the time it took.
+  forger.write(planOf(3));
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  std::vector<TrajectoryPacket> heard;
+  eavesdropper.take(&heard);
+  EXPECT_TRUE(heard.empty());
+  // The outsiders meet each other (both unsecured), never the agents.
+  EXPECT_EQ(eavesdropper.matchedWriterCount(), 1);
+  EXPECT_EQ(forger.matchedReaderCount(), 1);
+  std::vector<TrajectoryPacket> forged;
+  reader.take(&forged);
+  EXPECT_TRUE(forged.empty());
+  EXPECT_EQ(writer.matchedReaderCount(), 1);  // agent 2 only
+}
+
+TEST(Keystore, APermissionNotGrantedIsRefused) {
+  DdsParticipant follower(securedOptions("secure_follower", "agent_2"));
+  EXPECT_THROW(DdsWriter<MissionMessage> mission(follower), DdsError);
+  EXPECT_THROW(DdsWriter<ClockTick> ticks(follower), DdsError);
+  EXPECT_NO_THROW(DdsReader<MissionMessage> mission(follower));
+}
+
+TEST(Keystore, ABrokenKeystoreNamesTheFileAtFault) {
+  const std::string broken = "/tmp/dnmpc_keystore_broken_" + std::to_string(::getpid());
+  fs::remove_all(broken);
+  fs::copy(sharedKeystore(), broken, fs::copy_options::recursive);
+  auto message = [&](const std::string& identity) {
+    try {
+      keystoreFiles(broken, identity);
+    } catch (const std::invalid_argument& error) {
+      return std::string(error.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("agent_9").find("no identity 'agent_9'"), std::string::npos);
+  std::ofstream(broken + "/agent_2/key.pem") << "not a key\n";
+  EXPECT_NE(message("agent_2").find(broken + "/agent_2/key.pem (private key)"),
+            std::string::npos)
+      << message("agent_2");
+  fs::remove(broken + "/governance.p7s");
+  EXPECT_NE(message("agent_1").find("governance.p7s (signed governance) does not exist"),
+            std::string::npos)
+      << message("agent_1");
+  EXPECT_NE(message("x").find("no identity"), std::string::npos);
+  ParticipantOptions options = testParticipantOptions("no_keystore");
+  options.keystore = broken + "/missing";
+  options.identity = "agent_1";
+  EXPECT_THROW(DdsParticipant participant(options), std::invalid_argument);
+  fs::remove_all(broken);
+}
+
+}  // namespace
+}  // namespace dnmpc

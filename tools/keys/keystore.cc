@@ -1,0 +1,279 @@
+#include "tools/keys/keystore.h"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "common/dds/security.h"
+#include "common/dds/topic_traits.h"
+
+extern char** environ;
+
+namespace dnmpc {
+namespace {
+
+constexpr const char* kSubjectSuffix = ",O=dnmpc,C=ZZ";  // RFC 2253 order: most specific first
+
+std::string subjectOf(const std::string& identity) { return "CN=dnmpc " + identity + kSubjectSuffix; }
+// The same subject for openssl's -subj, which lists the components the other way round.
+std::string opensslSubject(const std::string& common_name) {
+  return "/C=ZZ/O=dnmpc/CN=" + common_name;
+}
+
+template <typename Message>
+std::string topic() {
+  return TopicTraits<Message>::kTopicName;
+}
+
+void writeText(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  if (!out) throw std::runtime_error("dnmpc-keys: cannot write " + path);
+}
+
+// Runs openssl with `args` (no shell); its output goes to log_path, shown when it fails.
+void runOpenssl(const KeystoreOptions& options, const std::vector<std::string>& args,
+                const std::string& log_path) {
+  std::vector<std::string> argv_text = {options.openssl};
+  argv_text.insert(argv_text.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& arg : argv_text) argv.push_back(arg.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(),
+                                   O_WRONLY | O_CREAT | O_APPEND, 0600);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  pid_t pid = -1;
+  const int spawned = posix_spawnp(&pid, options.openssl.c_str(), &actions, nullptr, argv.data(),
+                                   environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) {
+    throw std::runtime_error("dnmpc-keys: cannot run '" + options.openssl +
+                             "' (install the openssl package): " + std::strerror(spawned));
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::ifstream log(log_path);
+    std::ostringstream text;
+    text << log.rdbuf();
+    std::string command;
+    for (const std::string& arg : argv_text) command += (command.empty() ? "" : " ") + arg;
+    throw std::runtime_error("dnmpc-keys: '" + command + "' failed:\n" + text.str());
+  }
+}
+
+std::string topicList(const std::vector<std::string>& topics) {
+  std::string xml;
+  for (const std::string& name : topics) xml += "              <topic>" + name + "</topic>\n";
+  return xml;
+}
+
+}  // namespace
+
+std::vector<KeystoreIdentity> keystoreIdentities(const ScenarioSettings& scenario) {
+  const std::string plans = topic<TrajectoryPacket>();
+  const std::string states = topic<VehicleStateSample>();
+  const std::string logs = topic<AgentStepLog>();
+  const std::string done = topic<StepDone>();
+  const std::string ticks = topic<ClockTick>();
+  const std::string mission = topic<MissionMessage>();
+  const std::string start = topic<RunStart>();
+  bool has_leader = false;
+  int lowest_id = 0;
+  for (const AgentSettings& agent : scenario.agents) {
+    has_leader = has_leader || agent.role == AgentRole::kLeader;
+    lowest_id = lowest_id == 0 ? agent.id : std::min(lowest_id, agent.id);
+  }
+  std::vector<KeystoreIdentity> identities;
+  for (const AgentSettings& agent : scenario.agents) {
+    KeystoreIdentity identity;
+    identity.name = agentIdentity(agent.id);
+    identity.publish = {plans, states, logs, done};
+    identity.subscribe = {plans, states, ticks};
+    const bool leader = agent.role == AgentRole::kLeader;
+    if (has_leader && leader) {
+      identity.publish.insert(identity.publish.end(), {mission, start});
+    } else if (has_leader) {
+      identity.subscribe.insert(identity.subscribe.end(), {mission, start});
+    } else if (agent.id == lowest_id) {
+      identity.publish.push_back(start);
+    } else {
+      identity.subscribe.push_back(start);
+    }
+    identities.push_back(std::move(identity));
+  }
+  identities.push_back({kRecorderIdentity, {ticks}, {logs, done}});
+  identities.push_back({kOperatorIdentity, {mission}, {logs}});
+  return identities;
+}
+
+std::string governanceXml() {
+  return R"(<?xml version="1.0" encoding="UTF-8"?>
+<!-- dnmpc-keys: every domain; only authenticated participants; discovery, liveliness, the
+     RTPS messages and every topic's metadata and data encrypted; reading and writing any topic
+     needs a permission. -->
+<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
+     xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
+  <domain_access_rules>
+    <domain_rule>
+      <domains>
+        <id_range><min>0</min><max>232</max></id_range>
+      </domains>
+      <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
+      <enable_join_access_control>true</enable_join_access_control>
+      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
+      <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
+      <rtps_protection_kind>ENCRYPT</rtps_protection_kind>
+      <topic_access_rules>
+        <topic_rule>
+          <topic_expression>*</topic_expression>
+          <enable_discovery_protection>true</enable_discovery_protection>
+          <enable_liveliness_protection>true</enable_liveliness_protection>
+          <enable_read_access_control>true</enable_read_access_control>
+          <enable_write_access_control>true</enable_write_access_control>
+          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
+          <data_protection_kind>ENCRYPT</data_protection_kind>
+        </topic_rule>
+      </topic_access_rules>
+    </domain_rule>
+  </domain_access_rules>
+</dds>
+)";
+}
+
+std::string permissionsXml(const KeystoreIdentity& identity) {
+  std::string xml = R"(<?xml version="1.0" encoding="UTF-8"?>
+<!-- dnmpc-keys: what )" + identity.name +
+                    R"( may publish and subscribe, in any partition of any domain; nothing else. -->
+<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
+     xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
+  <permissions>
+    <grant name=")" + identity.name +
+                    R"(">
+      <subject_name>)" + subjectOf(identity.name) +
+                    R"(</subject_name>
+      <validity>
+        <not_before>2020-01-01T00:00:00</not_before>
+        <not_after>2100-01-01T00:00:00</not_after>
+      </validity>
+      <allow_rule>
+        <domains>
+          <id_range><min>0</min><max>232</max></id_range>
+        </domains>
+)";
+  if (!identity.publish.empty()) {
+    xml += "        <publish>\n          <topics>\n" + topicList(identity.publish) +
+           "          </topics>\n          <partitions><partition>*</partition></partitions>\n"
+           "        </publish>\n";
+  }
+  if (!identity.subscribe.empty()) {
+    xml += "        <subscribe>\n          <topics>\n" + topicList(identity.subscribe) +
+           "          </topics>\n          <partitions><partition>*</partition></partitions>\n"
+           "        </subscribe>\n";
+  }
+  xml += R"(      </allow_rule>
+      <default>DENY</default>
+    </grant>
+  </permissions>
+</dds>
+)";
+  return xml;
+}
+
+void createKeystore(const std::string& directory, const std::vector<KeystoreIdentity>& identities,
+                    const KeystoreOptions& options) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  if (fs::exists(directory, error) && !fs::is_empty(directory, error)) {
+    throw std::invalid_argument("dnmpc-keys: " + directory +
+                                " exists and is not empty; a keystore is never overwritten "
+                                "(remove it, or choose another directory)");
+  }
+  std::set<std::string> names;
+  for (const KeystoreIdentity& identity : identities) {
+    if (identity.name.empty() || identity.name.find_first_of("/ ,=") != std::string::npos ||
+        !names.insert(identity.name).second) {
+      throw std::invalid_argument("dnmpc-keys: identity name '" + identity.name +
+                                  "' is empty, repeated or contains '/', ' ', ',' or '='");
+    }
+  }
+  const mode_t previous_umask = umask(077);  // keys 0600, directories 0700
+  struct RestoreUmask {
+    mode_t mask;
+    ~RestoreUmask() { umask(mask); }
+  } restore{previous_umask};
+  fs::create_directories(directory + "/private");
+  const std::string log = directory + "/private/openssl.log";
+  const std::string days = std::to_string(options.validity_days);
+  auto progress = [&](const std::string& what) {
+    if (!options.quiet) std::fprintf(stderr, "dnmpc-keys: %s\n", what.c_str());
+  };
+  auto newKey = [&](const std::string& path) {
+    runOpenssl(options,
+               {"genpkey", "-algorithm", "EC", "-pkeyopt", "ec_paramgen_curve:P-256", "-out", path},
+               log);
+  };
+  // The two CAs: self-signed, keys kept under private/.
+  for (const std::string ca : {"identity_ca", "permissions_ca"}) {
+    progress("making " + ca);
+    const std::string key = directory + "/private/" + ca + "_key.pem";
+    newKey(key);
+    runOpenssl(options,
+               {"req", "-x509", "-new", "-key", key, "-out", directory + "/" + ca + ".pem", "-days",
+                days, "-sha256", "-subj", opensslSubject("dnmpc " + ca)},
+               log);
+  }
+  auto sign = [&](const std::string& in, const std::string& out) {
+    runOpenssl(options,
+               {"smime", "-sign", "-text", "-in", in, "-out", out, "-signer",
+                directory + "/permissions_ca.pem", "-inkey",
+                directory + "/private/permissions_ca_key.pem"},
+               log);
+  };
+  writeText(directory + "/governance.xml", governanceXml());
+  sign(directory + "/governance.xml", directory + "/governance.p7s");
+  for (const KeystoreIdentity& identity : identities) {
+    progress("making identity " + identity.name);
+    const std::string own = directory + "/" + identity.name;
+    fs::create_directories(own);
+    newKey(own + "/key.pem");
+    runOpenssl(options,
+               {"req", "-new", "-key", own + "/key.pem", "-out", own + "/cert.csr", "-subj",
+                opensslSubject("dnmpc " + identity.name)},
+               log);
+    runOpenssl(options,
+               {"x509", "-req", "-in", own + "/cert.csr", "-CA", directory + "/identity_ca.pem",
+                "-CAkey", directory + "/private/identity_ca_key.pem", "-CAcreateserial", "-CAserial",
+                directory + "/private/identity_ca.srl", "-out", own + "/cert.pem", "-days", days,
+                "-sha256"},
+               log);
+    fs::remove(own + "/cert.csr");
+    writeText(own + "/permissions.xml", permissionsXml(identity));
+    sign(own + "/permissions.xml", own + "/permissions.p7s");
+  }
+  // Readable by the owner only, whatever the umask was when a file was made.
+  for (const auto& entry : fs::recursive_directory_iterator(directory)) {
+    const bool is_directory = entry.is_directory();
+    fs::permissions(entry.path(), is_directory ? fs::perms::owner_all
+                                               : fs::perms::owner_read | fs::perms::owner_write);
+  }
+  progress("keystore ready in " + directory + " (" + std::to_string(identities.size()) +
+           " identities)");
+}
+
+}  // namespace dnmpc

@@ -1,0 +1,59 @@
+// dnmpc-keys: makes the DDS Security keystore of a scenario (tools/keys/keystore.h).
+//   dnmpc-keys init DIR --scenario FILE [--days N] [--quiet]
+// Then: dnmpc-agent --keystore DIR ..., dnmpc-record --keystore DIR ..., or dnmpc-launch
+// --secure (a keystore of its own in the run directory).
+// Exit codes: 0 done, 1 openssl failed or a file could not be written, 2 a bad command line,
+// scenario, or a directory that is not empty.
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include "common/settings/scenario_error.h"
+#include "common/settings/scenario_validation.h"
+#include "common/settings/scenario_yaml.h"
+#include "tools/keys/keystore.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"dnmpc-keys: the DDS Security keystore of a scenario (identity and permissions "
+               "CAs, one certificate and signed permissions per agent, recorder and operator)"};
+  app.require_subcommand(1);
+  CLI::App* init = app.add_subcommand("init", "make a keystore in a new or empty directory");
+  std::string directory;
+  std::string scenario_path;
+  dnmpc::KeystoreOptions options;
+  init->add_option("DIR", directory, "keystore directory (must not exist or be empty)")
+      ->required();
+  init->add_option("--scenario", scenario_path, "scenario YAML whose agents get identities")
+      ->required()
+      ->check(CLI::ExistingFile);
+  init->add_option("--days", options.validity_days, "certificate validity")
+      ->check(CLI::Range(1, 36500))
+      ->capture_default_str();
+  init->add_flag("--quiet", options.quiet, "no progress lines");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    const int code = app.exit(error);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    dnmpc::ScenarioSettings scenario;
+    try {
+      scenario = dnmpc::loadScenarioFile(scenario_path);
+      dnmpc::validateScenario(scenario);
+    } catch (const dnmpc::ScenarioError& error) {
+      std::cerr << "dnmpc-keys: bad scenario: " << error.what() << "\n";
+      return 2;
+    }
+    dnmpc::createKeystore(directory, dnmpc::keystoreIdentities(scenario), options);
+    return 0;
+  } catch (const std::invalid_argument& error) {
+    std::cerr << error.what() << "\n";
+    return 2;
+  } catch (const std::exception& error) {
+    std::cerr << error.what() << "\n";
+    return 1;
+  }
+}

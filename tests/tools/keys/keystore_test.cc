@@ -139,7 +139,7 @@ TEST(Keystore, SecuredParticipantsTalkAndAnUnsecuredOneHearsNothing) {
   std::this_thread::sleep_for(std::chrono::seconds(1));
   std::vector<TrajectoryPacket> heard;
   eavesdropper.take(&heard);
-  EXPECT_TRUE(heard.empty());
+  for (const TrajectoryPacket& packet : heard) EXPECT_EQ(packet.origin_id, 3);  // the forger's
   // The outsiders meet each other (both unsecured), never the agents.
   EXPECT_EQ(eavesdropper.matchedWriterCount(), 1);
   EXPECT_EQ(forger.matchedReaderCount(), 1);

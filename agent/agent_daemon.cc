@@ -19,6 +19,7 @@
 #include "common/dds/dds_trajectory_bus.h"
 #include "common/dds/endpoints.h"
 #include "common/dds/participant.h"
+#include "common/dds/security.h"
 #include "common/ipopt/ipopt_solver.h"
 #include "common/settings/scenario_graph.h"
 
@@ -138,6 +139,8 @@ class Daemon {
     ParticipantOptions participant = participantOptionsFromEnvironment(
         options.domain_id, agentParticipantName(options.agent_id, options.partition));
     participant.partition = options.partition;
+    participant.keystore = options.keystore;
+    participant.identity = agentIdentity(options.agent_id);
     return participant;
   }
 

@@ -35,6 +35,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--partition", options.partition,
                  "DDS partition: runs in different partitions never meet");
+  app.add_option("--keystore", options.keystore,
+                 "DDS Security: authenticate as agent_<id> of this keystore (dnmpc-keys init)")
+      ->check(CLI::ExistingDirectory);
   app.add_option("--discovery-timeout-s", options.discovery_timeout_s,
                  "give up when the peers are not all there after this long")
       ->check(CLI::PositiveNumber)

@@ -42,6 +42,13 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain_id, "multi-process: DDS domain (default: random in 1..200)")
       ->check(CLI::Range(0, dnmpc::kDdsMaxDomainId));
   app.add_option("--partition", partition, "multi-process: DDS partition (default: random)");
+  bool secure = false;
+  std::string keystore;
+  app.add_flag("--secure", secure,
+               "multi-process: DDS Security with a keystore made for the run (OUT/keystore)");
+  app.add_option("--keystore", keystore,
+                 "multi-process: DDS Security with this keystore (dnmpc-keys init)")
+      ->check(CLI::ExistingDirectory);
   app.add_option("--discovery-timeout-s", discovery_timeout_s,
                  "multi-process: how long the agents and the clock wait for each other")
       ->check(CLI::PositiveNumber)
@@ -81,6 +88,8 @@ int main(int argc, char** argv) {
       options.discovery_timeout_s = discovery_timeout_s;
       options.ipopt_options = ipopt_options;
       options.max_solve_time_s = max_solve_time_s;
+      options.secure = secure;
+      options.keystore = keystore;
       return dnmpc::runMultiProcess(scenario, options, dnmpc::g_stop_requested);
     }
     dnmpc::ClosedLoopOptions options;

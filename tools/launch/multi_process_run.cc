@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "agent/daemon_protocol.h"
+#include "tools/keys/keystore.h"
 #include "tools/launch/child_process.h"
 
 namespace dnmpc {
@@ -86,14 +87,24 @@ int runMultiProcess(const ScenarioSettings& scenario, const MultiProcessOptions&
   std::filesystem::create_directories(logs_dir, error);
   if (error) throw std::runtime_error("cannot create '" + logs_dir + "': " + error.message());
 
-  const std::vector<std::string> common = {"--scenario",
-                                           options.scenario_path,
-                                           "--domain",
-                                           std::to_string(domain_id),
-                                           "--partition",
-                                           partition,
-                                           "--discovery-timeout-s",
-                                           numberText(options.discovery_timeout_s)};
+  std::vector<std::string> common = {"--scenario",
+                                     options.scenario_path,
+                                     "--domain",
+                                     std::to_string(domain_id),
+                                     "--partition",
+                                     partition,
+                                     "--discovery-timeout-s",
+                                     numberText(options.discovery_timeout_s)};
+  std::string keystore = options.keystore;
+  if (options.secure && keystore.empty()) {
+    keystore = options.out_dir + "/keystore";
+    KeystoreOptions keys;
+    keys.quiet = true;
+    createKeystore(keystore, keystoreIdentities(scenario), keys);
+    std::fprintf(stderr, "dnmpc-launch: DDS Security keystore for the run in %s\n",
+                 keystore.c_str());
+  }
+  if (!keystore.empty()) common.insert(common.end(), {"--keystore", keystore});
   std::vector<std::unique_ptr<ChildProcess>> children;
   {
     ChildSpec recorder;

@@ -30,6 +30,10 @@ struct MultiProcessOptions {
   double discovery_timeout_s = 60.0;       // for the agents and the clock
   std::vector<std::string> ipopt_options;  // passed to every agent
   double max_solve_time_s = -1.0;          // >= 0: every agent's --max-solve-time-s
+  // DDS Security: every child gets --keystore this (empty: none); with secure and no keystore,
+  // a keystore for the run is made in out_dir/keystore first.
+  std::string keystore;
+  bool secure = false;
 };
 
 // Returns the launcher's exit code: 0 when every child exited 0, 1 when one failed, 130 when

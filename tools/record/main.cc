@@ -27,6 +27,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, dnmpc::kDdsMaxDomainId))
       ->capture_default_str();
   app.add_option("--partition", options.partition, "DDS partition of the run");
+  app.add_option("--keystore", options.keystore,
+                 "DDS Security: authenticate as the recorder of this keystore (dnmpc-keys init)")
+      ->check(CLI::ExistingDirectory);
   app.add_option("--duration-s", options.duration_s,
                  "clock: simulated time to run (default: the scenario's)")
       ->check(CLI::PositiveNumber);

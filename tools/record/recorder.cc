@@ -13,6 +13,7 @@
 #include "agent/daemon_protocol.h"
 #include "common/dds/endpoints.h"
 #include "common/dds/participant.h"
+#include "common/dds/security.h"
 #include "common/rundir/run_writer.h"
 #include "common/settings/scenario_yaml.h"
 #include "tools/record/recording_assembler.h"
@@ -80,6 +81,8 @@ class Recorder {
     ParticipantOptions participant = participantOptionsFromEnvironment(
         options.domain_id, recorderParticipantName(options.partition));
     participant.partition = options.partition;
+    participant.keystore = options.keystore;
+    participant.identity = kRecorderIdentity;
     return participant;
   }
 

@@ -22,6 +22,7 @@ struct RecorderOptions {
   bool clock = false;   // be the lockstep clock
   int domain_id = 0;
   std::string partition;
+  std::string keystore;  // DDS Security keystore (dnmpc-keys), identity "recorder"; empty: none
   double discovery_timeout_s = 120.0;  // clock: all agents ready by then, else exit 3
   double duration_s = -1.0;            // clock: simulated time (< 0: the scenario's)
   double step_timeout_s = 30.0;        // clock: an agent this late on a step is given up

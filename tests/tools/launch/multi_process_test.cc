@@ -228,11 +228,13 @@ class MultiProcessTest : public ::testing::Test {
   // in for an agent's endpoint in the daemons' wait for their peers.
   static std::unique_ptr<ChildProcess> launchUnderWay(const std::string& scenario_path,
                                                       const std::string& run,
-                                                      const std::string& partition) {
+                                                      const std::string& partition,
+                                                      const std::vector<std::string>& extra = {}) {
     ChildSpec spec;
     spec.name = "dnmpc-launch";
     spec.argv = {DNMPC_LAUNCH_PATH, scenario_path, "--out",  run,           "--quiet",
                  "--no-report",     "--domain",    domain(), "--partition", partition};
+    spec.argv.insert(spec.argv.end(), extra.begin(), extra.end());
     spec.output_path = run + ".launch.log";
     auto launcher = std::make_unique<ChildProcess>(spec);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
@@ -517,6 +519,72 @@ TEST_F(MultiProcessTest, HostileParticipantChangesNothingAndEveryAttackIsDropped
     const std::size_t start = agent_log.rfind(' ', at - 1) + 1;
     EXPECT_GT(std::stoull(agent_log.substr(start, at - start)), 0u) << agent_log;
   }
+}
+
+// DDS Security (dnmpc-launch --secure: a keystore made for the run): the secured lockstep run
+// is byte for byte the unsecured one and the in-process loop.
+TEST_F(MultiProcessTest, SecuredLockstepRunIsByteIdenticalToTheUnsecuredOne) {
+  const std::string scenario_path = writeScenario("paper_2s", 2.0);
+  const std::string secured = root() + "/secured";
+  const std::string plain = root() + "/unsecured";
+  ASSERT_EQ(launch(scenario_path, secured, {"--secure"}), 0) << readFile(secured + ".launch.log");
+  ASSERT_EQ(launch(scenario_path, plain), 0) << readFile(plain + ".launch.log");
+  EXPECT_NE(readFile(secured + ".launch.log").find("DDS Security keystore for the run"),
+            std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(secured + "/keystore/agent_1/cert.pem"));
+  for (const char* file : {"trajectories.csv", "packets.csv", "plans.csv"}) {
+    const std::string bytes = readFile(secured + "/" + file);
+    EXPECT_GT(bytes.size(), 100u) << file;
+    EXPECT_EQ(bytes, readFile(plain + "/" + file)) << file;
+  }
+  EXPECT_EQ(readFile(secured + "/trajectories.csv"),
+            readFile(reference(scenario_path) + "/trajectories.csv"));
+}
+
+// The outsider of the hostile test (plain Fast DDS, no certificate) against a secured run:
+// it matches no endpoint, so it reads no plan and its forged plans and ticks reach nobody; the
+// run is the in-process run's bytes.
+TEST_F(MultiProcessTest, AnOutsiderWithoutACertificateReadsNothingAndChangesNothing) {
+  const std::string scenario_path = writeScenario("paper_4s", 4.0);
+  const std::string in_process = reference(scenario_path);
+  const std::string run = root() + "/secured_hostile";
+  const std::string partition = freshPartition();
+  std::unique_ptr<ChildProcess> started =
+      launchUnderWay(scenario_path, run, partition, {"--secure"});
+  ASSERT_TRUE(started) << readFile(run + ".launch.log");
+  ChildProcess& launcher = *started;
+  testing::PlainDdsIntruder intruder(testing::testDomainId(), partition);
+  int attempts = 0;
+  bool heard = false;
+  while (launcher.running()) {
+    std::this_thread::sleep_for(milliseconds(50));
+    for (int id = 1; id <= 5; ++id) heard = heard || intruder.newestDirectPlan(id).has_value();
+    // A plan as an outsider with the IDL would forge it: the leader 400 m away.
+    dnmpc_idl::TrajectoryPacket forged;
+    forged.origin_id(1);
+    forged.sender_id(1);
+    forged.sequence_number(1'000'000 + static_cast<std::uint64_t>(attempts));
+    forged.codec_id(2);
+    forged.horizon_steps(1);
+    forged.sample_time_s(0.1);
+    forged.payload().assign(12, 400.0f);
+    intruder.writePlan(forged);
+    dnmpc_idl::ClockTick ahead;
+    ahead.step(100'000 + static_cast<std::uint64_t>(attempts));
+    intruder.writeTick(ahead);
+    ++attempts;
+  }
+  ASSERT_TRUE(launcher.waitFor(std::chrono::minutes(3)));
+  ASSERT_EQ(launcher.exitCode(), 0) << readFile(run + ".launch.log");
+  ASSERT_GT(attempts, 10);
+  EXPECT_FALSE(heard);
+  EXPECT_EQ(intruder.planReaders(), 1);  // its own plan reader alone
+  EXPECT_EQ(intruder.tickReaders(), 0);
+  EXPECT_EQ(readFile(run + "/trajectories.csv"), readFile(in_process + "/trajectories.csv"));
+  const std::string path = run + "/packets.csv";
+  const int sequence = columnIndex(path, "sequence");
+  for (const auto& row : readCsv(path)) EXPECT_LT(std::stoull(row.at(sequence)), 1'000'000u);
+  RecordProperty("outsider_attempts", std::to_string(attempts));
 }
 
 TEST_F(MultiProcessTest, TwoLockstepRunsAreByteIdentical) {

@@ -1,5 +1,6 @@
 # The agent's logic (shared by the in-process closed loop and the DDS daemon).
-add_library(dnmpc_agent delay_model.cc delay_inbox.cc agent_core.cc closed_loop.cc)
+add_library(dnmpc_agent delay_model.cc delay_inbox.cc agent_core.cc closed_loop.cc
+            plan_signature.cc)
 add_library(dnmpc::agent ALIAS dnmpc_agent)
 target_include_directories(dnmpc_agent PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dnmpc_agent
@@ -7,13 +8,22 @@ target_link_libraries(dnmpc_agent
          dnmpc::terminal dnmpc::rundir
   PRIVATE dnmpc::settings_yaml dnmpc_warnings)
 
+# Plan signatures over OpenSSL (the daemon with a keystore).
+find_package(OpenSSL REQUIRED)
+add_library(dnmpc_plan_crypto openssl_plan_signature.cc)
+add_library(dnmpc::plan_crypto ALIAS dnmpc_plan_crypto)
+target_include_directories(dnmpc_plan_crypto PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(dnmpc_plan_crypto
+  PUBLIC dnmpc::agent
+  PRIVATE dnmpc::dds OpenSSL::Crypto dnmpc_warnings)
+
 # The DDS daemon (dnmpc-agent): protocol rules without DDS, then the daemon over common/dds.
 add_library(dnmpc_agent_daemon daemon_protocol.cc agent_daemon.cc)
 add_library(dnmpc::agent_daemon ALIAS dnmpc_agent_daemon)
 target_include_directories(dnmpc_agent_daemon PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dnmpc_agent_daemon
   PUBLIC dnmpc::agent dnmpc::dds dnmpc::settings
-  PRIVATE dnmpc_warnings)
+  PRIVATE dnmpc::plan_crypto dnmpc_warnings)
 
 add_executable(dnmpc-agent main.cc)
 target_link_libraries(dnmpc-agent PRIVATE dnmpc::agent_daemon dnmpc::settings_yaml CLI11::CLI11

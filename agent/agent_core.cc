@@ -199,7 +199,15 @@ std::string AgentCore::validate(const TrajectoryPacket& packet, std::int64_t now
     if (packet.sequence == known->second.sequence) return "duplicate";
     if (packet.sequence < known->second.sequence) return "stale";
   }
+  // Last: the one check that costs (an ECDSA verification, ~0.1 ms).
+  if (verifier_ && !verifier_->verify(packet)) return "bad_signature";
   return "";
+}
+
+void AgentCore::setPlanSignatures(std::unique_ptr<PlanSigner> signer,
+                                  std::unique_ptr<PlanVerifier> verifier) {
+  signer_ = std::move(signer);
+  verifier_ = std::move(verifier);
 }
 
 std::string AgentCore::implausibility(int origin_id, const DecodedTrajectory& plan) const {
@@ -393,6 +401,7 @@ void AgentCore::step(std::uint64_t step_index, std::int64_t now_ns, const State&
   packet.sequence = step_index;
   packet.sent_ns = now_ns;
   packet.trajectory = encoder_->encode(out->plan, &stats);
+  if (signer_) packet.signature = signer_->sign(packet);
 
   PacketEvent sent;
   sent.kind = PacketEventKind::kSent;

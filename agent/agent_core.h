@@ -13,6 +13,7 @@
 #include <optional>
 #include <vector>
 
+#include "agent/plan_signature.h"
 #include "common/bus/packets.h"
 #include "common/codec/decoded_trajectory.h"
 #include "common/codec/trajectory_encoder.h"
@@ -77,6 +78,11 @@ class AgentCore {
   // The control step at now_ns from the measured state.
   void step(std::uint64_t step_index, std::int64_t now_ns, const State& state,
             AgentStepOutput* out);
+  // Origin authenticity (agent/plan_signature.h): from now on the own plans are signed and a
+  // received plan whose signature does not verify for its origin is dropped as
+  // "bad_signature" (before it is decoded, used or relayed). Null: neither.
+  void setPlanSignatures(std::unique_ptr<PlanSigner> signer,
+                         std::unique_ptr<PlanVerifier> verifier);
 
  private:
   struct KnownPlan {
@@ -120,6 +126,8 @@ class AgentCore {
   AgentDesign design_;
   LocalController controller_;
   std::unique_ptr<TrajectoryEncoder> encoder_;
+  std::unique_ptr<PlanSigner> signer_;
+  std::unique_ptr<PlanVerifier> verifier_;
   // Scratch, sized once.
   StateSamples goal_;
   StateSamples leader_samples_;

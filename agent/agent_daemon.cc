@@ -16,6 +16,7 @@
 #include "agent/daemon_protocol.h"
 #include "agent/delay_inbox.h"
 #include "agent/delay_model.h"
+#include "agent/openssl_plan_signature.h"
 #include "common/dds/dds_trajectory_bus.h"
 #include "common/dds/endpoints.h"
 #include "common/dds/participant.h"
@@ -91,6 +92,11 @@ class Daemon {
         log_writer_(participant_) {
     joined_ = SteadyClock::now();
     for (const AgentSettings& agent : scenario.agents) ids_.push_back(agent.id);
+    if (!options.keystore.empty()) {
+      // Own plans signed with the own key, every origin's verified (agent/plan_signature.h).
+      core_.setPlanSignatures(makeKeystoreSigner(options.keystore, options.agent_id),
+                              makeKeystoreVerifier(options.keystore, ids_));
+    }
     is_leader_ = core_.settings().role == AgentRole::kLeader;
     has_mission_ = leaderId(scenario) >= 0;
     if (has_mission_ && is_leader_) {

@@ -11,7 +11,8 @@ packages=(
   libfastrtps-dev fastddsgen fastdds-tools
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy
-  iproute2 procps openssl
+  libssl-dev openssl
+  iproute2 procps
 )
 
 missing=()

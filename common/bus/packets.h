@@ -20,6 +20,9 @@ struct TrajectoryPacket {
   std::int64_t sent_ns = 0;       // simulated time at which this copy was sent (relays: later
                                   // than trajectory.stamp_ns); the next hop's delay starts here
   EncodedTrajectory trajectory;   // stamp, sample time, horizon, codec data, error bound
+  // The origin's signature of the plan (agent/plan_signature.h); empty when unsigned (no
+  // keystore). Relays forward it as it is.
+  std::vector<std::uint8_t> signature;
 };
 
 // One agent's measured vehicle state at a simulated time: what nearby agents sense for

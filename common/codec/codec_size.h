@@ -11,7 +11,8 @@ namespace dnmpc {
 // sequence (uint64), stamp_ns (int64), sample_time_s (float64), horizon_steps (int32),
 // codec id (uint8), error_bound_m (float32), and the two uint32 length prefixes of the payload
 // and normalisation sequences: 4+4+4+8+8+8+4+1+4+4+4 = 53. Serialisation padding and the
-// RTPS/UDP headers are not included (they do not depend on the codec).
+// RTPS/UDP headers are not included (they do not depend on the codec), nor the signature
+// sequence (4 bytes, plus about 71 when signed: agent/plan_signature.h).
 inline constexpr int kPacketHeaderBytes = 53;
 
 // The paper's compression factor 1 - (q + overhead) / (n N_p): q payload floats, overhead the

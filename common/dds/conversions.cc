@@ -77,6 +77,7 @@ void toIdl(const TrajectoryPacket& packet, dnmpc_idl::TrajectoryPacket* idl) {
   idl->payload().assign(trajectory.payload.begin(), trajectory.payload.end());
   idl->normalisation().assign(trajectory.normalisation.begin(), trajectory.normalisation.end());
   idl->error_bound_m(trajectory.error_bound_m);
+  idl->signature().assign(packet.signature.begin(), packet.signature.end());
 }
 
 void fromIdl(const dnmpc_idl::TrajectoryPacket& idl, TrajectoryPacket* packet) {
@@ -96,6 +97,7 @@ void fromIdl(const dnmpc_idl::TrajectoryPacket& idl, TrajectoryPacket* packet) {
   trajectory.payload.assign(idl.payload().begin(), idl.payload().end());
   trajectory.normalisation.assign(idl.normalisation().begin(), idl.normalisation().end());
   trajectory.error_bound_m = idl.error_bound_m();
+  packet->signature.assign(idl.signature().begin(), idl.signature().end());
 }
 
 void toIdl(const VehicleStateSample& sample, dnmpc_idl::VehicleStateSample* idl) {

@@ -10,3 +10,6 @@ dnmpc_add_test(collision_constraints_test SOURCES collision_constraints_test.cc
 # Rotated and mirrored copies of the paper scenario fly the transformed run (frame invariance).
 dnmpc_add_test(frame_invariance_test SOURCES frame_invariance_test.cc
   LIBS dnmpc::agent dnmpc::settings_yaml dnmpc::scenario_generator dnmpc::bench_frame)
+# Plan signatures over OpenSSL with a dnmpc-keys keystore, and AgentCore using them.
+dnmpc_add_test(openssl_plan_signature_test SOURCES openssl_plan_signature_test.cc
+  LIBS dnmpc::plan_crypto dnmpc::agent dnmpc::keys dnmpc::settings_yaml)

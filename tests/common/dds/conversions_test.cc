@@ -40,6 +40,7 @@ void expectEqual(const TrajectoryPacket& expected, const TrajectoryPacket& actua
   EXPECT_EQ(expected.trajectory.payload, actual.trajectory.payload);
   EXPECT_EQ(expected.trajectory.normalisation, actual.trajectory.normalisation);
   EXPECT_EQ(expected.trajectory.error_bound_m, actual.trajectory.error_bound_m);
+  EXPECT_EQ(expected.signature, actual.signature);
 }
 
 // Serialises and deserialises through the generated CDR code, as the wire does.
@@ -58,7 +59,8 @@ Message throughCdr(const Message& message) {
 }
 
 TEST(TrajectoryPacketConversion, RoundTripKeepsEveryField) {
-  const TrajectoryPacket packet = makePacket(84, 12);
+  TrajectoryPacket packet = makePacket(84, 12);
+  packet.signature = {0x30, 0x45, 0x02, 0x21, 0xff, 0x00, 0x7f};
   dnmpc_idl::TrajectoryPacket idl;
   toIdl(packet, &idl);
   EXPECT_EQ(idl.origin_id(), 4);
@@ -89,14 +91,18 @@ TEST(TrajectoryPacketConversion, FromIdlCopiesUntrustedSizesAndCodecIdsAsTheyAre
 TEST(TrajectoryPacketConversion, WireSizeOfThePapersCodecPacket) {
   // 84 network parameters + 12 normalisation floats. CDR: encapsulation 4, four ids and the
   // sequence number 24 (with padding), stamp 8, sample time 8, horizon 4, codec 1 (+3 pad),
-  // two sequences 4 + 336 and 4 + 48, error bound 4: 448 bytes.
+  // two sequences 4 + 336 and 4 + 48, error bound 4, an empty signature 4: 452 bytes.
   const TrajectoryPacket packet = makePacket(84, 12);
   const std::uint32_t size_bytes = serializedSizeBytes(packet);
-  EXPECT_EQ(size_bytes, 448u);
+  EXPECT_EQ(size_bytes, 452u);
   ::testing::Test::RecordProperty("trajectory_packet_84_12_serialized_bytes",
                                   std::to_string(size_bytes));
   // Every extra payload float costs exactly 4 bytes: no per-element overhead.
   EXPECT_EQ(serializedSizeBytes(makePacket(85, 12)), size_bytes + 4);
+  // A signature (DER ECDSA P-256, 70 to 72 bytes) costs its bytes.
+  TrajectoryPacket signed_packet = packet;
+  signed_packet.signature.assign(71, 0x5a);
+  EXPECT_EQ(serializedSizeBytes(signed_packet), size_bytes + 71);
 }
 
 TEST(AgentStepReportConversion, RoundTripKeepsEveryField) {

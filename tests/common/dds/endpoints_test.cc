@@ -317,9 +317,11 @@ TEST(DdsEndpoints, APlanLargerThanTheTypesBoundIsRefusedByWriterAndReader) {
   ASSERT_EQ(own_writer.waitForMatchedReaders(1, kDiscoveryTimeout), 1);
   ASSERT_EQ(reader.waitForMatchedWriters(2, kDiscoveryTimeout), 2);
 
-  // The bounded type's maximum counts both sequences full: beyond it, the own writer refuses.
+  // The bounded type's maximum counts every sequence full (payload, normalisation, the
+  // 80-byte signature): beyond it, the own writer refuses.
   TrajectoryPacket beyond = packetFrom(7, 1, kMaxPayloadFloats + 1);
   beyond.trajectory.normalisation.assign(kMaxNormalisationFloats, 1.0f);
+  beyond.signature.assign(80, 0x5a);
   EXPECT_FALSE(own_writer.write(beyond));
   RawPlan oversize = rawPlan(packetFrom(8, 1, 100000));  // 400 kB, fragmented
   EXPECT_TRUE(stranger_writer->write(&oversize));

@@ -24,10 +24,12 @@
 #include "agent/agent_core.h"
 #include "agent/closed_loop.h"
 #include "common/dds/endpoints.h"
+#include "common/dds/security.h"
 #include "common/settings/scenario_yaml.h"
 #include "tests/common/dds/dds_test_support.h"
 #include "tests/common/dds/process_inspection.h"
 #include "tests/tools/launch/plain_dds_intruder.h"
+#include "tools/keys/keystore.h"
 #include "tools/launch/child_process.h"
 
 namespace dnmpc {
@@ -585,6 +587,75 @@ TEST_F(MultiProcessTest, AnOutsiderWithoutACertificateReadsNothingAndChangesNoth
   const int sequence = columnIndex(path, "sequence");
   for (const auto& row : readCsv(path)) EXPECT_LT(std::stoull(row.at(sequence)), 1'000'000u);
   RecordProperty("outsider_attempts", std::to_string(attempts));
+}
+
+// Origin authenticity (agent/plan_signature.h): an insider with a valid certificate (agent
+// 3's identity, as a stolen or misused agent key would give) copies the leader's signed plans
+// off the wire and sends them altered, as the leader (sender 1) and as agent 2's relay copy
+// (sender 2, hop 1); DDS lets it write plans (agent 3 may), the receivers' signature check
+// drops every one as bad_signature, and the run is the in-process run's bytes.
+TEST_F(MultiProcessTest, ACertifiedAgentCannotSpeakForAnotherNorAlterARelayedPlan) {
+  const std::string scenario_path = writeScenario("paper_4s", 4.0);
+  const std::string in_process = reference(scenario_path);
+  const std::string keystore = root() + "/insider_keystore";
+  KeystoreOptions keys;
+  keys.quiet = true;
+  createKeystore(keystore, keystoreIdentities(loadScenarioFile(scenario_path)), keys);
+  const std::string run = root() + "/insider";
+  const std::string partition = freshPartition();
+  std::unique_ptr<ChildProcess> started =
+      launchUnderWay(scenario_path, run, partition, {"--keystore", keystore});
+  ASSERT_TRUE(started) << readFile(run + ".launch.log");
+  ChildProcess& launcher = *started;
+  eprosima::fastdds::dds::DomainParticipantQos secured;
+  applySecurity(keystoreFiles(keystore, agentIdentity(3)), &secured);
+  std::vector<std::pair<std::string, std::string>> properties;
+  for (const auto& property : secured.properties().properties()) {
+    properties.emplace_back(property.name(), property.value());
+  }
+  testing::PlainDdsIntruder insider(testing::testDomainId(), partition, properties);
+  constexpr std::uint64_t kForged = 1'000'000;
+  int written = 0;
+  while (launcher.running()) {
+    std::this_thread::sleep_for(milliseconds(50));
+    const auto leader = insider.newestDirectPlan(1);
+    if (!leader || leader->signature().empty()) continue;
+    dnmpc_idl::TrajectoryPacket as_leader = *leader;  // the leader's signature, another plan
+    as_leader.sequence_number(kForged + as_leader.sequence_number());
+    as_leader.payload().at(78) += 40.0f;
+    dnmpc_idl::TrajectoryPacket as_relay = *leader;  // agent 2's relay copy, altered
+    as_relay.sender_id(2);
+    as_relay.hop_count(1);
+    as_relay.sequence_number(kForged + 1 + as_relay.sequence_number());
+    as_relay.payload().at(79) += 40.0f;
+    dnmpc_idl::TrajectoryPacket unsigned_claim = *leader;  // no signature at all
+    unsigned_claim.sequence_number(kForged + 2 + unsigned_claim.sequence_number());
+    unsigned_claim.signature().clear();
+    for (const auto& forged : {as_leader, as_relay, unsigned_claim}) {
+      written += insider.writePlan(forged) ? 1 : 0;
+    }
+  }
+  ASSERT_TRUE(launcher.waitFor(std::chrono::minutes(3)));
+  ASSERT_EQ(launcher.exitCode(), 0) << readFile(run + ".launch.log");
+  ASSERT_GT(written, 0) << "the insider never read a signed leader plan";
+  EXPECT_EQ(insider.tickReaders(), 0);  // its permissions give it no clock writer
+  EXPECT_EQ(readFile(run + "/trajectories.csv"), readFile(in_process + "/trajectories.csv"));
+  const std::string path = run + "/packets.csv";
+  const int kind = columnIndex(path, "event");
+  const int sequence = columnIndex(path, "sequence");
+  const int reason = columnIndex(path, "reason");
+  const int agent = columnIndex(path, "agent");
+  int bad_signatures = 0;
+  for (const auto& row : readCsv(path)) {
+    if (std::stoull(row.at(sequence)) < kForged) continue;
+    EXPECT_EQ(row.at(kind), "dropped");
+    // The leader drops every copy of its own origin before any signature check.
+    const std::string expected = row.at(agent) == "1" ? "own_plan" : "bad_signature";
+    EXPECT_EQ(row.at(reason), expected) << "at agent " << row.at(agent);
+    bad_signatures += row.at(reason) == "bad_signature" ? 1 : 0;
+  }
+  EXPECT_GT(bad_signatures, 0);
+  RecordProperty("insider_forgeries_dropped", std::to_string(bad_signatures));
 }
 
 TEST_F(MultiProcessTest, TwoLockstepRunsAreByteIdentical) {

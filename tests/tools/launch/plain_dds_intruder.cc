@@ -34,9 +34,14 @@ Locator_t loopback() {
 
 }  // namespace
 
-PlainDdsIntruder::PlainDdsIntruder(int domain_id, const std::string& partition) {
+PlainDdsIntruder::PlainDdsIntruder(
+    int domain_id, const std::string& partition,
+    const std::vector<std::pair<std::string, std::string>>& security_properties) {
   DomainParticipantQos qos;
   qos.name("intruder");
+  for (const auto& [name, value] : security_properties) {
+    qos.properties().properties().emplace_back(name, value);
+  }
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   udp->interfaceWhiteList = {"127.0.0.1"};
   udp->maxInitialPeersRange = 64;
@@ -81,8 +86,9 @@ PlainDdsIntruder::PlainDdsIntruder(int domain_id, const std::string& partition) 
   reader_qos.reliability().kind = RELIABLE_RELIABILITY_QOS;
   reader_qos.durability().kind = VOLATILE_DURABILITY_QOS;
   plan_reader_ = subscriber_->create_datareader(plan_topic_, reader_qos);
+  const bool ticks_allowed = security_properties.empty();
   if (plan_topic_ == nullptr || tick_topic_ == nullptr || plan_writer_ == nullptr ||
-      tick_writer_ == nullptr || plan_reader_ == nullptr) {
+      (tick_writer_ == nullptr && ticks_allowed) || plan_reader_ == nullptr) {
     throw std::runtime_error("intruder: an entity could not be created");
   }
 }
@@ -100,6 +106,7 @@ int PlainDdsIntruder::planReaders() const {
 }
 
 int PlainDdsIntruder::tickReaders() const {
+  if (tick_writer_ == nullptr) return 0;
   PublicationMatchedStatus status;
   tick_writer_->get_publication_matched_status(status);
   return status.current_count;
@@ -124,6 +131,7 @@ bool PlainDdsIntruder::writePlan(dnmpc_idl::TrajectoryPacket packet) {
 }
 
 bool PlainDdsIntruder::writeTick(const dnmpc_idl::ClockTick& tick) {
+  if (tick_writer_ == nullptr) return false;
   dnmpc_idl::ClockTick copy = tick;
   return tick_writer_->write(&copy);
 }

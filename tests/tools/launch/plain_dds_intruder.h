@@ -11,6 +11,8 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "idl/dnmpc.h"
 
@@ -27,7 +29,12 @@ namespace dnmpc::testing {
 
 class PlainDdsIntruder {
  public:
-  PlainDdsIntruder(int domain_id, const std::string& partition);
+  // security_properties: Fast DDS's dds.sec.* participant properties (a certified insider,
+  // e.g. with a fleet agent's identity); empty: an outsider without security. An insider
+  // whose permissions do not allow clock ticks has no tick writer (tickReaders() 0,
+  // writeTick() false).
+  PlainDdsIntruder(int domain_id, const std::string& partition,
+                   const std::vector<std::pair<std::string, std::string>>& security_properties = {});
   ~PlainDdsIntruder();
   PlainDdsIntruder(const PlainDdsIntruder&) = delete;
   PlainDdsIntruder& operator=(const PlainDdsIntruder&) = delete;

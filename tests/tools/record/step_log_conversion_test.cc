@@ -212,8 +212,8 @@ TEST(TrajectoryPacketConversion, ARelaysSendTimeTravelsInThePaddingBeforeTheSequ
     EXPECT_EQ(back.sent_ns, packet.sent_ns) << held_ns;
     EXPECT_EQ(back.sequence, packet.sequence);
     EXPECT_EQ(back.trajectory.stamp_ns, packet.trajectory.stamp_ns);
-    // The paper's codec packet keeps its 448 bytes (conversions_test) with any send offset.
-    EXPECT_EQ(serializedSizeBytes(packet), 448u);
+    // The paper's codec packet keeps its 452 bytes (conversions_test) with any send offset.
+    EXPECT_EQ(serializedSizeBytes(packet), 452u);
   }
   // Sub-microsecond offsets round to the microsecond.
   const TrajectoryPacket odd = relayedPacket(1'499);
@@ -240,11 +240,12 @@ TEST(TrajectoryPacketConversion, WireSizeOfARealPapersCodecPacket) {
   packet.trajectory = encoder->encode(plan, &stats);
   packet.sent_ns = packet.trajectory.stamp_ns;
   const std::uint32_t bytes = serializedSizeBytes(packet);
-  // CDR: 4 encapsulation, 64 of header fields, 4 + 4 per payload and normalisation float.
+  // CDR: 4 encapsulation, 64 of header fields, 4 + 4 per payload and normalisation float, 4
+  // for the empty signature (unsigned: no keystore).
   const std::size_t floats =
       packet.trajectory.payload.size() + packet.trajectory.normalisation.size();
   EXPECT_EQ(packet.trajectory.payload.size(), 84u);
-  EXPECT_EQ(bytes, 4u + 52u + 4u * floats + 8u);
+  EXPECT_EQ(bytes, 4u + 52u + 4u * floats + 8u + 4u);
   ::testing::Test::RecordProperty("nn_packet_serialized_bytes", std::to_string(bytes));
   ::testing::Test::RecordProperty("nn_packet_floats", std::to_string(floats));
 }

@@ -18,3 +18,9 @@ target_compile_definitions(multi_process_test PRIVATE
 add_dependencies(multi_process_test dnmpc-agent dnmpc-record dnmpc-launch)
 gtest_discover_tests(multi_process_test DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "DNMPC_SOURCE_DIR=${PROJECT_SOURCE_DIR}" RUN_SERIAL TRUE TIMEOUT 600)
+
+# The outsider as a program, for stress_starts.sh (not a test itself).
+add_executable(dds_intruder dds_intruder_main.cc plain_dds_intruder.cc)
+target_link_libraries(dds_intruder PRIVATE dnmpc::idl fastrtps CLI11::CLI11 dnmpc_warnings)
+target_include_directories(dds_intruder PRIVATE ${PROJECT_SOURCE_DIR})
+set_target_properties(dds_intruder PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

@@ -199,7 +199,7 @@ std::string AgentCore::validate(const TrajectoryPacket& packet, std::int64_t now
     if (packet.sequence == known->second.sequence) return "duplicate";
     if (packet.sequence < known->second.sequence) return "stale";
   }
-  // Last: the one check that costs (an ECDSA verification, ~0.1 ms).
+  // Last: the one check that costs (an ECDSA verification).
   if (verifier_ && !verifier_->verify(packet)) return "bad_signature";
   return "";
 }

@@ -11,12 +11,14 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <filesystem>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
 
 #include "common/dds/dds_error.h"
 #include "common/dds/security.h"
+#include "idl/dnmpcTypeObject.h"
 
 namespace dnmpc {
 namespace {
@@ -240,6 +242,16 @@ DdsParticipant::DdsParticipant(const ParticipantOptions& options)
     // Throws std::invalid_argument naming a missing or malformed file.
     applySecurity(keystoreFiles(options.keystore, options.identity), &qos);
   }
+
+  // The IDL's TypeObjects go into Fast DDS's process-wide TypeObjectFactory before any
+  // participant (and so any discovery thread) exists. A remote endpoint that announces a
+  // complete TypeObject (stock generated code does) makes the discovery thread build a dynamic
+  // type from the factory; while this thread was still registering ours (lazily, at the first
+  // topic), that raced and crashed the agent in DynamicType::get_all_members (measured: 1 in 7
+  // starts of stress_starts.sh with an outsider joining; the backtrace is in the closing note
+  // of issue 11).
+  static std::once_flag registered;
+  std::call_once(registered, [] { registerdnmpcTypes(); });
 
   // Only discovery callbacks go to the participant listener; endpoint statuses go to the
   // endpoints' own listeners.

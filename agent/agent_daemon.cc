@@ -214,14 +214,22 @@ class Daemon {
     const bool lockstep = options_.mode == DaemonMode::kLockstep;
     const bool recorder = lockstep || options_.wait_for_recorder;
     if (recorder) names.push_back(recorderParticipantName(options_.partition));
-    // A second daemon with this id would double every packet and step report.
+    // A second daemon with this id would double every packet and step report, but a name is
+    // not proof of anything: a stranger taking it must not keep the real agent from starting.
+    // So a namesake is reported, once, and the agent goes on (with --keystore, strangers are
+    // not discovered at all).
     const std::string own_name = agentParticipantName(options_.agent_id, options_.partition);
-    auto refuse_a_twin = [&] {
+    bool namesake_reported = false;
+    auto report_a_namesake = [&] {
+      if (namesake_reported) return;
       for (const DiscoveredParticipant& peer : participant_.discoveredParticipants()) {
         if (peer.name == own_name) {
-          throw DaemonError(2, "agent " + std::to_string(options_.agent_id) +
-                                   ": another participant named " + own_name +
-                                   " runs in this domain and partition; start each id once");
+          warn("another participant is named %s in this domain and partition (guid prefix %s): "
+               "a second copy of this agent (start each id once: the recorder would count "
+               "duplicate records) or a stranger using the name; starting anyway",
+               own_name.c_str(), peer.guid_prefix.c_str());
+          namesake_reported = true;
+          return;
         }
       }
     };
@@ -229,7 +237,7 @@ class Daemon {
     waitUntil(
         [&] {
           missing_names = participant_.waitForParticipants(names, kPollSlice);
-          refuse_a_twin();
+          report_a_namesake();
           return missing_names.empty();
         },
         [&] { return "participants not discovered: " + joined(missing_names); });

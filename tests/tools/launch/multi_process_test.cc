@@ -23,6 +23,7 @@
 
 #include "agent/agent_core.h"
 #include "agent/closed_loop.h"
+#include "agent/daemon_protocol.h"
 #include "common/dds/endpoints.h"
 #include "common/dds/security.h"
 #include "common/settings/scenario_yaml.h"
@@ -656,6 +657,30 @@ TEST_F(MultiProcessTest, ACertifiedAgentCannotSpeakForAnotherNorAlterARelayedPla
   }
   EXPECT_GT(bad_signatures, 0);
   RecordProperty("insider_forgeries_dropped", std::to_string(bad_signatures));
+}
+
+// A stranger that takes agent 3's participant name before the run starts cannot keep the real
+// agent 3 from starting: it is reported in agent 3's log and the run is the in-process run.
+TEST_F(MultiProcessTest, AStrangerWithAnAgentsNameDoesNotKeepItFromStarting) {
+  const std::string scenario_path = writeScenario("paper_2s", 2.0);
+  const std::string run = root() + "/namesake";
+  const std::string partition = freshPartition();
+  testing::PlainDdsIntruder squatter(testing::testDomainId(), partition, {},
+                                     agentParticipantName(3, partition));
+  ChildSpec spec;
+  spec.name = "dnmpc-launch";
+  spec.argv = {DNMPC_LAUNCH_PATH, scenario_path, "--out",  run,           "--quiet",
+               "--no-report",     "--domain",    domain(), "--partition", partition};
+  spec.output_path = run + ".launch.log";
+  ChildProcess launcher(spec);
+  ASSERT_TRUE(launcher.waitFor(std::chrono::minutes(3)));
+  ASSERT_EQ(launcher.exitCode(), 0) << readFile(run + ".launch.log");
+  EXPECT_EQ(readFile(run + "/trajectories.csv"),
+            readFile(reference(scenario_path) + "/trajectories.csv"));
+  const std::string agent3 = readFile(run + "/logs/agent_3.log");
+  EXPECT_NE(agent3.find("another participant is named " + agentParticipantName(3, partition)),
+            std::string::npos)
+      << agent3;
 }
 
 TEST_F(MultiProcessTest, TwoLockstepRunsAreByteIdentical) {

@@ -36,9 +36,10 @@ Locator_t loopback() {
 
 PlainDdsIntruder::PlainDdsIntruder(
     int domain_id, const std::string& partition,
-    const std::vector<std::pair<std::string, std::string>>& security_properties) {
+    const std::vector<std::pair<std::string, std::string>>& security_properties,
+    const std::string& name) {
   DomainParticipantQos qos;
-  qos.name("intruder");
+  qos.name(name);
   for (const auto& [name, value] : security_properties) {
     qos.properties().properties().emplace_back(name, value);
   }

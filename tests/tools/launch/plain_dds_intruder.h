@@ -34,7 +34,8 @@ class PlainDdsIntruder {
   // whose permissions do not allow clock ticks has no tick writer (tickReaders() 0,
   // writeTick() false).
   PlainDdsIntruder(int domain_id, const std::string& partition,
-                   const std::vector<std::pair<std::string, std::string>>& security_properties = {});
+                   const std::vector<std::pair<std::string, std::string>>& security_properties = {},
+                   const std::string& name = "intruder");
   ~PlainDdsIntruder();
   PlainDdsIntruder(const PlainDdsIntruder&) = delete;
   PlainDdsIntruder& operator=(const PlainDdsIntruder&) = delete;

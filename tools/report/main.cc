@@ -1,11 +1,16 @@
 // dnmpc-report RUN_DIR: the run's metrics.json, figures and report.md (tools/report/report.h).
+// dnmpc-report --compare RUN_A RUN_B [...] [--out FILE]: the runs side by side
+// (tools/report/compare.h), compare.md by default.
 // Exit codes: 0 done (also without matplotlib, with a warning), 1 bad input (the message names
 // the file, line and column), 2 bad command line, 3 the plotting script failed.
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
 #include <string>
+#include <vector>
 
+#include "common/analysis/run_data.h"
+#include "tools/report/compare.h"
 #include "tools/report/report.h"
 
 int main(int argc, char** argv) {
@@ -13,10 +18,17 @@ int main(int argc, char** argv) {
   dnmpc::report::ReportOptions options;
   options.executable_path = argc > 0 ? argv[0] : "";
   bool no_plots = false;
-  app.add_option("run_directory", options.run_directory,
+  std::vector<std::string> run_directories;
+  bool compare = false;
+  std::string compare_out = "compare.md";
+  app.add_option("run_directory", run_directories,
                  "run directory (dnmpc-launch --out): scenario.yaml, trajectories.csv, "
-                 "steps.csv, packets.csv")
+                 "steps.csv, packets.csv; two or more with --compare")
       ->required();
+  app.add_flag("--compare", compare,
+               "compare the runs side by side (scenario keys that differ, every metric)");
+  app.add_option("--out", compare_out, "--compare: the markdown file to write")
+      ->capture_default_str();
   app.add_option("--scenario", options.scenario_path,
                  "scenario YAML to use instead of RUN_DIR/scenario.yaml");
   app.add_flag("--no-plots", no_plots, "write metrics.json and report.md only");
@@ -44,6 +56,31 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   options.plots = !no_plots;
+  if (compare) {
+    try {
+      dnmpc::report::CompareOptions compare_options;
+      compare_options.runs = run_directories;
+      compare_options.out_path = compare_out;
+      compare_options.metrics = options.metrics;
+      dnmpc::report::writeComparison(compare_options, std::cerr);
+      return 0;
+    } catch (const dnmpc::RunDataError& e) {  // a run directory that is not one: bad input
+      std::cerr << "dnmpc-report: " << e.what() << "\n";
+      return 1;
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "dnmpc-report: " << e.what() << "\n";
+      return 2;
+    } catch (const std::exception& e) {
+      std::cerr << "dnmpc-report: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  if (run_directories.size() != 1) {
+    std::cerr << "dnmpc-report: one run directory expected, got " << run_directories.size()
+              << " (several only with --compare)\n";
+    return 2;
+  }
+  options.run_directory = run_directories.front();
 
   try {
     const dnmpc::report::ReportResult result = dnmpc::report::writeReport(options, std::cerr);

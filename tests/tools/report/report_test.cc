@@ -1,5 +1,7 @@
 #include "tools/report/report.h"
 
+#include "tools/report/compare.h"
+
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -24,11 +26,13 @@ std::string readFile(const std::string& path) {
   return text.str();
 }
 
-std::string syntheticRunDirectory(const std::string& name) {
+std::string syntheticRunDirectory(const std::string& name,
+                                  const std::string& codec_kind = "") {
   const std::string dir = dnmpc::testing::freshDirectory(name);
   const dnmpc::testing::SyntheticPairRun pair = dnmpc::testing::syntheticPairRun();
-  dnmpc::testing::writeRun(dir, scenarioToYaml(dnmpc::testing::leaderFollowerScenario()),
-                           pair.steps, pair.packets);
+  ScenarioSettings scenario = dnmpc::testing::leaderFollowerScenario();
+  if (!codec_kind.empty()) scenario.codec.kind = codec_kind;
+  dnmpc::testing::writeRun(dir, scenarioToYaml(scenario), pair.steps, pair.packets);
   return dir;
 }
 
@@ -167,6 +171,64 @@ TEST(ReportTest, ExecutableRejectsABadScenarioWithItsLine) {
   output.clear();
   EXPECT_EQ(runReportExecutable("--help", &output), 0);
   EXPECT_NE(output.find("--small-gain-k"), std::string::npos);
+}
+
+// Two runs of one scenario with different codecs: both listed, codec.kind (and nothing else)
+// named as the difference with each value, every metric in adjacent columns.
+TEST(CompareTest, ListsBothRunsAndTheScenarioKeysThatDiffer) {
+  const std::string a = syntheticRunDirectory("compare_a", "nn");
+  const std::string b = syntheticRunDirectory("compare_b", "chebyshev");
+  CompareOptions options;
+  options.runs = {a, b};
+  options.out_path = dnmpc::testing::freshDirectory("compare_out") + "/compare.md";
+  options.metrics.settle_time_s = 0.0;
+  std::ostringstream log;
+  const CompareResult result = writeComparison(options, log);
+  EXPECT_EQ(result.differing_keys, std::vector<std::string>{"codec.kind"});
+  ASSERT_EQ(result.runs.size(), 2u);
+  EXPECT_FALSE(result.runs[0].metrics.empty());
+  EXPECT_EQ(result.runs[0].metrics.size(), result.runs[1].metrics.size());
+  const std::string md = readFile(options.out_path);
+  EXPECT_EQ(md, result.markdown);
+  EXPECT_NE(md.find("`" + a + "`"), std::string::npos);
+  EXPECT_NE(md.find("`" + b + "`"), std::string::npos);
+  EXPECT_NE(md.find("| `codec.kind` | `nn` | `chebyshev` |"), std::string::npos) << md;
+  // The same logs give the same numbers: no metric row is marked.
+  EXPECT_EQ(md.find("| **"), std::string::npos) << md;
+  // Every metric of metrics.json has a row.
+  for (const auto& [key, value] : result.runs[0].metrics) {
+    EXPECT_NE(md.find("| " + key + " |"), std::string::npos) << key;
+  }
+}
+
+TEST(CompareTest, FlattenYamlNamesEveryScalarByItsPath) {
+  const auto flat = flattenYaml("a: {b: 1, c: [x, {d: 2}]}\ne: text\n");
+  EXPECT_EQ(flat, (std::map<std::string, std::string>{
+                      {"a.b", "1"}, {"a.c[0]", "x"}, {"a.c[1].d", "2"}, {"e", "text"}}));
+}
+
+TEST(CompareTest, ExecutableRefusesWhatIsNotARunAndNamesTheMissingFile) {
+  const std::string run = syntheticRunDirectory("compare_run");
+  const std::string empty = dnmpc::testing::freshDirectory("compare_empty");
+  const std::string out = dnmpc::testing::freshDirectory("compare_exe") + "/c.md";
+  std::string output;
+  EXPECT_EQ(runReportExecutable("--compare " + run + " " + empty + " --out " + out, &output), 1);
+  EXPECT_NE(output.find(empty + "/scenario.yaml: missing"), std::string::npos) << output;
+  // A scenario but no logs: the missing log is named.
+  fs::copy_file(run + "/scenario.yaml", empty + "/scenario.yaml");
+  output.clear();
+  EXPECT_EQ(runReportExecutable("--compare " + run + " " + empty + " --out " + out, &output), 1);
+  EXPECT_NE(output.find(empty + "/trajectories.csv"), std::string::npos) << output;
+  output.clear();
+  EXPECT_EQ(runReportExecutable("--compare " + run + " --out " + out, &output), 2);
+  EXPECT_NE(output.find("at least two run directories"), std::string::npos) << output;
+  output.clear();
+  EXPECT_EQ(runReportExecutable(run + " " + run, &output), 2);
+  EXPECT_NE(output.find("several only with --compare"), std::string::npos) << output;
+  output.clear();
+  EXPECT_EQ(runReportExecutable("--compare " + run + " " + run + " --out " + out, &output), 0)
+      << output;
+  EXPECT_NE(readFile(out).find("agree in every key"), std::string::npos);
 }
 
 }  // namespace

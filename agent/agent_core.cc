@@ -306,6 +306,38 @@ void AgentCore::buildGoal(double time_s, const State& state) {
   formationGoalSamples(leader_samples_, agent_.formation_offset_m - leader_offset_m_, goal_);
 }
 
+const VehicleStateSample* AgentCore::newestSensedBefore(int id, std::int64_t now_ns) const {
+  const auto found = sensed_.find(id);
+  if (found == sensed_.end()) return nullptr;
+  for (const VehicleStateSample& candidate : found->second) {  // newest first
+    if (candidate.stamp_ns < now_ns &&
+        candidate.stamp_ns != std::numeric_limits<std::int64_t>::min()) {
+      return &candidate;
+    }
+  }
+  return nullptr;
+}
+
+void AgentCore::correctBySensing(int id, const DecodedTrajectory& trajectory, std::int64_t now_ns,
+                                 const State& own_state, StateSamples* plan) {
+  const VehicleStateSample* sample = newestSensedBefore(id, now_ns);
+  if (sample == nullptr) return;
+  const double stamp_s = static_cast<double>(sample->stamp_ns) * 1e-9;
+  if (stamp_s < trajectory.startTime_s()) return;  // the plan is newer than what was sensed
+  const State& x = sample->state;
+  if ((Vector2(x(kX), x(kY)) - Vector2(own_state(kX), own_state(kY))).norm() >
+      scenario_.collision.sensing_radius_m) {
+    return;
+  }
+  const State planned = trajectory.sample(stamp_s);
+  const double dx = x(kX) - planned(kX);
+  const double dy = x(kY) - planned(kY);
+  plan->row(kX).array() += dx;
+  plan->row(kY).array() += dy;
+  ++sensed_corrections_;
+  sensed_correction_sum_m_ += std::hypot(dx, dy);
+}
+
 void AgentCore::buildNeighbours(std::int64_t now_ns, const State& state) {
   const CollisionSettings& collision = scenario_.collision;
   const double time_s = static_cast<double>(now_ns) * 1e-9;
@@ -340,6 +372,9 @@ void AgentCore::buildNeighbours(std::int64_t now_ns, const State& state) {
       const double margin = plan->second.trajectory.errorBound_m() +
                             std::min(collision.max_margin_m, drift);
       input.margin_m.setConstant(n + 1, margin);
+      if (collision.sensed_plan_correction) {
+        correctBySensing(j, plan->second.trajectory, now_ns, state, &input.plan);
+      }
     } else {
       input.margin_m.resize(0);
     }
@@ -353,13 +388,7 @@ void AgentCore::buildNeighbours(std::int64_t now_ns, const State& state) {
   const Vector2 own(state(kX), state(kY));
   for (const auto& [id, kept] : sensed_) {
     if (std::find(in.begin(), in.end(), id) != in.end() && known_.count(id) != 0) continue;
-    const VehicleStateSample* sample = nullptr;
-    for (const VehicleStateSample& candidate : kept) {
-      if (candidate.stamp_ns < now_ns && candidate.stamp_ns != std::numeric_limits<std::int64_t>::min()) {
-        sample = &candidate;
-        break;
-      }
-    }
+    const VehicleStateSample* sample = newestSensedBefore(id, now_ns);
     if (sample == nullptr) continue;
     const State& x = sample->state;
     if ((Vector2(x(kX), x(kY)) - own).norm() > collision.sensing_radius_m) continue;

@@ -70,6 +70,10 @@ class AgentCore {
   // arrive never matters (lockstep runs stay deterministic).
   void sense(const std::vector<VehicleStateSample>& samples, std::int64_t now_ns);
   std::uint64_t sensingDrops() const { return sensing_drops_; }
+  // collision.sensed_plan_correction: how many neighbour plans were shifted, and by how much
+  // in total (metres), since construction.
+  std::uint64_t sensedCorrections() const { return sensed_corrections_; }
+  double sensedCorrectionSum_m() const { return sensed_correction_sum_m_; }
   // Whether this scenario uses sensed states at all (constraint mode with a sensing radius):
   // transports need not carry them otherwise.
   static bool sensingEnabled(const ScenarioSettings& scenario);
@@ -104,6 +108,13 @@ class AgentCore {
   void buildGoal(double time_s, const State& state);
   // In-neighbours with a plan, then (constraint mode) agents only sensed near `state`.
   void buildNeighbours(std::int64_t now_ns, const State& state);
+  // The newest kept sample of agent id stamped before now_ns, or null.
+  const VehicleStateSample* newestSensedBefore(int id, std::int64_t now_ns) const;
+  // collision.sensed_plan_correction: shifts the resampled plan (positions) of neighbour id by
+  // its sensed position minus where `trajectory` put it at that stamp, when a sample within the
+  // sensing radius of own_state is stamped after the plan began.
+  void correctBySensing(int id, const DecodedTrajectory& trajectory, std::int64_t now_ns,
+                        const State& own_state, StateSamples* plan);
 
   ScenarioSettings scenario_;
   AgentSettings agent_;
@@ -120,6 +131,8 @@ class AgentCore {
   // stamped before it.
   std::map<int, std::array<VehicleStateSample, 2>> sensed_;
   std::uint64_t sensing_drops_ = 0;
+  std::uint64_t sensed_corrections_ = 0;
+  double sensed_correction_sum_m_ = 0.0;
   bool constraint_mode_ = false;  // collision.mode == "constraints" (and enabled), parsed once
   // mission.max_reference_lead_m > 0: the time the own reference has reached (never back).
   double reference_time_s_ = -std::numeric_limits<double>::infinity();

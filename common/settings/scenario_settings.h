@@ -128,6 +128,10 @@ struct CollisionSettings {
   double plan_age_margin_mps2 = 0.0;
   double prediction_margin_mps = 0.5;
   double max_margin_m = 2.5;             // cap on the age/prediction part of a margin
+  // A neighbour's decoded plan is shifted by where it was off at the newest sensed state of
+  // that neighbour stamped after the plan began (the neighbour's re-planning and the codec's
+  // error since, seen directly); the margin above is kept. Needs sensing_radius_m > 0.
+  bool sensed_plan_correction = false;
   // Agents within this distance are sensed (position and velocity, one step old) whether or
   // not a communication link exists; 0: only agents with a plan count.
   double sensing_radius_m = 40.0;

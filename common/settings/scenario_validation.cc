@@ -339,6 +339,11 @@ void validateScenario(const ScenarioSettings& settings) {
   requireNonNegative("collision.prediction_margin_mps", collision.prediction_margin_mps);
   requireNonNegative("collision.max_margin_m", collision.max_margin_m);
   requireNonNegative("collision.sensing_radius_m", collision.sensing_radius_m);
+  if (collision.sensed_plan_correction && !(collision.sensing_radius_m > 0.0)) {
+    fail("collision.sensed_plan_correction",
+         "expected collision.sensing_radius_m > 0 with it (the correction uses sensed states), "
+         "got sensing_radius_m " + numberText(collision.sensing_radius_m));
+  }
   requireNonNegative("collision.activation_distance_m", collision.activation_distance_m);
   requirePositive("collision.constraint_penalty", collision.constraint_penalty);
   requireFinite("collision.constraint_penalty_ratio", collision.constraint_penalty_ratio);

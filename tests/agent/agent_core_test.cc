@@ -167,6 +167,40 @@ TEST(AgentCoreSenseTest, DropsStatesStampedFarFromTheClock) {
   EXPECT_EQ(core.sensingDrops(), 3u) << "a state stamped now is kept";
 }
 
+// collision.sensed_plan_correction: a neighbour's plan is shifted by where a state sensed
+// after the plan began shows it to be off; a state older than the plan, or one beyond the
+// sensing radius, shifts nothing.
+TEST(AgentCoreSenseTest, ShiftsANeighboursPlanByWhereItsSensedStateShowsItOff) {
+  const char* root = std::getenv("DNMPC_SOURCE_DIR");
+  ScenarioSettings scenario =
+      loadScenarioFile(std::string(root != nullptr ? root : ".") + "/scenarios/crossing.yaml");
+  scenario.collision.sensed_plan_correction = true;
+  const auto stepOnce = [&](std::int64_t sensed_stamp_ns, double own_x_m) {
+    AgentCore core(scenario, 1, std::make_unique<IpoptSolver>());
+    AgentStepOutput received;
+    // Agent 2's plan, stamped 100 ms: x = -20 + 3 t', y = 10 (t' since the stamp).
+    core.receive({planPacket(2, 2, 0, 1, 100'000'000)}, 300'000'000, &received);
+    EXPECT_EQ(verdict(received), "accepted");
+    VehicleStateSample sensed;
+    sensed.agent_id = 2;
+    sensed.stamp_ns = sensed_stamp_ns;
+    const double since_plan_s = static_cast<double>(sensed_stamp_ns - 100'000'000) * 1e-9;
+    sensed.state << -20.0 + 3.0 * since_plan_s, 3.0, 10.0 + 1.5, 0.0, 0.0, 0.0;  // 1.5 m off
+    core.sense({sensed}, 300'000'000);
+    AgentStepOutput out;
+    State own = scenario.agents[0].initial_state;
+    own(kX) = own_x_m;
+    core.step(3, 300'000'000, own, &out);
+    EXPECT_TRUE(out.input.allFinite());
+    return std::make_pair(core.sensedCorrections(), core.sensedCorrectionSum_m());
+  };
+  const auto shifted = stepOnce(200'000'000, 0.0);
+  EXPECT_EQ(shifted.first, 1u);
+  EXPECT_NEAR(shifted.second, 1.5, 1e-9);
+  EXPECT_EQ(stepOnce(50'000'000, 0.0).first, 0u) << "sensed before the plan began";
+  EXPECT_EQ(stepOnce(200'000'000, 30.0).first, 0u) << "beyond the 40 m sensing radius";
+}
+
 TEST_F(AgentCoreReceiveTest, RelaysTheLeaderToAgentsThatHearItOnlyThroughThis) {
   AgentCore a2(scenario_, 2, std::make_unique<IpoptSolver>());
   EXPECT_TRUE(a2.relaysLeader());

@@ -279,6 +279,13 @@ const std::vector<BadFileCase>& badFileCases() {
        "collision.mode", "mode: repulsion", "unknown value 'repulsion'; expected one of"},
       {"NegativeSensingRadius", "  filter: spatial", "  filter: spatial\n  sensing_radius_m: -1",
        "collision.sensing_radius_m", "sensing_radius_m: -1", "expected a number >= 0, got -1"},
+      {"SensedCorrectionWithoutSensing", "  filter: spatial",
+       "  filter: spatial\n  sensing_radius_m: 0\n  sensed_plan_correction: true",
+       "collision.sensed_plan_correction", "sensed_plan_correction: true",
+       "expected collision.sensing_radius_m > 0 with it"},
+      {"SensedCorrectionNotABool", "  filter: spatial",
+       "  filter: spatial\n  sensed_plan_correction: often", "collision.sensed_plan_correction",
+       "sensed_plan_correction: often", "expected"},
       {"ZeroConstraintPenalty", "  filter: spatial", "  filter: spatial\n  constraint_penalty: 0",
        "collision.constraint_penalty", "constraint_penalty: 0", "expected a positive number, got 0"},
       {"NegativeReferenceLead", "  cruise_speed_mps: 3.0", "  cruise_speed_mps: 3.0\n  max_reference_lead_m: -2",
@@ -528,6 +535,7 @@ TEST(ScenarioRoundTripTest, EveryFieldAndAwkwardValuesRoundTrip) {
   settings.collision.plan_age_margin_mps2 = 4.5;
   settings.collision.prediction_margin_mps = 0.3;
   settings.collision.max_margin_m = 1.25;
+  settings.collision.sensed_plan_correction = true;
   settings.collision.sensing_radius_m = 25.0;
   settings.collision.activation_distance_m = 7.5;
   settings.collision.constraint_penalty = 123.0;

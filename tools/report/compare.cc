@@ -76,6 +76,65 @@ std::string cell(const std::map<std::string, std::string>& values, const std::st
   return found == values.end() ? "(absent)" : "`" + found->second + "`";
 }
 
+// <stem>_data/series_<label>.csv and compare_info.json, then plot_compare.py draws
+// <stem>_figures/*.png. Fills result->figures, or result->plot_note with the reason there are
+// none (exit_code 3 when the script failed).
+void plotComparison(const CompareOptions& options, CompareResult& result,
+                    const std::vector<RunSeries>& series, const std::vector<double>& safety_radius_m,
+                    std::ostream& log) {
+  std::string script = options.plot_script;
+  if (script.empty()) {
+    const std::string run_script = findPlotScript(options.executable_path);
+    if (!run_script.empty()) script = (fs::path(run_script).parent_path() / "plot_compare.py").string();
+  }
+  std::error_code error;
+  if (script.empty() || !fs::is_regular_file(script, error)) {
+    result.plot_note = "the plotting script tools/report/plot_compare.py was not found.";
+  } else if (!pythonHasMatplotlib(options.python)) {
+    result.plot_note = options.python +
+                       " cannot import matplotlib and numpy (Debian: apt-get install "
+                       "python3-matplotlib); the tables are complete without them.";
+  } else {
+    const fs::path out(options.out_path);
+    const fs::path stem = out.parent_path() / out.stem();
+    const std::string data_dir = stem.string() + "_data";
+    const std::string figures_dir = stem.string() + "_figures";
+    fs::create_directories(data_dir, error);
+    if (error) throw std::runtime_error("cannot create '" + data_dir + "': " + error.message());
+    Json info = Json::object();
+    info["figures_directory"] = figures_dir;
+    info["runs"] = Json::array();
+    for (std::size_t i = 0; i < result.runs.size(); ++i) {
+      const std::string label(1, static_cast<char>('A' + i));
+      const std::string series_path = data_dir + "/series_" + label + ".csv";
+      writeSeriesCsv(series_path, series[i]);
+      Json run = Json::object();
+      run["label"] = label;
+      run["directory"] = result.runs[i].directory;
+      run["scenario"] = result.runs[i].scenario_name;
+      run["series"] = series_path;
+      run["safety_radius_m"] = safety_radius_m[i];
+      info["runs"].push_back(run);
+    }
+    const std::string info_path = data_dir + "/compare_info.json";
+    writeText(info_path, info.dump(2));
+    std::string output;
+    const int status = runCommand(
+        shellQuote(options.python) + " " + shellQuote(script) + " " + shellQuote(info_path), &output);
+    if (!output.empty()) log << output;
+    if (status != 0) {
+      result.plot_note = "the plotting script failed (exit " + std::to_string(status) + "): " + output;
+      result.exit_code = 3;
+    } else {
+      for (const char* name : {"compare_trajectories.png", "compare_separation.png"}) {
+        const std::string path = figures_dir + "/" + name;
+        if (fs::is_regular_file(path, error)) result.figures.push_back(path);
+      }
+    }
+  }
+  if (result.figures.empty()) log << "dnmpc-report: warning: no figures: " << result.plot_note << "\n";
+}
+
 }  // namespace
 
 std::map<std::string, std::string> flattenYaml(const std::string& yaml_text) {
@@ -90,6 +149,8 @@ CompareResult writeComparison(const CompareOptions& options, std::ostream& log) 
                                 std::to_string(options.runs.size()));
   }
   CompareResult result;
+  std::vector<RunSeries> series;
+  std::vector<double> safety_radius_m;
   for (const std::string& directory : options.runs) {
     std::error_code error;
     if (!fs::is_directory(directory, error)) {
@@ -111,6 +172,8 @@ CompareResult writeComparison(const CompareOptions& options, std::ostream& log) 
     }
     const RunAnalysis analysis = analyseRun(scenario, data, options.metrics);
     flattenJson(metricsToJson(analysis.metrics, analysis.small_gain), "", &run.metrics);
+    series.push_back(analysis.series);
+    safety_radius_m.push_back(scenario.collision.safety_radius_m);
     log << "dnmpc-report: analysed " << directory << "\n";
     result.runs.push_back(std::move(run));
   }
@@ -183,10 +246,19 @@ CompareResult writeComparison(const CompareOptions& options, std::ostream& log) 
     for (std::size_t i = 1; i < values.size(); ++i) md << " " << number(values[i] - values.front()) << " |";
     md << "\n";
   }
+  if (options.plots) plotComparison(options, result, series, safety_radius_m, log);
+  md << "\n## Figures\n\n";
+  if (result.figures.empty()) {
+    md << "No figures: " << result.plot_note << "\n";
+  } else {
+    const fs::path base = fs::path(options.out_path).parent_path();
+    for (const std::string& figure : result.figures) {
+      const std::string relative = fs::path(figure).lexically_relative(base.empty() ? "." : base).string();
+      md << "![" << fs::path(figure).stem().string() << "](" << relative << ")\n\n";
+    }
+  }
   result.markdown = md.str();
-  std::ofstream out(options.out_path);
-  out << result.markdown;
-  if (!out) throw std::runtime_error("cannot write '" + options.out_path + "'");
+  writeText(options.out_path, result.markdown);
   log << "dnmpc-report: wrote " << options.out_path << " (" << result.runs.size() << " runs, "
       << result.differing_keys.size() << " scenario keys differ, " << metric_keys.size()
       << " metrics)\n";

@@ -3,6 +3,10 @@
 //   as collision.mode, with each run's value), and every metric of metrics.json (computed
 //   afresh by the same analysis as dnmpc-report RUN_DIR) in adjacent columns, with each run's
 //   difference from the first and the rows that differ marked.
+//   <out stem>_figures/compare_trajectories.png and compare_separation.png (by
+//   tools/report/plot_compare.py under /usr/bin/python3): every run's paths overlaid, and the
+//   minimum separation over time of each run against R_min; their data (each run's
+//   series.csv, as dnmpc-report writes it) in <out stem>_data/.
 #pragma once
 
 #include <map>
@@ -18,6 +22,10 @@ struct CompareOptions {
   std::vector<std::string> runs;  // two or more run directories
   std::string out_path;           // the markdown file to write
   MetricsOptions metrics;
+  bool plots = true;                        // false: compare.md only (no python)
+  std::string python = "/usr/bin/python3";  // Debian's, which has matplotlib
+  std::string plot_script;                  // empty: plot_compare.py beside findPlotScript's
+  std::string executable_path;              // argv[0], to find the script beside the build
 };
 
 struct ComparedRun {
@@ -31,6 +39,9 @@ struct CompareResult {
   std::vector<ComparedRun> runs;
   std::vector<std::string> differing_keys;  // scenario paths whose values are not all equal
   std::string markdown;
+  std::vector<std::string> figures;  // paths of the figures written (empty without plots)
+  std::string plot_note;             // why there are none, if there are none
+  int exit_code = 0;                 // 0, or 3 when the plotting script itself failed
 };
 
 // Reads and analyses every run, writes out_path. Throws std::invalid_argument for fewer than

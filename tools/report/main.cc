@@ -31,10 +31,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--scenario", options.scenario_path,
                  "scenario YAML to use instead of RUN_DIR/scenario.yaml");
-  app.add_flag("--no-plots", no_plots, "write metrics.json and report.md only");
+  app.add_flag("--no-plots", no_plots,
+               "write metrics.json and report.md only (with --compare: compare.md only)");
   app.add_option("--python", options.python, "python with matplotlib")->capture_default_str();
   app.add_option("--plot-script", options.plot_script,
-                 "plotting script (default: tools/report/plot_run.py of the source tree)");
+                 "plotting script (default: tools/report/plot_run.py of the source tree; with "
+                 "--compare, plot_compare.py beside it)");
   app.add_option("--settle-time-s", options.metrics.settle_time_s,
                  "formation error ignores t below this")
       ->capture_default_str()
@@ -62,8 +64,11 @@ int main(int argc, char** argv) {
       compare_options.runs = run_directories;
       compare_options.out_path = compare_out;
       compare_options.metrics = options.metrics;
-      dnmpc::report::writeComparison(compare_options, std::cerr);
-      return 0;
+      compare_options.plots = options.plots;
+      compare_options.python = options.python;
+      compare_options.plot_script = options.plot_script;
+      compare_options.executable_path = options.executable_path;
+      return dnmpc::report::writeComparison(compare_options, std::cerr).exit_code;
     } catch (const dnmpc::RunDataError& e) {  // a run directory that is not one: bad input
       std::cerr << "dnmpc-report: " << e.what() << "\n";
       return 1;

@@ -38,6 +38,8 @@ Json countsObject(const Map& counts) {
   return object;
 }
 
+}  // namespace
+
 std::string shellQuote(const std::string& text) {
   std::string quoted = "'";
   for (char ch : text) {
@@ -67,6 +69,8 @@ void writeText(const std::string& path, const std::string& text) {
   if (!out) throw std::runtime_error("error while writing '" + path + "'");
 }
 
+namespace {
+
 std::string format(double value, const char* spec = "%.4g") {
   if (!std::isfinite(value)) return "n/a";
   char buffer[64];
@@ -85,6 +89,8 @@ void putCsv(std::ostream& out, double value) {
   std::snprintf(buffer, sizeof buffer, "%.9g", value);
   out << buffer;
 }
+
+}  // namespace
 
 void writeSeriesCsv(const std::string& path, const RunSeries& s) {
   std::ofstream out(path, std::ios::trunc);
@@ -115,6 +121,8 @@ void writeSeriesCsv(const std::string& path, const RunSeries& s) {
   }
   if (!out) throw std::runtime_error("error while writing '" + path + "'");
 }
+
+namespace {
 
 Json vectorJson(const Vector2& v) {
   Json a = Json::array();

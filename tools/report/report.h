@@ -48,6 +48,16 @@ Json metricsToJson(const RunMetrics& metrics, const SmallGainNetwork& network);
 // when none exists.
 std::string findPlotScript(const std::string& executable_path);
 
+// report_data/series.csv: per step and agent, the series behind the figures (columns in the
+// header; an empty field is "no value").
+void writeSeriesCsv(const std::string& path, const RunSeries& series);
+// The text in single quotes for /bin/sh.
+std::string shellQuote(const std::string& text);
+// Runs a shell command, its stdout and stderr into `output`; returns the exit status.
+int runCommand(const std::string& command, std::string* output);
+// Writes `text` to path; throws std::runtime_error naming the path when it cannot.
+void writeText(const std::string& path, const std::string& text);
+
 // Whether `python` can import matplotlib (runs it once).
 bool pythonHasMatplotlib(const std::string& python);
 

@@ -182,6 +182,7 @@ TEST(CompareTest, ListsBothRunsAndTheScenarioKeysThatDiffer) {
   options.runs = {a, b};
   options.out_path = dnmpc::testing::freshDirectory("compare_out") + "/compare.md";
   options.metrics.settle_time_s = 0.0;
+  options.plots = false;
   std::ostringstream log;
   const CompareResult result = writeComparison(options, log);
   EXPECT_EQ(result.differing_keys, std::vector<std::string>{"codec.kind"});
@@ -199,6 +200,32 @@ TEST(CompareTest, ListsBothRunsAndTheScenarioKeysThatDiffer) {
   for (const auto& [key, value] : result.runs[0].metrics) {
     EXPECT_NE(md.find("| " + key + " |"), std::string::npos) << key;
   }
+}
+
+// The overlaid trajectories and separation: two PNGs beside compare.md, linked from it, and the
+// series they were drawn from (the report's own analysis) written per run.
+TEST(CompareTest, OverlaidFiguresWhenMatplotlibIsThere) {
+  if (!pythonHasMatplotlib("/usr/bin/python3")) {
+    GTEST_SKIP() << "/usr/bin/python3 has no matplotlib";
+  }
+  CompareOptions options;
+  options.runs = {syntheticRunDirectory("compare_fig_a", "raw"),
+                  syntheticRunDirectory("compare_fig_b", "nn")};
+  const std::string out_dir = dnmpc::testing::freshDirectory("compare_fig_out");
+  options.out_path = out_dir + "/ab.md";
+  std::ostringstream log;
+  const CompareResult result = writeComparison(options, log);
+  ASSERT_EQ(result.figures.size(), 2u) << result.plot_note << log.str();
+  EXPECT_EQ(result.exit_code, 0);
+  for (const char* name : {"compare_trajectories.png", "compare_separation.png"}) {
+    const fs::path path = fs::path(out_dir) / "ab_figures" / name;
+    ASSERT_TRUE(fs::is_regular_file(path)) << path;
+    EXPECT_GT(fs::file_size(path), 1000u) << path;
+    EXPECT_NE(result.markdown.find(std::string("](ab_figures/") + name + ")"), std::string::npos)
+        << result.markdown;
+  }
+  EXPECT_TRUE(fs::is_regular_file(out_dir + "/ab_data/series_A.csv"));
+  EXPECT_TRUE(fs::is_regular_file(out_dir + "/ab_data/series_B.csv"));
 }
 
 TEST(CompareTest, FlattenYamlNamesEveryScalarByItsPath) {
@@ -226,7 +253,7 @@ TEST(CompareTest, ExecutableRefusesWhatIsNotARunAndNamesTheMissingFile) {
   EXPECT_EQ(runReportExecutable(run + " " + run, &output), 2);
   EXPECT_NE(output.find("several only with --compare"), std::string::npos) << output;
   output.clear();
-  EXPECT_EQ(runReportExecutable("--compare " + run + " " + run + " --out " + out, &output), 0)
+  EXPECT_EQ(runReportExecutable("--compare " + run + " " + run + " --no-plots --out " + out, &output), 0)
       << output;
   EXPECT_NE(readFile(out).find("agree in every key"), std::string::npos);
 }

@@ -43,6 +43,7 @@ LocalController::LocalController(const VehicleModel& model, const LocalControlle
         config_.collision.mode + "'");
   }
   constraint_mode_ = config_.collision.enabled && config_.collision.mode == "constraints";
+  distance_form_ = config_.collision.constraint_form == "distance";
   data_.separation_penalty = config_.collision.constraint_penalty;
   data_.separation_penalty_ratio = config_.collision.constraint_penalty_ratio;
 }
@@ -204,6 +205,17 @@ int LocalController::scheduleSeparations(const LocalPlan& reference,
       if (d.norm() < 1e-6) d = Vector2(1.0, 0.0);  // coincident: any side, deterministically
       c.normals.col(k) = d.normalized();
       c.lower_m(k) = c.normals.col(k).dot(q) + radius + marginAt(other, k);
+    }
+    if (distance_form_) {
+      // The exact row |p_k - q_k| >= R_min + margin_k (smoothed; local_problem.h).
+      const double eps = config_.problem.distance_smoothing_m;
+      c.distance_form = true;
+      c.centres.resize(2, n + 1);
+      for (int k = 0; k <= n; ++k) {
+        c.centres.col(k) = Vector2(other.plan(kX, k), other.plan(kY, k));
+        const double r = radius + marginAt(other, k);
+        c.lower_m(k) = std::sqrt(r * r + eps * eps);
+      }
     }
     data_.separations.push_back(std::move(c));
     separated_[j] = true;

@@ -138,6 +138,9 @@ void LocalProblem::setData(const LocalProblemData& data, const LocalPlan& warm_s
   for (const SeparationConstraint& c : data.separations) {
     requireShape("separation normals", c.normals.rows(), c.normals.cols(), 2, horizon_ + 1);
     requireShape("separation bounds", c.lower_m.rows(), c.lower_m.cols(), horizon_ + 1, 1);
+    if (c.distance_form) {
+      requireShape("separation centres", c.centres.rows(), c.centres.cols(), 2, horizon_ + 1);
+    }
     if (!c.normals.allFinite() || !c.lower_m.allFinite()) {
       throw std::invalid_argument("LocalProblem: separation constraint of neighbour " +
                                   std::to_string(c.neighbour_id) + " is not finite");
@@ -200,7 +203,7 @@ void LocalProblem::setData(const LocalProblemData& data, const LocalPlan& warm_s
   for (int j = 0; j < separation_count_; ++j) {
     const SeparationConstraint& c = data_.separations[j];
     for (int k = 1; k <= horizon_; ++k) {
-      const double need = c.lower_m(k) - c.normals.col(k).dot(positionOf(start.states.col(k)));
+      const double need = c.lower_m(k) - separationValue(c, k, positionOf(start.states.col(k)));
       start_(separationSlackIndex(j, k)) = std::max(0.0, need) + 1e-6;
     }
   }
@@ -273,6 +276,14 @@ double LocalProblem::costOf(const Eigen::Ref<const Eigen::VectorXd>& z) const {
   for (int k = 0; k < horizon_; ++k) j += stageCost(k, stateAt(z, k), inputAt(z, k));
   const State terminal_error = stateAt(z, horizon_) - data_.goal.col(horizon_);
   return j + terminal_error.dot(terminal_weight_world_ * terminal_error);
+}
+
+double LocalProblem::separationValue(const SeparationConstraint& c, int k,
+                                     const Vector2& position) const {
+  if (c.distance_form) {
+    return smoothDistance(position, c.centres.col(k), config_.distance_smoothing_m);
+  }
+  return c.normals.col(k).dot(position);
 }
 
 double LocalProblem::separationPenalty(int k) const {
@@ -422,9 +433,8 @@ void LocalProblem::constraints(const Eigen::Ref<const Eigen::VectorXd>& z,
   for (int j = 0; j < separation_count_; ++j) {
     const SeparationConstraint& c = data_.separations[j];
     for (int k = 1; k <= horizon_; ++k) {
-      const int offset = stateOffset(k);
-      g(separationRow(j, k)) = c.normals(0, k) * z(offset + kX) + c.normals(1, k) * z(offset + kY) +
-                               z(separationSlackIndex(j, k));
+      g(separationRow(j, k)) =
+          separationValue(c, k, positionOf(stateAt(z, k))) + z(separationSlackIndex(j, k));
     }
   }
   if (!lifted_) return;
@@ -565,8 +575,15 @@ void LocalProblem::jacobianValues(const Eigen::Ref<const Eigen::VectorXd>& z,
   for (int j = 0; j < separation_count_; ++j) {
     const SeparationConstraint& c = data_.separations[j];
     for (int k = 1; k <= horizon_; ++k) {
-      values(n++) = c.normals(0, k);
-      values(n++) = c.normals(1, k);
+      if (c.distance_form) {
+        const SmoothDistance d = smoothDistanceWithDerivatives(
+            positionOf(stateAt(z, k)), c.centres.col(k), config_.distance_smoothing_m);
+        values(n++) = d.gradient(0);
+        values(n++) = d.gradient(1);
+      } else {
+        values(n++) = c.normals(0, k);
+        values(n++) = c.normals(1, k);
+      }
       values(n++) = 1.0;
     }
   }
@@ -625,6 +642,17 @@ void LocalProblem::hessianValues(const Eigen::Ref<const Eigen::VectorXd>& z,
       const SmoothDistance d = smoothDistanceWithDerivatives(positionOf(x), coll.positions_m.col(k),
                                                              config_.distance_smoothing_m);
       const double scale = -multipliers(distance_row_ + j) * coll.weights(k);
+      stage(kX, kX) += scale * d.hessian(0, 0);
+      stage(kX, kY) += scale * d.hessian(0, 1);
+      stage(kY, kX) += scale * d.hessian(1, 0);
+      stage(kY, kY) += scale * d.hessian(1, 1);
+    }
+    for (int j = 0; k >= 1 && j < separation_count_; ++j) {
+      const SeparationConstraint& c = data_.separations[j];
+      if (!c.distance_form) continue;  // half-planes are linear
+      const SmoothDistance d = smoothDistanceWithDerivatives(positionOf(x), c.centres.col(k),
+                                                             config_.distance_smoothing_m);
+      const double scale = multipliers(separationRow(j, k));
       stage(kX, kX) += scale * d.hessian(0, 0);
       stage(kX, kY) += scale * d.hessian(0, 1);
       stage(kY, kX) += scale * d.hessian(1, 0);

@@ -70,10 +70,18 @@ struct NeighbourTerm {
 // at k = 1 when the vehicle is already inside the margin, relax every other row too). Any unit normal works: the half-plane {p : n . (p - q) >= r} lies
 // outside the disc of radius r about q, so a plan with s = 0 keeps the true distance. The
 // controller re-linearises (chooses the normals) at every step's warm start.
+//
+// distance_form (collision.constraint_form = distance): the exact, nonconvex row
+// d(p_k, centre_k) + s_k >= lower_k instead, with d = sqrt(|p - q|^2 + eps^2) the smoothed
+// distance (eps = distance_smoothing_m) and lower_k = sqrt((R_min + margin_k)^2 + eps^2), so a
+// row with s = 0 holds exactly when |p_k - q_k| >= R_min + margin_k. Its Hessian is
+// lambda_k (I - u u') / d on the (x_k, y_k) block of the stage; normals are unused.
 struct SeparationConstraint {
   int neighbour_id = 0;
   Eigen::Matrix<double, 2, Eigen::Dynamic> normals;  // 2 x (N_p + 1), unit; column 0 unused
   Eigen::VectorXd lower_m;                           // N_p + 1; entry 0 unused
+  bool distance_form = false;
+  Eigen::Matrix<double, 2, Eigen::Dynamic> centres;  // distance_form: q_k, 2 x (N_p + 1)
 };
 
 // Everything one solve needs besides the decision variables.
@@ -170,6 +178,9 @@ class LocalProblem final : public NonlinearProgram {
   const StateMatrix& neighbourWeight(int j, int k) const {
     return neighbour_weight_[static_cast<std::size_t>(j) * horizon_ + k];
   }
+  // The left side of separation row k without its slack: n_k . p, or the smoothed distance
+  // from the centre in the distance form.
+  double separationValue(const SeparationConstraint& c, int k, const Vector2& position) const;
   // Gradient of J wrt x_k (k = 1..N_p) and u_k (k < N_c).
   State costStateGradient(const Eigen::Ref<const Eigen::VectorXd>& z, int k) const;
 

@@ -135,6 +135,11 @@ struct CollisionSettings {
   // Agents within this distance are sensed (position and velocity, one step old) whether or
   // not a communication link exists; 0: only agents with a plan count.
   double sensing_radius_m = 40.0;
+  // "half_planes": linear rows n_k . (p_k - q_k) >= R_min + margin_k, normals from the warm
+  // start (with the passing offset below); "distance": the exact nonconvex row
+  // |p_k - q_k| >= R_min + margin_k with its exact Hessian (no side chosen in advance; the
+  // passing offset is then unused).
+  std::string constraint_form = "half_planes";
   // A neighbour gets constraint rows when the warm start comes within R_min + margin + this.
   double activation_distance_m = 10.0;
   // Exact penalty per metre of slack (one slack per neighbour and prediction step).

@@ -238,6 +238,11 @@ const std::vector<std::string>& collisionFilterNames() {
   return names;
 }
 
+const std::vector<std::string>& constraintFormNames() {
+  static const std::vector<std::string> names{"half_planes", "distance"};
+  return names;
+}
+
 const std::vector<std::string>& collisionModeNames() {
   static const std::vector<std::string> names{"potential", "constraints"};
   return names;
@@ -344,6 +349,7 @@ void validateScenario(const ScenarioSettings& settings) {
          "expected collision.sensing_radius_m > 0 with it (the correction uses sensed states), "
          "got sensing_radius_m " + numberText(collision.sensing_radius_m));
   }
+  requireOneOf("collision.constraint_form", collision.constraint_form, constraintFormNames());
   requireNonNegative("collision.activation_distance_m", collision.activation_distance_m);
   requirePositive("collision.constraint_penalty", collision.constraint_penalty);
   requireFinite("collision.constraint_penalty_ratio", collision.constraint_penalty_ratio);

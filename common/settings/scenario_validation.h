@@ -19,6 +19,7 @@ const std::vector<std::string>& delayDistributionNames();  // delay.distribution
 const std::vector<std::string>& codecKindNames();          // codec.kind
 const std::vector<std::string>& collisionFilterNames();    // collision.filter
 const std::vector<std::string>& collisionModeNames();      // collision.mode
+const std::vector<std::string>& constraintFormNames();     // collision.constraint_form
 
 // "leader" | "follower" | "independent".
 std::string agentRoleName(AgentRole role);

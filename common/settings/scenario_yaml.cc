@@ -440,6 +440,7 @@ const std::vector<Field<CollisionSettings>>& fieldsOf<CollisionSettings>() {
       field("max_margin_m", &S::max_margin_m),
       field("sensed_plan_correction", &S::sensed_plan_correction),
       field("sensing_radius_m", &S::sensing_radius_m),
+      field("constraint_form", &S::constraint_form),
       field("activation_distance_m", &S::activation_distance_m),
       field("constraint_penalty", &S::constraint_penalty),
       field("constraint_penalty_ratio", &S::constraint_penalty_ratio),

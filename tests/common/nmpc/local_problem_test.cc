@@ -21,6 +21,7 @@ struct SweepCase {
   bool terminal;  // non-zero terminal gain and weight
   bool tail_constraints = true;
   int separations = 0;  // constraint mode: half-plane rows with one slack each
+  bool distance_form = false;  // the separations as exact distance rows instead
 };
 
 class LocalProblemDerivatives : public ::testing::TestWithParam<SweepCase> {
@@ -70,6 +71,10 @@ class LocalProblemDerivatives : public ::testing::TestWithParam<SweepCase> {
       term.normals = Eigen::Matrix2Xd::Random(2, n + 1);
       term.normals.colwise().normalize();
       term.lower_m = Eigen::VectorXd::Random(n + 1) * 5.0;
+      if (c.distance_form) {
+        term.distance_form = true;
+        term.centres = Eigen::Matrix2Xd::Random(2, n + 1) * 5.0;
+      }
       data.separations.push_back(term);
     }
     data.separation_penalty = 50.0;
@@ -194,7 +199,10 @@ INSTANTIATE_TEST_SUITE_P(
                       SweepCase{"PaperHorizons", 50, 15, 2, 1, true},
                       SweepCase{"NoTailConstraints", 10, 4, 1, 2, true, false},
                       SweepCase{"SeparationConstraints", 8, 3, 1, 0, true, true, 2},
-                      SweepCase{"SeparationsWithEverything", 12, 4, 2, 2, true, true, 3}),
+                      SweepCase{"SeparationsWithEverything", 12, 4, 2, 2, true, true, 3},
+                      SweepCase{"DistanceSeparations", 8, 3, 1, 0, true, true, 2, true},
+                      SweepCase{"DistanceSeparationsWithEverything", 12, 4, 2, 2, true, true, 3,
+                                true}),
     [](const ::testing::TestParamInfo<SweepCase>& info) { return info.param.name; });
 
 }  // namespace

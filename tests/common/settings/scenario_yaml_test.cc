@@ -286,6 +286,8 @@ const std::vector<BadFileCase>& badFileCases() {
       {"SensedCorrectionNotABool", "  filter: spatial",
        "  filter: spatial\n  sensed_plan_correction: often", "collision.sensed_plan_correction",
        "sensed_plan_correction: often", "expected"},
+      {"UnknownConstraintForm", "  filter: spatial", "  filter: spatial\n  constraint_form: circles",
+       "collision.constraint_form", "constraint_form: circles", "unknown value 'circles'; expected one of"},
       {"ZeroConstraintPenalty", "  filter: spatial", "  filter: spatial\n  constraint_penalty: 0",
        "collision.constraint_penalty", "constraint_penalty: 0", "expected a positive number, got 0"},
       {"NegativeReferenceLead", "  cruise_speed_mps: 3.0", "  cruise_speed_mps: 3.0\n  max_reference_lead_m: -2",
@@ -537,6 +539,7 @@ TEST(ScenarioRoundTripTest, EveryFieldAndAwkwardValuesRoundTrip) {
   settings.collision.max_margin_m = 1.25;
   settings.collision.sensed_plan_correction = true;
   settings.collision.sensing_radius_m = 25.0;
+  settings.collision.constraint_form = "distance";
   settings.collision.activation_distance_m = 7.5;
   settings.collision.constraint_penalty = 123.0;
   settings.collision.constraint_penalty_ratio = 7.0;

@@ -76,6 +76,7 @@ inline void expectSettingsEqual(const ScenarioSettings& actual, const ScenarioSe
   EXPECT_EQ(actual.collision.max_margin_m, expected.collision.max_margin_m);
   EXPECT_EQ(actual.collision.sensed_plan_correction, expected.collision.sensed_plan_correction);
   EXPECT_EQ(actual.collision.sensing_radius_m, expected.collision.sensing_radius_m);
+  EXPECT_EQ(actual.collision.constraint_form, expected.collision.constraint_form);
   EXPECT_EQ(actual.collision.activation_distance_m, expected.collision.activation_distance_m);
   EXPECT_EQ(actual.collision.constraint_penalty, expected.collision.constraint_penalty);
   EXPECT_EQ(actual.collision.constraint_penalty_ratio, expected.collision.constraint_penalty_ratio);

@@ -31,6 +31,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--scenario", options.scenario_path,
                  "scenario YAML to use instead of RUN_DIR/scenario.yaml");
+  bool no_replay = false;
+  app.add_flag("--no-replay", no_replay,
+               "no figures/replay.gif (the animation takes about 20 s for an 80 s run)");
   app.add_flag("--no-plots", no_plots,
                "write metrics.json and report.md only (with --compare: compare.md only)");
   app.add_option("--python", options.python, "python with matplotlib")->capture_default_str();
@@ -58,6 +61,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   options.plots = !no_plots;
+  options.replay = !no_replay;
   if (compare) {
     try {
       dnmpc::report::CompareOptions compare_options;

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Figures of one run directory, called by dnmpc-report (which writes report_data/ first).
 
-    /usr/bin/python3 tools/report/plot_run.py RUN_DIR
+    /usr/bin/python3 tools/report/plot_run.py RUN_DIR [--no-replay]
 
 Reads RUN_DIR/{trajectories,steps,packets}.csv, RUN_DIR/report_data/{series.csv,plot_info.json}
 and RUN_DIR/metrics.json; writes RUN_DIR/figures/*.png:
@@ -12,6 +12,8 @@ and RUN_DIR/metrics.json; writes RUN_DIR/figures/*.png:
   delays.png             delays of accepted packets: histogram by hop and over time
   codec_error.png        position error of the own encoded plan against time
   solve_times.png        solve times against time and their distribution
+  replay.gif             the run animated (tools/report/replay.py; replay.mp4 too when ffmpeg
+                         is installed), unless --no-replay
 Needs Debian's python3-matplotlib and python3-numpy (the python3 on PATH may lack them).
 """
 import csv
@@ -356,9 +358,12 @@ def figure_solve_times(info, steps, colours, out):
 
 
 def main(argv):
-    if len(argv) != 2:
-        raise SystemExit("usage: plot_run.py RUN_DIR")
-    run = argv[1]
+    args = argv[1:]
+    replay = "--no-replay" not in args
+    args = [a for a in args if a != "--no-replay"]
+    if len(args) != 1:
+        raise SystemExit("usage: plot_run.py RUN_DIR [--no-replay]")
+    run = args[0]
     with open(os.path.join(run, "report_data", "plot_info.json")) as f:
         info = json.load(f)
     with open(os.path.join(run, "metrics.json")) as f:
@@ -377,6 +382,13 @@ def main(argv):
     figure_delays(info, packets, os.path.join(figures, "delays.png"))
     figure_codec(info, steps, colours, metrics, os.path.join(figures, "codec_error.png"))
     figure_solve_times(info, steps, colours, os.path.join(figures, "solve_times.png"))
+    if replay:
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        from replay import write_replay
+
+        plans_path = os.path.join(run, "plans.csv")
+        plans = read_csv(plans_path) if os.path.isfile(plans_path) else None
+        write_replay(run, info, traj, plans, packets, figures)
 
 
 if __name__ == "__main__":

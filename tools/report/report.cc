@@ -319,7 +319,9 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunMetrics& m
         {"separation.png", "separation and formation error over time"},
         {"delays.png", "delays of accepted packets"},
         {"codec_error.png", "codec position error over time"},
-        {"solve_times.png", "solve times"}};
+        {"solve_times.png", "solve times"},
+        {"replay.gif", "replay (discs of R_min / 2 overlap when a pair is inside R_min; red: such "
+                       "pairs; faint: own plans; grey: packets delivered)"}};
     for (const auto& [file, caption] : captions) {
       bool made = false;
       for (const std::string& f : result.figures) made = made || f == file;
@@ -557,8 +559,10 @@ ReportResult writeReport(const ReportOptions& options, std::ostream& log) {
                          "python3-matplotlib); metrics.json is complete without them.";
     } else {
       std::string output;
-      const int status = runCommand(
-          shellQuote(options.python) + " " + shellQuote(script) + " " + shellQuote(dir), &output);
+      const int status =
+          runCommand(shellQuote(options.python) + " " + shellQuote(script) + " " + shellQuote(dir) +
+                         (options.replay ? "" : " --no-replay"),
+                     &output);
       if (status != 0) {
         result.plot_note =
             "the plotting script failed (exit " + std::to_string(status) + "): " + output;
@@ -566,7 +570,8 @@ ReportResult writeReport(const ReportOptions& options, std::ostream& log) {
       } else {
         result.plots_made = true;
         for (const auto& entry : fs::directory_iterator(dir + "/figures")) {
-          if (entry.path().extension() == ".png") {
+          const auto extension = entry.path().extension();
+          if (extension == ".png" || extension == ".gif" || extension == ".mp4") {
             result.figures.push_back(entry.path().filename().string());
           }
         }

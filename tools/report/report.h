@@ -3,6 +3,8 @@
 //   RUN_DIR/report_data/series.csv    per step and agent: the series behind the figures
 //   RUN_DIR/report_data/plot_info.json  scenario facts the plotting script needs
 //   RUN_DIR/figures/*.png             by tools/report/plot_run.py under /usr/bin/python3
+//   RUN_DIR/figures/replay.gif        the run animated (tools/report/replay.py), and replay.mp4
+//                                     when ffmpeg is installed; report_data/replay_frames.csv
 //   RUN_DIR/report.md                 numbers and figures together
 // Without matplotlib the figures are skipped with a warning (report.md says so).
 #pragma once
@@ -21,6 +23,7 @@ struct ReportOptions {
   std::string run_directory;
   std::string scenario_path;                // empty: RUN_DIR/scenario.yaml
   bool plots = true;                        // false: no figures (and no python)
+  bool replay = true;                       // false: no figures/replay.gif (nor .mp4)
   std::string python = "/usr/bin/python3";  // Debian's, which has matplotlib
   std::string plot_script;                  // empty: findPlotScript(executable_path)
   std::string executable_path;              // argv[0], to find the script beside the build

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -171,6 +173,64 @@ TEST(ReportTest, ExecutableRejectsABadScenarioWithItsLine) {
   output.clear();
   EXPECT_EQ(runReportExecutable("--help", &output), 0);
   EXPECT_NE(output.find("--small-gain-k"), std::string::npos);
+}
+
+// The replay: one frame per logged step of a short run, FRAME_PX square, and the frames where
+// the pair is closer than R_min (steps 7..13 here, computed from the positions written) are
+// exactly the ones drawn with it highlighted.
+TEST(ReportTest, ReplayHasAFramePerStepAndHighlightsThePairInsideRmin) {
+  if (!pythonHasMatplotlib("/usr/bin/python3")) {
+    GTEST_SKIP() << "/usr/bin/python3 has no matplotlib";
+  }
+  const std::string dir = dnmpc::testing::freshDirectory("report_replay");
+  std::vector<AgentStepReport> steps;
+  std::vector<PacketEvent> packets;
+  std::vector<std::string> expected;  // per frame: "1-2" or ""
+  const double r_min = dnmpc::testing::leaderFollowerScenario().collision.safety_radius_m;
+  for (int k = 0; k < 20; ++k) {
+    const double t = 0.1 * k;
+    const double x2 = -10.0 + 1.0 * k;
+    steps.push_back(dnmpc::testing::stepReport(1, t, 0.0, 0.0));
+    steps.push_back(dnmpc::testing::stepReport(2, t, x2, 3.0));
+    packets.push_back(dnmpc::testing::packetEvent(PacketEventKind::kAccepted, t, 2, 1, 0.1));
+    expected.push_back(std::hypot(x2, 3.0) < r_min ? "1-2" : "");
+  }
+  ASSERT_EQ(std::count(expected.begin(), expected.end(), "1-2"), 7);
+  dnmpc::testing::writeRun(dir, scenarioToYaml(dnmpc::testing::leaderFollowerScenario()), steps,
+                           packets);
+  std::ostringstream log;
+  const ReportResult result = writeReport(optionsFor(dir), log);
+  ASSERT_TRUE(result.plots_made) << result.plot_note << log.str();
+  const std::string gif = dir + "/figures/replay.gif";
+  ASSERT_TRUE(fs::is_regular_file(gif)) << log.str();
+  EXPECT_NE(readFile(dir + "/report.md").find("](figures/replay.gif)"), std::string::npos);
+
+  // Decoded as an image sequence (Pillow, which Debian's matplotlib depends on).
+  std::string decoded;
+  FILE* pipe = popen(("/usr/bin/python3 -c \"from PIL import Image; im = Image.open('" + gif +
+                      "'); print(im.format, im.size[0], im.size[1], im.n_frames)\" 2>&1")
+                         .c_str(),
+                     "r");
+  ASSERT_NE(pipe, nullptr);
+  char buffer[256];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) decoded += buffer;
+  ASSERT_EQ(pclose(pipe), 0) << decoded;
+  EXPECT_EQ(decoded, "GIF 480 480 20\n");
+
+  std::istringstream frames(readFile(dir + "/report_data/replay_frames.csv"));
+  std::string line;
+  std::getline(frames, line);
+  EXPECT_EQ(line, "frame,t_s,pairs_inside_rmin");
+  std::vector<std::string> drawn;
+  while (std::getline(frames, line)) drawn.push_back(line.substr(line.rfind(',') + 1));
+  EXPECT_EQ(drawn, expected);
+
+  // --no-replay: the other figures, no animation.
+  fs::remove(gif);
+  ReportOptions without = optionsFor(dir);
+  without.replay = false;
+  ASSERT_TRUE(writeReport(without, log).plots_made);
+  EXPECT_FALSE(fs::exists(gif));
 }
 
 // Two runs of one scenario with different codecs: both listed, codec.kind (and nothing else)

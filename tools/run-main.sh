@@ -19,4 +19,4 @@ if [ -e "$out" ]; then
   out="$out-$n"
 fi
 build/bin/dnmpc-launch "$scenario" --out "$out" "$@"   # runs dnmpc-report at the end
-echo "run directory: $out (metrics.json, report.md, figures/)"
+echo "run directory: $out (report.md, figures/replay.gif, metrics.json)"

@@ -369,7 +369,7 @@ void AgentCore::buildNeighbours(std::int64_t now_ns, const State& state) {
       const double age_s = std::max(0.0, time_s - plan->second.trajectory.startTime_s());
       const double drift = collision.plan_age_margin_mps * age_s +
                            0.5 * collision.plan_age_margin_mps2 * age_s * age_s;
-      const double margin = plan->second.trajectory.errorBound_m() +
+      const double margin = collision.clearance_m + plan->second.trajectory.errorBound_m() +
                             std::min(collision.max_margin_m, drift);
       input.margin_m.setConstant(n + 1, margin);
       if (collision.sensed_plan_correction) {
@@ -405,7 +405,8 @@ void AgentCore::buildNeighbours(std::int64_t now_ns, const State& state) {
       predicted(kY) += x(kVy) * ahead_s;
       predicted(kOmega) = 0.0;
       input.plan.col(k) = predicted;
-      input.margin_m(k) = std::min(collision.max_margin_m, collision.prediction_margin_mps * ahead_s);
+      input.margin_m(k) = collision.clearance_m +
+                          std::min(collision.max_margin_m, collision.prediction_margin_mps * ahead_s);
     }
     neighbours_.push_back(std::move(input));
   }

@@ -349,6 +349,38 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
     }
   }
   if (largest_value > 0.0) m.small_gain_cycles = checkSmallGainCycles(network, largest_value);
+  // The decrease test (run_metrics.h), corners counted apart.
+  int decreased = 0, corner_decreased = 0;
+  for (int t = 0; t + 1 < times; ++t) {
+    const double time_s = grid.time_s(t);
+    bool near_corner = false;
+    for (double corner : m.corner_times_s) {
+      near_corner = near_corner ||
+                    (time_s >= corner - m.corner_lead_s && time_s <= corner + m.corner_settle_s);
+    }
+    for (int a = 0; a < agents; ++a) {
+      const double v = s.small_gain_value(t, a);
+      const double next = s.small_gain_value(t + 1, a);
+      const double gain = s.small_gain_max_gain(t, a);
+      if (!std::isfinite(v) || !std::isfinite(next)) continue;
+      if (!(v > network.agents[a].ball_value) || (std::isfinite(gain) && !(v > gain))) continue;
+      const bool down = next < v;
+      if (near_corner) {
+        ++m.small_gain_decrease_corner_steps;
+        corner_decreased += down ? 1 : 0;
+      } else {
+        ++m.small_gain_decrease_steps;
+        decreased += down ? 1 : 0;
+      }
+    }
+  }
+  if (m.small_gain_decrease_steps > 0) {
+    m.small_gain_decrease_fraction = static_cast<double>(decreased) / m.small_gain_decrease_steps;
+  }
+  if (m.small_gain_decrease_corner_steps > 0) {
+    m.small_gain_decrease_corner_fraction =
+        static_cast<double>(corner_decreased) / m.small_gain_decrease_corner_steps;
+  }
   m.small_gain_outside_ball_steps = outside;
   if (outside > 0) {
     m.small_gain_outside_ball_fraction = static_cast<double>(outside_satisfied) / outside;

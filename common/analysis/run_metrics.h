@@ -29,6 +29,12 @@
 // Small gain: small_gain.h, with w_max^i the largest error norm |x_j - g_j| of i's in-neighbours
 //   over the run (g_j: the follower's formation goal from the leader's true state, or the
 //   leader's and independent agents' own reference; heading wrapped).
+// Decrease test (trajectory level): an agent-step t is eligible when V_i is known at t and at
+//   the next step, V_i(t) > c_i (outside the ISpS ball) and V_i(t) > max_j gamma_ij(V_j(t)) over
+//   the in-neighbours with a value (the pointwise condition holds there); it decreased when
+//   V_i(t+1) < V_i(t). The dissipation the small-gain argument relies on says every eligible
+//   step decreases. Steps with t in [t_c - corner_lead_s, t_c + corner_settle_s] of a corner
+//   t_c (the reference jumps, which no decrease condition covers) are counted apart.
 #pragma once
 
 #include <Eigen/Core>
@@ -172,6 +178,12 @@ struct RunMetrics {
   int small_gain_outside_ball_steps = 0;                      // agent-steps
   double small_gain_outside_ball_fraction = kUndefined;       // of them, Lemma 2 holds
   double small_gain_outside_ball_full_fraction = kUndefined;  // of them, all neighbours hold
+  // Decrease test above: eligible agent-steps and the fraction of them at which V_i decreased,
+  // away from corners and near them.
+  int small_gain_decrease_steps = 0;
+  double small_gain_decrease_fraction = kUndefined;
+  int small_gain_decrease_corner_steps = 0;
+  double small_gain_decrease_corner_fraction = kUndefined;
   bool strongly_connected = false;
   std::vector<std::vector<int>> blocks;
   // The cycle condition with the same (Remark 1) gains, small_gain_cycles.h, on (0, R] with R

@@ -128,6 +128,10 @@ struct CollisionSettings {
   double plan_age_margin_mps2 = 0.0;
   double prediction_margin_mps = 0.5;
   double max_margin_m = 2.5;             // cap on the age/prediction part of a margin
+  // A constant added to every margin (plans and sensed agents alike): the constraints keep
+  // R_min + clearance_m + the margins above, so a row the slack must relax (a jam in which not
+  // all rows can hold) still leaves room before R_min itself.
+  double clearance_m = 0.0;
   // A neighbour's decoded plan is shifted by where it was off at the newest sensed state of
   // that neighbour stamped after the plan began (the neighbour's re-planning and the codec's
   // error since, seen directly); the margin above is kept. Needs sensing_radius_m > 0.

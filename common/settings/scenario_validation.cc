@@ -343,6 +343,7 @@ void validateScenario(const ScenarioSettings& settings) {
   requireNonNegative("collision.plan_age_margin_mps2", collision.plan_age_margin_mps2);
   requireNonNegative("collision.prediction_margin_mps", collision.prediction_margin_mps);
   requireNonNegative("collision.max_margin_m", collision.max_margin_m);
+  requireNonNegative("collision.clearance_m", collision.clearance_m);
   requireNonNegative("collision.sensing_radius_m", collision.sensing_radius_m);
   if (collision.sensed_plan_correction && !(collision.sensing_radius_m > 0.0)) {
     fail("collision.sensed_plan_correction",

@@ -438,6 +438,7 @@ const std::vector<Field<CollisionSettings>>& fieldsOf<CollisionSettings>() {
       field("plan_age_margin_mps2", &S::plan_age_margin_mps2),
       field("prediction_margin_mps", &S::prediction_margin_mps),
       field("max_margin_m", &S::max_margin_m),
+      field("clearance_m", &S::clearance_m),
       field("sensed_plan_correction", &S::sensed_plan_correction),
       field("sensing_radius_m", &S::sensing_radius_m),
       field("constraint_form", &S::constraint_form),

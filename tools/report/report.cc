@@ -269,6 +269,11 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunMetrics& m
       format(100.0 * m.small_gain_outside_ball_fraction, "%.1f") + " % / " +
           format(100.0 * m.small_gain_outside_ball_full_fraction, "%.1f") + " % of " +
           std::to_string(m.small_gain_outside_ball_steps) + " agent-steps");
+  row("decrease test: V_i fell at the next step where V_i > c_i and V_i > max_j gamma_ij(V_j)",
+      format(100.0 * m.small_gain_decrease_fraction, "%.1f") + " % of " +
+          std::to_string(m.small_gain_decrease_steps) + " agent-steps away from corners; " +
+          format(100.0 * m.small_gain_decrease_corner_fraction, "%.1f") + " % of " +
+          std::to_string(m.small_gain_decrease_corner_steps) + " near corners (reference jumps)");
 
   md << "\n## Per agent\n\n| agent | role | block | formation RMS m | min sep m (with) | "
         "solve p50/p99 ms | fallbacks | CPU s | codec RMS m | first repulsion s (sep m) | "
@@ -425,6 +430,10 @@ Json metricsToJson(const RunMetrics& m, const SmallGainNetwork& network) {
   j["small_gain_outside_ball_steps"] = m.small_gain_outside_ball_steps;
   j["small_gain_outside_ball_fraction"] = m.small_gain_outside_ball_fraction;
   j["small_gain_outside_ball_full_fraction"] = m.small_gain_outside_ball_full_fraction;
+  j["small_gain_decrease_steps"] = m.small_gain_decrease_steps;
+  j["small_gain_decrease_fraction"] = m.small_gain_decrease_fraction;
+  j["small_gain_decrease_corner_steps"] = m.small_gain_decrease_corner_steps;
+  j["small_gain_decrease_corner_fraction"] = m.small_gain_decrease_corner_fraction;
   j["strongly_connected"] = m.strongly_connected;
   Json cycles = Json::object();
   cycles["check"] =

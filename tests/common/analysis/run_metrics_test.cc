@@ -119,6 +119,37 @@ TEST(RunMetricsTest, SmallGainOfThePair) {
   EXPECT_TRUE(m.strongly_connected);
 }
 
+// The decrease test on hand-chosen costs. Leader V_1: 1, 0.5, then 0.8 (falls once, at t = 0);
+// follower V_2: 4, except 1e8 at step 5 (falls once, at t = 5). At step 5 gamma_12(1e8) =
+// a 1e4 + b 1e8 ~ 1e4 > V_1 = 0.8, so the leader is not eligible there; the follower (S = 0,
+// gamma = 0, c = 0) always is. The last step has no successor. Eligible: 8 + 9 = 17, fell: 2.
+TEST(RunMetricsTest, DecreaseTestCountsEligibleStepsAndSeparatesCorners) {
+  const std::string dir = testing::freshDirectory("run_metrics_decrease");
+  testing::SyntheticPairRun pair = testing::syntheticPairRun();
+  for (AgentStepReport& r : pair.steps) {
+    const int k = static_cast<int>(std::lround(static_cast<double>(r.stamp_ns) * 1e-8));
+    if (r.agent_id == 1) r.cost = k == 0 ? 1.0 : k == 1 ? 0.5 : 0.8;
+    if (r.agent_id == 2) r.cost = k == 5 ? 1e8 : 4.0;
+  }
+  testing::writeRun(dir, "", pair.steps, pair.packets);
+  const RunData data = readRunDirectory(dir);
+  const RunMetrics m = analyseRun(leaderFollowerScenario(), data, noSettling()).metrics;
+  EXPECT_EQ(m.small_gain_decrease_steps, 17);
+  EXPECT_DOUBLE_EQ(m.small_gain_decrease_fraction, 2.0 / 17.0);
+  EXPECT_EQ(m.small_gain_decrease_corner_steps, 0);  // the corner is at t = 50 s
+  EXPECT_TRUE(std::isnan(m.small_gain_decrease_corner_fraction));
+
+  // A corner window from 0.35 s: steps 4..8 are near it. Away: steps 0..3 of both (8, the
+  // leader's fall at 0); near: the leader's 4, 6, 7, 8 and the follower's 4..8 (9, its fall at 5).
+  MetricsOptions early_corner = noSettling();
+  early_corner.corner_lead_s = 50.0 - 0.35;
+  const RunMetrics c = analyseRun(leaderFollowerScenario(), data, early_corner).metrics;
+  EXPECT_EQ(c.small_gain_decrease_steps, 8);
+  EXPECT_DOUBLE_EQ(c.small_gain_decrease_fraction, 1.0 / 8.0);
+  EXPECT_EQ(c.small_gain_decrease_corner_steps, 9);
+  EXPECT_DOUBLE_EQ(c.small_gain_decrease_corner_fraction, 1.0 / 9.0);
+}
+
 // Two independent agents on a line: A1 stays at the origin, A2 at x = d_k.
 ScenarioSettings independentPair() {
   ScenarioSettings scenario;

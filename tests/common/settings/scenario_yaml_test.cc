@@ -288,6 +288,8 @@ const std::vector<BadFileCase>& badFileCases() {
        "sensed_plan_correction: often", "expected"},
       {"UnknownConstraintForm", "  filter: spatial", "  filter: spatial\n  constraint_form: circles",
        "collision.constraint_form", "constraint_form: circles", "unknown value 'circles'; expected one of"},
+      {"NegativeClearance", "  filter: spatial", "  filter: spatial\n  clearance_m: -0.5",
+       "collision.clearance_m", "clearance_m: -0.5", "expected a number >= 0, got -0.5"},
       {"ZeroConstraintPenalty", "  filter: spatial", "  filter: spatial\n  constraint_penalty: 0",
        "collision.constraint_penalty", "constraint_penalty: 0", "expected a positive number, got 0"},
       {"NegativeReferenceLead", "  cruise_speed_mps: 3.0", "  cruise_speed_mps: 3.0\n  max_reference_lead_m: -2",
@@ -537,6 +539,7 @@ TEST(ScenarioRoundTripTest, EveryFieldAndAwkwardValuesRoundTrip) {
   settings.collision.plan_age_margin_mps2 = 4.5;
   settings.collision.prediction_margin_mps = 0.3;
   settings.collision.max_margin_m = 1.25;
+  settings.collision.clearance_m = 0.75;
   settings.collision.sensed_plan_correction = true;
   settings.collision.sensing_radius_m = 25.0;
   settings.collision.constraint_form = "distance";

@@ -74,6 +74,7 @@ inline void expectSettingsEqual(const ScenarioSettings& actual, const ScenarioSe
   EXPECT_EQ(actual.collision.plan_age_margin_mps2, expected.collision.plan_age_margin_mps2);
   EXPECT_EQ(actual.collision.prediction_margin_mps, expected.collision.prediction_margin_mps);
   EXPECT_EQ(actual.collision.max_margin_m, expected.collision.max_margin_m);
+  EXPECT_EQ(actual.collision.clearance_m, expected.collision.clearance_m);
   EXPECT_EQ(actual.collision.sensed_plan_correction, expected.collision.sensed_plan_correction);
   EXPECT_EQ(actual.collision.sensing_radius_m, expected.collision.sensing_radius_m);
   EXPECT_EQ(actual.collision.constraint_form, expected.collision.constraint_form);

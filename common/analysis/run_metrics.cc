@@ -295,10 +295,31 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
   std::vector<int> agent_outside(static_cast<std::size_t>(agents), 0);
   std::vector<int> agent_outside_satisfied(static_cast<std::size_t>(agents), 0);
   int outside_full_satisfied = 0;
+  int local_checked = 0, local_full = 0, local_block = 0;
   for (int t = 0; t < times; ++t) {
     for (int a = 0; a < agents; ++a) {
       const AgentStepReport* r = grid.at(t, a);
       values(a) = r != nullptr && std::isfinite(r->cost) ? r->cost : kNan;
+    }
+    // The same check with a local bound: w_max^i(t) the largest current error of i's
+    // in-neighbours instead of the run's worst (run_metrics.h).
+    std::map<int, double> local_bounds;
+    for (int a = 0; a < agents; ++a) {
+      double bound = 0.0;
+      for (int j : scenario.agents[a].in_neighbours) {
+        const double e = s.own_error_norm(t, grid.agentIndex(j));
+        if (!std::isnan(e)) bound = std::max(bound, e);
+      }
+      local_bounds[grid.agentIds()[a]] = bound;
+    }
+    checkSmallGain(designSmallGainNetwork(scenario, local_bounds, options.small_gain_k), values,
+                   &check);
+    for (int a = 0; a < agents; ++a) {
+      const SmallGainAgentCheck& c = check.agents[a];
+      if (!c.has_value) continue;
+      ++local_checked;
+      local_full += c.satisfied ? 1 : 0;
+      local_block += c.block_satisfied ? 1 : 0;
     }
     checkSmallGain(network, values, &check);
     bool any = false;
@@ -329,6 +350,10 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
       ++network_steps;
       if (check.network_satisfied) ++network_satisfied;
     }
+  }
+  if (local_checked > 0) {
+    m.small_gain_local_full_fraction = static_cast<double>(local_full) / local_checked;
+    m.small_gain_local_satisfied_fraction = static_cast<double>(local_block) / local_checked;
   }
   if (checked > 0) {
     m.small_gain_satisfied_fraction = static_cast<double>(satisfied) / checked;

@@ -28,7 +28,9 @@
 //   (collision_terms > 0) or Phi > 0, and that agent's distance to its nearest agent then.
 // Small gain: small_gain.h, with w_max^i the largest error norm |x_j - g_j| of i's in-neighbours
 //   over the run (g_j: the follower's formation goal from the leader's true state, or the
-//   leader's and independent agents' own reference; heading wrapped).
+//   leader's and independent agents' own reference; heading wrapped). The *_local_* fractions
+//   repeat the pointwise check with a local bound instead: w_max^i(t) = the largest error norm
+//   of i's in-neighbours at that step, so the gains shrink where the neighbours are on track.
 // Decrease test (trajectory level): an agent-step t is eligible when V_i is known at t and at
 //   the next step, V_i(t) > c_i (outside the ISpS ball) and V_i(t) > max_j gamma_ij(V_j(t)) over
 //   the in-neighbours with a value (the pointwise condition holds there); it decreased when
@@ -174,6 +176,8 @@ struct RunMetrics {
   double small_gain_satisfied_fraction = kUndefined;  // agent-steps, Lemma 2 (in-block)
   double small_gain_full_fraction = kUndefined;       // agent-steps, all in-neighbours
   double small_gain_network_fraction = kUndefined;    // steps at which every block holds
+  double small_gain_local_satisfied_fraction = kUndefined;  // Lemma 2, w_max^i(t) local
+  double small_gain_local_full_fraction = kUndefined;       // all in-neighbours, w_max^i(t) local
   // Outside the ISpS ball (V_i > c_i, small_gain.h), where Theorem 3 asks for the condition:
   int small_gain_outside_ball_steps = 0;                      // agent-steps
   double small_gain_outside_ball_fraction = kUndefined;       // of them, Lemma 2 holds

@@ -263,6 +263,9 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunMetrics& m
           " % (k = " + format(m.small_gain_k) + ")");
   row("small gain pointwise over all in-neighbours (eq. SGC_expanded)",
       format(100.0 * m.small_gain_full_fraction, "%.1f") + " %");
+  row("the same with w_max^i(t) the current largest neighbour error (Lemma 2 / all neighbours)",
+      format(100.0 * m.small_gain_local_satisfied_fraction, "%.1f") + " % / " +
+          format(100.0 * m.small_gain_local_full_fraction, "%.1f") + " %");
   row("steps at which every block holds",
       format(100.0 * m.small_gain_network_fraction, "%.1f") + " %");
   row("small gain outside the ISpS ball V_i > c_i (Lemma 2 / all neighbours)",
@@ -427,6 +430,8 @@ Json metricsToJson(const RunMetrics& m, const SmallGainNetwork& network) {
   j["small_gain_satisfied_fraction"] = m.small_gain_satisfied_fraction;
   j["small_gain_full_fraction"] = m.small_gain_full_fraction;
   j["small_gain_network_fraction"] = m.small_gain_network_fraction;
+  j["small_gain_local_satisfied_fraction"] = m.small_gain_local_satisfied_fraction;
+  j["small_gain_local_full_fraction"] = m.small_gain_local_full_fraction;
   j["small_gain_outside_ball_steps"] = m.small_gain_outside_ball_steps;
   j["small_gain_outside_ball_fraction"] = m.small_gain_outside_ball_fraction;
   j["small_gain_outside_ball_full_fraction"] = m.small_gain_outside_ball_full_fraction;

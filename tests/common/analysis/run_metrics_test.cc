@@ -119,6 +119,25 @@ TEST(RunMetricsTest, SmallGainOfThePair) {
   EXPECT_TRUE(m.strongly_connected);
 }
 
+// The local bound. At step 7 V_2 = 50 and V_1 = 0.0113; A2's error there is 3 m, the run's
+// worst 3.25 m (step 5). gamma_12(50) = a sqrt(50) + b 50 with b = 9.998e-5 and
+// a = 9 w 0.05 / (5001 sqrt(0.1)): 0.011538 with w = 3.25 (fails), 0.011035 with w = 3 (holds).
+// Every other agent-step holds either way: 19 of 20 with the run's bound, 20 of 20 locally.
+TEST(RunMetricsTest, LocalNeighbourBoundShrinksTheGainsWhereTheNeighboursAreOnTrack) {
+  const std::string dir = testing::freshDirectory("run_metrics_local_bound");
+  testing::SyntheticPairRun pair = testing::syntheticPairRun();
+  for (AgentStepReport& r : pair.steps) {
+    const int k = static_cast<int>(std::lround(static_cast<double>(r.stamp_ns) * 1e-8));
+    if (k == 7) r.cost = r.agent_id == 1 ? 0.0113 : 50.0;
+  }
+  testing::writeRun(dir, "", pair.steps, pair.packets);
+  const RunMetrics m =
+      analyseRun(leaderFollowerScenario(), readRunDirectory(dir), noSettling()).metrics;
+  EXPECT_DOUBLE_EQ(m.small_gain_full_fraction, 19.0 / 20.0);
+  EXPECT_DOUBLE_EQ(m.small_gain_local_full_fraction, 1.0);
+  EXPECT_DOUBLE_EQ(m.small_gain_local_satisfied_fraction, 1.0);  // one block: the same
+}
+
 // The decrease test on hand-chosen costs. Leader V_1: 1, 0.5, then 0.8 (falls once, at t = 0);
 // follower V_2: 4, except 1e8 at step 5 (falls once, at t = 5). At step 5 gamma_12(1e8) =
 // a 1e4 + b 1e8 ~ 1e4 > V_1 = 0.8, so the leader is not eligible there; the follower (S = 0,

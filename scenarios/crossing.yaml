@@ -91,6 +91,10 @@ collision:
   plan_age_margin_mps: 1.0    # margin per second of a plan's age (the neighbour re-plans meanwhile)
   prediction_margin_mps: 0.5  # margin per second ahead of a sensed agent's constant-velocity guess
   max_margin_m: 2.5           # cap on those two parts of a margin (the codec's bound adds to it)
+  # Added to every margin: the rows keep R_min + 0.5 m, so a jam whose rows cannot all hold (the
+  # slack carries them) still stays outside R_min itself. Chosen on N = 12, seeds 11-30 (18 of 20
+  # against 17), checked on 80 unseen crossings (README, "Collision success rate").
+  clearance_m: 0.5
   sensing_radius_m: 40.0      # agents this near count with or without a link
   activation_distance_m: 10.0 # constraint rows once the warm start comes this near R_min + margin
   constraint_penalty: 10000.0 # exact penalty per metre of slack and row, at k = N_p

@@ -146,7 +146,10 @@ collision:
   plan_age_margin_mps2: 0
   prediction_margin_mps: 0.5
   max_margin_m: 2.5
+  clearance_m: 0.5
+  sensed_plan_correction: false
   sensing_radius_m: 40
+  constraint_form: "half_planes"
   activation_distance_m: 10
   constraint_penalty: 10000
   constraint_penalty_ratio: 10

@@ -141,7 +141,8 @@ void LocalProblem::setData(const LocalProblemData& data, const LocalPlan& warm_s
     if (c.distance_form) {
       requireShape("separation centres", c.centres.rows(), c.centres.cols(), 2, horizon_ + 1);
     }
-    if (!c.normals.allFinite() || !c.lower_m.allFinite()) {
+    if (!c.normals.allFinite() || !c.lower_m.allFinite() ||
+        (c.distance_form && !c.centres.allFinite())) {
       throw std::invalid_argument("LocalProblem: separation constraint of neighbour " +
                                   std::to_string(c.neighbour_id) + " is not finite");
     }

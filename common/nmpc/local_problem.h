@@ -16,7 +16,8 @@
 // penalty, so the problem is always feasible; sigma > 0 is reported. Input bounds on the free
 // inputs and the yaw-rate bound up to N_c are hard, so applied inputs never violate them.
 // In constraint mode (SeparationConstraint) each nearby agent adds N_p linear rows and one
-// slacks with an exact penalty: no Hessian entry, and the potential is off.
+// slacks with an exact penalty: no Hessian entry, and the potential is off (or, in the distance
+// form, N_p nonconvex distance rows with their Hessian on the stage's position block).
 #pragma once
 
 #include <vector>

@@ -45,14 +45,15 @@ TEST(CollisionConstraintsTest, EightAgentCrossingKeepsEveryPairOutsideRminAndArr
 }
 
 // The exactly symmetric four-way crossing (no offsets): the pass-on-the-right rule resolves it,
-// nobody deadlocks, every agent arrives, and no pair comes inside 0.8 R_min (the benchmark's
-// bound for every crossing).
+// nobody deadlocks, every agent arrives, and no pair comes inside R_min (the README's claim for
+// the shipped crossing).
 TEST(CollisionConstraintsTest, SymmetricCrossingCompletesWithoutDeadlock) {
   ScenarioSettings scenario;
   const CollisionRunScore score = runAndScore("crossing.yaml", &scenario);
   ASSERT_EQ(score.scored_agents.size(), 4u);
   EXPECT_EQ(score.at_goal_at_end, 4) << "a deadlock leaves agents short of their goals";
-  EXPECT_FALSE(score.deep_intrusion) << "min separation " << score.min_separation_m << " m";
+  EXPECT_TRUE(score.separated) << "min separation " << score.min_separation_m << " m";
+  EXPECT_TRUE(score.success);
   RecordProperty("min_separation_m", std::to_string(score.min_separation_m));
 }
 

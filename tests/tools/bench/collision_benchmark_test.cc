@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -172,7 +173,10 @@ TEST(CollisionScoreTest, DefaultRadiusGrowsWithTheAgentCount) {
 // --- The program -------------------------------------------------------------------------------
 
 int runBench(const std::string& arguments, std::string* out, std::string* err) {
-  const std::string err_path = ::testing::TempDir() + "collision_bench_stderr.txt";
+  // One file per process and call: ctest runs the tests of this file as parallel processes.
+  static int calls = 0;
+  const std::string err_path = ::testing::TempDir() + "collision_bench_stderr_" +
+                               std::to_string(getpid()) + "_" + std::to_string(++calls) + ".txt";
   FILE* pipe = popen(("cd '" + sourceDir() + "' && " DNMPC_BENCH_EXECUTABLE " " + arguments +
                       " 2>'" + err_path + "'")
                          .c_str(),
@@ -183,6 +187,7 @@ int runBench(const std::string& arguments, std::string* out, std::string* err) {
   const int status = pclose(pipe);
   std::ifstream file(err_path);
   err->assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+  std::remove(err_path.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 

@@ -3,6 +3,7 @@
 // every bad flag value exits with 2 and a message naming the flag, the value and what was expected.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -23,7 +24,10 @@ std::string sourceDir() {
 // Runs dnmpc-scenario from the source directory (so the default bases resolve); stdout and
 // stderr are captured separately.
 int runScenario(const std::string& arguments, std::string* out, std::string* err = nullptr) {
-  const std::string err_path = ::testing::TempDir() + "scenario_cli_stderr.txt";
+  // One file per process and call: ctest runs the tests of this file as parallel processes.
+  static int calls = 0;
+  const std::string err_path = ::testing::TempDir() + "scenario_cli_stderr_" +
+                               std::to_string(getpid()) + "_" + std::to_string(++calls) + ".txt";
   const std::string command = "cd '" + sourceDir() + "' && " DNMPC_SCENARIO_EXECUTABLE " " +
                               arguments + " 2>'" + err_path + "'";
   FILE* pipe = popen(command.c_str(), "r");
@@ -37,6 +41,7 @@ int runScenario(const std::string& arguments, std::string* out, std::string* err
     text << file.rdbuf();
     *err = text.str();
   }
+  std::remove(err_path.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 

@@ -11,8 +11,6 @@
 #include <stdexcept>
 
 #include "common/analysis/run_data.h"
-#include "common/settings/scenario_validation.h"
-#include "common/settings/scenario_yaml.h"
 #include "tools/report/report.h"
 
 namespace dnmpc::report {
@@ -152,25 +150,13 @@ CompareResult writeComparison(const CompareOptions& options, std::ostream& log) 
   std::vector<RunSeries> series;
   std::vector<double> safety_radius_m;
   for (const std::string& directory : options.runs) {
-    std::error_code error;
-    if (!fs::is_directory(directory, error)) {
-      throw RunDataError(directory + ": not a directory; expected a run directory (dnmpc-launch --out)");
-    }
-    const std::string scenario_path = directory + "/scenario.yaml";
-    if (!fs::is_regular_file(scenario_path, error)) {
-      throw RunDataError(scenario_path + ": missing; expected a run directory (dnmpc-launch --out)");
-    }
+    const LoadedRun loaded = loadRun(directory);
+    const ScenarioSettings& scenario = loaded.scenario;
     ComparedRun run;
     run.directory = directory;
-    const ScenarioSettings scenario = loadScenarioFile(scenario_path);
-    validateScenario(scenario);
     run.scenario_name = scenario.name;
-    run.scenario = flattenYaml(readText(scenario_path));
-    const RunData data = readRunDirectory(directory);
-    if (data.steps.empty()) {
-      throw RunDataError(directory + "/trajectories.csv: no steps; expected at least one row");
-    }
-    const RunAnalysis analysis = analyseRun(scenario, data, options.metrics);
+    run.scenario = flattenYaml(readText(directory + "/scenario.yaml"));
+    const RunAnalysis analysis = analyseRun(scenario, loaded.data, options.metrics);
     flattenJson(metricsToJson(analysis.metrics, analysis.small_gain), "", &run.metrics);
     series.push_back(analysis.series);
     safety_radius_m.push_back(scenario.collision.safety_radius_m);

@@ -532,20 +532,31 @@ bool pythonHasMatplotlib(const std::string& python) {
   return runCommand(shellQuote(python) + " -c 'import matplotlib, numpy'", &output) == 0;
 }
 
-ReportResult writeReport(const ReportOptions& options, std::ostream& log) {
-  const std::string dir = options.run_directory;
+LoadedRun loadRun(const std::string& dir, const std::string& scenario_file) {
   std::error_code error;
   if (!fs::is_directory(dir, error)) {
     throw RunDataError(dir + ": not a directory; expected a run directory (dnmpc-launch --out)");
   }
-  const std::string scenario_path =
-      options.scenario_path.empty() ? dir + "/scenario.yaml" : options.scenario_path;
-  const ScenarioSettings scenario = loadScenarioFile(scenario_path);
-  validateScenario(scenario);
-  const RunData run = readRunDirectory(dir);
-  if (run.steps.empty()) {
+  const std::string scenario_path = scenario_file.empty() ? dir + "/scenario.yaml" : scenario_file;
+  if (!fs::is_regular_file(scenario_path, error)) {
+    throw RunDataError(scenario_path + ": missing; expected a run directory (dnmpc-launch --out)");
+  }
+  LoadedRun loaded;
+  loaded.scenario = loadScenarioFile(scenario_path);
+  validateScenario(loaded.scenario);
+  loaded.data = readRunDirectory(dir);
+  if (loaded.data.steps.empty()) {
     throw RunDataError(dir + "/trajectories.csv: no steps; expected at least one row");
   }
+  return loaded;
+}
+
+ReportResult writeReport(const ReportOptions& options, std::ostream& log) {
+  const std::string dir = options.run_directory;
+  std::error_code error;
+  const LoadedRun loaded = loadRun(dir, options.scenario_path);
+  const ScenarioSettings& scenario = loaded.scenario;
+  const RunData& run = loaded.data;
 
   ReportResult result;
   result.analysis = analyseRun(scenario, run, options.metrics);

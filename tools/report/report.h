@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "common/analysis/run_data.h"
 #include "common/analysis/run_metrics.h"
 #include "common/settings/scenario_settings.h"
 #include <nlohmann/json.hpp>
@@ -58,6 +59,14 @@ void writeSeriesCsv(const std::string& path, const RunSeries& series);
 std::string shellQuote(const std::string& text);
 // Runs a shell command, its stdout and stderr into `output`; returns the exit status.
 int runCommand(const std::string& command, std::string* output);
+// A run directory read and checked: the scenario (scenario_path, or DIR/scenario.yaml when
+// empty), validated, and the logs with at least one step. Throws RunDataError naming what is
+// missing (not a directory, no scenario.yaml, no steps) or ScenarioError with the line.
+struct LoadedRun {
+  ScenarioSettings scenario;
+  RunData data;
+};
+LoadedRun loadRun(const std::string& directory, const std::string& scenario_path = "");
 // Writes `text` to path; throws std::runtime_error naming the path when it cannot.
 void writeText(const std::string& path, const std::string& text);
 

@@ -246,6 +246,7 @@ class Daemon {
     const bool listens = !core_.inNeighbours().empty();
     waitUntil(
         [&] {
+          report_a_namesake();  // a namesake discovered after the peers is still reported
           bool matched = bus_.waitForMatchedReaders(readers, kPollSlice) >= readers;
           if (listens)
             matched = matched && bus_.waitForMatchedWriters(writers, kPollSlice) >= writers;

@@ -9,7 +9,8 @@
 #include <limits>
 #include <memory>
 #include <optional>
-#include <set>
+#include <map>
+#include <string>
 #include <thread>
 
 #include "agent/agent_core.h"
@@ -21,6 +22,7 @@
 #include "common/dds/endpoints.h"
 #include "common/dds/participant.h"
 #include "common/dds/security.h"
+#include "common/dds/topic_qos.h"
 #include "common/ipopt/ipopt_solver.h"
 #include "common/settings/scenario_graph.h"
 
@@ -32,6 +34,10 @@ using SteadyClock = std::chrono::steady_clock;
 constexpr std::chrono::milliseconds kPollSlice{100};
 constexpr std::chrono::seconds kWaitingMessagePeriod{5};
 constexpr std::chrono::seconds kFinalAcknowledgmentTimeout{5};
+// Lockstep: how long one wait for the previous step's samples lasts before it looks again.
+constexpr std::chrono::microseconds kArrivalSlice{500};
+// Copies of one origin a step writes without waiting for acknowledgements (topic_qos.h).
+constexpr int kCopiesPerOriginWithoutWait = kTrajectoryWriterDepthPerOrigin / 2;
 
 std::int64_t unixNow_ns() {
   timespec ts{};
@@ -331,19 +337,96 @@ class Daemon {
     inbox_.takeDropEvents(drops);
   }
 
-  // Hands every vehicle state received so far to the core, which drops and counts bad ones.
+  // Hands every vehicle state received so far (with those awaitPreviousStep took) to the
+  // core, which drops and counts bad ones.
   void senseArrivedStates(std::int64_t now_ns) {
-    sensed_.clear();
     state_reader_->take(&sensed_);
     for (const VehicleStateSample& sample : sensed_) {
       if (sample.agent_id != options_.agent_id) ++states_from_others_;
     }
     core_.sense(sensed_, now_ns);
+    sensed_.clear();
+  }
+
+  // Lockstep, at tick n > 0 (the stop tick included): waits until what the tick says the agents
+  // wrote in step n - 1 has arrived: each in-neighbour's packets sent at (n - 1) T and, when
+  // sensing, every other agent's state stamped (n - 1) T. Only those: no writer waits for
+  // acknowledgements, so a matched reader that never acknowledges (a stranger's) delays no
+  // one, and an agent the clock gave up on is not waited for. What has not arrived within the
+  // delivery timeout is counted, named in a warning, and the step goes on without it.
+  void awaitPreviousStep(const ClockTick& tick, std::int64_t now_ns) {
+    if (tick.step == 0) return;
+    const std::int64_t previous_ns = now_ns - sample_time_ns_;
+    const std::vector<int>& in_neighbours = core_.inNeighbours();
+    expected_.clear();
+    for (const StepWrites& writes : tick.previous_step) {
+      if (writes.agent_id == options_.agent_id) continue;
+      const bool hears = std::find(in_neighbours.begin(), in_neighbours.end(), writes.agent_id) !=
+                         in_neighbours.end();
+      StepWrites expected{writes.agent_id, hears ? writes.packets : 0u,
+                          sensing_ ? writes.states : 0u};
+      if (expected.packets > 0 || expected.states > 0) expected_.push_back(expected);
+    }
+    const auto start = SteadyClock::now();
+    const auto deadline =
+        start + std::chrono::duration_cast<SteadyClock::duration>(
+                    std::chrono::duration<double>(options_.delivery_timeout_s));
+    while (true) {
+      bus_.receive(&staged_);
+      if (sensing_) state_reader_->take(&sensed_);
+      const std::string missing = missingFromPreviousStep(previous_ns);
+      if (missing.empty()) break;
+      if (SteadyClock::now() >= deadline) {
+        ++delivery_timeouts_;
+        warn("step %llu: not arrived within %.1f s from step %llu: %s (a writer gone?)",
+             static_cast<unsigned long long>(tick.step), options_.delivery_timeout_s,
+             static_cast<unsigned long long>(tick.step - 1), missing.c_str());
+        break;
+      }
+      checkStop();
+      if (missing.front() == 'p') {
+        bus_.waitForPackets(kArrivalSlice);
+      } else {
+        state_reader_->waitForMessages(kArrivalSlice);
+      }
+    }
+    debug("step %llu: what step %llu wrote arrived after %.2f ms",
+          static_cast<unsigned long long>(tick.step), static_cast<unsigned long long>(tick.step - 1),
+          secondsSince(start) * 1e3);
+  }
+
+  // Empty when every expected sample of the step at previous_ns is staged, else what is not
+  // ("packets of agent 2: 1 of 2; ...", packets first).
+  std::string missingFromPreviousStep(std::int64_t previous_ns) const {
+    std::string packets;
+    std::string states;
+    for (const StepWrites& expected : expected_) {
+      const auto got_packets = static_cast<std::uint32_t>(
+          std::count_if(staged_.begin(), staged_.end(), [&](const TrajectoryPacket& packet) {
+            return packet.sender_id == expected.agent_id && packet.sent_ns == previous_ns;
+          }));
+      const auto got_states = static_cast<std::uint32_t>(
+          std::count_if(sensed_.begin(), sensed_.end(), [&](const VehicleStateSample& sample) {
+            return sample.agent_id == expected.agent_id && sample.stamp_ns == previous_ns;
+          }));
+      if (got_packets < expected.packets) {
+        packets += (packets.empty() ? "packets of agent " : ", agent ") +
+                   std::to_string(expected.agent_id) + ": " + std::to_string(got_packets) +
+                   " of " + std::to_string(expected.packets);
+      }
+      if (got_states < expected.states) {
+        states += (states.empty() ? "vehicle state of agent " : ", ") +
+                  std::to_string(expected.agent_id);
+      }
+    }
+    if (packets.empty()) return states;
+    return states.empty() ? packets : packets + "; " + states;
   }
 
   // One control step at simulated time now_ns: sense, release, receive, step, publish. Fills
   // log.
-  void controlStep(std::uint64_t n, std::int64_t now_ns, double delivery_timeout_s,
+  // wait_for_copies_s bounds the wait for acknowledgements before a third copy of one origin.
+  void controlStep(std::uint64_t n, std::int64_t now_ns, double wait_for_copies_s,
                    AgentStepLog* log) {
     AgentStepOutput out;
     // Every state that arrived, before the plans as in agent/closed_loop.cc. The core uses
@@ -354,9 +437,15 @@ class Daemon {
     inbox_.release(now_ns, &released_);
     core_.receive(released_, now_ns, &out);
     core_.step(n, now_ns, state_, &out);
-    if (sensing_ && !state_writer_->write(out.own_state)) {
-      ++state_publish_failures_;
-      warn("step %llu: the vehicle state could not be written", static_cast<unsigned long long>(n));
+    states_written_ = 0;
+    if (sensing_) {
+      if (state_writer_->write(out.own_state)) {
+        states_written_ = 1;
+      } else {
+        ++state_publish_failures_;
+        warn("step %llu: the vehicle state could not be written",
+             static_cast<unsigned long long>(n));
+      }
     }
     watch_.observe(out.events);
     for (const NeighbourWatch::Change& change : watch_.changes(now_ns)) {
@@ -367,38 +456,22 @@ class Daemon {
         info("agent %d heard again", change.neighbour_id);
       }
     }
-    // The writer keeps one sample per origin: a second copy of the same origin in one step
-    // (two leader plans relayed at once) waits until the first is acknowledged.
+    // The writer keeps kTrajectoryWriterDepthPerOrigin samples per origin and may be a step
+    // ahead of its receivers (topic_qos.h): more than half that many copies of one origin in
+    // one step (leader plans relayed at once) wait until the earlier ones are acknowledged.
     const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
-        std::chrono::duration<double>(delivery_timeout_s));
-    published_origins_.clear();
+        std::chrono::duration<double>(wait_for_copies_s));
+    copies_per_origin_.clear();
+    const std::uint64_t failures_before = bus_.publishFailureCount();
     for (const TrajectoryPacket& packet : out.outgoing) {
-      if (!published_origins_.insert(packet.origin_id).second && !bus_.waitForDelivery(timeout)) {
+      if (++copies_per_origin_[packet.origin_id] > kCopiesPerOriginWithoutWait &&
+          !bus_.waitForDelivery(timeout)) {
         ++delivery_timeouts_;
       }
       bus_.publish(packet);
     }
-    if (options_.mode == DaemonMode::kLockstep) {
-      // Packets and the vehicle state share one deadline: everybody has both before the next
-      // tick. Each of the two that is not acknowledged in time counts as a delivery timeout.
-      const auto delivery_start = SteadyClock::now();
-      const auto deadline = delivery_start + timeout;
-      if (!bus_.waitForDelivery(timeout)) {
-        ++delivery_timeouts_;
-        warn("step %llu: packets not acknowledged within %.1f s (a reader gone?)",
-             static_cast<unsigned long long>(n), delivery_timeout_s);
-      }
-      if (sensing_ && !state_writer_->waitForAcknowledgments(
-                          std::max(std::chrono::nanoseconds::zero(),
-                                   std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                       deadline - SteadyClock::now())))) {
-        ++delivery_timeouts_;
-        warn("step %llu: vehicle state not acknowledged within %.1f s (a reader gone?)",
-             static_cast<unsigned long long>(n), delivery_timeout_s);
-      }
-      debug("step %llu: packets%s acknowledged after %.2f ms", static_cast<unsigned long long>(n),
-            sensing_ ? " and vehicle state" : "", secondsSince(delivery_start) * 1e3);
-    }
+    packets_written_ = static_cast<std::uint32_t>(
+        out.outgoing.size() - (bus_.publishFailureCount() - failures_before));
     if (n == 0) {
       info("own packet: %d floats payload, %u bytes serialised (CDR)", out.report.payload_floats,
            serializedSizeBytes(out.outgoing.back()));
@@ -510,17 +583,19 @@ class Daemon {
           }
           continue;
         }
+        const auto wall_start = SteadyClock::now();
+        awaitPreviousStep(tick, now_ns);
         if (tick.stop) {
           finish(tick.step, now_ns, true);
           return;
         }
-        const auto wall_start = SteadyClock::now();
         AgentStepLog log;
         takeIn(now_ns, true, &log.arrival_drops);
         controlStep(tick.step, now_ns, options_.delivery_timeout_s, &log);
         log.step_wall_time_s = secondsSince(wall_start);
         publishLog(log);
-        done_writer_->write(StepDone{options_.agent_id, tick.step});
+        done_writer_->write(
+            StepDone{options_.agent_id, tick.step, packets_written_, states_written_});
         debug("step %llu done in %.1f ms", static_cast<unsigned long long>(tick.step),
               log.step_wall_time_s * 1e3);
         ++next_step;
@@ -620,7 +695,10 @@ class Daemon {
   std::vector<TrajectoryPacket> arriving_;
   std::vector<TrajectoryPacket> released_;
   std::vector<VehicleStateSample> sensed_;
-  std::set<int> published_origins_;
+  std::map<int, int> copies_per_origin_;
+  std::vector<StepWrites> expected_;   // awaitPreviousStep: from whom, how many
+  std::uint32_t packets_written_ = 0;  // in the last step (StepDone)
+  std::uint32_t states_written_ = 0;
   std::uint64_t overruns_ = 0;
   std::uint64_t delivery_timeouts_ = 0;
   std::uint64_t ticks_dropped_ = 0;  // out of order or mis-stamped (runLockstep)

@@ -42,8 +42,10 @@ struct DaemonOptions {
   // would break determinism, and 0.5 T in real time.
   double max_solve_time_s = -1.0;
   int plan_every_steps = 10;         // raw plan in the step log every n-th step (0: never)
-  double delivery_timeout_s = 10.0;  // lockstep: wait this long for acknowledgements (more
-                                     // than the 5 s lease, so a dead reader unmatches first)
+  // Lockstep: wait this long for what the tick says the previous step wrote (the clock gives
+  // up on a dead writer first); also the longest wait for acknowledgements before a writer
+  // replaces a plan copy.
+  double delivery_timeout_s = 10.0;
   double clock_timeout_s = 10.0;     // lockstep: give up when the clock is gone this long
   DaemonLogLevel log_level = DaemonLogLevel::kInfo;
   std::vector<std::string> ipopt_options;  // extra Ipopt name=value

@@ -6,17 +6,23 @@
 // Lockstep protocol (agent/closed_loop.cc is the reference):
 //   1. every agent waits for its peers by discovery, then sends StepDone{id, kReadyStep};
 //   2. the clock (dnmpc-record --clock) sends ClockTick{n, n T} once every agent is ready
-//      (n = 0) or has sent StepDone{id, n - 1} and its AgentStepLog for n - 1;
-//   3. at tick n an agent takes in the packets sent before n T (DelayInbox::accept, in the
-//      in-memory bus's order), releases what is due at n T, runs AgentCore sense (when
-//      AgentCore::sensingEnabled: every vehicle state received), receive and step, publishes
-//      its packets (and its vehicle state of n T) and waits until its readers acknowledged
-//      them, then publishes its AgentStepLog and StepDone{id, n};
-//   4. after the last step the clock sends ClockTick{steps, steps T, stop = true}; every agent
-//      takes in the last packets, publishes its final AgentStepLog (the inbox drops) and exits.
-//   An agent whose participant leaves discovery (clean exit, or its lease of 5 s expiring after
-//   a crash) or that has not finished a step step_timeout_s after its tick is removed from the
-//   clock's wait set; the others carry on.
+//      (n = 0) or has sent StepDone{id, n - 1} and its AgentStepLog for n - 1; the tick lists
+//      those agents with what each StepDone said it wrote in step n - 1;
+//   3. at tick n an agent first waits (up to its delivery timeout, then counts a timeout) until
+//      that has arrived: each listed in-neighbour's packets sent at (n - 1) T and, when
+//      sensing, each listed agent's vehicle state stamped (n - 1) T; then it takes in the
+//      packets sent before n T (DelayInbox::accept, in the in-memory bus's order), releases
+//      what is due at n T, runs AgentCore sense (when AgentCore::sensingEnabled: every vehicle
+//      state received), receive and step, publishes its packets (and its vehicle state of n T),
+//      its AgentStepLog, and StepDone{id, n, packets written, states written};
+//   4. after the last step the clock sends ClockTick{steps, steps T, stop = true}, listing the
+//      last step's writes as every tick does; every agent waits for them, takes in the last
+//      packets, publishes its final AgentStepLog (the inbox drops) and exits.
+//   Receivers wait for the samples they expect, writers never wait for acknowledgements (but
+//   before a third copy of one origin in a step: topic_qos.h), so a matched reader that never
+//   acknowledges delays no one. An agent whose participant leaves discovery (clean exit, or its
+//   lease of 5 s expiring after a crash) or that has not finished a step step_timeout_s after
+//   its tick is removed from the clock's wait set and from the ticks; the others carry on.
 #pragma once
 
 #include <cstdint>

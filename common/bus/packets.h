@@ -91,17 +91,32 @@ struct MissionMessage {
   std::vector<Vector2> formation_offsets_m;    // same order as agent_ids, leader's body frame
 };
 
+// Lockstep: what one agent wrote in a step (its StepDone), as the next tick repeats it.
+struct StepWrites {
+  std::int32_t agent_id = 0;
+  std::uint32_t packets = 0;  // trajectory packets written (own plan and relayed copies)
+  std::uint32_t states = 0;   // vehicle states written (0 or 1)
+  bool operator==(const StepWrites& other) const {
+    return agent_id == other.agent_id && packets == other.packets && states == other.states;
+  }
+};
+
 // Lockstep: the clock releases step `step` at simulated time stamp_ns ...
 struct ClockTick {
   std::uint64_t step = 0;
   std::int64_t stamp_ns = 0;
   bool stop = false;                // true: the run is over, agents shut down
+  // The agents that finished step - 1 and what they wrote in it: what a receiver waits for
+  // before taking the step in (agent/daemon_protocol.h).
+  std::vector<StepWrites> previous_step;
 };
 
 // ... and waits until every agent reports that it has finished it.
 struct StepDone {
   std::int32_t agent_id = 0;
   std::uint64_t step = 0;
+  std::uint32_t packets = 0;  // trajectory packets written in the step
+  std::uint32_t states = 0;   // vehicle states written in the step
 };
 
 }  // namespace dnmpc

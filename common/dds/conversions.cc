@@ -185,22 +185,38 @@ void toIdl(const ClockTick& tick, dnmpc_idl::ClockTick* idl) {
   idl->step(tick.step);
   idl->stamp_ns(tick.stamp_ns);
   idl->stop(tick.stop);
+  idl->previous_step().resize(tick.previous_step.size());
+  for (std::size_t i = 0; i < tick.previous_step.size(); ++i) {
+    const StepWrites& writes = tick.previous_step[i];
+    dnmpc_idl::StepWrites& out = idl->previous_step()[i];
+    out.agent_id(writes.agent_id);
+    out.packets(writes.packets);
+    out.states(writes.states);
+  }
 }
 
 void fromIdl(const dnmpc_idl::ClockTick& idl, ClockTick* tick) {
   tick->step = idl.step();
   tick->stamp_ns = idl.stamp_ns();
   tick->stop = idl.stop();
+  tick->previous_step.clear();
+  for (const dnmpc_idl::StepWrites& in : idl.previous_step()) {
+    tick->previous_step.push_back(StepWrites{in.agent_id(), in.packets(), in.states()});
+  }
 }
 
 void toIdl(const StepDone& step_done, dnmpc_idl::StepDone* idl) {
   idl->agent_id(step_done.agent_id);
   idl->step(step_done.step);
+  idl->packets(step_done.packets);
+  idl->states(step_done.states);
 }
 
 void fromIdl(const dnmpc_idl::StepDone& idl, StepDone* step_done) {
   step_done->agent_id = idl.agent_id();
   step_done->step = idl.step();
+  step_done->packets = idl.packets();
+  step_done->states = idl.states();
 }
 
 void toIdl(const PacketEvent& event, dnmpc_idl::PacketEventRecord* idl) {

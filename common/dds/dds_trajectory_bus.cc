@@ -86,6 +86,10 @@ bool DdsTrajectoryBus::waitForDelivery(std::chrono::nanoseconds timeout) {
   return writer_.waitForAcknowledgments(timeout);
 }
 
+bool DdsTrajectoryBus::waitForPackets(std::chrono::nanoseconds timeout) const {
+  return reader_ != nullptr && reader_->waitForMessages(timeout);
+}
+
 std::uint64_t DdsTrajectoryBus::droppedCount() const {
   return reader_ == nullptr ? 0 : reader_->droppedCount();
 }

@@ -46,9 +46,12 @@ class DdsTrajectoryBus final : public TrajectoryBus {
   // Matched trajectory writers of this agent's reader: every agent's writer, the filter
   // acts on samples (0 when the agent has no in-neighbours, hence no reader).
   int waitForMatchedWriters(int expected, std::chrono::nanoseconds timeout) const;
-  // Lockstep: true once every matched reader acknowledged all packets published so far,
-  // so that "step done" is reported only after the plans arrived.
+  // True once every matched reader acknowledged all packets published so far (before a copy
+  // that could replace an unacknowledged one: topic_qos.h).
   bool waitForDelivery(std::chrono::nanoseconds timeout);
+  // Blocks until a received packet is waiting for receive() or the timeout passes (false at
+  // once without in-neighbours).
+  bool waitForPackets(std::chrono::nanoseconds timeout) const;
   // Packets Fast DDS refused to write, and received packets dropped on queue overflow.
   std::uint64_t publishFailureCount() const { return publish_failure_count_; }
   std::uint64_t droppedCount() const;

@@ -80,7 +80,7 @@ constexpr std::int32_t kVehicleStateDepthPerAgent = 2;
 // sample larger than the type allows is refused by Fast DDS, by the writer (write fails) and by
 // the reader (the change is discarded before it is taken), whoever sent it.
 DataWriterQos trajectoryWriterQos() {
-  DataWriterQos qos = writerQos(kReliable, kVolatile, kKeepLast, 1, kDdsMaxAgents);
+  DataWriterQos qos = writerQos(kReliable, kVolatile, kKeepLast, kTrajectoryWriterDepthPerOrigin, kDdsMaxAgents);
   qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_MEMORY_MODE;
   return qos;
 }
@@ -106,7 +106,7 @@ DataReaderQos missionReaderQos() { return readerQos(kReliable, kTransientLocal, 
 
 // The clock topic is unkeyed (one instance); step-done reports are keyed by agent.
 DataWriterQos lockstepWriterQos() {
-  return writerQos(kReliable, kVolatile, kKeepAll, kDdsReliableDepthPerAgent, kDdsMaxAgents);
+  return writerQos(kReliable, kVolatile, kKeepLast, kDdsReliableDepthPerAgent, kDdsMaxAgents);
 }
 
 DataReaderQos lockstepReaderQos() {
@@ -114,10 +114,7 @@ DataReaderQos lockstepReaderQos() {
 }
 
 DataWriterQos stepReportWriterQos() {
-  DataWriterQos qos =
-      writerQos(kReliable, kVolatile, kKeepAll, kDdsReliableDepthPerAgent, kDdsMaxAgents);
-  qos.reliability().max_blocking_time = toDuration(std::chrono::milliseconds(200));
-  return qos;
+  return writerQos(kReliable, kVolatile, kKeepLast, kDdsReliableDepthPerAgent, kDdsMaxAgents);
 }
 
 DataReaderQos stepReportReaderQos() {

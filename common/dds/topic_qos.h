@@ -18,12 +18,15 @@ inline constexpr std::int32_t kDdsReliableDepthPerAgent = 1024;
 // of the default 3 s, which would stall lockstep (FASTDDS-NOTES: zero loss at 5 % drop).
 inline constexpr std::chrono::milliseconds kDdsHeartbeatPeriod{5};
 
-// Trajectory packets: latest state per origin. RELIABLE with KEEP_LAST 1 per instance (keyed
-// by origin): a newer plan replaces an unacknowledged older one, so the writer never blocks
-// and never repairs a stale plan, while a plan that is the latest is repaired; lockstep needs
-// that (determinism: a plan must not be lost on a busy loopback) and can wait for its
-// acknowledgement before reporting the step done. BEST_EFFORT would lose plans silently.
-// VOLATILE: a late joiner needs only the next plan.
+// Trajectory packets: latest plans per origin. RELIABLE with KEEP_LAST 4 per instance (keyed
+// by origin): a newer plan replaces an unacknowledged older one once 4 are newer, so the writer
+// never blocks, whoever does not acknowledge, and a recent plan is repaired. Lockstep needs the
+// repair (determinism: a plan must not be lost on a busy loopback): its receivers wait for
+// each step's packets before the next (agent/daemon_protocol.h), and a writer is at most one
+// step ahead of them, so 2 copies of one origin per step are never replaced unreceived (an
+// agent waits for acknowledgements before writing a third). BEST_EFFORT would lose plans
+// silently. VOLATILE: a late joiner needs only the next plan.
+inline constexpr std::int32_t kTrajectoryWriterDepthPerOrigin = 4;
 eprosima::fastdds::dds::DataWriterQos trajectoryWriterQos();
 // The reader keeps 4 samples per origin, not 1: relays deliver copies of the same origin
 // from several senders at once, and the listener drains the history immediately anyway.
@@ -32,9 +35,9 @@ eprosima::fastdds::dds::DataReaderQos trajectoryReaderQos();
 // Vehicle states: latest states per vehicle (keyed by agent). RELIABLE with KEEP_LAST 2 per
 // instance: a state is repaired while it is among the two newest, which is all a consumer
 // uses (AgentCore::sense keeps the newest two, a step the newest stamped before it), and the
-// writer never blocks; lockstep waits for the acknowledgement of each step's state before
-// reporting the step done, so no state is ever replaced unacknowledged there. VOLATILE: a
-// late joiner needs only the next state.
+// writer never blocks; in lockstep a writer is at most one step ahead of the receivers waiting
+// for its state, so no state is ever replaced unreceived there. VOLATILE: a late joiner needs
+// only the next state.
 eprosima::fastdds::dds::DataWriterQos vehicleStateWriterQos();
 eprosima::fastdds::dds::DataReaderQos vehicleStateReaderQos();
 
@@ -42,13 +45,16 @@ eprosima::fastdds::dds::DataReaderQos vehicleStateReaderQos();
 eprosima::fastdds::dds::DataWriterQos missionWriterQos();
 eprosima::fastdds::dds::DataReaderQos missionReaderQos();
 
-// Lockstep clock ticks and step-done reports: RELIABLE, KEEP_ALL, short heartbeat; lockstep
-// must not lose a tick or a report (it would wait forever).
+// Lockstep clock ticks and step-done reports: RELIABLE, KEEP_LAST 1024 per instance, short
+// heartbeat; lockstep must not lose a tick or a report (it would wait forever), and the clock
+// is never more than one tick ahead of an agent. KEEP_LAST, not KEEP_ALL: a matched reader that
+// never acknowledges (a stranger's) would otherwise fill the history and block the writer.
 eprosima::fastdds::dds::DataWriterQos lockstepWriterQos();
 eprosima::fastdds::dds::DataReaderQos lockstepReaderQos();
 
-// Agent step reports for the recorder: RELIABLE, KEEP_ALL with a deep history: nothing is
-// lost, a slow recorder makes the writer block (up to max_blocking_time) rather than drop.
+// Agent step reports for the recorder: RELIABLE, KEEP_LAST 1024 per agent: nothing is lost
+// unless the recorder falls 1024 steps behind, and a matched reader that never acknowledges (a
+// stranger's) cannot fill the history and block the agents, as it could with KEEP_ALL.
 eprosima::fastdds::dds::DataWriterQos stepReportWriterQos();
 eprosima::fastdds::dds::DataReaderQos stepReportReaderQos();
 

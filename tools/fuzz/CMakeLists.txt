@@ -10,7 +10,8 @@ target_link_libraries(dnmpc_fuzz_targets
 if(DNMPC_LIBFUZZER)
   foreach(target packet scenario)
     add_executable(dnmpc-fuzz-${target} libfuzzer_main.cc)
-    target_compile_definitions(dnmpc-fuzz-${target} PRIVATE DNMPC_FUZZ_TARGET=fuzz_${target})
+    target_compile_definitions(dnmpc-fuzz-${target} PRIVATE DNMPC_FUZZ_TARGET=fuzz_${target}
+      DNMPC_FUZZ_TARGET_NAME="fuzz_${target}")
     target_link_libraries(dnmpc-fuzz-${target} PRIVATE dnmpc::fuzz_targets)
     target_link_options(dnmpc-fuzz-${target} PRIVATE -fsanitize=fuzzer)
   endforeach()

@@ -175,7 +175,10 @@ class Recorder {
           ready.insert(done.agent_id);
         } else {
           auto& up_to = done_up_to_[done.agent_id];
-          up_to = std::max(up_to, done.step + 1);
+          if (done.step + 1 >= up_to) {
+            up_to = done.step + 1;
+            writes_[done.agent_id] = StepWrites{done.agent_id, done.packets, done.states};
+          }
         }
       }
     };
@@ -211,7 +214,7 @@ class Recorder {
     run_started_ = SteadyClock::now();
 
     for (std::uint64_t n = 0; n < steps_; ++n) {
-      tick_writer_->write(ClockTick{n, static_cast<std::int64_t>(n) * sample_time_ns_, false});
+      tick_writer_->write(tickOf(n, false));
       const auto tick_sent = SteadyClock::now();
       while (true) {
         take_dones();
@@ -240,8 +243,7 @@ class Recorder {
       }
     }
     lockstep_wall_s_ = secondsSince(*run_started_);
-    tick_writer_->write(
-        ClockTick{steps_, static_cast<std::int64_t>(steps_) * sample_time_ns_, true});
+    tick_writer_->write(tickOf(steps_, true));
     const auto stop_sent = SteadyClock::now();
     while (secondsSince(stop_sent) < options_.final_timeout_s) {
       takeLogs();
@@ -255,6 +257,17 @@ class Recorder {
     }
     tick_writer_->waitForAcknowledgments(std::chrono::seconds(2));
     return 0;
+  }
+
+  // Tick n with what every running agent that finished step n - 1 wrote in it: its receivers
+  // wait for exactly that before they take step n in (daemon_protocol.h).
+  ClockTick tickOf(std::uint64_t n, bool stop) {
+    ClockTick tick{n, static_cast<std::int64_t>(n) * sample_time_ns_, stop, {}};
+    if (n == 0) return tick;
+    for (int id : running()) {
+      if (done_up_to_[id] == n) tick.previous_step.push_back(writes_[id]);
+    }
+    return tick;
   }
 
   // No clock (real time, or another clock): record until every agent finished or is gone.
@@ -373,6 +386,7 @@ class Recorder {
   std::unique_ptr<DdsReader<StepDone>> done_reader_;
   std::vector<AgentStepLog> logs_;
   std::map<int, std::uint64_t> done_up_to_;    // steps finished (StepDone) per agent
+  std::map<int, StepWrites> writes_;           // per agent: what it wrote in its last step
   std::map<int, std::uint64_t> logged_up_to_;  // step logs received per agent
   std::set<int> seen_;                         // agents seen in discovery
   std::vector<int> lost_;

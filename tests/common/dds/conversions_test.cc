@@ -215,18 +215,21 @@ TEST(MissionMessageConversion, MismatchedLengthsArriveAsSent) {
 }
 
 TEST(ClockTickConversion, RoundTripKeepsEveryField) {
-  const ClockTick tick{12345678901ull, -42, true};
+  const ClockTick tick{12345678901ull, -42, true, {{3, 2, 1}, {1, 4294967295u, 0}}};
   const ClockTick back = throughCdr(tick);
   EXPECT_EQ(back.step, tick.step);
   EXPECT_EQ(back.stamp_ns, tick.stamp_ns);
   EXPECT_EQ(back.stop, tick.stop);
+  EXPECT_EQ(back.previous_step, tick.previous_step);
 }
 
 TEST(StepDoneConversion, RoundTripKeepsEveryField) {
-  const StepDone done{7, 99ull};
+  const StepDone done{7, 99ull, 3u, 1u};
   const StepDone back = throughCdr(done);
   EXPECT_EQ(back.agent_id, done.agent_id);
   EXPECT_EQ(back.step, done.step);
+  EXPECT_EQ(back.packets, done.packets);
+  EXPECT_EQ(back.states, done.states);
 }
 
 }  // namespace

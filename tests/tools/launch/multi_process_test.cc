@@ -39,6 +39,19 @@ namespace {
 using std::chrono::milliseconds;
 using std::chrono::seconds;
 
+// The count an agent's log prints just before `label` on its "done:" line ("done: 60 steps, 0
+// overruns, 0 delivery timeouts, 3 ticks dropped"); fails the test when the line is missing.
+std::uint64_t countBefore(const std::string& agent_log, const std::string& label) {
+  const std::size_t done = agent_log.rfind("done: ");
+  const std::size_t at = done == std::string::npos ? done : agent_log.find(label, done);
+  if (at == std::string::npos) {
+    ADD_FAILURE() << "no \"done:\" line with '" << label << "' in the agent's log:\n" << agent_log;
+    return 0;
+  }
+  const std::size_t start = agent_log.rfind(' ', at - 1) + 1;
+  return std::stoull(agent_log.substr(start, at - start));
+}
+
 std::string readFile(const std::string& path) {
   std::ifstream in(path);
   std::stringstream text;
@@ -433,6 +446,19 @@ TEST_F(MultiProcessTest, BadVehicleStatesAreDroppedAndTheRunIsUnchanged) {
 // ticks far ahead of the run. Every one is dropped (logged with its reason; the oversize plan is
 // refused by the bounded type before it is sent), no agent exits, every step is recorded, and the trajectories are
 // the in-process run's bytes: nothing changed them.
+// The premise of the stubborn-reader attack below: a reader of the plain API whose KEEP_ALL
+// history has room for one sample, never taken, leaves a reliable writer's later samples
+// unacknowledged (so a writer waiting for acknowledgements would wait in vain).
+TEST(PlainDdsIntruder, StubbornReadersNeverAcknowledge) {
+  DdsParticipant participant(testing::testParticipantOptions("acknowledged_writer"));
+  DdsWriter<StepDone> writer(participant);
+  testing::PlainDdsIntruder intruder(testing::testDomainId(), testing::testPartition());
+  intruder.addStubbornReaders();
+  ASSERT_EQ(writer.waitForMatchedReaders(1, testing::kDiscoveryTimeout), 1);
+  for (std::uint64_t step = 0; step < 3; ++step) ASSERT_TRUE(writer.write(StepDone{1, step, 0, 0}));
+  EXPECT_FALSE(writer.waitForAcknowledgments(std::chrono::seconds(1)));
+}
+
 TEST_F(MultiProcessTest, HostileParticipantChangesNothingAndEveryAttackIsDropped) {
   const std::string scenario_path = writeScenario("paper_6s", 6.0);
   const std::string in_process = reference(scenario_path);
@@ -442,6 +468,9 @@ TEST_F(MultiProcessTest, HostileParticipantChangesNothingAndEveryAttackIsDropped
   ASSERT_TRUE(started) << readFile(run + ".launch.log");
   ChildProcess& launcher = *started;
   testing::PlainDdsIntruder intruder(testing::testDomainId(), partition);
+  // Readers that never acknowledge, on every topic: lockstep once waited 10 s per step for them.
+  intruder.addStubbornReaders();
+  int stubborn_matches = 0;
   constexpr std::uint64_t kForged = 1'000'000;  // above any genuine sequence number
   const std::int64_t hour_ns = 3'600'000'000'000LL;
   int rounds = 0;
@@ -453,6 +482,7 @@ TEST_F(MultiProcessTest, HostileParticipantChangesNothingAndEveryAttackIsDropped
     const auto leader = intruder.newestDirectPlan(1);
     const auto a2 = intruder.newestDirectPlan(2);
     const auto a3 = intruder.newestDirectPlan(3);
+    stubborn_matches = std::max(stubborn_matches, intruder.stubbornMatches());
     if (!leader || !a2 || !a3 || intruder.planReaders() < 5) continue;
     ++rounds;
     const std::uint64_t base = kForged * static_cast<std::uint64_t>(rounds);
@@ -514,13 +544,14 @@ TEST_F(MultiProcessTest, HostileParticipantChangesNothingAndEveryAttackIsDropped
   for (const auto& [why, count] : forged_reasons) {
     RecordProperty("forged_dropped_" + why, std::to_string(count));
   }
+  // The stubborn readers matched the agents' and the clock's writers (5 agents' plans and
+  // logs, the clock's ticks, ...), and delayed no step: no agent waited for a delivery in vain.
+  EXPECT_GE(stubborn_matches, 5 + 1 + 5);
   // Every agent dropped and counted the intruder's ticks, and none exited early.
   for (int id = 1; id <= 5; ++id) {
     const std::string agent_log = readFile(run + "/logs/agent_" + std::to_string(id) + ".log");
-    const std::size_t at = agent_log.find(" ticks dropped");
-    ASSERT_NE(at, std::string::npos) << agent_log;
-    const std::size_t start = agent_log.rfind(' ', at - 1) + 1;
-    EXPECT_GT(std::stoull(agent_log.substr(start, at - start)), 0u) << agent_log;
+    EXPECT_GT(countBefore(agent_log, " ticks dropped"), 0u) << agent_log;
+    EXPECT_EQ(countBefore(agent_log, " delivery timeouts"), 0u) << agent_log;
   }
 }
 

@@ -1,6 +1,7 @@
 #include "tests/tools/launch/plain_dds_intruder.h"
 
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
+#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -129,6 +130,44 @@ std::optional<dnmpc_idl::TrajectoryPacket> PlainDdsIntruder::newestDirectPlan(in
 
 bool PlainDdsIntruder::writePlan(dnmpc_idl::TrajectoryPacket packet) {
   return plan_writer_->write(&packet);
+}
+
+void PlainDdsIntruder::addStubbornReaders() {
+  const std::vector<std::pair<const char*, TypeSupport>> topics = {
+      {"dnmpc/trajectory", TypeSupport(new dnmpc_idl::TrajectoryPacketPubSubType())},
+      {"dnmpc/vehicle_state", TypeSupport(new dnmpc_idl::VehicleStateSamplePubSubType())},
+      {"dnmpc/clock_tick", TypeSupport(new dnmpc_idl::ClockTickPubSubType())},
+      {"dnmpc/step_done", TypeSupport(new dnmpc_idl::StepDonePubSubType())},
+      {"dnmpc/agent_step_log", TypeSupport(new dnmpc_idl::AgentStepLogPubSubType())},
+      {"dnmpc/mission", TypeSupport(new dnmpc_idl::MissionMessagePubSubType())},
+  };
+  DataReaderQos qos = DATAREADER_QOS_DEFAULT;
+  qos.reliability().kind = RELIABLE_RELIABILITY_QOS;
+  qos.durability().kind = VOLATILE_DURABILITY_QOS;
+  qos.history().kind = KEEP_ALL_HISTORY_QOS;
+  qos.resource_limits().max_samples = 1;
+  qos.resource_limits().max_instances = 1;
+  qos.resource_limits().max_samples_per_instance = 1;
+  qos.resource_limits().allocated_samples = 1;
+  for (const auto& [name, type] : topics) {
+    TypeSupport support = type;
+    support.register_type(participant_);  // a type already registered stays as it is
+    TopicDescription* topic = participant_->lookup_topicdescription(name);
+    if (topic == nullptr) topic = participant_->create_topic(name, support.get_type_name(), TOPIC_QOS_DEFAULT);
+    DataReader* reader = topic == nullptr ? nullptr : subscriber_->create_datareader(topic, qos);
+    if (reader == nullptr) throw std::runtime_error(std::string("intruder: no stubborn reader on ") + name);
+    stubborn_readers_.push_back(reader);
+  }
+}
+
+int PlainDdsIntruder::stubbornMatches() const {
+  int matched = 0;
+  for (DataReader* reader : stubborn_readers_) {
+    SubscriptionMatchedStatus status;
+    reader->get_subscription_matched_status(status);
+    matched += status.current_count;
+  }
+  return matched;
 }
 
 bool PlainDdsIntruder::writeTick(const dnmpc_idl::ClockTick& tick) {

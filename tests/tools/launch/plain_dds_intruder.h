@@ -49,6 +49,13 @@ class PlainDdsIntruder {
   bool writePlan(dnmpc_idl::TrajectoryPacket packet);
   bool writeTick(const dnmpc_idl::ClockTick& tick);
 
+  // A reader on every dnmpc topic that never acknowledges: reliable, KEEP_ALL with room for
+  // one sample, never taken, so its history is full after the first sample and every later
+  // one stays unacknowledged for as long as the intruder lives.
+  void addStubbornReaders();
+  // Writers the stubborn readers matched, summed over the topics.
+  int stubbornMatches() const;
+
  private:
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
@@ -59,6 +66,7 @@ class PlainDdsIntruder {
   eprosima::fastdds::dds::DataWriter* tick_writer_ = nullptr;
   eprosima::fastdds::dds::DataReader* plan_reader_ = nullptr;
   std::map<int, dnmpc_idl::TrajectoryPacket> newest_;
+  std::vector<eprosima::fastdds::dds::DataReader*> stubborn_readers_;
 };
 
 }  // namespace dnmpc::testing

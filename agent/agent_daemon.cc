@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <limits>
@@ -129,6 +130,7 @@ class Daemon {
       }
       if (!start_writer_) start_reader_ = std::make_unique<DdsReader<RunStart>>(participant_);
     }
+    if (options.rejoin) resume_reader_ = std::make_unique<DdsReader<ResumePoint>>(participant_);
   }
 
   int run() {
@@ -539,6 +541,8 @@ class Daemon {
     done_writer_->write(StepDone{options_.agent_id, kReadyStep});
     info("ready; waiting for the clock's ticks");
     std::uint64_t next_step = 0;
+    bool started = false;         // a tick was taken
+    bool under_way_said = false;  // "the run is under way" printed
     std::vector<ClockTick> ticks;
     auto clock_last_seen = SteadyClock::now();
     std::vector<PacketEvent> drops;
@@ -570,6 +574,26 @@ class Daemon {
         // (The stop tick ends the run whatever its step, as before; DDS Security is what will
         // keep strangers from writing one.)
         if (tick.step < next_step && !tick.stop) continue;  // a repeat
+        // A run under way (this agent's earlier process died): the clock admits the restarted
+        // process at a tick that lists it, with the state its vehicle drifted to; until then
+        // its ticks are not this agent's (dropped below, said once).
+        bool rejoins = false;
+        if (!started && next_step == 0 && representable && tick.step > 0 && !tick.stop) {
+          for (const Rejoin& rejoin : tick.rejoining) {
+            if (rejoin.agent_id != options_.agent_id || !rejoin.state.allFinite()) continue;
+            state_ = rejoin.state;
+            next_step = tick.step;
+            rejoins = true;
+            info("rejoining the run at step %llu from x = %.2f m, y = %.2f m (the clock's "
+                 "resume state: the vehicle drifted without input since it was last recorded)",
+                 static_cast<unsigned long long>(tick.step), state_(0), state_(2));
+          }
+          if (!rejoins && !under_way_said) {
+            info("the run is under way (tick %llu): waiting for the clock to admit this agent",
+                 static_cast<unsigned long long>(tick.step));
+            under_way_said = true;
+          }
+        }
         const bool out_of_order = tick.step != next_step && !tick.stop;
         if (!representable || out_of_order || tick.stamp_ns != now_ns) {
           ++ticks_dropped_;
@@ -584,7 +608,9 @@ class Daemon {
           continue;
         }
         const auto wall_start = SteadyClock::now();
-        awaitPreviousStep(tick, now_ns);
+        started = true;
+        // What the others wrote before this agent's readers matched may never arrive.
+        if (!rejoins) awaitPreviousStep(tick, now_ns);
         if (tick.stop) {
           finish(tick.step, now_ns, true);
           return;
@@ -620,12 +646,74 @@ class Daemon {
           return !starts.empty();
         },
         [] { return std::string("no start time from the leader (dnmpc/run_start)"); });
+    // The leader publishes a start in the near future once it has seen every agent: one in
+    // the past means this process joins a run under way, whose steps it must not replay.
+    const double ago_s = static_cast<double>(unixNow_ns() - starts.back().start_unix_ns) * 1e-9;
+    if (ago_s > scenario_.horizon.sample_time_s) {
+      throw DaemonError(3, "agent " + std::to_string(options_.agent_id) + ": the run started " +
+                               secondsText(std::round(ago_s * 10.0) / 10.0) +
+                               " s ago; to take over a vehicle in a run under way, start this "
+                               "agent with --rejoin --wait-for-recorder");
+    }
     return starts.back().start_unix_ns;
   }
 
+  // Real time, --rejoin: the run's start and the first step this process takes, with state_
+  // set to where the vehicle drifted by then from the recorder's resume point.
+  std::uint64_t resumeFromRecorder(std::uint64_t steps, std::int64_t* start_unix_ns) {
+    ResumePoint point;
+    bool found = false;
+    std::vector<ResumePoint> points;
+    waitUntil(
+        [&] {
+          if (resume_reader_->waitForMessages(kPollSlice)) resume_reader_->take(&points);
+          for (const ResumePoint& candidate : points) {
+            if (candidate.agent_id == options_.agent_id && candidate.state.allFinite() &&
+                candidate.input.allFinite()) {
+              point = candidate;
+              found = true;
+            }
+          }
+          points.clear();
+          return found;
+        },
+        [] {
+          return std::string(
+              "no resume point for this agent from the recorder (dnmpc/resume_point; it writes "
+              "one once it has given up on this agent's earlier process)");
+        });
+    *start_unix_ns = point.start_unix_ns != 0 ? point.start_unix_ns : options_.start_at_unix_ns;
+    if (*start_unix_ns == 0) {
+      throw DaemonError(3, "agent " + std::to_string(options_.agent_id) +
+                               ": the recorder does not know the run's start time; pass "
+                               "--start-at-unix-ns as the other agents got it");
+    }
+    const double elapsed_s = static_cast<double>(unixNow_ns() - *start_unix_ns) * 1e-9;
+    std::uint64_t first = elapsed_s < 0.0 ? 0
+                                          : static_cast<std::uint64_t>(std::floor(
+                                                elapsed_s / scenario_.horizon.sample_time_s)) +
+                                                1;
+    if (point.recorded) first = std::max(first, point.step + 1);
+    if (first >= steps) {
+      throw DaemonError(3, "agent " + std::to_string(options_.agent_id) + ": the run is over (" +
+                               std::to_string(steps) + " steps); nothing to rejoin");
+    }
+    state_ = resumeState(scenario_, point, first);
+    info("rejoining the run at step %llu from x = %.2f m, y = %.2f m (%s)",
+         static_cast<unsigned long long>(first), state_(0), state_(2),
+         point.recorded ? ("the vehicle drifted without input since step " +
+                           std::to_string(point.step) + ", its last recorded")
+                              .c_str()
+                        : "no step of it was recorded: drifted from its initial state");
+    return first;
+  }
+
   void runRealTime() {
-    const std::int64_t start_unix_ns = sharedStart_unix_ns();
     const std::uint64_t steps = runStepCount(scenario_, options_.duration_s);
+    std::int64_t start_unix_ns = 0;
+    const std::uint64_t first_step =
+        options_.rejoin ? resumeFromRecorder(steps, &start_unix_ns) : 0;
+    if (!options_.rejoin) start_unix_ns = sharedStart_unix_ns();
     // The wall clock may step; ticks follow the steady clock from the start's offset now.
     const SteadyClock::time_point start =
         SteadyClock::now() + std::chrono::nanoseconds(start_unix_ns - unixNow_ns());
@@ -634,7 +722,7 @@ class Daemon {
          static_cast<unsigned long long>(steps), scenario_.horizon.sample_time_s,
          std::chrono::duration<double>(start - SteadyClock::now()).count());
     const double relay_wait_s = 0.25 * scenario_.horizon.sample_time_s;
-    for (std::uint64_t n = 0; n < steps; ++n) {
+    for (std::uint64_t n = first_step; n < steps; ++n) {
       const SteadyClock::time_point tick = start + static_cast<std::int64_t>(n) * period;
       while (SteadyClock::now() < tick) {
         checkStop();
@@ -690,6 +778,7 @@ class Daemon {
   std::unique_ptr<DdsReader<VehicleStateSample>> state_reader_;  // null unless sensing_
   std::unique_ptr<DdsWriter<RunStart>> start_writer_;
   std::unique_ptr<DdsReader<RunStart>> start_reader_;
+  std::unique_ptr<DdsReader<ResumePoint>> resume_reader_;  // --rejoin only
   // Scratch reused every step.
   std::vector<TrajectoryPacket> staged_;
   std::vector<TrajectoryPacket> arriving_;
@@ -717,6 +806,15 @@ int runAgentDaemon(const ScenarioSettings& scenario, const DaemonOptions& option
   }
   if (options.mode == DaemonMode::kLockstep && options.start_at_unix_ns != 0) {
     throw std::invalid_argument("a start time is for real-time mode; lockstep follows the clock");
+  }
+  if (options.rejoin && options.mode == DaemonMode::kLockstep) {
+    throw std::invalid_argument(
+        "--rejoin is for real-time mode; in lockstep a restarted agent rejoins by itself at the "
+        "clock's next tick");
+  }
+  if (options.rejoin && !options.wait_for_recorder) {
+    throw std::invalid_argument(
+        "--rejoin needs --wait-for-recorder: the recorder holds where the vehicle was left");
   }
   // Throws std::invalid_argument for an id that is not in the scenario.
   agentById(scenario, options.agent_id);

@@ -36,6 +36,9 @@ struct DaemonOptions {
   double duration_s = -1.0;            // real time: run length (< 0: the scenario's)
   std::int64_t start_at_unix_ns = 0;   // real time: step 0's wall time; 0: the leader's choice
   double start_delay_s = 1.0;          // real time, leader: start this long after discovery
+  // Real time: this agent's earlier process died in a run under way; resume it from the
+  // recorder's resume point (needs wait_for_recorder) at the next step instead of step 0.
+  bool rejoin = false;
   bool wait_for_recorder = false;      // real time: wait for dnmpc-record before starting
                                        // (lockstep always waits for it: it is the clock)
   // Ipopt max_cpu_time per solve: < 0 chooses 0 (no limit) in lockstep, where a time limit

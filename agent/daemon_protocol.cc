@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "common/core/vehicle_model.h"
 #include "common/settings/scenario_graph.h"
 
 namespace dnmpc {
@@ -62,6 +63,29 @@ MissionMessage missionFromScenario(const ScenarioSettings& scenario) {
     mission.formation_offsets_m.push_back(agent.formation_offset_m);
   }
   return mission;
+}
+
+State resumeState(const ScenarioSettings& scenario, const ResumePoint& point, std::uint64_t step) {
+  const auto agent = std::find_if(scenario.agents.begin(), scenario.agents.end(),
+                                  [&](const AgentSettings& a) { return a.id == point.agent_id; });
+  if (agent == scenario.agents.end()) {
+    throw std::invalid_argument("resume point of agent " + std::to_string(point.agent_id) +
+                                ", which is not in scenario '" + scenario.name + "'");
+  }
+  if (point.recorded && step <= point.step) {
+    throw std::invalid_argument("agent " + std::to_string(point.agent_id) + " resumes at step " +
+                                std::to_string(step) + ", not after its last recorded step " +
+                                std::to_string(point.step));
+  }
+  const VehicleModel model(agent->vehicle, scenario.horizon.sample_time_s);
+  State x = agent->initial_state;
+  std::uint64_t from = 0;
+  if (point.recorded) {
+    x = model.step(point.state, point.input);
+    from = point.step + 1;
+  }
+  for (std::uint64_t n = from; n < step; ++n) x = model.step(x, Input::Zero());
+  return x;
 }
 
 std::string missionMismatch(const MissionMessage& expected, const MissionMessage& received) {

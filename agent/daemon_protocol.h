@@ -31,6 +31,8 @@
 #include <vector>
 
 #include "common/bus/packets.h"
+#include "common/core/types.h"
+#include "common/dds/daemon_messages.h"
 #include "common/settings/scenario_settings.h"
 
 namespace dnmpc {
@@ -54,6 +56,13 @@ MissionMessage missionFromScenario(const ScenarioSettings& scenario);
 // Empty when equal (exactly: both come from the same YAML numbers), else a message naming the
 // first field that differs, for a follower whose scenario file is not the leader's.
 std::string missionMismatch(const MissionMessage& expected, const MissionMessage& received);
+
+// Rejoin: the state at step `step` of agent_id's vehicle, whose earlier process was last
+// recorded at point.step (it applied point.input over that step) and has applied no input since:
+// the vehicle drifts (F(x, 0), common/core/vehicle_model.h) until its restarted process takes
+// over. Without a recorded step, it drifts from the scenario's initial state at step 0. Throws
+// std::invalid_argument for an agent not in the scenario or a step not after the point's.
+State resumeState(const ScenarioSettings& scenario, const ResumePoint& point, std::uint64_t step);
 
 // Orders packets that arrived in one step as the in-memory bus hands them over: senders in
 // scenario order, each sender's relayed copies (in sequence order) before its own packet.

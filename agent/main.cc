@@ -57,6 +57,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--wait-for-recorder", options.wait_for_recorder,
                "real time: wait for dnmpc-record before starting (lockstep always does)");
+  app.add_flag("--rejoin", options.rejoin,
+               "real time: this agent's process died in a run under way; resume the run at its "
+               "next step from where the recorder last saw the vehicle (with "
+               "--wait-for-recorder). In lockstep a restarted agent rejoins by itself");
   app.add_option("--max-solve-time-s", options.max_solve_time_s,
                  "Ipopt max_cpu_time per solve (default: none in lockstep, T/2 in real time)")
       ->check(CLI::NonNegativeNumber);

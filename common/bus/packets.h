@@ -101,6 +101,12 @@ struct StepWrites {
   }
 };
 
+// Lockstep: an agent whose process restarted resumes the run at a tick from this state.
+struct Rejoin {
+  std::int32_t agent_id = 0;
+  State state = State::Zero();  // at the tick's stamp_ns
+};
+
 // Lockstep: the clock releases step `step` at simulated time stamp_ns ...
 struct ClockTick {
   std::uint64_t step = 0;
@@ -109,6 +115,7 @@ struct ClockTick {
   // The agents that finished step - 1 and what they wrote in it: what a receiver waits for
   // before taking the step in (agent/daemon_protocol.h).
   std::vector<StepWrites> previous_step;
+  std::vector<Rejoin> rejoining;  // agents that restarted and resume at this step
 };
 
 // ... and waits until every agent reports that it has finished it.

@@ -193,6 +193,11 @@ void toIdl(const ClockTick& tick, dnmpc_idl::ClockTick* idl) {
     out.packets(writes.packets);
     out.states(writes.states);
   }
+  idl->rejoining().resize(tick.rejoining.size());
+  for (std::size_t i = 0; i < tick.rejoining.size(); ++i) {
+    idl->rejoining()[i].agent_id(tick.rejoining[i].agent_id);
+    toIdl(tick.rejoining[i].state, &idl->rejoining()[i].state());
+  }
 }
 
 void fromIdl(const dnmpc_idl::ClockTick& idl, ClockTick* tick) {
@@ -202,6 +207,13 @@ void fromIdl(const dnmpc_idl::ClockTick& idl, ClockTick* tick) {
   tick->previous_step.clear();
   for (const dnmpc_idl::StepWrites& in : idl.previous_step()) {
     tick->previous_step.push_back(StepWrites{in.agent_id(), in.packets(), in.states()});
+  }
+  tick->rejoining.clear();
+  for (const dnmpc_idl::Rejoin& in : idl.rejoining()) {
+    Rejoin rejoin;
+    rejoin.agent_id = in.agent_id();
+    fromIdl(in.state(), &rejoin.state);
+    tick->rejoining.push_back(rejoin);
   }
 }
 
@@ -306,6 +318,25 @@ void toIdl(const RunStart& start, dnmpc_idl::RunStart* idl) {
 void fromIdl(const dnmpc_idl::RunStart& idl, RunStart* start) {
   start->start_unix_ns = idl.start_unix_ns();
   start->leader_id = idl.leader_id();
+}
+
+void toIdl(const ResumePoint& point, dnmpc_idl::ResumePoint* idl) {
+  idl->agent_id(point.agent_id);
+  idl->recorded(point.recorded);
+  idl->step(point.step);
+  toIdl(point.state, &idl->state());
+  idl->input().right_thrust_n(point.input(kRight));
+  idl->input().left_thrust_n(point.input(kLeft));
+  idl->start_unix_ns(point.start_unix_ns);
+}
+
+void fromIdl(const dnmpc_idl::ResumePoint& idl, ResumePoint* point) {
+  point->agent_id = idl.agent_id();
+  point->recorded = idl.recorded();
+  point->step = idl.step();
+  fromIdl(idl.state(), &point->state);
+  point->input << idl.input().right_thrust_n(), idl.input().left_thrust_n();
+  point->start_unix_ns = idl.start_unix_ns();
 }
 
 }  // namespace dnmpc

@@ -44,4 +44,7 @@ void fromIdl(const dnmpc_idl::AgentStepLog& idl, AgentStepLog* log);
 void toIdl(const RunStart& start, dnmpc_idl::RunStart* idl);
 void fromIdl(const dnmpc_idl::RunStart& idl, RunStart* start);
 
+void toIdl(const ResumePoint& point, dnmpc_idl::ResumePoint* idl);
+void fromIdl(const dnmpc_idl::ResumePoint& idl, ResumePoint* point);
+
 }  // namespace dnmpc

@@ -51,4 +51,15 @@ struct RunStart {
   std::int32_t leader_id = 0;
 };
 
+// Real time: where an agent's earlier process left its vehicle (the recorder's last record of
+// it), for the agent restarted with --rejoin (daemon_protocol.h: resumeState).
+struct ResumePoint {
+  std::int32_t agent_id = 0;
+  bool recorded = false;           // false: no step recorded, resume from the initial state
+  std::uint64_t step = 0;          // last recorded step k
+  State state = State::Zero();     // at k T
+  Input input = Input::Zero();     // applied over [k T, (k + 1) T)
+  std::int64_t start_unix_ns = 0;  // CLOCK_REALTIME of step 0; 0: not known
+};
+
 }  // namespace dnmpc

@@ -104,6 +104,14 @@ DataWriterQos missionWriterQos() { return writerQos(kReliable, kTransientLocal, 
 
 DataReaderQos missionReaderQos() { return readerQos(kReliable, kTransientLocal, kKeepLast, 1, 1); }
 
+DataWriterQos resumePointWriterQos() {
+  return writerQos(kReliable, kTransientLocal, kKeepLast, 1, kDdsMaxAgents);
+}
+
+DataReaderQos resumePointReaderQos() {
+  return readerQos(kReliable, kTransientLocal, kKeepLast, 1, kDdsMaxAgents);
+}
+
 // The clock topic is unkeyed (one instance); step-done reports are keyed by agent.
 DataWriterQos lockstepWriterQos() {
   return writerQos(kReliable, kVolatile, kKeepLast, kDdsReliableDepthPerAgent, kDdsMaxAgents);

@@ -45,6 +45,10 @@ eprosima::fastdds::dds::DataReaderQos vehicleStateReaderQos();
 eprosima::fastdds::dds::DataWriterQos missionWriterQos();
 eprosima::fastdds::dds::DataReaderQos missionReaderQos();
 
+// Resume points (real-time rejoin): RELIABLE + TRANSIENT_LOCAL, KEEP_LAST 1 per agent.
+eprosima::fastdds::dds::DataWriterQos resumePointWriterQos();
+eprosima::fastdds::dds::DataReaderQos resumePointReaderQos();
+
 // Lockstep clock ticks and step-done reports: RELIABLE, KEEP_LAST 1024 per instance, short
 // heartbeat; lockstep must not lose a tick or a report (it would wait forever), and the clock
 // is never more than one tick ahead of an agent. KEEP_LAST, not KEEP_ALL: a matched reader that

@@ -90,6 +90,17 @@ struct TopicTraits<RunStart> {
   static eprosima::fastdds::dds::DataReaderQos readerQos() { return missionReaderQos(); }
 };
 
+// Real time: where a lost agent's vehicle was left, for its restarted process (late joiners
+// are exactly who it is for: transient local, one instance per agent).
+template <>
+struct TopicTraits<ResumePoint> {
+  using IdlType = dnmpc_idl::ResumePoint;
+  using PubSubType = dnmpc_idl::ResumePointPubSubType;
+  static constexpr const char* kTopicName = "dnmpc/resume_point";
+  static eprosima::fastdds::dds::DataWriterQos writerQos() { return resumePointWriterQos(); }
+  static eprosima::fastdds::dds::DataReaderQos readerQos() { return resumePointReaderQos(); }
+};
+
 // A fresh TypeSupport for the message's IDL type (TypeSupport owns the PubSubType). Also
 // registers the TypeObjects, which the DDS-SQL content filter looks up by type name; the
 // generated code otherwise registers them only when a sample is first constructed.

@@ -93,6 +93,7 @@ std::vector<KeystoreIdentity> keystoreIdentities(const ScenarioSettings& scenari
   const std::string ticks = topic<ClockTick>();
   const std::string mission = topic<MissionMessage>();
   const std::string start = topic<RunStart>();
+  const std::string resume = topic<ResumePoint>();
   bool has_leader = false;
   int lowest_id = 0;
   for (const AgentSettings& agent : scenario.agents) {
@@ -104,7 +105,7 @@ std::vector<KeystoreIdentity> keystoreIdentities(const ScenarioSettings& scenari
     KeystoreIdentity identity;
     identity.name = agentIdentity(agent.id);
     identity.publish = {plans, states, logs, done};
-    identity.subscribe = {plans, states, ticks};
+    identity.subscribe = {plans, states, ticks, resume};
     const bool leader = agent.role == AgentRole::kLeader;
     if (has_leader && leader) {
       identity.publish.insert(identity.publish.end(), {mission, start});
@@ -117,7 +118,7 @@ std::vector<KeystoreIdentity> keystoreIdentities(const ScenarioSettings& scenari
     }
     identities.push_back(std::move(identity));
   }
-  identities.push_back({kRecorderIdentity, {ticks}, {logs, done}});
+  identities.push_back({kRecorderIdentity, {ticks, resume}, {logs, done, start}});
   identities.push_back({kOperatorIdentity, {mission}, {logs}});
   return identities;
 }

@@ -59,6 +59,10 @@ class Recorder {
     if (options.clock) {
       tick_writer_ = std::make_unique<DdsWriter<ClockTick>>(participant_);
       done_reader_ = std::make_unique<DdsReader<StepDone>>(participant_);
+    } else {
+      // Real time: the run's start and, for an agent given up on, where its vehicle was left.
+      start_reader_ = std::make_unique<DdsReader<RunStart>>(participant_);
+      resume_writer_ = std::make_unique<DdsWriter<ResumePoint>>(participant_);
     }
   }
 
@@ -101,8 +105,27 @@ class Recorder {
     log_reader_.take(&logs_);
     for (AgentStepLog& log : logs_) {
       if (!log.final_record) {
-        auto& up_to = logged_up_to_[log.agent_id];
+        const int id = log.agent_id;
+        // Real time: the first record of an agent given up on, from after its last one, is
+        // its restarted process (--rejoin): it is recorded again from this step on.
+        if (!options_.clock && resume_published_.count(id) > 0 && assembler_->isGone(id) &&
+            log.step >= assembler_->nextStep() &&
+            (last_record_.count(id) == 0 || log.step > last_record_[id].step)) {
+          assembler_->markBack(id, log.step);
+          resume_published_.erase(id);
+          rejoined_.push_back(id);
+          note("agent " + std::to_string(id) + " rejoined at step " + std::to_string(log.step));
+        }
+        auto& up_to = logged_up_to_[id];
         up_to = std::max(up_to, log.step + 1);
+        auto& last = last_record_[id];
+        if (!last.recorded || log.step >= last.step) {
+          last.agent_id = id;
+          last.recorded = true;
+          last.step = log.step;
+          last.state = log.report.state;
+          last.input = log.report.input;
+        }
       }
       assembler_->add(std::move(log));
     }
@@ -112,14 +135,25 @@ class Recorder {
   void checkLiveness(bool force = false) {
     if (!force && SteadyClock::now() - last_liveness_check_ < kLivenessPeriod) return;
     last_liveness_check_ = SteadyClock::now();
-    std::set<std::string> present;
+    std::map<std::string, std::set<std::string>> present;  // name -> guid prefixes
     for (const DiscoveredParticipant& p : participant_.discoveredParticipants()) {
-      present.insert(p.name);
+      present[p.name].insert(p.guid_prefix);
     }
     for (int id : ids_) {
-      const bool here = present.count(agentParticipantName(id, options_.partition)) > 0;
-      if (here) {
+      const auto here = present.find(agentParticipantName(id, options_.partition));
+      if (here != present.end()) {
         seen_.insert(id);
+        // A participant of this name not seen before, after an earlier one: the agent's
+        // process restarted (the old one's lease may not have expired yet).
+        std::set<std::string>& known = guids_[id];
+        bool restarted = false;
+        for (const std::string& guid : here->second) {
+          restarted = restarted || (!known.empty() && known.count(guid) == 0);
+        }
+        known.insert(here->second.begin(), here->second.end());
+        if (restarted && !options_.clock && !assembler_->isGone(id) && !assembler_->hasFinal(id)) {
+          giveUp(id, "its process restarted");
+        }
       } else if (seen_.count(id) > 0 && !assembler_->isGone(id)) {
         giveUp(id, assembler_->hasFinal(id) ? "" : "its participant left discovery");
       }
@@ -133,7 +167,43 @@ class Recorder {
       lost_.push_back(id);
       note("agent " + std::to_string(id) + " lost (" + why + ") after " +
            std::to_string(logged_up_to_[id]) + " steps; no longer waited for");
+      publishResumePoint(id);
     }
+  }
+
+  // Real time: where the lost agent's vehicle was left (its last record) and the run's start,
+  // for its process restarted with --rejoin.
+  void publishResumePoint(int id) {
+    if (!resume_writer_) return;
+    ResumePoint point = last_record_[id];
+    point.agent_id = id;
+    if (start_reader_) {
+      std::vector<RunStart> starts;
+      start_reader_->take(&starts);
+      if (!starts.empty()) run_start_unix_ns_ = starts.front().start_unix_ns;
+    }
+    point.start_unix_ns = run_start_unix_ns_;
+    if (resume_writer_->write(point)) resume_published_.insert(id);
+  }
+
+  // Lockstep: an agent that reports ready after the run started restarted; its earlier process
+  // is given up and it resumes at tick n from where its vehicle drifted to (resumeState).
+  void admitRejoins(std::uint64_t n, ClockTick* tick) {
+    for (int id : rejoin_requests_) {
+      giveUp(id, "its process restarted");
+      const State state = resumeState(scenario_, last_record_[id], n);
+      assembler_->markBack(id, n);
+      done_up_to_[id] = n;
+      logged_up_to_[id] = n;
+      tick->rejoining.push_back(Rejoin{id, state});
+      rejoined_.push_back(id);
+      note("agent " + std::to_string(id) + " rejoins at step " + std::to_string(n) +
+           (last_record_[id].recorded
+                ? " (its vehicle drifted without input since step " +
+                      std::to_string(last_record_[id].step) + ")"
+                : " (no step of it was recorded: from its initial state)"));
+    }
+    rejoin_requests_.clear();
   }
 
   std::vector<int> running() const {
@@ -172,6 +242,8 @@ class Recorder {
       done_reader_->take(&dones);
       for (const StepDone& done : dones) {
         if (done.step == kReadyStep) {
+          const bool known = std::find(ids_.begin(), ids_.end(), done.agent_id) != ids_.end();
+          if (run_started_ && known) rejoin_requests_.insert(done.agent_id);
           ready.insert(done.agent_id);
         } else {
           auto& up_to = done_up_to_[done.agent_id];
@@ -214,12 +286,16 @@ class Recorder {
     run_started_ = SteadyClock::now();
 
     for (std::uint64_t n = 0; n < steps_; ++n) {
-      tick_writer_->write(tickOf(n, false));
+      ClockTick tick = tickOf(n, false);
+      admitRejoins(n, &tick);
+      tick_writer_->write(tick);
       const auto tick_sent = SteadyClock::now();
       while (true) {
         take_dones();
         takeLogs();
         checkLiveness();
+        // A restarted agent's earlier process will not finish this step.
+        for (int id : rejoin_requests_) giveUp(id, "its process restarted");
         std::vector<int> waiting;
         for (int id : running()) {
           if (done_up_to_[id] <= n || logged_up_to_[id] <= n) waiting.push_back(id);
@@ -237,7 +313,7 @@ class Recorder {
       }
       assembler_->writeComplete();
       printProgress(false);
-      if (running().empty()) {
+      if (running().empty() && rejoin_requests_.empty()) {
         note("every agent is gone; stopping at step " + std::to_string(n));
         break;
       }
@@ -262,7 +338,7 @@ class Recorder {
   // Tick n with what every running agent that finished step n - 1 wrote in it: its receivers
   // wait for exactly that before they take step n in (daemon_protocol.h).
   ClockTick tickOf(std::uint64_t n, bool stop) {
-    ClockTick tick{n, static_cast<std::int64_t>(n) * sample_time_ns_, stop, {}};
+    ClockTick tick{n, static_cast<std::int64_t>(n) * sample_time_ns_, stop, {}, {}};
     if (n == 0) return tick;
     for (int id : running()) {
       if (done_up_to_[id] == n) tick.previous_step.push_back(writes_[id]);
@@ -343,6 +419,7 @@ class Recorder {
         << "late_records: " << stats.late_records << "\n"
         << "duplicate_records: " << stats.duplicate_records << "\n"
         << "agents_lost: " << list(lost_) << "\n"
+        << "agents_rejoined: " << list(rejoined_) << "\n"
         << "discovery_s: " << discovery_s_ << "\n"
         << "run_wall_s: " << lockstep_wall_s_ << "\n"
         << "wall_s_per_sim_s: " << (sim_s > 0.0 ? lockstep_wall_s_ / sim_s : 0.0) << "\n"
@@ -384,7 +461,15 @@ class Recorder {
   DdsReader<AgentStepLog> log_reader_;
   std::unique_ptr<DdsWriter<ClockTick>> tick_writer_;
   std::unique_ptr<DdsReader<StepDone>> done_reader_;
+  std::unique_ptr<DdsReader<RunStart>> start_reader_;      // real time
+  std::unique_ptr<DdsWriter<ResumePoint>> resume_writer_;  // real time
   std::vector<AgentStepLog> logs_;
+  std::map<int, ResumePoint> last_record_;     // per agent: its last step record's state
+  std::map<int, std::set<std::string>> guids_;  // per agent: participant guid prefixes seen
+  std::set<int> rejoin_requests_;              // lockstep: ready again after the run started
+  std::set<int> resume_published_;             // real time: given up, resume point written
+  std::vector<int> rejoined_;
+  std::int64_t run_start_unix_ns_ = 0;
   std::map<int, std::uint64_t> done_up_to_;    // steps finished (StepDone) per agent
   std::map<int, StepWrites> writes_;           // per agent: what it wrote in its last step
   std::map<int, std::uint64_t> logged_up_to_;  // step logs received per agent

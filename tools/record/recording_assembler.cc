@@ -59,6 +59,11 @@ void RecordingAssembler::add(AgentStepLog log) {
 
 void RecordingAssembler::markGone(int agent_id) { gone_.insert(agent_id); }
 
+void RecordingAssembler::markBack(int agent_id, std::uint64_t from_step) {
+  gone_.erase(agent_id);
+  back_from_[agent_id] = from_step;
+}
+
 bool RecordingAssembler::allFinished() const {
   return std::all_of(agent_ids_.begin(), agent_ids_.end(),
                      [&](int id) { return isGone(id) || hasFinal(id); });
@@ -66,6 +71,8 @@ bool RecordingAssembler::allFinished() const {
 
 bool RecordingAssembler::expected(int agent_id, std::uint64_t step) const {
   if (isGone(agent_id)) return false;
+  const auto back = back_from_.find(agent_id);
+  if (back != back_from_.end() && step < back->second) return false;
   const auto final_step = final_step_.find(agent_id);
   return final_step == final_step_.end() || step < final_step->second;
 }

@@ -6,7 +6,8 @@
 // order, then every agent's inbox drops of the packets sent at n, which travel in its step
 // n + 1 (or final) record. A block waits until every agent still expected has both records;
 // an agent stops being expected once it is marked gone (it died or timed out) or after its
-// final record. Nothing received is lost: writeAll() writes incomplete blocks in order, and
+// final record, and expected again from the step its restarted process rejoined at (markBack).
+// Nothing received is lost: writeAll() writes incomplete blocks in order, and
 // a record for a block already written (it arrived after its agent was given up) is written
 // at once, out of order, and counted.
 //
@@ -56,6 +57,9 @@ class RecordingAssembler {
   void add(AgentStepLog log);
   // The agent sends nothing more that is worth waiting for.
   void markGone(int agent_id);
+  // The agent's restarted process is expected again from step from_step on (it rejoined);
+  // the steps between its last record and from_step stay without it.
+  void markBack(int agent_id, std::uint64_t from_step);
   bool isGone(int agent_id) const { return gone_.count(agent_id) > 0; }
   bool hasFinal(int agent_id) const { return final_step_.count(agent_id) > 0; }
   // Every agent has sent its final record or is gone.
@@ -86,6 +90,7 @@ class RecordingAssembler {
   std::map<std::uint64_t, std::map<int, Held>> held_;  // step -> agent -> record
   std::set<std::pair<int, std::uint64_t>> seen_;       // (agent, step) of records taken
   std::set<int> gone_;
+  std::map<int, std::uint64_t> back_from_;  // rejoined agents: expected from this step
   std::map<int, std::uint64_t> final_step_;
   std::uint64_t next_step_ = 0;
   RecordingStats stats_;

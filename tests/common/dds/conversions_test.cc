@@ -215,12 +215,35 @@ TEST(MissionMessageConversion, MismatchedLengthsArriveAsSent) {
 }
 
 TEST(ClockTickConversion, RoundTripKeepsEveryField) {
-  const ClockTick tick{12345678901ull, -42, true, {{3, 2, 1}, {1, 4294967295u, 0}}};
+  Rejoin rejoin;
+  rejoin.agent_id = 4;
+  rejoin.state << 1.5, -2.0, 3.25, 0.5, -0.125, 1e-3;
+  const ClockTick tick{12345678901ull, -42, true, {{3, 2, 1}, {1, 4294967295u, 0}}, {rejoin}};
   const ClockTick back = throughCdr(tick);
   EXPECT_EQ(back.step, tick.step);
   EXPECT_EQ(back.stamp_ns, tick.stamp_ns);
   EXPECT_EQ(back.stop, tick.stop);
   EXPECT_EQ(back.previous_step, tick.previous_step);
+  ASSERT_EQ(back.rejoining.size(), 1u);
+  EXPECT_EQ(back.rejoining[0].agent_id, 4);
+  EXPECT_EQ(back.rejoining[0].state, rejoin.state);
+}
+
+TEST(ResumePointConversion, RoundTripKeepsEveryField) {
+  ResumePoint point;
+  point.agent_id = 3;
+  point.recorded = true;
+  point.step = 17;
+  point.state << 10.0, 1.0, -5.0, 0.25, 0.5, -0.0625;
+  point.input << 0.75, -0.5;
+  point.start_unix_ns = 1'700'000'000'123'456'789;
+  const ResumePoint back = throughCdr(point);
+  EXPECT_EQ(back.agent_id, point.agent_id);
+  EXPECT_EQ(back.recorded, point.recorded);
+  EXPECT_EQ(back.step, point.step);
+  EXPECT_EQ(back.state, point.state);
+  EXPECT_EQ(back.input, point.input);
+  EXPECT_EQ(back.start_unix_ns, point.start_unix_ns);
 }
 
 TEST(StepDoneConversion, RoundTripKeepsEveryField) {

@@ -134,7 +134,7 @@ TEST(DdsEndpoints, LockstepTopicsLoseNothingAndKeepOrder) {
 
   // A burst, without waiting between samples: a history of 1024 and reliability keep them all.
   for (std::uint64_t step = 0; step < kTickCount; ++step) {
-    ASSERT_TRUE(tick_writer.write(ClockTick{step, static_cast<std::int64_t>(step) * 100, false, {}}));
+    ASSERT_TRUE(tick_writer.write(ClockTick{step, static_cast<std::int64_t>(step) * 100, false, {}, {}}));
     ASSERT_TRUE(done_writer.write(StepDone{5, step}));
   }
   const auto ticks = takeUntil(

@@ -85,11 +85,16 @@ TEST(Keystore, PermissionsFollowTheRolesOfTheScenario) {
   EXPECT_FALSE(contains(follower.publish, mission));
   EXPECT_TRUE(contains(follower.subscribe, mission));
   EXPECT_TRUE(contains(operator_identity.publish, mission));
-  EXPECT_EQ(recorder.publish, (std::vector<std::string>{"dnmpc/clock_tick"}));
+  EXPECT_EQ(recorder.publish,
+            (std::vector<std::string>{"dnmpc/clock_tick", "dnmpc/resume_point"}));
+  // Only the clock ticks, and only the recorder says where a lost agent's vehicle was left.
   for (const KeystoreIdentity& identity : all) {
     EXPECT_EQ(contains(identity.publish, "dnmpc/clock_tick"), identity.name == "recorder")
         << identity.name;
+    EXPECT_EQ(contains(identity.publish, "dnmpc/resume_point"), identity.name == "recorder")
+        << identity.name;
   }
+  EXPECT_TRUE(contains(follower.subscribe, "dnmpc/resume_point"));
   const std::string xml = permissionsXml(follower);
   EXPECT_NE(xml.find("<subject_name>CN=dnmpc agent_4,O=dnmpc,C=ZZ</subject_name>"),
             std::string::npos);

@@ -3,9 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <stdexcept>
 
+#include "common/core/vehicle_model.h"
 #include "common/settings/scenario_yaml.h"
 
 namespace dnmpc {
@@ -14,6 +16,41 @@ namespace {
 ScenarioSettings paperWeak() {
   const char* root = std::getenv("DNMPC_SOURCE_DIR");
   return loadScenarioFile(std::string(root != nullptr ? root : ".") + "/scenarios/paper_weak.yaml");
+}
+
+// A vehicle left without input drifts: it keeps the step its last input made, then coasts
+// with zero thrust, losing speed to the damping, along its heading.
+TEST(DaemonProtocol, AResumedVehicleHasDriftedWithoutInputSinceItsLastRecord) {
+  const ScenarioSettings scenario = paperWeak();
+  const AgentSettings& agent = scenario.agents.at(2);
+  const VehicleModel model(agent.vehicle, scenario.horizon.sample_time_s);
+  ResumePoint point;
+  point.agent_id = agent.id;
+  point.recorded = true;
+  point.step = 10;
+  point.state << 5.0, 1.2, -3.0, 0.4, 0.3, 0.0;  // heading 0.3 rad, moving at 1.26 m/s
+  point.input << 0.8, 0.8;
+  // One step on: exactly the step its last input made.
+  EXPECT_EQ(resumeState(scenario, point, 11), model.step(point.state, point.input));
+  // Thirty steps on: slower, farther along, and no thrust has turned it.
+  const State after = resumeState(scenario, point, 41);
+  const State first = model.step(point.state, point.input);
+  const double speed_first = std::hypot(first(1), first(3));
+  const double speed_after = std::hypot(after(1), after(3));
+  EXPECT_LT(speed_after, speed_first);
+  EXPECT_GT(speed_after, 0.0);
+  EXPECT_GT(after(0), first(0));
+  EXPECT_GT(after(2), first(2));
+  EXPECT_NEAR(after(4), first(4), 1e-12);
+  // Without a recorded step: from the scenario's initial state at step 0.
+  ResumePoint unrecorded;
+  unrecorded.agent_id = agent.id;
+  EXPECT_EQ(resumeState(scenario, unrecorded, 0), agent.initial_state);
+  EXPECT_EQ(resumeState(scenario, unrecorded, 1), model.step(agent.initial_state, Input::Zero()));
+  // Not after the last record, or an agent of another scenario: refused.
+  EXPECT_THROW(resumeState(scenario, point, 10), std::invalid_argument);
+  point.agent_id = 99;
+  EXPECT_THROW(resumeState(scenario, point, 20), std::invalid_argument);
 }
 
 TEST(DaemonProtocol, ParticipantNamesCarryThePartition) {

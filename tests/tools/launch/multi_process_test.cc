@@ -809,6 +809,162 @@ TEST_F(MultiProcessTest, AKilledAgentIsDroppedAndTheOthersFinish) {
   EXPECT_EQ(last_silent[4], "");
 }
 
+// Agent 3's recorded trajectory around its restart: rows up to its last step k of the dead
+// process and from its rejoin step n on, nothing in between, every row once, and the first
+// row after the gap where its vehicle drifted to without input (resumeState of row k). Also:
+// the others heard it again after it rejoined. Returns n (0 when it never rejoined).
+std::uint64_t expectOneConsistentTrajectoryAcrossTheRestart(const ScenarioSettings& scenario,
+                                                            const std::string& run,
+                                                            std::uint64_t steps) {
+  const std::string path = run + "/trajectories.csv";
+  const int t = columnIndex(path, "t_s");
+  const int agent = columnIndex(path, "agent");
+  const int x = columnIndex(path, "x_m");
+  const int u_right = columnIndex(path, "u_right_n");
+  std::map<std::uint64_t, std::vector<std::string>> rows;  // step -> row of agent 3
+  for (const auto& row : readCsv(path)) {
+    if (row.at(agent) != "3") continue;
+    const auto step = static_cast<std::uint64_t>(
+        std::llround(std::stod(row.at(t)) / scenario.horizon.sample_time_s));
+    EXPECT_TRUE(rows.emplace(step, row).second) << "agent 3 recorded twice at step " << step;
+  }
+  // The steps form two runs 0..k and n..steps-1.
+  std::uint64_t k = 0;
+  while (rows.count(k + 1) > 0) ++k;
+  const auto after = rows.upper_bound(k);
+  if (after == rows.end()) {
+    ADD_FAILURE() << "agent 3 has no rows after step " << k << ": it did not rejoin";
+    return 0;
+  }
+  const std::uint64_t n = after->first;
+  EXPECT_GT(n, k + 1) << "no gap: the dead process cannot have recorded step " << k + 1;
+  for (std::uint64_t step = n; step < steps; ++step) {
+    EXPECT_EQ(rows.count(step), 1u) << "agent 3 missing at step " << step << " after rejoining";
+  }
+  EXPECT_EQ(rows.size(), (k + 1) + (steps - n));
+  ResumePoint point;
+  point.agent_id = 3;
+  point.recorded = true;
+  point.step = k;
+  for (int i = 0; i < kStateSize; ++i) point.state(i) = std::stod(rows.at(k).at(x + i));
+  for (int i = 0; i < kInputSize; ++i) point.input(i) = std::stod(rows.at(k).at(u_right + i));
+  const State expected = resumeState(scenario, point, n);
+  for (int i = 0; i < kStateSize; ++i) {
+    EXPECT_NEAR(std::stod(rows.at(n).at(x + i)), expected(i), 1e-6)
+        << "state " << i << " at the rejoin step " << n << " is not where the vehicle drifted";
+  }
+  // Its neighbours accepted its plans again.
+  const std::string packets = run + "/packets.csv";
+  const int event = columnIndex(packets, "event");
+  const int sender = columnIndex(packets, "sender");
+  const int time = columnIndex(packets, "t_s");
+  int accepted_after = 0;
+  for (const auto& row : readCsv(packets)) {
+    if (row.at(event) == "accepted" && row.at(sender) == "3" &&
+        std::stod(row.at(time)) > static_cast<double>(n) * scenario.horizon.sample_time_s) {
+      ++accepted_after;
+    }
+  }
+  EXPECT_GT(accepted_after, 0) << "no plan of rejoined agent 3 was accepted";
+  ::testing::Test::RecordProperty("last_step_before_restart", std::to_string(k));
+  ::testing::Test::RecordProperty("rejoin_step", std::to_string(n));
+  return n;
+}
+
+// Agent 3 killed and started again with the same id: the clock admits it at its next tick from
+// where its vehicle drifted, and the run records one trajectory per agent.
+TEST_F(MultiProcessTest, AKilledAgentRestartedInLockstepRejoinsTheRun) {
+  ScenarioSettings scenario;
+  const std::string scenario_path = writeScenario("paper_6s", 6.0, &scenario);
+  const std::string run = root() + "/rejoin_lockstep";
+  const std::string partition = freshPartition();
+  auto recorder = startRecorder(scenario_path, run, partition, true);
+  std::map<int, std::unique_ptr<ChildProcess>> agents;
+  for (int id = 1; id <= 5; ++id) {
+    agents[id] =
+        startAgent(scenario_path, id, partition, run + ".agent_" + std::to_string(id) + ".log");
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
+  while (rowsPerAgent(run)[3] < 10) {
+    ASSERT_LT(std::chrono::steady_clock::now(), deadline) << "the run did not get to step 10";
+    ASSERT_TRUE(agents[3]->running());
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  agents[3]->signal(SIGKILL);
+  ASSERT_TRUE(agents[3]->waitFor(seconds(10)));
+  const std::string restarted_log = run + ".agent_3_restarted.log";
+  auto restarted = startAgent(scenario_path, 3, partition, restarted_log);
+  for (int id : {1, 2, 4, 5}) {
+    ASSERT_TRUE(agents[id]->waitFor(std::chrono::minutes(3))) << id;
+    EXPECT_EQ(agents[id]->exitCode(), 0) << id;
+  }
+  ASSERT_TRUE(restarted->waitFor(std::chrono::minutes(1)));
+  EXPECT_EQ(restarted->exitCode(), 0) << readFile(restarted_log);
+  ASSERT_TRUE(recorder->waitFor(seconds(60)));
+  EXPECT_EQ(recorder->exitCode(), 0) << readFile(run + ".record.log");
+
+  const std::map<int, int> rows = rowsPerAgent(run);
+  for (int id : {1, 2, 4, 5}) EXPECT_EQ(rows.at(id), 60) << id;
+  const std::uint64_t n = expectOneConsistentTrajectoryAcrossTheRestart(scenario, run, 60);
+  EXPECT_NE(readFile(restarted_log).find("rejoining the run at step " + std::to_string(n)),
+            std::string::npos)
+      << readFile(restarted_log);
+  const auto summary = readSummary(run);
+  EXPECT_EQ(summary.at("agents_lost"), "[3]");
+  EXPECT_EQ(summary.at("agents_rejoined"), "[3]");
+}
+
+// The same in real time: the restarted process, with --rejoin, takes the recorder's resume
+// point and joins at the next step of the wall clock; one without --rejoin refuses to replay.
+TEST_F(MultiProcessTest, AKilledAgentRestartedInRealTimeWithRejoinResumesTheRun) {
+  ScenarioSettings scenario;
+  const std::string scenario_path = writeScenario("paper_12s", 12.0, &scenario);
+  const std::string run = root() + "/rejoin_realtime";
+  const std::string partition = freshPartition();
+  auto recorder = startRecorder(scenario_path, run, partition, false);
+  const std::vector<std::string> realtime = {"--mode", "realtime", "--wait-for-recorder"};
+  std::map<int, std::unique_ptr<ChildProcess>> agents;
+  for (int id = 1; id <= 5; ++id) {
+    agents[id] = startAgent(scenario_path, id, partition,
+                            run + ".agent_" + std::to_string(id) + ".log", realtime);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
+  while (rowsPerAgent(run)[3] < 20) {
+    ASSERT_LT(std::chrono::steady_clock::now(), deadline) << "the run did not get to step 20";
+    ASSERT_TRUE(agents[3]->running());
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  agents[3]->signal(SIGKILL);
+  ASSERT_TRUE(agents[3]->waitFor(seconds(10)));
+  // Without --rejoin, a follower refuses a run that started long ago (exit 3, with the way).
+  const std::string refused_log = run + ".agent_3_refused.log";
+  auto refused = startAgent(scenario_path, 3, partition, refused_log, realtime);
+  ASSERT_TRUE(refused->waitFor(std::chrono::minutes(1)));
+  EXPECT_EQ(refused->exitCode(), 3);
+  EXPECT_NE(readFile(refused_log).find("--rejoin"), std::string::npos) << readFile(refused_log);
+  std::vector<std::string> rejoin = realtime;
+  rejoin.push_back("--rejoin");
+  const std::string restarted_log = run + ".agent_3_restarted.log";
+  auto restarted = startAgent(scenario_path, 3, partition, restarted_log, rejoin);
+  for (int id : {1, 2, 4, 5}) {
+    ASSERT_TRUE(agents[id]->waitFor(std::chrono::minutes(3))) << id;
+    EXPECT_EQ(agents[id]->exitCode(), 0) << id;
+  }
+  ASSERT_TRUE(restarted->waitFor(std::chrono::minutes(1)));
+  EXPECT_EQ(restarted->exitCode(), 0) << readFile(restarted_log);
+  ASSERT_TRUE(recorder->waitFor(seconds(60)));
+  EXPECT_EQ(recorder->exitCode(), 0) << readFile(run + ".record.log");
+
+  const std::map<int, int> rows = rowsPerAgent(run);
+  for (int id : {1, 2, 4, 5}) EXPECT_EQ(rows.at(id), 120) << id;
+  const std::uint64_t n = expectOneConsistentTrajectoryAcrossTheRestart(scenario, run, 120);
+  EXPECT_NE(readFile(restarted_log).find("rejoining the run at step " + std::to_string(n)),
+            std::string::npos)
+      << readFile(restarted_log);
+  const auto summary = readSummary(run);
+  EXPECT_EQ(summary.at("agents_rejoined"), "[3]");
+}
+
 TEST_F(MultiProcessTest, RealTimeRunRecordsEveryStepAndCountsOverruns) {
   const std::string scenario_path = writeScenario("paper_2s", 2.0);
   const std::string run = root() + "/realtime";

@@ -206,6 +206,38 @@ TEST(RecordingAssembler, AGoneAgentIsNoLongerWaitedForAndNothingReceivedIsLost) 
   EXPECT_EQ(assembler.stats().last_step_per_agent.at(2), 1u);
 }
 
+TEST(RecordingAssembler, ARejoinedAgentIsWaitedForAgainFromItsRejoinStepOnly) {
+  TempDir directory("rejoined");
+  RunWriter writer(directory.path(), 2);
+  RecordingAssembler assembler({1, 2}, &writer, nullptr);
+  assembler.add(makeLog(1, 2, 0));
+  assembler.add(makeLog(2, 1, 0));  // agent 2 dies after step 0 ...
+  assembler.markGone(2);
+  for (std::uint64_t n = 1; n < 4; ++n) assembler.add(makeLog(1, 2, n));
+  assembler.writeComplete();
+  EXPECT_EQ(assembler.nextStep(), 3u);  // step 3 waits for agent 1's step 4 (its drops)
+  // ... and its restarted process is back from step 4: step 3 is not waited for, step 4 is.
+  assembler.markBack(2, 4);
+  EXPECT_FALSE(assembler.isGone(2));
+  assembler.add(makeLog(1, 2, 4));
+  assembler.writeComplete();
+  EXPECT_EQ(assembler.nextStep(), 4u);
+  assembler.add(makeLog(1, 2, 5));
+  assembler.writeComplete();
+  EXPECT_EQ(assembler.nextStep(), 4u);  // agent 2's step 4 missing
+  assembler.add(makeLog(2, 1, 4));
+  assembler.add(makeLog(2, 1, 5));
+  assembler.writeComplete();
+  EXPECT_EQ(assembler.nextStep(), 5u);
+  assembler.add(makeFinal(1, 2, 6));
+  assembler.add(makeFinal(2, 1, 6));
+  EXPECT_TRUE(assembler.allFinished());
+  assembler.writeAll();
+  EXPECT_EQ(assembler.stats().late_records, 0u);
+  EXPECT_EQ(assembler.stats().records_per_agent.at(2), 3u);  // steps 0, 4 and 5
+  EXPECT_EQ(lineCount(directory.path() + "/trajectories.csv"), 1 + 6 + 3);
+}
+
 TEST(RecordingAssembler, WriteAllWritesIncompleteStepsInOrder) {
   TempDir directory("incomplete");
   RunWriter writer(directory.path(), 2);

@@ -220,17 +220,30 @@ std::string AgentCore::implausibility(int origin_id, const DecodedTrajectory& pl
       return "a speed above 1.5 x constraints.max_speed_mps";
     }
   }
-  const auto known = known_.find(origin_id);
-  if (known == known_.end()) return "";
-  // The new plan starts where the vehicle is; the last accepted one predicted that place.
+  // The new plan starts where the vehicle is; the last accepted one predicted that place. The
+  // first plan of an origin is held against the scenario's initial state at time 0, so that a
+  // forgery heard first cannot lock the genuine plans out as implausible.
   const double t = plan.startTime_s();
   const State now = plan.sample(t);
-  const State before = known->second.trajectory.sample(t);
+  const auto known = known_.find(origin_id);
+  State before;
+  double since_s = 0.0;
+  if (known != known_.end()) {
+    before = known->second.trajectory.sample(t);
+    since_s = std::abs(t - known->second.trajectory.startTime_s());
+  } else {
+    const auto origin = std::find_if(scenario_.agents.begin(), scenario_.agents.end(),
+                                     [&](const AgentSettings& a) { return a.id == origin_id; });
+    if (origin == scenario_.agents.end()) return "";  // unknown origins are dropped before
+    before = origin->initial_state;
+    since_s = std::abs(t);
+  }
   const double jump_m = std::hypot(now(kX) - before(kX), now(kY) - before(kY));
-  const double allowed_m =
-      kPlausibleJump_m + max_speed_mps * std::abs(t - known->second.trajectory.startTime_s());
+  const double allowed_m = kPlausibleJump_m + max_speed_mps * since_s;
   if (jump_m > allowed_m) {
-    return "starts " + std::to_string(jump_m) + " m from where the last accepted plan put it";
+    return "starts " + std::to_string(jump_m) + " m from where " +
+           (known != known_.end() ? "the last accepted plan put it"
+                                  : "its initial state and the time since allow");
   }
   return "";
 }

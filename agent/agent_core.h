@@ -98,7 +98,8 @@ class AgentCore {
   // Why a decoded plan cannot be a vehicle's (empty when it can): a state that is not finite, a
   // position beyond kPlausibleRange_m, a speed above kPlausibleSpeedFactor x max_speed_mps at a
   // sample, or a start farther from where the origin's last accepted plan put it than
-  // kPlausibleJump_m plus that speed times the time between the plans. Checked before a plan is
+  // kPlausibleJump_m plus that speed times the time between the plans (for its first plan:
+  // from the origin's initial state in the scenario, at time 0). Checked before a plan is
   // used or relayed, so one forged plan can neither steer the agents nor, with a high sequence
   // number, lock the genuine ones out as stale.
   std::string implausibility(int origin_id, const DecodedTrajectory& plan) const;

@@ -20,17 +20,18 @@ ScenarioSettings paperWeak() {
   return loadScenarioFile(std::string(root != nullptr ? root : ".") + "/scenarios/paper_weak.yaml");
 }
 
-// A straight plan of `origin` encoded with the raw codec, stamped at stamp_ns.
-TrajectoryPacket planPacket(int origin, int sender, int hop, std::uint64_t sequence,
-                            std::int64_t stamp_ns) {
+// A straight eastward plan of `origin` from (x0_m, y0_m) at 3 m/s, encoded with the raw codec,
+// stamped at stamp_ns.
+TrajectoryPacket planPacketFrom(int origin, int sender, int hop, std::uint64_t sequence,
+                                std::int64_t stamp_ns, double x0_m, double y0_m) {
   PlannedTrajectory plan;
   plan.stamp_ns = stamp_ns;
   plan.sample_time_s = 0.1;
   plan.states.setZero(kStateSize, 51);
   for (int k = 0; k <= 50; ++k) {
-    plan.states(kX, k) = -20.0 + 0.3 * k;
+    plan.states(kX, k) = x0_m + 0.3 * k;
     plan.states(kVx, k) = 3.0;
-    plan.states(kY, k) = 5.0 * origin;
+    plan.states(kY, k) = y0_m;
   }
   CodecSettings raw;
   raw.kind = "raw";
@@ -42,6 +43,20 @@ TrajectoryPacket planPacket(int origin, int sender, int hop, std::uint64_t seque
   p.sent_ns = stamp_ns;
   p.trajectory = makeEncoder(raw)->encode(plan);
   return p;
+}
+
+// The same from where `origin` starts in paper_weak (origins not in it: from (-20, 5 id)), so
+// that its first plan is plausible for a receiver (AgentCore holds it against that place).
+TrajectoryPacket planPacket(int origin, int sender, int hop, std::uint64_t sequence,
+                            std::int64_t stamp_ns) {
+  static const ScenarioSettings scenario = paperWeak();
+  for (const AgentSettings& agent : scenario.agents) {
+    if (agent.id == origin) {
+      return planPacketFrom(origin, sender, hop, sequence, stamp_ns, agent.initial_state(kX),
+                            agent.initial_state(kY));
+    }
+  }
+  return planPacketFrom(origin, sender, hop, sequence, stamp_ns, -20.0, 5.0 * origin);
 }
 
 std::string verdict(const AgentStepOutput& out) {
@@ -102,6 +117,33 @@ TEST_F(AgentCoreReceiveTest, ValidatesEveryPacketAndDropsTheBadOnes) {
 // The attacks of the hostile-participant table that reach the core: a forged leader plan far
 // away with a high sequence number, absurd weights, a stamp of INT64_MIN. Each is dropped with
 // its reason, nothing is relayed, and the genuine plans that follow are still accepted.
+// The first plan an agent hears from an origin is held against the origin's initial state: a
+// forgery 400 m away that arrives before any genuine plan is dropped, and cannot lock the
+// genuine plans out (they would be "implausible" against it).
+TEST_F(AgentCoreReceiveTest, AForgeryHeardFirstIsHeldAgainstTheOriginsInitialState) {
+  AgentCore core(scenario_, 2, std::make_unique<IpoptSolver>());  // hears 1 and 3
+  const std::int64_t now = 600'000'000;
+  TrajectoryPacket far = planPacket(1, 1, 0, 1'000'000, 500'000'000);
+  {
+    PlannedTrajectory plan;
+    plan.stamp_ns = 500'000'000;
+    plan.sample_time_s = 0.1;
+    plan.states.setZero(kStateSize, 51);
+    for (int k = 0; k <= 50; ++k) {
+      plan.states(kX, k) = scenario_.agents.at(0).initial_state(kX) + 400.0 + 0.3 * k;
+      plan.states(kY, k) = scenario_.agents.at(0).initial_state(kY);
+      plan.states(kVx, k) = 3.0;
+    }
+    CodecSettings raw;
+    raw.kind = "raw";
+    far.trajectory = makeEncoder(raw)->encode(plan);
+  }
+  const std::string verdict_far = receive(core, far, now);
+  EXPECT_EQ(verdict_far.rfind("implausible: starts ", 0), 0u) << verdict_far;
+  EXPECT_NE(verdict_far.find("initial state"), std::string::npos) << verdict_far;
+  EXPECT_EQ(receive(core, planPacket(1, 1, 0, 5, 500'000'000), now), "accepted");
+}
+
 TEST_F(AgentCoreReceiveTest, DropsPlansNoVehicleCouldFlyAndKeepsTheGenuineOnes) {
   AgentCore core(scenario_, 2, std::make_unique<IpoptSolver>());  // hears 1 and 3, relays 1
   const std::int64_t now = 1'000'000'000;
@@ -178,14 +220,17 @@ TEST(AgentCoreSenseTest, ShiftsANeighboursPlanByWhereItsSensedStateShowsItOff) {
   const auto stepOnce = [&](std::int64_t sensed_stamp_ns, double own_x_m) {
     AgentCore core(scenario, 1, std::make_unique<IpoptSolver>());
     AgentStepOutput received;
-    // Agent 2's plan, stamped 100 ms: x = -20 + 3 t', y = 10 (t' since the stamp).
-    core.receive({planPacket(2, 2, 0, 1, 100'000'000)}, 300'000'000, &received);
+    // Agent 2's plan, stamped 100 ms, from its initial place (x0, y0): x = x0 + 3 t', y = y0
+    // (t' since the stamp).
+    const double x0 = scenario.agents.at(1).initial_state(kX);
+    const double y0 = scenario.agents.at(1).initial_state(kY);
+    core.receive({planPacketFrom(2, 2, 0, 1, 100'000'000, x0, y0)}, 300'000'000, &received);
     EXPECT_EQ(verdict(received), "accepted");
     VehicleStateSample sensed;
     sensed.agent_id = 2;
     sensed.stamp_ns = sensed_stamp_ns;
     const double since_plan_s = static_cast<double>(sensed_stamp_ns - 100'000'000) * 1e-9;
-    sensed.state << -20.0 + 3.0 * since_plan_s, 3.0, 10.0 + 1.5, 0.0, 0.0, 0.0;  // 1.5 m off
+    sensed.state << x0 + 3.0 * since_plan_s, 3.0, y0 + 1.5, 0.0, 0.0, 0.0;  // 1.5 m off
     core.sense({sensed}, 300'000'000);
     AgentStepOutput out;
     State own = scenario.agents[0].initial_state;

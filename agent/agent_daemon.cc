@@ -19,6 +19,7 @@
 #include "agent/delay_inbox.h"
 #include "agent/delay_model.h"
 #include "agent/openssl_plan_signature.h"
+#include "agent/vehicle_simulator.h"
 #include "common/dds/dds_trajectory_bus.h"
 #include "common/dds/endpoints.h"
 #include "common/dds/participant.h"
@@ -92,6 +93,7 @@ class Daemon {
               std::make_unique<IpoptSolver>(solverSettings(scenario, options))),
         inbox_(options.agent_id, delays_),
         watch_(core_.inNeighbours(), scenario.delay.loss_threshold_s),
+        plant_(scenario, options.agent_id),
         state_(core_.settings().initial_state),
         participant_(participantOptions(options)),
         bus_(participant_, options.agent_id,
@@ -438,7 +440,8 @@ class Daemon {
     released_.clear();
     inbox_.release(now_ns, &released_);
     core_.receive(released_, now_ns, &out);
-    core_.step(n, now_ns, state_, &out);
+    core_.step(n, now_ns, plant_.measure(n, state_), &out);
+    out.report.state = state_;  // the log has the true state, the controller the measured
     states_written_ = 0;
     if (sensing_) {
       if (state_writer_->write(out.own_state)) {
@@ -478,7 +481,7 @@ class Daemon {
       info("own packet: %d floats payload, %u bytes serialised (CDR)", out.report.payload_floats,
            serializedSizeBytes(out.outgoing.back()));
     }
-    state_ = core_.model().step(state_, out.input);
+    state_ = plant_.step(n, state_, out.input);
 
     log->agent_id = options_.agent_id;
     log->step = n;
@@ -765,7 +768,8 @@ class Daemon {
   AgentCore core_;
   DelayInbox inbox_;
   NeighbourWatch watch_;
-  State state_;
+  VehicleSimulator plant_;  // the own vehicle (until a vehicle interface replaces it)
+  State state_;             // its true state
   // DDS: the participant outlives every endpoint (declared first, destroyed last).
   DdsParticipant participant_;
   DdsTrajectoryBus bus_;

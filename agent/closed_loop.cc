@@ -7,6 +7,7 @@
 
 #include "agent/agent_core.h"
 #include "agent/delay_inbox.h"
+#include "agent/vehicle_simulator.h"
 #include "common/bus/in_memory_bus.h"
 #include "common/rundir/run_writer.h"
 #include "common/settings/scenario_yaml.h"
@@ -31,7 +32,8 @@ ClosedLoopResult runClosedLoop(const ScenarioSettings& scenario, const ClosedLoo
     std::unique_ptr<AgentCore> core;
     std::unique_ptr<TrajectoryBus> bus;
     std::unique_ptr<DelayInbox> inbox;
-    State state;
+    std::unique_ptr<VehicleSimulator> plant;  // the true vehicle (simulation: section)
+    State state;                              // its true state
   };
   std::vector<Agent> agents;
   std::vector<int> ids;
@@ -45,6 +47,7 @@ ClosedLoopResult runClosedLoop(const ScenarioSettings& scenario, const ClosedLoo
     if (!hub) hub = std::make_unique<InMemoryHub>(agent.core->topology());
     agent.bus = hub->endpoint(a.id);
     agent.inbox = std::make_unique<DelayInbox>(a.id, delays);
+    agent.plant = std::make_unique<VehicleSimulator>(scenario, a.id);
     agent.state = a.initial_state;
     agents.push_back(std::move(agent));
   }
@@ -67,7 +70,8 @@ ClosedLoopResult runClosedLoop(const ScenarioSettings& scenario, const ClosedLoo
       released.clear();
       agent.inbox->release(now_ns, &released);
       agent.core->receive(released, now_ns, &out);
-      agent.core->step(n, now_ns, agent.state, &out);
+      agent.core->step(n, now_ns, agent.plant->measure(n, agent.state), &out);
+      out.report.state = agent.state;  // the log has the true state, the controller the measured
       for (const TrajectoryPacket& packet : out.outgoing) agent.bus->publish(packet);
       for (const PacketEvent& e : out.events) {
         if (e.kind == PacketEventKind::kSent) ++result.packets_sent;
@@ -82,7 +86,7 @@ ClosedLoopResult runClosedLoop(const ScenarioSettings& scenario, const ClosedLoo
       progress.worst_solve_ms = std::max(progress.worst_solve_ms, out.report.solve_time_s * 1e3);
       result.reports.push_back(out.report);
       if (sensing) sensed.push_back(out.own_state);
-      agent.state = agent.core->model().step(agent.state, out.input);
+      agent.state = agent.plant->step(n, agent.state, out.input);
     }
     // Sensed states of this step reach everybody before the next one (the daemons publish
     // them with their packets; an agent uses only states stamped before its step).

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "common/core/vehicle_model.h"
+#include "agent/vehicle_simulator.h"
 #include "common/settings/scenario_graph.h"
 
 namespace dnmpc {
@@ -77,14 +77,14 @@ State resumeState(const ScenarioSettings& scenario, const ResumePoint& point, st
                                 std::to_string(step) + ", not after its last recorded step " +
                                 std::to_string(point.step));
   }
-  const VehicleModel model(agent->vehicle, scenario.horizon.sample_time_s);
+  const VehicleSimulator plant(scenario, point.agent_id);
   State x = agent->initial_state;
   std::uint64_t from = 0;
   if (point.recorded) {
-    x = model.step(point.state, point.input);
+    x = plant.step(point.step, point.state, point.input);
     from = point.step + 1;
   }
-  for (std::uint64_t n = from; n < step; ++n) x = model.step(x, Input::Zero());
+  for (std::uint64_t n = from; n < step; ++n) x = plant.step(n, x, Input::Zero());
   return x;
 }
 

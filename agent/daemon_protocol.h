@@ -59,8 +59,8 @@ std::string missionMismatch(const MissionMessage& expected, const MissionMessage
 
 // Rejoin: the state at step `step` of agent_id's vehicle, whose earlier process was last
 // recorded at point.step (it applied point.input over that step) and has applied no input since:
-// the vehicle drifts (F(x, 0), common/core/vehicle_model.h) until its restarted process takes
-// over. Without a recorded step, it drifts from the scenario's initial state at step 0. Throws
+// the vehicle drifts (the plant, agent/vehicle_simulator.h, under zero thrust: wind included)
+// until its restarted process takes over. Without a recorded step, it drifts from the scenario's initial state at step 0. Throws
 // std::invalid_argument for an agent not in the scenario or a step not after the point's.
 State resumeState(const ScenarioSettings& scenario, const ResumePoint& point, std::uint64_t step);
 

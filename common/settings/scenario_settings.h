@@ -158,6 +158,25 @@ struct CollisionSettings {
   double passing_offset_m = 2.0;
 };
 
+// The plant behind each controller (agent/vehicle_simulator.h): what the true vehicles do,
+// which the controllers' model only approximates. The defaults are the controllers' own model
+// exactly (the paper's set-up). Random terms are drawn from a counter-based generator keyed
+// by (seed, agent, step), so runs are reproducible in and across processes.
+struct SimulationSettings {
+  int substeps = 1;                          // RK4 steps of the plant per sample time T
+  Vector2 wind_force_n = Vector2::Zero();    // constant force on every vehicle, world frame [N]
+  double gust_force_n = 0.0;                 // std. dev. of each gust force component [N]
+  double gust_period_s = 1.0;                // a gust holds this long, then the next is drawn
+  double position_noise_m = 0.0;             // std. dev. of the measured x and y
+  double velocity_noise_mps = 0.0;           // of vx and vy
+  double heading_noise_rad = 0.0;            // of theta
+  double yaw_rate_noise_radps = 0.0;         // of omega
+  double mass_factor = 1.0;                  // plant mass and yaw inertia = factor x the model's
+  double damping_factor = 1.0;               // plant dampings = factor x the model's
+  double thrust_limit_n = 0.0;               // > 0: each thruster saturates here; 0: no limit
+  std::uint64_t seed = 1;
+};
+
 struct ScenarioSettings {
   std::string name = "unnamed";        // used in run directories and reports
   std::string description;             // free text
@@ -170,6 +189,7 @@ struct ScenarioSettings {
   DelaySettings delay;
   CodecSettings codec;
   CollisionSettings collision;
+  SimulationSettings simulation;
 };
 
 }  // namespace dnmpc

@@ -361,6 +361,22 @@ void validateScenario(const ScenarioSettings& settings) {
   }
   requireNonNegative("collision.passing_offset_m", collision.passing_offset_m);
 
+  const SimulationSettings& simulation = settings.simulation;
+  if (simulation.substeps < 1 || simulation.substeps > 1000) {
+    fail("simulation.substeps",
+         "expected a whole number in [1, 1000], got " + std::to_string(simulation.substeps));
+  }
+  requireAllFinite("simulation.wind_force_n", simulation.wind_force_n);
+  requireNonNegative("simulation.gust_force_n", simulation.gust_force_n);
+  requirePositive("simulation.gust_period_s", simulation.gust_period_s);
+  requireNonNegative("simulation.position_noise_m", simulation.position_noise_m);
+  requireNonNegative("simulation.velocity_noise_mps", simulation.velocity_noise_mps);
+  requireNonNegative("simulation.heading_noise_rad", simulation.heading_noise_rad);
+  requireNonNegative("simulation.yaw_rate_noise_radps", simulation.yaw_rate_noise_radps);
+  requirePositive("simulation.mass_factor", simulation.mass_factor);
+  requirePositive("simulation.damping_factor", simulation.damping_factor);
+  requireNonNegative("simulation.thrust_limit_n", simulation.thrust_limit_n);
+
   validateAgents(settings);
 }
 

@@ -451,6 +451,26 @@ const std::vector<Field<CollisionSettings>>& fieldsOf<CollisionSettings>() {
 }
 
 template <>
+const std::vector<Field<SimulationSettings>>& fieldsOf<SimulationSettings>() {
+  using S = SimulationSettings;
+  static const std::vector<Field<S>> fields{
+      field("substeps", &S::substeps),
+      field("wind_force_n", &S::wind_force_n),
+      field("gust_force_n", &S::gust_force_n),
+      field("gust_period_s", &S::gust_period_s),
+      field("position_noise_m", &S::position_noise_m),
+      field("velocity_noise_mps", &S::velocity_noise_mps),
+      field("heading_noise_rad", &S::heading_noise_rad),
+      field("yaw_rate_noise_radps", &S::yaw_rate_noise_radps),
+      field("mass_factor", &S::mass_factor),
+      field("damping_factor", &S::damping_factor),
+      field("thrust_limit_n", &S::thrust_limit_n),
+      field("seed", &S::seed),
+  };
+  return fields;
+}
+
+template <>
 const std::vector<Field<ScenarioSettings>>& fieldsOf<ScenarioSettings>() {
   using S = ScenarioSettings;
   static const std::vector<Field<S>> fields{
@@ -465,6 +485,7 @@ const std::vector<Field<ScenarioSettings>>& fieldsOf<ScenarioSettings>() {
       field("delay", &S::delay),
       field("codec", &S::codec),
       field("collision", &S::collision),
+      field("simulation", &S::simulation),
   };
   return fields;
 }

@@ -2,6 +2,9 @@
 dnmpc_add_test(agent_test
   SOURCES delay_inbox_test.cc agent_core_test.cc
   LIBS dnmpc::agent dnmpc::settings_yaml)
+# The plant behind the controllers: the model by default, disturbances against physics.
+dnmpc_add_test(vehicle_simulator_test SOURCES vehicle_simulator_test.cc
+  LIBS dnmpc::agent dnmpc::settings_yaml)
 # The closed-loop outcome targets: tens of seconds of simulated flight, CPU heavy.
 dnmpc_add_test(closed_loop_test SOURCES closed_loop_test.cc LIBS dnmpc::agent dnmpc::settings_yaml)
 # Constraint-mode crossings in closed loop, scored by the collision benchmark's definition.

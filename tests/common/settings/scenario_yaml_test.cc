@@ -288,6 +288,16 @@ const std::vector<BadFileCase>& badFileCases() {
        "sensed_plan_correction: often", "expected"},
       {"UnknownConstraintForm", "  filter: spatial", "  filter: spatial\n  constraint_form: circles",
        "collision.constraint_form", "constraint_form: circles", "unknown value 'circles'; expected one of"},
+      {"UnknownSimulationKey", "  design_margin: 2.0\n", "  design_margin: 2.0\nsimulation:\n  gusts_n: 0.5\n",
+       "simulation.gusts_n", "gusts_n: 0.5", "unknown key"},
+      {"ZeroSubsteps", "  design_margin: 2.0\n", "  design_margin: 2.0\nsimulation:\n  substeps: 0\n",
+       "simulation.substeps", "substeps: 0", "expected a whole number in [1, 1000], got 0"},
+      {"NegativeNoise", "  design_margin: 2.0\n", "  design_margin: 2.0\nsimulation:\n  position_noise_m: -0.1\n",
+       "simulation.position_noise_m", "position_noise_m: -0.1", "expected a number >= 0, got -0.1"},
+      {"ZeroMassFactor", "  design_margin: 2.0\n", "  design_margin: 2.0\nsimulation:\n  mass_factor: 0\n",
+       "simulation.mass_factor", "mass_factor: 0", "expected a positive number, got 0"},
+      {"WindNotAVector", "  design_margin: 2.0\n", "  design_margin: 2.0\nsimulation:\n  wind_force_n: 0.5\n",
+       "simulation.wind_force_n", "wind_force_n: 0.5", "expected"},
       {"NegativeClearance", "  filter: spatial", "  filter: spatial\n  clearance_m: -0.5",
        "collision.clearance_m", "clearance_m: -0.5", "expected a number >= 0, got -0.5"},
       {"ZeroConstraintPenalty", "  filter: spatial", "  filter: spatial\n  constraint_penalty: 0",
@@ -547,6 +557,18 @@ TEST(ScenarioRoundTripTest, EveryFieldAndAwkwardValuesRoundTrip) {
   settings.collision.constraint_penalty = 123.0;
   settings.collision.constraint_penalty_ratio = 7.0;
   settings.collision.passing_offset_m = 1.5;
+  settings.simulation.substeps = 8;
+  settings.simulation.wind_force_n = Vector2(0.25, -0.5);
+  settings.simulation.gust_force_n = 0.5;
+  settings.simulation.gust_period_s = 2.0;
+  settings.simulation.position_noise_m = 0.05;
+  settings.simulation.velocity_noise_mps = 0.02;
+  settings.simulation.heading_noise_rad = 0.01;
+  settings.simulation.yaw_rate_noise_radps = 0.005;
+  settings.simulation.mass_factor = 1.2;
+  settings.simulation.damping_factor = 0.8;
+  settings.simulation.thrust_limit_n = 5.0;
+  settings.simulation.seed = 99;
 
   const std::string yaml = scenarioToYaml(settings);
   const ScenarioSettings again = parseScenario(yaml, "as run");

@@ -82,6 +82,18 @@ inline void expectSettingsEqual(const ScenarioSettings& actual, const ScenarioSe
   EXPECT_EQ(actual.collision.constraint_penalty, expected.collision.constraint_penalty);
   EXPECT_EQ(actual.collision.constraint_penalty_ratio, expected.collision.constraint_penalty_ratio);
   EXPECT_EQ(actual.collision.passing_offset_m, expected.collision.passing_offset_m);
+  EXPECT_EQ(actual.simulation.substeps, expected.simulation.substeps);
+  EXPECT_EQ(actual.simulation.wind_force_n, expected.simulation.wind_force_n);
+  EXPECT_EQ(actual.simulation.gust_force_n, expected.simulation.gust_force_n);
+  EXPECT_EQ(actual.simulation.gust_period_s, expected.simulation.gust_period_s);
+  EXPECT_EQ(actual.simulation.position_noise_m, expected.simulation.position_noise_m);
+  EXPECT_EQ(actual.simulation.velocity_noise_mps, expected.simulation.velocity_noise_mps);
+  EXPECT_EQ(actual.simulation.heading_noise_rad, expected.simulation.heading_noise_rad);
+  EXPECT_EQ(actual.simulation.yaw_rate_noise_radps, expected.simulation.yaw_rate_noise_radps);
+  EXPECT_EQ(actual.simulation.mass_factor, expected.simulation.mass_factor);
+  EXPECT_EQ(actual.simulation.damping_factor, expected.simulation.damping_factor);
+  EXPECT_EQ(actual.simulation.thrust_limit_n, expected.simulation.thrust_limit_n);
+  EXPECT_EQ(actual.simulation.seed, expected.simulation.seed);
 }
 
 }  // namespace dnmpc::testing

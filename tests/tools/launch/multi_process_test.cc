@@ -354,7 +354,42 @@ TEST_F(MultiProcessTest, PaperScenarioAsFiveProcessesGivesTheInProcessRun) {
 
 // Sensed states travel between the processes: with the sensing path active, a lockstep run is
 // still the in-process run's bytes (the core uses only states stamped before each step, so
-// arrival order cannot matter, and every state of step n is acknowledged before tick n + 1).
+// arrival order cannot matter, and every state of step n has arrived before an agent takes
+// tick n + 1 in: the tick lists it).
+// A plant that is not the model: wind, gusts, sensor noise (also in the states the others
+// sense), mass and damping off, a thrust limit, RK4 substeps. Its draws are keyed by (seed,
+// agent, step), so four processes fly the in-process run's bytes.
+TEST_F(MultiProcessTest, ADisturbedPlantFliesTheSameInFourProcessesAsInOne) {
+  ScenarioSettings scenario = loadScenarioFile(testing::sourcePath("scenarios/crossing.yaml"));
+  scenario.collision.mode = "constraints";
+  scenario.duration_s = 3.0;
+  scenario.simulation.substeps = 4;
+  scenario.simulation.wind_force_n = Vector2(0.2, -0.1);
+  scenario.simulation.gust_force_n = 0.5;
+  scenario.simulation.position_noise_m = 0.05;
+  scenario.simulation.velocity_noise_mps = 0.02;
+  scenario.simulation.mass_factor = 1.2;
+  scenario.simulation.damping_factor = 0.9;
+  scenario.simulation.thrust_limit_n = 5.0;
+  scenario.simulation.seed = 5;
+  const std::string scenario_path = root() + "/crossing_disturbed_3s.yaml";
+  std::ofstream(scenario_path) << scenarioToYaml(scenario);
+  const std::string in_process = reference(scenario_path);
+  const std::string run = root() + "/crossing_disturbed_lockstep";
+  ASSERT_EQ(launch(scenario_path, run), 0) << readFile(run + ".launch.log");
+  EXPECT_EQ(rowsPerAgent(run), (std::map<int, int>{{1, 30}, {2, 30}, {3, 30}, {4, 30}}));
+  for (const char* file : {"trajectories.csv", "packets.csv", "plans.csv"}) {
+    EXPECT_EQ(readFile(run + "/" + file), readFile(in_process + "/" + file)) << file;
+  }
+  // And the plant did differ from the model: the undisturbed run flies otherwise.
+  ScenarioSettings undisturbed = scenario;
+  undisturbed.simulation = SimulationSettings{};
+  const std::string undisturbed_path = root() + "/crossing_undisturbed_3s.yaml";
+  std::ofstream(undisturbed_path) << scenarioToYaml(undisturbed);
+  EXPECT_NE(readFile(reference(undisturbed_path) + "/trajectories.csv"),
+            readFile(in_process + "/trajectories.csv"));
+}
+
 TEST_F(MultiProcessTest, ConstraintModeCrossingAsFourProcessesGivesTheInProcessRun) {
   ScenarioSettings scenario;
   const std::string scenario_path =

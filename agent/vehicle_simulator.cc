@@ -1,0 +1,112 @@
+#include "agent/vehicle_simulator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "agent/delay_model.h"  // mix64
+
+namespace dnmpc {
+namespace {
+
+const AgentSettings& agentIn(const ScenarioSettings& scenario, int agent_id) {
+  for (const AgentSettings& agent : scenario.agents) {
+    if (agent.id == agent_id) return agent;
+  }
+  throw std::invalid_argument("vehicle simulator: agent " + std::to_string(agent_id) +
+                              " is not in scenario '" + scenario.name + "'");
+}
+
+VehicleParameters plantOf(const VehicleParameters& model, const SimulationSettings& simulation) {
+  VehicleParameters plant = model;
+  plant.mass_kg *= simulation.mass_factor;
+  plant.yaw_inertia_kgm2 *= simulation.mass_factor;
+  plant.linear_damping_nspm *= simulation.damping_factor;
+  plant.yaw_damping_nmsprad *= simulation.damping_factor;
+  return plant;
+}
+
+// Streams of the generator: one per kind of draw.
+constexpr std::uint64_t kGustStream = 1;
+constexpr std::uint64_t kNoiseStream = 2;
+
+}  // namespace
+
+VehicleSimulator::VehicleSimulator(const ScenarioSettings& scenario, int agent_id)
+    : agent_id_(agent_id),
+      settings_(scenario.simulation),
+      sample_time_s_(scenario.horizon.sample_time_s),
+      plant_(plantOf(agentIn(scenario, agent_id).vehicle, scenario.simulation)),
+      model_(plant_, scenario.horizon.sample_time_s) {
+  const SimulationSettings& s = settings_;
+  exact_dynamics_ = s.substeps == 1 && s.wind_force_n.isZero() && s.gust_force_n == 0.0 &&
+                    s.mass_factor == 1.0 && s.damping_factor == 1.0 && s.thrust_limit_n == 0.0;
+  noisy_ = s.position_noise_m > 0.0 || s.velocity_noise_mps > 0.0 || s.heading_noise_rad > 0.0 ||
+           s.yaw_rate_noise_radps > 0.0;
+}
+
+double VehicleSimulator::normal(std::uint64_t stream, std::uint64_t index, int component) const {
+  std::uint64_t key = mix64(settings_.seed);
+  key = mix64(key ^ stream);
+  key = mix64(key ^ static_cast<std::uint32_t>(agent_id_));
+  key = mix64(key ^ index);
+  key = mix64(key ^ static_cast<std::uint64_t>(component));
+  // Box-Muller from two uniforms of the key: u1 in (0, 1], u2 in [0, 1).
+  const double u1 = (static_cast<double>(key >> 11) + 1.0) * 0x1.0p-53;
+  const double u2 = static_cast<double>(mix64(key) >> 11) * 0x1.0p-53;
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+Vector2 VehicleSimulator::disturbance_n(double time_s) const {
+  Vector2 force = settings_.wind_force_n;
+  if (settings_.gust_force_n > 0.0) {
+    const auto gust = static_cast<std::uint64_t>(std::floor(std::max(time_s, 0.0) /
+                                                            settings_.gust_period_s + 1e-9));
+    force(0) += settings_.gust_force_n * normal(kGustStream, gust, 0);
+    force(1) += settings_.gust_force_n * normal(kGustStream, gust, 1);
+  }
+  return force;
+}
+
+State VehicleSimulator::derivative(const State& x, const Input& u, const Vector2& force_n) const {
+  State xdot = continuousDynamicsT<double>(plant_, x, u);
+  xdot(kVx) += force_n(0) / plant_.mass_kg;
+  xdot(kVy) += force_n(1) / plant_.mass_kg;
+  return xdot;
+}
+
+State VehicleSimulator::step(std::uint64_t step, const State& x, const Input& u) const {
+  if (exact_dynamics_) return model_.step(x, u);
+  Input applied = u;
+  if (settings_.thrust_limit_n > 0.0) {
+    applied = u.cwiseMax(-settings_.thrust_limit_n).cwiseMin(settings_.thrust_limit_n);
+  }
+  const int substeps = settings_.substeps;
+  const double h = sample_time_s_ / substeps;
+  const double start_s = static_cast<double>(step) * sample_time_s_;
+  State state = x;
+  for (int k = 0; k < substeps; ++k) {
+    const Vector2 force = disturbance_n(start_s + k * h);
+    const State k1 = derivative(state, applied, force);
+    const State k2 = derivative(state + 0.5 * h * k1, applied, force);
+    const State k3 = derivative(state + 0.5 * h * k2, applied, force);
+    const State k4 = derivative(state + h * k3, applied, force);
+    state += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
+  return state;
+}
+
+State VehicleSimulator::measure(std::uint64_t step, const State& x) const {
+  if (!noisy_) return x;
+  const double sigma[kStateSize] = {settings_.position_noise_m, settings_.velocity_noise_mps,
+                                    settings_.position_noise_m, settings_.velocity_noise_mps,
+                                    settings_.heading_noise_rad, settings_.yaw_rate_noise_radps};
+  State measured = x;
+  for (int i = 0; i < kStateSize; ++i) {
+    if (sigma[i] > 0.0) measured(i) += sigma[i] * normal(kNoiseStream, step, i);
+  }
+  return measured;
+}
+
+}  // namespace dnmpc

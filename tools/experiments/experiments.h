@@ -6,8 +6,11 @@
 //            closed-loop effect of each codec
 //   delays   maximum delay swept from 0 to 10 T: formation error, separation, packets dropped
 //   wire     bytes per packet of each codec against raw, measured on closed loops
+//   disturbances  the plant off the model (simulation: section): gusts, mass mismatch, sensor
+//            noise, each swept alone, then combined: formation error, separation, fallbacks
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -53,5 +56,17 @@ struct WireOptions {
   std::vector<double> chebyshev_coefficients = {4, 8, 14, 20};
 };
 int runWireExperiment(const ExperimentContext& context, const WireOptions& options);
+
+struct DisturbancesOptions {
+  std::string scenario = "scenarios/paper_weak.yaml";
+  double duration_s = 80.0;                               // the whole mission, both corners
+  std::vector<double> gust_force_n = {0.25, 0.5, 1.0, 2.0};  // std. dev. per component
+  std::vector<double> mass_factor = {0.8, 1.2, 1.5, 2.0};
+  std::vector<double> position_noise_m = {0.05, 0.1, 0.2};
+  double gust_period_s = 1.0;
+  std::uint64_t seed = 1;
+};
+int runDisturbancesExperiment(const ExperimentContext& context,
+                              const DisturbancesOptions& options);
 
 }  // namespace dnmpc::experiments

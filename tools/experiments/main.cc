@@ -3,6 +3,8 @@
 //   dnmpc-experiment codecs  --out DIR [--plans RUN_DIR] [--closed-loop-duration-s S]
 //   dnmpc-experiment delays  --out DIR [--duration-s S] [--max-delay-steps 0,2,4,6,8,10]
 //   dnmpc-experiment wire    --out DIR [--duration-s S]
+//   dnmpc-experiment disturbances --out DIR [--duration-s S] [--gust-force-n 0.25,0.5,1,2]
+//                    [--mass-factor 0.8,1.2,1.5,2] [--position-noise-m 0.05,0.1,0.2]
 // Exit codes: 0 done, 1 bad input or a failed run (message on stderr), 2 bad command line.
 #include <CLI/CLI.hpp>
 #include <cstdlib>
@@ -110,6 +112,27 @@ int main(int argc, char** argv) {
   wire_app->add_option("--codecs", wire_codecs, "codec kinds run in closed loop")
       ->capture_default_str();
 
+  DisturbancesOptions disturbances;
+  std::string gusts = "0.25,0.5,1,2";
+  std::string masses = "0.8,1.2,1.5,2";
+  std::string noises = "0.05,0.1,0.2";
+  CLI::App* disturbances_app = app.add_subcommand(
+      "disturbances", "the plant off the model: gusts, mass mismatch, sensor noise");
+  disturbances_app->add_option("--scenario", disturbances.scenario)->capture_default_str();
+  disturbances_app->add_option("--duration-s", disturbances.duration_s)
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  disturbances_app->add_option("--gust-force-n", gusts, "gust std. dev. per component [N]")
+      ->capture_default_str();
+  disturbances_app->add_option("--mass-factor", masses, "plant mass over the model's")
+      ->capture_default_str();
+  disturbances_app->add_option("--position-noise-m", noises, "sensor noise std. dev. [m]")
+      ->capture_default_str();
+  disturbances_app->add_option("--gust-period-s", disturbances.gust_period_s)
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  disturbances_app->add_option("--seed", disturbances.seed)->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
   context.plots = !no_plots;
   try {
@@ -129,6 +152,12 @@ int main(int argc, char** argv) {
     if (delays_app->parsed()) {
       delays.max_delay_steps = parseNumberList(delay_steps, "--max-delay-steps");
       return runDelaysExperiment(context, delays);
+    }
+    if (disturbances_app->parsed()) {
+      disturbances.gust_force_n = parseNumberList(gusts, "--gust-force-n");
+      disturbances.mass_factor = parseNumberList(masses, "--mass-factor");
+      disturbances.position_noise_m = parseNumberList(noises, "--position-noise-m");
+      return runDisturbancesExperiment(context, disturbances);
     }
     if (wire_app->parsed()) {
       wire.codecs = parseNameList(wire_codecs);

@@ -3,7 +3,7 @@
 
     /usr/bin/python3 tools/experiments/plot_experiment.py NAME OUT_DIR
 
-NAME is filters, codecs, delays or wire; reads OUT_DIR/NAME*.csv and writes OUT_DIR/NAME.png.
+NAME is filters, codecs, delays, wire or disturbances; reads OUT_DIR/NAME*.csv and writes OUT_DIR/NAME.png.
 Needs Debian's python3-matplotlib (the python3 on PATH may lack it).
 """
 import csv
@@ -183,6 +183,35 @@ def plot_delays(out):
     plt.close(fig)
 
 
+def plot_disturbances(out):
+    table = rows(os.path.join(out, "disturbances.csv"))
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4))
+    sweeps = [("gust_force_n", "gust std. dev. per component [N]",
+               lambda r: number(r["mass_factor"]) == 1.0 and number(r["position_noise_m"]) == 0.0),
+              ("mass_factor", "plant mass / model mass",
+               lambda r: number(r["gust_force_n"]) == 0.0 and number(r["position_noise_m"]) == 0.0),
+              ("position_noise_m", "position noise std. dev. [m]",
+               lambda r: number(r["gust_force_n"]) == 0.0 and number(r["mass_factor"]) == 1.0)]
+    for ax, (column, label, alone) in zip(axes, sweeps):
+        chosen = sorted((r for r in table if alone(r)), key=lambda r: number(r[column]))
+        x = [number(r[column]) for r in chosen]
+        ax.plot(x, [number(r["formation_error_rms_m"]) for r in chosen], "o-",
+                label="formation error RMS [m]")
+        ax2 = ax.twinx()
+        ax2.plot(x, [number(r["min_separation_m"]) for r in chosen], "s--", color="tab:green",
+                 label="min separation [m]")
+        ax2.axhline(R_MIN_M, color="r", ls=":", lw=1.0)
+        ax2.set_ylim(bottom=0.0)
+        ax2.set_ylabel("minimum separation [m] (R_min dotted)")
+        ax.set_xlabel(label)
+        ax.set_ylabel("formation error RMS, settled straight [m]")
+        ax.grid(alpha=0.3)
+    fig.suptitle("The plant off the model, one disturbance at a time")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "disturbances.png"), dpi=DPI)
+    plt.close(fig)
+
+
 def plot_wire(out):
     sizes = rows(os.path.join(out, "wire_sizes.csv"))
     loop = rows(os.path.join(out, "wire.csv"))
@@ -212,6 +241,7 @@ def main(argv):
     if len(argv) != 3:
         raise SystemExit("usage: plot_experiment.py NAME OUT_DIR")
     plots = {"filters": plot_filters, "codecs": plot_codecs, "delays": plot_delays,
+             "disturbances": plot_disturbances,
              "wire": plot_wire}
     if argv[1] not in plots:
         raise SystemExit(f"unknown experiment {argv[1]!r}; expected one of {sorted(plots)}")

@@ -123,21 +123,9 @@ TEST_F(AgentCoreReceiveTest, ValidatesEveryPacketAndDropsTheBadOnes) {
 TEST_F(AgentCoreReceiveTest, AForgeryHeardFirstIsHeldAgainstTheOriginsInitialState) {
   AgentCore core(scenario_, 2, std::make_unique<IpoptSolver>());  // hears 1 and 3
   const std::int64_t now = 600'000'000;
-  TrajectoryPacket far = planPacket(1, 1, 0, 1'000'000, 500'000'000);
-  {
-    PlannedTrajectory plan;
-    plan.stamp_ns = 500'000'000;
-    plan.sample_time_s = 0.1;
-    plan.states.setZero(kStateSize, 51);
-    for (int k = 0; k <= 50; ++k) {
-      plan.states(kX, k) = scenario_.agents.at(0).initial_state(kX) + 400.0 + 0.3 * k;
-      plan.states(kY, k) = scenario_.agents.at(0).initial_state(kY);
-      plan.states(kVx, k) = 3.0;
-    }
-    CodecSettings raw;
-    raw.kind = "raw";
-    far.trajectory = makeEncoder(raw)->encode(plan);
-  }
+  const State& start = scenario_.agents.at(0).initial_state;
+  const TrajectoryPacket far =
+      planPacketFrom(1, 1, 0, 1'000'000, 500'000'000, start(kX) + 400.0, start(kY));
   const std::string verdict_far = receive(core, far, now);
   EXPECT_EQ(verdict_far.rfind("implausible: starts ", 0), 0u) << verdict_far;
   EXPECT_NE(verdict_far.find("initial state"), std::string::npos) << verdict_far;
@@ -149,20 +137,7 @@ TEST_F(AgentCoreReceiveTest, DropsPlansNoVehicleCouldFlyAndKeepsTheGenuineOnes) 
   const std::int64_t now = 1'000'000'000;
   EXPECT_EQ(receive(core, planPacket(1, 1, 0, 1, 500'000'000), now), "accepted");
 
-  TrajectoryPacket far = planPacket(1, 1, 0, 1'000'000, 600'000'000);
-  {
-    PlannedTrajectory plan;
-    plan.stamp_ns = 600'000'000;
-    plan.sample_time_s = 0.1;
-    plan.states.setZero(kStateSize, 51);
-    for (int k = 0; k <= 50; ++k) {
-      plan.states(kX, k) = 400.0 + 0.3 * k;
-      plan.states(kVx, k) = 3.0;
-    }
-    CodecSettings raw;
-    raw.kind = "raw";
-    far.trajectory = makeEncoder(raw)->encode(plan);
-  }
+  const TrajectoryPacket far = planPacketFrom(1, 1, 0, 1'000'000, 600'000'000, 400.0, 0.0);
   const std::string verdict_far = receive(core, far, now);
   EXPECT_EQ(verdict_far.rfind("implausible: starts ", 0), 0u) << verdict_far;
   EXPECT_EQ(last_.events.size(), 1u) << "an implausible plan is not relayed";

@@ -12,6 +12,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <map>
 #include <memory>
@@ -262,6 +263,13 @@ class MultiProcessTest : public ::testing::Test {
   }
 
   // Rows of trajectories.csv per agent id.
+  // Agent 3 killed during a run and started again (defined with the tests that use it).
+  static std::string runWithAgent3Restarted(
+      const std::string& scenario_path, const std::string& run, bool clock,
+      const std::vector<std::string>& flags, int kill_after,
+      const std::function<std::unique_ptr<ChildProcess>(const std::string& partition,
+                                                        const std::string& log)>& restart);
+
   static std::map<int, int> rowsPerAgent(const std::string& directory) {
     std::map<int, int> rows;
     // Polled while the recorder creates the file: no header yet is no rows yet.
@@ -906,38 +914,55 @@ std::uint64_t expectOneConsistentTrajectoryAcrossTheRestart(const ScenarioSettin
   return n;
 }
 
+// A 5-agent run (recorder with or without the clock, `flags` on every agent) in which agent 3
+// is killed once `kill_after` of its steps are recorded; `restart` then starts it again (and
+// may try other starts first). Waits for every process; the restarted one and the recorder
+// must exit 0, the others too. Returns the restarted process's log path.
+std::string MultiProcessTest::runWithAgent3Restarted(
+    const std::string& scenario_path, const std::string& run, bool clock,
+    const std::vector<std::string>& flags, int kill_after,
+    const std::function<std::unique_ptr<ChildProcess>(const std::string& partition,
+                                                      const std::string& log)>& restart) {
+  const std::string partition = freshPartition();
+  auto recorder = startRecorder(scenario_path, run, partition, clock);
+  std::map<int, std::unique_ptr<ChildProcess>> agents;
+  for (int id = 1; id <= 5; ++id) {
+    agents[id] = startAgent(
+        scenario_path, id, partition, run + ".agent_" + std::to_string(id) + ".log", flags);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
+  while (rowsPerAgent(run)[3] < kill_after) {
+    if (std::chrono::steady_clock::now() > deadline || !agents[3]->running()) {
+      ADD_FAILURE() << "the run did not get to step " << kill_after;
+      return "";
+    }
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  agents[3]->signal(SIGKILL);
+  EXPECT_TRUE(agents[3]->waitFor(seconds(10)));
+  const std::string restarted_log = run + ".agent_3_restarted.log";
+  std::unique_ptr<ChildProcess> restarted = restart(partition, restarted_log);
+  for (int id : {1, 2, 4, 5}) {
+    EXPECT_TRUE(agents[id]->waitFor(std::chrono::minutes(3))) << id;
+    EXPECT_EQ(agents[id]->exitCode(), 0) << id;
+  }
+  EXPECT_TRUE(restarted->waitFor(std::chrono::minutes(1)));
+  EXPECT_EQ(restarted->exitCode(), 0) << readFile(restarted_log);
+  EXPECT_TRUE(recorder->waitFor(seconds(60)));
+  EXPECT_EQ(recorder->exitCode(), 0) << readFile(run + ".record.log");
+  return restarted_log;
+}
+
 // Agent 3 killed and started again with the same id: the clock admits it at its next tick from
 // where its vehicle drifted, and the run records one trajectory per agent.
 TEST_F(MultiProcessTest, AKilledAgentRestartedInLockstepRejoinsTheRun) {
   ScenarioSettings scenario;
   const std::string scenario_path = writeScenario("paper_6s", 6.0, &scenario);
   const std::string run = root() + "/rejoin_lockstep";
-  const std::string partition = freshPartition();
-  auto recorder = startRecorder(scenario_path, run, partition, true);
-  std::map<int, std::unique_ptr<ChildProcess>> agents;
-  for (int id = 1; id <= 5; ++id) {
-    agents[id] =
-        startAgent(scenario_path, id, partition, run + ".agent_" + std::to_string(id) + ".log");
-  }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
-  while (rowsPerAgent(run)[3] < 10) {
-    ASSERT_LT(std::chrono::steady_clock::now(), deadline) << "the run did not get to step 10";
-    ASSERT_TRUE(agents[3]->running());
-    std::this_thread::sleep_for(milliseconds(20));
-  }
-  agents[3]->signal(SIGKILL);
-  ASSERT_TRUE(agents[3]->waitFor(seconds(10)));
-  const std::string restarted_log = run + ".agent_3_restarted.log";
-  auto restarted = startAgent(scenario_path, 3, partition, restarted_log);
-  for (int id : {1, 2, 4, 5}) {
-    ASSERT_TRUE(agents[id]->waitFor(std::chrono::minutes(3))) << id;
-    EXPECT_EQ(agents[id]->exitCode(), 0) << id;
-  }
-  ASSERT_TRUE(restarted->waitFor(std::chrono::minutes(1)));
-  EXPECT_EQ(restarted->exitCode(), 0) << readFile(restarted_log);
-  ASSERT_TRUE(recorder->waitFor(seconds(60)));
-  EXPECT_EQ(recorder->exitCode(), 0) << readFile(run + ".record.log");
-
+  const std::string restarted_log = runWithAgent3Restarted(
+      scenario_path, run, true, {}, 10, [&](const std::string& partition, const std::string& log) {
+        return startAgent(scenario_path, 3, partition, log);
+      });
   const std::map<int, int> rows = rowsPerAgent(run);
   for (int id : {1, 2, 4, 5}) EXPECT_EQ(rows.at(id), 60) << id;
   const std::uint64_t n = expectOneConsistentTrajectoryAcrossTheRestart(scenario, run, 60);
@@ -955,49 +980,27 @@ TEST_F(MultiProcessTest, AKilledAgentRestartedInRealTimeWithRejoinResumesTheRun)
   ScenarioSettings scenario;
   const std::string scenario_path = writeScenario("paper_12s", 12.0, &scenario);
   const std::string run = root() + "/rejoin_realtime";
-  const std::string partition = freshPartition();
-  auto recorder = startRecorder(scenario_path, run, partition, false);
   const std::vector<std::string> realtime = {"--mode", "realtime", "--wait-for-recorder"};
-  std::map<int, std::unique_ptr<ChildProcess>> agents;
-  for (int id = 1; id <= 5; ++id) {
-    agents[id] = startAgent(scenario_path, id, partition,
-                            run + ".agent_" + std::to_string(id) + ".log", realtime);
-  }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
-  while (rowsPerAgent(run)[3] < 20) {
-    ASSERT_LT(std::chrono::steady_clock::now(), deadline) << "the run did not get to step 20";
-    ASSERT_TRUE(agents[3]->running());
-    std::this_thread::sleep_for(milliseconds(20));
-  }
-  agents[3]->signal(SIGKILL);
-  ASSERT_TRUE(agents[3]->waitFor(seconds(10)));
-  // Without --rejoin, a follower refuses a run that started long ago (exit 3, with the way).
-  const std::string refused_log = run + ".agent_3_refused.log";
-  auto refused = startAgent(scenario_path, 3, partition, refused_log, realtime);
-  ASSERT_TRUE(refused->waitFor(std::chrono::minutes(1)));
-  EXPECT_EQ(refused->exitCode(), 3);
-  EXPECT_NE(readFile(refused_log).find("--rejoin"), std::string::npos) << readFile(refused_log);
-  std::vector<std::string> rejoin = realtime;
-  rejoin.push_back("--rejoin");
-  const std::string restarted_log = run + ".agent_3_restarted.log";
-  auto restarted = startAgent(scenario_path, 3, partition, restarted_log, rejoin);
-  for (int id : {1, 2, 4, 5}) {
-    ASSERT_TRUE(agents[id]->waitFor(std::chrono::minutes(3))) << id;
-    EXPECT_EQ(agents[id]->exitCode(), 0) << id;
-  }
-  ASSERT_TRUE(restarted->waitFor(std::chrono::minutes(1)));
-  EXPECT_EQ(restarted->exitCode(), 0) << readFile(restarted_log);
-  ASSERT_TRUE(recorder->waitFor(seconds(60)));
-  EXPECT_EQ(recorder->exitCode(), 0) << readFile(run + ".record.log");
-
+  const std::string restarted_log = runWithAgent3Restarted(
+      scenario_path, run, false, realtime, 20,
+      [&](const std::string& partition, const std::string& log) {
+        // Without --rejoin, a follower refuses a run that started long ago (exit 3, with the way).
+        const std::string refused_log = run + ".agent_3_refused.log";
+        auto refused = startAgent(scenario_path, 3, partition, refused_log, realtime);
+        EXPECT_TRUE(refused->waitFor(std::chrono::minutes(1)));
+        EXPECT_EQ(refused->exitCode(), 3);
+        EXPECT_NE(readFile(refused_log).find("--rejoin"), std::string::npos) << readFile(refused_log);
+        std::vector<std::string> rejoin = realtime;
+        rejoin.push_back("--rejoin");
+        return startAgent(scenario_path, 3, partition, log, rejoin);
+      });
   const std::map<int, int> rows = rowsPerAgent(run);
   for (int id : {1, 2, 4, 5}) EXPECT_EQ(rows.at(id), 120) << id;
   const std::uint64_t n = expectOneConsistentTrajectoryAcrossTheRestart(scenario, run, 120);
   EXPECT_NE(readFile(restarted_log).find("rejoining the run at step " + std::to_string(n)),
             std::string::npos)
       << readFile(restarted_log);
-  const auto summary = readSummary(run);
-  EXPECT_EQ(summary.at("agents_rejoined"), "[3]");
+  EXPECT_EQ(readSummary(run).at("agents_rejoined"), "[3]");
 }
 
 TEST_F(MultiProcessTest, RealTimeRunRecordsEveryStepAndCountsOverruns) {

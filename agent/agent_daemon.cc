@@ -442,6 +442,10 @@ class Daemon {
     core_.receive(released_, now_ns, &out);
     core_.step(n, now_ns, plant_.measure(n, state_), &out);
     out.report.state = state_;  // the log has the true state, the controller the measured
+    // Real time: the command is ready this long after its tick; until then the vehicle keeps
+    // the previous one (in lockstep computing takes no simulated time).
+    const double command_delay_s =
+        options_.mode == DaemonMode::kRealTime ? secondsSince(tick_) : 0.0;
     states_written_ = 0;
     if (sensing_) {
       if (state_writer_->write(out.own_state)) {
@@ -481,7 +485,9 @@ class Daemon {
       info("own packet: %d floats payload, %u bytes serialised (CDR)", out.report.payload_floats,
            serializedSizeBytes(out.outgoing.back()));
     }
-    state_ = plant_.step(n, state_, out.input);
+    state_ = plant_.stepHeld(n, state_, applied_input_, out.input, command_delay_s);
+    applied_input_ = out.input;
+    log->command_delay_s = command_delay_s;
 
     log->agent_id = options_.agent_id;
     log->step = n;
@@ -727,6 +733,7 @@ class Daemon {
     const double relay_wait_s = 0.25 * scenario_.horizon.sample_time_s;
     for (std::uint64_t n = first_step; n < steps; ++n) {
       const SteadyClock::time_point tick = start + static_cast<std::int64_t>(n) * period;
+      tick_ = tick;
       while (SteadyClock::now() < tick) {
         checkStop();
         std::this_thread::sleep_until(std::min(tick, SteadyClock::now() + kPollSlice));
@@ -770,6 +777,8 @@ class Daemon {
   NeighbourWatch watch_;
   VehicleSimulator plant_;  // the own vehicle (until a vehicle interface replaces it)
   State state_;             // its true state
+  Input applied_input_ = Input::Zero();  // the last command the vehicle received
+  SteadyClock::time_point tick_{};       // real time: the nominal wall time of this step
   // DDS: the participant outlives every endpoint (declared first, destroyed last).
   DdsParticipant participant_;
   DdsTrajectoryBus bus_;

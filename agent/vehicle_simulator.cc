@@ -76,17 +76,17 @@ State VehicleSimulator::derivative(const State& x, const Input& u, const Vector2
   return xdot;
 }
 
-State VehicleSimulator::step(std::uint64_t step, const State& x, const Input& u) const {
-  if (exact_dynamics_) return model_.step(x, u);
-  Input applied = u;
-  if (settings_.thrust_limit_n > 0.0) {
-    applied = u.cwiseMax(-settings_.thrust_limit_n).cwiseMin(settings_.thrust_limit_n);
-  }
-  const int substeps = settings_.substeps;
-  const double h = sample_time_s_ / substeps;
-  const double start_s = static_cast<double>(step) * sample_time_s_;
+Input VehicleSimulator::saturated(const Input& u) const {
+  if (!(settings_.thrust_limit_n > 0.0)) return u;
+  return u.cwiseMax(-settings_.thrust_limit_n).cwiseMin(settings_.thrust_limit_n);
+}
+
+State VehicleSimulator::integrate(const State& x, const Input& u, double start_s,
+                                  double duration_s, int pieces) const {
+  const Input applied = saturated(u);
+  const double h = duration_s / pieces;
   State state = x;
-  for (int k = 0; k < substeps; ++k) {
+  for (int k = 0; k < pieces; ++k) {
     const Vector2 force = disturbance_n(start_s + k * h);
     const State k1 = derivative(state, applied, force);
     const State k2 = derivative(state + 0.5 * h * k1, applied, force);
@@ -95,6 +95,25 @@ State VehicleSimulator::step(std::uint64_t step, const State& x, const Input& u)
     state += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   }
   return state;
+}
+
+State VehicleSimulator::step(std::uint64_t step, const State& x, const Input& u) const {
+  if (exact_dynamics_) return model_.step(x, u);
+  return integrate(x, u, static_cast<double>(step) * sample_time_s_, sample_time_s_,
+                   settings_.substeps);
+}
+
+State VehicleSimulator::stepHeld(std::uint64_t step, const State& x, const Input& previous,
+                                 const Input& command, double switch_s) const {
+  if (!(switch_s > 0.0)) return this->step(step, x, command);
+  if (switch_s >= sample_time_s_) return this->step(step, x, previous);
+  // Each part gets its share of the substeps, at least one RK4 step.
+  const double start_s = static_cast<double>(step) * sample_time_s_;
+  const double share = switch_s / sample_time_s_;
+  const int first = std::max(1, static_cast<int>(std::lround(settings_.substeps * share)));
+  const int second = std::max(1, settings_.substeps - first);
+  const State held = integrate(x, previous, start_s, switch_s, first);
+  return integrate(held, command, start_s + switch_s, sample_time_s_ - switch_s, second);
 }
 
 State VehicleSimulator::measure(std::uint64_t step, const State& x) const {

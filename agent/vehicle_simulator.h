@@ -31,6 +31,11 @@ class VehicleSimulator {
 
   // The true state one sample time after step `step` (time step T), from x under command u.
   State step(std::uint64_t step, const State& x, const Input& u) const;
+  // The same step when the command arrives late: `previous` stays applied for the first
+  // switch_s of the step (zero-order hold on the last command received), `command` after it.
+  // switch_s <= 0 is step(); switch_s >= T holds `previous` for the whole step.
+  State stepHeld(std::uint64_t step, const State& x, const Input& previous, const Input& command,
+                 double switch_s) const;
   // What the vehicle's sensors report of its true state x at step `step`.
   State measure(std::uint64_t step, const State& x) const;
   // The disturbance force [N] (wind and gust, world frame) on the vehicle at time_s.
@@ -42,6 +47,10 @@ class VehicleSimulator {
 
  private:
   State derivative(const State& x, const Input& u, const Vector2& force_n) const;
+  // RK4 over [start_s, start_s + duration_s) in `pieces` steps, u held.
+  State integrate(const State& x, const Input& u, double start_s, double duration_s,
+                  int pieces) const;
+  Input saturated(const Input& u) const;
   // A standard normal draw keyed by (stream, index, component).
   double normal(std::uint64_t stream, std::uint64_t index, int component) const;
 

@@ -278,6 +278,7 @@ void toIdl(const AgentStepLog& log, dnmpc_idl::AgentStepLog* idl) {
   idl->mode(static_cast<std::uint8_t>(log.mode));
   idl->tick_lateness_s(log.tick_lateness_s);
   idl->step_wall_time_s(log.step_wall_time_s);
+  idl->command_delay_s(log.command_delay_s);
   idl->overrun(log.overrun);
   idl->overrun_count(log.overrun_count);
   idl->deadline_missed(log.deadline_missed);
@@ -303,6 +304,7 @@ void fromIdl(const dnmpc_idl::AgentStepLog& idl, AgentStepLog* log) {
   log->mode = static_cast<DaemonMode>(idl.mode());
   log->tick_lateness_s = idl.tick_lateness_s();
   log->step_wall_time_s = idl.step_wall_time_s();
+  log->command_delay_s = idl.command_delay_s();
   log->overrun = idl.overrun();
   log->overrun_count = idl.overrun_count();
   log->deadline_missed = idl.deadline_missed();

@@ -35,6 +35,9 @@ struct AgentStepLog {
   DaemonMode mode = DaemonMode::kLockstep;
   double tick_lateness_s = 0.0;   // real time: step start minus its nominal tick
   double step_wall_time_s = 0.0;  // tick to packets delivered (wall clock)
+  // Real time: the nominal tick to the command being ready (wall clock). The vehicle keeps the
+  // previous command for this long (all step if >= T): VehicleSimulator::stepHeld. 0 in lockstep.
+  double command_delay_s = 0.0;
   // Real time. An overrun is a step that took longer than T (from its start); a missed
   // deadline is one that ended after the next tick, also because it started late after an
   // overrun (the agent then runs late, never skips, until it has caught up).

@@ -89,6 +89,27 @@ TEST(VehicleSimulator, ThrustersSaturateAtTheLimit) {
             VehicleSimulator(paperWeak(), 1).step(0, x, Input(1.0, -1.5)));
 }
 
+// A late command: the previous one (here none, from rest) holds until it arrives, so the
+// vehicle starts to accelerate only then: v(T) = F / mu (1 - exp(-mu (T - d) / m)).
+TEST(VehicleSimulator, ALateCommandTakesEffectWhenItArrives) {
+  ScenarioSettings scenario = paperWeak();
+  scenario.simulation.substeps = 16;
+  const VehicleSimulator plant(scenario, 1);
+  const VehicleParameters& p = scenario.agents[0].vehicle;
+  const State rest = State::Zero();
+  const Input none = Input::Zero();
+  const Input thrust(1.0, 1.0);
+  EXPECT_EQ(plant.stepHeld(0, rest, none, thrust, 0.0), plant.step(0, rest, thrust));
+  EXPECT_EQ(plant.stepHeld(0, rest, none, thrust, 0.1), plant.step(0, rest, none));
+  EXPECT_EQ(plant.stepHeld(0, rest, none, thrust, 0.25), plant.step(0, rest, none));
+  for (double delay_s : {0.01, 0.03, 0.07}) {
+    const State x = plant.stepHeld(0, rest, none, thrust, delay_s);
+    const double expected = 2.0 / p.linear_damping_nspm *
+                            (1.0 - std::exp(-p.linear_damping_nspm * (0.1 - delay_s) / p.mass_kg));
+    EXPECT_NEAR(x(kVx), expected, 1e-9) << delay_s;
+  }
+}
+
 // RK4 is fourth order: more substeps approach the exact flow, each halving of h much closer.
 TEST(VehicleSimulator, SubstepsConvergeToTheExactFlow) {
   const auto endState = [](int substeps) {

@@ -106,6 +106,8 @@ void RecordingAssembler::writeStepRecord(const AgentStepLog& log) {
   for (std::size_t i = 0; i < log.silent_neighbours.size(); ++i) {
     out << (i == 0 ? "" : ";") << log.silent_neighbours[i];
   }
+  out << ',';
+  put(out, log.command_delay_s * 1e3);
   out << '\n';
 }
 

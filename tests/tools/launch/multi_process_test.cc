@@ -1018,8 +1018,11 @@ TEST_F(MultiProcessTest, RealTimeRunRecordsEveryStepAndCountsOverruns) {
   const int mode = columnIndex(daemon, "mode");
   const int overrun_column = columnIndex(daemon, "overrun");
   const int missed_column = columnIndex(daemon, "deadline_missed");
+  const int command_delay = columnIndex(daemon, "command_delay_ms");
   for (const auto& row : readCsv(daemon)) {
     EXPECT_EQ(row.at(mode), "realtime");
+    // A solve takes time: the vehicle held the previous command for a while every step.
+    EXPECT_GT(std::stod(row.at(command_delay)), 0.0);
     const bool overrun = row.at(overrun_column) == "1";
     const bool missed = row.at(missed_column) == "1";
     overruns += overrun ? 1 : 0;

@@ -81,6 +81,7 @@ AgentDesign designAgent(const ScenarioSettings& scenario, const AgentSettings& a
   c.problem.max_yaw_rate_radps = scenario.constraints.max_yaw_rate_radps;
   c.problem.potential_cost_floor = scenario.collision.potential_cost_floor;
   c.collision = scenario.collision;
+  c.disturbance_gain = scenario.estimation.disturbance_gain;
   c.filter_bound = spatialFilterBoundTerms(
       scenario.horizon.prediction_steps, scenario.collision.safety_radius_m,
       scenario.constraints.max_speed_mps, design.state_weight, design.neighbour_weight_sum,

@@ -88,11 +88,22 @@ void LocalController::buildData(const State& state, const StateSamples& goal,
     data_.goal(kTheta, k) =
         data_.goal(kTheta, k - 1) + wrapAngle(goal(kTheta, k) - data_.goal(kTheta, k - 1));
   }
-  // Reference input: the thrust that holds the goal's speed and yaw rate in steady state.
+  // Reference input: the thrust that holds the goal's speed and yaw rate in steady state,
+  // against the estimated disturbance's push along the goal's heading too (offset-free MPC's
+  // target: the goal with that input is then a fixed point of the offset model; a push across
+  // the heading no thrust can cancel directly).
+  data_.model_offset = disturbance_;
   const VehicleParameters& p = model_.parameters();
+  // Over one step the damping lets the speed relax by (1 - exp(-mu T / m)) towards
+  // thrust / mu: holding v against a push of dv per step takes thrust mu (v - dv / that).
+  const double relaxation =
+      1.0 - std::exp(-p.linear_damping_nspm * model_.sampleTime() / p.mass_kg);
   for (int k = 0; k < n; ++k) {
     const double speed = std::hypot(data_.goal(kVx, k), data_.goal(kVy, k));
-    const double thrust = p.linear_damping_nspm * speed;
+    const double heading = data_.goal(kTheta, k);
+    const double push_mps =
+        disturbance_(kVx) * std::cos(heading) + disturbance_(kVy) * std::sin(heading);
+    const double thrust = p.linear_damping_nspm * (speed - push_mps / relaxation);
     const double differential = p.yaw_damping_nmsprad * data_.goal(kOmega, k) / p.thruster_arm_m;
     data_.reference_input.col(k) =
         saturate(Input(0.5 * (thrust + differential), 0.5 * (thrust - differential)));
@@ -135,7 +146,7 @@ void LocalController::rollOut(const State& state, bool feedback, LocalPlan* plan
     }
     u = governYawRate(saturate(u), x(kOmega));
     plan->inputs.col(k) = u;
-    plan->states.col(k + 1) = model_.step(x, u);
+    plan->states.col(k + 1) = model_.step(x, u) + data_.model_offset;
   }
 }
 
@@ -152,7 +163,7 @@ void LocalController::shiftPlan(const LocalPlan& previous, const State& state,
                            config_.problem.terminal_gain *
                                (headingFrame(data_.goal(kTheta, n)) * (last - data_.goal.col(n))));
   shifted->inputs.col(n - 1) = u;
-  shifted->states.col(n) = model_.step(last, u);
+  shifted->states.col(n) = model_.step(last, u) + data_.model_offset;
   shifted->slack = previous.slack;
 }
 
@@ -248,7 +259,16 @@ int LocalController::scheduleCollisions(const LocalPlan& reference,
 ControlStep LocalController::step(const State& state, const StateSamples& goal,
                                   const std::vector<NeighbourInput>& neighbours) {
   ControlStep out;
+  // Offset-free MPC: what the model missed over the last step, smoothed, is assumed to persist
+  // (buildData puts it into the prediction and the reference input).
+  if (config_.disturbance_gain > 0.0 && has_last_) {
+    const State missed = state - model_.step(last_state_, last_input_);
+    if (missed.allFinite()) {
+      disturbance_ += config_.disturbance_gain * (missed - disturbance_);
+    }
+  }
   buildData(state, goal, neighbours);
+  out.disturbance = disturbance_;
 
   // Filter design of Corollary 1 from the current error (heading wrapped).
   State error = state - data_.goal.col(0);
@@ -326,6 +346,9 @@ ControlStep LocalController::step(const State& state, const StateSamples& goal,
   out.potential = problem_.potential(out.plan);
   previous_plan_ = out.plan;
   has_previous_plan_ = true;
+  last_state_ = state;
+  last_input_ = out.applied_input;
+  has_last_ = true;
   return out;
 }
 

@@ -20,6 +20,7 @@ struct LocalControllerConfig {
   CollisionSettings collision;             // potential on/off, R_min, filter kind
   SpatialFilterBoundTerms filter_bound;    // constant parts of a_bar_t (Theorem T:Collav)
   double lipschitz_region_norm = 10.0;     // |z_o| of section V's Lipschitz constants
+  double disturbance_gain = 0.0;           // estimation.disturbance_gain (0: off)
 };
 
 // What the agent knows of one neighbour at solve time, sampled at its own times t + kT.
@@ -53,6 +54,7 @@ struct ControlStep {
   int collision_terms = 0;              // neighbours on collision course (potential) or under
                                         // separation constraints (constraints mode)
   SpatialFilterDesign filter_design;    // a_bar_t and the ratio used this step
+  State disturbance = State::Zero();    // the offset added to each predicted step (0: off)
 };
 
 class LocalController {
@@ -95,6 +97,12 @@ class LocalController {
   LocalProblemData data_;
   LocalPlan previous_plan_;
   bool has_previous_plan_ = false;
+  // Offset-free MPC (config_.disturbance_gain > 0): the last measured state and applied input,
+  // and the smoothed one-step prediction error.
+  State last_state_ = State::Zero();
+  Input last_input_ = Input::Zero();
+  bool has_last_ = false;
+  State disturbance_ = State::Zero();
   FilterParameters filter_;
   bool constraint_mode_ = false;  // collision.mode == "constraints", parsed once
   bool distance_form_ = false;    // collision.constraint_form == "distance"

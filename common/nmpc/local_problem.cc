@@ -412,7 +412,7 @@ void LocalProblem::constraints(const Eigen::Ref<const Eigen::VectorXd>& z,
   for (int k = 0; k < horizon_; ++k) {
     const State x = stateAt(z, k);
     const Input u = inputAt(z, k);
-    g.segment<kStateSize>(6 * k) = stateAt(z, k + 1) - model_.step(x, u);
+    g.segment<kStateSize>(6 * k) = stateAt(z, k + 1) - model_.step(x, u) - data_.model_offset;
     if (k >= control_ && config_.soft_tail_constraints) {
       const int i = k - control_;
       for (int input = 0; input < kInputSize; ++input) {

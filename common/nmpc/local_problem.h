@@ -88,6 +88,9 @@ struct SeparationConstraint {
 // Everything one solve needs besides the decision variables.
 struct LocalProblemData {
   State initial_state = State::Zero();  // x_0
+  // Offset-free MPC: the disturbance estimate added to every predicted step,
+  // x_{k+1} = F(x_k, u_k) + model_offset (a constant: no derivative changes). Zero: the model.
+  State model_offset = State::Zero();
   StateSamples goal;                    // g_k, k = 0..N_p (heading continuous)
   InputSamples reference_input;         // u_ref,k, k = 0..N_p - 1
   std::vector<NeighbourTerm> neighbours;

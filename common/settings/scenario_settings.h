@@ -177,6 +177,15 @@ struct SimulationSettings {
   std::uint64_t seed = 1;
 };
 
+// What the controller estimates beyond the measured state (common/nmpc/local_controller.h).
+struct EstimationSettings {
+  // Offset-free MPC: the one-step prediction error x_n - F(x_{n-1}, u_{n-1}) of the model,
+  // smoothed with this gain (an exponential filter, in [0, 1]), is added to every predicted
+  // step of the next solve, so a steady disturbance (wind) is compensated instead of leaving
+  // an offset. 0: off (the paper's controller).
+  double disturbance_gain = 0.0;
+};
+
 struct ScenarioSettings {
   std::string name = "unnamed";        // used in run directories and reports
   std::string description;             // free text
@@ -190,6 +199,7 @@ struct ScenarioSettings {
   CodecSettings codec;
   CollisionSettings collision;
   SimulationSettings simulation;
+  EstimationSettings estimation;
 };
 
 }  // namespace dnmpc

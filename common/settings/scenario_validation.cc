@@ -376,6 +376,11 @@ void validateScenario(const ScenarioSettings& settings) {
   requirePositive("simulation.mass_factor", simulation.mass_factor);
   requirePositive("simulation.damping_factor", simulation.damping_factor);
   requireNonNegative("simulation.thrust_limit_n", simulation.thrust_limit_n);
+  const double gain = settings.estimation.disturbance_gain;
+  requireFinite("estimation.disturbance_gain", gain);
+  if (gain < 0.0 || gain > 1.0) {
+    fail("estimation.disturbance_gain", "expected a gain in [0, 1], got " + numberText(gain));
+  }
 
   validateAgents(settings);
 }

@@ -471,6 +471,15 @@ const std::vector<Field<SimulationSettings>>& fieldsOf<SimulationSettings>() {
 }
 
 template <>
+const std::vector<Field<EstimationSettings>>& fieldsOf<EstimationSettings>() {
+  using S = EstimationSettings;
+  static const std::vector<Field<S>> fields{
+      field("disturbance_gain", &S::disturbance_gain),
+  };
+  return fields;
+}
+
+template <>
 const std::vector<Field<ScenarioSettings>>& fieldsOf<ScenarioSettings>() {
   using S = ScenarioSettings;
   static const std::vector<Field<S>> fields{
@@ -486,6 +495,7 @@ const std::vector<Field<ScenarioSettings>>& fieldsOf<ScenarioSettings>() {
       field("codec", &S::codec),
       field("collision", &S::collision),
       field("simulation", &S::simulation),
+      field("estimation", &S::estimation),
   };
   return fields;
 }

@@ -128,6 +128,54 @@ TEST(LocalControllerTest, IpoptTracksAStraightReferenceWithinBounds) {
   EXPECT_LT(std::abs(x(kY)), 0.2) << "converged onto the reference";
 }
 
+// A constant disturbance in the plant (every step adds the same velocity, roughly as a steady
+// wind does): the nominal controller keeps a steady offset from its reference. Offset-free MPC
+// (the model's one-step error, smoothed, added to the prediction and to the reference input's
+// thrust) estimates the disturbance exactly and, along the track, brings the vehicle back to
+// its reference up to the shape of the push: a jump in speed at each step's end cannot keep
+// both the sampled speed and the distance per step of the reference, so about a millimetre is
+// left where the nominal controller lags by centimetres. Across the track the vehicle can only
+// crab, which the heading weight resists: the offset shrinks, it does not vanish.
+TEST(LocalControllerTest, OffsetFreeMpcRemovesTheOffsetOfAConstantDisturbance) {
+  const VehicleModel model(VehicleParameters{}, 0.1);
+  // Returns the final along-track and cross-track errors.
+  const auto errorsAfter = [&](double gain, const State& push) {
+    LocalControllerConfig config = smallConfig();
+    config.problem.terminal_gain.setZero();
+    config.disturbance_gain = gain;
+    LocalController controller(model, config, std::make_unique<IpoptSolver>());
+    State x = State::Zero();
+    x(kVx) = 3.0;
+    State estimate = State::Zero();
+    constexpr int kSteps = 300;
+    for (int step = 0; step < kSteps; ++step) {
+      const ControlStep out = controller.step(x, straightGoal(0.1 * step, 20, 0.0), {});
+      EXPECT_TRUE(isConverged(out.solve.status)) << out.solve.message;
+      estimate = out.disturbance;
+      x = model.step(x, out.applied_input) + push;
+    }
+    if (gain > 0.0) {
+      EXPECT_LT((estimate - push).norm(), 1e-3 * push.norm());
+    }
+    return Vector2(x(kX) - 3.0 * 0.1 * kSteps, x(kY));
+  };
+  State headwind = State::Zero();
+  headwind(kVx) = -0.03;  // m/s per step: 0.3 N against a 1 kg vehicle
+  State crosswind = State::Zero();
+  crosswind(kVy) = 0.03;
+  const double along_nominal = std::abs(errorsAfter(0.0, headwind)(0));
+  const double along_offset_free = std::abs(errorsAfter(0.5, headwind)(0));
+  EXPECT_GT(along_nominal, 0.05) << "the headwind leaves an offset without the estimate";
+  EXPECT_LT(along_offset_free, 0.1 * along_nominal);
+  const double across_nominal = std::abs(errorsAfter(0.0, crosswind)(1));
+  const double across_offset_free = std::abs(errorsAfter(0.5, crosswind)(1));
+  EXPECT_LT(across_offset_free, across_nominal);
+  RecordProperty("along_track_nominal_m", std::to_string(along_nominal));
+  RecordProperty("along_track_offset_free_m", std::to_string(along_offset_free));
+  RecordProperty("cross_track_nominal_m", std::to_string(across_nominal));
+  RecordProperty("cross_track_offset_free_m", std::to_string(across_offset_free));
+}
+
 // Constraint mode, one neighbour head on (predicted at constant velocity, no formation term):
 // the plan keeps R_min + margin at every k whenever its slack is zero (the half-planes are
 // sufficient), and the agent gives way to its right (south, flying east).

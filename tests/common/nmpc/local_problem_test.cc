@@ -49,6 +49,7 @@ class LocalProblemDerivatives : public ::testing::TestWithParam<SweepCase> {
     const int n = c.prediction_steps;
     LocalProblemData data;
     data.initial_state = State::Random();
+    data.model_offset = 0.1 * State::Random();  // offset-free MPC: a constant in the dynamics
     data.goal = StateSamples::Random(kStateSize, n + 1) * 5.0;
     data.reference_input = InputSamples::Random(kInputSize, n);
     for (int j = 0; j < c.neighbours; ++j) {

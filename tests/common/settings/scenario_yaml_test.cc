@@ -298,6 +298,8 @@ const std::vector<BadFileCase>& badFileCases() {
        "simulation.mass_factor", "mass_factor: 0", "expected a positive number, got 0"},
       {"WindNotAVector", "  design_margin: 2.0\n", "  design_margin: 2.0\nsimulation:\n  wind_force_n: 0.5\n",
        "simulation.wind_force_n", "wind_force_n: 0.5", "expected"},
+      {"DisturbanceGainAboveOne", "  design_margin: 2.0\n", "  design_margin: 2.0\nestimation:\n  disturbance_gain: 1.5\n",
+       "estimation.disturbance_gain", "disturbance_gain: 1.5", "expected a gain in [0, 1], got 1.5"},
       {"NegativeClearance", "  filter: spatial", "  filter: spatial\n  clearance_m: -0.5",
        "collision.clearance_m", "clearance_m: -0.5", "expected a number >= 0, got -0.5"},
       {"ZeroConstraintPenalty", "  filter: spatial", "  filter: spatial\n  constraint_penalty: 0",
@@ -569,6 +571,7 @@ TEST(ScenarioRoundTripTest, EveryFieldAndAwkwardValuesRoundTrip) {
   settings.simulation.damping_factor = 0.8;
   settings.simulation.thrust_limit_n = 5.0;
   settings.simulation.seed = 99;
+  settings.estimation.disturbance_gain = 0.3;
 
   const std::string yaml = scenarioToYaml(settings);
   const ScenarioSettings again = parseScenario(yaml, "as run");

@@ -94,6 +94,7 @@ inline void expectSettingsEqual(const ScenarioSettings& actual, const ScenarioSe
   EXPECT_EQ(actual.simulation.damping_factor, expected.simulation.damping_factor);
   EXPECT_EQ(actual.simulation.thrust_limit_n, expected.simulation.thrust_limit_n);
   EXPECT_EQ(actual.simulation.seed, expected.simulation.seed);
+  EXPECT_EQ(actual.estimation.disturbance_gain, expected.estimation.disturbance_gain);
 }
 
 }  // namespace dnmpc::testing

@@ -529,8 +529,8 @@ class Daemon {
          static_cast<unsigned long long>(delivery_timeouts_),
          static_cast<unsigned long long>(ticks_dropped_));
     if (sensing_) {
-      // The states of the last step too (in lockstep all of them arrived: acknowledged before
-      // the stop tick), so that the counts cover the whole run. From others: every sample not
+      // The states of the last step too (in lockstep all of them arrived: the stop tick lists
+      // them and awaitPreviousStep waited for them), so that the counts cover the whole run. From others: every sample not
       // stamped with the own id, bad ones included; sensing drops: unknown agents, non-finite
       // states, older than the kept ones (AgentCore::sense); queue drops: more samples than
       // the reader queues untaken.

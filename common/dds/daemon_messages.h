@@ -44,7 +44,7 @@ struct AgentStepLog {
   bool overrun = false;
   std::uint64_t overrun_count = 0;  // so far, this one included
   bool deadline_missed = false;
-  std::uint64_t delivery_timeout_count = 0;     // lockstep: deliveries not acknowledged in time
+  std::uint64_t delivery_timeout_count = 0;     // lockstep: expected samples not arrived in time
   std::vector<std::int32_t> silent_neighbours;  // in-neighbours unheard for > loss threshold
 };
 

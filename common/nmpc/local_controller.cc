@@ -261,10 +261,15 @@ ControlStep LocalController::step(const State& state, const StateSamples& goal,
   ControlStep out;
   // Offset-free MPC: what the model missed over the last step, smoothed, is assumed to persist
   // (buildData puts it into the prediction and the reference input).
+  // Only the velocities: a force (wind) acts on them; the position and heading errors it
+  // leaves within one step are second order, and what the model misses there otherwise
+  // (turns, input-dependent errors) must not feed back through the prediction.
   if (config_.disturbance_gain > 0.0 && has_last_) {
     const State missed = state - model_.step(last_state_, last_input_);
     if (missed.allFinite()) {
-      disturbance_ += config_.disturbance_gain * (missed - disturbance_);
+      for (int i : {kVx, kVy}) {
+        disturbance_(i) += config_.disturbance_gain * (missed(i) - disturbance_(i));
+      }
     }
   }
   buildData(state, goal, neighbours);

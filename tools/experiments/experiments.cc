@@ -370,7 +370,8 @@ int runDisturbancesExperiment(const ExperimentContext& context,
     double noise_m = 0.0;
   };
   std::vector<Case> cases = {{"model (none)", 0.0, 1.0, 0.0}};
-  for (double g : options.gust_force_n) cases.push_back({"gusts " + cell(g, 3) + " N", g, 1.0, 0.0});
+  for (double g : options.gust_force_n)
+    cases.push_back({"gusts " + cell(g, 3) + " N", g, 1.0, 0.0});
   for (double m : options.mass_factor) cases.push_back({"mass x " + cell(m, 3), 0.0, m, 0.0});
   for (double p : options.position_noise_m) {
     cases.push_back({"position noise " + cell(p, 3) + " m", 0.0, 1.0, p});
@@ -378,8 +379,10 @@ int runDisturbancesExperiment(const ExperimentContext& context,
   cases.push_back({"gusts 0.5 N, mass x 1.2", 0.5, 1.2, 0.0});
   cases.push_back({"gusts 0.5 N, mass x 1.2, noise 0.05 m", 0.5, 1.2, 0.05});
   Table table;
-  table.title = "The plant off the model (" + base.name + ", " + cell(options.duration_s, 3) + " s)";
+  table.title =
+      "The plant off the model (" + base.name + ", " + cell(options.duration_s, 3) + " s)";
   table.columns = {"case",
+                   "disturbance_gain",
                    "gust_force_n",
                    "mass_factor",
                    "position_noise_m",
@@ -390,30 +393,37 @@ int runDisturbancesExperiment(const ExperimentContext& context,
                    "fallbacks",
                    "cpu_s_per_sim_s"};
   int index = 0;
-  for (const Case& c : cases) {
-    if (!(c.gust_n >= 0.0) || !(c.mass_factor > 0.0) || !(c.noise_m >= 0.0)) {
-      throw std::invalid_argument("disturbances: gusts and noise must be >= 0, mass factors > 0");
+  for (double gain : options.disturbance_gains) {
+    if (!(gain >= 0.0 && gain <= 1.0)) {
+      throw std::invalid_argument("disturbances: --disturbance-gains: expected values in [0, 1]");
     }
-    ScenarioSettings scenario = base;
-    scenario.simulation.gust_force_n = c.gust_n;
-    scenario.simulation.gust_period_s = options.gust_period_s;
-    scenario.simulation.mass_factor = c.mass_factor;
-    scenario.simulation.position_noise_m = c.noise_m;
-    scenario.simulation.velocity_noise_mps = 0.4 * c.noise_m;  // a filtered velocity estimate
-    scenario.simulation.seed = options.seed;
-    scenario.name = base.name + "_disturbance" + std::to_string(index++);
-    progressLine(context, "disturbances: " + c.label);
-    const RunOutcome run =
-        runAndAnalyse(context, scenario, "disturbances_" + scenario.name, options.duration_s);
-    const RunMetrics& m = run.analysis.metrics;
-    table.rows.push_back({c.label, cell(c.gust_n, 3), cell(c.mass_factor, 3), cell(c.noise_m, 3),
-                          cell(m.formation_error_rms_m), cell(m.formation_error_rms_after_settle_m),
-                          cell(m.min_separation_m), cell(static_cast<long long>(m.collisions)),
-                          cell(static_cast<long long>(m.solver_fallbacks)),
-                          cell(m.cpu_s_per_sim_s)});
+    for (const Case& c : cases) {
+      if (!(c.gust_n >= 0.0) || !(c.mass_factor > 0.0) || !(c.noise_m >= 0.0)) {
+        throw std::invalid_argument("disturbances: gusts and noise must be >= 0, mass factors > 0");
+      }
+      ScenarioSettings scenario = base;
+      scenario.estimation.disturbance_gain = gain;
+      scenario.simulation.gust_force_n = c.gust_n;
+      scenario.simulation.gust_period_s = options.gust_period_s;
+      scenario.simulation.mass_factor = c.mass_factor;
+      scenario.simulation.position_noise_m = c.noise_m;
+      scenario.simulation.velocity_noise_mps = 0.4 * c.noise_m;  // a filtered velocity estimate
+      scenario.simulation.seed = options.seed;
+      scenario.name = base.name + "_disturbance" + std::to_string(index++);
+      progressLine(context, "disturbances: " + c.label + ", estimation gain " + cell(gain, 3));
+      const RunOutcome run =
+          runAndAnalyse(context, scenario, "disturbances_" + scenario.name, options.duration_s);
+      const RunMetrics& m = run.analysis.metrics;
+      table.rows.push_back(
+          {c.label, cell(gain, 3), cell(c.gust_n, 3), cell(c.mass_factor, 3), cell(c.noise_m, 3),
+           cell(m.formation_error_rms_m), cell(m.formation_error_rms_after_settle_m),
+           cell(m.min_separation_m), cell(static_cast<long long>(m.collisions)),
+           cell(static_cast<long long>(m.solver_fallbacks)), cell(m.cpu_s_per_sim_s)});
+    }
   }
   table.notes =
-      "In-process closed loops of the same mission; the controllers keep the nominal model. "
+      "In-process closed loops of the same mission; the controllers keep the nominal model "
+      "(disturbance_gain > 0: with offset-free MPC's estimate, estimation.disturbance_gain). "
       "Gusts: a force on each vehicle, each component N(0, sigma^2), drawn per vehicle every " +
       cell(options.gust_period_s, 3) +
       " s. Mass x f: the plant's mass and yaw inertia (the model's unchanged). Noise: the "

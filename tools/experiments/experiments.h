@@ -65,6 +65,9 @@ struct DisturbancesOptions {
   std::vector<double> position_noise_m = {0.05, 0.1, 0.2};
   double gust_period_s = 1.0;
   std::uint64_t seed = 1;
+  // estimation.disturbance_gain of the controllers: every case runs once per gain (0: the
+  // paper's controller; > 0: offset-free MPC).
+  std::vector<double> disturbance_gains = {0.0};
 };
 int runDisturbancesExperiment(const ExperimentContext& context,
                               const DisturbancesOptions& options);

@@ -5,6 +5,7 @@
 //   dnmpc-experiment wire    --out DIR [--duration-s S]
 //   dnmpc-experiment disturbances --out DIR [--duration-s S] [--gust-force-n 0.25,0.5,1,2]
 //                    [--mass-factor 0.8,1.2,1.5,2] [--position-noise-m 0.05,0.1,0.2]
+//                    [--disturbance-gains 0,0.5]
 // Exit codes: 0 done, 1 bad input or a failed run (message on stderr), 2 bad command line.
 #include <CLI/CLI.hpp>
 #include <cstdlib>
@@ -132,6 +133,11 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   disturbances_app->add_option("--seed", disturbances.seed)->capture_default_str();
+  std::string gains = "0";
+  disturbances_app
+      ->add_option("--disturbance-gains", gains,
+                   "estimation.disturbance_gain values; every case runs once per value")
+      ->capture_default_str();
 
   CLI11_PARSE(app, argc, argv);
   context.plots = !no_plots;
@@ -157,6 +163,7 @@ int main(int argc, char** argv) {
       disturbances.gust_force_n = parseNumberList(gusts, "--gust-force-n");
       disturbances.mass_factor = parseNumberList(masses, "--mass-factor");
       disturbances.position_noise_m = parseNumberList(noises, "--position-noise-m");
+      disturbances.disturbance_gains = parseNumberList(gains, "--disturbance-gains");
       return runDisturbancesExperiment(context, disturbances);
     }
     if (wire_app->parsed()) {

@@ -184,7 +184,8 @@ def plot_delays(out):
 
 
 def plot_disturbances(out):
-    table = rows(os.path.join(out, "disturbances.csv"))
+    table = [r for r in rows(os.path.join(out, "disturbances.csv"))
+             if number(r["disturbance_gain"]) == 0.0]  # the paper's controller
     fig, axes = plt.subplots(1, 3, figsize=(14, 4))
     sweeps = [("gust_force_n", "gust std. dev. per component [N]",
                lambda r: number(r["mass_factor"]) == 1.0 and number(r["position_noise_m"]) == 0.0),

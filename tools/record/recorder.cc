@@ -113,6 +113,13 @@ class Recorder {
             (last_record_.count(id) == 0 || log.step > last_record_[id].step)) {
           assembler_->markBack(id, log.step);
           resume_published_.erase(id);
+          // Its participant is discovered (its data arrived): known from now on, so that the
+          // next liveness check does not take it for yet another restart.
+          for (const DiscoveredParticipant& p : participant_.discoveredParticipants()) {
+            if (p.name == agentParticipantName(id, options_.partition)) {
+              guids_[id].insert(p.guid_prefix);
+            }
+          }
           rejoined_.push_back(id);
           note("agent " + std::to_string(id) + " rejoined at step " + std::to_string(log.step));
         }

@@ -36,6 +36,9 @@ using SteadyClock = std::chrono::steady_clock;
 constexpr std::chrono::milliseconds kPollSlice{100};
 constexpr std::chrono::seconds kWaitingMessagePeriod{5};
 constexpr std::chrono::seconds kFinalAcknowledgmentTimeout{5};
+// Real time: the clock skew between hosts tolerated when a start's choice is compared with a
+// process's creation.
+constexpr std::int64_t kClockSkew_ns = 1'000'000'000;
 // Lockstep: how long one wait for the previous step's samples lasts before it looks again.
 constexpr std::chrono::microseconds kArrivalSlice{500};
 // Copies of one origin a step writes without waiting for acknowledgements (topic_qos.h).
@@ -86,6 +89,7 @@ class Daemon {
         options_(options),
         stop_requested_(stop_requested),
         created_(SteadyClock::now()),
+        created_unix_ns_(unixNow_ns()),
         sample_time_ns_(sampleTimeNs(scenario)),
         sensing_(AgentCore::sensingEnabled(scenario)),
         delays_(scenario.delay),
@@ -530,8 +534,9 @@ class Daemon {
          static_cast<unsigned long long>(ticks_dropped_));
     if (sensing_) {
       // The states of the last step too (in lockstep all of them arrived: the stop tick lists
-      // them and awaitPreviousStep waited for them), so that the counts cover the whole run. From others: every sample not
-      // stamped with the own id, bad ones included; sensing drops: unknown agents, non-finite
+      // them and awaitPreviousStep waited for them), so that the counts cover the whole run.
+      // From others: every sample not stamped with the own id, bad ones included; sensing
+      // drops: unknown agents, non-finite
       // states, older than the kept ones (AgentCore::sense); queue drops: more samples than
       // the reader queues untaken.
       senseArrivedStates(now_ns);
@@ -645,6 +650,7 @@ class Daemon {
       start.start_unix_ns =
           unixNow_ns() + static_cast<std::int64_t>(std::llround(options_.start_delay_s * 1e9));
       start.leader_id = options_.agent_id;
+      start.chosen_unix_ns = unixNow_ns();
       start_writer_->write(start);
       return start.start_unix_ns;
     }
@@ -655,16 +661,20 @@ class Daemon {
           return !starts.empty();
         },
         [] { return std::string("no start time from the leader (dnmpc/run_start)"); });
-    // The leader publishes a start in the near future once it has seen every agent: one in
-    // the past means this process joins a run under way, whose steps it must not replay.
-    const double ago_s = static_cast<double>(unixNow_ns() - starts.back().start_unix_ns) * 1e-9;
-    if (ago_s > scenario_.horizon.sample_time_s) {
+    // The leader chooses the start once it has seen every agent's participant: if it chose
+    // before this process existed (beyond a second of clock skew between hosts), it waited for
+    // an earlier process of this agent, and this one joins a run under way, whose steps it must
+    // not replay from the initial state.
+    const RunStart& start = starts.back();
+    if (start.chosen_unix_ns != 0 && start.chosen_unix_ns < created_unix_ns_ - kClockSkew_ns) {
+      const double ago_s = static_cast<double>(unixNow_ns() - start.start_unix_ns) * 1e-9;
       throw DaemonError(3, "agent " + std::to_string(options_.agent_id) + ": the run started " +
                                secondsText(std::round(ago_s * 10.0) / 10.0) +
-                               " s ago; to take over a vehicle in a run under way, start this "
-                               "agent with --rejoin --wait-for-recorder");
+                               " s ago, before this process existed; to take over a vehicle in "
+                               "a run under way, start this agent with --rejoin "
+                               "--wait-for-recorder");
     }
-    return starts.back().start_unix_ns;
+    return start.start_unix_ns;
   }
 
   // Real time, --rejoin: the run's start and the first step this process takes, with state_
@@ -765,6 +775,7 @@ class Daemon {
   DaemonOptions options_;
   const std::atomic<bool>& stop_requested_;
   SteadyClock::time_point created_;
+  std::int64_t created_unix_ns_;  // CLOCK_REALTIME at construction
   SteadyClock::time_point joined_;  // participant and first endpoints created
   std::int64_t sample_time_ns_;
   bool sensing_;  // AgentCore::sensingEnabled: vehicle states travel on dnmpc/vehicle_state

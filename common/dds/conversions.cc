@@ -315,11 +315,13 @@ void fromIdl(const dnmpc_idl::AgentStepLog& idl, AgentStepLog* log) {
 void toIdl(const RunStart& start, dnmpc_idl::RunStart* idl) {
   idl->start_unix_ns(start.start_unix_ns);
   idl->leader_id(start.leader_id);
+  idl->chosen_unix_ns(start.chosen_unix_ns);
 }
 
 void fromIdl(const dnmpc_idl::RunStart& idl, RunStart* start) {
   start->start_unix_ns = idl.start_unix_ns();
   start->leader_id = idl.leader_id();
+  start->chosen_unix_ns = idl.chosen_unix_ns();
 }
 
 void toIdl(const ResumePoint& point, dnmpc_idl::ResumePoint* idl) {

@@ -52,6 +52,9 @@ struct AgentStepLog {
 struct RunStart {
   std::int64_t start_unix_ns = 0;  // CLOCK_REALTIME
   std::int32_t leader_id = 0;
+  // When the leader chose it, having seen every agent's participant: a process created after
+  // that cannot be one it waited for (it is a restarted one, joining a run under way).
+  std::int64_t chosen_unix_ns = 0;
 };
 
 // Real time: where an agent's earlier process left its vehicle (the recorder's last record of

@@ -229,6 +229,17 @@ TEST(ClockTickConversion, RoundTripKeepsEveryField) {
   EXPECT_EQ(back.rejoining[0].state, rejoin.state);
 }
 
+TEST(RunStartConversion, RoundTripKeepsEveryField) {
+  RunStart start;
+  start.start_unix_ns = 1'700'000'001'000'000'000;
+  start.leader_id = 4;
+  start.chosen_unix_ns = 1'700'000'000'000'000'123;
+  const RunStart back = throughCdr(start);
+  EXPECT_EQ(back.start_unix_ns, start.start_unix_ns);
+  EXPECT_EQ(back.leader_id, start.leader_id);
+  EXPECT_EQ(back.chosen_unix_ns, start.chosen_unix_ns);
+}
+
 TEST(ResumePointConversion, RoundTripKeepsEveryField) {
   ResumePoint point;
   point.agent_id = 3;

@@ -984,7 +984,8 @@ TEST_F(MultiProcessTest, AKilledAgentRestartedInRealTimeWithRejoinResumesTheRun)
   const std::string restarted_log = runWithAgent3Restarted(
       scenario_path, run, false, realtime, 20,
       [&](const std::string& partition, const std::string& log) {
-        // Without --rejoin, a follower refuses a run that started long ago (exit 3, with the way).
+        // Without --rejoin, a follower refuses a run whose start was chosen before it existed
+        // (exit 3, naming the way).
         const std::string refused_log = run + ".agent_3_refused.log";
         auto refused = startAgent(scenario_path, 3, partition, refused_log, realtime);
         EXPECT_TRUE(refused->waitFor(std::chrono::minutes(1)));

@@ -9,6 +9,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "agent/daemon_protocol.h"
 #include "common/dds/endpoints.h"
@@ -198,7 +199,15 @@ class Recorder {
   void admitRejoins(std::uint64_t n, ClockTick* tick) {
     for (int id : rejoin_requests_) {
       giveUp(id, "its process restarted");
-      const State state = resumeState(scenario_, last_record_[id], n);
+      State state;
+      try {
+        state = resumeState(scenario_, last_record_[id], n);
+      } catch (const std::invalid_argument& error) {
+        // A record stamped beyond this step is not the agent's (a stranger's, without DDS
+        // Security): no rejoin rather than a recorder that ends.
+        note("agent " + std::to_string(id) + " not admitted again: " + error.what());
+        continue;
+      }
       assembler_->markBack(id, n);
       done_up_to_[id] = n;
       logged_up_to_[id] = n;

@@ -382,17 +382,19 @@ class Daemon {
     while (true) {
       bus_.receive(&staged_);
       if (sensing_) state_reader_->take(&sensed_);
-      const std::string missing = missingFromPreviousStep(previous_ns);
-      if (missing.empty()) break;
+      const Shortfall missing = shortfall(previous_ns, nullptr);
+      if (!missing.packets && !missing.states) break;
       if (SteadyClock::now() >= deadline) {
+        std::string what;
+        shortfall(previous_ns, &what);
         ++delivery_timeouts_;
         warn("step %llu: not arrived within %.1f s from step %llu: %s (a writer gone?)",
              static_cast<unsigned long long>(tick.step), options_.delivery_timeout_s,
-             static_cast<unsigned long long>(tick.step - 1), missing.c_str());
+             static_cast<unsigned long long>(tick.step - 1), what.c_str());
         break;
       }
       checkStop();
-      if (missing.front() == 'p') {
+      if (missing.packets) {
         bus_.waitForPackets(kArrivalSlice);
       } else {
         state_reader_->waitForMessages(kArrivalSlice);
@@ -403,9 +405,14 @@ class Daemon {
           secondsSince(start) * 1e3);
   }
 
-  // Empty when every expected sample of the step at previous_ns is staged, else what is not
-  // ("packets of agent 2: 1 of 2; ...", packets first).
-  std::string missingFromPreviousStep(std::int64_t previous_ns) const {
+  // Whether packets or states that awaitPreviousStep expects from the step at previous_ns are
+  // not staged yet; with `what`, also which ("packets of agent 2: 1 of 2; ...", packets first).
+  struct Shortfall {
+    bool packets = false;
+    bool states = false;
+  };
+  Shortfall shortfall(std::int64_t previous_ns, std::string* what) const {
+    Shortfall missing;
     std::string packets;
     std::string states;
     for (const StepWrites& expected : expected_) {
@@ -417,6 +424,9 @@ class Daemon {
           std::count_if(sensed_.begin(), sensed_.end(), [&](const VehicleStateSample& sample) {
             return sample.agent_id == expected.agent_id && sample.stamp_ns == previous_ns;
           }));
+      missing.packets = missing.packets || got_packets < expected.packets;
+      missing.states = missing.states || got_states < expected.states;
+      if (what == nullptr) continue;
       if (got_packets < expected.packets) {
         packets += (packets.empty() ? "packets of agent " : ", agent ") +
                    std::to_string(expected.agent_id) + ": " + std::to_string(got_packets) +
@@ -427,8 +437,10 @@ class Daemon {
                   std::to_string(expected.agent_id);
       }
     }
-    if (packets.empty()) return states;
-    return states.empty() ? packets : packets + "; " + states;
+    if (what != nullptr) {
+      *what = packets.empty() || states.empty() ? packets + states : packets + "; " + states;
+    }
+    return missing;
   }
 
   // One control step at simulated time now_ns: sense, release, receive, step, publish. Fills
@@ -554,8 +566,7 @@ class Daemon {
     const std::string clock_name = recorderParticipantName(options_.partition);
     done_writer_->write(StepDone{options_.agent_id, kReadyStep});
     info("ready; waiting for the clock's ticks");
-    std::uint64_t next_step = 0;
-    bool started = false;         // a tick was taken
+    std::uint64_t next_step = 0;  // 0 until a tick was taken
     bool under_way_said = false;  // "the run is under way" printed
     std::vector<ClockTick> ticks;
     auto clock_last_seen = SteadyClock::now();
@@ -592,7 +603,7 @@ class Daemon {
         // process at a tick that lists it, with the state its vehicle drifted to; until then
         // its ticks are not this agent's (dropped below, said once).
         bool rejoins = false;
-        if (!started && next_step == 0 && representable && tick.step > 0 && !tick.stop) {
+        if (next_step == 0 && representable && tick.step > 0 && !tick.stop) {
           for (const Rejoin& rejoin : tick.rejoining) {
             if (rejoin.agent_id != options_.agent_id || !rejoin.state.allFinite()) continue;
             state_ = rejoin.state;
@@ -622,7 +633,6 @@ class Daemon {
           continue;
         }
         const auto wall_start = SteadyClock::now();
-        started = true;
         // What the others wrote before this agent's readers matched may never arrive.
         if (!rejoins) awaitPreviousStep(tick, now_ns);
         if (tick.stop) {
@@ -718,12 +728,12 @@ class Daemon {
                                std::to_string(steps) + " steps); nothing to rejoin");
     }
     state_ = resumeState(scenario_, point, first);
+    const std::string since =
+        point.recorded ? "the vehicle drifted without input since step " +
+                             std::to_string(point.step) + ", its last recorded"
+                       : "no step of it was recorded: drifted from its initial state";
     info("rejoining the run at step %llu from x = %.2f m, y = %.2f m (%s)",
-         static_cast<unsigned long long>(first), state_(0), state_(2),
-         point.recorded ? ("the vehicle drifted without input since step " +
-                           std::to_string(point.step) + ", its last recorded")
-                              .c_str()
-                        : "no step of it was recorded: drifted from its initial state");
+         static_cast<unsigned long long>(first), state_(0), state_(2), since.c_str());
     return first;
   }
 

@@ -348,12 +348,26 @@ class Daemon {
   // Hands every vehicle state received so far (with those awaitPreviousStep took) to the
   // core, which drops and counts bad ones.
   void senseArrivedStates(std::int64_t now_ns) {
-    state_reader_->take(&sensed_);
+    takeStates(now_ns);
     for (const VehicleStateSample& sample : sensed_) {
       if (sample.agent_id != options_.agent_id) ++states_from_others_;
     }
     core_.sense(sensed_, now_ns);
     sensed_.clear();
+  }
+
+  // Takes the vehicle states received into sensed_ and notes, per agent, the newest stamp not
+  // after now_ns: the core consumes the samples each step, but a faster agent's state of this
+  // step, taken now, is what awaitPreviousStep waits for at the next tick.
+  void takeStates(std::int64_t now_ns) {
+    const std::size_t first = sensed_.size();
+    state_reader_->take(&sensed_);
+    for (std::size_t i = first; i < sensed_.size(); ++i) {
+      const VehicleStateSample& sample = sensed_[i];
+      if (sample.stamp_ns > now_ns) continue;  // not a step of this run yet: never waited for
+      auto [newest, inserted] = newest_state_ns_.emplace(sample.agent_id, sample.stamp_ns);
+      if (!inserted) newest->second = std::max(newest->second, sample.stamp_ns);
+    }
   }
 
   // Lockstep, at tick n > 0 (the stop tick included): waits until what the tick says the agents
@@ -381,7 +395,7 @@ class Daemon {
                     std::chrono::duration<double>(options_.delivery_timeout_s));
     while (true) {
       bus_.receive(&staged_);
-      if (sensing_) state_reader_->take(&sensed_);
+      if (sensing_) takeStates(now_ns);
       const Shortfall missing = shortfall(previous_ns, nullptr);
       if (!missing.packets && !missing.states) break;
       if (SteadyClock::now() >= deadline) {
@@ -420,10 +434,9 @@ class Daemon {
           std::count_if(staged_.begin(), staged_.end(), [&](const TrajectoryPacket& packet) {
             return packet.sender_id == expected.agent_id && packet.sent_ns == previous_ns;
           }));
-      const auto got_states = static_cast<std::uint32_t>(
-          std::count_if(sensed_.begin(), sensed_.end(), [&](const VehicleStateSample& sample) {
-            return sample.agent_id == expected.agent_id && sample.stamp_ns == previous_ns;
-          }));
+      const auto newest = newest_state_ns_.find(expected.agent_id);
+      const std::uint32_t got_states =
+          newest != newest_state_ns_.end() && newest->second >= previous_ns ? expected.states : 0u;
       missing.packets = missing.packets || got_packets < expected.packets;
       missing.states = missing.states || got_states < expected.states;
       if (what == nullptr) continue;
@@ -820,6 +833,7 @@ class Daemon {
   std::vector<VehicleStateSample> sensed_;
   std::map<int, int> copies_per_origin_;
   std::vector<StepWrites> expected_;   // awaitPreviousStep: from whom, how many
+  std::map<int, std::int64_t> newest_state_ns_;  // per agent: newest state stamp taken (takeStates)
   std::uint32_t packets_written_ = 0;  // in the last step (StepDone)
   std::uint32_t states_written_ = 0;
   std::uint64_t overruns_ = 0;

@@ -364,6 +364,28 @@ TEST_F(MultiProcessTest, PaperScenarioAsFiveProcessesGivesTheInProcessRun) {
 // still the in-process run's bytes (the core uses only states stamped before each step, so
 // arrival order cannot matter, and every state of step n has arrived before an agent takes
 // tick n + 1 in: the tick lists it).
+// Eight processes that sense each other on two cores: a faster agent's state of a step is
+// often taken (and consumed by the core) before the tick that waits for it. No wait may miss
+// it: every agent ends with 0 delivery timeouts, and the run is the in-process run's bytes.
+TEST_F(MultiProcessTest, EightAgentsSensingEachOtherNeverWaitForAStateTheyHave) {
+  ScenarioSettings scenario = loadScenarioFile(testing::sourcePath("scenarios/crossing8.yaml"));
+  ASSERT_TRUE(AgentCore::sensingEnabled(scenario));
+  scenario.duration_s = 4.0;
+  const std::string scenario_path = root() + "/crossing8_4s.yaml";
+  std::ofstream(scenario_path) << scenarioToYaml(scenario);
+  const std::string in_process = reference(scenario_path);
+  const std::string run = root() + "/crossing8_lockstep";
+  ASSERT_EQ(launch(scenario_path, run), 0) << readFile(run + ".launch.log");
+  for (const char* file : {"trajectories.csv", "packets.csv", "plans.csv"}) {
+    EXPECT_EQ(readFile(run + "/" + file), readFile(in_process + "/" + file)) << file;
+  }
+  for (const AgentSettings& agent : scenario.agents) {
+    const std::string agent_log =
+        readFile(run + "/logs/agent_" + std::to_string(agent.id) + ".log");
+    EXPECT_EQ(countBefore(agent_log, " delivery timeouts"), 0u) << agent_log;
+  }
+}
+
 // A plant that is not the model: wind, gusts, sensor noise (also in the states the others
 // sense), mass and damping off, a thrust limit, RK4 substeps. Its draws are keyed by (seed,
 // agent, step), so four processes fly the in-process run's bytes.

@@ -689,8 +689,11 @@ TEST_F(MultiProcessTest, AnOutsiderWithoutACertificateReadsNothingAndChangesNoth
 // Origin authenticity (agent/plan_signature.h): an insider with a valid certificate (agent
 // 3's identity, as a stolen or misused agent key would give) copies the leader's signed plans
 // off the wire and sends them altered, as the leader (sender 1) and as agent 2's relay copy
-// (sender 2, hop 1); DDS lets it write plans (agent 3 may), the receivers' signature check
-// drops every one as bad_signature, and the run is the in-process run's bytes.
+// (sender 2, hop 1); DDS lets it write plans (agent 3 may), the receivers drop every one and
+// the run is the in-process run's bytes. A forgery that reached a receiver within the stamp
+// window is dropped by the signature check; one the insider read or wrote too late (a loaded
+// machine: CI ran it beside another test) is dropped by the cheaper stamp check before it, and
+// then it must really be older than the window.
 TEST_F(MultiProcessTest, ACertifiedAgentCannotSpeakForAnotherNorAlterARelayedPlan) {
   const std::string scenario_path = writeScenario("paper_4s", 4.0);
   const std::string in_process = reference(scenario_path);
@@ -713,10 +716,13 @@ TEST_F(MultiProcessTest, ACertifiedAgentCannotSpeakForAnotherNorAlterARelayedPla
   testing::PlainDdsIntruder insider(testing::testDomainId(), partition, properties);
   constexpr std::uint64_t kForged = 1'000'000;
   int written = 0;
+  std::uint64_t forged_up_to = 0;  // each leader plan is forged once, as soon as it is read
   while (launcher.running()) {
-    std::this_thread::sleep_for(milliseconds(50));
+    std::this_thread::sleep_for(milliseconds(5));
     const auto leader = insider.newestDirectPlan(1);
     if (!leader || leader->signature().empty()) continue;
+    if (leader->sequence_number() <= forged_up_to) continue;
+    forged_up_to = leader->sequence_number();
     dnmpc_idl::TrajectoryPacket as_leader = *leader;  // the leader's signature, another plan
     as_leader.sequence_number(kForged + as_leader.sequence_number());
     as_leader.payload().at(78) += 40.0f;
@@ -742,10 +748,18 @@ TEST_F(MultiProcessTest, ACertifiedAgentCannotSpeakForAnotherNorAlterARelayedPla
   const int sequence = columnIndex(path, "sequence");
   const int reason = columnIndex(path, "reason");
   const int agent = columnIndex(path, "agent");
+  const int age = columnIndex(path, "age_s");
+  const double window_s = loadScenarioFile(scenario_path).delay.loss_threshold_s;
   int bad_signatures = 0;
+  int stale = 0;
   for (const auto& row : readCsv(path)) {
     if (std::stoull(row.at(sequence)) < kForged) continue;
     EXPECT_EQ(row.at(kind), "dropped");
+    if (row.at(reason) == "bad_stamp") {
+      EXPECT_GT(std::stod(row.at(age)), window_s) << "at agent " << row.at(agent);
+      ++stale;
+      continue;
+    }
     // The leader drops every copy of its own origin before any signature check.
     const std::string expected = row.at(agent) == "1" ? "own_plan" : "bad_signature";
     EXPECT_EQ(row.at(reason), expected) << "at agent " << row.at(agent);
@@ -753,6 +767,7 @@ TEST_F(MultiProcessTest, ACertifiedAgentCannotSpeakForAnotherNorAlterARelayedPla
   }
   EXPECT_GT(bad_signatures, 0);
   RecordProperty("insider_forgeries_dropped", std::to_string(bad_signatures));
+  RecordProperty("insider_forgeries_too_late", std::to_string(stale));
 }
 
 // A stranger that takes agent 3's participant name before the run starts cannot keep the real

@@ -17,8 +17,9 @@ target_link_libraries(dnmpc_plan_crypto
   PUBLIC dnmpc::agent
   PRIVATE dnmpc::dds OpenSSL::Crypto dnmpc_warnings)
 
-# The DDS daemon (dnmpc-agent): protocol rules without DDS, then the daemon over common/dds.
-add_library(dnmpc_agent_daemon daemon_protocol.cc agent_daemon.cc)
+# The DDS daemon (dnmpc-agent) and the vehicles of dnmpc-sim: protocol rules and the simulated
+# vehicles without DDS, then the daemon over common/dds.
+add_library(dnmpc_agent_daemon daemon_protocol.cc simulated_vehicles.cc agent_daemon.cc)
 add_library(dnmpc::agent_daemon ALIAS dnmpc_agent_daemon)
 target_include_directories(dnmpc_agent_daemon PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dnmpc_agent_daemon

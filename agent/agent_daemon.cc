@@ -137,6 +137,10 @@ class Daemon {
       if (!start_writer_) start_reader_ = std::make_unique<DdsReader<RunStart>>(participant_);
     }
     if (options.rejoin) resume_reader_ = std::make_unique<DdsReader<ResumePoint>>(participant_);
+    if (options.external_vehicle) {
+      measurement_reader_ = std::make_unique<DdsReader<VehicleMeasurement>>(participant_);
+      command_writer_ = std::make_unique<DdsWriter<VehicleCommand>>(participant_);
+    }
   }
 
   int run() {
@@ -269,6 +273,10 @@ class Daemon {
                       tick_reader_->waitForMatchedWriters(1, kPollSlice) >= 1;
           }
           if (recorder) matched = matched && log_writer_.waitForMatchedReaders(1, kPollSlice) >= 1;
+          if (measurement_reader_) {
+            matched = matched && measurement_reader_->waitForMatchedWriters(1, kPollSlice) >= 1 &&
+                      command_writer_->waitForMatchedReaders(1, kPollSlice) >= 1;
+          }
           if (sensing_) {
             // Every agent (this one included) writes and reads vehicle states.
             matched = matched &&
@@ -293,6 +301,12 @@ class Daemon {
                     std::to_string(writers) + " writers";
           }
           if (recorder) what += "; the recorder's or clock's endpoints may be unmatched";
+          if (measurement_reader_ &&
+              (measurement_reader_->waitForMatchedWriters(1, {}) < 1 ||
+               command_writer_->waitForMatchedReaders(1, {}) < 1)) {
+            what += "; no vehicle on dnmpc/vehicle_measurement and dnmpc/vehicle_command "
+                    "(--external-vehicle: start dnmpc-sim, or the vehicle's driver)";
+          }
           return what;
         });
     info("discovered %zu peers and matched %.0f ms after joining the domain (%.0f ms after start)",
@@ -469,12 +483,34 @@ class Daemon {
     released_.clear();
     inbox_.release(now_ns, &released_);
     core_.receive(released_, now_ns, &out);
-    core_.step(n, now_ns, plant_.measure(n, state_), &out);
+    // The state the controller plans from: the vehicle's measurement (--external-vehicle) or
+    // the own plant's; with latency compensation predicted to when the command will act.
+    State measured;
+    std::int64_t measured_ns = now_ns;
+    if (measurement_reader_) {
+      const VehicleMeasurement measurement = awaitMeasurement(n, now_ns);
+      measured = measurement.state;
+      measured_ns = measurement.stamp_ns;
+      state_ = measured;  // the log has what the vehicle measured (the truth is the vehicle's)
+    } else {
+      measured = plant_.measure(n, state_);
+    }
+    const double measurement_age_s = static_cast<double>(now_ns - measured_ns) * 1e-9;
+    double predicted_s = 0.0;
+    if (options_.compensate_latency) {
+      predicted_s = measurement_age_s + expected_delay_s_;
+      measured = core_.model().predict(measured, applied_input_, predicted_s);
+    }
+    core_.step(n, now_ns, measured, &out);
     out.report.state = state_;  // the log has the true state, the controller the measured
     // Real time: the command is ready this long after its tick; until then the vehicle keeps
     // the previous one (in lockstep computing takes no simulated time).
     const double command_delay_s =
         options_.mode == DaemonMode::kRealTime ? secondsSince(tick_) : 0.0;
+    if (command_writer_) publishCommand(n, now_ns, measured_ns, command_delay_s, out);
+    // The mean delay of the steps so far: what the next step's compensation predicts over.
+    ++delays_seen_;
+    expected_delay_s_ += (command_delay_s - expected_delay_s_) / static_cast<double>(delays_seen_);
     states_written_ = 0;
     if (sensing_) {
       if (state_writer_->write(out.own_state)) {
@@ -514,9 +550,13 @@ class Daemon {
       info("own packet: %d floats payload, %u bytes serialised (CDR)", out.report.payload_floats,
            serializedSizeBytes(out.outgoing.back()));
     }
-    state_ = plant_.stepHeld(n, state_, applied_input_, out.input, command_delay_s);
+    if (!measurement_reader_) {
+      state_ = plant_.stepHeld(n, state_, applied_input_, out.input, command_delay_s);
+    }
     applied_input_ = out.input;
     log->command_delay_s = command_delay_s;
+    log->measurement_age_s = measurement_age_s;
+    log->predicted_s = predicted_s;
 
     log->agent_id = options_.agent_id;
     log->step = n;
@@ -529,6 +569,87 @@ class Daemon {
     log->mode = options_.mode;
     log->delivery_timeout_count = delivery_timeouts_;
     log->silent_neighbours = watch_.silent(now_ns);
+  }
+
+  // --external-vehicle: the vehicle's measurement for step n (stamp n T). Lockstep waits for it
+  // up to the delivery timeout (dnmpc-sim publishes it once the previous commands arrived);
+  // real time up to a quarter step (the first step: the delivery timeout), then plans from the
+  // newest older one, counted as stale. Not finite or not stamped on a step: dropped, counted.
+  VehicleMeasurement awaitMeasurement(std::uint64_t n, std::int64_t now_ns) {
+    const bool lockstep = options_.mode == DaemonMode::kLockstep;
+    const double wait_s = lockstep || !measured_ ? options_.delivery_timeout_s
+                                                 : 0.25 * scenario_.horizon.sample_time_s;
+    const auto deadline = SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
+                                                   std::chrono::duration<double>(wait_s));
+    while (true) {
+      measurements_.clear();
+      measurement_reader_->take(&measurements_);
+      for (const VehicleMeasurement& m : measurements_) {
+        if (m.agent_id != options_.agent_id) continue;  // another vehicle's
+        if (!m.state.allFinite() || m.stamp_ns < 0 || m.stamp_ns % sample_time_ns_ != 0) {
+          if (++measurement_drops_ <= 5) {
+            warn("step %llu: dropped a vehicle measurement stamped %lld ns (not finite, or not "
+                 "on a step of T = %g s)",
+                 static_cast<unsigned long long>(n), static_cast<long long>(m.stamp_ns),
+                 scenario_.horizon.sample_time_s);
+          }
+          continue;
+        }
+        if (m.stamp_ns > now_ns) {
+          ahead_.push_back(m);  // a step this agent has not reached (clock skew): kept
+        } else if (!measured_ || m.stamp_ns >= measured_->stamp_ns) {
+          measured_ = m;
+        }
+      }
+      // Measurements that were ahead and are now due.
+      for (auto it = ahead_.begin(); it != ahead_.end();) {
+        if (it->stamp_ns <= now_ns) {
+          if (!measured_ || it->stamp_ns >= measured_->stamp_ns) measured_ = *it;
+          it = ahead_.erase(it);
+        } else {
+          ++it;
+        }
+      }
+      if (ahead_.size() > 8) ahead_.erase(ahead_.begin(), ahead_.end() - 8);
+      if (measured_ && measured_->stamp_ns == now_ns) return *measured_;
+      if (SteadyClock::now() >= deadline) break;
+      checkStop();
+      measurement_reader_->waitForMessages(kArrivalSlice);
+    }
+    if (!measured_) {
+      throw DaemonError(3, "agent " + std::to_string(options_.agent_id) +
+                               ": no measurement of its vehicle within " + secondsText(wait_s) +
+                               " s at step " + std::to_string(n) +
+                               " (dnmpc/vehicle_measurement: is dnmpc-sim or the driver running?)");
+    }
+    ++stale_measurements_;
+    if (lockstep || stale_measurements_ <= 5) {
+      warn("step %llu: no measurement stamped %.3f s within %.3f s; planning from the one of "
+           "%.3f s (%llu stale so far)",
+           static_cast<unsigned long long>(n), static_cast<double>(now_ns) * 1e-9, wait_s,
+           static_cast<double>(measured_->stamp_ns) * 1e-9,
+           static_cast<unsigned long long>(stale_measurements_));
+    }
+    if (lockstep) ++delivery_timeouts_;
+    return *measured_;
+  }
+
+  void publishCommand(std::uint64_t n, std::int64_t now_ns, std::int64_t measured_ns,
+                      double command_delay_s, const AgentStepOutput& out) {
+    VehicleCommand command;
+    command.agent_id = options_.agent_id;
+    command.stamp_ns = now_ns;
+    command.measurement_stamp_ns = measured_ns;
+    command.apply_at_ns = now_ns + std::llround(command_delay_s * 1e9);
+    command.input = out.input;
+    for (const TrajectoryPacket& packet : out.outgoing) {
+      if (packet.origin_id == options_.agent_id) command.plan_sequence = packet.sequence;
+    }
+    if (!command_writer_->write(command)) {
+      ++command_failures_;
+      warn("step %llu: the vehicle command could not be written",
+           static_cast<unsigned long long>(n));
+    }
   }
 
   void publishLog(const AgentStepLog& log) {
@@ -557,6 +678,13 @@ class Daemon {
          static_cast<unsigned long long>(steps), static_cast<unsigned long long>(overruns_),
          static_cast<unsigned long long>(delivery_timeouts_),
          static_cast<unsigned long long>(ticks_dropped_));
+    if (measurement_reader_) {
+      info("vehicle: %llu stale measurements, %llu measurements dropped, %llu commands not "
+           "written",
+           static_cast<unsigned long long>(stale_measurements_),
+           static_cast<unsigned long long>(measurement_drops_),
+           static_cast<unsigned long long>(command_failures_));
+    }
     if (sensing_) {
       // The states of the last step too (in lockstep all of them arrived: the stop tick lists
       // them and awaitPreviousStep waited for them), so that the counts cover the whole run.
@@ -619,7 +747,7 @@ class Daemon {
         if (next_step == 0 && representable && tick.step > 0 && !tick.stop) {
           for (const Rejoin& rejoin : tick.rejoining) {
             if (rejoin.agent_id != options_.agent_id || !rejoin.state.allFinite()) continue;
-            state_ = rejoin.state;
+            state_ = rejoin.state;  // --external-vehicle: replaced by the vehicle's measurement
             next_step = tick.step;
             rejoins = true;
             info("rejoining the run at step %llu from x = %.2f m, y = %.2f m (the clock's "
@@ -809,8 +937,8 @@ class Daemon {
   AgentCore core_;
   DelayInbox inbox_;
   NeighbourWatch watch_;
-  VehicleSimulator plant_;  // the own vehicle (until a vehicle interface replaces it)
-  State state_;             // its true state
+  VehicleSimulator plant_;  // the own vehicle (unused with --external-vehicle)
+  State state_;             // its true state (--external-vehicle: the newest measurement)
   Input applied_input_ = Input::Zero();  // the last command the vehicle received
   SteadyClock::time_point tick_{};       // real time: the nominal wall time of this step
   // DDS: the participant outlives every endpoint (declared first, destroyed last).
@@ -826,11 +954,18 @@ class Daemon {
   std::unique_ptr<DdsWriter<RunStart>> start_writer_;
   std::unique_ptr<DdsReader<RunStart>> start_reader_;
   std::unique_ptr<DdsReader<ResumePoint>> resume_reader_;  // --rejoin only
+  std::unique_ptr<DdsReader<VehicleMeasurement>> measurement_reader_;  // --external-vehicle
+  std::unique_ptr<DdsWriter<VehicleCommand>> command_writer_;          // --external-vehicle
   // Scratch reused every step.
   std::vector<TrajectoryPacket> staged_;
   std::vector<TrajectoryPacket> arriving_;
   std::vector<TrajectoryPacket> released_;
   std::vector<VehicleStateSample> sensed_;
+  std::vector<VehicleMeasurement> measurements_;
+  std::optional<VehicleMeasurement> measured_;  // newest own measurement not after the step
+  std::vector<VehicleMeasurement> ahead_;       // own measurements of steps not reached yet
+  double expected_delay_s_ = 0.0;  // mean command delay of the steps so far (compensation)
+  std::uint64_t delays_seen_ = 0;
   std::map<int, int> copies_per_origin_;
   std::vector<StepWrites> expected_;   // awaitPreviousStep: from whom, how many
   std::map<int, std::int64_t> newest_state_ns_;  // per agent: newest state stamp taken (takeStates)
@@ -842,6 +977,9 @@ class Daemon {
   std::uint64_t log_failures_ = 0;
   std::uint64_t state_publish_failures_ = 0;
   std::uint64_t states_from_others_ = 0;
+  std::uint64_t stale_measurements_ = 0;
+  std::uint64_t measurement_drops_ = 0;
+  std::uint64_t command_failures_ = 0;
 };
 
 }  // namespace

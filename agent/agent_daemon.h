@@ -39,6 +39,16 @@ struct DaemonOptions {
   // Real time: this agent's earlier process died in a run under way; resume it from the
   // recorder's resume point (needs wait_for_recorder) at the next step instead of step 0.
   bool rejoin = false;
+  // The vehicle behind the interface (README "Connecting a vehicle"): each step's state is the
+  // vehicle's measurement on dnmpc/vehicle_measurement (dnmpc-sim or a real vehicle's driver),
+  // the command goes out on dnmpc/vehicle_command; the agent integrates no plant. Without it
+  // the agent simulates its own vehicle (agent/vehicle_simulator.h) as the closed loop does.
+  bool external_vehicle = false;
+  // Real time: predict the measured state forward to when the command will be applied (the
+  // mean computing delay of the steps so far, the command in force held meanwhile), and from an
+  // older measurement's stamp to the step's. Off: the controller plans from the measurement
+  // as if the command acted at once.
+  bool compensate_latency = false;
   bool wait_for_recorder = false;      // real time: wait for dnmpc-record before starting
                                        // (lockstep always waits for it: it is the clock)
   // Ipopt max_cpu_time per solve: < 0 chooses 0 (no limit) in lockstep, where a time limit

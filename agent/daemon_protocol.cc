@@ -33,6 +33,10 @@ std::string recorderParticipantName(const std::string& partition) {
   return withPartition("dnmpc_record", partition);
 }
 
+std::string simulatorParticipantName(const std::string& partition) {
+  return withPartition("dnmpc_sim", partition);
+}
+
 std::uint64_t runStepCount(const ScenarioSettings& scenario, double duration_s) {
   const double run_s = duration_s >= 0.0 ? duration_s : scenario.duration_s;
   return static_cast<std::uint64_t>(std::floor(run_s / scenario.horizon.sample_time_s + 1e-9));

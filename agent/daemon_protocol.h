@@ -37,10 +37,12 @@
 
 namespace dnmpc {
 
-// "dnmpc_agent_<id>" and "dnmpc_record", suffixed "@<partition>" when there is one, so that
-// runs sharing a domain (in different partitions) never answer for each other in discovery.
+// "dnmpc_agent_<id>", "dnmpc_record" and "dnmpc_sim", suffixed "@<partition>" when there is
+// one, so that runs sharing a domain (in different partitions) never answer for each other in
+// discovery.
 std::string agentParticipantName(int agent_id, const std::string& partition);
 std::string recorderParticipantName(const std::string& partition);
+std::string simulatorParticipantName(const std::string& partition);
 
 // Steps of a run of duration_s (< 0: the scenario's), as agent/closed_loop.cc counts them.
 std::uint64_t runStepCount(const ScenarioSettings& scenario, double duration_s);

@@ -61,6 +61,13 @@ int main(int argc, char** argv) {
                "real time: this agent's process died in a run under way; resume the run at its "
                "next step from where the recorder last saw the vehicle (with "
                "--wait-for-recorder). In lockstep a restarted agent rejoins by itself");
+  app.add_flag("--external-vehicle", options.external_vehicle,
+               "control a vehicle behind the vehicle interface (dnmpc-sim or a real vehicle's "
+               "driver): read its state on dnmpc/vehicle_measurement, write commands on "
+               "dnmpc/vehicle_command; without it the agent simulates its own vehicle");
+  app.add_flag("--compensate-latency", options.compensate_latency,
+               "real time: plan from the measurement predicted forward to when the command will "
+               "act (the mean computing delay so far, the command in force held meanwhile)");
   app.add_option("--max-solve-time-s", options.max_solve_time_s,
                  "Ipopt max_cpu_time per solve (default: none in lockstep, T/2 in real time)")
       ->check(CLI::NonNegativeNumber);

@@ -105,15 +105,39 @@ State VehicleSimulator::step(std::uint64_t step, const State& x, const Input& u)
 
 State VehicleSimulator::stepHeld(std::uint64_t step, const State& x, const Input& previous,
                                  const Input& command, double switch_s) const {
-  if (!(switch_s > 0.0)) return this->step(step, x, command);
-  if (switch_s >= sample_time_s_) return this->step(step, x, previous);
-  // Each part gets its share of the substeps, at least one RK4 step.
+  return stepSegments(step, x, previous, {CommandChange{switch_s, command}});
+}
+
+State VehicleSimulator::stepSegments(std::uint64_t step, const State& x, const Input& held,
+                                     const std::vector<CommandChange>& changes) const {
+  // The parts [start, end) with their input; a change at or before the start (or at the same
+  // offset as the next) only replaces the input the part starts with.
+  Input current = held;
+  double part_start_s = 0.0;
+  std::vector<std::pair<double, Input>> parts;  // (end offset, input)
+  for (const CommandChange& change : changes) {
+    const double at_s = std::min(std::max(change.offset_s, 0.0), sample_time_s_);
+    if (at_s > part_start_s) {
+      parts.emplace_back(at_s, current);
+      part_start_s = at_s;
+    }
+    current = change.input;
+  }
+  if (part_start_s < sample_time_s_) parts.emplace_back(sample_time_s_, current);
+  if (parts.size() == 1) return this->step(step, x, parts.front().second);
+  // Substeps by where each part ends (they add up to `substeps` when no part is too short).
   const double start_s = static_cast<double>(step) * sample_time_s_;
-  const double share = switch_s / sample_time_s_;
-  const int first = std::max(1, static_cast<int>(std::lround(settings_.substeps * share)));
-  const int second = std::max(1, settings_.substeps - first);
-  const State held = integrate(x, previous, start_s, switch_s, first);
-  return integrate(held, command, start_s + switch_s, sample_time_s_ - switch_s, second);
+  State state = x;
+  double from_s = 0.0;
+  long used = 0;
+  for (const auto& [end_s, input] : parts) {
+    const long upto = std::lround(settings_.substeps * (end_s / sample_time_s_));
+    const int pieces = static_cast<int>(std::max(1L, upto - used));
+    used = std::max(used + 1, upto);
+    state = integrate(state, input, start_s + from_s, end_s - from_s, pieces);
+    from_s = end_s;
+  }
+  return state;
 }
 
 State VehicleSimulator::measure(std::uint64_t step, const State& x) const {

@@ -17,6 +17,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "common/core/types.h"
 #include "common/core/vehicle_model.h"
@@ -36,6 +37,16 @@ class VehicleSimulator {
   // switch_s <= 0 is step(); switch_s >= T holds `previous` for the whole step.
   State stepHeld(std::uint64_t step, const State& x, const Input& previous, const Input& command,
                  double switch_s) const;
+  // The general zero-order hold over step `step`: `held` from the step's start, then each
+  // change's input from its offset [s] into the step (offsets non-decreasing, within [0, T);
+  // a later one wins at equal offsets). Substeps are shared by where each part ends, at least
+  // one RK4 step per part. stepHeld is this with one change.
+  struct CommandChange {
+    double offset_s = 0.0;
+    Input input = Input::Zero();
+  };
+  State stepSegments(std::uint64_t step, const State& x, const Input& held,
+                     const std::vector<CommandChange>& changes) const;
   // What the vehicle's sensors report of its true state x at step `step`.
   State measure(std::uint64_t step, const State& x) const;
   // The disturbance force [N] (wind and gust, world frame) on the vehicle at time_s.

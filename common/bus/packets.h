@@ -33,6 +33,23 @@ struct VehicleStateSample {
   State state = State::Zero();      // (x, vx, y, vy, theta, omega)
 };
 
+// The vehicle interface (idl/dnmpc.idl: VehicleMeasurement, VehicleCommand): what the vehicle
+// measured at a step's start, and the command the agent answers with.
+struct VehicleMeasurement {
+  std::int32_t agent_id = 0;
+  std::int64_t stamp_ns = 0;     // run clock time of the measurement (step k at k T)
+  State state = State::Zero();
+};
+
+struct VehicleCommand {
+  std::int32_t agent_id = 0;
+  std::int64_t stamp_ns = 0;              // the step k T the command is for
+  std::int64_t measurement_stamp_ns = 0;  // the measurement it was computed from
+  std::int64_t apply_at_ns = 0;           // when the agent expects the vehicle to apply it
+  Input input = Input::Zero();            // thrusts, held until the next command
+  std::uint64_t plan_sequence = 0;        // the agent's plan it came from
+};
+
 // What an agent reports after each step (recorder, lockstep clock, report).
 struct AgentStepReport {
   std::int32_t agent_id = 0;

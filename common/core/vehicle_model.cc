@@ -1,5 +1,6 @@
 #include "common/core/vehicle_model.h"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -48,6 +49,15 @@ void VehicleModel::continuousJacobians(const State& x, const Input& u, StateMatr
 
 State VehicleModel::step(const State& x, const Input& u) const {
   return rk4StepT<double>(parameters_, x, u, sample_time_s_);
+}
+
+State VehicleModel::predict(const State& x, const Input& u, double duration_s) const {
+  if (!(duration_s > 0.0)) return x;
+  const int pieces = static_cast<int>(std::ceil(duration_s / sample_time_s_ - 1e-9));
+  const double h = duration_s / pieces;
+  State state = x;
+  for (int k = 0; k < pieces; ++k) state = rk4StepT<double>(parameters_, state, u, h);
+  return state;
 }
 
 State VehicleModel::step(const State& x, const Input& u, StateMatrix* dFdx,

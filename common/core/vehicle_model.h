@@ -74,6 +74,9 @@ class VehicleModel {
                            InputMatrix* dfdu) const;
 
   State step(const State& x, const Input& u) const;
+  // The state duration_s (>= 0, any length) after x with u held: RK4 in equal pieces no longer
+  // than T. Latency compensation predicts a measurement forward with it.
+  State predict(const State& x, const Input& u, double duration_s) const;
   // x+ and its Jacobians A = dF/dx, B = dF/du.
   State step(const State& x, const Input& u, StateMatrix* dFdx, InputMatrix* dFdu) const;
 

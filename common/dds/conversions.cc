@@ -112,6 +112,38 @@ void fromIdl(const dnmpc_idl::VehicleStateSample& idl, VehicleStateSample* sampl
   fromIdl(idl.state(), &sample->state);
 }
 
+void toIdl(const VehicleMeasurement& measurement, dnmpc_idl::VehicleMeasurement* idl) {
+  idl->agent_id(measurement.agent_id);
+  idl->stamp_ns(measurement.stamp_ns);
+  toIdl(measurement.state, &idl->state());
+}
+
+void fromIdl(const dnmpc_idl::VehicleMeasurement& idl, VehicleMeasurement* measurement) {
+  measurement->agent_id = idl.agent_id();
+  measurement->stamp_ns = idl.stamp_ns();
+  fromIdl(idl.state(), &measurement->state);
+}
+
+void toIdl(const VehicleCommand& command, dnmpc_idl::VehicleCommand* idl) {
+  idl->agent_id(command.agent_id);
+  idl->stamp_ns(command.stamp_ns);
+  idl->measurement_stamp_ns(command.measurement_stamp_ns);
+  idl->apply_at_ns(command.apply_at_ns);
+  idl->input().right_thrust_n(command.input(kRight));
+  idl->input().left_thrust_n(command.input(kLeft));
+  idl->plan_sequence(command.plan_sequence);
+}
+
+void fromIdl(const dnmpc_idl::VehicleCommand& idl, VehicleCommand* command) {
+  command->agent_id = idl.agent_id();
+  command->stamp_ns = idl.stamp_ns();
+  command->measurement_stamp_ns = idl.measurement_stamp_ns();
+  command->apply_at_ns = idl.apply_at_ns();
+  command->input(kRight) = idl.input().right_thrust_n();
+  command->input(kLeft) = idl.input().left_thrust_n();
+  command->plan_sequence = idl.plan_sequence();
+}
+
 void toIdl(const AgentStepReport& report, dnmpc_idl::AgentStepReport* idl) {
   idl->agent_id(report.agent_id);
   idl->stamp_ns(report.stamp_ns);
@@ -279,6 +311,8 @@ void toIdl(const AgentStepLog& log, dnmpc_idl::AgentStepLog* idl) {
   idl->tick_lateness_s(log.tick_lateness_s);
   idl->step_wall_time_s(log.step_wall_time_s);
   idl->command_delay_s(log.command_delay_s);
+  idl->measurement_age_s(log.measurement_age_s);
+  idl->predicted_s(log.predicted_s);
   idl->overrun(log.overrun);
   idl->overrun_count(log.overrun_count);
   idl->deadline_missed(log.deadline_missed);
@@ -305,6 +339,8 @@ void fromIdl(const dnmpc_idl::AgentStepLog& idl, AgentStepLog* log) {
   log->tick_lateness_s = idl.tick_lateness_s();
   log->step_wall_time_s = idl.step_wall_time_s();
   log->command_delay_s = idl.command_delay_s();
+  log->measurement_age_s = idl.measurement_age_s();
+  log->predicted_s = idl.predicted_s();
   log->overrun = idl.overrun();
   log->overrun_count = idl.overrun_count();
   log->deadline_missed = idl.deadline_missed();

@@ -19,6 +19,12 @@ void fromIdl(const dnmpc_idl::TrajectoryPacket& idl, TrajectoryPacket* packet);
 void toIdl(const VehicleStateSample& sample, dnmpc_idl::VehicleStateSample* idl);
 void fromIdl(const dnmpc_idl::VehicleStateSample& idl, VehicleStateSample* sample);
 
+// Non-finite values are copied as they are: the consumer counts and drops them.
+void toIdl(const VehicleMeasurement& measurement, dnmpc_idl::VehicleMeasurement* idl);
+void fromIdl(const dnmpc_idl::VehicleMeasurement& idl, VehicleMeasurement* measurement);
+void toIdl(const VehicleCommand& command, dnmpc_idl::VehicleCommand* idl);
+void fromIdl(const dnmpc_idl::VehicleCommand& idl, VehicleCommand* command);
+
 void toIdl(const AgentStepReport& report, dnmpc_idl::AgentStepReport* idl);
 void fromIdl(const dnmpc_idl::AgentStepReport& idl, AgentStepReport* report);
 

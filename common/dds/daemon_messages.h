@@ -38,6 +38,10 @@ struct AgentStepLog {
   // Real time: the nominal tick to the command being ready (wall clock). The vehicle keeps the
   // previous command for this long (all step if >= T): VehicleSimulator::stepHeld. 0 in lockstep.
   double command_delay_s = 0.0;
+  // How old the measurement the step planned from was (--external-vehicle: step time minus its
+  // stamp; 0 for the own plant), and how far latency compensation predicted it (0: off).
+  double measurement_age_s = 0.0;
+  double predicted_s = 0.0;
   // Real time. An overrun is a step that took longer than T (from its start); a missed
   // deadline is one that ended after the next tick, also because it started late after an
   // overrun (the agent then runs late, never skips, until it has caught up).

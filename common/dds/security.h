@@ -34,9 +34,11 @@ SecurityFiles keystoreFiles(const std::string& directory, const std::string& ide
 // Adds the security plugins' properties for `files` to the participant QoS.
 void applySecurity(const SecurityFiles& files, eprosima::fastdds::dds::DomainParticipantQos* qos);
 
-// The keystore identity of agent `agent_id` ("agent_3"), of the recorder and of an operator.
+// The keystore identity of agent `agent_id` ("agent_3"), of the recorder, of an operator and of
+// the vehicle simulator (or a vehicle driver: it writes measurements, reads commands).
 std::string agentIdentity(int agent_id);
 inline constexpr const char* kRecorderIdentity = "recorder";
+inline constexpr const char* kSimulatorIdentity = "simulator";
 inline constexpr const char* kOperatorIdentity = "operator";
 
 }  // namespace dnmpc

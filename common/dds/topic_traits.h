@@ -34,6 +34,25 @@ struct TopicTraits<VehicleStateSample> {
   static eprosima::fastdds::dds::DataReaderQos readerQos() { return vehicleStateReaderQos(); }
 };
 
+// The vehicle interface: measurements from the vehicle, commands to it, one instance per agent.
+template <>
+struct TopicTraits<VehicleMeasurement> {
+  using IdlType = dnmpc_idl::VehicleMeasurement;
+  using PubSubType = dnmpc_idl::VehicleMeasurementPubSubType;
+  static constexpr const char* kTopicName = "dnmpc/vehicle_measurement";
+  static eprosima::fastdds::dds::DataWriterQos writerQos() { return vehicleStateWriterQos(); }
+  static eprosima::fastdds::dds::DataReaderQos readerQos() { return vehicleStateReaderQos(); }
+};
+
+template <>
+struct TopicTraits<VehicleCommand> {
+  using IdlType = dnmpc_idl::VehicleCommand;
+  using PubSubType = dnmpc_idl::VehicleCommandPubSubType;
+  static constexpr const char* kTopicName = "dnmpc/vehicle_command";
+  static eprosima::fastdds::dds::DataWriterQos writerQos() { return vehicleStateWriterQos(); }
+  static eprosima::fastdds::dds::DataReaderQos readerQos() { return vehicleStateReaderQos(); }
+};
+
 template <>
 struct TopicTraits<AgentStepReport> {
   using IdlType = dnmpc_idl::AgentStepReport;

@@ -50,6 +50,31 @@ std::ofstream RunWriter::open(const std::string& name, const char* header) {
   return out;
 }
 
+SimulatorLogWriter::SimulatorLogWriter(const std::string& directory) {
+  std::error_code error;
+  std::filesystem::create_directories(directory, error);
+  const std::string path = directory + "/simulator.csv";
+  out_.open(path, std::ios::trunc);
+  if (error || !out_) throw std::runtime_error("cannot write '" + path + "'");
+  out_ << kSimulatorHeader << '\n';
+}
+
+void SimulatorLogWriter::write(const SimulatedVehicleRow& row) {
+  put(out_, seconds(row.stamp_ns));
+  out_ << ',' << row.agent_id;
+  for (int i = 0; i < kStateSize; ++i) {
+    out_ << ',';
+    put(out_, row.state(i));
+  }
+  for (int i = 0; i < kInputSize; ++i) {
+    out_ << ',';
+    put(out_, row.input(i));
+  }
+  out_ << ',' << row.commands << ',';
+  if (row.command_offset_s >= 0.0) put(out_, row.command_offset_s);
+  out_ << ',' << (row.command_offset_s < 0.0 ? 1 : 0) << '\n';
+}
+
 void RunWriter::writeScenarioYaml(const std::string& yaml) {
   const std::string path = directory_ + "/scenario.yaml";
   std::ofstream out(path, std::ios::trunc);

@@ -5,6 +5,7 @@
 //   steps.csv          per agent and step: J, Phi, solver status, iterations, times, codec
 //   packets.csv        sent, relayed, accepted and dropped packets with age and bytes
 //   plans.csv          every n-th planned trajectory (for dnmpc-bench codec --plans)
+//   simulator.csv      dnmpc-sim: per vehicle and step the true state and the command held
 #pragma once
 
 #include <cstdint>
@@ -28,7 +29,36 @@ inline constexpr const char* kPacketsHeader =
 inline constexpr const char* kPlansHeader =
     "stamp_s,agent,step,x_m,vx_mps,y_m,vy_mps,theta_rad,omega_radps";
 
+// dnmpc-sim's log: per vehicle and step k the true state at k T, the command in force at the
+// end of [k T, (k + 1) T), how many commands were taken in the step, the offset into the step
+// at which the first one meant for step k took effect (empty when none came: held = 1, the
+// previous command stayed applied all step).
+inline constexpr const char* kSimulatorHeader =
+    "t_s,agent,x_m,vx_mps,y_m,vy_mps,theta_rad,omega_radps,u_right_n,u_left_n,commands,"
+    "command_offset_s,held";
+
 const char* toString(PacketEventKind kind);
+
+struct SimulatedVehicleRow {
+  std::int64_t stamp_ns = 0;
+  std::int32_t agent_id = 0;
+  State state = State::Zero();  // true state at stamp_ns
+  Input input = Input::Zero();  // in force at the end of the step
+  int commands = 0;             // commands taken in the step
+  double command_offset_s = -1.0;  // < 0: no command meant for this step arrived in it
+};
+
+// simulator.csv of a run directory (created with its parents). Throws std::runtime_error
+// naming the path when it cannot.
+class SimulatorLogWriter {
+ public:
+  explicit SimulatorLogWriter(const std::string& directory);
+  void write(const SimulatedVehicleRow& row);
+  void flush() { out_.flush(); }
+
+ private:
+  std::ofstream out_;
+};
 
 class RunWriter {
  public:

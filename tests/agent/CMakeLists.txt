@@ -5,6 +5,9 @@ dnmpc_add_test(agent_test
 # The plant behind the controllers: the model by default, disturbances against physics.
 dnmpc_add_test(vehicle_simulator_test SOURCES vehicle_simulator_test.cc
   LIBS dnmpc::agent dnmpc::settings_yaml)
+# dnmpc-sim's vehicles: the closed loop's plant, the hold, bad commands dropped.
+dnmpc_add_test(simulated_vehicles_test SOURCES simulated_vehicles_test.cc
+  LIBS dnmpc::agent_daemon dnmpc::settings_yaml)
 # The closed-loop outcome targets: tens of seconds of simulated flight, CPU heavy.
 dnmpc_add_test(closed_loop_test SOURCES closed_loop_test.cc LIBS dnmpc::agent dnmpc::settings_yaml)
 # Constraint-mode crossings in closed loop, scored by the collision benchmark's definition.

@@ -110,6 +110,29 @@ TEST(VehicleSimulator, ALateCommandTakesEffectWhenItArrives) {
   }
 }
 
+// The general hold: thrust from 0.02 s, none from 0.06 s (straight from rest: the exact
+// flow of m v' = 2 u - mu1 v piece by piece); a change at 0 only replaces the held input, one
+// at or after T changes nothing in this step.
+TEST(VehicleSimulator, SegmentsHoldEachCommandFromItsOffset) {
+  ScenarioSettings scenario = paperWeak();
+  scenario.simulation.substeps = 20;
+  const VehicleSimulator plant(scenario, 1);
+  const VehicleParameters& p = scenario.agents[0].vehicle;
+  const State rest = State::Zero();
+  const Input none = Input::Zero();
+  const Input thrust(1.0, 1.0);
+  using Change = VehicleSimulator::CommandChange;
+  const State x = plant.stepSegments(0, rest, none, {Change{0.02, thrust}, Change{0.06, none}});
+  const double rate = p.linear_damping_nspm / p.mass_kg;
+  const double expected = 2.0 / p.linear_damping_nspm * (1.0 - std::exp(-rate * 0.04)) *
+                          std::exp(-rate * 0.04);
+  EXPECT_NEAR(x(kVx), expected, 1e-9);
+  EXPECT_EQ(plant.stepSegments(0, rest, none, {Change{0.0, thrust}}), plant.step(0, rest, thrust));
+  EXPECT_EQ(plant.stepSegments(0, rest, thrust, {Change{0.1, none}, Change{0.3, none}}),
+            plant.step(0, rest, thrust));
+  EXPECT_EQ(plant.stepSegments(0, rest, thrust, {}), plant.step(0, rest, thrust));
+}
+
 // RK4 is fourth order: more substeps approach the exact flow, each halving of h much closer.
 TEST(VehicleSimulator, SubstepsConvergeToTheExactFlow) {
   const auto endState = [](int substeps) {

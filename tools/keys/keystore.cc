@@ -94,6 +94,8 @@ std::vector<KeystoreIdentity> keystoreIdentities(const ScenarioSettings& scenari
   const std::string mission = topic<MissionMessage>();
   const std::string start = topic<RunStart>();
   const std::string resume = topic<ResumePoint>();
+  const std::string measurements = topic<VehicleMeasurement>();
+  const std::string commands = topic<VehicleCommand>();
   bool has_leader = false;
   int lowest_id = 0;
   for (const AgentSettings& agent : scenario.agents) {
@@ -104,8 +106,8 @@ std::vector<KeystoreIdentity> keystoreIdentities(const ScenarioSettings& scenari
   for (const AgentSettings& agent : scenario.agents) {
     KeystoreIdentity identity;
     identity.name = agentIdentity(agent.id);
-    identity.publish = {plans, states, logs, done};
-    identity.subscribe = {plans, states, ticks, resume};
+    identity.publish = {plans, states, logs, done, commands};
+    identity.subscribe = {plans, states, ticks, resume, measurements};
     const bool leader = agent.role == AgentRole::kLeader;
     if (has_leader && leader) {
       identity.publish.insert(identity.publish.end(), {mission, start});
@@ -120,6 +122,7 @@ std::vector<KeystoreIdentity> keystoreIdentities(const ScenarioSettings& scenari
   }
   identities.push_back({kRecorderIdentity, {ticks, resume}, {logs, done, start}});
   identities.push_back({kOperatorIdentity, {mission}, {logs}});
+  identities.push_back({kSimulatorIdentity, {measurements}, {commands, ticks, start}});
   return identities;
 }
 

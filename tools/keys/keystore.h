@@ -24,7 +24,8 @@ struct KeystoreIdentity {
 // leader also publishes the mission and the real-time start, followers read them; without a
 // leader the lowest id publishes the start and the others read it. The recorder (and lockstep
 // clock) publishes ticks and reads step logs and step reports; the operator publishes a
-// mission and reads step logs.
+// mission and reads step logs; the simulator (or a vehicle's driver) publishes vehicle
+// measurements and reads the agents' commands, the clock's ticks and the real-time start.
 std::vector<KeystoreIdentity> keystoreIdentities(const ScenarioSettings& scenario);
 
 // The permissions XML (unsigned) of one identity, subject "CN=dnmpc <name>,O=dnmpc,C=ZZ".

@@ -57,6 +57,14 @@ int main(int argc, char** argv) {
                  "multi-process: after Ctrl-C, SIGKILL the children still running after this")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  bool simulator = false;
+  bool compensate_latency = false;
+  app.add_flag("--simulator", simulator,
+               "multi-process: the vehicles in their own process (dnmpc-sim, OUT/simulator.csv), "
+               "the agents controlling them over the vehicle interface (--external-vehicle)");
+  app.add_flag("--compensate-latency", compensate_latency,
+               "multi-process, real time: every agent predicts its measured state to when its "
+               "command will act (dnmpc-agent --compensate-latency)");
   app.add_flag("--no-report", no_report, "do not run dnmpc-report at the end");
   double max_solve_time_s = -1.0;
   app.add_option("--max-solve-time-s", max_solve_time_s,
@@ -90,7 +98,14 @@ int main(int argc, char** argv) {
       options.max_solve_time_s = max_solve_time_s;
       options.secure = secure;
       options.keystore = keystore;
+      options.simulator = simulator;
+      options.compensate_latency = compensate_latency;
       return dnmpc::runMultiProcess(scenario, options, dnmpc::g_stop_requested);
+    }
+    if (simulator || compensate_latency) {
+      std::cerr << "dnmpc-launch: --simulator and --compensate-latency are for multi-process "
+                   "runs, not --in-process\n";
+      return 2;
     }
     dnmpc::ClosedLoopOptions options;
     options.duration_s = duration_s;

@@ -71,6 +71,7 @@ int runMultiProcess(const ScenarioSettings& scenario, const MultiProcessOptions&
   const std::string bin_dir = options.bin_dir.empty() ? executableDirectory() : options.bin_dir;
   const std::string agent_program = requireProgram(bin_dir, "dnmpc-agent");
   const std::string record_program = requireProgram(bin_dir, "dnmpc-record");
+  const std::string sim_program = options.simulator ? requireProgram(bin_dir, "dnmpc-sim") : "";
   std::random_device entropy;
   const int domain_id = options.domain_id >= 0
                             ? options.domain_id
@@ -139,12 +140,28 @@ int runMultiProcess(const ScenarioSettings& scenario, const MultiProcessOptions&
     for (const std::string& option : options.ipopt_options) {
       spec.argv.insert(spec.argv.end(), {"--ipopt", option});
     }
+    if (options.simulator) spec.argv.push_back("--external-vehicle");
+    if (options.compensate_latency) spec.argv.push_back("--compensate-latency");
     spec.output_path = logs_dir + "/agent_" + std::to_string(agent.id) + ".log";
     children.push_back(std::make_unique<ChildProcess>(spec));
   }
+  const std::size_t agent_count = scenario.agents.size();  // children 1 .. agent_count
+  if (options.simulator) {
+    ChildSpec sim;
+    sim.name = "simulator";
+    sim.argv = {sim_program, "--out", options.out_dir, "--mode",
+                lockstep ? "lockstep" : "realtime"};
+    sim.argv.insert(sim.argv.end(), common.begin(), common.end());
+    if (!lockstep && options.duration_s >= 0.0) {
+      sim.argv.insert(sim.argv.end(), {"--duration-s", numberText(options.duration_s)});
+    }
+    sim.output_path = logs_dir + "/sim.log";
+    children.push_back(std::make_unique<ChildProcess>(sim));
+  }
   std::fprintf(stderr,
-               "dnmpc-launch: %zu agents and the recorder%s on DDS domain %d, partition %s\n",
-               scenario.agents.size(), lockstep ? " (clock)" : "", domain_id, partition.c_str());
+               "dnmpc-launch: %zu agents%s and the recorder%s on DDS domain %d, partition %s\n",
+               agent_count, options.simulator ? ", the vehicle simulator" : "",
+               lockstep ? " (clock)" : "", domain_id, partition.c_str());
 
   const auto started = SteadyClock::now();
   const auto grace = std::chrono::duration<double>(options.grace_period_s);
@@ -168,7 +185,7 @@ int runMultiProcess(const ScenarioSettings& scenario, const MultiProcessOptions&
     for (std::size_t i = 0; i < children.size(); ++i) {
       if (!children[i]->running()) continue;
       any_running = true;
-      if (i > 0) any_agent_running = true;
+      if (i > 0 && i <= agent_count) any_agent_running = true;
     }
     if (!any_running) break;
     const auto now = SteadyClock::now();
@@ -203,7 +220,8 @@ int runMultiProcess(const ScenarioSettings& scenario, const MultiProcessOptions&
                  child.statusText().c_str());
     if (!ok && i > 0) {
       const std::string log =
-          logs_dir + "/agent_" + std::to_string(scenario.agents[i - 1].id) + ".log";
+          i <= agent_count ? logs_dir + "/agent_" + std::to_string(scenario.agents[i - 1].id) + ".log"
+                           : logs_dir + "/sim.log";
       // A crash's backtrace (common/core/crash_report.h) is the last 30 or so lines.
       const bool killed = child.statusText().find("signal") != std::string::npos;
       std::fprintf(stderr, "  last lines of %s:\n%s", log.c_str(),

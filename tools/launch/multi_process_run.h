@@ -1,5 +1,5 @@
 // dnmpc-launch's multi-process mode: one dnmpc-agent per vehicle plus dnmpc-record (the clock
-// too, in lockstep), the binaries next to dnmpc-launch, on a random DDS domain and partition
+// too, in lockstep) and, with `simulator`, dnmpc-sim for the vehicles, the binaries next to dnmpc-launch, on a random DDS domain and partition
 // so that two launches never meet. The recorder's progress line is the launcher's (it shares
 // stderr); each agent's output goes to DIR/logs/agent_<id>.log and the recorder's summary to
 // DIR/logs/record.log. A stop request (Ctrl-C) is forwarded as SIGINT to every child, then
@@ -34,6 +34,10 @@ struct MultiProcessOptions {
   // a keystore for the run is made in out_dir/keystore first.
   std::string keystore;
   bool secure = false;
+  // The vehicles as their own process: dnmpc-sim (out_dir/simulator.csv, logs/sim.log) and
+  // every agent with --external-vehicle.
+  bool simulator = false;
+  bool compensate_latency = false;  // every agent's --compensate-latency
 };
 
 // Returns the launcher's exit code: 0 when every child exited 0, 1 when one failed, 130 when

@@ -108,6 +108,10 @@ void RecordingAssembler::writeStepRecord(const AgentStepLog& log) {
   }
   out << ',';
   put(out, log.command_delay_s * 1e3);
+  out << ',';
+  put(out, log.measurement_age_s * 1e3);
+  out << ',';
+  put(out, log.predicted_s * 1e3);
   out << '\n';
 }
 

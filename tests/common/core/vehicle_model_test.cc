@@ -84,6 +84,27 @@ TEST(VehicleModel, CoastingVehicleSlowsDown) {
   EXPECT_NEAR(previous_speed, expected, 1e-4 * expected);
 }
 
+// Latency compensation's prediction: one step of T is step(), none is the state, and any
+// length follows the exact straight-line flow (m v' = 2 u - mu1 v from rest).
+TEST(VehicleModel, PredictionOverAnyDurationFollowsTheFlow) {
+  const VehicleModel model(VehicleParameters{}, kSampleTime);
+  const VehicleParameters p;
+  State x = State::Zero();
+  x(kVx) = 1.0;
+  x(kOmega) = 0.3;
+  const Input u(1.2, 0.8);
+  EXPECT_EQ(model.predict(x, u, kSampleTime), model.step(x, u));
+  EXPECT_EQ(model.predict(x, u, 0.0), x);
+  EXPECT_EQ(model.predict(x, u, -0.1), x);
+  for (double duration_s : {0.013, 0.05, 0.25, 1.7}) {
+    const State straight = model.predict(State::Zero(), Input(1.0, 1.0), duration_s);
+    const double expected = 2.0 / p.linear_damping_nspm *
+                            (1.0 - std::exp(-p.linear_damping_nspm * duration_s / p.mass_kg));
+    EXPECT_NEAR(straight(kVx), expected, 1e-6) << duration_s;
+    EXPECT_NEAR(straight(kVy), 0.0, 1e-12) << duration_s;
+  }
+}
+
 TEST(VehicleModel, StrongerRightThrusterTurnsLeft) {
   const VehicleModel model(VehicleParameters{}, kSampleTime);
   State x = State::Zero();

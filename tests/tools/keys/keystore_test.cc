@@ -75,7 +75,7 @@ TrajectoryPacket planOf(int origin_id) {
 
 TEST(Keystore, PermissionsFollowTheRolesOfTheScenario) {
   const std::vector<KeystoreIdentity> all = keystoreIdentities(paperWeak());
-  ASSERT_EQ(all.size(), 7u);  // five agents, the recorder, an operator
+  ASSERT_EQ(all.size(), 8u);  // five agents, the recorder, an operator, the simulator
   const std::string mission = "dnmpc/mission";
   const KeystoreIdentity& leader = identityNamed(all, "agent_1");
   const KeystoreIdentity& follower = identityNamed(all, "agent_4");
@@ -95,6 +95,17 @@ TEST(Keystore, PermissionsFollowTheRolesOfTheScenario) {
         << identity.name;
   }
   EXPECT_TRUE(contains(follower.subscribe, "dnmpc/resume_point"));
+  // The vehicle interface: only the simulator (or a driver with its identity) measures
+  // vehicles, every agent commands its own.
+  const KeystoreIdentity& simulator = identityNamed(all, "simulator");
+  for (const KeystoreIdentity& identity : all) {
+    EXPECT_EQ(contains(identity.publish, "dnmpc/vehicle_measurement"),
+              identity.name == "simulator")
+        << identity.name;
+  }
+  EXPECT_TRUE(contains(simulator.subscribe, "dnmpc/vehicle_command"));
+  EXPECT_TRUE(contains(follower.publish, "dnmpc/vehicle_command"));
+  EXPECT_TRUE(contains(follower.subscribe, "dnmpc/vehicle_measurement"));
   const std::string xml = permissionsXml(follower);
   EXPECT_NE(xml.find("<subject_name>CN=dnmpc agent_4,O=dnmpc,C=ZZ</subject_name>"),
             std::string::npos);

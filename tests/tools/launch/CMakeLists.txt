@@ -5,7 +5,7 @@ dnmpc_add_test(daemon_protocol_test
   SOURCES daemon_protocol_test.cc
   LIBS dnmpc::agent_daemon)
 
-add_executable(multi_process_test multi_process_test.cc plain_dds_intruder.cc)
+add_executable(multi_process_test multi_process_test.cc plain_dds_intruder.cc plain_dds_driver.cc)
 target_link_libraries(multi_process_test PRIVATE dnmpc::launch dnmpc::keys dnmpc::agent dnmpc::agent_daemon dnmpc::settings_yaml
                                                  dnmpc::idl fastrtps
                                                  GTest::gtest GTest::gtest_main dnmpc_warnings)
@@ -14,8 +14,9 @@ target_compile_definitions(multi_process_test PRIVATE
   DNMPC_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}"
   DNMPC_AGENT_PATH="$<TARGET_FILE:dnmpc-agent>"
   DNMPC_RECORD_PATH="$<TARGET_FILE:dnmpc-record>"
-  DNMPC_LAUNCH_PATH="$<TARGET_FILE:dnmpc-launch>")
-add_dependencies(multi_process_test dnmpc-agent dnmpc-record dnmpc-launch)
+  DNMPC_LAUNCH_PATH="$<TARGET_FILE:dnmpc-launch>"
+  DNMPC_SIM_PATH="$<TARGET_FILE:dnmpc-sim>")
+add_dependencies(multi_process_test dnmpc-agent dnmpc-record dnmpc-launch dnmpc-sim)
 gtest_discover_tests(multi_process_test DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "DNMPC_SOURCE_DIR=${PROJECT_SOURCE_DIR}" RUN_SERIAL TRUE TIMEOUT 600)
 

@@ -27,9 +27,12 @@
 #include "agent/daemon_protocol.h"
 #include "common/dds/endpoints.h"
 #include "common/dds/security.h"
+#include "common/core/vehicle_model.h"
+#include "common/settings/scenario_graph.h"
 #include "common/settings/scenario_yaml.h"
 #include "tests/common/dds/dds_test_support.h"
 #include "tests/common/dds/process_inspection.h"
+#include "tests/tools/launch/plain_dds_driver.h"
 #include "tests/tools/launch/plain_dds_intruder.h"
 #include "tools/keys/keystore.h"
 #include "tools/launch/child_process.h"
@@ -389,6 +392,139 @@ TEST_F(MultiProcessTest, EightAgentsSensingEachOtherNeverWaitForAStateTheyHave) 
 // A plant that is not the model: wind, gusts, sensor noise (also in the states the others
 // sense), mass and damping off, a thrust limit, RK4 substeps. Its draws are keyed by (seed,
 // agent, step), so four processes fly the in-process run's bytes.
+// The vehicles in their own process (dnmpc-launch --simulator: dnmpc-sim, every agent with
+// --external-vehicle), with wind, gusts, sensor noise, mass and damping mismatch and saturation:
+// the true states dnmpc-sim records are the in-process loop's, and the agents decided exactly
+// as there (same packets, same plans) from the measurements it sent them.
+TEST_F(MultiProcessTest, TheSimulatorProcessFliesTheDisturbedPlantAsTheInProcessLoop) {
+  ScenarioSettings scenario = loadScenarioFile(testing::sourcePath("scenarios/crossing.yaml"));
+  scenario.duration_s = 3.0;
+  scenario.simulation.substeps = 4;
+  scenario.simulation.wind_force_n = Vector2(0.2, -0.1);
+  scenario.simulation.gust_force_n = 0.5;
+  scenario.simulation.position_noise_m = 0.05;
+  scenario.simulation.velocity_noise_mps = 0.02;
+  scenario.simulation.mass_factor = 1.2;
+  scenario.simulation.damping_factor = 0.9;
+  scenario.simulation.thrust_limit_n = 5.0;
+  scenario.simulation.seed = 7;
+  const std::string scenario_path = root() + "/crossing_disturbed_sim_3s.yaml";
+  std::ofstream(scenario_path) << scenarioToYaml(scenario);
+  const std::string in_process = reference(scenario_path);
+  const std::string run = root() + "/crossing_disturbed_sim";
+  ASSERT_EQ(launch(scenario_path, run, {"--simulator"}), 0) << readFile(run + ".launch.log");
+  for (const char* file : {"packets.csv", "plans.csv"}) {
+    EXPECT_EQ(readFile(run + "/" + file), readFile(in_process + "/" + file)) << file;
+  }
+  // simulator.csv: t_s, agent, true state, input as trajectories.csv has them, then the hold.
+  const auto truth = readCsv(in_process + "/trajectories.csv");
+  const auto simulated = readCsv(run + "/simulator.csv");
+  ASSERT_EQ(simulated.size(), truth.size());
+  ASSERT_EQ(truth.size(), 4u * 30u);
+  const int commands = columnIndex(run + "/simulator.csv", "commands");
+  const int held = columnIndex(run + "/simulator.csv", "held");
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    EXPECT_EQ(std::vector<std::string>(simulated[i].begin(), simulated[i].begin() + 10), truth[i])
+        << "row " << i;
+    EXPECT_EQ(simulated[i].at(commands), "1") << "row " << i;
+    EXPECT_EQ(simulated[i].at(held), "0") << "row " << i;
+  }
+  // The agents recorded what they measured: the noisy states, not the true ones.
+  EXPECT_NE(readFile(run + "/trajectories.csv"), readFile(in_process + "/trajectories.csv"));
+}
+
+// A vehicle driver written in the test with the plain Fast DDS API (plain_dds_driver.h) stands
+// in for agent 3's vehicle: it sends the measurement of each step, integrates the command that
+// comes back (the controller's model, which the default plant is) and sends the next. The run
+// is the in-process run's bytes; every command is for its step, answers that step's measurement
+// and names the plan the agent sent in it; the not-finite measurements the driver slips in are
+// dropped and counted, and change nothing.
+TEST_F(MultiProcessTest, ADriverWrittenWithPlainDdsControlsAnAgentsVehicle) {
+  const std::string scenario_path = writeScenario("paper_2s", 2.0);
+  const ScenarioSettings scenario = loadScenarioFile(scenario_path);
+  const std::string in_process = reference(scenario_path);
+  const std::string run = root() + "/driver";
+  const std::string partition = freshPartition();
+  testing::PlainDdsDriver driver(testing::testDomainId(), partition);
+  auto recorder = startRecorder(scenario_path, run, partition, true);
+  std::vector<std::unique_ptr<ChildProcess>> agents;
+  for (int id = 1; id <= 5; ++id) {
+    std::vector<std::string> extra;
+    if (id == 3) extra = {"--external-vehicle"};
+    agents.push_back(startAgent(scenario_path, id, partition,
+                                run + ".agent_" + std::to_string(id) + ".log", extra));
+  }
+  const AgentSettings& agent3 = agentById(scenario, 3);
+  const VehicleModel model(agent3.vehicle, scenario.horizon.sample_time_s);
+  const std::int64_t period_ns = 100'000'000;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
+  while (driver.measurementReaders() < 1 || driver.commandWriters() < 1) {
+    ASSERT_LT(std::chrono::steady_clock::now(), deadline) << "agent 3 never matched the driver";
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+  auto measure = [&](std::int64_t stamp_ns, const State& x) {
+    dnmpc_idl::VehicleMeasurement bad;  // not finite: to be dropped
+    bad.agent_id(3);
+    bad.stamp_ns(stamp_ns);
+    bad.state().x_m(std::numeric_limits<double>::quiet_NaN());
+    EXPECT_TRUE(driver.writeMeasurement(bad));
+    dnmpc_idl::VehicleMeasurement measurement;
+    measurement.agent_id(3);
+    measurement.stamp_ns(stamp_ns);
+    measurement.state().x_m(x(kX));
+    measurement.state().vx_mps(x(kVx));
+    measurement.state().y_m(x(kY));
+    measurement.state().vy_mps(x(kVy));
+    measurement.state().theta_rad(x(kTheta));
+    measurement.state().omega_radps(x(kOmega));
+    EXPECT_TRUE(driver.writeMeasurement(measurement));
+  };
+  State x = agent3.initial_state;
+  measure(0, x);
+  std::vector<dnmpc_idl::VehicleCommand> received;
+  while (recorder->running()) {
+    ASSERT_LT(std::chrono::steady_clock::now(), deadline + std::chrono::minutes(1));
+    for (const dnmpc_idl::VehicleCommand& command : driver.takeCommands(milliseconds(50))) {
+      const std::int64_t step_ns = static_cast<std::int64_t>(received.size()) * period_ns;
+      EXPECT_EQ(command.agent_id(), 3);
+      EXPECT_EQ(command.stamp_ns(), step_ns);
+      EXPECT_EQ(command.measurement_stamp_ns(), step_ns);
+      EXPECT_EQ(command.apply_at_ns(), step_ns);  // lockstep: no computing time
+      received.push_back(command);
+      Input u;
+      u << command.input().right_thrust_n(), command.input().left_thrust_n();
+      x = model.step(x, u);
+      measure(step_ns + period_ns, x);
+    }
+  }
+  ASSERT_TRUE(recorder->waitFor(std::chrono::minutes(1)));
+  ASSERT_EQ(recorder->exitCode(), 0) << readFile(run + ".record.log");
+  for (auto& agent : agents) {
+    ASSERT_TRUE(agent->waitFor(std::chrono::minutes(1)));
+    EXPECT_EQ(agent->exitCode(), 0);
+  }
+  EXPECT_EQ(readFile(run + "/trajectories.csv"), readFile(in_process + "/trajectories.csv"));
+  ASSERT_EQ(received.size(), 20u);
+  // Each command names the plan agent 3 sent at its step.
+  const std::string packets = run + "/packets.csv";
+  const int event = columnIndex(packets, "event");
+  const int agent = columnIndex(packets, "agent");
+  const int origin = columnIndex(packets, "origin");
+  const int sequence = columnIndex(packets, "sequence");
+  const int t = columnIndex(packets, "t_s");
+  std::map<long, std::uint64_t> sent;  // step -> sequence
+  for (const auto& row : readCsv(packets)) {
+    if (row.at(event) == "sent" && row.at(agent) == "3" && row.at(origin) == "3") {
+      sent[std::lround(std::stod(row.at(t)) * 10.0)] = std::stoull(row.at(sequence));
+    }
+  }
+  for (std::size_t k = 0; k < received.size(); ++k) {
+    EXPECT_EQ(received[k].plan_sequence(), sent.at(static_cast<long>(k))) << "step " << k;
+  }
+  const std::string log = readFile(run + ".agent_3.log");
+  EXPECT_NE(log.find("0 stale measurements, 20 measurements dropped"), std::string::npos) << log;
+}
+
 TEST_F(MultiProcessTest, ADisturbedPlantFliesTheSameInFourProcessesAsInOne) {
   ScenarioSettings scenario = loadScenarioFile(testing::sourcePath("scenarios/crossing.yaml"));
   scenario.collision.mode = "constraints";

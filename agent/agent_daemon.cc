@@ -41,6 +41,8 @@ constexpr std::chrono::seconds kFinalAcknowledgmentTimeout{5};
 constexpr std::int64_t kClockSkew_ns = 1'000'000'000;
 // Lockstep: how long one wait for the previous step's samples lasts before it looks again.
 constexpr std::chrono::microseconds kArrivalSlice{500};
+// Latency compensation: the weight of the newest step's delay in the expected delay.
+constexpr double kDelayAveraging = 0.1;
 // Copies of one origin a step writes without waiting for acknowledgements (topic_qos.h).
 constexpr int kCopiesPerOriginWithoutWait = kTrajectoryWriterDepthPerOrigin / 2;
 
@@ -502,15 +504,23 @@ class Daemon {
       measured = core_.model().predict(measured, applied_input_, predicted_s);
     }
     core_.step(n, now_ns, measured, &out);
+    if (options_.added_compute_delay_s > 0.0) {
+      std::this_thread::sleep_for(std::chrono::duration<double>(options_.added_compute_delay_s));
+    }
     out.report.state = state_;  // the log has the true state, the controller the measured
     // Real time: the command is ready this long after its tick; until then the vehicle keeps
     // the previous one (in lockstep computing takes no simulated time).
     const double command_delay_s =
         options_.mode == DaemonMode::kRealTime ? secondsSince(tick_) : 0.0;
     if (command_writer_) publishCommand(n, now_ns, measured_ns, command_delay_s, out);
-    // The mean delay of the steps so far: what the next step's compensation predicts over.
+    // What the next step's compensation predicts over: the delays of the recent steps (an
+    // exponential average over about ten, the first step's cold solve left out).
     ++delays_seen_;
-    expected_delay_s_ += (command_delay_s - expected_delay_s_) / static_cast<double>(delays_seen_);
+    if (delays_seen_ == 2) {
+      expected_delay_s_ = command_delay_s;
+    } else if (delays_seen_ > 2) {
+      expected_delay_s_ += kDelayAveraging * (command_delay_s - expected_delay_s_);
+    }
     states_written_ = 0;
     if (sensing_) {
       if (state_writer_->write(out.own_state)) {
@@ -964,7 +974,7 @@ class Daemon {
   std::vector<VehicleMeasurement> measurements_;
   std::optional<VehicleMeasurement> measured_;  // newest own measurement not after the step
   std::vector<VehicleMeasurement> ahead_;       // own measurements of steps not reached yet
-  double expected_delay_s_ = 0.0;  // mean command delay of the steps so far (compensation)
+  double expected_delay_s_ = 0.0;  // recent command delays averaged (compensation)
   std::uint64_t delays_seen_ = 0;
   std::map<int, int> copies_per_origin_;
   std::vector<StepWrites> expected_;   // awaitPreviousStep: from whom, how many
@@ -997,6 +1007,12 @@ int runAgentDaemon(const ScenarioSettings& scenario, const DaemonOptions& option
     throw std::invalid_argument(
         "--rejoin is for real-time mode; in lockstep a restarted agent rejoins by itself at the "
         "clock's next tick");
+  }
+  if (options.added_compute_delay_s != 0.0 &&
+      (options.mode == DaemonMode::kLockstep || !(options.added_compute_delay_s > 0.0))) {
+    throw std::invalid_argument(
+        "--added-compute-delay-ms is for real-time mode and must be > 0 (lockstep computing "
+        "takes no simulated time)");
   }
   if (options.rejoin && !options.wait_for_recorder) {
     throw std::invalid_argument(

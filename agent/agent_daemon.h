@@ -45,10 +45,13 @@ struct DaemonOptions {
   // the agent simulates its own vehicle (agent/vehicle_simulator.h) as the closed loop does.
   bool external_vehicle = false;
   // Real time: predict the measured state forward to when the command will be applied (the
-  // mean computing delay of the steps so far, the command in force held meanwhile), and from an
+  // recent steps' computing delay, averaged; the command in force held meanwhile), and from an
   // older measurement's stamp to the step's. Off: the controller plans from the measurement
   // as if the command acted at once.
   bool compensate_latency = false;
+  // Real time: wait this long after each solve before the command goes out, as a slower
+  // computer would (the latency experiment); 0: none.
+  double added_compute_delay_s = 0.0;
   bool wait_for_recorder = false;      // real time: wait for dnmpc-record before starting
                                        // (lockstep always waits for it: it is the clock)
   // Ipopt max_cpu_time per solve: < 0 chooses 0 (no limit) in lockstep, where a time limit

@@ -68,6 +68,11 @@ int main(int argc, char** argv) {
   app.add_flag("--compensate-latency", options.compensate_latency,
                "real time: plan from the measurement predicted forward to when the command will "
                "act (the mean computing delay so far, the command in force held meanwhile)");
+  double added_delay_ms = 0.0;
+  app.add_option("--added-compute-delay-ms", added_delay_ms,
+                 "real time: wait this long after each solve before the command goes out, as a "
+                 "slower computer would (latency experiments)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--max-solve-time-s", options.max_solve_time_s,
                  "Ipopt max_cpu_time per solve (default: none in lockstep, T/2 in real time)")
       ->check(CLI::NonNegativeNumber);
@@ -83,6 +88,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   options.mode = mode == "realtime" ? dnmpc::DaemonMode::kRealTime : dnmpc::DaemonMode::kLockstep;
+  options.added_compute_delay_s = added_delay_ms * 1e-3;
   const std::map<std::string, dnmpc::DaemonLogLevel> levels = {
       {"quiet", dnmpc::DaemonLogLevel::kQuiet},
       {"info", dnmpc::DaemonLogLevel::kInfo},

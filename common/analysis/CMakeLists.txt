@@ -4,5 +4,5 @@ add_library(dnmpc_analysis run_data.cc run_grid.cc small_gain.cc small_gain_cycl
 add_library(dnmpc::analysis ALIAS dnmpc_analysis)
 target_include_directories(dnmpc_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dnmpc_analysis
-  PUBLIC dnmpc::core dnmpc::bus dnmpc::graph dnmpc::settings Eigen3::Eigen
+  PUBLIC dnmpc::core dnmpc::bus dnmpc::graph dnmpc::settings dnmpc::rundir Eigen3::Eigen
   PRIVATE dnmpc::codec dnmpc::nmpc dnmpc_warnings)

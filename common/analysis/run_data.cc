@@ -267,6 +267,68 @@ std::vector<PacketEvent> readPacketsCsv(std::istream& in, const std::string& sou
   return events;
 }
 
+std::vector<DaemonStepRow> readDaemonCsv(std::istream& in, const std::string& source_name) {
+  CsvReader csv(in, source_name,
+                {"t_s", "agent", "mode", "step_wall_ms", "overrun", "deadline_missed",
+                 "command_delay_ms", "measurement_age_ms", "predicted_ms"});
+  std::vector<DaemonStepRow> rows;
+  while (csv.next()) {
+    DaemonStepRow row;
+    row.time_ns = secondsToNanoseconds(csv.finiteNumber("t_s"));
+    row.agent_id = csv.int32("agent");
+    const std::string& mode = csv.text("mode");
+    if (mode != "realtime" && mode != "lockstep") {
+      csv.failAt("mode", "expected realtime or lockstep, found '" + mode + "'");
+    }
+    row.real_time = mode == "realtime";
+    row.step_wall_s = csv.finiteNumber("step_wall_ms") * 1e-3;
+    row.overrun = csv.flag("overrun");
+    row.deadline_missed = csv.flag("deadline_missed");
+    row.command_delay_s = csv.finiteNumber("command_delay_ms") * 1e-3;
+    row.measurement_age_s = csv.finiteNumber("measurement_age_ms") * 1e-3;
+    row.predicted_s = csv.finiteNumber("predicted_ms") * 1e-3;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+std::vector<SimulatedVehicleRow> readSimulatorCsv(std::istream& in, const std::string& source_name) {
+  static const char* const kStateColumns[kStateSize] = {"x_m",     "vx_mps",    "y_m",
+                                                        "vy_mps",  "theta_rad", "omega_radps"};
+  CsvReader csv(in, source_name,
+                {"t_s", "agent", "x_m", "vx_mps", "y_m", "vy_mps", "theta_rad", "omega_radps",
+                 "u_right_n", "u_left_n", "commands", "command_offset_s", "held"});
+  std::vector<SimulatedVehicleRow> rows;
+  while (csv.next()) {
+    SimulatedVehicleRow row;
+    row.stamp_ns = secondsToNanoseconds(csv.finiteNumber("t_s"));
+    row.agent_id = csv.int32("agent");
+    for (int i = 0; i < kStateSize; ++i) row.state(i) = csv.finiteNumber(kStateColumns[i]);
+    row.input(kRight) = csv.finiteNumber("u_right_n");
+    row.input(kLeft) = csv.finiteNumber("u_left_n");
+    row.commands = csv.int32("commands");
+    const bool held = csv.flag("held");
+    if (held != csv.text("command_offset_s").empty()) {
+      csv.failAt("held", "expected 1 exactly when command_offset_s is empty");
+    }
+    row.command_offset_s = held ? -1.0 : csv.finiteNumber("command_offset_s");
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+std::vector<DaemonStepRow> readDaemonFile(const std::string& directory) {
+  const std::string path = directory + "/daemon.csv";
+  std::ifstream in = openInput(path);
+  return readDaemonCsv(in, path);
+}
+
+std::vector<SimulatedVehicleRow> readSimulatorFile(const std::string& directory) {
+  const std::string path = directory + "/simulator.csv";
+  std::ifstream in = openInput(path);
+  return readSimulatorCsv(in, path);
+}
+
 RunData readRunDirectory(const std::string& directory) {
   RunData run;
   const std::string trajectories_path = directory + "/trajectories.csv";

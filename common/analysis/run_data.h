@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "common/bus/packets.h"
+#include "common/rundir/run_writer.h"
 
 namespace dnmpc {
 
@@ -39,6 +40,28 @@ std::vector<AgentStepReport> readTrajectoriesCsv(std::istream& csv, const std::s
 void readStepsCsv(std::istream& csv, const std::string& source_name,
                   std::vector<AgentStepReport>* reports);
 std::vector<PacketEvent> readPacketsCsv(std::istream& csv, const std::string& source_name);
+
+// A row of daemon.csv (multi-process runs: the daemons' timing per agent and step, written by
+// dnmpc-record), the columns the analyses use.
+struct DaemonStepRow {
+  std::int64_t time_ns = 0;
+  std::int32_t agent_id = 0;
+  bool real_time = false;
+  double step_wall_s = 0.0;
+  bool overrun = false;
+  bool deadline_missed = false;
+  double command_delay_s = 0.0;    // real time: tick to command ready
+  double measurement_age_s = 0.0;  // step time minus the measurement's stamp
+  double predicted_s = 0.0;        // latency compensation's prediction (0: off)
+};
+std::vector<DaemonStepRow> readDaemonCsv(std::istream& csv, const std::string& source_name);
+
+// The rows of simulator.csv (dnmpc-sim; common/rundir/run_writer.h: kSimulatorHeader).
+std::vector<SimulatedVehicleRow> readSimulatorCsv(std::istream& csv, const std::string& source_name);
+
+// Opens DIR/NAME and parses it with one of the readers above; RunDataError when it cannot.
+std::vector<DaemonStepRow> readDaemonFile(const std::string& directory);
+std::vector<SimulatedVehicleRow> readSimulatorFile(const std::string& directory);
 
 // Reads DIR/trajectories.csv, DIR/steps.csv and DIR/packets.csv. Throws RunDataError naming the
 // file when one cannot be opened or is malformed.

@@ -74,6 +74,10 @@ RunOutcome runAndAnalyse(const ExperimentContext& context, const ScenarioSetting
   return outcome;
 }
 
+void progressLine(const ExperimentContext& context, const std::string& text) {
+  if (!context.quiet) *context.log << text << "\n" << std::flush;
+}
+
 std::string cell(double value, int digits) {
   if (!std::isfinite(value)) return "n/a";
   char buffer[64];

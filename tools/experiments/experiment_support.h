@@ -45,6 +45,9 @@ struct Table {
 };
 void writeTable(const ExperimentContext& context, const std::string& name, const Table& table);
 
+// A progress line on the log unless quiet.
+void progressLine(const ExperimentContext& context, const std::string& text);
+
 // "1.235" with `digits` significant digits; "n/a" for NaN.
 std::string cell(double value, int digits = 4);
 std::string cell(long long value);

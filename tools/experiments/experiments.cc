@@ -18,10 +18,6 @@ std::string pairName(const RunMetrics& m) {
   return std::to_string(m.min_separation_pair[0]) + "-" + std::to_string(m.min_separation_pair[1]);
 }
 
-void progressLine(const ExperimentContext& context, const std::string& text) {
-  if (!context.quiet) *context.log << text << "\n" << std::flush;
-}
-
 // Agents per step with a collision term active (or Phi > 0), by step time.
 std::map<std::int64_t, int> repellingAgents(const RunData& data) {
   std::map<std::int64_t, int> count;

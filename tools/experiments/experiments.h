@@ -8,6 +8,8 @@
 //   wire     bytes per packet of each codec against raw, measured on closed loops
 //   disturbances  the plant off the model (simulation: section): gusts, mass mismatch, sensor
 //            noise, each swept alone, then combined: formation error, separation, fallbacks
+//   latency  real time, multi-process with dnmpc-sim: a computing delay added to every step,
+//            with and without latency compensation: delay, held steps, formation error
 #pragma once
 
 #include <cstdint>
@@ -71,5 +73,16 @@ struct DisturbancesOptions {
 };
 int runDisturbancesExperiment(const ExperimentContext& context,
                               const DisturbancesOptions& options);
+
+struct LatencyOptions {
+  std::string scenario = "scenarios/paper_weak.yaml";
+  double duration_s = 40.0;  // through the first corner (t = 30 s)
+  std::vector<double> added_delay_ms = {0.0, 30.0, 60.0, 90.0};
+  double gust_force_n = 0.0;  // simulation.gust_force_n of every run
+  std::uint64_t seed = 1;
+};
+// Each case is a real-time dnmpc-launch --simulator run (the wall time of the run, one case
+// after the other; nothing else should load the machine meanwhile).
+int runLatencyExperiment(const ExperimentContext& context, const LatencyOptions& options);
 
 }  // namespace dnmpc::experiments

@@ -6,6 +6,8 @@
 //   dnmpc-experiment disturbances --out DIR [--duration-s S] [--gust-force-n 0.25,0.5,1,2]
 //                    [--mass-factor 0.8,1.2,1.5,2] [--position-noise-m 0.05,0.1,0.2]
 //                    [--disturbance-gains 0,0.5]
+//   dnmpc-experiment latency --out DIR [--duration-s S] [--added-delay-ms 0,30,60,90]
+//                    [--gust-force-n G] (real time: each case takes its duration in wall time)
 // Exit codes: 0 done, 1 bad input or a failed run (message on stderr), 2 bad command line.
 #include <CLI/CLI.hpp>
 #include <cstdlib>
@@ -139,6 +141,25 @@ int main(int argc, char** argv) {
                    "estimation.disturbance_gain values; every case runs once per value")
       ->capture_default_str();
 
+  LatencyOptions latency;
+  std::string added_delays = "0,30,60,90";
+  CLI::App* latency_app = app.add_subcommand(
+      "latency",
+      "real time with dnmpc-sim: a computing delay added to every step, latency compensation "
+      "off and on (each case runs for its duration in wall time)");
+  latency_app->add_option("--scenario", latency.scenario)->capture_default_str();
+  latency_app->add_option("--duration-s", latency.duration_s)
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  latency_app->add_option("--added-delay-ms", added_delays,
+                          "computing delays added after each solve [ms]")
+      ->capture_default_str();
+  latency_app->add_option("--gust-force-n", latency.gust_force_n,
+                          "gust std. dev. per component in every run [N]")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  latency_app->add_option("--seed", latency.seed)->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
   context.plots = !no_plots;
   try {
@@ -165,6 +186,10 @@ int main(int argc, char** argv) {
       disturbances.position_noise_m = parseNumberList(noises, "--position-noise-m");
       disturbances.disturbance_gains = parseNumberList(gains, "--disturbance-gains");
       return runDisturbancesExperiment(context, disturbances);
+    }
+    if (latency_app->parsed()) {
+      latency.added_delay_ms = parseNumberList(added_delays, "--added-delay-ms");
+      return runLatencyExperiment(context, latency);
     }
     if (wire_app->parsed()) {
       wire.codecs = parseNameList(wire_codecs);

@@ -3,7 +3,7 @@
 
     /usr/bin/python3 tools/experiments/plot_experiment.py NAME OUT_DIR
 
-NAME is filters, codecs, delays, wire or disturbances; reads OUT_DIR/NAME*.csv and writes OUT_DIR/NAME.png.
+NAME is filters, codecs, delays, wire, disturbances or latency; reads OUT_DIR/NAME*.csv and writes OUT_DIR/NAME.png.
 Needs Debian's python3-matplotlib (the python3 on PATH may lack it).
 """
 import csv
@@ -213,6 +213,31 @@ def plot_disturbances(out):
     plt.close(fig)
 
 
+def plot_latency(out):
+    table = rows(os.path.join(out, "latency.csv"))
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    for compensation, style in (("off", "o-"), ("on", "s--")):
+        chosen = sorted((r for r in table if r["compensation"] == compensation),
+                        key=lambda r: number(r["added_delay_ms"]))
+        delay = [number(r["command_delay_mean_ms"]) for r in chosen]
+        axes[0].plot(delay, [number(r["formation_error_rms_m"]) for r in chosen], style,
+                     label=f"compensation {compensation}")
+        axes[1].plot(delay, [number(r["min_separation_m"]) for r in chosen], style,
+                     label=f"compensation {compensation}")
+    axes[0].set_ylabel("formation error RMS, settled straight [m]")
+    axes[1].set_ylabel("minimum separation [m] (R_min dotted)")
+    axes[1].axhline(R_MIN_M, color="r", ls=":", lw=1.0)
+    axes[1].set_ylim(bottom=0.0)
+    for ax in axes:
+        ax.set_xlabel("mean command delay after the tick [ms]")
+        ax.grid(alpha=0.3)
+        ax.legend()
+    fig.suptitle("Real time with dnmpc-sim: computing delay, with and without compensation")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "latency.png"), dpi=DPI)
+    plt.close(fig)
+
+
 def plot_wire(out):
     sizes = rows(os.path.join(out, "wire_sizes.csv"))
     loop = rows(os.path.join(out, "wire.csv"))
@@ -242,7 +267,7 @@ def main(argv):
     if len(argv) != 3:
         raise SystemExit("usage: plot_experiment.py NAME OUT_DIR")
     plots = {"filters": plot_filters, "codecs": plot_codecs, "delays": plot_delays,
-             "disturbances": plot_disturbances,
+             "disturbances": plot_disturbances, "latency": plot_latency,
              "wire": plot_wire}
     if argv[1] not in plots:
         raise SystemExit(f"unknown experiment {argv[1]!r}; expected one of {sorted(plots)}")

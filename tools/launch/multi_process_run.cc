@@ -142,6 +142,10 @@ int runMultiProcess(const ScenarioSettings& scenario, const MultiProcessOptions&
     }
     if (options.simulator) spec.argv.push_back("--external-vehicle");
     if (options.compensate_latency) spec.argv.push_back("--compensate-latency");
+    if (options.added_compute_delay_s > 0.0) {
+      spec.argv.insert(spec.argv.end(), {"--added-compute-delay-ms",
+                                         numberText(options.added_compute_delay_s * 1e3)});
+    }
     spec.output_path = logs_dir + "/agent_" + std::to_string(agent.id) + ".log";
     children.push_back(std::make_unique<ChildProcess>(spec));
   }

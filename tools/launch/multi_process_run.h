@@ -38,6 +38,7 @@ struct MultiProcessOptions {
   // every agent with --external-vehicle.
   bool simulator = false;
   bool compensate_latency = false;  // every agent's --compensate-latency
+  double added_compute_delay_s = 0.0;  // > 0: every agent's --added-compute-delay-ms
 };
 
 // Returns the launcher's exit code: 0 when every child exited 0, 1 when one failed, 130 when

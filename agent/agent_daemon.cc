@@ -684,8 +684,10 @@ class Daemon {
     log.silent_neighbours = watch_.silent(now_ns);
     publishLog(log);
     log_writer_.waitForAcknowledgments(kFinalAcknowledgmentTimeout);
-    info("done: %llu steps, %llu overruns, %llu delivery timeouts, %llu ticks dropped",
-         static_cast<unsigned long long>(steps), static_cast<unsigned long long>(overruns_),
+    info("done: %llu steps (%llu skipped), %llu overruns, %llu delivery timeouts, %llu ticks "
+         "dropped",
+         static_cast<unsigned long long>(steps), static_cast<unsigned long long>(skipped_steps_),
+         static_cast<unsigned long long>(overruns_),
          static_cast<unsigned long long>(delivery_timeouts_),
          static_cast<unsigned long long>(ticks_dropped_));
     if (measurement_reader_) {
@@ -902,7 +904,8 @@ class Daemon {
          static_cast<unsigned long long>(steps), scenario_.horizon.sample_time_s,
          std::chrono::duration<double>(start - SteadyClock::now()).count());
     const double relay_wait_s = 0.25 * scenario_.horizon.sample_time_s;
-    for (std::uint64_t n = first_step; n < steps; ++n) {
+    std::uint64_t skipped_before = 0;
+    for (std::uint64_t n = first_step; n < steps;) {
       const SteadyClock::time_point tick = start + static_cast<std::int64_t>(n) * period;
       tick_ = tick;
       while (SteadyClock::now() < tick) {
@@ -927,7 +930,34 @@ class Daemon {
               std::chrono::duration<double>(wall_end - tick - period).count() * 1e3);
       }
       log.overrun_count = overruns_;
+      log.skipped_before = skipped_before;
       publishLog(log);
+      // The next step is n + 1, run late if need be; but a step whose tick is more than a
+      // period past is not worth computing any more: go on at the current period's step (the
+      // vehicle holds the last command meanwhile; the own plant is stepped through the skipped
+      // steps so). The last step is never skipped, so that every gap has a record after it.
+      const auto behind = (SteadyClock::now() - start) / period;
+      std::uint64_t next = n + 1;
+      if (behind > 0 && static_cast<std::uint64_t>(behind) > next && next < steps) {
+        next = std::min<std::uint64_t>(static_cast<std::uint64_t>(behind), steps - 1);
+      }
+      skipped_before = next - n - 1;
+      if (skipped_before > 0) {
+        skipped_steps_ += skipped_before;
+        if (++skip_warnings_ <= 5) {
+          warn("step %llu ended %.1f ms after its tick: skipping %llu late step(s) to step %llu",
+               static_cast<unsigned long long>(n),
+               std::chrono::duration<double>(SteadyClock::now() - tick).count() * 1e3,
+               static_cast<unsigned long long>(skipped_before),
+               static_cast<unsigned long long>(next));
+        }
+        if (!measurement_reader_) {
+          for (std::uint64_t k = n + 1; k < next; ++k) {
+            state_ = plant_.step(k, state_, applied_input_);
+          }
+        }
+      }
+      n = next;
     }
     finish(steps, static_cast<std::int64_t>(steps) * sample_time_ns_, false);
   }
@@ -988,6 +1018,8 @@ class Daemon {
   std::uint64_t state_publish_failures_ = 0;
   std::uint64_t states_from_others_ = 0;
   std::uint64_t stale_measurements_ = 0;
+  std::uint64_t skipped_steps_ = 0;  // real time: late steps not run
+  std::uint64_t skip_warnings_ = 0;
   std::uint64_t measurement_drops_ = 0;
   std::uint64_t command_failures_ = 0;
 };

@@ -270,7 +270,7 @@ std::vector<PacketEvent> readPacketsCsv(std::istream& in, const std::string& sou
 std::vector<DaemonStepRow> readDaemonCsv(std::istream& in, const std::string& source_name) {
   CsvReader csv(in, source_name,
                 {"t_s", "agent", "mode", "step_wall_ms", "overrun", "deadline_missed",
-                 "command_delay_ms", "measurement_age_ms", "predicted_ms"});
+                 "command_delay_ms", "measurement_age_ms", "predicted_ms", "skipped_before"});
   std::vector<DaemonStepRow> rows;
   while (csv.next()) {
     DaemonStepRow row;
@@ -287,6 +287,9 @@ std::vector<DaemonStepRow> readDaemonCsv(std::istream& in, const std::string& so
     row.command_delay_s = csv.finiteNumber("command_delay_ms") * 1e-3;
     row.measurement_age_s = csv.finiteNumber("measurement_age_ms") * 1e-3;
     row.predicted_s = csv.finiteNumber("predicted_ms") * 1e-3;
+    const long long skipped = csv.integer("skipped_before");
+    if (skipped < 0) csv.failAt("skipped_before", "expected a step count >= 0");
+    row.skipped_before = static_cast<std::uint64_t>(skipped);
     rows.push_back(row);
   }
   return rows;

@@ -53,6 +53,7 @@ struct DaemonStepRow {
   double command_delay_s = 0.0;    // real time: tick to command ready
   double measurement_age_s = 0.0;  // step time minus the measurement's stamp
   double predicted_s = 0.0;        // latency compensation's prediction (0: off)
+  std::uint64_t skipped_before = 0;  // real time: late steps skipped just before this one
 };
 std::vector<DaemonStepRow> readDaemonCsv(std::istream& csv, const std::string& source_name);
 

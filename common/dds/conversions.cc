@@ -316,6 +316,7 @@ void toIdl(const AgentStepLog& log, dnmpc_idl::AgentStepLog* idl) {
   idl->overrun(log.overrun);
   idl->overrun_count(log.overrun_count);
   idl->deadline_missed(log.deadline_missed);
+  idl->skipped_before(log.skipped_before);
   idl->delivery_timeout_count(log.delivery_timeout_count);
   idl->silent_neighbours().assign(log.silent_neighbours.begin(), log.silent_neighbours.end());
 }
@@ -344,6 +345,7 @@ void fromIdl(const dnmpc_idl::AgentStepLog& idl, AgentStepLog* log) {
   log->overrun = idl.overrun();
   log->overrun_count = idl.overrun_count();
   log->deadline_missed = idl.deadline_missed();
+  log->skipped_before = idl.skipped_before();
   log->delivery_timeout_count = idl.delivery_timeout_count();
   log->silent_neighbours.assign(idl.silent_neighbours().begin(), idl.silent_neighbours().end());
 }

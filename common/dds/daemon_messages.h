@@ -48,6 +48,9 @@ struct AgentStepLog {
   bool overrun = false;
   std::uint64_t overrun_count = 0;  // so far, this one included
   bool deadline_missed = false;
+  // Real time: steps skipped just before this one. A step that ends later than one period after
+  // the next tick makes the agent go on at the current step, not run every late one.
+  std::uint64_t skipped_before = 0;
   std::uint64_t delivery_timeout_count = 0;     // lockstep: expected samples not arrived in time
   std::vector<std::int32_t> silent_neighbours;  // in-neighbours unheard for > loss threshold
 };

@@ -26,6 +26,7 @@ struct Timing {
   double max_delay_ms = 0.0;
   double overrun_rate = 0.0;
   double mean_predicted_ms = 0.0;
+  std::uint64_t skipped_steps = 0;  // over the whole run
 };
 
 Timing timingOf(const std::vector<DaemonStepRow>& rows, double after_s) {
@@ -33,6 +34,7 @@ Timing timingOf(const std::vector<DaemonStepRow>& rows, double after_s) {
   std::size_t count = 0;
   std::size_t overruns = 0;
   for (const DaemonStepRow& row : rows) {
+    timing.skipped_steps += row.skipped_before;
     if (static_cast<double>(row.time_ns) * 1e-9 < after_s) continue;
     ++count;
     timing.mean_delay_ms += row.command_delay_s * 1e3;
@@ -60,7 +62,7 @@ int runLatencyExperiment(const ExperimentContext& context, const LatencyOptions&
                 base.name + ", " + cell(options.duration_s, 3) + " s, dnmpc-sim)";
   table.columns = {"added_delay_ms",       "compensation",
                    "command_delay_mean_ms", "command_delay_max_ms",
-                   "predicted_mean_ms",     "overrun_rate_after_5s",
+                   "predicted_mean_ms",     "overrun_rate_after_5s", "skipped_steps",
                    "held_vehicle_steps",    "formation_error_rms_m",
                    "formation_error_rms_after_settle_m", "min_separation_m",
                    "collisions"};
@@ -111,6 +113,7 @@ int runLatencyExperiment(const ExperimentContext& context, const LatencyOptions&
       table.rows.push_back({cell(added_ms, 3), compensate ? "on" : "off",
                             cell(timing.mean_delay_ms), cell(timing.max_delay_ms),
                             cell(timing.mean_predicted_ms), cell(timing.overrun_rate),
+                            cell(static_cast<long long>(timing.skipped_steps)),
                             cell(held), cell(m.formation_error_rms_m),
                             cell(m.formation_error_rms_after_settle_m), cell(m.min_separation_m),
                             cell(static_cast<long long>(m.collisions))});
@@ -121,10 +124,12 @@ int runLatencyExperiment(const ExperimentContext& context, const LatencyOptions&
       "dnmpc-sim, which holds each vehicle's last command until the next arrives. Every agent "
       "waits added_delay_ms after each solve before sending its command "
       "(dnmpc-agent --added-compute-delay-ms), as a slower computer would. Compensation: "
-      "dnmpc-agent --compensate-latency, the measurement predicted over the mean delay so far "
+      "dnmpc-agent --compensate-latency, the measurement predicted over the recent delays "
       "under the command in force. Command delay (daemon.csv command_delay_ms) and overruns over "
-      "the agent-steps from t = 5 s; held vehicle-steps: simulator.csv rows where no command "
-      "meant for the step arrived within it. Formation error RMS over followers on the settled "
+      "the agent-steps from t = 5 s; skipped steps: late steps the agents went past (a step "
+      "ending more than a period after the next tick); held vehicle-steps: simulator.csv rows "
+      "where no command meant for the step arrived within it. Formation error RMS over "
+      "followers on the settled "
       "straight segments (common/analysis/run_metrics.h).";
   writeTable(context, "latency", table);
   plotExperiment(context, "latency");

@@ -65,6 +65,11 @@ int main(int argc, char** argv) {
   app.add_flag("--compensate-latency", compensate_latency,
                "multi-process, real time: every agent predicts its measured state to when its "
                "command will act (dnmpc-agent --compensate-latency)");
+  double added_delay_ms = 0.0;
+  app.add_option("--added-compute-delay-ms", added_delay_ms,
+                 "multi-process, real time: every agent waits this long after each solve, as a "
+                 "slower computer would (dnmpc-agent --added-compute-delay-ms)")
+      ->check(CLI::PositiveNumber);
   app.add_flag("--no-report", no_report, "do not run dnmpc-report at the end");
   double max_solve_time_s = -1.0;
   app.add_option("--max-solve-time-s", max_solve_time_s,
@@ -100,11 +105,12 @@ int main(int argc, char** argv) {
       options.keystore = keystore;
       options.simulator = simulator;
       options.compensate_latency = compensate_latency;
+      options.added_compute_delay_s = added_delay_ms * 1e-3;
       return dnmpc::runMultiProcess(scenario, options, dnmpc::g_stop_requested);
     }
-    if (simulator || compensate_latency) {
-      std::cerr << "dnmpc-launch: --simulator and --compensate-latency are for multi-process "
-                   "runs, not --in-process\n";
+    if (simulator || compensate_latency || added_delay_ms > 0.0) {
+      std::cerr << "dnmpc-launch: --simulator, --compensate-latency and --added-compute-delay-ms "
+                   "are for multi-process runs, not --in-process\n";
       return 2;
     }
     dnmpc::ClosedLoopOptions options;

@@ -443,6 +443,7 @@ class Recorder {
         << "real_time_steps: " << stats.real_time_steps << "\n"
         << "overrun_steps: " << stats.overrun_steps << "\n"
         << "deadline_miss_steps: " << stats.deadline_miss_steps << "\n"
+        << "skipped_steps: " << stats.skipped_steps << "\n"
         << "mean_step_wall_ms: "
         << (stats.real_time_steps > 0
                 ? 1e3 * stats.total_step_wall_s / static_cast<double>(stats.real_time_steps)

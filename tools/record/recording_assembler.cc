@@ -13,6 +13,9 @@ void put(std::ostream& out, double value) {
   out << buffer;
 }
 
+// A day of steps at 10 Hz: more than any real-time agent skips at once.
+constexpr std::uint64_t kMaxSkippedPerRecord = 1'000'000;
+
 }  // namespace
 
 RecordingAssembler::RecordingAssembler(std::vector<int> agent_ids, RunWriter* writer,
@@ -36,6 +39,13 @@ void RecordingAssembler::add(AgentStepLog log) {
     auto& last = stats_.last_step_per_agent[log.agent_id];
     last = std::max(last, log.step);
     stats_.worst_solve_s = std::max(stats_.worst_solve_s, log.report.solve_time_s);
+    // Steps already written need no mark; a record claiming an absurd gap (a bad sender) marks
+    // at most kMaxSkippedPerRecord.
+    const std::uint64_t gap = std::min({log.skipped_before, log.step, kMaxSkippedPerRecord});
+    for (std::uint64_t k = 1; k <= gap && log.step - k >= next_step_; ++k) {
+      skipped_.insert({log.agent_id, log.step - k});
+    }
+    stats_.skipped_steps += gap;
     if (log.mode == DaemonMode::kRealTime) {
       ++stats_.real_time_steps;
       if (log.overrun) ++stats_.overrun_steps;
@@ -73,17 +83,24 @@ bool RecordingAssembler::expected(int agent_id, std::uint64_t step) const {
   if (isGone(agent_id)) return false;
   const auto back = back_from_.find(agent_id);
   if (back != back_from_.end() && step < back->second) return false;
+  if (skipped_.count({agent_id, step}) > 0) return false;
   const auto final_step = final_step_.find(agent_id);
   return final_step == final_step_.end() || step < final_step->second;
 }
 
+std::uint64_t RecordingAssembler::nextRecordStep(int agent_id, std::uint64_t step) const {
+  std::uint64_t next = step + 1;
+  while (skipped_.count({agent_id, next}) > 0) ++next;
+  return next;
+}
+
 bool RecordingAssembler::blockComplete(std::uint64_t step) const {
   const auto block = held_.find(step);
-  const auto next = held_.find(step + 1);
   for (int id : agent_ids_) {
     if (!expected(id, step)) continue;
     // Its step record, and its next record (step or final) that carries the drops.
     if (block == held_.end() || block->second.count(id) == 0) return false;
+    const auto next = held_.find(nextRecordStep(id, step));
     if (next == held_.end() || next->second.count(id) == 0) return false;
   }
   return true;
@@ -112,7 +129,7 @@ void RecordingAssembler::writeStepRecord(const AgentStepLog& log) {
   put(out, log.measurement_age_s * 1e3);
   out << ',';
   put(out, log.predicted_s * 1e3);
-  out << '\n';
+  out << ',' << log.skipped_before << '\n';
 }
 
 void RecordingAssembler::writeDrops(Held* held) {

@@ -6,7 +6,9 @@
 // order, then every agent's inbox drops of the packets sent at n, which travel in its step
 // n + 1 (or final) record. A block waits until every agent still expected has both records;
 // an agent stops being expected once it is marked gone (it died or timed out) or after its
-// final record, and expected again from the step its restarted process rejoined at (markBack).
+// final record, and expected again from the step its restarted process rejoined at (markBack);
+// a real-time agent that skipped late steps says so in its next record (skipped_before), and
+// is not expected at those steps (the drops of its last packets come with that record).
 // Nothing received is lost: writeAll() writes incomplete blocks in order, and
 // a record for a block already written (it arrived after its agent was given up) is written
 // at once, out of order, and counted.
@@ -29,7 +31,8 @@ namespace dnmpc {
 
 inline constexpr const char* kDaemonStepsHeader =
     "t_s,agent,step,mode,tick_lateness_ms,step_wall_ms,overrun,overrun_count,deadline_missed,"
-    "delivery_timeouts,silent_neighbours,command_delay_ms,measurement_age_ms,predicted_ms";
+    "delivery_timeouts,silent_neighbours,command_delay_ms,measurement_age_ms,predicted_ms,"
+    "skipped_before";
 
 struct RecordingStats {
   std::uint64_t records = 0;  // step records (final ones not counted)
@@ -40,6 +43,7 @@ struct RecordingStats {
   std::uint64_t real_time_steps = 0;      // step records made in real-time mode
   std::uint64_t overrun_steps = 0;        // of which took longer than T
   std::uint64_t deadline_miss_steps = 0;  // of which ended after the next tick
+  std::uint64_t skipped_steps = 0;        // real time: late steps the agents did not run
   double worst_step_wall_s = 0.0;         // real-time steps, tick to packets published
   double total_step_wall_s = 0.0;
   std::uint64_t delivery_timeouts = 0;  // the agents' last counts, summed
@@ -79,6 +83,8 @@ class RecordingAssembler {
     bool drops_written = false;
   };
   bool expected(int agent_id, std::uint64_t step) const;
+  // The step of the agent's record after `step` (past the steps it said it skipped).
+  std::uint64_t nextRecordStep(int agent_id, std::uint64_t step) const;
   bool blockComplete(std::uint64_t step) const;
   void writeBlock(std::uint64_t step);
   void writeStepRecord(const AgentStepLog& log);
@@ -92,6 +98,7 @@ class RecordingAssembler {
   std::set<int> gone_;
   std::map<int, std::uint64_t> back_from_;  // rejoined agents: expected from this step
   std::map<int, std::uint64_t> final_step_;
+  std::set<std::pair<int, std::uint64_t>> skipped_;  // (agent, step) a real-time agent skipped
   std::uint64_t next_step_ = 0;
   RecordingStats stats_;
 };

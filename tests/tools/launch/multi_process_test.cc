@@ -273,6 +273,32 @@ class MultiProcessTest : public ::testing::Test {
       const std::function<std::unique_ptr<ChildProcess>(const std::string& partition,
                                                         const std::string& log)>& restart);
 
+  // Real time: per agent, the steps recorded plus those it said it skipped (daemon.csv
+  // skipped_before); checks that each record's skipped_before is the gap before it and that
+  // trajectories.csv has a row for every record.
+  static std::map<int, int> stepsAccountedFor(const std::string& directory) {
+    const std::string daemon = directory + "/daemon.csv";
+    const int agent = columnIndex(daemon, "agent");
+    const int step = columnIndex(daemon, "step");
+    const int skipped = columnIndex(daemon, "skipped_before");
+    std::map<int, int> steps;
+    std::map<int, int> records;
+    std::map<int, long> previous;
+    for (const auto& row : readCsv(daemon)) {
+      const int id = std::stoi(row.at(agent));
+      const long n = std::stol(row.at(step));
+      const int gap = std::stoi(row.at(skipped));
+      const auto last = previous.find(id);
+      EXPECT_EQ(n - (last == previous.end() ? -1 : last->second) - 1, gap)
+          << "agent " << id << " step " << n;
+      previous[id] = n;
+      steps[id] += 1 + gap;
+      ++records[id];
+    }
+    EXPECT_EQ(records, rowsPerAgent(directory));
+    return steps;
+  }
+
   static std::map<int, int> rowsPerAgent(const std::string& directory) {
     std::map<int, int> rows;
     // Polled while the recorder creates the file: no header yet is no rows yet.
@@ -1181,10 +1207,13 @@ TEST_F(MultiProcessTest, RealTimeRunRecordsEveryStepAndCountsOverruns) {
   const std::string scenario_path = writeScenario("paper_2s", 2.0);
   const std::string run = root() + "/realtime";
   ASSERT_EQ(launch(scenario_path, run, {"--mode", "realtime"}), 0) << readFile(run + ".launch.log");
-  EXPECT_EQ(rowsPerAgent(run), (std::map<int, int>{{1, 20}, {2, 20}, {3, 20}, {4, 20}, {5, 20}}));
+  // Every step recorded, or skipped by an agent more than a step behind (a loaded machine).
+  EXPECT_EQ(stepsAccountedFor(run),
+            (std::map<int, int>{{1, 20}, {2, 20}, {3, 20}, {4, 20}, {5, 20}}));
   const std::map<std::string, std::string> summary = readSummary(run);
   EXPECT_EQ(summary.at("mode"), "realtime");
-  EXPECT_EQ(summary.at("real_time_steps"), "100");
+  EXPECT_EQ(std::stoi(summary.at("real_time_steps")) + std::stoi(summary.at("skipped_steps")),
+            100);
   // The summary counts what daemon.csv records.
   int overruns = 0;
   int deadline_misses = 0;
@@ -1207,13 +1236,37 @@ TEST_F(MultiProcessTest, RealTimeRunRecordsEveryStepAndCountsOverruns) {
   RecordProperty("realtime_overrun_rate", summary.at("overrun_rate"));
 }
 
+// An agent whose every step takes longer than T (150 ms of computing added to each solve)
+// falls more than a step behind the clock: it goes on at the current step instead of running
+// every late one, says so in its next record, and the recorder accounts for every step.
+TEST_F(MultiProcessTest, ARealTimeAgentMoreThanAStepBehindSkipsTheLateSteps) {
+  const std::string scenario_path = writeScenario("paper_3s", 3.0);
+  const std::string run = root() + "/realtime_skipping";
+  ASSERT_EQ(launch(scenario_path, run,
+                   {"--mode", "realtime", "--added-compute-delay-ms", "150", "--simulator"}),
+            0)
+      << readFile(run + ".launch.log");
+  EXPECT_EQ(stepsAccountedFor(run),
+            (std::map<int, int>{{1, 30}, {2, 30}, {3, 30}, {4, 30}, {5, 30}}));
+  const std::map<std::string, std::string> summary = readSummary(run);
+  const int skipped = std::stoi(summary.at("skipped_steps"));
+  EXPECT_GT(skipped, 0);
+  EXPECT_EQ(std::stoi(summary.at("real_time_steps")) + skipped, 150);
+  // The vehicles held the last command through the skipped steps (simulator.csv).
+  int held = 0;
+  for (const auto& row : readCsv(run + "/simulator.csv")) {
+    held += row.at(columnIndex(run + "/simulator.csv", "held")) == "1" ? 1 : 0;
+  }
+  EXPECT_GE(held, skipped);
+  RecordProperty("skipped_steps", skipped);
+}
+
 // Real time with sensing: the daemons use whatever vehicle states arrived and finish.
 TEST_F(MultiProcessTest, ConstraintModeRealTimeRunRecordsEveryStep) {
   const std::string scenario_path = writeConstraintCrossing("crossing_constraints_2s", 2.0);
   const std::string run = root() + "/crossing_constraints_realtime";
   ASSERT_EQ(launch(scenario_path, run, {"--mode", "realtime"}), 0) << readFile(run + ".launch.log");
-  EXPECT_EQ(rowsPerAgent(run), (std::map<int, int>{{1, 20}, {2, 20}, {3, 20}, {4, 20}}));
-  EXPECT_EQ(readSummary(run).at("real_time_steps"), "80");
+  EXPECT_EQ(stepsAccountedFor(run), (std::map<int, int>{{1, 20}, {2, 20}, {3, 20}, {4, 20}}));
   for (int id = 1; id <= 4; ++id) {
     const std::string agent_log = readFile(run + "/logs/agent_" + std::to_string(id) + ".log");
     EXPECT_NE(agent_log.find("vehicle states: "), std::string::npos) << agent_log;

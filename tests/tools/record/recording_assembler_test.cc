@@ -238,6 +238,40 @@ TEST(RecordingAssembler, ARejoinedAgentIsWaitedForAgainFromItsRejoinStepOnly) {
   EXPECT_EQ(lineCount(directory.path() + "/trajectories.csv"), 1 + 6 + 3);
 }
 
+// A real-time agent more than a step behind skips the late steps and says so in its next
+// record: those steps are written without it as soon as that record is in, its drops of the
+// packets it sent before the gap (carried by that record) are written, and nothing waits for
+// the steps it never ran.
+TEST(RecordingAssembler, StepsAnAgentSkippedAreNotWaitedFor) {
+  TempDir directory("skipped");
+  RunWriter writer(directory.path(), 2);
+  std::ostringstream daemon_csv;
+  RecordingAssembler assembler({1, 2}, &writer, &daemon_csv);
+  for (std::uint64_t n = 0; n < 6; ++n) assembler.add(makeLog(1, 2, n));
+  assembler.add(makeLog(2, 1, 0));
+  assembler.add(makeLog(2, 1, 1));
+  assembler.writeComplete();
+  EXPECT_EQ(assembler.nextStep(), 1u);  // step 1 waits for agent 2's next record
+  AgentStepLog after_gap = makeLog(2, 1, 4);  // steps 2 and 3 skipped
+  after_gap.skipped_before = 2;
+  assembler.add(after_gap);
+  assembler.writeComplete();
+  EXPECT_EQ(assembler.nextStep(), 4u);  // 1, 2, 3 written; 4 waits for agent 2's step 5
+  assembler.add(makeLog(2, 1, 5));
+  assembler.add(makeFinal(1, 2, 6));
+  assembler.add(makeFinal(2, 1, 6));
+  assembler.writeComplete();
+  EXPECT_EQ(assembler.nextStep(), 6u);
+  EXPECT_EQ(assembler.stats().skipped_steps, 2u);
+  EXPECT_EQ(assembler.stats().late_records, 0u);
+  writer.flush();
+  EXPECT_EQ(lineCount(directory.path() + "/trajectories.csv"), 1 + 6 + 4);
+  // The drops the step-4 record carries (of the packets before the gap) are in packets.csv.
+  const std::string packets = readFile(directory.path() + "/packets.csv");
+  EXPECT_NE(packets.find("0.45,dropped,2,1,1,3,0,0.25,424,late"), std::string::npos) << packets;
+  EXPECT_NE(daemon_csv.str().find(",2\n"), std::string::npos);  // skipped_before of step 4
+}
+
 TEST(RecordingAssembler, WriteAllWritesIncompleteStepsInOrder) {
   TempDir directory("incomplete");
   RunWriter writer(directory.path(), 2);

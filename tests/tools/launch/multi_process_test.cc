@@ -275,8 +275,10 @@ class MultiProcessTest : public ::testing::Test {
 
   // Real time: per agent, the steps recorded plus those it said it skipped (daemon.csv
   // skipped_before); checks that each record's skipped_before is the gap before it and that
-  // trajectories.csv has a row for every record.
-  static std::map<int, int> stepsAccountedFor(const std::string& directory) {
+  // trajectories.csv has a row for every record. Agents in `restarted` are left out (the gap
+  // of a dead process is not a skip).
+  static std::map<int, int> stepsAccountedFor(const std::string& directory,
+                                              const std::set<int>& restarted = {}) {
     const std::string daemon = directory + "/daemon.csv";
     const int agent = columnIndex(daemon, "agent");
     const int step = columnIndex(daemon, "step");
@@ -286,6 +288,7 @@ class MultiProcessTest : public ::testing::Test {
     std::map<int, long> previous;
     for (const auto& row : readCsv(daemon)) {
       const int id = std::stoi(row.at(agent));
+      if (restarted.count(id) > 0) continue;
       const long n = std::stol(row.at(step));
       const int gap = std::stoi(row.at(skipped));
       const auto last = previous.find(id);
@@ -295,7 +298,9 @@ class MultiProcessTest : public ::testing::Test {
       steps[id] += 1 + gap;
       ++records[id];
     }
-    EXPECT_EQ(records, rowsPerAgent(directory));
+    std::map<int, int> rows = rowsPerAgent(directory);
+    for (int id : restarted) rows.erase(id);
+    EXPECT_EQ(records, rows);
     return steps;
   }
 
@@ -1080,10 +1085,25 @@ std::uint64_t expectOneConsistentTrajectoryAcrossTheRestart(const ScenarioSettin
   }
   const std::uint64_t n = after->first;
   EXPECT_GT(n, k + 1) << "no gap: the dead process cannot have recorded step " << k + 1;
-  for (std::uint64_t step = n; step < steps; ++step) {
-    EXPECT_EQ(rows.count(step), 1u) << "agent 3 missing at step " << step << " after rejoining";
+  // In real time the restarted process may skip late steps (its first solves are cold): those
+  // it says it skipped (daemon.csv skipped_before) need no row.
+  std::set<std::uint64_t> skipped;
+  const std::string daemon = run + "/daemon.csv";
+  const int daemon_agent = columnIndex(daemon, "agent");
+  const int daemon_step = columnIndex(daemon, "step");
+  const int skipped_before = columnIndex(daemon, "skipped_before");
+  for (const auto& row : readCsv(daemon)) {
+    if (row.at(daemon_agent) != "3") continue;
+    const std::uint64_t step = std::stoull(row.at(daemon_step));
+    const std::uint64_t gap = std::stoull(row.at(skipped_before));
+    if (step <= n) continue;
+    for (std::uint64_t g = 1; g <= gap; ++g) skipped.insert(step - g);
   }
-  EXPECT_EQ(rows.size(), (k + 1) + (steps - n));
+  for (std::uint64_t step = n; step < steps; ++step) {
+    EXPECT_EQ(rows.count(step) + skipped.count(step), 1u)
+        << "agent 3 neither recorded nor skipped at step " << step << " after rejoining";
+  }
+  EXPECT_EQ(rows.size(), (k + 1) + (steps - n) - skipped.size());
   ResumePoint point;
   point.agent_id = 3;
   point.recorded = true;
@@ -1194,8 +1214,8 @@ TEST_F(MultiProcessTest, AKilledAgentRestartedInRealTimeWithRejoinResumesTheRun)
         rejoin.push_back("--rejoin");
         return startAgent(scenario_path, 3, partition, log, rejoin);
       });
-  const std::map<int, int> rows = rowsPerAgent(run);
-  for (int id : {1, 2, 4, 5}) EXPECT_EQ(rows.at(id), 120) << id;
+  const std::map<int, int> steps = stepsAccountedFor(run, {3});
+  for (int id : {1, 2, 4, 5}) EXPECT_EQ(steps.at(id), 120) << id;
   const std::uint64_t n = expectOneConsistentTrajectoryAcrossTheRestart(scenario, run, 120);
   EXPECT_NE(readFile(restarted_log).find("rejoining the run at step " + std::to_string(n)),
             std::string::npos)

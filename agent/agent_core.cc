@@ -297,12 +297,14 @@ void AgentCore::buildGoal(double time_s, const State& state) {
   const int n = scenario_.horizon.prediction_steps;
   if (agent_.role == AgentRole::kIndependent || agent_.role == AgentRole::kLeader) {
     const WaypointPath& path = agent_.role == AgentRole::kLeader ? *mission_path_ : *own_path_;
-    double reference_time_s = time_s;
+    const double path_start_s = agent_.role == AgentRole::kLeader ? mission_start_s_ : 0.0;
+    double reference_time_s = time_s - path_start_s;
     const double lead_m = scenario_.mission.max_reference_lead_m;
     if (lead_m > 0.0) {
       // Held at most lead_m ahead of the vehicle's progress along its path, never back.
       const double progress_s = path.progressTime(Vector2(state(kX), state(kY)));
-      reference_time_s = std::min(time_s, progress_s + lead_m / path.cruiseSpeed());
+      reference_time_s =
+          std::min(time_s - path_start_s, progress_s + lead_m / path.cruiseSpeed());
       reference_time_s = std::max(reference_time_s, reference_time_s_);
       reference_time_s_ = reference_time_s;
     }
@@ -315,9 +317,32 @@ void AgentCore::buildGoal(double time_s, const State& state) {
   if (leader_plan != known_.end()) {
     resample(leader_plan->second.trajectory, time_s, t_s, n, &leader_samples_);
   } else {
-    mission_path_->fillReference(time_s, t_s, leader_samples_);
+    mission_path_->fillReference(time_s - mission_start_s_, t_s, leader_samples_);
   }
   formationGoalSamples(leader_samples_, agent_.formation_offset_m - leader_offset_m_, goal_);
+}
+
+void AgentCore::changeMission(const std::vector<Vector2>& waypoints_m,
+                              const std::map<int, Vector2>& offsets_m, double start_s) {
+  if (!leader_id_) throw std::invalid_argument("a mission change needs a leader");
+  for (const auto& [id, offset] : offsets_m) {
+    if (!offset.allFinite()) {
+      throw std::invalid_argument("formation offset of agent " + std::to_string(id) +
+                                  " is not finite");
+    }
+  }
+  WaypointPath path(waypoints_m, scenario_.mission.cruise_speed_mps);  // may throw
+  mission_path_.emplace(std::move(path));
+  mission_start_s_ = start_s;
+  reference_time_s_ = -std::numeric_limits<double>::infinity();
+  for (AgentSettings& a : scenario_.agents) {
+    const auto offset = offsets_m.find(a.id);
+    if (offset != offsets_m.end()) a.formation_offset_m = offset->second;
+  }
+  const auto own = offsets_m.find(agent_.id);
+  if (own != offsets_m.end()) agent_.formation_offset_m = own->second;
+  const auto leader = offsets_m.find(*leader_id_);
+  if (leader != offsets_m.end()) leader_offset_m_ = leader->second;
 }
 
 const VehicleStateSample* AgentCore::newestSensedBefore(int id, std::int64_t now_ns) const {

@@ -79,6 +79,13 @@ class AgentCore {
   static bool sensingEnabled(const ScenarioSettings& scenario);
   // collision.mode == "constraints" with collision enabled.
   static bool constraintMode(const ScenarioSettings& scenario);
+  // A live mission change (dnmpc-mission, README "Changing the mission"): from start_s on the
+  // leader's reference is `waypoints_m` at the cruise speed, timed from start_s, and every
+  // agent in `offsets_m` takes that formation offset (leader's body frame; agents not named
+  // keep theirs). Throws std::invalid_argument for a path WaypointPath refuses or an offset
+  // that is not finite; nothing changes then.
+  void changeMission(const std::vector<Vector2>& waypoints_m,
+                     const std::map<int, Vector2>& offsets_m, double start_s);
   // The control step at now_ns from the measured state.
   void step(std::uint64_t step_index, std::int64_t now_ns, const State& state,
             AgentStepOutput* out);
@@ -137,6 +144,7 @@ class AgentCore {
   bool constraint_mode_ = false;  // collision.mode == "constraints" (and enabled), parsed once
   // mission.max_reference_lead_m > 0: the time the own reference has reached (never back).
   double reference_time_s_ = -std::numeric_limits<double>::infinity();
+  double mission_start_s_ = 0.0;  // time origin of mission_path_ (changeMission)
   AgentDesign design_;
   LocalController controller_;
   std::unique_ptr<TrajectoryEncoder> encoder_;

@@ -114,10 +114,12 @@ class Daemon {
     }
     is_leader_ = core_.settings().role == AgentRole::kLeader;
     has_mission_ = leaderId(scenario) >= 0;
+    if (has_mission_) mission_ = missionFromScenario(scenario);
     if (has_mission_ && is_leader_) {
       mission_writer_ = std::make_unique<DdsWriter<MissionMessage>>(participant_);
       // Transient local: followers that join later still get it.
-      mission_writer_->write(missionFromScenario(scenario));
+      mission_writer_->write(mission_);
+      request_reader_ = std::make_unique<DdsReader<MissionRequest>>(participant_);
     } else if (has_mission_) {
       mission_reader_ = std::make_unique<DdsReader<MissionMessage>>(participant_);
     }
@@ -324,6 +326,11 @@ class Daemon {
           return !received.empty();
         },
         [] { return std::string("no mission from the leader"); });
+    if (received.back().mission_id > 0) {
+      // The fleet changed its mission before this process started (a restart): take it up.
+      adoptMission(received.back());
+      return;
+    }
     const std::string mismatch = missionMismatch(missionFromScenario(scenario_), received.back());
     if (!mismatch.empty()) {
       throw DaemonError(2, "agent " + std::to_string(options_.agent_id) +
@@ -332,6 +339,72 @@ class Daemon {
                                "; start every agent with the same scenario file");
     }
     debug("mission from leader %d matches the scenario", received.back().leader_id);
+  }
+
+  // A live mission change: the leader takes up an operator's request (dnmpc-mission) that
+  // passes missionChangeProblem, from its current position, and publishes it; a follower takes
+  // up the leader's newer mission. Before the step's solve, so it acts at once.
+  void updateMission(std::int64_t now_ns) {
+    if (request_reader_) {
+      requests_.clear();
+      request_reader_->take(&requests_);
+      for (const MissionRequest& request : requests_) {
+        MissionMessage change = request.mission;
+        const std::string problem = missionChangeProblem(mission_, change);
+        if (!problem.empty()) {
+          warn("mission request %llu refused: %s",
+               static_cast<unsigned long long>(change.mission_id), problem.c_str());
+          continue;
+        }
+        // The new path starts where the leader is (unless its first waypoint is there).
+        const Vector2 here(state_(kX), state_(kY));
+        if ((change.waypoints_m.front() - here).norm() > 1.0) {
+          change.waypoints_m.insert(change.waypoints_m.begin(), here);
+        }
+        change.effective_ns = now_ns;
+        try {
+          core_.changeMission(change.waypoints_m, offsetsById(change),
+                              static_cast<double>(now_ns) * 1e-9);
+        } catch (const std::invalid_argument& error) {
+          warn("mission request %llu refused: %s",
+               static_cast<unsigned long long>(change.mission_id), error.what());
+          continue;
+        }
+        mission_ = change;
+        mission_writer_->write(mission_);
+        info("mission %llu taken up at t = %.1f s: %zu waypoints from x = %.1f m, y = %.1f m",
+             static_cast<unsigned long long>(mission_.mission_id),
+             static_cast<double>(now_ns) * 1e-9, mission_.waypoints_m.size(), here(0), here(1));
+      }
+    } else if (mission_reader_) {
+      missions_received_.clear();
+      mission_reader_->take(&missions_received_);
+      for (const MissionMessage& mission : missions_received_) {
+        if (mission.mission_id > mission_.mission_id) adoptMission(mission);
+      }
+    }
+  }
+
+  // A follower takes up the leader's mission (checked as the leader checked it).
+  void adoptMission(const MissionMessage& mission) {
+    const std::string problem = missionChangeProblem(mission_, mission);
+    if (!problem.empty()) {
+      warn("the leader's mission %llu ignored: %s",
+           static_cast<unsigned long long>(mission.mission_id), problem.c_str());
+      return;
+    }
+    try {
+      core_.changeMission(mission.waypoints_m, offsetsById(mission),
+                          static_cast<double>(mission.effective_ns) * 1e-9);
+    } catch (const std::invalid_argument& error) {
+      warn("the leader's mission %llu ignored: %s",
+           static_cast<unsigned long long>(mission.mission_id), error.what());
+      return;
+    }
+    mission_ = mission;
+    info("mission %llu from the leader, in force since t = %.1f s",
+         static_cast<unsigned long long>(mission.mission_id),
+         static_cast<double>(mission.effective_ns) * 1e-9);
   }
 
   // Takes what the bus received into the inbox. Lockstep keeps back packets sent at now_ns or
@@ -482,6 +555,7 @@ class Daemon {
     // per agent the newest state stamped before now_ns, so states of this step that a faster
     // agent already sent change nothing (nor does the order of arrival).
     if (sensing_) senseArrivedStates(now_ns);
+    if (has_mission_) updateMission(now_ns);
     released_.clear();
     inbox_.release(now_ns, &released_);
     core_.receive(released_, now_ns, &out);
@@ -987,6 +1061,10 @@ class Daemon {
   DdsWriter<AgentStepLog> log_writer_;
   std::unique_ptr<DdsWriter<MissionMessage>> mission_writer_;
   std::unique_ptr<DdsReader<MissionMessage>> mission_reader_;
+  std::unique_ptr<DdsReader<MissionRequest>> request_reader_;  // the leader's
+  MissionMessage mission_;  // in force
+  std::vector<MissionRequest> requests_;
+  std::vector<MissionMessage> missions_received_;
   std::unique_ptr<DdsReader<ClockTick>> tick_reader_;
   std::unique_ptr<DdsWriter<StepDone>> done_writer_;
   std::unique_ptr<DdsWriter<VehicleStateSample>> state_writer_;  // null unless sensing_

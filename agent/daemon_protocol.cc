@@ -16,6 +16,12 @@ std::string withPartition(const std::string& base, const std::string& partition)
   return partition.empty() ? base : base + "@" + partition;
 }
 
+std::string numberText(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
 std::string point(const Vector2& p) {
   std::ostringstream out;
   out.precision(17);
@@ -35,6 +41,10 @@ std::string recorderParticipantName(const std::string& partition) {
 
 std::string simulatorParticipantName(const std::string& partition) {
   return withPartition("dnmpc_sim", partition);
+}
+
+std::string missionToolParticipantName(const std::string& partition) {
+  return withPartition("dnmpc_mission", partition);
 }
 
 std::uint64_t runStepCount(const ScenarioSettings& scenario, double duration_s) {
@@ -90,6 +100,48 @@ State resumeState(const ScenarioSettings& scenario, const ResumePoint& point, st
   }
   for (std::uint64_t n = from; n < step; ++n) x = plant.step(n, x, Input::Zero());
   return x;
+}
+
+std::string missionChangeProblem(const MissionMessage& current, const MissionMessage& change) {
+  if (change.mission_id <= current.mission_id) {
+    return "mission_id " + std::to_string(change.mission_id) + " is not above the one in force (" +
+           std::to_string(current.mission_id) + ")";
+  }
+  if (change.leader_id != current.leader_id) {
+    return "leader " + std::to_string(change.leader_id) + ", the fleet's is " +
+           std::to_string(current.leader_id);
+  }
+  std::vector<std::int32_t> ids = change.agent_ids;
+  std::vector<std::int32_t> fleet = current.agent_ids;
+  std::sort(ids.begin(), ids.end());
+  std::sort(fleet.begin(), fleet.end());
+  if (ids != fleet) return "agents: not the fleet's (the same ids, each once, are needed)";
+  if (change.formation_offsets_m.size() != change.agent_ids.size()) {
+    return "formation offsets: " + std::to_string(change.formation_offsets_m.size()) + " for " +
+           std::to_string(change.agent_ids.size()) + " agents";
+  }
+  if (change.waypoints_m.empty()) return "mission.waypoints_m: none";
+  for (const Vector2& p : change.waypoints_m) {
+    if (!p.allFinite()) return "mission.waypoints_m: a coordinate that is not finite";
+  }
+  for (const Vector2& p : change.formation_offsets_m) {
+    if (!p.allFinite()) return "formation_offset_m: a coordinate that is not finite";
+  }
+  if (change.cruise_speed_mps != current.cruise_speed_mps) {
+    return "mission.cruise_speed_mps " + numberText(change.cruise_speed_mps) +
+           " m/s: a running fleet keeps " + numberText(current.cruise_speed_mps) +
+           " m/s (its terminal ingredients are designed at it)";
+  }
+  return "";
+}
+
+std::map<int, Vector2> offsetsById(const MissionMessage& mission) {
+  std::map<int, Vector2> offsets;
+  for (std::size_t i = 0; i < mission.agent_ids.size() && i < mission.formation_offsets_m.size();
+       ++i) {
+    offsets[mission.agent_ids[i]] = mission.formation_offsets_m[i];
+  }
+  return offsets;
 }
 
 std::string missionMismatch(const MissionMessage& expected, const MissionMessage& received) {

@@ -43,6 +43,7 @@ namespace dnmpc {
 std::string agentParticipantName(int agent_id, const std::string& partition);
 std::string recorderParticipantName(const std::string& partition);
 std::string simulatorParticipantName(const std::string& partition);
+std::string missionToolParticipantName(const std::string& partition);  // "dnmpc_mission"
 
 // Steps of a run of duration_s (< 0: the scenario's), as agent/closed_loop.cc counts them.
 std::uint64_t runStepCount(const ScenarioSettings& scenario, double duration_s);
@@ -58,6 +59,15 @@ MissionMessage missionFromScenario(const ScenarioSettings& scenario);
 // Empty when equal (exactly: both come from the same YAML numbers), else a message naming the
 // first field that differs, for a follower whose scenario file is not the leader's.
 std::string missionMismatch(const MissionMessage& expected, const MissionMessage& received);
+
+// A live mission change (dnmpc-mission) against the mission in force: empty when the leader may
+// take it up, else why not, naming the field: a mission_id not above the current one, another
+// leader or another set of agents, offsets not one per agent, no waypoint, a coordinate or
+// offset that is not finite, or another cruise speed (the controllers' terminal ingredients
+// are designed at it).
+std::string missionChangeProblem(const MissionMessage& current, const MissionMessage& change);
+// The formation offsets of a mission by agent id.
+std::map<int, Vector2> offsetsById(const MissionMessage& mission);
 
 // Rejoin: the state at step `step` of agent_id's vehicle, whose earlier process was last
 // recorded at point.step (it applied point.input over that step) and has applied no input since:

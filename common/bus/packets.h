@@ -106,6 +106,13 @@ struct MissionMessage {
   std::vector<Vector2> waypoints_m;
   std::vector<std::int32_t> agent_ids;         // agents of the formation
   std::vector<Vector2> formation_offsets_m;    // same order as agent_ids, leader's body frame
+  std::uint64_t mission_id = 0;   // 0: the scenario's; a live change (dnmpc-mission) counts up
+  std::int64_t effective_ns = 0;  // run clock: when the leader took it up (its path's time 0)
+};
+
+// An operator's request for a new mission (dnmpc-mission), for the leader to take up.
+struct MissionRequest {
+  MissionMessage mission;
 };
 
 // Lockstep: what one agent wrote in a step (its StepDone), as the next tick repeats it.

@@ -203,6 +203,16 @@ void toIdl(const MissionMessage& mission, dnmpc_idl::MissionMessage* idl) {
   toIdl(mission.waypoints_m, &idl->waypoints());
   idl->agent_ids().assign(mission.agent_ids.begin(), mission.agent_ids.end());
   toIdl(mission.formation_offsets_m, &idl->formation_offsets());
+  idl->mission_id(mission.mission_id);
+  idl->effective_ns(mission.effective_ns);
+}
+
+void toIdl(const MissionRequest& request, dnmpc_idl::MissionRequest* idl) {
+  toIdl(request.mission, &idl->mission());
+}
+
+void fromIdl(const dnmpc_idl::MissionRequest& idl, MissionRequest* request) {
+  fromIdl(idl.mission(), &request->mission);
 }
 
 void fromIdl(const dnmpc_idl::MissionMessage& idl, MissionMessage* mission) {
@@ -211,6 +221,8 @@ void fromIdl(const dnmpc_idl::MissionMessage& idl, MissionMessage* mission) {
   fromIdl(idl.waypoints(), &mission->waypoints_m);
   mission->agent_ids.assign(idl.agent_ids().begin(), idl.agent_ids().end());
   fromIdl(idl.formation_offsets(), &mission->formation_offsets_m);
+  mission->mission_id = idl.mission_id();
+  mission->effective_ns = idl.effective_ns();
 }
 
 void toIdl(const ClockTick& tick, dnmpc_idl::ClockTick* idl) {

@@ -32,6 +32,8 @@ void fromIdl(const dnmpc_idl::AgentStepReport& idl, AgentStepReport* report);
 // of different lengths arrive as such, and the mission's consumer rejects them.
 void toIdl(const MissionMessage& mission, dnmpc_idl::MissionMessage* idl);
 void fromIdl(const dnmpc_idl::MissionMessage& idl, MissionMessage* mission);
+void toIdl(const MissionRequest& request, dnmpc_idl::MissionRequest* idl);
+void fromIdl(const dnmpc_idl::MissionRequest& idl, MissionRequest* request);
 
 void toIdl(const ClockTick& tick, dnmpc_idl::ClockTick* idl);
 void fromIdl(const dnmpc_idl::ClockTick& idl, ClockTick* tick);

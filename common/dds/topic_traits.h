@@ -99,6 +99,16 @@ struct TopicTraits<AgentStepLog> {
   static eprosima::fastdds::dds::DataReaderQos readerQos() { return stepReportReaderQos(); }
 };
 
+// An operator's mission request: the newest one, for a leader that joins later too.
+template <>
+struct TopicTraits<MissionRequest> {
+  using IdlType = dnmpc_idl::MissionRequest;
+  using PubSubType = dnmpc_idl::MissionRequestPubSubType;
+  static constexpr const char* kTopicName = "dnmpc/mission_request";
+  static eprosima::fastdds::dds::DataWriterQos writerQos() { return missionWriterQos(); }
+  static eprosima::fastdds::dds::DataReaderQos readerQos() { return missionReaderQos(); }
+};
+
 // Real-time start: published once, late joiners get it, like the mission.
 template <>
 struct TopicTraits<RunStart> {

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
 #include <stdexcept>
 
 namespace dnmpc {
@@ -48,6 +49,33 @@ std::ofstream RunWriter::open(const std::string& name, const char* header) {
   if (!out) throw std::runtime_error("cannot write '" + path + "'");
   out << header << '\n';
   return out;
+}
+
+std::string missionRow(const MissionMessage& mission) {
+  std::ostringstream row;
+  char number[32];
+  const auto put_number = [&](double value) {
+    std::snprintf(number, sizeof number, "%.12g", value);
+    row << number;
+  };
+  put_number(static_cast<double>(mission.effective_ns) * 1e-9);
+  row << ',' << mission.mission_id << ',' << mission.leader_id << ',';
+  for (std::size_t i = 0; i < mission.waypoints_m.size(); ++i) {
+    if (i > 0) row << ';';
+    put_number(mission.waypoints_m[i](0));
+    row << ' ';
+    put_number(mission.waypoints_m[i](1));
+  }
+  row << ',';
+  for (std::size_t i = 0; i < mission.agent_ids.size() && i < mission.formation_offsets_m.size();
+       ++i) {
+    if (i > 0) row << ';';
+    row << mission.agent_ids[i] << ':';
+    put_number(mission.formation_offsets_m[i](0));
+    row << ' ';
+    put_number(mission.formation_offsets_m[i](1));
+  }
+  return row.str();
 }
 
 SimulatorLogWriter::SimulatorLogWriter(const std::string& directory) {

@@ -6,6 +6,7 @@
 //   packets.csv        sent, relayed, accepted and dropped packets with age and bytes
 //   plans.csv          every n-th planned trajectory (for dnmpc-bench codec --plans)
 //   simulator.csv      dnmpc-sim: per vehicle and step the true state and the command held
+//   missions.csv       multi-process runs with a leader: the mission in force and every change
 #pragma once
 
 #include <cstdint>
@@ -36,6 +37,12 @@ inline constexpr const char* kPlansHeader =
 inline constexpr const char* kSimulatorHeader =
     "t_s,agent,x_m,vx_mps,y_m,vy_mps,theta_rad,omega_radps,u_right_n,u_left_n,commands,"
     "command_offset_s,held";
+
+// missions.csv: one row per mission the leader took up (mission_id 0: the scenario's), from
+// its effective time; waypoints "x y;x y;...", offsets "id:x y;..." in agent_ids order.
+inline constexpr const char* kMissionsHeader =
+    "effective_s,mission_id,leader,waypoints_m,formation_offsets_m";
+std::string missionRow(const MissionMessage& mission);
 
 const char* toString(PacketEventKind kind);
 

@@ -92,6 +92,7 @@ std::vector<KeystoreIdentity> keystoreIdentities(const ScenarioSettings& scenari
   const std::string done = topic<StepDone>();
   const std::string ticks = topic<ClockTick>();
   const std::string mission = topic<MissionMessage>();
+  const std::string request = topic<MissionRequest>();
   const std::string start = topic<RunStart>();
   const std::string resume = topic<ResumePoint>();
   const std::string measurements = topic<VehicleMeasurement>();
@@ -111,6 +112,7 @@ std::vector<KeystoreIdentity> keystoreIdentities(const ScenarioSettings& scenari
     const bool leader = agent.role == AgentRole::kLeader;
     if (has_leader && leader) {
       identity.publish.insert(identity.publish.end(), {mission, start});
+      identity.subscribe.push_back(request);
     } else if (has_leader) {
       identity.subscribe.insert(identity.subscribe.end(), {mission, start});
     } else if (agent.id == lowest_id) {
@@ -120,8 +122,8 @@ std::vector<KeystoreIdentity> keystoreIdentities(const ScenarioSettings& scenari
     }
     identities.push_back(std::move(identity));
   }
-  identities.push_back({kRecorderIdentity, {ticks, resume}, {logs, done, start}});
-  identities.push_back({kOperatorIdentity, {mission}, {logs}});
+  identities.push_back({kRecorderIdentity, {ticks, resume}, {logs, done, start, mission}});
+  identities.push_back({kOperatorIdentity, {request}, {mission, logs}});
   identities.push_back({kSimulatorIdentity, {measurements}, {commands, ticks, start}});
   return identities;
 }

@@ -16,6 +16,7 @@
 #include "common/dds/participant.h"
 #include "common/dds/security.h"
 #include "common/rundir/run_writer.h"
+#include "common/settings/scenario_graph.h"
 #include "common/settings/scenario_yaml.h"
 #include "tools/record/recording_assembler.h"
 
@@ -56,6 +57,14 @@ class Recorder {
     if (!daemon_csv_) throw std::runtime_error("cannot write '" + options.out_dir + "/daemon.csv'");
     writer_.writeScenarioYaml(scenarioToYaml(scenario));
     for (const AgentSettings& agent : scenario.agents) ids_.push_back(agent.id);
+    if (leaderId(scenario) >= 0) {
+      // The mission in force and every live change (dnmpc-mission), as the leader publishes them.
+      const std::string path = options.out_dir + "/missions.csv";
+      missions_csv_.open(path, std::ios::trunc);
+      if (!missions_csv_) throw std::runtime_error("cannot write '" + path + "'");
+      missions_csv_ << kMissionsHeader << '\n';
+      mission_reader_ = std::make_unique<DdsReader<MissionMessage>>(participant_);
+    }
     assembler_ = std::make_unique<RecordingAssembler>(ids_, &writer_, &daemon_csv_);
     if (options.clock) {
       tick_writer_ = std::make_unique<DdsWriter<ClockTick>>(participant_);
@@ -102,6 +111,23 @@ class Recorder {
   }
 
   void takeLogs() {
+    if (mission_reader_) {
+      missions_.clear();
+      mission_reader_->take(&missions_);
+      for (const MissionMessage& mission : missions_) {
+        if (mission.leader_id != leaderId(scenario_) ||
+            (missions_written_ > 0 && mission.mission_id <= newest_mission_)) {
+          continue;  // a repeat, or not the fleet's leader
+        }
+        missions_csv_ << missionRow(mission) << '\n' << std::flush;
+        if (missions_written_ > 0) {
+          note("mission " + std::to_string(mission.mission_id) + " in force from t = " +
+               std::to_string(static_cast<double>(mission.effective_ns) * 1e-9) + " s");
+        }
+        newest_mission_ = mission.mission_id;
+        ++missions_written_;
+      }
+    }
     logs_.clear();
     log_reader_.take(&logs_);
     for (AgentStepLog& log : logs_) {
@@ -481,6 +507,11 @@ class Recorder {
   std::unique_ptr<DdsReader<RunStart>> start_reader_;      // real time
   std::unique_ptr<DdsWriter<ResumePoint>> resume_writer_;  // real time
   std::vector<AgentStepLog> logs_;
+  std::ofstream missions_csv_;
+  std::unique_ptr<DdsReader<MissionMessage>> mission_reader_;  // with a leader
+  std::vector<MissionMessage> missions_;
+  std::uint64_t newest_mission_ = 0;
+  std::uint64_t missions_written_ = 0;
   std::map<int, ResumePoint> last_record_;     // per agent: its last step record's state
   std::map<int, std::set<std::string>> guids_;  // per agent: participant guid prefixes seen
   std::set<int> rejoin_requests_;              // lockstep: ready again after the run started

@@ -84,7 +84,14 @@ TEST(Keystore, PermissionsFollowTheRolesOfTheScenario) {
   EXPECT_TRUE(contains(leader.publish, mission));
   EXPECT_FALSE(contains(follower.publish, mission));
   EXPECT_TRUE(contains(follower.subscribe, mission));
-  EXPECT_TRUE(contains(operator_identity.publish, mission));
+  // Only the leader writes the mission; the operator (dnmpc-mission) requests one.
+  EXPECT_FALSE(contains(operator_identity.publish, mission));
+  EXPECT_TRUE(contains(operator_identity.publish, "dnmpc/mission_request"));
+  EXPECT_TRUE(contains(operator_identity.subscribe, mission));
+  EXPECT_TRUE(contains(leader.subscribe, "dnmpc/mission_request"));
+  for (const KeystoreIdentity& identity : all) {
+    EXPECT_EQ(contains(identity.publish, mission), identity.name == "agent_1") << identity.name;
+  }
   EXPECT_EQ(recorder.publish,
             (std::vector<std::string>{"dnmpc/clock_tick", "dnmpc/resume_point"}));
   // Only the clock ticks, and only the recorder says where a lost agent's vehicle was left.

@@ -6,7 +6,7 @@ dnmpc_add_test(daemon_protocol_test
   LIBS dnmpc::agent_daemon)
 
 add_executable(multi_process_test multi_process_test.cc plain_dds_intruder.cc plain_dds_driver.cc)
-target_link_libraries(multi_process_test PRIVATE dnmpc::launch dnmpc::keys dnmpc::agent dnmpc::agent_daemon dnmpc::settings_yaml
+target_link_libraries(multi_process_test PRIVATE dnmpc::launch dnmpc::keys dnmpc::agent dnmpc::agent_daemon dnmpc::analysis dnmpc::settings_yaml
                                                  dnmpc::idl fastrtps
                                                  GTest::gtest GTest::gtest_main dnmpc_warnings)
 set_target_properties(multi_process_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
@@ -15,8 +15,9 @@ target_compile_definitions(multi_process_test PRIVATE
   DNMPC_AGENT_PATH="$<TARGET_FILE:dnmpc-agent>"
   DNMPC_RECORD_PATH="$<TARGET_FILE:dnmpc-record>"
   DNMPC_LAUNCH_PATH="$<TARGET_FILE:dnmpc-launch>"
-  DNMPC_SIM_PATH="$<TARGET_FILE:dnmpc-sim>")
-add_dependencies(multi_process_test dnmpc-agent dnmpc-record dnmpc-launch dnmpc-sim)
+  DNMPC_SIM_PATH="$<TARGET_FILE:dnmpc-sim>"
+  DNMPC_MISSION_PATH="$<TARGET_FILE:dnmpc-mission>")
+add_dependencies(multi_process_test dnmpc-agent dnmpc-record dnmpc-launch dnmpc-sim dnmpc-mission)
 gtest_discover_tests(multi_process_test DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "DNMPC_SOURCE_DIR=${PROJECT_SOURCE_DIR}" RUN_SERIAL TRUE TIMEOUT 600)
 

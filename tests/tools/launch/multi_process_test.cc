@@ -27,7 +27,9 @@
 #include "agent/daemon_protocol.h"
 #include "common/dds/endpoints.h"
 #include "common/dds/security.h"
+#include "common/analysis/run_metrics.h"
 #include "common/core/vehicle_model.h"
+#include "common/graph/formation.h"
 #include "common/settings/scenario_graph.h"
 #include "common/settings/scenario_yaml.h"
 #include "tests/common/dds/dds_test_support.h"
@@ -935,6 +937,105 @@ TEST_F(MultiProcessTest, ACertifiedAgentCannotSpeakForAnotherNorAlterARelayedPla
   EXPECT_GT(bad_signatures, 0);
   RecordProperty("insider_forgeries_dropped", std::to_string(bad_signatures));
   RecordProperty("insider_forgeries_too_late", std::to_string(stale));
+}
+
+// A live mission change (dnmpc-mission) to a lockstep fleet under way: from the triangle to a
+// line abreast and onto new waypoints. The leader takes it up from where it is, the followers
+// follow, missions.csv records when; no pair comes inside R_min, and from 15 s after the change
+// every follower is within the sync threshold (common/analysis/run_metrics.h) of its new slot
+// (10 s after it is the README's figure, recorded here as a property).
+// A file the fleet cannot take (other agents) is refused with its reason and nothing is sent.
+TEST_F(MultiProcessTest, AMissionChangedMidRunIsTakenUpByTheWholeFleet) {
+  ScenarioSettings scenario;
+  const std::string scenario_path = writeScenario("paper_25s", 25.0, &scenario);
+  ScenarioSettings line = scenario;
+  // A new heading at once (about 28 degrees left), then straight to the end of the run.
+  line.mission.waypoints_m = {Vector2(60.0, 30.0), Vector2(150.0, 78.0)};
+  const std::map<int, Vector2> abreast = {{1, Vector2(0.0, 0.0)},   {2, Vector2(0.0, 12.0)},
+                                          {3, Vector2(0.0, -12.0)}, {4, Vector2(0.0, 24.0)},
+                                          {5, Vector2(0.0, -24.0)}};
+  for (AgentSettings& agent : line.agents) agent.formation_offset_m = abreast.at(agent.id);
+  const std::string line_path = root() + "/paper_line.yaml";
+  std::ofstream(line_path) << scenarioToYaml(line);
+  ScenarioSettings other_agents = line;
+  other_agents.agents.pop_back();
+  const std::string other_path = root() + "/paper_four.yaml";
+  std::ofstream(other_path) << scenarioToYaml(other_agents);
+
+  const std::string run = root() + "/mission_change";
+  const std::string partition = freshPartition();
+  std::unique_ptr<ChildProcess> started = launchUnderWay(scenario_path, run, partition);
+  ASSERT_TRUE(started) << readFile(run + ".launch.log");
+  auto missionTool = [&](const std::string& path, const std::string& log) {
+    ChildSpec spec;
+    spec.name = "dnmpc-mission";
+    spec.argv = {DNMPC_MISSION_PATH, "--scenario", path,        "--domain",
+                 domain(),           "--partition", partition, "--timeout-s", "60"};
+    spec.output_path = log;
+    ChildProcess tool(spec);
+    EXPECT_TRUE(tool.waitFor(std::chrono::minutes(2)));
+    return tool.exitCode().value_or(-1);
+  };
+  EXPECT_EQ(missionTool(other_path, run + ".refused.log"), 2);
+  EXPECT_NE(readFile(run + ".refused.log").find("agents: not the fleet's"), std::string::npos)
+      << readFile(run + ".refused.log");
+  ASSERT_EQ(missionTool(line_path, run + ".mission.log"), 0) << readFile(run + ".mission.log");
+  ASSERT_TRUE(started->waitFor(std::chrono::minutes(3)));
+  ASSERT_EQ(started->exitCode(), 0) << readFile(run + ".launch.log");
+
+  // missions.csv: the scenario's mission at 0, then mission 1 (the refused file sent nothing).
+  const auto missions = readCsv(run + "/missions.csv");
+  ASSERT_EQ(missions.size(), 2u) << readFile(run + "/missions.csv");
+  EXPECT_EQ(missions[0].at(1), "0");
+  EXPECT_EQ(missions[1].at(1), "1");
+  const double change_s = std::stod(missions[1].at(0));
+  EXPECT_GT(change_s, 0.0);
+  EXPECT_LT(change_s, 10.0);
+  for (int id = 2; id <= 5; ++id) {
+    EXPECT_NE(readFile(run + "/logs/agent_" + std::to_string(id) + ".log")
+                  .find("mission 1 from the leader"),
+              std::string::npos)
+        << id;
+  }
+  // Positions per step and agent from trajectories.csv.
+  const std::string path = run + "/trajectories.csv";
+  const int t = columnIndex(path, "t_s");
+  const int agent = columnIndex(path, "agent");
+  const int x = columnIndex(path, "x_m");
+  std::map<long, std::map<int, State>> states;
+  for (const auto& row : readCsv(path)) {
+    State s;
+    for (int i = 0; i < kStateSize; ++i) s(i) = std::stod(row.at(x + i));
+    states[std::lround(std::stod(row.at(t)) * 10.0)][std::stoi(row.at(agent))] = s;
+  }
+  ASSERT_EQ(states.size(), 250u);
+  const double r_min = scenario.collision.safety_radius_m;
+  const double sync_m = MetricsOptions{}.sync_threshold_m;
+  double worst_after_settling_m = 0.0;
+  double worst_10s_after_m = 0.0;
+  for (const auto& [step, at] : states) {
+    for (const auto& [i, si] : at) {
+      for (const auto& [j, sj] : at) {
+        if (j <= i) continue;
+        EXPECT_GE(std::hypot(si(kX) - sj(kX), si(kY) - sj(kY)), r_min)
+            << "agents " << i << " and " << j << " at step " << step;
+      }
+    }
+    const double time_s = static_cast<double>(step) * 0.1;
+    if (time_s < change_s + 10.0 - 1e-9) continue;
+    for (int id = 2; id <= 5; ++id) {
+      const State goal = formationGoalState(at.at(1), abreast.at(id));
+      const double error_m = std::hypot(at.at(id)(kX) - goal(kX), at.at(id)(kY) - goal(kY));
+      worst_10s_after_m = std::max(worst_10s_after_m, error_m);
+      if (time_s >= change_s + 15.0 - 1e-9) {
+        worst_after_settling_m = std::max(worst_after_settling_m, error_m);
+      }
+    }
+  }
+  EXPECT_LT(worst_after_settling_m, sync_m);
+  RecordProperty("mission_change_s", std::to_string(change_s));
+  RecordProperty("formation_error_from_10s_after_m", std::to_string(worst_10s_after_m));
+  RecordProperty("formation_error_from_15s_after_m", std::to_string(worst_after_settling_m));
 }
 
 // A stranger that takes agent 3's participant name before the run starts cannot keep the real

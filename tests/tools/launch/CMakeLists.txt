@@ -5,7 +5,8 @@ dnmpc_add_test(daemon_protocol_test
   SOURCES daemon_protocol_test.cc
   LIBS dnmpc::agent_daemon)
 
-add_executable(multi_process_test multi_process_test.cc plain_dds_intruder.cc plain_dds_driver.cc)
+add_executable(multi_process_test multi_process_test.cc plain_dds_intruder.cc plain_dds_driver.cc
+               plain_dds_loopback.cc)
 target_link_libraries(multi_process_test PRIVATE dnmpc::launch dnmpc::keys dnmpc::agent dnmpc::agent_daemon dnmpc::analysis dnmpc::settings_yaml
                                                  dnmpc::idl fastrtps
                                                  GTest::gtest GTest::gtest_main dnmpc_warnings)
@@ -22,7 +23,7 @@ gtest_discover_tests(multi_process_test DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "DNMPC_SOURCE_DIR=${PROJECT_SOURCE_DIR}" RUN_SERIAL TRUE TIMEOUT 600)
 
 # The outsider as a program, for stress_starts.sh (not a test itself).
-add_executable(dds_intruder dds_intruder_main.cc plain_dds_intruder.cc)
+add_executable(dds_intruder dds_intruder_main.cc plain_dds_intruder.cc plain_dds_loopback.cc)
 target_link_libraries(dds_intruder PRIVATE dnmpc::idl fastrtps CLI11::CLI11 dnmpc_warnings)
 target_include_directories(dds_intruder PRIVATE ${PROJECT_SOURCE_DIR})
 set_target_properties(dds_intruder PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

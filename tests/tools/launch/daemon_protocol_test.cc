@@ -3,8 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
+#include <limits>
 #include <stdexcept>
 
 #include "common/core/vehicle_model.h"
@@ -99,6 +102,44 @@ TEST(DaemonProtocol, MissionComesFromTheScenarioAndMismatchesAreNamed) {
   ScenarioSettings leaderless = scenario;
   for (AgentSettings& agent : leaderless.agents) agent.role = AgentRole::kIndependent;
   EXPECT_THROW(missionFromScenario(leaderless), std::invalid_argument);
+}
+
+// A live change (dnmpc-mission) is checked against the mission in force: every reason the
+// leader refuses one is named; agents may come in another order, their offsets with them.
+TEST(DaemonProtocol, AMissionChangeTheFleetCannotTakeIsRefusedWithItsReason) {
+  const MissionMessage current = missionFromScenario(paperWeak());
+  MissionMessage change = current;
+  change.mission_id = 1;
+  change.waypoints_m = {Vector2(50.0, 20.0)};
+  std::reverse(change.agent_ids.begin(), change.agent_ids.end());
+  std::reverse(change.formation_offsets_m.begin(), change.formation_offsets_m.end());
+  EXPECT_EQ(missionChangeProblem(current, change), "");
+  EXPECT_EQ(offsetsById(change).at(4), current.formation_offsets_m[3]);
+  const auto problem = [&](const std::function<void(MissionMessage*)>& edit) {
+    MissionMessage bad = change;
+    edit(&bad);
+    return missionChangeProblem(current, bad);
+  };
+  EXPECT_NE(problem([](MissionMessage* m) { m->mission_id = 0; }).find("mission_id 0"),
+            std::string::npos);
+  EXPECT_NE(problem([](MissionMessage* m) { m->leader_id = 2; }).find("leader 2"),
+            std::string::npos);
+  EXPECT_NE(problem([](MissionMessage* m) { m->agent_ids.back() = 9; }).find("agents"),
+            std::string::npos);
+  EXPECT_NE(problem([](MissionMessage* m) { m->formation_offsets_m.pop_back(); })
+                .find("formation offsets: 4 for 5 agents"),
+            std::string::npos);
+  EXPECT_NE(problem([](MissionMessage* m) { m->waypoints_m.clear(); }).find("waypoints_m: none"),
+            std::string::npos);
+  EXPECT_NE(problem([](MissionMessage* m) { m->waypoints_m[0].x() = std::nan(""); })
+                .find("not finite"),
+            std::string::npos);
+  EXPECT_NE(problem([](MissionMessage* m) {
+              m->formation_offsets_m[1].y() = std::numeric_limits<double>::infinity();
+            }).find("formation_offset_m"),
+            std::string::npos);
+  EXPECT_NE(problem([](MissionMessage* m) { m->cruise_speed_mps = 4.0; }).find("cruise_speed"),
+            std::string::npos);
 }
 
 TrajectoryPacket packet(int origin, int sender, int hop, std::uint64_t sequence) {

@@ -153,6 +153,23 @@ class MultiProcessTest : public ::testing::Test {
     return path;
   }
 
+  // crossing.yaml for 3 s with every disturbance of the simulation: section: wind, gusts,
+  // sensor noise, mass and damping mismatch, thrust saturation.
+  static ScenarioSettings disturbedCrossing(std::uint64_t seed) {
+    ScenarioSettings scenario = loadScenarioFile(testing::sourcePath("scenarios/crossing.yaml"));
+    scenario.duration_s = 3.0;
+    scenario.simulation.substeps = 4;
+    scenario.simulation.wind_force_n = Vector2(0.2, -0.1);
+    scenario.simulation.gust_force_n = 0.5;
+    scenario.simulation.position_noise_m = 0.05;
+    scenario.simulation.velocity_noise_mps = 0.02;
+    scenario.simulation.mass_factor = 1.2;
+    scenario.simulation.damping_factor = 0.9;
+    scenario.simulation.thrust_limit_n = 5.0;
+    scenario.simulation.seed = seed;
+    return scenario;
+  }
+
   // crossing.yaml (four independent agents, all-to-all) in collision mode "constraints", where
   // the daemons carry their vehicle states on dnmpc/vehicle_state (AgentCore::sense), with
   // another duration.
@@ -430,17 +447,7 @@ TEST_F(MultiProcessTest, EightAgentsSensingEachOtherNeverWaitForAStateTheyHave) 
 // the true states dnmpc-sim records are the in-process loop's, and the agents decided exactly
 // as there (same packets, same plans) from the measurements it sent them.
 TEST_F(MultiProcessTest, TheSimulatorProcessFliesTheDisturbedPlantAsTheInProcessLoop) {
-  ScenarioSettings scenario = loadScenarioFile(testing::sourcePath("scenarios/crossing.yaml"));
-  scenario.duration_s = 3.0;
-  scenario.simulation.substeps = 4;
-  scenario.simulation.wind_force_n = Vector2(0.2, -0.1);
-  scenario.simulation.gust_force_n = 0.5;
-  scenario.simulation.position_noise_m = 0.05;
-  scenario.simulation.velocity_noise_mps = 0.02;
-  scenario.simulation.mass_factor = 1.2;
-  scenario.simulation.damping_factor = 0.9;
-  scenario.simulation.thrust_limit_n = 5.0;
-  scenario.simulation.seed = 7;
+  const ScenarioSettings scenario = disturbedCrossing(7);
   const std::string scenario_path = root() + "/crossing_disturbed_sim_3s.yaml";
   std::ofstream(scenario_path) << scenarioToYaml(scenario);
   const std::string in_process = reference(scenario_path);
@@ -559,18 +566,8 @@ TEST_F(MultiProcessTest, ADriverWrittenWithPlainDdsControlsAnAgentsVehicle) {
 }
 
 TEST_F(MultiProcessTest, ADisturbedPlantFliesTheSameInFourProcessesAsInOne) {
-  ScenarioSettings scenario = loadScenarioFile(testing::sourcePath("scenarios/crossing.yaml"));
+  ScenarioSettings scenario = disturbedCrossing(5);
   scenario.collision.mode = "constraints";
-  scenario.duration_s = 3.0;
-  scenario.simulation.substeps = 4;
-  scenario.simulation.wind_force_n = Vector2(0.2, -0.1);
-  scenario.simulation.gust_force_n = 0.5;
-  scenario.simulation.position_noise_m = 0.05;
-  scenario.simulation.velocity_noise_mps = 0.02;
-  scenario.simulation.mass_factor = 1.2;
-  scenario.simulation.damping_factor = 0.9;
-  scenario.simulation.thrust_limit_n = 5.0;
-  scenario.simulation.seed = 5;
   const std::string scenario_path = root() + "/crossing_disturbed_3s.yaml";
   std::ofstream(scenario_path) << scenarioToYaml(scenario);
   const std::string in_process = reference(scenario_path);

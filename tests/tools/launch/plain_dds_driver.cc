@@ -11,47 +11,19 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastrtps/utils/IPLocator.h>
 
 #include <memory>
 #include <stdexcept>
 
 #include "idl/dnmpcPubSubTypes.h"
+#include "tests/tools/launch/plain_dds_loopback.h"
 
 namespace dnmpc::testing {
-namespace {
 
 using namespace eprosima::fastdds::dds;
-using eprosima::fastrtps::rtps::IPLocator;
-using eprosima::fastrtps::rtps::Locator_t;
-
-Locator_t loopback() {
-  Locator_t locator;
-  locator.kind = LOCATOR_KIND_UDPv4;
-  IPLocator::setIPv4(locator, 127, 0, 0, 1);
-  return locator;
-}
-
-}  // namespace
 
 PlainDdsDriver::PlainDdsDriver(int domain_id, const std::string& partition) {
-  DomainParticipantQos qos;
-  qos.name("vehicle_driver");
-  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-  udp->interfaceWhiteList = {"127.0.0.1"};
-  udp->maxInitialPeersRange = 64;
-  qos.transport().use_builtin_transports = false;
-  qos.transport().user_transports.push_back(udp);
-  auto& builtin = qos.wire_protocol().builtin;
-  builtin.metatrafficMulticastLocatorList.clear();
-  builtin.metatrafficUnicastLocatorList.clear();
-  builtin.metatrafficUnicastLocatorList.push_back(loopback());
-  builtin.initialPeersList.clear();
-  builtin.initialPeersList.push_back(loopback());
-  qos.wire_protocol().default_multicast_locator_list.clear();
-  qos.wire_protocol().default_unicast_locator_list.clear();
-  qos.wire_protocol().default_unicast_locator_list.push_back(loopback());
+  DomainParticipantQos qos = plainLoopbackQos("vehicle_driver");
   participant_ = DomainParticipantFactory::get_instance()->create_participant(
       static_cast<DomainId_t>(domain_id), qos);
   if (participant_ == nullptr) throw std::runtime_error("driver: no participant");

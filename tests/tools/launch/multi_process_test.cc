@@ -708,6 +708,7 @@ TEST_F(MultiProcessTest, HostileParticipantChangesNothingAndEveryAttackIsDropped
   int written = 0;
   int oversize_written = 0;
   int ticks = 0;
+  int requests = 0;
   while (launcher.running() && rounds < 8) {
     std::this_thread::sleep_for(milliseconds(50));
     const auto leader = intruder.newestDirectPlan(1);
@@ -744,6 +745,28 @@ TEST_F(MultiProcessTest, HostileParticipantChangesNothingAndEveryAttackIsDropped
       ahead.stamp_ns(static_cast<std::int64_t>(ahead.step()) * 100'000'000LL);
       ticks += intruder.writeTick(ahead) ? 1 : 0;
     }
+    if (intruder.missionRequestReaders() >= 1) {
+      // Mission requests the fleet cannot take (a valid one an unsecured leader would take:
+      // README "Changing the mission"): not finite, other agents, an old id, another speed.
+      dnmpc_idl::MissionRequest request;
+      dnmpc_idl::MissionMessage& m = request.mission();
+      m.leader_id(1);
+      m.cruise_speed_mps(3.0);
+      m.mission_id(1);
+      m.agent_ids({1, 2, 3, 4, 5});
+      dnmpc_idl::Point2 point;
+      point.x_m(40.0);
+      point.y_m(0.0);
+      m.waypoints({point});
+      m.formation_offsets(std::vector<dnmpc_idl::Point2>(5, point));
+      switch (rounds % 4) {
+        case 0: m.waypoints()[0].x_m(std::numeric_limits<double>::quiet_NaN()); break;
+        case 1: m.agent_ids({1, 2, 3, 4, 9}); break;
+        case 2: m.mission_id(0); break;
+        default: m.cruise_speed_mps(9.0); break;
+      }
+      requests += intruder.writeMissionRequest(request) ? 1 : 0;
+    }
   }
   ASSERT_TRUE(launcher.waitFor(std::chrono::minutes(3))) << "dnmpc-launch did not end";
   ASSERT_EQ(launcher.exitCode(), 0) << readFile(run + ".launch.log");
@@ -756,6 +779,12 @@ TEST_F(MultiProcessTest, HostileParticipantChangesNothingAndEveryAttackIsDropped
 
   EXPECT_EQ(rowsPerAgent(run), (std::map<int, int>{{1, 60}, {2, 60}, {3, 60}, {4, 60}, {5, 60}}));
   EXPECT_EQ(readFile(run + "/trajectories.csv"), readFile(in_process + "/trajectories.csv"));
+  // The leader refused every mission request, named why, and the mission never changed.
+  ASSERT_GT(requests, 0) << "the run ended before the intruder's request writer matched";
+  const std::string leader_log = readFile(run + "/logs/agent_1.log");
+  EXPECT_NE(leader_log.find("refused: "), std::string::npos) << leader_log;
+  EXPECT_EQ(leader_log.find("taken up"), std::string::npos) << leader_log;
+  EXPECT_EQ(readCsv(run + "/missions.csv").size(), 1u);
   // Every forged packet that reached an agent was dropped, with the reason of its attack.
   const std::string path = run + "/packets.csv";
   const int kind = columnIndex(path, "event");

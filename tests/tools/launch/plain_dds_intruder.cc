@@ -56,6 +56,15 @@ PlainDdsIntruder::PlainDdsIntruder(
   writer_qos.durability().kind = VOLATILE_DURABILITY_QOS;
   plan_writer_ = publisher_->create_datawriter(plan_topic_, writer_qos);
   tick_writer_ = publisher_->create_datawriter(tick_topic_, writer_qos);
+  TypeSupport request_type(new dnmpc_idl::MissionRequestPubSubType());
+  request_type.register_type(participant_);
+  request_topic_ = participant_->create_topic("dnmpc/mission_request",
+                                              request_type.get_type_name(), TOPIC_QOS_DEFAULT);
+  if (request_topic_ != nullptr) {
+    DataWriterQos request_qos = writer_qos;
+    request_qos.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
+    request_writer_ = publisher_->create_datawriter(request_topic_, request_qos);
+  }
   DataReaderQos reader_qos = DATAREADER_QOS_DEFAULT;
   reader_qos.reliability().kind = RELIABLE_RELIABILITY_QOS;
   reader_qos.durability().kind = VOLATILE_DURABILITY_QOS;
@@ -98,6 +107,19 @@ std::optional<dnmpc_idl::TrajectoryPacket> PlainDdsIntruder::newestDirectPlan(in
   const auto found = newest_.find(origin_id);
   if (found == newest_.end() || found->second.sequence_number() == 0) return std::nullopt;
   return found->second;
+}
+
+bool PlainDdsIntruder::writeMissionRequest(const dnmpc_idl::MissionRequest& request) {
+  if (request_writer_ == nullptr) return false;
+  dnmpc_idl::MissionRequest copy = request;
+  return request_writer_->write(&copy);
+}
+
+int PlainDdsIntruder::missionRequestReaders() const {
+  if (request_writer_ == nullptr) return 0;
+  PublicationMatchedStatus status;
+  request_writer_->get_publication_matched_status(status);
+  return status.current_count;
 }
 
 bool PlainDdsIntruder::writePlan(dnmpc_idl::TrajectoryPacket packet) {

@@ -48,6 +48,10 @@ class PlainDdsIntruder {
 
   bool writePlan(dnmpc_idl::TrajectoryPacket packet);
   bool writeTick(const dnmpc_idl::ClockTick& tick);
+  // A mission request as dnmpc-mission would send it (its writer is transient local, as the
+  // leader's reader asks); false without permission (an insider whose role has none).
+  bool writeMissionRequest(const dnmpc_idl::MissionRequest& request);
+  int missionRequestReaders() const;
 
   // A reader on every dnmpc topic that never acknowledges: reliable, KEEP_ALL with room for
   // one sample, never taken, so its history is full after the first sample and every later
@@ -64,6 +68,8 @@ class PlainDdsIntruder {
   eprosima::fastdds::dds::Topic* tick_topic_ = nullptr;
   eprosima::fastdds::dds::DataWriter* plan_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* tick_writer_ = nullptr;
+  eprosima::fastdds::dds::Topic* request_topic_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* request_writer_ = nullptr;
   eprosima::fastdds::dds::DataReader* plan_reader_ = nullptr;
   std::map<int, dnmpc_idl::TrajectoryPacket> newest_;
   std::vector<eprosima::fastdds::dds::DataReader*> stubborn_readers_;

@@ -1468,6 +1468,50 @@ TEST_F(MultiProcessTest, BadScenarioOrIdExitsWithCode2) {
   EXPECT_EQ(bad_file->exitCode(), 2);
 }
 
+// The vehicle-interface and mission programs refuse bad input with exit 2 and name it: a
+// vehicle not in the scenario, a scenario key that does not exist, a computing delay in
+// lockstep; the mission tool without a fleet to talk to gives up with exit 3, nothing sent.
+TEST_F(MultiProcessTest, TheSimulatorAndTheMissionToolNameBadInput) {
+  const std::string scenario_path = writeScenario("paper_2s", 2.0);
+  const std::string typo_path = root() + "/typo.yaml";
+  std::ofstream(typo_path) << readFile(scenario_path) << "missoin: {}\n";
+  auto run = [&](std::vector<std::string> argv, const std::string& name) {
+    ChildSpec spec;
+    spec.name = name;
+    spec.argv = std::move(argv);
+    spec.output_path = root() + "/" + name + ".log";
+    ChildProcess child(spec);
+    EXPECT_TRUE(child.waitFor(seconds(60))) << name;
+    return std::make_pair(child.exitCode().value_or(-1), readFile(spec.output_path));
+  };
+  const auto [sim_id, sim_id_log] =
+      run({DNMPC_SIM_PATH, "--scenario", scenario_path, "--id", "9"}, "sim_bad_id");
+  EXPECT_EQ(sim_id, 2);
+  EXPECT_NE(sim_id_log.find("vehicle 9 is not an agent"), std::string::npos) << sim_id_log;
+  const auto [sim_key, sim_key_log] = run({DNMPC_SIM_PATH, "--scenario", typo_path}, "sim_typo");
+  EXPECT_EQ(sim_key, 2);
+  EXPECT_NE(sim_key_log.find("missoin"), std::string::npos) << sim_key_log;
+  const auto [mission_key, mission_key_log] =
+      run({DNMPC_MISSION_PATH, "--scenario", typo_path, "--domain", domain(), "--partition",
+           freshPartition()},
+          "mission_typo");
+  EXPECT_EQ(mission_key, 2);
+  EXPECT_NE(mission_key_log.find("missoin"), std::string::npos) << mission_key_log;
+  EXPECT_NE(mission_key_log.find("nothing sent"), std::string::npos) << mission_key_log;
+  const auto [alone, alone_log] =
+      run({DNMPC_MISSION_PATH, "--scenario", scenario_path, "--domain", domain(), "--partition",
+           freshPartition(), "--timeout-s", "1"},
+          "mission_alone");
+  EXPECT_EQ(alone, 3);
+  EXPECT_NE(alone_log.find("no mission on dnmpc/mission"), std::string::npos) << alone_log;
+  const auto [delay, delay_log] =
+      run({DNMPC_AGENT_PATH, "--scenario", scenario_path, "--id", "1", "--added-compute-delay-ms",
+           "50", "--domain", domain(), "--partition", freshPartition()},
+          "agent_delay_lockstep");
+  EXPECT_EQ(delay, 2);
+  EXPECT_NE(delay_log.find("real-time mode"), std::string::npos) << delay_log;
+}
+
 TEST_F(MultiProcessTest, AFollowerWithAnotherMissionRefusesToRun) {
   // Two agents in real time (no recorder needed): the follower's file moves a waypoint.
   ScenarioSettings scenario = loadScenarioFile(testing::sourcePath("scenarios/paper_weak.yaml"));

@@ -124,5 +124,63 @@ TEST(RunDataTest, SecondsRoundToTheNanosecondTheyCameFrom) {
   EXPECT_EQ(secondsToNanoseconds(0.30000000000000004), 300'000'000);
 }
 
+// simulator.csv (dnmpc-sim) reads back as SimulatorLogWriter wrote it; a held step has no
+// offset, and a row that says otherwise is named.
+TEST(RunDataTest, SimulatorRowsReadBackAndAnInconsistentHoldIsNamed) {
+  const std::string dir = freshDirectory("run_data_simulator");
+  SimulatedVehicleRow commanded;
+  commanded.stamp_ns = 300'000'000;
+  commanded.agent_id = 4;
+  commanded.state << 1.5, 3.0, -2.25, 0.5, 0.125, -0.0625;
+  commanded.input << 2.5, -1.0;
+  commanded.commands = 2;
+  commanded.command_offset_s = 0.0375;
+  SimulatedVehicleRow held = commanded;
+  held.stamp_ns = 400'000'000;
+  held.commands = 0;
+  held.command_offset_s = -1.0;
+  {
+    SimulatorLogWriter writer(dir);
+    writer.write(commanded);
+    writer.write(held);
+  }
+  const std::vector<SimulatedVehicleRow> rows = readSimulatorFile(dir);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].stamp_ns, commanded.stamp_ns);
+  EXPECT_EQ(rows[0].agent_id, 4);
+  EXPECT_EQ(rows[0].state, commanded.state);
+  EXPECT_EQ(rows[0].input, commanded.input);
+  EXPECT_EQ(rows[0].commands, 2);
+  EXPECT_EQ(rows[0].command_offset_s, 0.0375);
+  EXPECT_LT(rows[1].command_offset_s, 0.0);
+  EXPECT_EQ(rows[1].commands, 0);
+  std::istringstream bad(std::string(kSimulatorHeader) + "\n0,1,0,0,0,0,0,0,0,0,1,,0\n");
+  EXPECT_EQ(errorOf([&] { readSimulatorCsv(bad, "s.csv"); }),
+            "s.csv:2:13: (held) expected 1 exactly when command_offset_s is empty");
+}
+
+// daemon.csv's columns as the analyses use them; a negative skip count is named.
+TEST(RunDataTest, DaemonRowsReadTheirTimingColumns) {
+  const std::string header =
+      "t_s,agent,step,mode,tick_lateness_ms,step_wall_ms,overrun,overrun_count,deadline_missed,"
+      "delivery_timeouts,silent_neighbours,command_delay_ms,measurement_age_ms,predicted_ms,"
+      "skipped_before";
+  std::istringstream csv(header + "\n0.5,2,5,realtime,1.5,120,1,1,1,0,3;4,42.5,0,40,2\n");
+  const std::vector<DaemonStepRow> rows = readDaemonCsv(csv, "d.csv");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].time_ns, 500'000'000);
+  EXPECT_EQ(rows[0].agent_id, 2);
+  EXPECT_TRUE(rows[0].real_time);
+  EXPECT_DOUBLE_EQ(rows[0].step_wall_s, 0.12);
+  EXPECT_TRUE(rows[0].overrun);
+  EXPECT_TRUE(rows[0].deadline_missed);
+  EXPECT_DOUBLE_EQ(rows[0].command_delay_s, 0.0425);
+  EXPECT_DOUBLE_EQ(rows[0].predicted_s, 0.04);
+  EXPECT_EQ(rows[0].skipped_before, 2u);
+  std::istringstream bad(header + "\n0.5,2,5,realtime,1.5,120,1,1,1,0,,42.5,0,40,-1\n");
+  EXPECT_EQ(errorOf([&] { readDaemonCsv(bad, "d.csv"); }),
+            "d.csv:2:15: (skipped_before) expected a step count >= 0");
+}
+
 }  // namespace
 }  // namespace dnmpc

@@ -1,7 +1,5 @@
 #include "agent/agent_daemon.h"
 
-#include <time.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -45,12 +43,6 @@ constexpr std::chrono::microseconds kArrivalSlice{500};
 constexpr double kDelayAveraging = 0.1;
 // Copies of one origin a step writes without waiting for acknowledgements (topic_qos.h).
 constexpr int kCopiesPerOriginWithoutWait = kTrajectoryWriterDepthPerOrigin / 2;
-
-std::int64_t unixNow_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 double secondsSince(SteadyClock::time_point start) {
   return std::chrono::duration<double>(SteadyClock::now() - start).count();

@@ -1,5 +1,7 @@
 #include "agent/daemon_protocol.h"
 
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -45,6 +47,12 @@ std::string simulatorParticipantName(const std::string& partition) {
 
 std::string missionToolParticipantName(const std::string& partition) {
   return withPartition("dnmpc_mission", partition);
+}
+
+std::int64_t unixNow_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
 std::uint64_t runStepCount(const ScenarioSettings& scenario, double duration_s) {

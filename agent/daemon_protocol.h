@@ -45,6 +45,9 @@ std::string recorderParticipantName(const std::string& partition);
 std::string simulatorParticipantName(const std::string& partition);
 std::string missionToolParticipantName(const std::string& partition);  // "dnmpc_mission"
 
+// Wall time (CLOCK_REALTIME) in nanoseconds: the clock a real-time run's start is agreed on.
+std::int64_t unixNow_ns();
+
 // Steps of a run of duration_s (< 0: the scenario's), as agent/closed_loop.cc counts them.
 std::uint64_t runStepCount(const ScenarioSettings& scenario, double duration_s);
 std::int64_t sampleTimeNs(const ScenarioSettings& scenario);

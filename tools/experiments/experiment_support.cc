@@ -66,10 +66,18 @@ RunOutcome runAndAnalyse(const ExperimentContext& context, const ScenarioSetting
     };
   }
   const ClosedLoopResult result = runClosedLoop(scenario, options);
-  outcome.wall_time_s = result.wall_time_s;
-  outcome.data = readRunDirectory(outcome.directory);
+  RunOutcome analysed = analyseRunDirectory(context, scenario, outcome.directory);
+  analysed.wall_time_s = result.wall_time_s;
+  return analysed;
+}
+
+RunOutcome analyseRunDirectory(const ExperimentContext& context, const ScenarioSettings& scenario,
+                               const std::string& directory) {
+  RunOutcome outcome;
+  outcome.directory = directory;
+  outcome.data = readRunDirectory(directory);
   outcome.analysis = analyseRun(scenario, outcome.data, context.metrics);
-  std::ofstream(outcome.directory + "/metrics.json")
+  std::ofstream(directory + "/metrics.json")
       << report::metricsToJson(outcome.analysis.metrics, outcome.analysis.small_gain).dump();
   return outcome;
 }

@@ -36,6 +36,11 @@ struct RunOutcome {
 RunOutcome runAndAnalyse(const ExperimentContext& context, const ScenarioSettings& scenario,
                          const std::string& run_name, double duration_s, int plan_every_steps = 0);
 
+// Reads a run directory back, analyses it and writes its metrics.json (runAndAnalyse's second
+// half, for runs made another way, e.g. multi-process).
+RunOutcome analyseRunDirectory(const ExperimentContext& context, const ScenarioSettings& scenario,
+                               const std::string& directory);
+
 // A results table: written as NAME.csv and NAME.md in the out directory, and printed.
 struct Table {
   std::string title;

@@ -14,7 +14,6 @@
 #include "common/settings/scenario_yaml.h"
 #include "tools/experiments/experiments.h"
 #include "tools/launch/multi_process_run.h"
-#include "tools/report/report.h"
 
 namespace dnmpc::experiments {
 
@@ -100,16 +99,13 @@ int runLatencyExperiment(const ExperimentContext& context, const LatencyOptions&
         throw std::runtime_error("latency: the run in " + directory + " exited " +
                                  std::to_string(code) + " (its logs/ say why)");
       }
-      const RunData data = readRunDirectory(directory);
-      const RunAnalysis analysis = analyseRun(scenario, data, context.metrics);
-      std::ofstream(directory + "/metrics.json")
-          << report::metricsToJson(analysis.metrics, analysis.small_gain).dump();
+      const RunOutcome outcome = analyseRunDirectory(context, scenario, directory);
       const Timing timing = timingOf(readDaemonFile(directory), 5.0);
       long long held = 0;
       for (const SimulatedVehicleRow& row : readSimulatorFile(directory)) {
         held += row.command_offset_s < 0.0 ? 1 : 0;
       }
-      const RunMetrics& m = analysis.metrics;
+      const RunMetrics& m = outcome.analysis.metrics;
       table.rows.push_back({cell(added_ms, 3), compensate ? "on" : "off",
                             cell(timing.mean_delay_ms), cell(timing.max_delay_ms),
                             cell(timing.mean_predicted_ms), cell(timing.overrun_rate),

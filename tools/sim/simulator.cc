@@ -1,13 +1,10 @@
 #include "tools/sim/simulator.h"
 
-#include <time.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
-#include <optional>
 #include <thread>
 
 #include "agent/agent_daemon.h"
@@ -27,12 +24,6 @@ constexpr std::chrono::microseconds kArrivalSlice{500};
 constexpr std::chrono::seconds kWaitingMessagePeriod{5};
 
 struct Interrupted {};
-
-std::int64_t unixNow_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 SteadyClock::duration seconds(double s) {
   return std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(s));

@@ -2,6 +2,7 @@
 add_subdirectory(scenario)
 add_subdirectory(bench)
 add_subdirectory(keys)
+add_subdirectory(profile)
 add_subdirectory(launch)
 add_subdirectory(record)
 add_subdirectory(sim)

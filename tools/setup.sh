@@ -12,7 +12,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy
   libssl-dev openssl
-  iproute2 procps
+  iproute2 procps nftables
 )
 
 missing=()

@@ -4,7 +4,7 @@ add_library(dnmpc::launch ALIAS dnmpc_launch)
 target_include_directories(dnmpc_launch PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dnmpc_launch
   PUBLIC dnmpc::settings dnmpc::dds
-  PRIVATE dnmpc::agent_daemon dnmpc::keys dnmpc_warnings)
+  PRIVATE dnmpc::agent_daemon dnmpc::keys dnmpc::profile dnmpc_warnings)
 
 add_executable(dnmpc-launch main.cc)
 target_link_libraries(dnmpc-launch PRIVATE dnmpc::agent dnmpc::launch dnmpc::settings

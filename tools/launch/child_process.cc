@@ -22,6 +22,20 @@ ChildProcess::ChildProcess(ChildSpec spec) : spec_(std::move(spec)) {
   std::vector<char*> argv;
   for (std::string& argument : spec_.argv) argv.push_back(argument.data());
   argv.push_back(nullptr);
+  // The environment: the parent's, each name of spec_.environment replaced or added.
+  std::vector<std::string> environment = spec_.environment;
+  for (char** entry = environ; *entry != nullptr; ++entry) {
+    const std::string variable(*entry);
+    const std::string name = variable.substr(0, variable.find('='));
+    bool replaced = false;
+    for (const std::string& own : spec_.environment) {
+      replaced = replaced || own.compare(0, name.size() + 1, name + "=") == 0;
+    }
+    if (!replaced) environment.push_back(variable);
+  }
+  std::vector<char*> envp;
+  for (std::string& variable : environment) envp.push_back(variable.data());
+  envp.push_back(nullptr);
   int output_fd = -1;
   if (!spec_.output_path.empty()) {
     output_fd = ::open(spec_.output_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
@@ -45,7 +59,7 @@ ChildProcess::ChildProcess(ChildSpec spec) : spec_(std::move(spec)) {
       ::dup2(output_fd, STDOUT_FILENO);
       if (!spec_.keep_stderr) ::dup2(output_fd, STDERR_FILENO);
     }
-    ::execv(argv[0], argv.data());
+    ::execve(argv[0], argv.data(), envp.data());
     ::_exit(127);
   }
   if (output_fd >= 0) ::close(output_fd);

@@ -18,6 +18,9 @@ struct ChildSpec {
   std::string output_path;        // stdout (and stderr unless keep_stderr) go here; empty:
                                   // inherited
   bool keep_stderr = false;       // stderr stays the parent's (progress lines)
+  // "NAME=value" entries set in the child's environment on top of the parent's (e.g.
+  // FASTRTPS_DEFAULT_PROFILES_FILE=...); an entry replaces the parent's variable of that name.
+  std::vector<std::string> environment;
 };
 
 class ChildProcess {

@@ -70,6 +70,13 @@ int main(int argc, char** argv) {
                  "multi-process, real time: every agent waits this long after each solve, as a "
                  "slower computer would (dnmpc-agent --added-compute-delay-ms)")
       ->check(CLI::PositiveNumber);
+  std::string discovery = "simple";
+  app.add_option("--discovery", discovery,
+                 "multi-process: simple (every participant announces itself to the others) or "
+                 "server (the recorder is a Fast DDS discovery server on 127.0.0.1, the others "
+                 "its clients; profiles in OUT/profiles/)")
+      ->check(CLI::IsMember({"simple", "server"}))
+      ->capture_default_str();
   app.add_flag("--no-report", no_report, "do not run dnmpc-report at the end");
   double max_solve_time_s = -1.0;
   app.add_option("--max-solve-time-s", max_solve_time_s,
@@ -98,6 +105,7 @@ int main(int argc, char** argv) {
       options.progress = !quiet;
       options.run_report = !no_report;
       options.grace_period_s = grace_period_s;
+      options.discovery_server = discovery == "server";
       options.discovery_timeout_s = discovery_timeout_s;
       options.ipopt_options = ipopt_options;
       options.max_solve_time_s = max_solve_time_s;

@@ -13,10 +13,13 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <tuple>
 
 #include "agent/daemon_protocol.h"
+#include "common/dds/participant.h"
 #include "tools/keys/keystore.h"
 #include "tools/launch/child_process.h"
+#include "tools/profile/participant_profile.h"
 
 namespace dnmpc {
 namespace {
@@ -57,7 +60,7 @@ bool runReportIfPresent(const std::string& bin_dir, const std::string& out_dir) 
   const std::string report_program = (bin_dir.empty() ? executableDirectory() : bin_dir) +
                                      "/dnmpc-report";
   if (::access(report_program.c_str(), X_OK) != 0) return true;
-  ChildProcess report(ChildSpec{"dnmpc-report", {report_program, out_dir}, "", false});
+  ChildProcess report(ChildSpec{"dnmpc-report", {report_program, out_dir}, "", false, {}});
   report.waitFor(std::chrono::hours(1));
   if (!report.exitCode() || *report.exitCode() != 0) {
     std::fprintf(stderr, "dnmpc-launch: dnmpc-report %s\n", report.statusText().c_str());
@@ -106,6 +109,33 @@ int runMultiProcess(const ScenarioSettings& scenario, const MultiProcessOptions&
                  keystore.c_str());
   }
   if (!keystore.empty()) common.insert(common.end(), {"--keystore", keystore});
+  // With a discovery server: the recorder's profile makes it the server, everyone else's a
+  // client of it.
+  std::vector<std::string> server_environment;
+  std::vector<std::string> client_environment;
+  if (options.discovery_server) {
+    const std::string profiles_dir = options.out_dir + "/profiles";
+    std::filesystem::create_directories(profiles_dir, error);
+    if (error) {
+      throw std::runtime_error("cannot create '" + profiles_dir + "': " + error.message());
+    }
+    ProfileOptions server;
+    server.discovery = DiscoveryRole::kServer;
+    server.server_port = freeLoopbackUdpPort();
+    ProfileOptions client = server;
+    client.discovery = DiscoveryRole::kClient;
+    for (const auto& [profile, file, environment] :
+         {std::tuple(server, profiles_dir + "/discovery_server.xml", &server_environment),
+          std::tuple(client, profiles_dir + "/discovery_client.xml", &client_environment)}) {
+      std::ofstream out(file);
+      out << participantProfileXml(profile);
+      out.close();
+      if (!out) throw std::runtime_error("cannot write '" + file + "'");
+      environment->push_back(std::string(kDdsProfilesFileVariable) + "=" + file);
+    }
+    std::fprintf(stderr, "dnmpc-launch: discovery server in the recorder on 127.0.0.1:%u\n",
+                 static_cast<unsigned>(server.server_port));
+  }
   std::vector<std::unique_ptr<ChildProcess>> children;
   {
     ChildSpec recorder;
@@ -119,6 +149,7 @@ int runMultiProcess(const ScenarioSettings& scenario, const MultiProcessOptions&
     }
     recorder.output_path = logs_dir + "/record.log";
     recorder.keep_stderr = true;
+    recorder.environment = server_environment;
     children.push_back(std::make_unique<ChildProcess>(recorder));
   }
   for (const AgentSettings& agent : scenario.agents) {
@@ -147,6 +178,7 @@ int runMultiProcess(const ScenarioSettings& scenario, const MultiProcessOptions&
                                          numberText(options.added_compute_delay_s * 1e3)});
     }
     spec.output_path = logs_dir + "/agent_" + std::to_string(agent.id) + ".log";
+    spec.environment = client_environment;
     children.push_back(std::make_unique<ChildProcess>(spec));
   }
   const std::size_t agent_count = scenario.agents.size();  // children 1 .. agent_count
@@ -160,6 +192,7 @@ int runMultiProcess(const ScenarioSettings& scenario, const MultiProcessOptions&
       sim.argv.insert(sim.argv.end(), {"--duration-s", numberText(options.duration_s)});
     }
     sim.output_path = logs_dir + "/sim.log";
+    sim.environment = client_environment;
     children.push_back(std::make_unique<ChildProcess>(sim));
   }
   std::fprintf(stderr,

@@ -39,6 +39,11 @@ struct MultiProcessOptions {
   bool simulator = false;
   bool compensate_latency = false;  // every agent's --compensate-latency
   double added_compute_delay_s = 0.0;  // > 0: every agent's --added-compute-delay-ms
+  // Discovery: simple (each participant announces to the well-known ports of 127.0.0.1, or as
+  // FASTRTPS_DEFAULT_PROFILES_FILE says), or server: the recorder's participant is a Fast DDS
+  // discovery server on a free UDP port of 127.0.0.1 and every other child its client
+  // (profiles written by tools/profile into out_dir/profiles/).
+  bool discovery_server = false;
 };
 
 // Returns the launcher's exit code: 0 when every child exited 0, 1 when one failed, 130 when

@@ -205,17 +205,21 @@ class Recorder {
     }
   }
 
+  // Real time: the leader's start time (dnmpc/run_start), once it is heard.
+  void takeRunStart() {
+    if (!start_reader_) return;
+    std::vector<RunStart> starts;
+    start_reader_->take(&starts);
+    if (!starts.empty()) run_start_unix_ns_ = starts.front().start_unix_ns;
+  }
+
   // Real time: where the lost agent's vehicle was left (its last record) and the run's start,
   // for its process restarted with --rejoin.
   void publishResumePoint(int id) {
     if (!resume_writer_) return;
     ResumePoint point = last_record_[id];
     point.agent_id = id;
-    if (start_reader_) {
-      std::vector<RunStart> starts;
-      start_reader_->take(&starts);
-      if (!starts.empty()) run_start_unix_ns_ = starts.front().start_unix_ns;
-    }
+    takeRunStart();
     point.start_unix_ns = run_start_unix_ns_;
     if (resume_writer_->write(point)) resume_published_.insert(id);
   }
@@ -425,6 +429,7 @@ class Recorder {
   }
 
   void writeSummary() {
+    takeRunStart();
     const RecordingStats& stats = assembler_->stats();
     std::ostringstream out;
     out.precision(6);
@@ -463,6 +468,7 @@ class Recorder {
         << "agents_lost: " << list(lost_) << "\n"
         << "agents_rejoined: " << list(rejoined_) << "\n"
         << "discovery_s: " << discovery_s_ << "\n"
+        << "start_unix_ns: " << run_start_unix_ns_ << "\n"
         << "run_wall_s: " << lockstep_wall_s_ << "\n"
         << "wall_s_per_sim_s: " << (sim_s > 0.0 ? lockstep_wall_s_ / sim_s : 0.0) << "\n"
         << "worst_solve_ms: " << stats.worst_solve_s * 1e3 << "\n"

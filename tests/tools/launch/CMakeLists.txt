@@ -8,6 +8,7 @@ dnmpc_add_test(daemon_protocol_test
 add_executable(multi_process_test multi_process_test.cc plain_dds_intruder.cc plain_dds_driver.cc
                plain_dds_loopback.cc)
 target_link_libraries(multi_process_test PRIVATE dnmpc::launch dnmpc::keys dnmpc::agent dnmpc::agent_daemon dnmpc::analysis dnmpc::settings_yaml
+                                                 dnmpc::scenario_generator
                                                  dnmpc::idl fastrtps
                                                  GTest::gtest GTest::gtest_main dnmpc_warnings)
 set_target_properties(multi_process_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

@@ -38,6 +38,7 @@
 #include "tests/tools/launch/plain_dds_intruder.h"
 #include "tools/keys/keystore.h"
 #include "tools/launch/child_process.h"
+#include "tools/scenario/scenario_generator.h"
 
 namespace dnmpc {
 namespace {
@@ -1109,6 +1110,57 @@ TEST_F(MultiProcessTest, TwoLockstepRunsAreByteIdentical) {
   }
   EXPECT_EQ(readFile(first + "/trajectories.csv"),
             readFile(reference(scenario_path) + "/trajectories.csv"));
+}
+
+// With a discovery server (dnmpc-launch --discovery server: the recorder serves, everyone
+// else is its client and knows no other peer) the paper scenario is still the in-process
+// run's bytes.
+TEST_F(MultiProcessTest, TheDiscoveryServerModeCompletesThePaperScenario) {
+  const std::string scenario_path = writeScenario("paper_2s", 2.0);
+  const std::string run = root() + "/discovery_server";
+  ASSERT_EQ(launch(scenario_path, run, {"--discovery", "server"}), 0)
+      << readFile(run + ".launch.log");
+  for (const char* file : {"trajectories.csv", "packets.csv", "plans.csv"}) {
+    EXPECT_EQ(readFile(run + "/" + file), readFile(reference(scenario_path) + "/" + file)) << file;
+  }
+  const std::string client = readFile(run + "/profiles/discovery_client.xml");
+  EXPECT_NE(client.find("<discoveryProtocol>CLIENT</discoveryProtocol>"), std::string::npos);
+  EXPECT_EQ(client.find("<initialPeersList>"), std::string::npos) << client;
+  EXPECT_NE(readFile(run + "/profiles/discovery_server.xml").find("SERVER"), std::string::npos);
+  const std::map<std::string, std::string> summary = readSummary(run);
+  EXPECT_EQ(summary.at("agents_lost"), "[]");
+  RecordProperty("discovery_s", summary.at("discovery_s"));
+}
+
+// 20 agent processes on a generated formation (wedge, each follower hearing the two agents
+// ahead of it nearest to its slot) complete a lockstep run, every step of every agent
+// recorded, and it is the in-process run's bytes.
+TEST_F(MultiProcessTest, TwentyAgentProcessesCompleteAGeneratedFormationInLockstep) {
+  scenario::FormationOptions options;
+  options.agents = 20;
+  options.topology = scenario::FormationTopology::kKNearest;
+  options.k = 2;
+  options.seed = 7;
+  ScenarioSettings scenario =
+      scenario::formation(loadScenarioFile(testing::sourcePath("scenarios/paper_weak.yaml")),
+                          options)
+          .settings;
+  scenario.duration_s = 2.0;
+  const std::string scenario_path = root() + "/wedge20.yaml";
+  std::ofstream(scenario_path) << scenarioToYaml(scenario);
+  const std::string run = root() + "/wedge20";
+  ASSERT_EQ(launch(scenario_path, run), 0) << readFile(run + ".launch.log");
+  std::map<int, int> expected;
+  for (int id = 1; id <= 20; ++id) expected[id] = 20;
+  EXPECT_EQ(rowsPerAgent(run), expected);
+  for (const char* file : {"trajectories.csv", "packets.csv", "plans.csv"}) {
+    EXPECT_EQ(readFile(run + "/" + file), readFile(reference(scenario_path) + "/" + file)) << file;
+  }
+  const std::map<std::string, std::string> summary = readSummary(run);
+  EXPECT_EQ(summary.at("records"), "400");
+  EXPECT_EQ(summary.at("agents_lost"), "[]");
+  RecordProperty("discovery_s", summary.at("discovery_s"));
+  RecordProperty("lockstep_wall_s_per_sim_s", summary.at("wall_s_per_sim_s"));
 }
 
 TEST_F(MultiProcessTest, AgentsStartedSecondsApartStillMakeACompleteRun) {

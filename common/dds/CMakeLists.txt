@@ -10,7 +10,8 @@ add_library(dnmpc_dds
   participant.cc
   topic_qos.cc
   security.cc
-  dds_trajectory_bus.cc)
+  dds_trajectory_bus.cc
+  sender_filter.cc)
 add_library(dnmpc::dds ALIAS dnmpc_dds)
 target_include_directories(dnmpc_dds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dnmpc_dds

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/dds/sender_filter.h"
+
 namespace dnmpc {
 namespace {
 
@@ -42,10 +44,9 @@ ContentFilter DdsTrajectoryBus::inNeighbourFilter(
   ContentFilter filter;
   filter.topic_name = std::string(TopicTraits<TrajectoryPacket>::kTopicName) + "/to_agent_" +
                       std::to_string(agent_id);
-  for (std::size_t i = 0; i < in_neighbour_ids.size(); ++i) {
-    filter.expression += (i == 0 ? "" : " OR ") + std::string("sender_id = %") + std::to_string(i);
-    filter.parameters.push_back(std::to_string(in_neighbour_ids[i]));
-  }
+  filter.filter_class = kSenderFilterClass;
+  filter.expression = kSenderFilterExpression;
+  for (const std::int32_t id : in_neighbour_ids) filter.parameters.push_back(std::to_string(id));
   return filter;
 }
 

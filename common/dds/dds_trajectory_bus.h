@@ -56,7 +56,8 @@ class DdsTrajectoryBus final : public TrajectoryBus {
   std::uint64_t publishFailureCount() const { return publish_failure_count_; }
   std::uint64_t droppedCount() const;
 
-  // The DDS-SQL filter of an agent's reader, as used here (exposed for tests and logs).
+  // The content filter of an agent's reader: sender_id among its in-neighbours, with the
+  // filter class of common/dds/sender_filter.h (exposed for tests and logs).
   static ContentFilter inNeighbourFilter(std::int32_t agent_id,
                                          const std::vector<std::int32_t>& in_neighbour_ids);
 

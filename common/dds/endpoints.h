@@ -142,12 +142,14 @@ class DdsWriter {
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
 };
 
-// A DDS-SQL content filter for a reader, e.g. expression "sender_id = %0 OR sender_id = %1"
-// with parameters {"2", "3"}. Field names are the IDL member names.
+// A content filter for a reader: DDS-SQL, e.g. expression "sender_id = %0 OR sender_id = %1"
+// with parameters {"2", "3"} (field names are the IDL member names), or, with filter_class
+// set, a filter class registered on every DdsParticipant (common/dds/sender_filter.h).
 struct ContentFilter {
   std::string topic_name;               // unique per participant
-  std::string expression;               // DDS-SQL over the IDL fields
+  std::string expression;               // DDS-SQL over the IDL fields, or the class's
   std::vector<std::string> parameters;  // values for %0, %1, ... (Fast DDS allows 100)
+  std::string filter_class;             // empty: Fast DDS's DDS-SQL filter
 };
 
 template <typename Message>
@@ -168,7 +170,8 @@ class DdsReader {
     eprosima::fastdds::dds::TopicDescription* description = topic;
     if (filter.has_value()) {
       filtered_topic_ = participant.createContentFilteredTopic(
-          filter->topic_name, topic, filter->expression, filter->parameters);
+          filter->topic_name, topic, filter->expression, filter->parameters,
+          filter->filter_class);
       description = filtered_topic_;
     }
     reader_ = participant.subscriber()->create_datareader(description, qos, &listener_);

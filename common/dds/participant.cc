@@ -18,6 +18,7 @@
 
 #include "common/dds/dds_error.h"
 #include "common/dds/security.h"
+#include "common/dds/sender_filter.h"
 #include "idl/dnmpcTypeObject.h"
 
 namespace dnmpc {
@@ -273,6 +274,14 @@ DdsParticipant::DdsParticipant(const ParticipantOptions& options)
                    "; see the Fast DDS log above");
   }
 
+  // The plan readers' filter (sender_filter.h), cheaper than DDS-SQL.
+  if (participant_->register_content_filter_factory(kSenderFilterClass, &senderFilterFactory()) !=
+      ReturnCode::RETCODE_OK) {
+    DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    throw DdsError("Fast DDS refused to register the content filter class " +
+                   std::string(kSenderFilterClass) + " on participant '" + options.name + "'");
+  }
+
   eprosima::fastdds::dds::PublisherQos publisher_qos =
       eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT;
   eprosima::fastdds::dds::SubscriberQos subscriber_qos =
@@ -327,15 +336,20 @@ eprosima::fastdds::dds::Topic* DdsParticipant::topic(
 
 eprosima::fastdds::dds::ContentFilteredTopic* DdsParticipant::createContentFilteredTopic(
     const std::string& name, eprosima::fastdds::dds::Topic* topic, const std::string& expression,
-    const std::vector<std::string>& parameters) {
+    const std::vector<std::string>& parameters, const std::string& filter_class) {
   std::lock_guard<std::mutex> lock(topics_mutex_);
   eprosima::fastdds::dds::ContentFilteredTopic* filtered =
-      participant_->create_contentfilteredtopic(name, topic, expression, parameters);
+      filter_class.empty()
+          ? participant_->create_contentfilteredtopic(name, topic, expression, parameters)
+          : participant_->create_contentfilteredtopic(name, topic, expression, parameters,
+                                                      filter_class.c_str());
   if (filtered == nullptr) {
     std::string joined;
     for (const std::string& parameter : parameters)
       joined += (joined.empty() ? "" : ", ") + parameter;
-    throw DdsError("Fast DDS refused content-filtered topic '" + name + "' with expression '" +
+    throw DdsError("Fast DDS refused content-filtered topic '" + name + "' with " +
+                   (filter_class.empty() ? std::string("DDS-SQL") : "filter class " + filter_class) +
+                   " expression '" +
                    expression + "' and parameters [" + joined +
                    "] (name taken, bad DDS-SQL, or no TypeObject registered for the type)");
   }

@@ -95,11 +95,12 @@ class DdsParticipant {
   eprosima::fastdds::dds::Topic* topic(const std::string& topic_name,
                                        const eprosima::fastdds::dds::TypeSupport& type);
 
-  // A DDS-SQL content-filtered view of `topic`; throws DdsError when Fast DDS rejects the
+  // A content-filtered view of `topic`: DDS-SQL, or the registered filter class
+  // `filter_class` (common/dds/sender_filter.h); throws DdsError when Fast DDS rejects the
   // expression or the name is taken. Delete it with deleteContentFilteredTopic.
   eprosima::fastdds::dds::ContentFilteredTopic* createContentFilteredTopic(
       const std::string& name, eprosima::fastdds::dds::Topic* topic, const std::string& expression,
-      const std::vector<std::string>& parameters);
+      const std::vector<std::string>& parameters, const std::string& filter_class = "");
   void deleteContentFilteredTopic(eprosima::fastdds::dds::ContentFilteredTopic* filtered_topic);
 
   // Remote participants discovered and not (yet) removed, in discovery order.

@@ -2,6 +2,7 @@
 dnmpc_add_test(dds_conversions_test SOURCES conversions_test.cc LIBS dnmpc::dds)
 dnmpc_add_test(dds_participant_test SOURCES participant_test.cc LIBS dnmpc::dds)
 dnmpc_add_test(dds_endpoints_test SOURCES endpoints_test.cc LIBS dnmpc::dds)
+dnmpc_add_test(dds_sender_filter_test SOURCES sender_filter_test.cc LIBS dnmpc::dds)
 dnmpc_add_test(dds_trajectory_bus_test SOURCES dds_trajectory_bus_test.cc LIBS dnmpc::dds)
 foreach(test_target dds_conversions_test dds_participant_test dds_endpoints_test
         dds_trajectory_bus_test)

@@ -1,6 +1,7 @@
 // The DDS trajectory bus between participants on loopback: neighbours receive, the content
 // filter drops packets from non-neighbours, relayed copies arrive, bad use throws.
 #include "common/dds/dds_trajectory_bus.h"
+#include "common/dds/sender_filter.h"
 
 #include <gtest/gtest.h>
 
@@ -52,7 +53,8 @@ std::vector<TrajectoryPacket> receiveUntilCount(DdsTrajectoryBus& bus, std::size
 
 TEST(DdsTrajectoryBus, FilterExpressionListsTheInNeighbours) {
   const ContentFilter filter = DdsTrajectoryBus::inNeighbourFilter(4, {2, 3});
-  EXPECT_EQ(filter.expression, "sender_id = %0 OR sender_id = %1");
+  EXPECT_EQ(filter.filter_class, kSenderFilterClass);
+  EXPECT_EQ(filter.expression, "sender_id");
   EXPECT_EQ(filter.parameters, (std::vector<std::string>{"2", "3"}));
   EXPECT_NE(filter.topic_name.find("4"), std::string::npos);
 }

@@ -255,15 +255,17 @@ class Daemon {
           return missing_names.empty();
         },
         [&] { return "participants not discovered: " + joined(missing_names); });
-    const int readers = trajectoryReaderCount(scenario_);
+    const int readers = trajectoryReaderCount(scenario_, options_.agent_id);
     const int writers = static_cast<int>(ids_.size());
+    const int plan_writers = static_cast<int>(core_.inNeighbours().size());
     const bool listens = !core_.inNeighbours().empty();
     waitUntil(
         [&] {
           report_a_namesake();  // a namesake discovered after the peers is still reported
           bool matched = bus_.waitForMatchedReaders(readers, kPollSlice) >= readers;
           if (listens)
-            matched = matched && bus_.waitForMatchedWriters(writers, kPollSlice) >= writers;
+            matched =
+                matched && bus_.waitForMatchedWriters(plan_writers, kPollSlice) >= plan_writers;
           if (lockstep) {
             matched = matched && done_writer_->waitForMatchedReaders(1, kPollSlice) >= 1 &&
                       tick_reader_->waitForMatchedWriters(1, kPollSlice) >= 1;
@@ -286,8 +288,8 @@ class Daemon {
                              std::to_string(bus_.waitForMatchedReaders(readers, {})) + " of " +
                              std::to_string(readers) + " readers";
           if (listens) {
-            what += ", " + std::to_string(bus_.waitForMatchedWriters(writers, {})) + " of " +
-                    std::to_string(writers) + " writers";
+            what += ", " + std::to_string(bus_.waitForMatchedWriters(plan_writers, {})) +
+                    " of " + std::to_string(plan_writers) + " writers";
           }
           if (sensing_) {
             what += "; vehicle state endpoints matched: " +

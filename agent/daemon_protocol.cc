@@ -64,10 +64,12 @@ std::int64_t sampleTimeNs(const ScenarioSettings& scenario) {
   return static_cast<std::int64_t>(std::llround(scenario.horizon.sample_time_s * 1e9));
 }
 
-int trajectoryReaderCount(const ScenarioSettings& scenario) {
-  return static_cast<int>(
-      std::count_if(scenario.agents.begin(), scenario.agents.end(),
-                    [](const AgentSettings& agent) { return !agent.in_neighbours.empty(); }));
+int trajectoryReaderCount(const ScenarioSettings& scenario, int agent_id) {
+  return static_cast<int>(std::count_if(
+      scenario.agents.begin(), scenario.agents.end(), [&](const AgentSettings& agent) {
+        return std::find(agent.in_neighbours.begin(), agent.in_neighbours.end(), agent_id) !=
+               agent.in_neighbours.end();
+      }));
 }
 
 MissionMessage missionFromScenario(const ScenarioSettings& scenario) {

@@ -52,9 +52,10 @@ std::int64_t unixNow_ns();
 std::uint64_t runStepCount(const ScenarioSettings& scenario, double duration_s);
 std::int64_t sampleTimeNs(const ScenarioSettings& scenario);
 
-// Trajectory readers every agent's writer must match: one per agent with in-neighbours
-// (the content filter acts on samples, so every reader matches every writer).
-int trajectoryReaderCount(const ScenarioSettings& scenario);
+// Trajectory readers agent `agent_id`'s writer must match: one per agent that hears it (plans
+// travel in per-sender partitions, common/dds/dds_trajectory_bus.h, so a writer matches the
+// readers of its out-neighbours only, and a reader the writers of its in-neighbours).
+int trajectoryReaderCount(const ScenarioSettings& scenario, int agent_id);
 
 // The leader's mission as it publishes it: leader id, cruise speed, waypoints, agent ids in
 // scenario order and their formation offsets. Throws std::invalid_argument without a leader.

@@ -50,14 +50,25 @@ ContentFilter DdsTrajectoryBus::inNeighbourFilter(
   return filter;
 }
 
+std::string DdsTrajectoryBus::planPartition(const std::string& partition, std::int32_t sender_id) {
+  return (partition.empty() ? std::string() : partition + "/") + "plans_from_" +
+         std::to_string(sender_id);
+}
+
 DdsTrajectoryBus::DdsTrajectoryBus(DdsParticipant& participant, std::int32_t agent_id,
                                    const std::vector<std::int32_t>& in_neighbour_ids)
     : agent_id_(agent_id),
       in_neighbour_ids_(checkedInNeighbours(agent_id, in_neighbour_ids)),
-      writer_(participant) {
+      writer_(participant, TopicTraits<TrajectoryPacket>::writerQos(),
+              participant.publisherIn({planPartition(participant.options().partition, agent_id)})) {
   if (!in_neighbour_ids_.empty()) {
+    std::vector<std::string> partitions;
+    for (const std::int32_t id : in_neighbour_ids_) {
+      partitions.push_back(planPartition(participant.options().partition, id));
+    }
     reader_ = std::make_unique<DdsReader<TrajectoryPacket>>(
-        participant, inNeighbourFilter(agent_id_, in_neighbour_ids_));
+        participant, TopicTraits<TrajectoryPacket>::readerQos(),
+        inNeighbourFilter(agent_id_, in_neighbour_ids_), participant.subscriberIn(partitions));
   }
 }
 

@@ -78,11 +78,16 @@ class DdsWriter {
   explicit DdsWriter(DdsParticipant& participant)
       : DdsWriter(participant, TopicTraits<Message>::writerQos()) {}
 
-  DdsWriter(DdsParticipant& participant, const eprosima::fastdds::dds::DataWriterQos& qos)
-      : participant_(participant), listener_(&matched_readers_) {
+  // On `publisher` (null: the participant's own, in its partition), e.g. one of
+  // DdsParticipant::publisherIn.
+  DdsWriter(DdsParticipant& participant, const eprosima::fastdds::dds::DataWriterQos& qos,
+            eprosima::fastdds::dds::Publisher* publisher = nullptr)
+      : participant_(participant),
+        publisher_(publisher != nullptr ? publisher : participant.publisher()),
+        listener_(&matched_readers_) {
     eprosima::fastdds::dds::Topic* topic =
         participant.topic(TopicTraits<Message>::kTopicName, makeTypeSupport<Message>());
-    writer_ = participant.publisher()->create_datawriter(topic, qos, &listener_);
+    writer_ = publisher_->create_datawriter(topic, qos, &listener_);
     if (writer_ == nullptr) {
       throw DdsError("Fast DDS refused to create a writer on topic '" +
                      std::string(TopicTraits<Message>::kTopicName) + "' of participant '" +
@@ -92,7 +97,7 @@ class DdsWriter {
   }
 
   ~DdsWriter() {
-    participant_.publisher()->delete_datawriter(writer_);
+    publisher_->delete_datawriter(writer_);
     participant_.removeEndpoint();
   }
 
@@ -135,6 +140,7 @@ class DdsWriter {
   };
 
   DdsParticipant& participant_;
+  eprosima::fastdds::dds::Publisher* publisher_;
   MatchedCount matched_readers_;
   Listener listener_;  // outlives writer_: the destructor deletes writer_ first
   std::mutex sample_mutex_;
@@ -162,9 +168,14 @@ class DdsReader {
                      const std::optional<ContentFilter>& filter = std::nullopt)
       : DdsReader(participant, TopicTraits<Message>::readerQos(), filter) {}
 
+  // On `subscriber` (null: the participant's own, in its partition), e.g. one of
+  // DdsParticipant::subscriberIn.
   DdsReader(DdsParticipant& participant, const eprosima::fastdds::dds::DataReaderQos& qos,
-            const std::optional<ContentFilter>& filter = std::nullopt)
-      : participant_(participant), listener_(this) {
+            const std::optional<ContentFilter>& filter = std::nullopt,
+            eprosima::fastdds::dds::Subscriber* subscriber = nullptr)
+      : participant_(participant),
+        subscriber_(subscriber != nullptr ? subscriber : participant.subscriber()),
+        listener_(this) {
     eprosima::fastdds::dds::Topic* topic =
         participant.topic(TopicTraits<Message>::kTopicName, makeTypeSupport<Message>());
     eprosima::fastdds::dds::TopicDescription* description = topic;
@@ -174,7 +185,7 @@ class DdsReader {
           filter->filter_class);
       description = filtered_topic_;
     }
-    reader_ = participant.subscriber()->create_datareader(description, qos, &listener_);
+    reader_ = subscriber_->create_datareader(description, qos, &listener_);
     if (reader_ == nullptr) {
       if (filtered_topic_ != nullptr) participant.deleteContentFilteredTopic(filtered_topic_);
       throw DdsError("Fast DDS refused to create a reader on topic '" +
@@ -185,7 +196,7 @@ class DdsReader {
   }
 
   ~DdsReader() {
-    participant_.subscriber()->delete_datareader(reader_);
+    subscriber_->delete_datareader(reader_);
     if (filtered_topic_ != nullptr) participant_.deleteContentFilteredTopic(filtered_topic_);
     participant_.removeEndpoint();
   }
@@ -259,6 +270,7 @@ class DdsReader {
   }
 
   DdsParticipant& participant_;
+  eprosima::fastdds::dds::Subscriber* subscriber_;
   MatchedCount matched_writers_;
   Listener listener_;  // outlives reader_: the destructor deletes reader_ first
   mutable std::mutex queue_mutex_;

@@ -307,6 +307,40 @@ DdsParticipant::~DdsParticipant() {
   DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
 
+eprosima::fastdds::dds::Publisher* DdsParticipant::publisherIn(
+    const std::vector<std::string>& partitions) {
+  std::lock_guard<std::mutex> lock(topics_mutex_);
+  auto& publisher = partition_publishers_[partitions];
+  if (publisher == nullptr) {
+    eprosima::fastdds::dds::PublisherQos qos = eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT;
+    for (const std::string& partition : partitions) qos.partition().push_back(partition.c_str());
+    publisher = participant_->create_publisher(qos);
+    if (publisher == nullptr) {
+      partition_publishers_.erase(partitions);
+      throw DdsError("Fast DDS refused a publisher of participant '" + options_.name +
+                     "' in " + std::to_string(partitions.size()) + " partitions");
+    }
+  }
+  return publisher;
+}
+
+eprosima::fastdds::dds::Subscriber* DdsParticipant::subscriberIn(
+    const std::vector<std::string>& partitions) {
+  std::lock_guard<std::mutex> lock(topics_mutex_);
+  auto& subscriber = partition_subscribers_[partitions];
+  if (subscriber == nullptr) {
+    eprosima::fastdds::dds::SubscriberQos qos = eprosima::fastdds::dds::SUBSCRIBER_QOS_DEFAULT;
+    for (const std::string& partition : partitions) qos.partition().push_back(partition.c_str());
+    subscriber = participant_->create_subscriber(qos);
+    if (subscriber == nullptr) {
+      partition_subscribers_.erase(partitions);
+      throw DdsError("Fast DDS refused a subscriber of participant '" + options_.name +
+                     "' in " + std::to_string(partitions.size()) + " partitions");
+    }
+  }
+  return subscriber;
+}
+
 eprosima::fastdds::dds::Topic* DdsParticipant::topic(
     const std::string& topic_name, const eprosima::fastdds::dds::TypeSupport& type) {
   std::lock_guard<std::mutex> lock(topics_mutex_);

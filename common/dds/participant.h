@@ -20,6 +20,7 @@
 #include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -91,6 +92,12 @@ class DdsParticipant {
   eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
   const ParticipantOptions& options() const { return options_; }
 
+  // A publisher or subscriber in exactly these partitions (full names), created on first use
+  // and owned by the participant: endpoints on it match only endpoints sharing a partition
+  // (the plans' per-sender partitions, common/dds/dds_trajectory_bus.h).
+  eprosima::fastdds::dds::Publisher* publisherIn(const std::vector<std::string>& partitions);
+  eprosima::fastdds::dds::Subscriber* subscriberIn(const std::vector<std::string>& partitions);
+
   // The topic of that name, created (and its type registered) on first use.
   eprosima::fastdds::dds::Topic* topic(const std::string& topic_name,
                                        const eprosima::fastdds::dds::TypeSupport& type);
@@ -123,6 +130,8 @@ class DdsParticipant {
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::mutex topics_mutex_;
+  std::map<std::vector<std::string>, eprosima::fastdds::dds::Publisher*> partition_publishers_;
+  std::map<std::vector<std::string>, eprosima::fastdds::dds::Subscriber*> partition_subscribers_;
   int endpoint_count_ = 0;
 };
 

@@ -1,14 +1,15 @@
 // The DDS trajectory bus between participants on loopback: neighbours receive, the content
 // filter drops packets from non-neighbours, relayed copies arrive, bad use throws.
 #include "common/dds/dds_trajectory_bus.h"
-#include "common/dds/sender_filter.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <atomic>
+#include <map>
 #include <thread>
 
+#include "common/dds/sender_filter.h"
 #include "tests/common/dds/dds_test_support.h"
 
 namespace dnmpc {
@@ -69,13 +70,22 @@ TEST(DdsTrajectoryBus, NeighboursReceiveAndTheFilterDropsNonNeighbours) {
   DdsTrajectoryBus agent3(right, 3, {1, 2});
   DdsTrajectoryBus agent4(right, 4, {3, 2});
 
-  // Three agents have readers; every reader matches all four writers.
+  // Plans travel in per-sender partitions: a writer matches the readers of the agents that
+  // hear it (1 -> 2, 3; 2 -> 3, 4; 3 -> 4; 4 -> nobody), a reader its in-neighbours' writers.
+  const std::map<std::int32_t, int> readers = {{1, 2}, {2, 2}, {3, 1}, {4, 0}};
+  const std::map<std::int32_t, int> writers = {{2, 1}, {3, 2}, {4, 2}};
   for (DdsTrajectoryBus* bus : {&agent1, &agent2, &agent3, &agent4}) {
-    ASSERT_EQ(bus->waitForMatchedReaders(3, kDiscoveryTimeout), 3) << bus->agentId();
+    const int expected = readers.at(bus->agentId());
+    ASSERT_EQ(bus->waitForMatchedReaders(expected, kDiscoveryTimeout), expected) << bus->agentId();
   }
   for (DdsTrajectoryBus* bus : {&agent2, &agent3, &agent4}) {
-    ASSERT_EQ(bus->waitForMatchedWriters(4, kDiscoveryTimeout), 4) << bus->agentId();
+    const int expected = writers.at(bus->agentId());
+    ASSERT_EQ(bus->waitForMatchedWriters(expected, kDiscoveryTimeout), expected) << bus->agentId();
   }
+  // Nothing more matches later (the partitions, not timing).
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(agent4.waitForMatchedReaders(1, std::chrono::milliseconds(0)), 0);
+  EXPECT_EQ(agent2.waitForMatchedWriters(2, std::chrono::milliseconds(0)), 1);
   EXPECT_EQ(agent1.waitForMatchedWriters(1, std::chrono::milliseconds(0)), 0);  // no reader
 
   agent1.publish(planOf(1, 1, 10));
@@ -110,6 +120,29 @@ TEST(DdsTrajectoryBus, NeighboursReceiveAndTheFilterDropsNonNeighbours) {
   EXPECT_EQ(next[0].trajectory.payload, planOf(3, 3, 31).trajectory.payload);
   EXPECT_EQ(agent4.publishFailureCount(), 0u);
   EXPECT_EQ(agent4.droppedCount(), 0u);
+}
+
+// A participant may write in any partition (a wildcard under the run's matches every agent's
+// reader), but the content filter still keeps only the senders an agent listens to.
+TEST(DdsTrajectoryBus, AWriterInEveryPartitionStillPassesOnlyTheInNeighboursSenders) {
+  const testing::IntraprocessDeliveryOff between_processes;
+  DdsParticipant agents(testParticipantOptions("wildcard_agents"));
+  DdsParticipant stranger(testParticipantOptions("wildcard_stranger"));
+  DdsTrajectoryBus agent2(agents, 2, {1});
+  DdsWriter<TrajectoryPacket> everywhere(
+      stranger, TopicTraits<TrajectoryPacket>::writerQos(),
+      stranger.publisherIn({stranger.options().partition + "/*"}));
+  ASSERT_EQ(everywhere.waitForMatchedReaders(1, kDiscoveryTimeout), 1);
+  ASSERT_EQ(agent2.waitForMatchedWriters(1, kDiscoveryTimeout), 1);
+  ASSERT_TRUE(everywhere.write(planOf(5, 5, 50)));  // not agent 2's in-neighbour
+  ASSERT_TRUE(everywhere.write(planOf(1, 1, 11)));  // claims to be the leader: passes
+  const std::vector<TrajectoryPacket> received = receiveUntilCount(agent2, 1);
+  ASSERT_EQ(received.size(), 1u);
+  EXPECT_EQ(received[0].sender_id, 1);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  std::vector<TrajectoryPacket> later;
+  agent2.receive(&later);
+  EXPECT_TRUE(later.empty());
 }
 
 // Agents that leave and join while another writes: Fast DDS 2.9 changes a writer's table of

@@ -69,9 +69,12 @@ TEST(DaemonProtocol, StepCountAndSampleTimeAsTheClosedLoop) {
   EXPECT_EQ(runStepCount(scenario, 3.0), 30u);    // 3.0 / 0.1 is 29.999... in doubles
   EXPECT_EQ(runStepCount(scenario, 0.05), 0u);
   EXPECT_EQ(sampleTimeNs(scenario), 100'000'000);
-  EXPECT_EQ(trajectoryReaderCount(scenario), 5);
+  // Weak topology: 1 hears 2, 3; 2 hears 1, 3; 3 hears 1, 2; 4 hears 2; 5 hears 3.
+  EXPECT_EQ(trajectoryReaderCount(scenario, 1), 2);
+  EXPECT_EQ(trajectoryReaderCount(scenario, 2), 3);
+  EXPECT_EQ(trajectoryReaderCount(scenario, 4), 0);
   scenario.agents[0].in_neighbours.clear();
-  EXPECT_EQ(trajectoryReaderCount(scenario), 4);
+  EXPECT_EQ(trajectoryReaderCount(scenario, 2), 2);
 }
 
 TEST(DaemonProtocol, MissionComesFromTheScenarioAndMismatchesAreNamed) {

@@ -43,10 +43,15 @@ PlainDdsIntruder::PlainDdsIntruder(
   tick_topic_ = participant_->create_topic("dnmpc/clock_tick", tick_type.get_type_name(),
                                            TOPIC_QOS_DEFAULT);
 
+  // The run's partition and, by wildcard, every partition under it: the agents' plans travel
+  // in per-sender partitions (P/plans_from_<id>), and a participant may join any of them.
+  const std::string every_below = partition + "/*";
   PublisherQos publisher_qos;
   publisher_qos.partition().push_back(partition.c_str());
+  publisher_qos.partition().push_back(every_below.c_str());
   SubscriberQos subscriber_qos;
   subscriber_qos.partition().push_back(partition.c_str());
+  subscriber_qos.partition().push_back(every_below.c_str());
   publisher_ = participant_->create_publisher(publisher_qos);
   subscriber_ = participant_->create_subscriber(subscriber_qos);
 

@@ -70,12 +70,14 @@ int main(int argc, char** argv) {
                  "multi-process, real time: every agent waits this long after each solve, as a "
                  "slower computer would (dnmpc-agent --added-compute-delay-ms)")
       ->check(CLI::PositiveNumber);
-  std::string discovery = "simple";
+  std::string discovery = "auto";
   app.add_option("--discovery", discovery,
-                 "multi-process: simple (every participant announces itself to the others) or "
+                 "multi-process: simple (every participant announces itself to the others), "
                  "server (the recorder is a Fast DDS discovery server on 127.0.0.1, the others "
-                 "its clients; profiles in OUT/profiles/)")
-      ->check(CLI::IsMember({"simple", "server"}))
+                 "its clients; profiles in OUT/profiles/) or auto: server from " +
+                     std::to_string(dnmpc::kDiscoveryServerFromAgents) +
+                     " agents on, simple below (README \"A fleet of 50\")")
+      ->check(CLI::IsMember({"auto", "simple", "server"}))
       ->capture_default_str();
   app.add_flag("--no-report", no_report, "do not run dnmpc-report at the end");
   double max_solve_time_s = -1.0;
@@ -105,7 +107,10 @@ int main(int argc, char** argv) {
       options.progress = !quiet;
       options.run_report = !no_report;
       options.grace_period_s = grace_period_s;
-      options.discovery_server = discovery == "server";
+      options.discovery_server =
+          discovery == "server" ||
+          (discovery == "auto" &&
+           static_cast<int>(scenario.agents.size()) >= dnmpc::kDiscoveryServerFromAgents);
       options.discovery_timeout_s = discovery_timeout_s;
       options.ipopt_options = ipopt_options;
       options.max_solve_time_s = max_solve_time_s;

@@ -16,6 +16,12 @@
 
 namespace dnmpc {
 
+// dnmpc-launch --discovery auto uses the discovery server from this many agents on: measured
+// with tools/bench/fleet-scale.sh (README "A fleet of 50"), at 5 agents simple discovery
+// matched everyone in 0.24 s against 1.04 s for the same CPU; at 20 and 50 the server cost 8 %
+// and 20 % less CPU and 5-7 times fewer bytes.
+inline constexpr int kDiscoveryServerFromAgents = 20;
+
 struct MultiProcessOptions {
   std::string scenario_path;  // passed to every child as it is
   std::string out_dir;        // run directory

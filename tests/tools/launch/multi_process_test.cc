@@ -1134,7 +1134,8 @@ TEST_F(MultiProcessTest, TheDiscoveryServerModeCompletesThePaperScenario) {
 
 // 20 agent processes on a generated formation (wedge, each follower hearing the two agents
 // ahead of it nearest to its slot) complete a lockstep run, every step of every agent
-// recorded, and it is the in-process run's bytes.
+// recorded, and it is the in-process run's bytes. From 20 agents on dnmpc-launch discovers
+// through the recorder's discovery server by default (--discovery auto).
 TEST_F(MultiProcessTest, TwentyAgentProcessesCompleteAGeneratedFormationInLockstep) {
   scenario::FormationOptions options;
   options.agents = 20;
@@ -1159,6 +1160,7 @@ TEST_F(MultiProcessTest, TwentyAgentProcessesCompleteAGeneratedFormationInLockst
   const std::map<std::string, std::string> summary = readSummary(run);
   EXPECT_EQ(summary.at("records"), "400");
   EXPECT_EQ(summary.at("agents_lost"), "[]");
+  EXPECT_TRUE(std::filesystem::exists(run + "/profiles/discovery_server.xml"));
   RecordProperty("discovery_s", summary.at("discovery_s"));
   RecordProperty("lockstep_wall_s_per_sim_s", summary.at("wall_s_per_sim_s"));
 }

@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# The fleet at scale: generated wedge formations (a leader and followers, each hearing the two
+# agents ahead of it nearest to its slot: dnmpc-scenario formation --shape wedge --topology
+# k-nearest --k 2) of 5, 20 and 50 agents, each run as separate processes by dnmpc-launch, in
+# lockstep and in real time, with simple discovery and with the discovery server:
+#   tools/bench/fleet-scale.sh [DURATION_S] [AGENTS...]      (defaults: 20 s; 5 20 50)
+# Each run is alone in a private network namespace (unshare -n, loopback only), so that the
+# loopback counters count its bytes only. Needs root (for the namespace) and a build
+# (tools/build.sh). Prints a Markdown table, one row per run:
+#   CPU s per simulated s per agent: user + system CPU of every process of the run (agents,
+#     recorder, launcher; start-up, discovery and shut-down included) / duration / agents;
+#   real time: overrun rate (agent steps longer than T, recorder_summary.yaml overrun_rate) and
+#     the steps skipped by agents more than a step behind; lockstep: wall s per simulated s;
+#   discovery s: from the recorder's start until it had matched every agent (discovery_s);
+#   DDS bytes per simulated s per agent: all loopback bytes of the run / duration / agents.
+set -euo pipefail
+here="$(cd "$(dirname "$0")/../.." && pwd)"
+duration="${1:-20}"
+shift || true
+sizes=("$@")
+[ ${#sizes[@]} -eq 0 ] && sizes=(5 20 50)
+bin="$here/build/bin"
+[ -x "$bin/dnmpc-launch" ] || { echo "fleet-scale: $bin/dnmpc-launch missing; build first (tools/build.sh)" >&2; exit 2; }
+work="$(mktemp -d /tmp/dnmpc_fleet_scale.XXXXXX)"
+trap 'rm -rf "$work"' EXIT
+
+summary_value() { awk -v key="$1" -F': ' '$1 == key { print $2 }' "$2/recorder_summary.yaml"; }
+
+run_one() {  # $1 agents, $2 mode, $3 discovery
+  local agents="$1" mode="$2" discovery="$3"
+  local scenario="$work/wedge$agents.yaml" out="$work/run_${agents}_${mode}_${discovery}"
+  [ -f "$scenario" ] || "$bin/dnmpc-scenario" formation --shape wedge --agents "$agents" \
+    --topology k-nearest --k 2 --seed 1 --base "$here/scenarios/paper_weak.yaml" \
+    --out "$scenario" > /dev/null 2>&1
+  echo "fleet-scale: $agents agents, $mode, $discovery discovery, $duration s ..." >&2
+  unshare -n bash -c '
+    set -euo pipefail
+    ip link set lo up
+    lo_tx() { awk -F"[: ]+" "/^ *lo:/ { print \$11 }" /proc/net/dev; }
+    before=$(lo_tx)
+    TIMEFORMAT="%R %U %S"
+    { time "$0" "$1" --out "$2" --mode "$3" --duration-s "$4" --discovery "$5" --quiet \
+        --no-report > "$2.log" 2>&1 ; } 2> "$2.time" || true
+    after=$(lo_tx)
+    echo $((after - before)) > "$2.bytes"
+  ' "$bin/dnmpc-launch" "$scenario" "$out" "$mode" "$duration" "$discovery"
+  if [ ! -f "$out/recorder_summary.yaml" ]; then
+    printf '| %d | %s | %s | run failed: %s |||||\n' "$agents" "$mode" "$discovery" \
+      "$(grep -m1 -E 'Assertion|killed|exit [1-9]' "$out.log" "$out"/logs/*.log 2>/dev/null | head -c 160)"
+    return
+  fi
+  local cpu bytes timing discovery_s
+  cpu=$(awk -v d="$duration" -v n="$agents" '{ printf "%.3f", ($2 + $3) / d / n }' "$out.time")
+  bytes=$(awk -v b="$(cat "$out.bytes")" -v d="$duration" -v n="$agents" 'BEGIN { printf "%.0f", b / d / n }')
+  discovery_s=$(summary_value discovery_s "$out")
+  if [ "$mode" = realtime ]; then
+    timing="$(summary_value overrun_rate "$out"): $(summary_value overrun_steps "$out") overruns in $(summary_value real_time_steps "$out") steps run, $(summary_value skipped_steps "$out") skipped"
+  else
+    timing="$(summary_value wall_s_per_sim_s "$out") wall s per sim s"
+  fi
+  local failed=""
+  grep -q ": exit 0" "$out.log" && ! grep -qE "(exit [1-9]|signal)" "$out.log" || failed=" (a process failed: $out.log)"
+  printf '| %d | %s | %s | %s | %s | %s | %s |%s\n' "$agents" "$mode" "$discovery" "$cpu" \
+    "$timing" "$discovery_s" "$bytes" "$failed"
+}
+
+echo "fleet-scale: wedge formations, $duration s each, each run in its own network namespace" >&2
+echo "| agents | mode | discovery | CPU s per sim s per agent | overrun rate (real time) / wall s per sim s (lockstep) | discovery s | DDS bytes per sim s per agent |"
+echo "|---|---|---|---|---|---|---|"
+for agents in "${sizes[@]}"; do
+  for mode in lockstep realtime; do
+    for discovery in simple server; do
+      run_one "$agents" "$mode" "$discovery"
+    done
+  done
+done

@@ -31,6 +31,7 @@
 #include "agent/daemon_protocol.h"
 #include "common/settings/scenario_yaml.h"
 #include "tests/common/dds/dds_test_support.h"
+#include "tests/support/run_files.h"
 #include "tools/launch/child_process.h"
 
 namespace dnmpc {
@@ -39,52 +40,10 @@ namespace {
 using std::chrono::milliseconds;
 using std::chrono::seconds;
 
-std::string readFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
-
-// Rows of a CSV file with a header, as columns by name.
-struct Csv {
-  std::map<std::string, int> column;
-  std::vector<std::vector<std::string>> rows;
-  const std::string& at(const std::vector<std::string>& row, const std::string& name) const {
-    return row.at(static_cast<std::size_t>(column.at(name)));
-  }
-};
-
-Csv readCsv(const std::string& path) {
-  Csv csv;
-  std::ifstream in(path);
-  std::string line;
-  auto split = [](const std::string& text) {
-    std::vector<std::string> fields;
-    std::stringstream stream(text);
-    for (std::string field; std::getline(stream, field, ',');) fields.push_back(field);
-    if (!text.empty() && text.back() == ',') fields.emplace_back();
-    return fields;
-  };
-  if (!std::getline(in, line)) return csv;
-  const std::vector<std::string> header = split(line);
-  for (std::size_t i = 0; i < header.size(); ++i) csv.column[header[i]] = static_cast<int>(i);
-  while (std::getline(in, line)) {
-    if (!line.empty()) csv.rows.push_back(split(line));
-  }
-  return csv;
-}
-
-std::map<std::string, std::string> readSummary(const std::string& directory) {
-  std::map<std::string, std::string> values;
-  std::ifstream in(directory + "/recorder_summary.yaml");
-  for (std::string line; std::getline(in, line);) {
-    const std::size_t colon = line.find(": ");
-    if (line.empty() || line[0] == '#' || colon == std::string::npos) continue;
-    values[line.substr(0, colon)] = line.substr(colon + 2);
-  }
-  return values;
-}
+using testing::columnIndex;
+using testing::readCsv;
+using testing::readFile;
+using testing::readSummary;
 
 std::string ipProgram() {
   for (const char* path : {"/usr/sbin/ip", "/sbin/ip", "/usr/bin/ip", "/bin/ip"}) {
@@ -355,16 +314,20 @@ TEST_F(NamespaceTest, PacketLossAndALinkCutLeaveTheAgentsRunningAndShowInPackets
   ASSERT_LT(restored_s, duration_s - 4.0);
 
   // Every agent's steps: all of them, but agent 2's around the cut.
-  const Csv trajectories = readCsv(run + "/trajectories.csv");
+  const std::string trajectories = run + "/trajectories.csv";
+  const int trajectory_agent = columnIndex(trajectories, "agent");
+  const int trajectory_t = columnIndex(trajectories, "t_s");
   std::map<int, std::set<long>> steps;
-  for (const auto& row : trajectories.rows) {
-    steps[std::stoi(trajectories.at(row, "agent"))].insert(
-        std::lround(std::stod(trajectories.at(row, "t_s")) / 0.1));
+  for (const auto& row : readCsv(trajectories)) {
+    steps[std::stoi(row.at(trajectory_agent))].insert(
+        std::lround(std::stod(row.at(trajectory_t)) / 0.1));
   }
-  const Csv daemon = readCsv(run + "/daemon.csv");
+  const std::string daemon = run + "/daemon.csv";
+  const int daemon_agent = columnIndex(daemon, "agent");
+  const int skipped_before = columnIndex(daemon, "skipped_before");
   std::map<int, long> skipped;
-  for (const auto& row : daemon.rows) {
-    skipped[std::stoi(daemon.at(row, "agent"))] += std::stol(daemon.at(row, "skipped_before"));
+  for (const auto& row : readCsv(daemon)) {
+    skipped[std::stoi(row.at(daemon_agent))] += std::stol(row.at(skipped_before));
   }
   const long expected = std::lround(duration_s / 0.1);
   for (int id = 1; id <= 5; ++id) {
@@ -386,22 +349,28 @@ TEST_F(NamespaceTest, PacketLossAndALinkCutLeaveTheAgentsRunningAndShowInPackets
 
   // packets.csv: agent 2's plans, accepted by the agents that hear it (1, 3, 4), before the
   // cut and after it but never inside it; agent 3's lossy link still delivers its plans.
-  const Csv packets = readCsv(run + "/packets.csv");
+  const std::string packets = run + "/packets.csv";
+  const int event_column = columnIndex(packets, "event");
+  const int origin_column = columnIndex(packets, "origin");
+  const int agent_column = columnIndex(packets, "agent");
+  const int t_column = columnIndex(packets, "t_s");
+  const int reason_column = columnIndex(packets, "reason");
   int before = 0;
   int during = 0;
   int after = 0;
   int dropped_of_2 = 0;
   std::map<std::string, int> drop_reasons_of_2;
   int accepted_of_3 = 0;
-  for (const auto& row : packets.rows) {
-    const std::string& event = packets.at(row, "event");
-    const int origin = std::stoi(packets.at(row, "origin"));
-    const double t = std::stod(packets.at(row, "t_s"));
+  for (const auto& row : readCsv(packets)) {
+    const std::string& event = row.at(event_column);
+    const int origin = std::stoi(row.at(origin_column));
+    const double t = std::stod(row.at(t_column));
     if (origin == 3 && event == "accepted") ++accepted_of_3;
-    if (origin != 2 || std::stoi(packets.at(row, "agent")) == 2) continue;
+    if (origin != 2 || std::stoi(row.at(agent_column)) == 2) continue;
     if (event == "dropped") {
       ++dropped_of_2;
-      ++drop_reasons_of_2[packets.at(row, "reason").substr(0, packets.at(row, "reason").find(':'))];
+      const std::string& reason = row.at(reason_column);
+      ++drop_reasons_of_2[reason.substr(0, reason.find(':'))];
     }
     if (event != "accepted") continue;
     if (t < cut_s) ++before;

@@ -39,9 +39,10 @@ int run(int domain_id, const std::string& partition, int agent_id, int peer_id,
   const bool discovered =
       participant.waitForParticipants({peerName(peer_id, partition)}, timeout).empty();
   const double discovered_ms = millisecondsSince(start);
-  // Own writer and the peer's match our reader; our writer matches both readers.
-  const bool matched = discovered && bus.waitForMatchedWriters(2, deadline - Clock::now()) >= 2 &&
-                       bus.waitForMatchedReaders(2, deadline - Clock::now()) >= 2;
+  // Plans travel in per-sender partitions: the peer's writer matches our reader, our writer
+  // the peer's reader (each hears the other only).
+  const bool matched = discovered && bus.waitForMatchedWriters(1, deadline - Clock::now()) >= 1 &&
+                       bus.waitForMatchedReaders(1, deadline - Clock::now()) >= 1;
   const double matched_ms = millisecondsSince(start);
 
   dnmpc::TrajectoryPacket packet;

@@ -26,6 +26,10 @@ fi
 program="$1"
 shift
 case "$program" in
+  -h | --help)
+    sed -n '2,/^set -eu/p' "$0" | sed '$d; s/^# \{0,1\}//'
+    exit 0
+    ;;
   agent | record | sim | mission | profile) ;;
   *)
     echo "entrypoint: unknown program '$program': expected agent, record, sim, mission or profile" >&2

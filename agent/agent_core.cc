@@ -457,7 +457,13 @@ void AgentCore::step(std::uint64_t step_index, std::int64_t now_ns, const State&
   const double time_s = static_cast<double>(now_ns) * 1e-9;
   buildGoal(time_s, state);
   buildNeighbours(now_ns, state);
-  out->control = controller_.step(state, goal_, neighbours_);
+  // Real time may skip late steps (agent_daemon.cc): the controller hears how far it jumped.
+  const int steps_since_previous =
+      previous_step_ && step_index > *previous_step_
+          ? static_cast<int>(std::min<std::uint64_t>(step_index - *previous_step_, 1u << 20))
+          : 1;
+  previous_step_ = step_index;
+  out->control = controller_.step(state, goal_, neighbours_, steps_since_previous);
   out->input = out->control.applied_input;
 
   out->plan.stamp_ns = now_ns;

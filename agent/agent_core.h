@@ -154,6 +154,7 @@ class AgentCore {
   StateSamples goal_;
   StateSamples leader_samples_;
   std::vector<NeighbourInput> neighbours_;
+  std::optional<std::uint64_t> previous_step_;  // the step index of the last step()
 };
 
 }  // namespace dnmpc

@@ -257,7 +257,12 @@ int LocalController::scheduleCollisions(const LocalPlan& reference,
 }
 
 ControlStep LocalController::step(const State& state, const StateSamples& goal,
-                                  const std::vector<NeighbourInput>& neighbours) {
+                                  const std::vector<NeighbourInput>& neighbours,
+                                  int steps_since_previous) {
+  if (steps_since_previous < 1) {
+    throw std::invalid_argument("LocalController::step: steps_since_previous " +
+                                std::to_string(steps_since_previous) + "; expected >= 1");
+  }
   ControlStep out;
   // Offset-free MPC: what the model missed over the last step, smoothed, is assumed to persist
   // (buildData puts it into the prediction and the reference input).
@@ -265,7 +270,9 @@ ControlStep LocalController::step(const State& state, const StateSamples& goal,
   // leaves within one step are second order, and what the model misses there otherwise
   // (turns, input-dependent errors) must not feed back through the prediction.
   if (config_.disturbance_gain > 0.0 && has_last_) {
-    const State missed = state - model_.step(last_state_, last_input_);
+    State predicted = last_state_;
+    for (int k = 0; k < steps_since_previous; ++k) predicted = model_.step(predicted, last_input_);
+    const State missed = state - predicted;
     if (missed.allFinite()) {
       for (int i : {kVx, kVy}) {
         disturbance_(i) += config_.disturbance_gain * (missed(i) - disturbance_(i));
@@ -286,6 +293,12 @@ ControlStep LocalController::step(const State& state, const StateSamples& goal,
   LocalPlan warm;
   if (has_previous_plan_) {
     shiftPlan(previous_plan_, state, &warm);
+    // Skipped steps: shifted once per sample period that passed (at most a whole horizon).
+    const int extra = std::min(steps_since_previous, config_.problem.prediction_steps) - 1;
+    for (int k = 0; k < extra; ++k) {
+      const LocalPlan once = warm;
+      shiftPlan(once, state, &warm);
+    }
   } else {
     // First step: the reference input open loop, a smooth guess whatever the initial error
     // (the high-gain law, saturated, can swing the heading around far from cruise).

@@ -63,8 +63,12 @@ class LocalController {
                   std::unique_ptr<NlpSolver> solver);
 
   // One step at time t from the measured state; goal is g_k at t + kT (6 x (N_p + 1)).
+  // steps_since_previous (>= 1): sample periods since the previous call, more than one when a
+  // real-time agent skipped late steps, during which the vehicle held the last input: the
+  // warm start is the previous plan shifted that far, and the disturbance estimate compares
+  // with the model run that long under the held input.
   ControlStep step(const State& state, const StateSamples& goal,
-                   const std::vector<NeighbourInput>& neighbours);
+                   const std::vector<NeighbourInput>& neighbours, int steps_since_previous = 1);
 
   const LocalControllerConfig& config() const { return config_; }
   const VehicleModel& model() const { return model_; }

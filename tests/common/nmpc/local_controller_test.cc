@@ -176,6 +176,50 @@ TEST(LocalControllerTest, OffsetFreeMpcRemovesTheOffsetOfAConstantDisturbance) {
   RecordProperty("cross_track_offset_free_m", std::to_string(across_offset_free));
 }
 
+// A real-time agent that skipped late steps (the vehicle held its last input meanwhile) tells
+// the controller how many periods passed: the disturbance estimate compares with the model run
+// that long under the held input, so an exact model estimates no disturbance, where a one-step
+// comparison would mistake the skipped motion for one; the warm start is the previous plan
+// shifted as far, its inputs those planned for then. Zero periods are refused.
+TEST(LocalControllerTest, SkippedStepsShiftTheWarmStartAndKeepTheDisturbanceEstimate) {
+  const VehicleModel model(VehicleParameters{}, 0.1);
+  LocalControllerConfig config = smallConfig();
+  config.problem.terminal_gain.setZero();
+  config.disturbance_gain = 0.5;
+  // Two steps, then four periods with the second step's input held; returns that input and
+  // the third step, told that `told` periods passed.
+  auto run = [&](int told) {
+    LocalController controller(model, config, std::make_unique<IpoptSolver>());
+    State x = State::Zero();
+    x(kVx) = 3.0;
+    x(kY) = 1.0;
+    const ControlStep first = controller.step(x, straightGoal(0.0, 20, 0.0), {});
+    x = model.step(x, first.applied_input);
+    const ControlStep second = controller.step(x, straightGoal(0.1, 20, 0.0), {});
+    for (int k = 0; k < 4; ++k) x = model.step(x, second.applied_input);
+    return std::make_pair(second, controller.step(x, straightGoal(0.5, 20, 0.0), {}, told));
+  };
+  const auto [second, told_four] = run(4);
+  EXPECT_LT(told_four.disturbance.norm(), 1e-9);
+  EXPECT_GT(run(1).second.disturbance.norm(), 1e-3);
+  // The warm start is the previous plan shifted by four: with a solver that never converges
+  // the shifted plan is what is applied, and its inputs are the previous plan's four on.
+  LocalController stalling(model, smallConfig(), std::make_unique<StallingSolver>());
+  State y = State::Zero();
+  y(kVx) = 3.0;
+  const ControlStep planned = stalling.step(y, straightGoal(0.0, 20, -2.0), {});
+  for (int k = 0; k < 4; ++k) y = model.step(y, planned.applied_input);
+  const ControlStep skipped = stalling.step(y, straightGoal(0.4, 20, -2.0), {}, 4);
+  ASSERT_EQ(skipped.fallback, FallbackReason::kSolverFailed);
+  const int n = static_cast<int>(planned.plan.inputs.cols());
+  for (int k = 1; k + 4 < n - 1; ++k) {  // (the first input is re-derived from the state)
+    EXPECT_EQ(skipped.plan.inputs.col(k), planned.plan.inputs.col(k + 4)) << "k = " << k;
+  }
+  LocalController controller(model, config, std::make_unique<IpoptSolver>());
+  EXPECT_THROW(controller.step(State::Zero(), straightGoal(0.0, 20, 0.0), {}, 0),
+               std::invalid_argument);
+}
+
 // Constraint mode, one neighbour head on (predicted at constant velocity, no formation term):
 // the plan keeps R_min + margin at every k whenever its slack is zero (the half-planes are
 // sufficient), and the agent gives way to its right (south, flying east).

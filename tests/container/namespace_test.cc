@@ -4,7 +4,8 @@
 // machine's own network namespace). Each program runs as the container recipe runs it
 // (container/entrypoint.sh: dnmpc-profile writes the host's profile from DNMPC_ADDRESS and
 // DNMPC_PEERS, then the program runs with it). Asserted on the recorded run directories:
-// - lockstep: the in-process run's bytes (trajectories, packets, plans), as on loopback;
+// - lockstep: the in-process run's bytes (trajectories, packets, plans), as on loopback, with
+//   simple discovery (every host a peer) and with the recorder's host as discovery server;
 // - real time with faults injected at the packet level by nftables inside the namespaces
 //   (this kernel has no netem): 20 % of the packets dropped each way on agent 3's link for the
 //   whole run, and agent 2's link cut for 5 s. The agents keep running, the cut shows in
@@ -173,10 +174,13 @@ class NamespaceTest : public ::testing::Test {
 
   // A program of the project run as container/entrypoint.sh runs it, inside host `host`'s
   // namespace, with the environment a container of container/compose.yaml gets.
+  // With `discovery_server`, host 0 (the recorder) is the discovery server and every other
+  // host its client (DNMPC_DISCOVERY, DNMPC_SERVER_ADDRESS) instead of DNMPC_PEERS.
   static std::unique_ptr<ChildProcess> startOnHost(const TestNetwork& network, int host,
                                                    const std::string& program,
                                                    const std::vector<std::string>& arguments,
-                                                   const std::string& log_path) {
+                                                   const std::string& log_path,
+                                                   bool discovery_server = false) {
     ChildSpec spec;
     spec.name = program + " on host " + std::to_string(host);
     spec.argv = {ipProgram(),
@@ -192,6 +196,11 @@ class NamespaceTest : public ::testing::Test {
         "DNMPC_PROFILE_OUT=" + log_path + ".profile.xml",
         // Whatever the caller's environment says, the profile is the entrypoint's.
         "FASTRTPS_DEFAULT_PROFILES_FILE="};
+    if (discovery_server) {
+      spec.environment.push_back(std::string("DNMPC_DISCOVERY=") +
+                                 (host == 0 ? "server" : "client"));
+      spec.environment.push_back("DNMPC_SERVER_ADDRESS=" + network.address(0));
+    }
     spec.output_path = log_path;
     return std::make_unique<ChildProcess>(spec);
   }
@@ -199,11 +208,9 @@ class NamespaceTest : public ::testing::Test {
   // The recorder on host 0, agents 1..5 on hosts 1..5; `mode` lockstep (the recorder is the
   // clock) or realtime.
   // In real time the agents start at `start_unix_ns` (0: the leader picks the start).
-  static std::vector<std::unique_ptr<ChildProcess>> startFleet(const TestNetwork& network,
-                                                               const std::string& scenario_path,
-                                                               const std::string& run,
-                                                               bool lockstep,
-                                                               std::int64_t start_unix_ns = 0) {
+  static std::vector<std::unique_ptr<ChildProcess>> startFleet(
+      const TestNetwork& network, const std::string& scenario_path, const std::string& run,
+      bool lockstep, std::int64_t start_unix_ns = 0, bool discovery_server = false) {
     const std::vector<std::string> common = {"--scenario",
                                              scenario_path,
                                              "--domain",
@@ -216,7 +223,8 @@ class NamespaceTest : public ::testing::Test {
     std::vector<std::string> record = {"--out", run};
     record.insert(record.end(), common.begin(), common.end());
     if (lockstep) record.push_back("--clock");
-    fleet.push_back(startOnHost(network, 0, "record", record, run + ".record.log"));
+    fleet.push_back(
+        startOnHost(network, 0, "record", record, run + ".record.log", discovery_server));
     for (int id = 1; id <= 5; ++id) {
       std::vector<std::string> agent = {"--id", std::to_string(id), "--mode",
                                         lockstep ? "lockstep" : "realtime"};
@@ -225,8 +233,8 @@ class NamespaceTest : public ::testing::Test {
       if (start_unix_ns != 0) {
         agent.insert(agent.end(), {"--start-at-unix-ns", std::to_string(start_unix_ns)});
       }
-      fleet.push_back(
-          startOnHost(network, id, "agent", agent, run + ".agent_" + std::to_string(id) + ".log"));
+      fleet.push_back(startOnHost(network, id, "agent", agent,
+                                  run + ".agent_" + std::to_string(id) + ".log", discovery_server));
     }
     return fleet;
   }
@@ -272,6 +280,33 @@ TEST_F(NamespaceTest, AFleetOnSixHostsWritesTheInProcessRunsBytes) {
   EXPECT_NE(profile.find("<address>" + network.address(3) + "</address>"), std::string::npos);
   EXPECT_NE(profile.find("<address>" + network.address(5) + "</address>"), std::string::npos);
   EXPECT_EQ(profile.find("127.0.0.1"), std::string::npos) << profile;
+}
+
+// The same hosts with the recorder's host as the discovery server and the others its clients
+// (the entrypoint's DNMPC_DISCOVERY): the agents find each other through the server alone, and
+// the lockstep run is still the in-process run's bytes.
+TEST_F(NamespaceTest, AFleetDiscoveringThroughTheRecordersHostWritesTheSameBytes) {
+  TestNetwork network(6);
+  ASSERT_TRUE(network.problem().empty()) << network.problem();
+  const std::string scenario_path = writeScenario("paper_2s_server", 2.0);
+  const std::string in_process = scenario_path + ".in_process";
+  {
+    ClosedLoopOptions options;
+    options.run_directory = in_process;
+    runClosedLoop(loadScenarioFile(scenario_path), options);
+  }
+  const std::string run = root() + "/lockstep_server";
+  auto fleet = startFleet(network, scenario_path, run, true, 0, true);
+  expectAllExitCleanly(fleet, run);
+  for (const char* file : {"trajectories.csv", "packets.csv", "plans.csv"}) {
+    EXPECT_EQ(readFile(run + "/" + file), readFile(in_process + "/" + file)) << file;
+  }
+  EXPECT_EQ(readSummary(run).at("agents_lost"), "[]");
+  const std::string client = readFile(run + ".agent_4.log.profile.xml");
+  EXPECT_NE(client.find("<discoveryProtocol>CLIENT</discoveryProtocol>"), std::string::npos);
+  EXPECT_NE(client.find("<address>" + network.address(0) + "</address>"), std::string::npos);
+  EXPECT_EQ(client.find("<initialPeersList>"), std::string::npos) << client;
+  EXPECT_NE(readFile(run + ".record.log.profile.xml").find("SERVER"), std::string::npos);
 }
 
 // Real time, 20 s: agent 3's link loses 20 % of the packets each way all run long, agent 2's

@@ -460,7 +460,8 @@ void AgentCore::step(std::uint64_t step_index, std::int64_t now_ns, const State&
   // Real time may skip late steps (agent_daemon.cc): the controller hears how far it jumped.
   const int steps_since_previous =
       previous_step_ && step_index > *previous_step_
-          ? static_cast<int>(std::min<std::uint64_t>(step_index - *previous_step_, 1u << 20))
+          ? static_cast<int>(std::min<std::uint64_t>(step_index - *previous_step_,
+                                                      std::numeric_limits<int>::max()))
           : 1;
   previous_step_ = step_index;
   out->control = controller_.step(state, goal_, neighbours_, steps_since_previous);

@@ -1,6 +1,7 @@
 # DDS topic types, generated at build time with fastddsgen into the build tree (never committed).
-# -typeobject registers a TypeObject per type: Fast DDS's DDS-SQL content filter needs it to
-# evaluate expressions on fields (the trajectory bus filters on sender_id).
+# -typeobject generates a TypeObject per type, registered before any participant exists
+# (common/dds/participant.cc: a discovery thread building a remote endpoint's dynamic type
+# raced with lazy registration). The plan readers' filter reads the CDR bytes and needs none.
 find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
 
 set(DNMPC_IDL_FILE ${CMAKE_CURRENT_SOURCE_DIR}/dnmpc.idl)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "common/core/angles.h"
 
@@ -269,7 +270,9 @@ ControlStep LocalController::step(const State& state, const StateSamples& goal,
   // Only the velocities: a force (wind) acts on them; the position and heading errors it
   // leaves within one step are second order, and what the model misses there otherwise
   // (turns, input-dependent errors) must not feed back through the prediction.
-  if (config_.disturbance_gain > 0.0 && has_last_) {
+  // A gap longer than the horizon is too long to tell a disturbance from the model's drift.
+  if (config_.disturbance_gain > 0.0 && has_last_ &&
+      steps_since_previous <= config_.problem.prediction_steps) {
     State predicted = last_state_;
     for (int k = 0; k < steps_since_previous; ++k) predicted = model_.step(predicted, last_input_);
     const State missed = state - predicted;
@@ -295,9 +298,10 @@ ControlStep LocalController::step(const State& state, const StateSamples& goal,
     shiftPlan(previous_plan_, state, &warm);
     // Skipped steps: shifted once per sample period that passed (at most a whole horizon).
     const int extra = std::min(steps_since_previous, config_.problem.prediction_steps) - 1;
+    LocalPlan spare;
     for (int k = 0; k < extra; ++k) {
-      const LocalPlan once = warm;
-      shiftPlan(once, state, &warm);
+      shiftPlan(warm, state, &spare);
+      std::swap(warm, spare);
     }
   } else {
     // First step: the reference input open loop, a smooth guess whatever the initial error

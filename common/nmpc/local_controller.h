@@ -65,8 +65,9 @@ class LocalController {
   // One step at time t from the measured state; goal is g_k at t + kT (6 x (N_p + 1)).
   // steps_since_previous (>= 1): sample periods since the previous call, more than one when a
   // real-time agent skipped late steps, during which the vehicle held the last input: the
-  // warm start is the previous plan shifted that far, and the disturbance estimate compares
-  // with the model run that long under the held input.
+  // warm start is the previous plan shifted that far (at most a horizon), and the disturbance
+  // estimate compares with the model run that long under the held input (not updated after a
+  // gap longer than the horizon).
   ControlStep step(const State& state, const StateSamples& goal,
                    const std::vector<NeighbourInput>& neighbours, int steps_since_previous = 1);
 

@@ -155,13 +155,21 @@ class NamespaceTest : public ::testing::Test {
       const std::filesystem::path dir = std::filesystem::temp_directory_path() /
                                         ("dnmpc_namespace_" + std::to_string(::getpid()));
       std::filesystem::remove_all(dir);
-      std::filesystem::create_directories(dir);
       return dir.string();
     }();
+    std::filesystem::create_directories(path);  // again after a repeat's tear-down
     return path;
   }
   static void TearDownTestSuite() {
     if (!::testing::UnitTest::GetInstance()->Failed()) std::filesystem::remove_all(root());
+  }
+
+  // The in-process closed loop's run directory for a scenario file.
+  static std::string inProcessRun(const std::string& scenario_path) {
+    ClosedLoopOptions options;
+    options.run_directory = scenario_path + ".in_process";
+    runClosedLoop(loadScenarioFile(scenario_path), options);
+    return options.run_directory;
   }
 
   static std::string writeScenario(const std::string& name, double duration_s) {
@@ -175,7 +183,8 @@ class NamespaceTest : public ::testing::Test {
   // A program of the project run as container/entrypoint.sh runs it, inside host `host`'s
   // namespace, with the environment a container of container/compose.yaml gets.
   // With `discovery_server`, host 0 (the recorder) is the discovery server and every other
-  // host its client (DNMPC_DISCOVERY, DNMPC_SERVER_ADDRESS) instead of DNMPC_PEERS.
+  // host its client (DNMPC_DISCOVERY, DNMPC_SERVER_ADDRESS; the entrypoint then ignores
+  // DNMPC_PEERS).
   static std::unique_ptr<ChildProcess> startOnHost(const TestNetwork& network, int host,
                                                    const std::string& program,
                                                    const std::vector<std::string>& arguments,
@@ -259,12 +268,7 @@ TEST_F(NamespaceTest, AFleetOnSixHostsWritesTheInProcessRunsBytes) {
   TestNetwork network(6);
   ASSERT_TRUE(network.problem().empty()) << network.problem();
   const std::string scenario_path = writeScenario("paper_3s", 3.0);
-  const std::string in_process = scenario_path + ".in_process";
-  {
-    ClosedLoopOptions options;
-    options.run_directory = in_process;
-    runClosedLoop(loadScenarioFile(scenario_path), options);
-  }
+  const std::string in_process = inProcessRun(scenario_path);
   const std::string run = root() + "/lockstep";
   auto fleet = startFleet(network, scenario_path, run, true);
   expectAllExitCleanly(fleet, run);
@@ -289,12 +293,7 @@ TEST_F(NamespaceTest, AFleetDiscoveringThroughTheRecordersHostWritesTheSameBytes
   TestNetwork network(6);
   ASSERT_TRUE(network.problem().empty()) << network.problem();
   const std::string scenario_path = writeScenario("paper_2s_server", 2.0);
-  const std::string in_process = scenario_path + ".in_process";
-  {
-    ClosedLoopOptions options;
-    options.run_directory = in_process;
-    runClosedLoop(loadScenarioFile(scenario_path), options);
-  }
+  const std::string in_process = inProcessRun(scenario_path);
   const std::string run = root() + "/lockstep_server";
   auto fleet = startFleet(network, scenario_path, run, true, 0, true);
   expectAllExitCleanly(fleet, run);
@@ -320,6 +319,7 @@ TEST_F(NamespaceTest, PacketLossAndALinkCutLeaveTheAgentsRunningAndShowInPackets
   ASSERT_TRUE(network.problem().empty()) << network.problem();
   const double duration_s = 20.0;
   const std::string scenario_path = writeScenario("paper_20s", duration_s);
+  const double sample_time_s = loadScenarioFile(scenario_path).horizon.sample_time_s;
   const std::string run = root() + "/faults";
   network.addRule(3, "dnmpc_loss", "numgen random mod 100 < 20 drop");
   ASSERT_TRUE(network.problem().empty()) << network.problem();
@@ -355,7 +355,7 @@ TEST_F(NamespaceTest, PacketLossAndALinkCutLeaveTheAgentsRunningAndShowInPackets
   std::map<int, std::set<long>> steps;
   for (const auto& row : readCsv(trajectories)) {
     steps[std::stoi(row.at(trajectory_agent))].insert(
-        std::lround(std::stod(row.at(trajectory_t)) / 0.1));
+        std::lround(std::stod(row.at(trajectory_t)) / sample_time_s));
   }
   const std::string daemon = run + "/daemon.csv";
   const int daemon_agent = columnIndex(daemon, "agent");
@@ -364,7 +364,7 @@ TEST_F(NamespaceTest, PacketLossAndALinkCutLeaveTheAgentsRunningAndShowInPackets
   for (const auto& row : readCsv(daemon)) {
     skipped[std::stoi(row.at(daemon_agent))] += std::stol(row.at(skipped_before));
   }
-  const long expected = std::lround(duration_s / 0.1);
+  const long expected = std::lround(duration_s / sample_time_s);
   for (int id = 1; id <= 5; ++id) {
     if (id == 2) continue;
     EXPECT_EQ(static_cast<long>(steps[id].size()) + skipped[id], expected) << "agent " << id;
@@ -374,7 +374,7 @@ TEST_F(NamespaceTest, PacketLossAndALinkCutLeaveTheAgentsRunningAndShowInPackets
   EXPECT_EQ(*steps[2].rbegin(), expected - 1);
   long missing_outside_cut = 0;
   for (long step = 0; step < expected; ++step) {
-    const double t = static_cast<double>(step) * 0.1;
+    const double t = static_cast<double>(step) * sample_time_s;
     if (steps[2].count(step) == 0 && (t < cut_s - 0.5 || t > restored_s + 6.0)) {
       ++missing_outside_cut;
     }

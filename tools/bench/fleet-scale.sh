@@ -23,6 +23,8 @@ bin="$here/build/bin"
 [ -x "$bin/dnmpc-launch" ] || { echo "fleet-scale: $bin/dnmpc-launch missing; build first (tools/build.sh)" >&2; exit 2; }
 work="$(mktemp -d /tmp/dnmpc_fleet_scale.XXXXXX)"
 trap 'rm -rf "$work"' EXIT
+# shellcheck source=tools/bench/isolated-launch.sh
+source "$here/tools/bench/isolated-launch.sh"
 
 summary_value() { awk -v key="$1" -F': ' '$1 == key { print $2 }' "$2/recorder_summary.yaml"; }
 
@@ -33,17 +35,9 @@ run_one() {  # $1 agents, $2 mode, $3 discovery
     --topology k-nearest --k 2 --seed 1 --base "$here/scenarios/paper_weak.yaml" \
     --out "$scenario" > /dev/null 2>&1
   echo "fleet-scale: $agents agents, $mode, $discovery discovery, $duration s ..." >&2
-  unshare -n bash -c '
-    set -euo pipefail
-    ip link set lo up
-    lo_tx() { awk -F"[: ]+" "/^ *lo:/ { print \$11 }" /proc/net/dev; }
-    before=$(lo_tx)
-    TIMEFORMAT="%R %U %S"
-    { time "$0" "$1" --out "$2" --mode "$3" --duration-s "$4" --discovery "$5" --quiet \
-        --no-report > "$2.log" 2>&1 ; } 2> "$2.time" || true
-    after=$(lo_tx)
-    echo $((after - before)) > "$2.bytes"
-  ' "$bin/dnmpc-launch" "$scenario" "$out" "$mode" "$duration" "$discovery"
+  local status=0  # a failed run is reported in its row
+  isolated_launch "$bin/dnmpc-launch" "$scenario" "$out" "$mode" "$duration" \
+    --discovery "$discovery" || status=$?
   if [ ! -f "$out/recorder_summary.yaml" ]; then
     printf '| %d | %s | %s | run failed: %s |||||\n' "$agents" "$mode" "$discovery" \
       "$(grep -m1 -E 'Assertion|killed|exit [1-9]' "$out.log" "$out"/logs/*.log 2>/dev/null | head -c 160)"
@@ -59,7 +53,7 @@ run_one() {  # $1 agents, $2 mode, $3 discovery
     timing="$(summary_value wall_s_per_sim_s "$out") wall s per sim s"
   fi
   local failed=""
-  grep -q ": exit 0" "$out.log" && ! grep -qE "(exit [1-9]|signal)" "$out.log" || failed=" (a process failed: $out.log)"
+  [ "$status" -eq 0 ] || failed=" (dnmpc-launch exit $status: a process failed)"
   printf '| %d | %s | %s | %s | %s | %s | %s |%s\n' "$agents" "$mode" "$discovery" "$cpu" \
     "$timing" "$discovery_s" "$bytes" "$failed"
 }

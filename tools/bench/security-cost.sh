@@ -18,22 +18,13 @@ launch="$here/build/bin/dnmpc-launch"
 [ -f "$scenario" ] || { echo "security-cost: scenario '$scenario' not found" >&2; exit 2; }
 work="$(mktemp -d /tmp/dnmpc_security_cost.XXXXXX)"
 trap 'rm -rf "$work"' EXIT
+# shellcheck source=tools/bench/isolated-launch.sh
+source "$here/tools/bench/isolated-launch.sh"
 
 run_one() {  # $1: label, $2...: extra dnmpc-launch flags
   local label="$1"; shift
   local out="$work/$label"
-  unshare -n bash -c '
-    set -euo pipefail
-    ip link set lo up
-    # /proc/net/dev is the namespace'"'"'s own (sysfs would show the host'"'"'s loopback).
-    lo_tx() { awk -F"[: ]+" "/^ *lo:/ { print \$11 }" /proc/net/dev; }
-    before=$(lo_tx)
-    TIMEFORMAT="%R %U %S"
-    { time "$0" "$1" --out "$2" --mode "$3" --duration-s "$4" --quiet --no-report "${@:5}" \
-        > "$2.log" 2>&1 ; } 2> "$2.time"
-    after=$(lo_tx)
-    echo $((after - before)) > "$2.bytes"
-  ' "$launch" "$scenario" "$out" "$mode" "$duration" "$@"
+  isolated_launch "$launch" "$scenario" "$out" "$mode" "$duration" "$@"
   local cpu bytes plans discovery
   cpu=$(awk -v d="$duration" '{ printf "%.3f", ($2 + $3) / d }' "$out.time")
   bytes=$(cat "$out.bytes")

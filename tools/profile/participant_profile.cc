@@ -112,6 +112,7 @@ std::string participantProfileXml(const ProfileOptions& options) {
   }
   const std::string server_address =
       options.server_address.empty() ? address : options.server_address;
+  const std::string name = profileName(options);
 
   std::ostringstream xml;
   xml << "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n"
@@ -123,7 +124,7 @@ std::string participantProfileXml(const ProfileOptions& options) {
       << "  <profiles>\n"
       << "    <transport_descriptors>\n"
       << "      <transport_descriptor>\n"
-      << "        <transport_id>" << profileName(options) << "_udp</transport_id>\n"
+      << "        <transport_id>" << name << "_udp</transport_id>\n"
       << "        <type>UDPv4</type>\n"
       << "        <interfaceWhiteList>\n"
       << "          <address>" << address << "</address>\n"
@@ -132,15 +133,14 @@ std::string participantProfileXml(const ProfileOptions& options) {
       << "</maxInitialPeersRange>\n"
       << "      </transport_descriptor>\n"
       << "    </transport_descriptors>\n"
-      << "    <participant profile_name=\"" << profileName(options)
-      << "\" is_default_profile=\"true\">\n"
+      << "    <participant profile_name=\"" << name << "\" is_default_profile=\"true\">\n"
       << "      <rtps>\n";
   if (options.discovery == DiscoveryRole::kServer) {
     xml << "        <prefix>" << kDiscoveryServerPrefix << "</prefix>\n";
   }
   xml << "        <useBuiltinTransports>false</useBuiltinTransports>\n"
       << "        <userTransports>\n"
-      << "          <transport_id>" << profileName(options) << "_udp</transport_id>\n"
+      << "          <transport_id>" << name << "_udp</transport_id>\n"
       << "        </userTransports>\n"
       << "        <defaultUnicastLocatorList>\n"
       << locatorXml("          ", address, 0) << "        </defaultUnicastLocatorList>\n"

@@ -2,10 +2,14 @@
 // ctest runs never see each other), and loopback-only participant options.
 #pragma once
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+#include <gtest/gtest.h>
+
 #include <chrono>
 #include <cstdlib>
+#include <memory>
 #include <random>
-#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <string>
 
 #include "common/dds/participant.h"
@@ -50,6 +54,19 @@ inline std::string sourcePath(const std::string& relative_path) {
 }
 
 inline constexpr std::chrono::seconds kDiscoveryTimeout{5};
+
+// The participant's only transport, which must be UDPv4 with the builtin transports off; null,
+// and a test failure, otherwise.
+inline std::shared_ptr<eprosima::fastdds::rtps::UDPv4TransportDescriptor> onlyUdpTransport(
+    const eprosima::fastdds::dds::DomainParticipantQos& qos) {
+  EXPECT_FALSE(qos.transport().use_builtin_transports);
+  EXPECT_EQ(qos.transport().user_transports.size(), 1u);
+  if (qos.transport().user_transports.size() != 1) return nullptr;
+  auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(
+      qos.transport().user_transports.front());
+  EXPECT_NE(udp, nullptr) << "the transport is not UDPv4";
+  return udp;
+}
 
 // Within its scope, participants of this process talk through their transports as between
 // processes: Fast DDS's intra-process delivery (its default) hands samples over directly,

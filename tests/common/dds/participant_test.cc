@@ -65,10 +65,7 @@ void expectAllUdpSocketsOnLoopback() {
 
 TEST(LoopbackParticipantQos, UsesOnlyAUdpTransportWhitelistedToLoopback) {
   const auto qos = loopbackParticipantQos("probe");
-  EXPECT_FALSE(qos.transport().use_builtin_transports);
-  ASSERT_EQ(qos.transport().user_transports.size(), 1u);
-  const auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(
-      qos.transport().user_transports.front());
+  const auto udp = testing::onlyUdpTransport(qos);
   ASSERT_NE(udp, nullptr);
   EXPECT_EQ(udp->interfaceWhiteList, std::vector<std::string>{"127.0.0.1"});
   EXPECT_GE(udp->maxInitialPeersRange, 64u);
@@ -98,10 +95,7 @@ TEST(DdsParticipant, XmlProfileLoadsAndAnnouncesOnlyLoopbackLocators) {
   eprosima::fastdds::dds::DomainParticipantQos loaded;
   first.get()->get_qos(loaded);
   const auto expected = loopbackParticipantQos(first_options.name);
-  EXPECT_FALSE(loaded.transport().use_builtin_transports);
-  ASSERT_EQ(loaded.transport().user_transports.size(), 1u);
-  const auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(
-      loaded.transport().user_transports.front());
+  const auto udp = testing::onlyUdpTransport(loaded);
   ASSERT_NE(udp, nullptr);
   EXPECT_EQ(udp->interfaceWhiteList, std::vector<std::string>{"127.0.0.1"});
   EXPECT_EQ(udp->maxInitialPeersRange, kDdsMaxParticipantsPerHost);

@@ -1368,12 +1368,18 @@ TEST_F(MultiProcessTest, AKilledAgentRestartedInRealTimeWithRejoinResumesTheRun)
 TEST_F(MultiProcessTest, RealTimeRunRecordsEveryStepAndCountsOverruns) {
   const std::string scenario_path = writeScenario("paper_2s", 2.0);
   const std::string run = root() + "/realtime";
+  const std::int64_t launched_ns = unixNow_ns();
   ASSERT_EQ(launch(scenario_path, run, {"--mode", "realtime"}), 0) << readFile(run + ".launch.log");
+  const std::int64_t ended_ns = unixNow_ns();
   // Every step recorded, or skipped by an agent more than a step behind (a loaded machine).
   EXPECT_EQ(stepsAccountedFor(run),
             (std::map<int, int>{{1, 20}, {2, 20}, {3, 20}, {4, 20}, {5, 20}}));
   const std::map<std::string, std::string> summary = readSummary(run);
   EXPECT_EQ(summary.at("mode"), "realtime");
+  // The leader's start time, as the recorder heard it: after the launch, 2 s before its end.
+  const std::int64_t start_ns = std::stoll(summary.at("start_unix_ns"));
+  EXPECT_GT(start_ns, launched_ns);
+  EXPECT_LT(start_ns, ended_ns - 2'000'000'000);
   EXPECT_EQ(std::stoi(summary.at("real_time_steps")) + std::stoi(summary.at("skipped_steps")),
             100);
   // The summary counts what daemon.csv records.

@@ -116,10 +116,7 @@ TEST(ParticipantProfile, ASimpleProfileIsLoadedAsOneUdpTransportOnTheAddressWith
 
   eprosima::fastdds::dds::DomainParticipantQos loaded;
   participant.get()->get_qos(loaded);
-  EXPECT_FALSE(loaded.transport().use_builtin_transports);
-  ASSERT_EQ(loaded.transport().user_transports.size(), 1u);
-  const auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(
-      loaded.transport().user_transports.front());
+  const auto udp = testing::onlyUdpTransport(loaded);
   ASSERT_NE(udp, nullptr);
   EXPECT_EQ(udp->interfaceWhiteList, std::vector<std::string>{"127.0.0.1"});
   EXPECT_EQ(udp->maxInitialPeersRange, 8u);

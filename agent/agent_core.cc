@@ -13,7 +13,7 @@
 #include "common/core/time_arithmetic.h"
 #include "common/graph/formation.h"
 #include "common/settings/scenario_graph.h"
-#include "common/terminal/terminal_ingredients.h"
+#include "common/terminal/agent_terminal.h"
 
 namespace dnmpc {
 namespace {
@@ -28,8 +28,8 @@ const AgentSettings& findAgent(const ScenarioSettings& scenario, int agent_id) {
   for (const AgentSettings& a : scenario.agents) {
     if (a.id == agent_id) return a;
   }
-  throw std::invalid_argument("agent id " + std::to_string(agent_id) +
-                              " is not in scenario '" + scenario.name + "'");
+  throw std::invalid_argument("agent id " + std::to_string(agent_id) + " is not in scenario '" +
+                              scenario.name + "'");
 }
 
 Topology topologyOf(const ScenarioSettings& scenario) {
@@ -51,22 +51,12 @@ const AgentSettings* leaderOf(const ScenarioSettings& scenario) {
 
 }  // namespace
 
-AgentDesign designAgent(const ScenarioSettings& scenario, const AgentSettings& agent,
-                        const Topology& topology) {
+AgentDesign designAgent(const ScenarioSettings& scenario, const AgentSettings& agent) {
   AgentDesign design;
   design.state_weight = scenario.weights.state_weight_diag.asDiagonal();
   design.input_weight = scenario.weights.input_weight_diag.asDiagonal();
-  design.neighbour_weight_sum.setZero();
-  for (int j : topology.inNeighbours(agent.id)) {
-    design.neighbour_weight_sum +=
-        interactionWeight(scenario, agent, findAgent(scenario, j));
-  }
-  const VehicleModel model(agent.vehicle, scenario.horizon.sample_time_s);
-  const TerminalIngredients terminal = designTerminalIngredients(
-      model, scenario.mission.cruise_speed_mps, design.state_weight,
-      scenario.weights.auxiliary_input_weight_scale * design.input_weight,
-      design.neighbour_weight_sum, scenario.constraints.max_thrust_n,
-      scenario.constraints.max_yaw_rate_radps, scenario.weights.terminal_method);
+  design.neighbour_weight_sum = neighbourWeightSum(scenario, agent);
+  const TerminalIngredients terminal = designAgentTerminal(scenario, agent);
 
   LocalControllerConfig& c = design.controller;
   c.problem.prediction_steps = scenario.horizon.prediction_steps;
@@ -82,10 +72,10 @@ AgentDesign designAgent(const ScenarioSettings& scenario, const AgentSettings& a
   c.problem.potential_cost_floor = scenario.collision.potential_cost_floor;
   c.collision = scenario.collision;
   c.disturbance_gain = scenario.estimation.disturbance_gain;
-  c.filter_bound = spatialFilterBoundTerms(
-      scenario.horizon.prediction_steps, scenario.collision.safety_radius_m,
-      scenario.constraints.max_speed_mps, design.state_weight, design.neighbour_weight_sum,
-      terminal.terminal_weight);
+  c.filter_bound =
+      spatialFilterBoundTerms(scenario.horizon.prediction_steps, scenario.collision.safety_radius_m,
+                              scenario.constraints.max_speed_mps, design.state_weight,
+                              design.neighbour_weight_sum, terminal.terminal_weight);
   // |z_o|: the initial error against the agent's reference at t = 0.
   State goal = State::Zero();
   const AgentSettings* leader = leaderOf(scenario);
@@ -109,7 +99,7 @@ AgentCore::AgentCore(const ScenarioSettings& scenario, int agent_id,
       agent_(findAgent(scenario, agent_id)),
       topology_(topologyOf(scenario)),
       model_(agent_.vehicle, scenario.horizon.sample_time_s),
-      design_(designAgent(scenario, agent_, topology_)),
+      design_(designAgent(scenario, agent_)),
       controller_(model_, design_.controller, std::move(solver)),
       encoder_(makeEncoder(scenario.codec)) {
   for (const AgentSettings& a : scenario_.agents) agents_by_id_[a.id] = &a;
@@ -126,12 +116,13 @@ AgentCore::AgentCore(const ScenarioSettings& scenario, int agent_id,
   }
   const int n = scenario_.horizon.prediction_steps;
   if (const int floats = payloadFloats(scenario_.codec, n); floats > kMaxPayloadFloats) {
-    throw std::invalid_argument(
-        "codec.kind " + scenario_.codec.kind + " with horizon.prediction_steps = " +
-        std::to_string(n) + ", codec.chebyshev_coefficients = " +
-        std::to_string(scenario_.codec.chebyshev_coefficients) + " needs " +
-        std::to_string(floats) + " payload floats; a packet carries at most " +
-        std::to_string(kMaxPayloadFloats) + " (idl/dnmpc.idl)");
+    throw std::invalid_argument("codec.kind " + scenario_.codec.kind +
+                                " with horizon.prediction_steps = " + std::to_string(n) +
+                                ", codec.chebyshev_coefficients = " +
+                                std::to_string(scenario_.codec.chebyshev_coefficients) + " needs " +
+                                std::to_string(floats) +
+                                " payload floats; a packet carries at most " +
+                                std::to_string(kMaxPayloadFloats) + " (idl/dnmpc.idl)");
   }
   constraint_mode_ = constraintMode(scenario_);
   goal_.resize(kStateSize, n + 1);
@@ -303,8 +294,7 @@ void AgentCore::buildGoal(double time_s, const State& state) {
     if (lead_m > 0.0) {
       // Held at most lead_m ahead of the vehicle's progress along its path, never back.
       const double progress_s = path.progressTime(Vector2(state(kX), state(kY)));
-      reference_time_s =
-          std::min(time_s - path_start_s, progress_s + lead_m / path.cruiseSpeed());
+      reference_time_s = std::min(time_s - path_start_s, progress_s + lead_m / path.cruiseSpeed());
       reference_time_s = std::max(reference_time_s, reference_time_s_);
       reference_time_s_ = reference_time_s;
     }
@@ -394,13 +384,13 @@ void AgentCore::buildNeighbours(std::int64_t now_ns, const State& state) {
     resample(plan->second.trajectory, time_s, t_s, n, &input.plan);
     input.weight = interactionWeight(scenario_, agent_, other);
     input.alignment_m.resize(2, n + 1);
-    const bool formation = agent_.role != AgentRole::kIndependent &&
-                           other.role != AgentRole::kIndependent;
+    const bool formation =
+        agent_.role != AgentRole::kIndependent && other.role != AgentRole::kIndependent;
     for (int k = 0; k <= n; ++k) {
-      input.alignment_m.col(k) =
-          formation ? relativeAlignment(agent_.formation_offset_m, other.formation_offset_m,
-                                        goal_(kTheta, k))
-                    : Vector2::Zero();
+      input.alignment_m.col(k) = formation
+                                     ? relativeAlignment(agent_.formation_offset_m,
+                                                         other.formation_offset_m, goal_(kTheta, k))
+                                     : Vector2::Zero();
     }
     if (constraint_mode_) {
       // The plan is as good as the codec's bound, and the neighbour has re-planned for as
@@ -444,8 +434,9 @@ void AgentCore::buildNeighbours(std::int64_t now_ns, const State& state) {
       predicted(kY) += x(kVy) * ahead_s;
       predicted(kOmega) = 0.0;
       input.plan.col(k) = predicted;
-      input.margin_m(k) = collision.clearance_m +
-                          std::min(collision.max_margin_m, collision.prediction_margin_mps * ahead_s);
+      input.margin_m(k) =
+          collision.clearance_m +
+          std::min(collision.max_margin_m, collision.prediction_margin_mps * ahead_s);
     }
     neighbours_.push_back(std::move(input));
   }
@@ -461,7 +452,7 @@ void AgentCore::step(std::uint64_t step_index, std::int64_t now_ns, const State&
   const int steps_since_previous =
       previous_step_ && step_index > *previous_step_
           ? static_cast<int>(std::min<std::uint64_t>(step_index - *previous_step_,
-                                                      std::numeric_limits<int>::max()))
+                                                     std::numeric_limits<int>::max()))
           : 1;
   previous_step_ = step_index;
   out->control = controller_.step(state, goal_, neighbours_, steps_since_previous);

@@ -27,24 +27,23 @@ namespace dnmpc {
 
 // Everything one step produced.
 struct AgentStepOutput {
-  Input input = Input::Zero();              // to apply over [t, t + T)
+  Input input = Input::Zero();  // to apply over [t, t + T)
   AgentStepReport report;
   ControlStep control;
-  PlannedTrajectory plan;                   // the own plan as planned (before encoding)
-  std::vector<TrajectoryPacket> outgoing;   // relayed copies first, then the own packet
-  std::vector<PacketEvent> events;          // sent, relayed, accepted and dropped packets
-  VehicleStateSample own_state;             // the state this step started from, for sensing
+  PlannedTrajectory plan;                  // the own plan as planned (before encoding)
+  std::vector<TrajectoryPacket> outgoing;  // relayed copies first, then the own packet
+  std::vector<PacketEvent> events;         // sent, relayed, accepted and dropped packets
+  VehicleStateSample own_state;            // the state this step started from, for sensing
 };
 
 // The per-agent cost weights and terminal ingredients derived from a scenario.
 struct AgentDesign {
-  StateMatrix state_weight;                 // Q
-  InputWeight input_weight;                 // R
-  StateMatrix neighbour_weight_sum;         // sum_j S_ij over the interaction neighbours
+  StateMatrix state_weight;          // Q
+  InputWeight input_weight;          // R
+  StateMatrix neighbour_weight_sum;  // sum_j S_ij over the interaction neighbours
   LocalControllerConfig controller;
 };
-AgentDesign designAgent(const ScenarioSettings& scenario, const AgentSettings& agent,
-                        const Topology& topology);
+AgentDesign designAgent(const ScenarioSettings& scenario, const AgentSettings& agent);
 
 class AgentCore {
  public:
@@ -130,11 +129,11 @@ class AgentCore {
   VehicleModel model_;
   std::optional<int> leader_id_;
   Vector2 leader_offset_m_ = Vector2::Zero();
-  std::optional<WaypointPath> mission_path_;   // the leader's reference (also followers' fallback)
-  std::optional<WaypointPath> own_path_;       // independent agents
-  std::vector<int> relay_targets_;             // out-neighbours that hear the leader through us
+  std::optional<WaypointPath> mission_path_;  // the leader's reference (also followers' fallback)
+  std::optional<WaypointPath> own_path_;      // independent agents
+  std::vector<int> relay_targets_;            // out-neighbours that hear the leader through us
   std::map<int, const AgentSettings*> agents_by_id_;
-  std::map<int, KnownPlan> known_;             // latest accepted plan per origin
+  std::map<int, KnownPlan> known_;  // latest accepted plan per origin
   // The two newest sensed samples per agent (newest first): a step uses the newest one
   // stamped before it.
   std::map<int, std::array<VehicleStateSample, 2>> sensed_;

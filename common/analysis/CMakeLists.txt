@@ -5,4 +5,4 @@ add_library(dnmpc::analysis ALIAS dnmpc_analysis)
 target_include_directories(dnmpc_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dnmpc_analysis
   PUBLIC dnmpc::core dnmpc::bus dnmpc::graph dnmpc::settings dnmpc::rundir Eigen3::Eigen
-  PRIVATE dnmpc::codec dnmpc::nmpc dnmpc_warnings)
+  PRIVATE dnmpc::codec dnmpc::nmpc dnmpc::terminal dnmpc_warnings)

@@ -282,6 +282,9 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
     neighbour_bounds[grid.agentIds()[a]] = bound;
   }
   analysis.small_gain = designSmallGainNetwork(scenario, neighbour_bounds, options.small_gain_k);
+  analysis.small_gain_corrected = designSmallGainNetwork(
+      scenario, neighbour_bounds, kCorrectedSmallGainK, SmallGainGains::kCorrected);
+  m.small_gain_corrected_k = analysis.small_gain_corrected.k;
   const SmallGainNetwork& network = analysis.small_gain;
   m.small_gain_k = network.k;
   m.strongly_connected = network.strongly_connected;
@@ -373,7 +376,11 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
       if (std::isfinite(v)) largest_value = std::max(largest_value, v);
     }
   }
-  if (largest_value > 0.0) m.small_gain_cycles = checkSmallGainCycles(network, largest_value);
+  if (largest_value > 0.0) {
+    m.small_gain_cycles = checkSmallGainCycles(network, largest_value);
+    m.small_gain_cycles_corrected =
+        checkSmallGainCycles(analysis.small_gain_corrected, largest_value);
+  }
   // The decrease test (run_metrics.h), corners counted apart.
   int decreased = 0, corner_decreased = 0;
   for (int t = 0; t + 1 < times; ++t) {

@@ -160,9 +160,9 @@ struct RunMetrics {
   int solver_fallbacks = 0;
   // Soft constraints: the terminal-set slack sigma and (constraint mode) the separation slack.
   double plan_slack_max = 0.0;
-  int plan_slack_steps = 0;             // agent-steps with sigma > 1e-6
+  int plan_slack_steps = 0;  // agent-steps with sigma > 1e-6
   double separation_slack_max_m = 0.0;
-  int separation_slack_steps = 0;       // agent-steps with a separation slack > 1e-6 m
+  int separation_slack_steps = 0;  // agent-steps with a separation slack > 1e-6 m
   std::map<std::string, int> solver_status_counts;
   std::map<std::string, int> fallback_reason_counts;
   double cpu_s_per_sim_s = 0.0;
@@ -173,12 +173,12 @@ struct RunMetrics {
   int collision_term_steps = 0;  // agent-steps with a collision term
 
   double small_gain_k = 0.0;
-  double small_gain_satisfied_fraction = kUndefined;  // agent-steps, Lemma 2 (in-block)
-  double small_gain_full_fraction = kUndefined;       // agent-steps, all in-neighbours
-  double small_gain_network_fraction = kUndefined;    // steps at which every block holds
+  double small_gain_satisfied_fraction = kUndefined;        // agent-steps, Lemma 2 (in-block)
+  double small_gain_full_fraction = kUndefined;             // agent-steps, all in-neighbours
+  double small_gain_network_fraction = kUndefined;          // steps at which every block holds
   double small_gain_local_satisfied_fraction = kUndefined;  // Lemma 2, w_max^i(t) local
   double small_gain_local_full_fraction = kUndefined;       // all in-neighbours, w_max^i(t) local
-  // Outside the ISpS ball (V_i > c_i, small_gain.h), where Theorem 3 asks for the condition:
+  // Above the offset (V_i > c_i, small_gain.h), where the practical condition can hold at all:
   int small_gain_outside_ball_steps = 0;                      // agent-steps
   double small_gain_outside_ball_fraction = kUndefined;       // of them, Lemma 2 holds
   double small_gain_outside_ball_full_fraction = kUndefined;  // of them, all neighbours hold
@@ -193,6 +193,10 @@ struct RunMetrics {
   // The cycle condition with the same (Remark 1) gains, small_gain_cycles.h, on (0, R] with R
   // the largest V_i of the run: every simple cycle within a block and its offset r*.
   SmallGainCycleCheck small_gain_cycles;
+  // The same cycle condition with the gains in the correct orientation (small_gain.h,
+  // THEORY.md) at the decrease margin k = kCorrectedSmallGainK, on the same (0, R].
+  double small_gain_corrected_k = kCorrectedSmallGainK;
+  SmallGainCycleCheck small_gain_cycles_corrected;
 
   std::vector<AgentMetrics> agents;  // scenario order
 };
@@ -216,7 +220,8 @@ struct RunSeries {
 struct RunAnalysis {
   RunMetrics metrics;
   RunSeries series;
-  SmallGainNetwork small_gain;
+  SmallGainNetwork small_gain;            // Remark 1's gains, k = MetricsOptions::small_gain_k
+  SmallGainNetwork small_gain_corrected;  // the corrected gains, the same w_max^i
 };
 
 // Throws RunDataError when the run does not fit the scenario (unknown agents, duplicate rows)

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "common/settings/scenario_graph.h"
+#include "common/terminal/agent_terminal.h"
 
 namespace dnmpc {
 namespace {
@@ -28,16 +29,9 @@ double smallestEigenvalue(const StateMatrix& matrix) {
       .minCoeff();
 }
 
-}  // namespace
-
-double SmallGainFunction::operator()(double r) const {
-  const double clamped = std::max(0.0, r);
-  return sqrt_coefficient * std::sqrt(clamped) + linear_coefficient * clamped;
-}
-
-SmallGainFunction remarkOneGain(int prediction_steps, double neighbour_bound_w_max,
-                                double lambda_s_max, double lambda_q_min_neighbour,
-                                int neighbourhood_size, double k) {
+// The ranges both gains need.
+void requireGainRanges(int prediction_steps, double neighbour_bound_w_max, double lambda_s_max,
+                       double lambda_q_min_neighbour, int neighbourhood_size) {
   require(prediction_steps >= 1,
           "small gain: prediction_steps must be >= 1, got " + std::to_string(prediction_steps));
   require(std::isfinite(neighbour_bound_w_max) && neighbour_bound_w_max >= 0.0,
@@ -50,6 +44,20 @@ SmallGainFunction remarkOneGain(int prediction_steps, double neighbour_bound_w_m
               std::to_string(lambda_q_min_neighbour));
   require(neighbourhood_size >= 1, "small gain: the neighbourhood size M must be >= 1, got " +
                                        std::to_string(neighbourhood_size));
+}
+
+}  // namespace
+
+double SmallGainFunction::operator()(double r) const {
+  const double clamped = std::max(0.0, r);
+  return sqrt_coefficient * std::sqrt(clamped) + linear_coefficient * clamped;
+}
+
+SmallGainFunction remarkOneGain(int prediction_steps, double neighbour_bound_w_max,
+                                double lambda_s_max, double lambda_q_min_neighbour,
+                                int neighbourhood_size, double k) {
+  requireGainRanges(prediction_steps, neighbour_bound_w_max, lambda_s_max, lambda_q_min_neighbour,
+                    neighbourhood_size);
   require(std::isfinite(k) && k > 0.0,
           "small gain: k must be finite and > 0, got " + std::to_string(k));
   SmallGainFunction gain;
@@ -60,13 +68,42 @@ SmallGainFunction remarkOneGain(int prediction_steps, double neighbour_bound_w_m
   return gain;
 }
 
+const char* toString(SmallGainGains gains) {
+  return gains == SmallGainGains::kCorrected ? "corrected" : "remark_1";
+}
+
+SmallGainFunction correctedGain(int prediction_steps, double neighbour_bound_w_max,
+                                double lambda_s_max, double lambda_q_min_own,
+                                double lambda_qf_max_own, double lambda_q_min_neighbour,
+                                int neighbourhood_size, double k) {
+  require(std::isfinite(k) && k >= 0.0,
+          "small gain: the decrease margin k must be finite and >= 0, got " + std::to_string(k));
+  require(std::isfinite(lambda_q_min_own) && lambda_q_min_own > 0.0,
+          "small gain: lambda_Q,min of the agent must be finite and > 0, got " +
+              std::to_string(lambda_q_min_own));
+  require(std::isfinite(lambda_qf_max_own) && lambda_qf_max_own > 0.0,
+          "small gain: lambda_Qf,max of the agent must be finite and > 0, got " +
+              std::to_string(lambda_qf_max_own));
+  requireGainRanges(prediction_steps, neighbour_bound_w_max, lambda_s_max, lambda_q_min_neighbour,
+                    neighbourhood_size);
+  const double rho = lambda_qf_max_own / lambda_q_min_own;
+  SmallGainFunction gain;
+  gain.sqrt_coefficient = 2.0 * (1.0 + k) * rho * static_cast<double>(prediction_steps - 1) *
+                          neighbour_bound_w_max * lambda_s_max / std::sqrt(lambda_q_min_neighbour);
+  gain.linear_coefficient = 2.0 * ((1.0 + k) * rho + static_cast<double>(prediction_steps)) *
+                            static_cast<double>(neighbourhood_size - 1) * lambda_s_max /
+                            lambda_q_min_neighbour;
+  return gain;
+}
+
 SmallGainNetwork makeSmallGainNetwork(const Topology& topology,
                                       const std::vector<SmallGainAgentParameters>& parameters,
-                                      int prediction_steps, double k) {
+                                      int prediction_steps, double k, SmallGainGains gains) {
   require(static_cast<int>(parameters.size()) == topology.size(),
           "small gain: expected parameters for " + std::to_string(topology.size()) +
               " agents, got " + std::to_string(parameters.size()));
   SmallGainNetwork network;
+  network.gains = gains;
   network.k = k;
   network.prediction_steps = prediction_steps;
   network.blocks = topology.stronglyConnectedBlocks();
@@ -88,9 +125,14 @@ SmallGainNetwork makeSmallGainNetwork(const Topology& topology,
       edge.neighbour_id = neighbour_id;
       edge.neighbour_index = topology.indexOf(neighbour_id);
       edge.same_block = block_of[edge.neighbour_index] == agent.block;
-      edge.gain = remarkOneGain(
-          prediction_steps, agent.parameters.neighbour_bound, agent.parameters.lambda_s_max,
-          parameters[edge.neighbour_index].lambda_q_min, agent.neighbourhood_size, k);
+      const SmallGainAgentParameters& p = agent.parameters;
+      const double lambda_q_neighbour = parameters[edge.neighbour_index].lambda_q_min;
+      edge.gain =
+          gains == SmallGainGains::kCorrected
+              ? correctedGain(prediction_steps, p.neighbour_bound, p.lambda_s_max, p.lambda_q_min,
+                              p.lambda_qf_max, lambda_q_neighbour, agent.neighbourhood_size, k)
+              : remarkOneGain(prediction_steps, p.neighbour_bound, p.lambda_s_max,
+                              lambda_q_neighbour, agent.neighbourhood_size, k);
       agent.edges.push_back(edge);
     }
     double max_sqrt = 0.0, max_linear = 0.0;
@@ -106,7 +148,8 @@ SmallGainNetwork makeSmallGainNetwork(const Topology& topology,
 }
 
 SmallGainNetwork designSmallGainNetwork(const ScenarioSettings& scenario,
-                                        const std::map<int, double>& neighbour_bounds, double k) {
+                                        const std::map<int, double>& neighbour_bounds, double k,
+                                        SmallGainGains gains) {
   const Topology topology = scenarioTopology(scenario);
   const StateMatrix q = scenario.weights.state_weight_diag.asDiagonal();
   const double lambda_q_min = smallestEigenvalue(q);
@@ -123,9 +166,12 @@ SmallGainNetwork designSmallGainNetwork(const ScenarioSettings& scenario,
     require(bound != neighbour_bounds.end(),
             "small gain: no neighbour bound w_max for agent " + std::to_string(agent.id));
     p.neighbour_bound = bound->second;
+    if (gains == SmallGainGains::kCorrected) {
+      p.lambda_qf_max = largestEigenvalue(designAgentTerminal(scenario, agent).terminal_weight);
+    }
     parameters.push_back(p);
   }
-  return makeSmallGainNetwork(topology, parameters, scenario.horizon.prediction_steps, k);
+  return makeSmallGainNetwork(topology, parameters, scenario.horizon.prediction_steps, k, gains);
 }
 
 void checkSmallGain(const SmallGainNetwork& network,

@@ -7,7 +7,8 @@ add_library(dnmpc_terminal
   log_det_program.cc
   nonlinear_terminal_check.cc
   terminal_ingredients.cc
-  terminal_set.cc)
+  terminal_set.cc
+  agent_terminal.cc)
 add_library(dnmpc::terminal ALIAS dnmpc_terminal)
 target_include_directories(dnmpc_terminal PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(dnmpc_terminal PUBLIC Eigen3::Eigen dnmpc::core PRIVATE dnmpc_warnings)
+target_link_libraries(dnmpc_terminal PUBLIC Eigen3::Eigen dnmpc::core dnmpc::settings PRIVATE dnmpc_warnings)

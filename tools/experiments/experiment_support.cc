@@ -78,7 +78,7 @@ RunOutcome analyseRunDirectory(const ExperimentContext& context, const ScenarioS
   outcome.data = readRunDirectory(directory);
   outcome.analysis = analyseRun(scenario, outcome.data, context.metrics);
   std::ofstream(directory + "/metrics.json")
-      << report::metricsToJson(outcome.analysis.metrics, outcome.analysis.small_gain).dump();
+      << report::metricsToJson(outcome.analysis).dump();
   return outcome;
 }
 

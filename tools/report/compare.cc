@@ -157,7 +157,7 @@ CompareResult writeComparison(const CompareOptions& options, std::ostream& log) 
     run.scenario_name = scenario.name;
     run.scenario = flattenYaml(readText(directory + "/scenario.yaml"));
     const RunAnalysis analysis = analyseRun(scenario, loaded.data, options.metrics);
-    flattenJson(metricsToJson(analysis.metrics, analysis.small_gain), "", &run.metrics);
+    flattenJson(metricsToJson(analysis), "", &run.metrics);
     series.push_back(analysis.series);
     safety_radius_m.push_back(scenario.collision.safety_radius_m);
     log << "dnmpc-report: analysed " << directory << "\n";

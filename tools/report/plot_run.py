@@ -3,11 +3,16 @@
 
     /usr/bin/python3 tools/report/plot_run.py RUN_DIR [--no-replay]
 
-Reads RUN_DIR/{trajectories,steps,packets}.csv, RUN_DIR/report_data/{series.csv,plot_info.json}
+Reads RUN_DIR/{trajectories,steps,packets}.csv, RUN_DIR/report_data/{series.csv,plot_info.json,
+small_gain_cycles.csv}
 and RUN_DIR/metrics.json; writes RUN_DIR/figures/*.png:
   fig1_trajectories.png  paper Fig. 1: x-y paths, markers every 5 s, waypoints, topology inset
   fig2_states.png        paper Fig. 2: x, vx, y, vy, theta, omega of every agent against time
-  fig3_small_gain.png    paper Fig. 3: V_i and max_j gamma_ij(V_j) per agent against time
+  fig3_small_gain.png    paper Fig. 3: V_i and max_j gamma_ij(V_j) per agent against time, the
+                         offset c_i (the pointwise check)
+  fig3_small_gain_cycles.png  one panel per cycle of a block: the composed gain against the
+                         identity, Remark 1's gains and the corrected ones (the cycle check;
+                         from report_data/small_gain_cycles.csv); not drawn without a cycle
   separation.png         minimum separation (with R_min) and formation error against time
   delays.png             delays of accepted packets: histogram by hop and over time
   codec_error.png        position error of the own encoded plan against time
@@ -210,7 +215,7 @@ def figure_small_gain(info, series, metrics, colours, out):
         am = per_agent.get(agent, {})
         ball = am.get("small_gain_ball_value")
         if ball is not None and ball > 0:
-            ax.axhline(ball, color="0.5", ls=":", lw=1.0, label="ISpS ball c_i")
+            ax.axhline(ball, color="0.5", ls=":", lw=1.0, label="offset c_i")
             ax.legend(fontsize=7, loc="upper right")
         lemma = am.get("small_gain_satisfied_fraction")
         full = am.get("small_gain_full_fraction")
@@ -218,7 +223,8 @@ def figure_small_gain(info, series, metrics, colours, out):
         where = "{" + ",".join(str(i) for i in block) + "}"
         text = f"A{agent} in block {where}"
         if lemma is not None and full is not None:
-            text += f": Lemma 2 holds {100 * lemma:.1f} %, all neighbours {100 * full:.1f} %"
+            text += (f": pointwise, Lemma 2 holds {100 * lemma:.1f} %, "
+                     f"all neighbours {100 * full:.1f} %")
         if len(block) == 1:
             text += "\n(alone in its block: Lemma 2 needs V > 0; dashed: gain from upstream)"
         ax.set_title(text, fontsize=8.5)
@@ -228,8 +234,59 @@ def figure_small_gain(info, series, metrics, colours, out):
         axes[k // cols][k % cols].axis("off")
     for ax in axes[-1]:
         ax.set_xlabel("t [s]")
-    fig.suptitle(f"{info['scenario']}: small-gain condition (Theorem 3, Remark 1 gains, "
-                 f"k = {info['small_gain_k']:g})")
+    fig.suptitle(f"{info['scenario']}: pointwise small-gain condition (Theorem 4, eq. "
+                 f"SGC_expanded, Remark 1 gains, k = {info['small_gain_k']:g})")
+    fig.tight_layout()
+    fig.savefig(out, dpi=DPI)
+    plt.close(fig)
+
+
+def figure_small_gain_cycles(info, curves, metrics, out):
+    """One panel per cycle: composed gain of both gain sets against the identity, log-log."""
+    cycles = []
+    for c in curves["cycle"]:
+        if c not in cycles:
+            cycles.append(c)
+    if not cycles:
+        return
+    verdicts = {}
+    for key, gains in (("small_gain_cycles", "remark_1"),
+                       ("small_gain_cycles_corrected", "corrected")):
+        check = metrics.get(key) or {}
+        for c in check.get("cycles", []):
+            verdicts[(gains, "-".join(str(a) for a in c["agents"]))] = c
+    cols = min(3, len(cycles))
+    rows = int(math.ceil(len(cycles) / cols))
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.4 * rows + 0.6), squeeze=False)
+    styles = {"remark_1": ("tab:blue", "Remark 1"), "corrected": ("tab:red", "corrected")}
+    for k, cycle in enumerate(cycles):
+        ax = axes[k // cols][k % cols]
+        title = [f"cycle {cycle}"]
+        for gains, (colour, name) in styles.items():
+            mask = (curves["cycle"] == cycle) & (curves["gains"] == gains)
+            if not mask.any():
+                continue
+            r = curves["r"][mask].astype(float)
+            ax.loglog(r, curves["composed"][mask].astype(float), color=colour, lw=1.4,
+                      label=f"{name} composition")
+            v = verdicts.get((gains, cycle))
+            if v is not None:
+                verdict = "holds above" if v["holds"] else "fails, r*"
+                offset = v["offset"]
+                title.append(f"{name}: {verdict} {offset:.3g}" if offset is not None
+                             else f"{name}: {verdict}")
+                if offset:
+                    ax.axvline(offset, color=colour, ls=":", lw=0.9)
+            ident = r
+        ax.loglog(ident, ident, color="k", lw=1.0, ls="--", label="identity")
+        ax.set_title("\n".join(title), fontsize=8)
+        ax.set_xlabel("r (a value of V)")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7, loc="upper left")
+    for k in range(len(cycles), rows * cols):
+        axes[k // cols][k % cols].axis("off")
+    fig.suptitle(f"{info['scenario']}: the cycle condition (composed gain below the identity "
+                 f"on (r*, max V])")
     fig.tight_layout()
     fig.savefig(out, dpi=DPI)
     plt.close(fig)
@@ -378,6 +435,10 @@ def main(argv):
     figure_trajectories(run, info, traj, colours, os.path.join(figures, "fig1_trajectories.png"))
     figure_states(info, traj, colours, os.path.join(figures, "fig2_states.png"))
     figure_small_gain(info, series, metrics, colours, os.path.join(figures, "fig3_small_gain.png"))
+    cycles_path = os.path.join(run, "report_data", "small_gain_cycles.csv")
+    if os.path.isfile(cycles_path):
+        figure_small_gain_cycles(info, read_csv(cycles_path), metrics,
+                                 os.path.join(figures, "fig3_small_gain_cycles.png"))
     figure_separation(info, series, colours, os.path.join(figures, "separation.png"))
     figure_delays(info, packets, os.path.join(figures, "delays.png"))
     figure_codec(info, steps, colours, metrics, os.path.join(figures, "codec_error.png"))

@@ -2,6 +2,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -83,6 +84,12 @@ std::string withUnit(double value, const std::string& unit) {
   return std::isfinite(value) ? format(value) + " " + unit : "n/a";
 }
 
+std::string cycleIds(const SmallGainCycle& cycle) {
+  std::string ids;
+  for (int id : cycle.agents) ids += (ids.empty() ? "" : "-") + std::to_string(id);
+  return ids;
+}
+
 void putCsv(std::ostream& out, double value) {
   if (!std::isfinite(value)) return;  // empty field: no value
   char buffer[32];
@@ -117,6 +124,40 @@ void writeSeriesCsv(const std::string& path, const RunSeries& s) {
       out << ',';
       putCsv(out, s.small_gain_block_gain(row, col));
       out << '\n';
+    }
+  }
+  if (!out) throw std::runtime_error("error while writing '" + path + "'");
+}
+
+void writeCycleCurvesCsv(const std::string& path, const RunAnalysis& analysis, int samples) {
+  std::ofstream out(path, std::ios::trunc);
+  if (!out) throw std::runtime_error("cannot write '" + path + "'");
+  out << "gains,cycle,r,composed\n";
+  const std::pair<const SmallGainCycleCheck*, const SmallGainNetwork*> checks[] = {
+      {&analysis.metrics.small_gain_cycles, &analysis.small_gain},
+      {&analysis.metrics.small_gain_cycles_corrected, &analysis.small_gain_corrected}};
+  for (const auto& [check, network] : checks) {
+    if (!(check->upper > 0.0) || samples < 2) continue;
+    // From a decade below the smallest offset (or six below R) up to R.
+    double lowest = 1e-6 * check->upper;
+    for (const SmallGainCycle& cycle : check->cycles) {
+      if (cycle.offset > 0.0) lowest = std::min(lowest, 0.1 * cycle.offset);
+    }
+    for (const SmallGainCycle& cycle : check->cycles) {
+      std::vector<int> indices;
+      for (int id : cycle.agents) {
+        for (std::size_t k = 0; k < network->agents.size(); ++k) {
+          if (network->agents[k].id == id) indices.push_back(static_cast<int>(k));
+        }
+      }
+      for (int n = 0; n < samples; ++n) {
+        const double r = lowest * std::pow(check->upper / lowest, n / (samples - 1.0));
+        out << toString(network->gains) << ',' << cycleIds(cycle) << ',';
+        putCsv(out, r);
+        out << ',';
+        putCsv(out, composeCycle(*network, indices, r));
+        out << '\n';
+      }
     }
   }
   if (!out) throw std::runtime_error("error while writing '" + path + "'");
@@ -166,8 +207,34 @@ Json plotInfo(const ScenarioSettings& scenario, const RunMetrics& m) {
   return info;
 }
 
-std::string reportMarkdown(const ScenarioSettings& scenario, const RunMetrics& m,
-                           const SmallGainNetwork& network, const ReportResult& result) {
+// One report row's text for a cycle check.
+std::string cycleSummary(const SmallGainCycleCheck& c) {
+  if (c.cycles.empty()) return "no cycle (no block of two or more)";
+  std::string cycles;
+  for (const SmallGainCycle& cycle : c.cycles) {
+    cycles += (cycles.empty() ? "" : ", ") + cycleIds(cycle) +
+              (cycle.holds ? " holds above " : " fails, r* ") + format(cycle.offset) + " (slope " +
+              format(cycle.linear_product) + ")";
+  }
+  return (c.all_hold() ? "every cycle holds: " : "a cycle fails: ") + cycles +
+         (c.truncated ? " (list truncated)" : "");
+}
+
+void gainTable(std::ostream& md, const SmallGainNetwork& network) {
+  md << "| agent | j | in block | a | b |\n|---|---|---|---|---|\n";
+  for (const SmallGainAgent& agent : network.agents) {
+    for (const SmallGainEdge& e : agent.edges) {
+      md << "| " << agent.id << " | " << e.neighbour_id << " | " << (e.same_block ? "yes" : "no")
+         << " | " << format(e.gain.sqrt_coefficient) << " | " << format(e.gain.linear_coefficient)
+         << " |\n";
+    }
+  }
+}
+
+std::string reportMarkdown(const ScenarioSettings& scenario, const RunAnalysis& analysis,
+                           const ReportResult& result) {
+  const RunMetrics& m = analysis.metrics;
+  const SmallGainNetwork& network = analysis.small_gain;
   std::ostringstream md;
   md << "# Run report: " << scenario.name << "\n\n";
   if (!scenario.description.empty()) md << scenario.description << "\n\n";
@@ -243,21 +310,13 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunMetrics& m
   }
   row("solver status", statuses);
   row("CPU seconds per simulated second", format(m.cpu_s_per_sim_s));
-  {
-    // The cycle condition, each cycle with its offset (small_gain_cycles.h).
-    const SmallGainCycleCheck& c = m.small_gain_cycles;
-    std::string cycles;
-    for (const SmallGainCycle& cycle : c.cycles) {
-      std::string ids;
-      for (int id : cycle.agents) ids += (ids.empty() ? "" : "-") + std::to_string(id);
-      cycles += (cycles.empty() ? "" : ", ") + ids + (cycle.holds ? " holds above " : " fails, r* ") +
-                format(cycle.offset);
-    }
-    row("small gain, cycle condition (Remark 1 gains, on (r*, max V = " + format(c.upper) + "])",
-        c.cycles.empty() ? std::string("no cycle (no block of two or more)")
-                         : (c.all_hold() ? "every cycle holds: " : "a cycle fails: ") + cycles +
-                               (c.truncated ? " (list truncated)" : ""));
-  }
+  // The three checks of the small-gain condition, each named for what it is (THEORY.md).
+  row("small gain, cycle condition with Remark 1's gains (k = " + format(m.small_gain_k) +
+          "), on (r*, max V = " + format(m.small_gain_cycles.upper) + "]",
+      cycleSummary(m.small_gain_cycles));
+  row("small gain, cycle condition with the gains in the correct orientation (k = " +
+          format(m.small_gain_corrected_k) + ")",
+      cycleSummary(m.small_gain_cycles_corrected));
   row("small gain pointwise, eq. SGC_expanded within blocks (Lemma 2, agent-steps)",
       format(100.0 * m.small_gain_satisfied_fraction, "%.1f") +
           " % (k = " + format(m.small_gain_k) + ")");
@@ -266,13 +325,14 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunMetrics& m
   row("the same with w_max^i(t) the current largest neighbour error (Lemma 2 / all neighbours)",
       format(100.0 * m.small_gain_local_satisfied_fraction, "%.1f") + " % / " +
           format(100.0 * m.small_gain_local_full_fraction, "%.1f") + " %");
-  row("steps at which every block holds",
+  row("small gain pointwise: steps at which every block holds",
       format(100.0 * m.small_gain_network_fraction, "%.1f") + " %");
-  row("small gain outside the ISpS ball V_i > c_i (Lemma 2 / all neighbours)",
+  row("small gain pointwise above the offset V_i > c_i (Lemma 2 / all neighbours)",
       format(100.0 * m.small_gain_outside_ball_fraction, "%.1f") + " % / " +
           format(100.0 * m.small_gain_outside_ball_full_fraction, "%.1f") + " % of " +
           std::to_string(m.small_gain_outside_ball_steps) + " agent-steps");
-  row("decrease test: V_i fell at the next step where V_i > c_i and V_i > max_j gamma_ij(V_j)",
+  row("decrease test along the trajectory: V_i fell at the next step where V_i > c_i and "
+      "V_i > max_j gamma_ij(V_j)",
       format(100.0 * m.small_gain_decrease_fraction, "%.1f") + " % of " +
           std::to_string(m.small_gain_decrease_steps) + " agent-steps away from corners; " +
           format(100.0 * m.small_gain_decrease_corner_fraction, "%.1f") + " % of " +
@@ -280,7 +340,7 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunMetrics& m
 
   md << "\n## Per agent\n\n| agent | role | block | formation RMS m | min sep m (with) | "
         "solve p50/p99 ms | fallbacks | CPU s | codec RMS m | first repulsion s (sep m) | "
-        "w_max | small gain % (all nbrs %) | ball c_i | outside ball: steps, holds % |\n"
+        "w_max | pointwise small gain % (all nbrs %) | offset c_i | above c_i: steps, holds % |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const AgentMetrics& a : m.agents) {
     md << "| " << a.id << " | " << a.role << " | " << a.block << " | "
@@ -295,8 +355,10 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunMetrics& m
        << format(100.0 * a.small_gain_outside_ball_fraction, "%.1f") << " |\n";
   }
 
-  md << "\n## Small-gain condition\n\nTheorem T:SGC with Remark 1's gains, k = "
-     << format(network.k) << ": gamma_ij(r) = a sqrt(r) + b r for each in-neighbour j.\n\n"
+  md << "\n## Small-gain condition\n\nTheorem 4 (T:SGC) of the paper, checked three ways "
+        "(common/analysis/THEORY.md): pointwise (eq. SGC_expanded at each step's costs), as the "
+        "cycle condition of the theorem it quotes, and by a decrease test along the trajectory. "
+        "Gains gamma_ij(r) = a sqrt(r) + b r for each in-neighbour j.\n\n"
      << "Blocks (Lemma 2, in order; information flows from later blocks to earlier ones): ";
   for (std::size_t b = 0; b < network.blocks.size(); ++b) {
     md << (b > 0 ? ", " : "") << "{";
@@ -306,14 +368,14 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunMetrics& m
     md << "}";
   }
   md << (network.strongly_connected ? " (strongly connected)" : " (not strongly connected)")
-     << ".\n\n| agent | j | in block | a | b |\n|---|---|---|---|---|\n";
-  for (const SmallGainAgent& agent : network.agents) {
-    for (const SmallGainEdge& e : agent.edges) {
-      md << "| " << agent.id << " | " << e.neighbour_id << " | " << (e.same_block ? "yes" : "no")
-         << " | " << format(e.gain.sqrt_coefficient) << " | " << format(e.gain.linear_coefficient)
-         << " |\n";
-    }
-  }
+     << ".\n\nRemark 1's gains, k = " << format(network.k) << ":\n\n";
+  gainTable(md, network);
+  md << "\nGains in the correct orientation, decrease margin k = "
+     << format(analysis.small_gain_corrected.k) << " (the smallest they get):\n\n";
+  gainTable(md, analysis.small_gain_corrected);
+  md << "\nThe offset c_i is ours: the value of V below which the pointwise condition cannot hold "
+        "even with V_j = V_i (a fixed point of the gains), not Theorem 1's c, a radius in state "
+        "space.\n";
 
   md << "\n## Figures\n\n";
   if (!result.plots_made) {
@@ -323,13 +385,16 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunMetrics& m
         {"fig1_trajectories.png",
          "Fig. 1: trajectories (markers every 5 s), the leader's waypoints, topology inset"},
         {"fig2_states.png", "Fig. 2: synchronisation of the states"},
-        {"fig3_small_gain.png", "Fig. 3: small-gain condition per agent"},
+        {"fig3_small_gain.png", "Fig. 3: small-gain condition per agent (pointwise)"},
+        {"fig3_small_gain_cycles.png",
+         "Fig. 3, cycles: each cycle's composed gain against the identity, both gain sets"},
         {"separation.png", "separation and formation error over time"},
         {"delays.png", "delays of accepted packets"},
         {"codec_error.png", "codec position error over time"},
         {"solve_times.png", "solve times"},
-        {"replay.gif", "replay (discs of R_min / 2 overlap when a pair is inside R_min; red: such "
-                       "pairs; faint: own plans; grey: packets delivered)"}};
+        {"replay.gif",
+         "replay (discs of R_min / 2 overlap when a pair is inside R_min; red: such "
+         "pairs; faint: own plans; grey: packets delivered)"}};
     for (const auto& [file, caption] : captions) {
       bool made = false;
       for (const std::string& f : result.figures) made = made || f == file;
@@ -341,7 +406,47 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunMetrics& m
 
 }  // namespace
 
-Json metricsToJson(const RunMetrics& m, const SmallGainNetwork& network) {
+namespace {
+
+Json cyclesJson(const SmallGainCycleCheck& check, const SmallGainNetwork& network,
+                const char* description) {
+  Json cycles = Json::object();
+  cycles["check"] = description;
+  cycles["gains"] = toString(network.gains);
+  cycles["k"] = network.k;
+  cycles["upper"] = check.upper;
+  cycles["all_hold"] = check.all_hold();
+  cycles["truncated"] = check.truncated;
+  cycles["cycles"] = Json::array();
+  for (const SmallGainCycle& c : check.cycles) {
+    cycles["cycles"].push_back({{"agents", c.agents},
+                                {"holds", c.holds},
+                                {"offset", c.offset},
+                                {"linear_product", c.linear_product}});
+  }
+  return cycles;
+}
+
+Json edgesJson(const SmallGainNetwork& network) {
+  Json gains = Json::array();
+  for (const SmallGainAgent& agent : network.agents) {
+    for (const SmallGainEdge& e : agent.edges) {
+      Json edge = Json::object();
+      edge["agent"] = agent.id;
+      edge["neighbour"] = e.neighbour_id;
+      edge["same_block"] = e.same_block;
+      edge["sqrt_coefficient"] = e.gain.sqrt_coefficient;
+      edge["linear_coefficient"] = e.gain.linear_coefficient;
+      gains.push_back(edge);
+    }
+  }
+  return gains;
+}
+
+}  // namespace
+
+Json metricsToJson(const RunAnalysis& analysis) {
+  const RunMetrics& m = analysis.metrics;
   Json j = Json::object();
   j["scenario"] = m.scenario;
   j["sim_duration_s"] = m.sim_duration_s;
@@ -440,37 +545,19 @@ Json metricsToJson(const RunMetrics& m, const SmallGainNetwork& network) {
   j["small_gain_decrease_corner_steps"] = m.small_gain_decrease_corner_steps;
   j["small_gain_decrease_corner_fraction"] = m.small_gain_decrease_corner_fraction;
   j["strongly_connected"] = m.strongly_connected;
-  Json cycles = Json::object();
-  cycles["check"] =
-      "cycle condition (max aggregator) with the Remark 1 gains: every simple cycle's composed "
-      "gain below the identity on (offset, upper]";
-  cycles["upper"] = m.small_gain_cycles.upper;
-  cycles["all_hold"] = m.small_gain_cycles.all_hold();
-  cycles["truncated"] = m.small_gain_cycles.truncated;
-  cycles["cycles"] = Json::array();
-  for (const SmallGainCycle& c : m.small_gain_cycles.cycles) {
-    cycles["cycles"].push_back({{"agents", c.agents},
-                                {"holds", c.holds},
-                                {"offset", c.offset},
-                                {"linear_product", c.linear_product}});
-  }
-  j["small_gain_cycles"] = cycles;
+  j["small_gain_cycles"] =
+      cyclesJson(m.small_gain_cycles, analysis.small_gain,
+                 "cycle condition (max aggregator) with the Remark 1 gains: every simple cycle's "
+                 "composed gain below the identity on (offset, upper]");
+  j["small_gain_cycles_corrected"] =
+      cyclesJson(m.small_gain_cycles_corrected, analysis.small_gain_corrected,
+                 "the same cycle condition with the gains in the correct orientation "
+                 "(common/analysis/THEORY.md) at decrease margin k");
   Json blocks = Json::array();
   for (const auto& block : m.blocks) blocks.push_back(Json(block));
   j["blocks"] = blocks;
-  Json gains = Json::array();
-  for (const SmallGainAgent& agent : network.agents) {
-    for (const SmallGainEdge& e : agent.edges) {
-      Json edge = Json::object();
-      edge["agent"] = agent.id;
-      edge["neighbour"] = e.neighbour_id;
-      edge["same_block"] = e.same_block;
-      edge["sqrt_coefficient"] = e.gain.sqrt_coefficient;
-      edge["linear_coefficient"] = e.gain.linear_coefficient;
-      gains.push_back(edge);
-    }
-  }
-  j["small_gain_edges"] = gains;
+  j["small_gain_edges"] = edgesJson(analysis.small_gain);
+  j["small_gain_edges_corrected"] = edgesJson(analysis.small_gain_corrected);
   Json agents = Json::array();
   for (const AgentMetrics& a : m.agents) {
     Json agent = Json::object();
@@ -561,11 +648,12 @@ ReportResult writeReport(const ReportOptions& options, std::ostream& log) {
   ReportResult result;
   result.analysis = analyseRun(scenario, run, options.metrics);
   const RunMetrics& m = result.analysis.metrics;
-  writeText(dir + "/metrics.json", metricsToJson(m, result.analysis.small_gain).dump(2));
+  writeText(dir + "/metrics.json", metricsToJson(result.analysis).dump(2));
   fs::create_directories(dir + "/report_data", error);
   if (error)
     throw std::runtime_error("cannot create '" + dir + "/report_data': " + error.message());
   writeSeriesCsv(dir + "/report_data/series.csv", result.analysis.series);
+  writeCycleCurvesCsv(dir + "/report_data/small_gain_cycles.csv", result.analysis);
   writeText(dir + "/report_data/plot_info.json", plotInfo(scenario, m).dump(2));
   log << "dnmpc-report: wrote " << dir << "/metrics.json\n";
 
@@ -584,10 +672,9 @@ ReportResult writeReport(const ReportOptions& options, std::ostream& log) {
                          "python3-matplotlib); metrics.json is complete without them.";
     } else {
       std::string output;
-      const int status =
-          runCommand(shellQuote(options.python) + " " + shellQuote(script) + " " + shellQuote(dir) +
-                         (options.replay ? "" : " --no-replay"),
-                     &output);
+      const int status = runCommand(shellQuote(options.python) + " " + shellQuote(script) + " " +
+                                        shellQuote(dir) + (options.replay ? "" : " --no-replay"),
+                                    &output);
       if (status != 0) {
         result.plot_note =
             "the plotting script failed (exit " + std::to_string(status) + "): " + output;
@@ -606,7 +693,7 @@ ReportResult writeReport(const ReportOptions& options, std::ostream& log) {
     if (!result.plots_made)
       log << "dnmpc-report: warning: no figures: " << result.plot_note << "\n";
   }
-  writeText(dir + "/report.md", reportMarkdown(scenario, m, result.analysis.small_gain, result));
+  writeText(dir + "/report.md", reportMarkdown(scenario, result.analysis, result));
   log << "dnmpc-report: wrote " << dir << "/report.md";
   if (result.plots_made)
     log << " and " << result.figures.size() << " figures in " << dir << "/figures";

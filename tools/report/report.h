@@ -9,6 +9,7 @@
 // Without matplotlib the figures are skipped with a warning (report.md says so).
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -16,7 +17,6 @@
 #include "common/analysis/run_data.h"
 #include "common/analysis/run_metrics.h"
 #include "common/settings/scenario_settings.h"
-#include <nlohmann/json.hpp>
 
 namespace dnmpc::report {
 
@@ -44,7 +44,7 @@ struct ReportResult {
 using Json = nlohmann::ordered_json;
 
 // The metrics as the JSON object written to metrics.json (NaN becomes null).
-Json metricsToJson(const RunMetrics& metrics, const SmallGainNetwork& network);
+Json metricsToJson(const RunAnalysis& analysis);
 
 // The plotting script: beside the source tree this executable was configured from
 // (DNMPC_SOURCE_DIR at build time), or ../../tools/report/plot_run.py from the executable's
@@ -55,6 +55,11 @@ std::string findPlotScript(const std::string& executable_path);
 // report_data/series.csv: per step and agent, the series behind the figures (columns in the
 // header; an empty field is "no value").
 void writeSeriesCsv(const std::string& path, const RunSeries& series);
+// report_data/small_gain_cycles.csv: for every cycle of both checks (gains remark_1 |
+// corrected), its composed gain at `samples` values of r log-spaced from a decade below the
+// smallest offset (at most 1e-6 R) to R, beside r (the identity), for Fig. 3's cycle panels.
+// Columns gains,cycle,r,composed (cycle "1-2-3").
+void writeCycleCurvesCsv(const std::string& path, const RunAnalysis& analysis, int samples = 80);
 // The text in single quotes for /bin/sh.
 std::string shellQuote(const std::string& text);
 // Runs a shell command, its stdout and stderr into `output`; returns the exit status.

@@ -1,7 +1,5 @@
 #include "tools/report/report.h"
 
-#include "tools/report/compare.h"
-
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -10,26 +8,23 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 
 #include "common/settings/scenario_yaml.h"
 #include "tests/common/analysis/synthetic_run.h"
+#include "tests/support/run_files.h"
+#include "tools/report/compare.h"
 
 namespace dnmpc::report {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using dnmpc::testing::readFile;
 
-std::string syntheticRunDirectory(const std::string& name,
-                                  const std::string& codec_kind = "") {
+std::string syntheticRunDirectory(const std::string& name, const std::string& codec_kind = "") {
   const std::string dir = dnmpc::testing::freshDirectory(name);
   const dnmpc::testing::SyntheticPairRun pair = dnmpc::testing::syntheticPairRun();
   ScenarioSettings scenario = dnmpc::testing::leaderFollowerScenario();
@@ -93,7 +88,10 @@ TEST(ReportTest, MetricsJsonHasEveryKey) {
                           "drop_reasons",
                           "solver_status_counts",
                           "formation_error_window",
-                          "small_gain_edges"}) {
+                          "small_gain_edges",
+                          "small_gain_cycles",
+                          "small_gain_cycles_corrected",
+                          "small_gain_edges_corrected"}) {
     EXPECT_TRUE(metrics.contains(key)) << key;
   }
   // The hand-computed values of the synthetic pair survive the JSON.
@@ -112,6 +110,54 @@ TEST(ReportTest, MetricsJsonHasEveryKey) {
   const std::string markdown = readFile(dir + "/report.md");
   EXPECT_NE(markdown.find("# Run report: synthetic_pair"), std::string::npos);
   EXPECT_NE(markdown.find("No figures"), std::string::npos);
+}
+
+TEST(ReportTest, CycleCurvesComposeTheGainsOfMetricsJson) {
+  // The synthetic pair hears each other: one cycle 1-2, checked with both gain sets. The
+  // curves behind Fig. 3's cycle panels must be gamma_12(gamma_21(r)) with the gains that
+  // metrics.json lists, composed here by hand.
+  const std::string dir = syntheticRunDirectory("report_cycles");
+  ReportOptions options = optionsFor(dir);
+  options.plots = false;
+  std::ostringstream log;
+  ASSERT_EQ(writeReport(options, log).exit_code, 0);
+  const Json metrics = Json::parse(readFile(dir + "/metrics.json"));
+  EXPECT_EQ(metrics.at("small_gain_cycles").at("gains"), "remark_1");
+  EXPECT_EQ(metrics.at("small_gain_cycles_corrected").at("gains"), "corrected");
+  EXPECT_DOUBLE_EQ(metrics.at("small_gain_cycles_corrected").at("k").get<double>(), 0.0);
+  ASSERT_EQ(metrics.at("small_gain_cycles_corrected").at("cycles").size(), 1u);
+  const auto gain = [&](const char* key, int agent, double r) {
+    for (const Json& e : metrics.at(key)) {
+      if (e.at("agent") == agent) {
+        return e.at("sqrt_coefficient").get<double>() * std::sqrt(r) +
+               e.at("linear_coefficient").get<double>() * r;
+      }
+    }
+    ADD_FAILURE() << "no edge of agent " << agent << " in " << key;
+    return 0.0;
+  };
+  const std::string path = dir + "/report_data/small_gain_cycles.csv";
+  const auto rows = dnmpc::testing::readCsv(path);
+  ASSERT_FALSE(rows.empty());
+  const int gains_column = dnmpc::testing::columnIndex(path, "gains");
+  const int cycle_column = dnmpc::testing::columnIndex(path, "cycle");
+  const int r_column = dnmpc::testing::columnIndex(path, "r");
+  const int composed_column = dnmpc::testing::columnIndex(path, "composed");
+  std::map<std::string, int> per_gains;
+  for (const auto& row : rows) {
+    EXPECT_EQ(row[cycle_column], "1-2");
+    const std::string& gains = row[gains_column];
+    const char* edges = gains == "corrected" ? "small_gain_edges_corrected" : "small_gain_edges";
+    const double r = std::stod(row[r_column]);
+    const double expected = gain(edges, 1, gain(edges, 2, r));
+    EXPECT_NEAR(std::stod(row[composed_column]), expected, 1e-8 * std::max(1.0, expected)) << r;
+    ++per_gains[gains];
+  }
+  EXPECT_EQ(per_gains["remark_1"], 80);
+  EXPECT_EQ(per_gains["corrected"], 80);
+  const std::string markdown = readFile(dir + "/report.md");
+  EXPECT_NE(markdown.find("cycle condition with the gains in the correct orientation"),
+            std::string::npos);
 }
 
 TEST(ReportTest, WithoutMatplotlibTheReportSaysSoAndSucceeds) {
@@ -138,7 +184,7 @@ TEST(ReportTest, FiguresWhenMatplotlibIsThere) {
   ASSERT_TRUE(result.plots_made) << result.plot_note << log.str();
   for (const char* figure :
        {"fig1_trajectories.png", "fig2_states.png", "fig3_small_gain.png", "separation.png",
-        "delays.png", "codec_error.png", "solve_times.png"}) {
+        "delays.png", "codec_error.png", "solve_times.png", "fig3_small_gain_cycles.png"}) {
     const fs::path path = fs::path(dir) / "figures" / figure;
     ASSERT_TRUE(fs::is_regular_file(path)) << path;
     EXPECT_GT(fs::file_size(path), 1000u) << path;
@@ -316,7 +362,8 @@ TEST(CompareTest, ExecutableRefusesWhatIsNotARunAndNamesTheMissingFile) {
   EXPECT_EQ(runReportExecutable(run + " " + run, &output), 2);
   EXPECT_NE(output.find("several only with --compare"), std::string::npos) << output;
   output.clear();
-  EXPECT_EQ(runReportExecutable("--compare " + run + " " + run + " --no-plots --out " + out, &output), 0)
+  EXPECT_EQ(
+      runReportExecutable("--compare " + run + " " + run + " --no-plots --out " + out, &output), 0)
       << output;
   EXPECT_NE(readFile(out).find("agree in every key"), std::string::npos);
 }

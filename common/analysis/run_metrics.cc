@@ -62,6 +62,52 @@ void validateOptions(const MetricsOptions& options) {
         "small_gain_k must be finite and > 0");
 }
 
+struct DecreaseTest {
+  int steps = 0;  // eligible agent-steps away from the corners
+  double fraction = kUndefined;
+  int corner_steps = 0;
+  double corner_fraction = kUndefined;
+};
+
+// The decrease test of run_metrics.h: `gains` holds max_j gamma_ij(V_j) per step and agent (NaN:
+// no neighbour with a value), the offsets c_i from `network`.
+DecreaseTest decreaseTest(const RunGrid& grid, const RunMetrics& m, const Eigen::MatrixXd& values,
+                          const Eigen::MatrixXd& gains, const SmallGainNetwork& network) {
+  DecreaseTest test;
+  int decreased = 0, corner_decreased = 0;
+  for (Eigen::Index t = 0; t + 1 < values.rows(); ++t) {
+    const double time_s = grid.time_s(static_cast<int>(t));
+    bool near_corner = false;
+    for (double corner : m.corner_times_s) {
+      near_corner = near_corner ||
+                    (time_s >= corner - m.corner_lead_s && time_s <= corner + m.corner_settle_s);
+    }
+    for (Eigen::Index a = 0; a < values.cols(); ++a) {
+      const double v = values(t, a);
+      const double next = values(t + 1, a);
+      const double gain = gains(t, a);
+      if (!std::isfinite(v) || !std::isfinite(next)) continue;
+      if (!(v > network.agents[static_cast<std::size_t>(a)].ball_value) ||
+          (!std::isnan(gain) && !(v > gain))) {
+        continue;
+      }
+      const bool down = next < v;
+      if (near_corner) {
+        ++test.corner_steps;
+        corner_decreased += down ? 1 : 0;
+      } else {
+        ++test.steps;
+        decreased += down ? 1 : 0;
+      }
+    }
+  }
+  if (test.steps > 0) test.fraction = static_cast<double>(decreased) / test.steps;
+  if (test.corner_steps > 0) {
+    test.corner_fraction = static_cast<double>(corner_decreased) / test.corner_steps;
+  }
+  return test;
+}
+
 }  // namespace
 
 double quantile(std::vector<double> values, double q) {
@@ -290,7 +336,9 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
   m.strongly_connected = network.strongly_connected;
   m.blocks = network.blocks;
   Eigen::VectorXd values(agents);
-  SmallGainStepCheck check;
+  SmallGainStepCheck check, corrected_check;
+  // max_j chi_ij(V_j) with the corrected gains, for their decrease test.
+  Eigen::MatrixXd corrected_max_gain = Eigen::MatrixXd::Constant(times, agents, kNan);
   int checked = 0, satisfied = 0, full_satisfied = 0, network_steps = 0, network_satisfied = 0;
   std::vector<int> agent_checked(static_cast<std::size_t>(agents), 0);
   std::vector<int> agent_satisfied(static_cast<std::size_t>(agents), 0);
@@ -323,6 +371,11 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
       ++local_checked;
       local_full += c.satisfied ? 1 : 0;
       local_block += c.block_satisfied ? 1 : 0;
+    }
+    checkSmallGain(analysis.small_gain_corrected, values, &corrected_check);
+    for (int a = 0; a < agents; ++a) {
+      const SmallGainAgentCheck& c = corrected_check.agents[a];
+      if (c.has_value && c.max_gain_neighbour >= 0) corrected_max_gain(t, a) = c.max_gain;
     }
     checkSmallGain(network, values, &check);
     bool any = false;
@@ -381,38 +434,19 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
     m.small_gain_cycles_corrected =
         checkSmallGainCycles(analysis.small_gain_corrected, largest_value);
   }
-  // The decrease test (run_metrics.h), corners counted apart.
-  int decreased = 0, corner_decreased = 0;
-  for (int t = 0; t + 1 < times; ++t) {
-    const double time_s = grid.time_s(t);
-    bool near_corner = false;
-    for (double corner : m.corner_times_s) {
-      near_corner = near_corner ||
-                    (time_s >= corner - m.corner_lead_s && time_s <= corner + m.corner_settle_s);
-    }
-    for (int a = 0; a < agents; ++a) {
-      const double v = s.small_gain_value(t, a);
-      const double next = s.small_gain_value(t + 1, a);
-      const double gain = s.small_gain_max_gain(t, a);
-      if (!std::isfinite(v) || !std::isfinite(next)) continue;
-      if (!(v > network.agents[a].ball_value) || (std::isfinite(gain) && !(v > gain))) continue;
-      const bool down = next < v;
-      if (near_corner) {
-        ++m.small_gain_decrease_corner_steps;
-        corner_decreased += down ? 1 : 0;
-      } else {
-        ++m.small_gain_decrease_steps;
-        decreased += down ? 1 : 0;
-      }
-    }
-  }
-  if (m.small_gain_decrease_steps > 0) {
-    m.small_gain_decrease_fraction = static_cast<double>(decreased) / m.small_gain_decrease_steps;
-  }
-  if (m.small_gain_decrease_corner_steps > 0) {
-    m.small_gain_decrease_corner_fraction =
-        static_cast<double>(corner_decreased) / m.small_gain_decrease_corner_steps;
-  }
+  // The decrease test (run_metrics.h), corners counted apart, with either gain set.
+  const DecreaseTest remark_one =
+      decreaseTest(grid, m, s.small_gain_value, s.small_gain_max_gain, network);
+  m.small_gain_decrease_steps = remark_one.steps;
+  m.small_gain_decrease_fraction = remark_one.fraction;
+  m.small_gain_decrease_corner_steps = remark_one.corner_steps;
+  m.small_gain_decrease_corner_fraction = remark_one.corner_fraction;
+  const DecreaseTest corrected =
+      decreaseTest(grid, m, s.small_gain_value, corrected_max_gain, analysis.small_gain_corrected);
+  m.small_gain_corrected_decrease_steps = corrected.steps;
+  m.small_gain_corrected_decrease_fraction = corrected.fraction;
+  m.small_gain_corrected_decrease_corner_steps = corrected.corner_steps;
+  m.small_gain_corrected_decrease_corner_fraction = corrected.corner_fraction;
   m.small_gain_outside_ball_steps = outside;
   if (outside > 0) {
     m.small_gain_outside_ball_fraction = static_cast<double>(outside_satisfied) / outside;
@@ -459,6 +493,8 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
     m.plan_slack_steps += r.plan_slack > 1e-6 ? 1 : 0;
     m.separation_slack_max_m = std::max(m.separation_slack_max_m, r.separation_slack_m);
     m.separation_slack_steps += r.separation_slack_m > 1e-6 ? 1 : 0;
+    m.filter_bound_met_steps += r.filter_bound_met ? 1 : 0;
+    ++m.agent_steps;
     cpu_s += r.step_cpu_time_s;
     am.cpu_s += r.step_cpu_time_s;
     codec_sum += r.codec_rms_m * r.codec_rms_m;

@@ -163,6 +163,11 @@ struct RunMetrics {
   int plan_slack_steps = 0;  // agent-steps with sigma > 1e-6
   double separation_slack_max_m = 0.0;
   int separation_slack_steps = 0;  // agent-steps with a separation slack > 1e-6 m
+  // Theorem 3's weight-ratio condition (eq. colav_weight_condition, Corollary 1's design): the
+  // agent-steps at which the ratio in use was below the bound a_bar_t; at the others
+  // collision.min_weight_ratio stood in (common/potential/spatial_filter_design.h).
+  int filter_bound_met_steps = 0;
+  int agent_steps = 0;  // step reports in the run (the denominator of the counts above)
   std::map<std::string, int> solver_status_counts;
   std::map<std::string, int> fallback_reason_counts;
   double cpu_s_per_sim_s = 0.0;
@@ -188,6 +193,12 @@ struct RunMetrics {
   double small_gain_decrease_fraction = kUndefined;
   int small_gain_decrease_corner_steps = 0;
   double small_gain_decrease_corner_fraction = kUndefined;
+  // The same test with the corrected gains chi_ij (and their offsets c_i): how often their
+  // premise holds at all, and whether V_i fell there.
+  int small_gain_corrected_decrease_steps = 0;
+  double small_gain_corrected_decrease_fraction = kUndefined;
+  int small_gain_corrected_decrease_corner_steps = 0;
+  double small_gain_corrected_decrease_corner_fraction = kUndefined;
   bool strongly_connected = false;
   std::vector<std::vector<int>> blocks;
   // The cycle condition with the same (Remark 1) gains, small_gain_cycles.h, on (0, R] with R

@@ -277,7 +277,8 @@ def figure_small_gain_cycles(info, curves, metrics, out):
                              else f"{name}: {verdict}")
                 if offset:
                     ax.axvline(offset, color=colour, ls=":", lw=0.9)
-            ident = r
+        every_r = curves["r"][curves["cycle"] == cycle].astype(float)
+        ident = np.array([every_r.min(), every_r.max()])
         ax.loglog(ident, ident, color="k", lw=1.0, ls="--", label="identity")
         ax.set_title("\n".join(title), fontsize=8)
         ax.set_xlabel("r (a value of V)")

@@ -304,6 +304,11 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunAnalysis& 
       format(m.plan_slack_max) + " (" + std::to_string(m.plan_slack_steps) + ")");
   row("separation slack max (agent-steps > 0)",
       format(m.separation_slack_max_m) + " m (" + std::to_string(m.separation_slack_steps) + ")");
+  row("Theorem 3's filter weight-ratio condition met (Corollary 1)",
+      std::to_string(m.filter_bound_met_steps) + " of " + std::to_string(m.agent_steps) +
+          " agent-steps; at the others collision.min_weight_ratio = " +
+          format(scenario.collision.min_weight_ratio) +
+          " was used (the bound a_t is ~1e-8 with section V's numbers: README, errata)");
   std::string statuses;
   for (const auto& [status, count] : m.solver_status_counts) {
     statuses += (statuses.empty() ? "" : ", ") + status + " " + std::to_string(count);
@@ -331,12 +336,23 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunAnalysis& 
       format(100.0 * m.small_gain_outside_ball_fraction, "%.1f") + " % / " +
           format(100.0 * m.small_gain_outside_ball_full_fraction, "%.1f") + " % of " +
           std::to_string(m.small_gain_outside_ball_steps) + " agent-steps");
+  const auto decrease = [&](int steps, double fraction, int corner_steps, double corner_fraction) {
+    const auto part = [](int count, double share, const char* where) {
+      return count == 0 ? std::string("no eligible agent-step ") + where
+                        : format(100.0 * share, "%.1f") + " % of " + std::to_string(count) +
+                              " agent-steps " + where;
+    };
+    return part(steps, fraction, "away from corners") + "; " +
+           part(corner_steps, corner_fraction, "near corners (reference jumps)");
+  };
   row("decrease test along the trajectory: V_i fell at the next step where V_i > c_i and "
-      "V_i > max_j gamma_ij(V_j)",
-      format(100.0 * m.small_gain_decrease_fraction, "%.1f") + " % of " +
-          std::to_string(m.small_gain_decrease_steps) + " agent-steps away from corners; " +
-          format(100.0 * m.small_gain_decrease_corner_fraction, "%.1f") + " % of " +
-          std::to_string(m.small_gain_decrease_corner_steps) + " near corners (reference jumps)");
+      "V_i > max_j gamma_ij(V_j) (Remark 1's gains)",
+      decrease(m.small_gain_decrease_steps, m.small_gain_decrease_fraction,
+               m.small_gain_decrease_corner_steps, m.small_gain_decrease_corner_fraction));
+  row("the same decrease test with the corrected gains",
+      decrease(m.small_gain_corrected_decrease_steps, m.small_gain_corrected_decrease_fraction,
+               m.small_gain_corrected_decrease_corner_steps,
+               m.small_gain_corrected_decrease_corner_fraction));
 
   md << "\n## Per agent\n\n| agent | role | block | formation RMS m | min sep m (with) | "
         "solve p50/p99 ms | fallbacks | CPU s | codec RMS m | first repulsion s (sep m) | "
@@ -522,6 +538,8 @@ Json metricsToJson(const RunAnalysis& analysis) {
   j["solver_fallbacks"] = m.solver_fallbacks;
   j["plan_slack_max"] = m.plan_slack_max;
   j["plan_slack_steps"] = m.plan_slack_steps;
+  j["filter_bound_met_steps"] = m.filter_bound_met_steps;
+  j["agent_steps"] = m.agent_steps;
   j["separation_slack_max_m"] = m.separation_slack_max_m;
   j["separation_slack_steps"] = m.separation_slack_steps;
   j["solver_status_counts"] = countsObject(m.solver_status_counts);
@@ -544,6 +562,11 @@ Json metricsToJson(const RunAnalysis& analysis) {
   j["small_gain_decrease_fraction"] = m.small_gain_decrease_fraction;
   j["small_gain_decrease_corner_steps"] = m.small_gain_decrease_corner_steps;
   j["small_gain_decrease_corner_fraction"] = m.small_gain_decrease_corner_fraction;
+  j["small_gain_corrected_decrease_steps"] = m.small_gain_corrected_decrease_steps;
+  j["small_gain_corrected_decrease_fraction"] = m.small_gain_corrected_decrease_fraction;
+  j["small_gain_corrected_decrease_corner_steps"] = m.small_gain_corrected_decrease_corner_steps;
+  j["small_gain_corrected_decrease_corner_fraction"] =
+      m.small_gain_corrected_decrease_corner_fraction;
   j["strongly_connected"] = m.strongly_connected;
   j["small_gain_cycles"] =
       cyclesJson(m.small_gain_cycles, analysis.small_gain,

@@ -142,6 +142,21 @@ TEST(RunMetricsTest, LocalNeighbourBoundShrinksTheGainsWhereTheNeighboursAreOnTr
 // follower V_2: 4, except 1e8 at step 5 (falls once, at t = 5). At step 5 gamma_12(1e8) =
 // a 1e4 + b 1e8 ~ 1e4 > V_1 = 0.8, so the leader is not eligible there; the follower (S = 0,
 // gamma = 0, c = 0) always is. The last step has no successor. Eligible: 8 + 9 = 17, fell: 2.
+TEST(RunMetricsTest, FilterBoundCountsTheAgentStepsWhereItHeld) {
+  const std::string dir = testing::freshDirectory("run_metrics_filter_bound");
+  testing::SyntheticPairRun pair = testing::syntheticPairRun();
+  int marked = 0;
+  for (AgentStepReport& r : pair.steps) {
+    r.filter_bound_met = r.agent_id == 2 && marked < 3;
+    marked += r.filter_bound_met ? 1 : 0;
+  }
+  testing::writeRun(dir, "", pair.steps, pair.packets);
+  const RunMetrics m =
+      analyseRun(leaderFollowerScenario(), readRunDirectory(dir), noSettling()).metrics;
+  EXPECT_EQ(m.filter_bound_met_steps, 3);
+  EXPECT_EQ(m.agent_steps, 20);  // 10 steps of 2 agents
+}
+
 TEST(RunMetricsTest, DecreaseTestCountsEligibleStepsAndSeparatesCorners) {
   const std::string dir = testing::freshDirectory("run_metrics_decrease");
   testing::SyntheticPairRun pair = testing::syntheticPairRun();

@@ -295,9 +295,10 @@ std::vector<DaemonStepRow> readDaemonCsv(std::istream& in, const std::string& so
   return rows;
 }
 
-std::vector<SimulatedVehicleRow> readSimulatorCsv(std::istream& in, const std::string& source_name) {
-  static const char* const kStateColumns[kStateSize] = {"x_m",     "vx_mps",    "y_m",
-                                                        "vy_mps",  "theta_rad", "omega_radps"};
+std::vector<SimulatedVehicleRow> readSimulatorCsv(std::istream& in,
+                                                  const std::string& source_name) {
+  static const char* const kStateColumns[kStateSize] = {"x_m",    "vx_mps",    "y_m",
+                                                        "vy_mps", "theta_rad", "omega_radps"};
   CsvReader csv(in, source_name,
                 {"t_s", "agent", "x_m", "vx_mps", "y_m", "vy_mps", "theta_rad", "omega_radps",
                  "u_right_n", "u_left_n", "commands", "command_offset_s", "held"});

@@ -50,15 +50,16 @@ struct DaemonStepRow {
   double step_wall_s = 0.0;
   bool overrun = false;
   bool deadline_missed = false;
-  double command_delay_s = 0.0;    // real time: tick to command ready
-  double measurement_age_s = 0.0;  // step time minus the measurement's stamp
-  double predicted_s = 0.0;        // latency compensation's prediction (0: off)
+  double command_delay_s = 0.0;      // real time: tick to command ready
+  double measurement_age_s = 0.0;    // step time minus the measurement's stamp
+  double predicted_s = 0.0;          // latency compensation's prediction (0: off)
   std::uint64_t skipped_before = 0;  // real time: late steps skipped just before this one
 };
 std::vector<DaemonStepRow> readDaemonCsv(std::istream& csv, const std::string& source_name);
 
 // The rows of simulator.csv (dnmpc-sim; common/rundir/run_writer.h: kSimulatorHeader).
-std::vector<SimulatedVehicleRow> readSimulatorCsv(std::istream& csv, const std::string& source_name);
+std::vector<SimulatedVehicleRow> readSimulatorCsv(std::istream& csv,
+                                                  const std::string& source_name);
 
 // Opens DIR/NAME and parses it with one of the readers above; RunDataError when it cannot.
 std::vector<DaemonStepRow> readDaemonFile(const std::string& directory);

@@ -87,7 +87,7 @@ DecreaseTest decreaseTest(const RunGrid& grid, const RunMetrics& m, const Eigen:
       const double next = values(t + 1, a);
       const double gain = gains(t, a);
       if (!std::isfinite(v) || !std::isfinite(next)) continue;
-      if (!(v > network.agents[static_cast<std::size_t>(a)].ball_value) ||
+      if (!(v > network.agents[static_cast<std::size_t>(a)].offset) ||
           (!std::isnan(gain) && !(v > gain))) {
         continue;
       }
@@ -396,7 +396,7 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
         ++full_satisfied;
         ++agent_full[a];
       }
-      if (c.outside_ball) {
+      if (c.above_offset) {
         ++agent_outside[a];
         if (c.block_satisfied) ++agent_outside_satisfied[a];
         if (c.satisfied) ++outside_full_satisfied;
@@ -408,13 +408,14 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
     }
   }
   if (local_checked > 0) {
-    m.small_gain_local_full_fraction = static_cast<double>(local_full) / local_checked;
-    m.small_gain_local_satisfied_fraction = static_cast<double>(local_block) / local_checked;
+    m.small_gain_pointwise_local_all_fraction = static_cast<double>(local_full) / local_checked;
+    m.small_gain_pointwise_local_lemma2_fraction = static_cast<double>(local_block) / local_checked;
   }
   if (checked > 0) {
-    m.small_gain_satisfied_fraction = static_cast<double>(satisfied) / checked;
-    m.small_gain_full_fraction = static_cast<double>(full_satisfied) / checked;
-    m.small_gain_network_fraction = static_cast<double>(network_satisfied) / network_steps;
+    m.small_gain_pointwise_lemma2_fraction = static_cast<double>(satisfied) / checked;
+    m.small_gain_pointwise_all_fraction = static_cast<double>(full_satisfied) / checked;
+    m.small_gain_pointwise_network_fraction =
+        static_cast<double>(network_satisfied) / network_steps;
   }
   int outside = 0, outside_satisfied = 0;
   for (int a = 0; a < agents; ++a) {
@@ -447,25 +448,28 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
   m.small_gain_corrected_decrease_fraction = corrected.fraction;
   m.small_gain_corrected_decrease_corner_steps = corrected.corner_steps;
   m.small_gain_corrected_decrease_corner_fraction = corrected.corner_fraction;
-  m.small_gain_outside_ball_steps = outside;
+  m.small_gain_above_offset_steps = outside;
   if (outside > 0) {
-    m.small_gain_outside_ball_fraction = static_cast<double>(outside_satisfied) / outside;
-    m.small_gain_outside_ball_full_fraction = static_cast<double>(outside_full_satisfied) / outside;
+    m.small_gain_pointwise_above_offset_lemma2_fraction =
+        static_cast<double>(outside_satisfied) / outside;
+    m.small_gain_pointwise_above_offset_all_fraction =
+        static_cast<double>(outside_full_satisfied) / outside;
   }
   for (int a = 0; a < agents; ++a) {
     AgentMetrics& am = m.agents[a];
-    am.small_gain_ball_value = network.agents[a].ball_value;
-    am.small_gain_outside_ball_steps = agent_outside[a];
+    am.small_gain_offset = network.agents[a].offset;
+    am.small_gain_above_offset_steps = agent_outside[a];
     if (agent_outside[a] > 0) {
-      am.small_gain_outside_ball_fraction =
+      am.small_gain_pointwise_above_offset_lemma2_fraction =
           static_cast<double>(agent_outside_satisfied[a]) / agent_outside[a];
     }
     am.block = network.agents[a].block;
     am.neighbour_bound_w_max = network.agents[a].parameters.neighbour_bound;
     am.lambda_s_max = network.agents[a].parameters.lambda_s_max;
     if (agent_checked[a] > 0) {
-      am.small_gain_satisfied_fraction = static_cast<double>(agent_satisfied[a]) / agent_checked[a];
-      am.small_gain_full_fraction = static_cast<double>(agent_full[a]) / agent_checked[a];
+      am.small_gain_pointwise_lemma2_fraction =
+          static_cast<double>(agent_satisfied[a]) / agent_checked[a];
+      am.small_gain_pointwise_all_fraction = static_cast<double>(agent_full[a]) / agent_checked[a];
     }
   }
 

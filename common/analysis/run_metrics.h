@@ -32,7 +32,7 @@
 //   repeat the pointwise check with a local bound instead: w_max^i(t) = the largest error norm
 //   of i's in-neighbours at that step, so the gains shrink where the neighbours are on track.
 // Decrease test (trajectory level): an agent-step t is eligible when V_i is known at t and at
-//   the next step, V_i(t) > c_i (outside the ISpS ball) and V_i(t) > max_j gamma_ij(V_j(t)) over
+//   the next step, V_i(t) > c_i (above the offset) and V_i(t) > max_j gamma_ij(V_j(t)) over
 //   the in-neighbours with a value (the pointwise condition holds there); it decreased when
 //   V_i(t+1) < V_i(t). The dissipation the small-gain argument relies on says every eligible
 //   step decreases. Steps with t in [t_c - corner_lead_s, t_c + corner_settle_s] of a corner
@@ -92,11 +92,12 @@ struct AgentMetrics {
   double mean_delay_s = kUndefined;    // of the packets it accepted
   double neighbour_bound_w_max = 0.0;  // small gain w_max^i
   double lambda_s_max = 0.0;
-  double small_gain_satisfied_fraction = kUndefined;     // Lemma 2 (in-block)
-  double small_gain_full_fraction = kUndefined;          // eq. SGC_expanded over all neighbours
-  double small_gain_ball_value = 0.0;                    // c_i of small_gain.h
-  int small_gain_outside_ball_steps = 0;                 // steps with V_i > c_i
-  double small_gain_outside_ball_fraction = kUndefined;  // Lemma 2 holds, among those steps
+  double small_gain_pointwise_lemma2_fraction = kUndefined;  // Lemma 2 (in-block)
+  double small_gain_pointwise_all_fraction = kUndefined;     // eq. SGC_expanded over all neighbours
+  double small_gain_offset = 0.0;                            // c_i of small_gain.h
+  int small_gain_above_offset_steps = 0;                     // steps with V_i > c_i
+  double small_gain_pointwise_above_offset_lemma2_fraction =
+      kUndefined;  // Lemma 2 holds, among those steps
 };
 
 struct RunMetrics {
@@ -178,15 +179,17 @@ struct RunMetrics {
   int collision_term_steps = 0;  // agent-steps with a collision term
 
   double small_gain_k = 0.0;
-  double small_gain_satisfied_fraction = kUndefined;        // agent-steps, Lemma 2 (in-block)
-  double small_gain_full_fraction = kUndefined;             // agent-steps, all in-neighbours
-  double small_gain_network_fraction = kUndefined;          // steps at which every block holds
-  double small_gain_local_satisfied_fraction = kUndefined;  // Lemma 2, w_max^i(t) local
-  double small_gain_local_full_fraction = kUndefined;       // all in-neighbours, w_max^i(t) local
+  double small_gain_pointwise_lemma2_fraction = kUndefined;   // agent-steps, Lemma 2 (in-block)
+  double small_gain_pointwise_all_fraction = kUndefined;      // agent-steps, all in-neighbours
+  double small_gain_pointwise_network_fraction = kUndefined;  // steps at which every block holds
+  double small_gain_pointwise_local_lemma2_fraction = kUndefined;  // Lemma 2, w_max^i(t) local
+  double small_gain_pointwise_local_all_fraction =
+      kUndefined;  // all in-neighbours, w_max^i(t) local
   // Above the offset (V_i > c_i, small_gain.h), where the practical condition can hold at all:
-  int small_gain_outside_ball_steps = 0;                      // agent-steps
-  double small_gain_outside_ball_fraction = kUndefined;       // of them, Lemma 2 holds
-  double small_gain_outside_ball_full_fraction = kUndefined;  // of them, all neighbours hold
+  int small_gain_above_offset_steps = 0;                                  // agent-steps
+  double small_gain_pointwise_above_offset_lemma2_fraction = kUndefined;  // of them, Lemma 2 holds
+  double small_gain_pointwise_above_offset_all_fraction =
+      kUndefined;  // of them, all neighbours hold
   // Decrease test above: eligible agent-steps and the fraction of them at which V_i decreased,
   // away from corners and near them.
   int small_gain_decrease_steps = 0;

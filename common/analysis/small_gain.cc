@@ -140,8 +140,8 @@ SmallGainNetwork makeSmallGainNetwork(const Topology& topology,
       max_sqrt = std::max(max_sqrt, edge.gain.sqrt_coefficient);
       max_linear = std::max(max_linear, edge.gain.linear_coefficient);
     }
-    agent.ball_value = max_linear < 1.0 ? std::pow(max_sqrt / (1.0 - max_linear), 2)
-                                        : std::numeric_limits<double>::infinity();
+    agent.offset = max_linear < 1.0 ? std::pow(max_sqrt / (1.0 - max_linear), 2)
+                                    : std::numeric_limits<double>::infinity();
     network.agents.push_back(std::move(agent));
   }
   return network;
@@ -203,7 +203,7 @@ void checkSmallGain(const SmallGainNetwork& network,
     // The max over an empty set is 0: an agent hearing nobody needs V_i > 0.
     check.satisfied = value > check.max_gain;
     check.block_satisfied = value > check.max_block_gain;
-    check.outside_ball = value > agent.ball_value;
+    check.above_offset = value > agent.offset;
     if (!check.block_satisfied) out->block_satisfied[agent.block] = false;
   }
   out->network_satisfied = std::all_of(out->block_satisfied.begin(), out->block_satisfied.end(),

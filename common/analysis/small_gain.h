@@ -97,7 +97,7 @@ struct SmallGainAgent {
   int neighbourhood_size = 1;  // M^i
   SmallGainAgentParameters parameters;
   std::vector<SmallGainEdge> edges;  // one per in-neighbour, in the topology's order
-  double ball_value = 0.0;           // c_i above; 0 without neighbours, inf when max b >= 1
+  double offset = 0.0;               // c_i above; 0 without neighbours, inf when max b >= 1
 };
 
 struct SmallGainNetwork {
@@ -135,7 +135,7 @@ struct SmallGainAgentCheck {
   int max_block_neighbour = -1;
   bool satisfied = false;        // eq. SGC_expanded over all in-neighbours: V_i > max_gain
   bool block_satisfied = false;  // Lemma 2, within the block: V_i > max_block_gain
-  bool outside_ball = false;     // V_i > the agent's ball_value (the offset c_i)
+  bool above_offset = false;     // V_i > the agent's offset (the offset c_i)
 };
 
 struct SmallGainStepCheck {

@@ -71,7 +71,8 @@ SmallGainCycleCheck checkSmallGainCycles(const SmallGainNetwork& network, double
     double above = -1.0;  // a point > r* with excess < 0 (the next grid point up)
     double below = -1.0;  // the largest grid point with excess >= 0
     for (int g = kGridPoints - 1; g >= 0; --g) {
-      const double r = upper * std::pow(kLowestFraction, 1.0 - static_cast<double>(g) / (kGridPoints - 1));
+      const double r =
+          upper * std::pow(kLowestFraction, 1.0 - static_cast<double>(g) / (kGridPoints - 1));
       if (excess(r) >= 0.0) {
         below = r;
         break;
@@ -95,11 +96,13 @@ SmallGainCycleCheck checkSmallGainCycles(const SmallGainNetwork& network, double
     check.cycles.push_back(std::move(cycle));
   };
   std::vector<int> block_of(static_cast<std::size_t>(n), -1);
-  for (int a = 0; a < n; ++a) block_of[static_cast<std::size_t>(a)] = network.agents[static_cast<std::size_t>(a)].block;
+  for (int a = 0; a < n; ++a)
+    block_of[static_cast<std::size_t>(a)] = network.agents[static_cast<std::size_t>(a)].block;
   std::function<void(int, int)> extend = [&](int start, int at) {
     for (const SmallGainEdge& e : network.agents[static_cast<std::size_t>(at)].edges) {
       const int next = e.neighbour_index;
-      if (block_of[static_cast<std::size_t>(next)] != block_of[static_cast<std::size_t>(start)]) continue;
+      if (block_of[static_cast<std::size_t>(next)] != block_of[static_cast<std::size_t>(start)])
+        continue;
       if (next == start) {
         record();
       } else if (next > start && !on_path[static_cast<std::size_t>(next)]) {

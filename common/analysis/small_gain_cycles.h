@@ -20,10 +20,10 @@
 namespace dnmpc {
 
 struct SmallGainCycle {
-  std::vector<int> agents;       // ids i_1, ..., i_k (i_1 hears i_2, ..., i_k hears i_1)
-  double offset = 0.0;           // r*: largest r in (0, R] with composition(r) >= r; 0: none
-  bool holds = false;            // composition(r) < r on (offset, R] (and offset < R)
-  double linear_product = 0.0;   // prod b: the composition's slope for large r
+  std::vector<int> agents;      // ids i_1, ..., i_k (i_1 hears i_2, ..., i_k hears i_1)
+  double offset = 0.0;          // r*: largest r in (0, R] with composition(r) >= r; 0: none
+  bool holds = false;           // composition(r) < r on (offset, R] (and offset < R)
+  double linear_product = 0.0;  // prod b: the composition's slope for large r
 };
 
 struct SmallGainCycleCheck {

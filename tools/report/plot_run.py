@@ -213,12 +213,12 @@ def figure_small_gain(info, series, metrics, colours, out):
             if fails.any():
                 ax.scatter(t[fails], v[fails], color="r", s=8, zorder=3, label="violated")
         am = per_agent.get(agent, {})
-        ball = am.get("small_gain_ball_value")
+        ball = am.get("small_gain_offset")
         if ball is not None and ball > 0:
             ax.axhline(ball, color="0.5", ls=":", lw=1.0, label="offset c_i")
             ax.legend(fontsize=7, loc="upper right")
-        lemma = am.get("small_gain_satisfied_fraction")
-        full = am.get("small_gain_full_fraction")
+        lemma = am.get("small_gain_pointwise_lemma2_fraction")
+        full = am.get("small_gain_pointwise_all_fraction")
         block = next((b for b in info["blocks"] if agent in b), [agent])
         where = "{" + ",".join(str(i) for i in block) + "}"
         text = f"A{agent} in block {where}"

@@ -323,19 +323,19 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunAnalysis& 
           format(m.small_gain_corrected_k) + ")",
       cycleSummary(m.small_gain_cycles_corrected));
   row("small gain pointwise, eq. SGC_expanded within blocks (Lemma 2, agent-steps)",
-      format(100.0 * m.small_gain_satisfied_fraction, "%.1f") +
+      format(100.0 * m.small_gain_pointwise_lemma2_fraction, "%.1f") +
           " % (k = " + format(m.small_gain_k) + ")");
   row("small gain pointwise over all in-neighbours (eq. SGC_expanded)",
-      format(100.0 * m.small_gain_full_fraction, "%.1f") + " %");
+      format(100.0 * m.small_gain_pointwise_all_fraction, "%.1f") + " %");
   row("the same with w_max^i(t) the current largest neighbour error (Lemma 2 / all neighbours)",
-      format(100.0 * m.small_gain_local_satisfied_fraction, "%.1f") + " % / " +
-          format(100.0 * m.small_gain_local_full_fraction, "%.1f") + " %");
+      format(100.0 * m.small_gain_pointwise_local_lemma2_fraction, "%.1f") + " % / " +
+          format(100.0 * m.small_gain_pointwise_local_all_fraction, "%.1f") + " %");
   row("small gain pointwise: steps at which every block holds",
-      format(100.0 * m.small_gain_network_fraction, "%.1f") + " %");
+      format(100.0 * m.small_gain_pointwise_network_fraction, "%.1f") + " %");
   row("small gain pointwise above the offset V_i > c_i (Lemma 2 / all neighbours)",
-      format(100.0 * m.small_gain_outside_ball_fraction, "%.1f") + " % / " +
-          format(100.0 * m.small_gain_outside_ball_full_fraction, "%.1f") + " % of " +
-          std::to_string(m.small_gain_outside_ball_steps) + " agent-steps");
+      format(100.0 * m.small_gain_pointwise_above_offset_lemma2_fraction, "%.1f") + " % / " +
+          format(100.0 * m.small_gain_pointwise_above_offset_all_fraction, "%.1f") + " % of " +
+          std::to_string(m.small_gain_above_offset_steps) + " agent-steps");
   const auto decrease = [&](int steps, double fraction, int corner_steps, double corner_fraction) {
     const auto part = [](int count, double share, const char* where) {
       return count == 0 ? std::string("no eligible agent-step ") + where
@@ -365,10 +365,10 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunAnalysis& 
        << " | " << a.solver_fallbacks << " | " << format(a.cpu_s) << " | "
        << format(a.codec_position_rms_m) << " | " << format(a.first_repulsion_time_s) << " ("
        << format(a.separation_at_first_repulsion_m) << ") | " << format(a.neighbour_bound_w_max)
-       << " | " << format(100.0 * a.small_gain_satisfied_fraction, "%.1f") << " ("
-       << format(100.0 * a.small_gain_full_fraction, "%.1f") << ") | "
-       << format(a.small_gain_ball_value) << " | " << a.small_gain_outside_ball_steps << ", "
-       << format(100.0 * a.small_gain_outside_ball_fraction, "%.1f") << " |\n";
+       << " | " << format(100.0 * a.small_gain_pointwise_lemma2_fraction, "%.1f") << " ("
+       << format(100.0 * a.small_gain_pointwise_all_fraction, "%.1f") << ") | "
+       << format(a.small_gain_offset) << " | " << a.small_gain_above_offset_steps << ", "
+       << format(100.0 * a.small_gain_pointwise_above_offset_lemma2_fraction, "%.1f") << " |\n";
   }
 
   md << "\n## Small-gain condition\n\nTheorem 4 (T:SGC) of the paper, checked three ways "
@@ -550,14 +550,16 @@ Json metricsToJson(const RunAnalysis& analysis) {
   j["first_repulsion_agent"] = m.first_repulsion_agent;
   j["collision_term_steps"] = m.collision_term_steps;
   j["small_gain_k"] = m.small_gain_k;
-  j["small_gain_satisfied_fraction"] = m.small_gain_satisfied_fraction;
-  j["small_gain_full_fraction"] = m.small_gain_full_fraction;
-  j["small_gain_network_fraction"] = m.small_gain_network_fraction;
-  j["small_gain_local_satisfied_fraction"] = m.small_gain_local_satisfied_fraction;
-  j["small_gain_local_full_fraction"] = m.small_gain_local_full_fraction;
-  j["small_gain_outside_ball_steps"] = m.small_gain_outside_ball_steps;
-  j["small_gain_outside_ball_fraction"] = m.small_gain_outside_ball_fraction;
-  j["small_gain_outside_ball_full_fraction"] = m.small_gain_outside_ball_full_fraction;
+  j["small_gain_pointwise_lemma2_fraction"] = m.small_gain_pointwise_lemma2_fraction;
+  j["small_gain_pointwise_all_fraction"] = m.small_gain_pointwise_all_fraction;
+  j["small_gain_pointwise_network_fraction"] = m.small_gain_pointwise_network_fraction;
+  j["small_gain_pointwise_local_lemma2_fraction"] = m.small_gain_pointwise_local_lemma2_fraction;
+  j["small_gain_pointwise_local_all_fraction"] = m.small_gain_pointwise_local_all_fraction;
+  j["small_gain_above_offset_steps"] = m.small_gain_above_offset_steps;
+  j["small_gain_pointwise_above_offset_lemma2_fraction"] =
+      m.small_gain_pointwise_above_offset_lemma2_fraction;
+  j["small_gain_pointwise_above_offset_all_fraction"] =
+      m.small_gain_pointwise_above_offset_all_fraction;
   j["small_gain_decrease_steps"] = m.small_gain_decrease_steps;
   j["small_gain_decrease_fraction"] = m.small_gain_decrease_fraction;
   j["small_gain_decrease_corner_steps"] = m.small_gain_decrease_corner_steps;
@@ -604,11 +606,12 @@ Json metricsToJson(const RunAnalysis& analysis) {
     agent["mean_delay_s"] = a.mean_delay_s;
     agent["neighbour_bound_w_max"] = a.neighbour_bound_w_max;
     agent["lambda_s_max"] = a.lambda_s_max;
-    agent["small_gain_satisfied_fraction"] = a.small_gain_satisfied_fraction;
-    agent["small_gain_full_fraction"] = a.small_gain_full_fraction;
-    agent["small_gain_ball_value"] = a.small_gain_ball_value;
-    agent["small_gain_outside_ball_steps"] = a.small_gain_outside_ball_steps;
-    agent["small_gain_outside_ball_fraction"] = a.small_gain_outside_ball_fraction;
+    agent["small_gain_pointwise_lemma2_fraction"] = a.small_gain_pointwise_lemma2_fraction;
+    agent["small_gain_pointwise_all_fraction"] = a.small_gain_pointwise_all_fraction;
+    agent["small_gain_offset"] = a.small_gain_offset;
+    agent["small_gain_above_offset_steps"] = a.small_gain_above_offset_steps;
+    agent["small_gain_pointwise_above_offset_lemma2_fraction"] =
+        a.small_gain_pointwise_above_offset_lemma2_fraction;
     agents.push_back(agent);
   }
   j["agents"] = agents;

@@ -105,10 +105,10 @@ void formationAndSmallGainAreDefined(const RunMetrics& m) {
   EXPECT_TRUE(std::isfinite(m.formation_error_rms_m));
   EXPECT_GE(m.formation_error_rms_m, 0.0);
   EXPECT_LE(m.formation_error_rms_m, m.formation_error_max_m + 1e-12);
-  EXPECT_GE(m.small_gain_satisfied_fraction, 0.0);
-  EXPECT_LE(m.small_gain_satisfied_fraction, 1.0);
+  EXPECT_GE(m.small_gain_pointwise_lemma2_fraction, 0.0);
+  EXPECT_LE(m.small_gain_pointwise_lemma2_fraction, 1.0);
   // Lemma 2 asks less than the condition over all neighbours.
-  EXPECT_GE(m.small_gain_satisfied_fraction, m.small_gain_full_fraction);
+  EXPECT_GE(m.small_gain_pointwise_lemma2_fraction, m.small_gain_pointwise_all_fraction);
   EXPECT_FALSE(m.strongly_connected);
   ASSERT_EQ(m.blocks.size(), 3u);
   EXPECT_EQ(m.blocks.back(), (std::vector<int>{1, 2, 3}));

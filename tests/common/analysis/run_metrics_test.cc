@@ -113,9 +113,9 @@ TEST(RunMetricsTest, SmallGainOfThePair) {
   // b = 0.05 / 500.1 = 9.998e-5: 2.2495e-3 < V_1 = 1. A2 weighs the leader with S = 0.
   EXPECT_NEAR(analysis.series.small_gain_max_gain(0, 0), 2.2495e-3, 1e-7);
   EXPECT_DOUBLE_EQ(analysis.series.small_gain_max_gain(0, 1), 0.0);
-  EXPECT_DOUBLE_EQ(m.small_gain_satisfied_fraction, 1.0);
-  EXPECT_DOUBLE_EQ(m.small_gain_full_fraction, 1.0);
-  EXPECT_DOUBLE_EQ(m.small_gain_network_fraction, 1.0);
+  EXPECT_DOUBLE_EQ(m.small_gain_pointwise_lemma2_fraction, 1.0);
+  EXPECT_DOUBLE_EQ(m.small_gain_pointwise_all_fraction, 1.0);
+  EXPECT_DOUBLE_EQ(m.small_gain_pointwise_network_fraction, 1.0);
   EXPECT_TRUE(m.strongly_connected);
 }
 
@@ -133,9 +133,9 @@ TEST(RunMetricsTest, LocalNeighbourBoundShrinksTheGainsWhereTheNeighboursAreOnTr
   testing::writeRun(dir, "", pair.steps, pair.packets);
   const RunMetrics m =
       analyseRun(leaderFollowerScenario(), readRunDirectory(dir), noSettling()).metrics;
-  EXPECT_DOUBLE_EQ(m.small_gain_full_fraction, 19.0 / 20.0);
-  EXPECT_DOUBLE_EQ(m.small_gain_local_full_fraction, 1.0);
-  EXPECT_DOUBLE_EQ(m.small_gain_local_satisfied_fraction, 1.0);  // one block: the same
+  EXPECT_DOUBLE_EQ(m.small_gain_pointwise_all_fraction, 19.0 / 20.0);
+  EXPECT_DOUBLE_EQ(m.small_gain_pointwise_local_all_fraction, 1.0);
+  EXPECT_DOUBLE_EQ(m.small_gain_pointwise_local_lemma2_fraction, 1.0);  // one block: the same
 }
 
 // The decrease test on hand-chosen costs. Leader V_1: 1, 0.5, then 0.8 (falls once, at t = 0);

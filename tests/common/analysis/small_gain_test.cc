@@ -114,8 +114,8 @@ TEST(SmallGainTest, NetworkFollowsTheBlockDecomposition) {
   EXPECT_NEAR(network.agents[0].edges[0].gain.linear_coefficient, 0.04, 1e-15);
   EXPECT_NEAR(network.agents[3].edges[0].gain.linear_coefficient, 0.02, 1e-15);
   // Ball values (a / (1 - b))^2: (0.04 / 0.96)^2 = 0.00173611 and (0.04 / 0.98)^2 = 0.00166597.
-  EXPECT_NEAR(network.agents[0].ball_value, 0.0017361111, 1e-10);
-  EXPECT_NEAR(network.agents[3].ball_value, 0.0016659725, 1e-10);
+  EXPECT_NEAR(network.agents[0].offset, 0.0017361111, 1e-10);
+  EXPECT_NEAR(network.agents[3].offset, 0.0016659725, 1e-10);
 }
 
 TEST(SmallGainTest, LemmaTwoHoldsWhereTheFullConditionFailsAcrossBlocks) {
@@ -139,10 +139,10 @@ TEST(SmallGainTest, LemmaTwoHoldsWhereTheFullConditionFailsAcrossBlocks) {
   EXPECT_EQ(check.agents[3].max_gain_neighbour, 2);
   EXPECT_EQ(check.agents[4].max_gain_neighbour, 3);
   EXPECT_TRUE(check.network_satisfied);
-  EXPECT_TRUE(check.agents[0].outside_ball);  // 1 > 0.0017
-  EXPECT_TRUE(check.agents[3].outside_ball);  // 0.01 > 0.0017
+  EXPECT_TRUE(check.agents[0].above_offset);  // 1 > 0.0017
+  EXPECT_TRUE(check.agents[3].above_offset);  // 0.01 > 0.0017
   checkSmallGain(network, (Eigen::VectorXd(5) << 1.0, 1.0, 1.0, 0.001, 0.01).finished(), &check);
-  EXPECT_FALSE(check.agents[3].outside_ball);  // 0.001 < 0.0017
+  EXPECT_FALSE(check.agents[3].above_offset);  // 0.001 < 0.0017
 }
 
 TEST(SmallGainTest, AViolationInsideABlockFailsTheNetwork) {

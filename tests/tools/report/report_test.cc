@@ -80,7 +80,7 @@ TEST(ReportTest, MetricsJsonHasEveryKey) {
                           "solve_ms_p99",
                           "solver_fallbacks",
                           "cpu_s_per_sim_s",
-                          "small_gain_satisfied_fraction",
+                          "small_gain_pointwise_lemma2_fraction",
                           "small_gain_decrease_steps",
                           "small_gain_decrease_fraction",
                           "small_gain_decrease_corner_fraction",

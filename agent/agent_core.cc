@@ -379,6 +379,8 @@ void AgentCore::buildNeighbours(std::int64_t now_ns, const State& state) {
     const auto plan = known_.find(j);
     if (plan == known_.end()) continue;  // nothing heard yet
     const AgentSettings& other = *agents_by_id_.at(j);
+    neighbour_plan_stamps_s_.resize(used + 1);
+    neighbour_plan_stamps_s_[used] = plan->second.trajectory.startTime_s();
     NeighbourInput& input = neighbours_[used++];
     input.id = j;
     resample(plan->second.trajectory, time_s, t_s, n, &input.plan);
@@ -409,6 +411,7 @@ void AgentCore::buildNeighbours(std::int64_t now_ns, const State& state) {
     }
   }
   neighbours_.resize(used);
+  neighbour_plan_stamps_s_.resize(used);
   if (!constraint_mode_ || collision.sensing_radius_m <= 0.0) return;
 
   // Every other agent within the sensing radius counts, link or not: predicted at constant
@@ -439,6 +442,22 @@ void AgentCore::buildNeighbours(std::int64_t now_ns, const State& state) {
           std::min(collision.max_margin_m, collision.prediction_margin_mps * ahead_s);
     }
     neighbours_.push_back(std::move(input));
+    neighbour_plan_stamps_s_.push_back(std::numeric_limits<double>::quiet_NaN());
+  }
+}
+
+void AgentCore::neighbourPlanBeliefs(std::vector<NeighbourPlanBelief>* out) const {
+  out->resize(neighbours_.size());
+  for (std::size_t i = 0; i < neighbours_.size(); ++i) {
+    const NeighbourInput& input = neighbours_[i];
+    NeighbourPlanBelief& belief = (*out)[i];
+    belief.neighbour_id = input.id;
+    belief.plan_stamp_s = neighbour_plan_stamps_s_[i];
+    belief.positions_m.resize(2 * static_cast<std::size_t>(input.plan.cols()));
+    for (Eigen::Index k = 0; k < input.plan.cols(); ++k) {
+      belief.positions_m[2 * static_cast<std::size_t>(k)] = input.plan(kX, k);
+      belief.positions_m[2 * static_cast<std::size_t>(k) + 1] = input.plan(kY, k);
+    }
   }
 }
 

@@ -94,6 +94,10 @@ class AgentCore {
   void setPlanSignatures(std::unique_ptr<PlanSigner> signer,
                          std::unique_ptr<PlanVerifier> verifier);
 
+  // What the last step took each neighbour's plan to be (the inputs its controller had), in
+  // the order it used them; out is overwritten.
+  void neighbourPlanBeliefs(std::vector<NeighbourPlanBelief>* out) const;
+
  private:
   struct KnownPlan {
     DecodedTrajectory trajectory;
@@ -153,6 +157,8 @@ class AgentCore {
   StateSamples goal_;
   StateSamples leader_samples_;
   std::vector<NeighbourInput> neighbours_;
+  // The start time of the received plan each of neighbours_ came from (NaN: sensed).
+  std::vector<double> neighbour_plan_stamps_s_;
   std::optional<std::uint64_t> previous_step_;  // the step index of the last step()
 };
 

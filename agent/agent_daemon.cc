@@ -643,7 +643,12 @@ class Daemon {
     log->events = std::move(out.events);
     log->has_plan = options_.plan_every_steps > 0 &&
                     n % static_cast<std::uint64_t>(options_.plan_every_steps) == 0;
-    if (log->has_plan) log->plan = out.plan;
+    if (log->has_plan) {
+      log->plan = out.plan;
+      core_.neighbourPlanBeliefs(&log->neighbour_plans);
+    } else {
+      log->neighbour_plans.clear();
+    }
     log->mode = options_.mode;
     log->delivery_timeout_count = delivery_timeouts_;
     log->silent_neighbours = watch_.silent(now_ns);

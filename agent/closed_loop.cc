@@ -42,8 +42,8 @@ ClosedLoopResult runClosedLoop(const ScenarioSettings& scenario, const ClosedLoo
   std::unique_ptr<InMemoryHub> hub;
   for (const AgentSettings& a : scenario.agents) {
     Agent agent;
-    agent.core = std::make_unique<AgentCore>(scenario, a.id,
-                                             std::make_unique<IpoptSolver>(options.solver));
+    agent.core =
+        std::make_unique<AgentCore>(scenario, a.id, std::make_unique<IpoptSolver>(options.solver));
     if (!hub) hub = std::make_unique<InMemoryHub>(agent.core->topology());
     agent.bus = hub->endpoint(a.id);
     agent.inbox = std::make_unique<DelayInbox>(a.id, delays);
@@ -61,6 +61,7 @@ ClosedLoopResult runClosedLoop(const ScenarioSettings& scenario, const ClosedLoo
   std::vector<PacketEvent> drops;
   const bool sensing = AgentCore::sensingEnabled(scenario);
   std::vector<VehicleStateSample> sensed;
+  std::vector<NeighbourPlanBelief> beliefs;
   for (std::uint64_t n = 0; n < steps; ++n) {
     const std::int64_t now_ns = static_cast<std::int64_t>(n) * sample_time_ns;
     // Every agent steps on what its inbox releases now; what they publish becomes visible
@@ -82,6 +83,10 @@ ClosedLoopResult runClosedLoop(const ScenarioSettings& scenario, const ClosedLoo
       if (writer) {
         writer->writeStep(out.report);
         writer->writePlan(agent.core->id(), n, out.plan);
+        if (writer->logsPlanAt(n)) {
+          agent.core->neighbourPlanBeliefs(&beliefs);
+          writer->writeNeighbourPlans(agent.core->id(), n, now_ns, beliefs);
+        }
       }
       progress.worst_solve_ms = std::max(progress.worst_solve_ms, out.report.solve_time_s * 1e3);
       result.reports.push_back(out.report);

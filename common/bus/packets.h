@@ -50,6 +50,15 @@ struct VehicleCommand {
   std::uint64_t plan_sequence = 0;        // the agent's plan it came from
 };
 
+// What an agent took one neighbour's plan to be at a step (neighbour_plans.csv): the decoded
+// plan resampled to the agent's own horizon grid (column k at the step time + k T), or in the
+// constraint mode a sensed vehicle's constant-velocity prediction (no plan stamp).
+struct NeighbourPlanBelief {
+  std::int32_t neighbour_id = 0;
+  double plan_stamp_s = 0.0;        // column 0 time of the plan it came from; NaN: sensed
+  std::vector<double> positions_m;  // x0, y0, x1, y1, ... (N_p + 1 points)
+};
+
 // What an agent reports after each step (recorder, lockstep clock, report).
 struct AgentStepReport {
   std::int32_t agent_id = 0;

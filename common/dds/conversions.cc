@@ -319,6 +319,14 @@ void toIdl(const AgentStepLog& log, dnmpc_idl::AgentStepLog* idl) {
     idl->plan_sample_time_s(0.0);
     idl->plan_states().clear();
   }
+  idl->neighbour_plans().resize(log.neighbour_plans.size());
+  for (std::size_t i = 0; i < log.neighbour_plans.size(); ++i) {
+    const NeighbourPlanBelief& belief = log.neighbour_plans[i];
+    dnmpc_idl::NeighbourPlanBelief& out = idl->neighbour_plans()[i];
+    out.neighbour_id(belief.neighbour_id);
+    out.plan_stamp_s(belief.plan_stamp_s);
+    out.positions(belief.positions_m);
+  }
   idl->mode(static_cast<std::uint8_t>(log.mode));
   idl->tick_lateness_s(log.tick_lateness_s);
   idl->step_wall_time_s(log.step_wall_time_s);
@@ -347,6 +355,13 @@ void fromIdl(const dnmpc_idl::AgentStepLog& idl, AgentStepLog* log) {
   log->plan.states.resize(kStateSize, columns);
   for (Eigen::Index i = 0; i < log->plan.states.size(); ++i) {
     log->plan.states.data()[i] = idl.plan_states()[static_cast<std::size_t>(i)];
+  }
+  log->neighbour_plans.resize(idl.neighbour_plans().size());
+  for (std::size_t i = 0; i < idl.neighbour_plans().size(); ++i) {
+    const dnmpc_idl::NeighbourPlanBelief& belief = idl.neighbour_plans()[i];
+    log->neighbour_plans[i].neighbour_id = belief.neighbour_id();
+    log->neighbour_plans[i].plan_stamp_s = belief.plan_stamp_s();
+    log->neighbour_plans[i].positions_m = belief.positions();
   }
   log->mode = static_cast<DaemonMode>(idl.mode());
   log->tick_lateness_s = idl.tick_lateness_s();

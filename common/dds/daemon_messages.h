@@ -32,6 +32,7 @@ struct AgentStepLog {
   std::vector<PacketEvent> arrival_drops;  // DelayInbox drops of packets sent at step - 1
   bool has_plan = false;                   // plan holds the raw plan (every n-th step)
   PlannedTrajectory plan;
+  std::vector<NeighbourPlanBelief> neighbour_plans;  // with the plan: AgentCore's beliefs
   DaemonMode mode = DaemonMode::kLockstep;
   double tick_lateness_s = 0.0;   // real time: step start minus its nominal tick
   double step_wall_time_s = 0.0;  // tick to packets delivered (wall clock)

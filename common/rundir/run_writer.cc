@@ -1,5 +1,6 @@
 #include "common/rundir/run_writer.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -21,10 +22,14 @@ double seconds(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
 
 const char* toString(PacketEventKind kind) {
   switch (kind) {
-    case PacketEventKind::kSent: return "sent";
-    case PacketEventKind::kRelayed: return "relayed";
-    case PacketEventKind::kAccepted: return "accepted";
-    case PacketEventKind::kDropped: return "dropped";
+    case PacketEventKind::kSent:
+      return "sent";
+    case PacketEventKind::kRelayed:
+      return "relayed";
+    case PacketEventKind::kAccepted:
+      return "accepted";
+    case PacketEventKind::kDropped:
+      return "dropped";
   }
   return "unknown";
 }
@@ -34,13 +39,14 @@ RunWriter::RunWriter(const std::string& directory, int plan_every_steps)
   std::error_code error;
   std::filesystem::create_directories(directory_, error);
   if (error) {
-    throw std::runtime_error("cannot create run directory '" + directory_ + "': " +
-                             error.message());
+    throw std::runtime_error("cannot create run directory '" + directory_ +
+                             "': " + error.message());
   }
   trajectories_ = open("trajectories.csv", kTrajectoriesHeader);
   steps_ = open("steps.csv", kStepsHeader);
   packets_ = open("packets.csv", kPacketsHeader);
   plans_ = open("plans.csv", kPlansHeader);
+  neighbour_plans_ = open("neighbour_plans.csv", kNeighbourPlansHeader);
 }
 
 std::ofstream RunWriter::open(const std::string& name, const char* header) {
@@ -159,10 +165,29 @@ void RunWriter::writePacketEvent(const PacketEvent& e) {
   packets_ << ',' << e.wire_bytes << ',' << reason << '\n';
 }
 
-void RunWriter::writePlan(int agent_id, std::uint64_t step_index, const PlannedTrajectory& plan) {
-  if (plan_every_steps_ <= 0 || step_index % static_cast<std::uint64_t>(plan_every_steps_) != 0) {
-    return;
+bool RunWriter::logsPlanAt(std::uint64_t step_index) const {
+  return plan_every_steps_ > 0 && step_index % static_cast<std::uint64_t>(plan_every_steps_) == 0;
+}
+
+void RunWriter::writeNeighbourPlans(int agent_id, std::uint64_t step_index, std::int64_t stamp_ns,
+                                    const std::vector<NeighbourPlanBelief>& beliefs) {
+  if (!logsPlanAt(step_index)) return;
+  for (const NeighbourPlanBelief& belief : beliefs) {
+    for (std::size_t k = 0; 2 * k + 1 < belief.positions_m.size(); ++k) {
+      put(neighbour_plans_, seconds(stamp_ns));
+      neighbour_plans_ << ',' << agent_id << ',' << belief.neighbour_id << ',';
+      if (std::isfinite(belief.plan_stamp_s)) put(neighbour_plans_, belief.plan_stamp_s);
+      neighbour_plans_ << ',' << k << ',';
+      put(neighbour_plans_, belief.positions_m[2 * k]);
+      neighbour_plans_ << ',';
+      put(neighbour_plans_, belief.positions_m[2 * k + 1]);
+      neighbour_plans_ << '\n';
+    }
   }
+}
+
+void RunWriter::writePlan(int agent_id, std::uint64_t step_index, const PlannedTrajectory& plan) {
+  if (!logsPlanAt(step_index)) return;
   for (Eigen::Index k = 0; k < plan.states.cols(); ++k) {
     put(plans_, seconds(plan.stamp_ns));
     plans_ << ',' << agent_id << ',' << k;
@@ -179,6 +204,7 @@ void RunWriter::flush() {
   steps_.flush();
   packets_.flush();
   plans_.flush();
+  neighbour_plans_.flush();
 }
 
 }  // namespace dnmpc

@@ -5,6 +5,7 @@
 //   steps.csv          per agent and step: J, Phi, solver status, iterations, times, codec
 //   packets.csv        sent, relayed, accepted and dropped packets with age and bytes
 //   plans.csv          every n-th planned trajectory (for dnmpc-bench codec --plans)
+//   neighbour_plans.csv  at the same steps, what each agent took its neighbours' plans to be
 //   simulator.csv      dnmpc-sim: per vehicle and step the true state and the command held
 //   missions.csv       multi-process runs with a leader: the mission in force and every change
 #pragma once
@@ -12,6 +13,7 @@
 #include <cstdint>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "common/bus/packets.h"
 #include "common/codec/encoded_trajectory.h"
@@ -29,6 +31,10 @@ inline constexpr const char* kPacketsHeader =
     "t_s,event,agent,origin,sender,sequence,hop,age_s,wire_bytes,reason";
 inline constexpr const char* kPlansHeader =
     "stamp_s,agent,step,x_m,vx_mps,y_m,vy_mps,theta_rad,omega_radps";
+// neighbour_plans.csv: per agent, logged step (stamp_s, as in plans.csv), neighbour and horizon
+// sample k the position it believed (NeighbourPlanBelief); plan_stamp_s empty for a sensed one.
+inline constexpr const char* kNeighbourPlansHeader =
+    "stamp_s,agent,neighbour,plan_stamp_s,step,x_m,y_m";
 
 // dnmpc-sim's log: per vehicle and step k the true state at k T, the command in force at the
 // end of [k T, (k + 1) T), how many commands were taken in the step, the offset into the step
@@ -49,9 +55,9 @@ const char* toString(PacketEventKind kind);
 struct SimulatedVehicleRow {
   std::int64_t stamp_ns = 0;
   std::int32_t agent_id = 0;
-  State state = State::Zero();  // true state at stamp_ns
-  Input input = Input::Zero();  // in force at the end of the step
-  int commands = 0;             // commands taken in the step
+  State state = State::Zero();     // true state at stamp_ns
+  Input input = Input::Zero();     // in force at the end of the step
+  int commands = 0;                // commands taken in the step
   double command_offset_s = -1.0;  // < 0: no command meant for this step arrived in it
 };
 
@@ -75,10 +81,15 @@ class RunWriter {
   const std::string& directory() const { return directory_; }
 
   void writeScenarioYaml(const std::string& yaml);
-  void writeStep(const AgentStepReport& report);        // trajectories.csv and steps.csv
+  void writeStep(const AgentStepReport& report);  // trajectories.csv and steps.csv
   void writePacketEvent(const PacketEvent& event);
   // Writes the plan if step_index is a multiple of plan_every_steps.
   void writePlan(int agent_id, std::uint64_t step_index, const PlannedTrajectory& plan);
+  // Whether step_index is one at which plans are written.
+  bool logsPlanAt(std::uint64_t step_index) const;
+  // neighbour_plans.csv rows of the agent's step at stamp_ns, when logsPlanAt(step_index).
+  void writeNeighbourPlans(int agent_id, std::uint64_t step_index, std::int64_t stamp_ns,
+                           const std::vector<NeighbourPlanBelief>& beliefs);
   void flush();
 
  private:
@@ -89,6 +100,7 @@ class RunWriter {
   std::ofstream steps_;
   std::ofstream packets_;
   std::ofstream plans_;
+  std::ofstream neighbour_plans_;
 };
 
 }  // namespace dnmpc

@@ -85,7 +85,8 @@ TEST_F(AgentCoreReceiveTest, ValidatesEveryPacketAndDropsTheBadOnes) {
   EXPECT_EQ(receive(core, planPacket(1, 1, 0, 1, 0), now), "not_in_neighbour");
   EXPECT_EQ(receive(core, planPacket(2, 2, -1, 1, 0), now), "bad_hop");
   EXPECT_EQ(receive(core, planPacket(2, 2, 99, 1, 0), now), "bad_hop");
-  EXPECT_EQ(receive(core, planPacket(3, 2, 1, 1, 0), now), "bad_hop") << "only the leader is relayed";
+  EXPECT_EQ(receive(core, planPacket(3, 2, 1, 1, 0), now), "bad_hop")
+      << "only the leader is relayed";
   EXPECT_EQ(receive(core, planPacket(2, 2, 0, 1, now + 1), now),
             "malformed: stamp or send time in the future");
 
@@ -112,6 +113,39 @@ TEST_F(AgentCoreReceiveTest, ValidatesEveryPacketAndDropsTheBadOnes) {
   ASSERT_FALSE(out.outgoing.empty());
   EXPECT_EQ(out.outgoing.back().origin_id, 4);
   EXPECT_EQ(out.outgoing.back().sequence, 5u);
+}
+
+// neighbour_plans.csv logs what the controller used: each in-neighbour's decoded plan at the
+// receiver's own horizon times, with the stamp of the plan it came from.
+TEST_F(AgentCoreReceiveTest, NeighbourBeliefsAreTheReceivedPlansOnTheOwnHorizon) {
+  AgentCore core(scenario_, 2, std::make_unique<IpoptSolver>());  // hears 1 and 3
+  const AgentSettings& three = scenario_.agents[2];
+  const std::int64_t now = 200'000'000;
+  ASSERT_EQ(receive(core, planPacket(3, 3, 0, 1, 0), now), "accepted");
+  AgentStepOutput out;
+  core.step(2, now, scenario_.agents[1].initial_state, &out);
+  std::vector<NeighbourPlanBelief> beliefs;
+  core.neighbourPlanBeliefs(&beliefs);
+  ASSERT_EQ(beliefs.size(), 1u);  // nothing heard from 1 yet
+  EXPECT_EQ(beliefs[0].neighbour_id, 3);
+  EXPECT_DOUBLE_EQ(beliefs[0].plan_stamp_s, 0.0);
+  const int n = scenario_.horizon.prediction_steps;
+  ASSERT_EQ(beliefs[0].positions_m.size(), 2u * static_cast<std::size_t>(n + 1));
+  // The plan moves east at 3 m/s from A3's start; sample k is at 0.2 s + k T. Past the plan's
+  // end (t > 5 s) the decoder goes on at the end's velocity, so the line continues.
+  for (int k = 0; k <= n; ++k) {
+    const double t = 0.2 + 0.1 * k;
+    EXPECT_NEAR(beliefs[0].positions_m[2 * k], three.initial_state(kX) + 3.0 * t, 1e-4) << k;
+    EXPECT_NEAR(beliefs[0].positions_m[2 * k + 1], three.initial_state(kY), 1e-4) << k;
+  }
+  ASSERT_EQ(receive(core, planPacket(1, 1, 0, 1, 100'000'000), now + 100'000'000), "accepted");
+  core.step(3, now + 100'000'000, scenario_.agents[1].initial_state, &out);
+  core.neighbourPlanBeliefs(&beliefs);
+  ASSERT_EQ(beliefs.size(), 2u);
+  EXPECT_EQ(beliefs[0].neighbour_id, 1);  // in the order of in_neighbours
+  EXPECT_DOUBLE_EQ(beliefs[0].plan_stamp_s, 0.1);
+  EXPECT_EQ(beliefs[1].neighbour_id, 3);
+  EXPECT_DOUBLE_EQ(beliefs[1].plan_stamp_s, 0.0);
 }
 
 // The attacks of the hostile-participant table that reach the core: a forged leader plan far
@@ -257,8 +291,10 @@ TEST(AgentCoreTest, RefusesACodecWhosePlansExceedThePacketsBound) {
     AgentCore core(scenario, 1, std::make_unique<IpoptSolver>());
     ADD_FAILURE() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& error) {
-    EXPECT_NE(std::string(error.what()).find("horizon.prediction_steps = 682"), std::string::npos) << error.what();
-    EXPECT_NE(std::string(error.what()).find("needs 4098 payload floats"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("horizon.prediction_steps = 682"), std::string::npos)
+        << error.what();
+    EXPECT_NE(std::string(error.what()).find("needs 4098 payload floats"), std::string::npos)
+        << error.what();
     EXPECT_NE(std::string(error.what()).find("at most 4096"), std::string::npos) << error.what();
   }
   scenario.horizon.prediction_steps = 681;  // 4092 floats: the longest raw horizon that fits

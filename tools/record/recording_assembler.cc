@@ -109,7 +109,10 @@ bool RecordingAssembler::blockComplete(std::uint64_t step) const {
 void RecordingAssembler::writeStepRecord(const AgentStepLog& log) {
   for (const PacketEvent& event : log.events) writer_->writePacketEvent(event);
   writer_->writeStep(log.report);
-  if (log.has_plan) writer_->writePlan(log.agent_id, log.step, log.plan);
+  if (log.has_plan) {
+    writer_->writePlan(log.agent_id, log.step, log.plan);
+    writer_->writeNeighbourPlans(log.agent_id, log.step, log.report.stamp_ns, log.neighbour_plans);
+  }
   if (daemon_csv_ == nullptr) return;
   std::ostream& out = *daemon_csv_;
   put(out, static_cast<double>(log.report.stamp_ns) * 1e-9);

@@ -450,7 +450,9 @@ def main(argv):
 
         plans_path = os.path.join(run, "plans.csv")
         plans = read_csv(plans_path) if os.path.isfile(plans_path) else None
-        write_replay(run, info, traj, plans, packets, figures)
+        beliefs_path = os.path.join(run, "neighbour_plans.csv")
+        beliefs = read_csv(beliefs_path) if os.path.isfile(beliefs_path) else None
+        write_replay(run, info, traj, plans, packets, figures, beliefs=beliefs)
 
 
 if __name__ == "__main__":

@@ -6,10 +6,11 @@ Drawn from the run's logs only:
                     than R_min; such pairs are drawn red, joined by a red line)
   plans.csv         each vehicle's own planned trajectory (every 10th step is logged; the newest
                     one at or before the frame's time is drawn, faint)
+  neighbour_plans.csv  what each vehicle took its neighbours' plans to be at the same logged
+                    steps (decoded, resampled to its own horizon, as its controller used them):
+                    dotted, in the receiving vehicle's colour, the newest at or before the frame
   packets.csv       the links that delivered: a grey line from sender to receiver for every
                     packet accepted since the previous frame
-The received (decoded) plans are not logged, so what a vehicle believed of its neighbours is not
-drawn; the sender's own plan is.
 
 Frames: at most MAX_FRAMES, evenly spaced in simulated time (one per step when the run is
 short), at FPS frames per second, FRAME_PX pixels square, so an 80 s run of 50 agents stays a few
@@ -60,7 +61,7 @@ def frame_times(times, sample_time_s):
     return steps[::stride]
 
 
-def write_replay(run, info, traj, plans, packets, figures, with_mp4=True):
+def write_replay(run, info, traj, plans, packets, figures, with_mp4=True, beliefs=None):
     import matplotlib.pyplot as plt
     from matplotlib import animation
     from matplotlib.patches import Circle, Polygon
@@ -87,6 +88,13 @@ def write_replay(run, info, traj, plans, packets, figures, with_mp4=True):
             mask = plans["agent"] == a
             stamps = plans["stamp_s"][mask]
             plans_by_agent[a] = (stamps, plans["x_m"][mask], plans["y_m"][mask])
+    # beliefs_by_agent[a]: (stamps, neighbours, step, x, y) of what a believed.
+    beliefs_by_agent = {}
+    if beliefs is not None and len(beliefs.get("stamp_s", [])):
+        for a in agents:
+            mask = beliefs["agent"] == a
+            beliefs_by_agent[a] = (beliefs["stamp_s"][mask], beliefs["neighbour"][mask],
+                                   beliefs["x_m"][mask], beliefs["y_m"][mask])
     accepted = None
     if packets is not None and len(packets.get("t_s", [])):
         mask = packets["event"] == "accepted"
@@ -122,6 +130,15 @@ def write_replay(run, info, traj, plans, packets, figures, with_mp4=True):
                 continue
             mask = stamps == done[-1]
             ax.plot(xs[mask], ys[mask], color=colours[a], lw=0.8, alpha=0.35, zorder=2)
+        for a, (stamps, neighbours, xs, ys) in beliefs_by_agent.items():
+            done = np.unique(stamps[stamps <= t + 1e-9])
+            if len(done) == 0:
+                continue
+            newest = stamps == done[-1]
+            for j in np.unique(neighbours[newest]):
+                mask = newest & (neighbours == j)
+                ax.plot(xs[mask], ys[mask], color=colours[a], lw=0.7, ls=":", alpha=0.45,
+                        zorder=2)
         for a, b in inside:
             ax.plot([where[a][0], where[b][0]], [where[a][1], where[b][1]], color="red", lw=1.8,
                     zorder=5)
@@ -140,7 +157,8 @@ def write_replay(run, info, traj, plans, packets, figures, with_mp4=True):
         ax.set_title(f"{info['scenario']}   t = {t:5.1f} s   ({status})", fontsize=8,
                      color="red" if inside else "black")
         ax.text(0.01, 0.01, "discs R_min/2 (overlap: inside R_min)   faint: own plan   "
-                "grey: packet delivered", transform=ax.transAxes, fontsize=5.5, color="0.3")
+                "dotted: neighbours' plans as received   grey: packet delivered",
+                transform=ax.transAxes, fontsize=5.5, color="0.3")
         return []
 
     movie = animation.FuncAnimation(fig, draw, frames=len(times), blit=False, repeat=False)

@@ -410,7 +410,8 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunAnalysis& 
         {"solve_times.png", "solve times"},
         {"replay.gif",
          "replay (discs of R_min / 2 overlap when a pair is inside R_min; red: such "
-         "pairs; faint: own plans; grey: packets delivered)"}};
+         "pairs; faint: own plans; dotted: neighbours' plans as received; grey: packets "
+         "delivered)"}};
     for (const auto& [file, caption] : captions) {
       bool made = false;
       for (const std::string& f : result.figures) made = made || f == file;

@@ -350,9 +350,25 @@ TEST_F(MultiProcessTest, PaperScenarioAsFiveProcessesGivesTheInProcessRun) {
 
   // Every agent has every step, and the deterministic files are the in-process run's bytes.
   EXPECT_EQ(rowsPerAgent(run), (std::map<int, int>{{1, 20}, {2, 20}, {3, 20}, {4, 20}, {5, 20}}));
-  for (const char* file : {"trajectories.csv", "packets.csv", "plans.csv"}) {
+  for (const char* file :
+       {"trajectories.csv", "packets.csv", "plans.csv", "neighbour_plans.csv"}) {
     EXPECT_EQ(readFile(run + "/" + file), readFile(in_process + "/" + file)) << file;
   }
+  // The beliefs came across the DDS step log: at the logged step 10 (1 s, after every first
+  // delay) each agent lists each of its in-neighbours (A4 hears A2, A5 hears A3, the triangle
+  // each other).
+  const std::string beliefs = run + "/neighbour_plans.csv";
+  const int stamp = testing::columnIndex(beliefs, "stamp_s");
+  const int agent = testing::columnIndex(beliefs, "agent");
+  const int neighbour = testing::columnIndex(beliefs, "neighbour");
+  std::set<std::pair<int, int>> heard;
+  for (const auto& row : readCsv(beliefs)) {
+    if (std::stod(row[stamp]) == 1.0) {
+      heard.insert({std::stoi(row[agent]), std::stoi(row[neighbour])});
+    }
+  }
+  EXPECT_EQ(heard, (std::set<std::pair<int, int>>{
+                       {1, 2}, {1, 3}, {2, 1}, {2, 3}, {3, 1}, {3, 2}, {4, 2}, {5, 3}}));
   EXPECT_EQ(deterministicStepColumns(run), deterministicStepColumns(in_process));
   EXPECT_EQ(fallbackCount(run), fallbackCount(in_process));
   EXPECT_EQ(readFile(run + "/scenario.yaml"), readFile(in_process + "/scenario.yaml"));

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "common/codec/trajectory_encoder.h"
@@ -132,6 +133,15 @@ TEST(AgentStepLogConversion, RoundTripKeepsEveryField) {
   for (Eigen::Index i = 0; i < log.plan.states.size(); ++i) {
     log.plan.states.data()[i] = 0.1 * static_cast<double>(i) - 1.0;
   }
+  NeighbourPlanBelief heard;
+  heard.neighbour_id = 2;
+  heard.plan_stamp_s = 1.1;
+  heard.positions_m = {1.0, 2.0, 1.5, 2.25};
+  NeighbourPlanBelief sensed;
+  sensed.neighbour_id = 7;
+  sensed.plan_stamp_s = std::numeric_limits<double>::quiet_NaN();
+  sensed.positions_m = {-3.0, 4.0};
+  log.neighbour_plans = {heard, sensed};
   log.mode = DaemonMode::kRealTime;
   log.tick_lateness_s = 0.002;
   log.step_wall_time_s = 0.05;
@@ -155,6 +165,13 @@ TEST(AgentStepLogConversion, RoundTripKeepsEveryField) {
   EXPECT_EQ(back.plan.stamp_ns, log.plan.stamp_ns);
   EXPECT_EQ(back.plan.sample_time_s, log.plan.sample_time_s);
   EXPECT_EQ(back.plan.states, log.plan.states);  // exact: plans.csv must be byte-identical
+  ASSERT_EQ(back.neighbour_plans.size(), 2u);
+  EXPECT_EQ(back.neighbour_plans[0].neighbour_id, 2);
+  EXPECT_EQ(back.neighbour_plans[0].plan_stamp_s, 1.1);
+  EXPECT_EQ(back.neighbour_plans[0].positions_m, heard.positions_m);
+  EXPECT_EQ(back.neighbour_plans[1].neighbour_id, 7);
+  EXPECT_TRUE(std::isnan(back.neighbour_plans[1].plan_stamp_s));  // sensed: no plan
+  EXPECT_EQ(back.neighbour_plans[1].positions_m, sensed.positions_m);
   EXPECT_EQ(back.mode, DaemonMode::kRealTime);
   EXPECT_EQ(back.tick_lateness_s, log.tick_lateness_s);
   EXPECT_EQ(back.step_wall_time_s, log.step_wall_time_s);

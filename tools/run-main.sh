@@ -2,21 +2,13 @@
 # README command 1: installs what is missing, builds, and runs the main scenario: the paper's
 # section V set-up (scenarios/paper_weak.yaml) as one dnmpc-agent process per vehicle plus the
 # recorder over Fast DDS on loopback, then the report. Extra arguments go to dnmpc-launch
-# (e.g. --in-process, --duration-s 30, another scenario file).
+# (e.g. --in-process, --duration-s 30, another scenario file, --out DIR). Without --out the run
+# goes to runs/<scenario name>-<date>-<time>/ (dnmpc-launch makes it; two runs started in the
+# same second get two directories), and the last line names it.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/tools/setup.sh"
 DNMPC_BUILD_PROGRESS=1 "$root/tools/build.sh"
 cd "$root"
 if [ $# -gt 0 ] && [ "${1#-}" = "$1" ]; then scenario="$1"; shift; else scenario=scenarios/paper_weak.yaml; fi
-# The run directory is named after the scenario file it flies.
-name="$(basename "$scenario")"
-out="runs/${name%.*}-$(date +%Y%m%d-%H%M%S)"
-# Two runs started in the same second get two directories.
-if [ -e "$out" ]; then
-  n=2
-  while [ -e "$out-$n" ]; do n=$((n + 1)); done
-  out="$out-$n"
-fi
-build/bin/dnmpc-launch "$scenario" --out "$out" "$@"   # runs dnmpc-report at the end
-echo "run directory: $out (report.md, figures/replay.gif, metrics.json)"
+build/bin/dnmpc-launch "$scenario" "$@"   # runs dnmpc-report at the end

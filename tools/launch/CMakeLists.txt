@@ -1,5 +1,5 @@
 # Child processes and the multi-process run (also used by the multi-process tests).
-add_library(dnmpc_launch STATIC child_process.cc multi_process_run.cc)
+add_library(dnmpc_launch STATIC child_process.cc multi_process_run.cc run_directory.cc)
 add_library(dnmpc::launch ALIAS dnmpc_launch)
 target_include_directories(dnmpc_launch PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dnmpc_launch

@@ -1,11 +1,14 @@
 // dnmpc-launch: runs a scenario and writes its run directory.
-//   dnmpc-launch [SCENARIO] --out DIR [--mode lockstep|realtime] [--in-process] [--duration-s S]
+//   dnmpc-launch [SCENARIO] [--out DIR | --runs-dir DIR] [--mode lockstep|realtime]
+//                [--in-process] [--duration-s S]
+// Without --out the run goes to a new RUNS_DIR/<scenario name>-<date>-<time> (run_directory.h).
 // By default one dnmpc-agent process per vehicle plus dnmpc-record (the lockstep clock) run
 // over Fast DDS on loopback (tools/launch/multi_process_run.h); --mode realtime ticks on the
 // wall clock and reports the overrun rate. --in-process runs every agent in this process over
 // the in-memory bus (deterministic, the reference for the multi-process runs).
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <ctime>
 #include <exception>
 #include <iostream>
 #include <string>
@@ -17,6 +20,7 @@
 #include "common/settings/scenario_validation.h"
 #include "common/settings/scenario_yaml.h"
 #include "tools/launch/multi_process_run.h"
+#include "tools/launch/run_directory.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"dnmpc-launch: run a formation scenario and write its run directory"};
@@ -27,7 +31,14 @@ int main(int argc, char** argv) {
   bool quiet = false;
   std::vector<std::string> ipopt_options;
   app.add_option("scenario", scenario_path, "scenario YAML file")->capture_default_str();
-  app.add_option("--out", out_dir, "run directory to write (created)")->required();
+  std::string runs_dir = "runs";
+  auto* out_option = app.add_option(
+      "--out", out_dir,
+      "run directory to write (created; default: a new RUNS_DIR/<scenario name>-<date>-<time>)");
+  app.add_option("--runs-dir", runs_dir,
+                 "where a run directory named after the scenario is made when --out is not given")
+      ->capture_default_str()
+      ->excludes(out_option);
   std::string mode = "lockstep";
   int domain_id = -1;
   std::string partition;
@@ -94,6 +105,11 @@ int main(int argc, char** argv) {
   try {
     const dnmpc::ScenarioSettings scenario = dnmpc::loadScenarioFile(scenario_path);
     dnmpc::validateScenario(scenario);
+    if (out_dir.empty()) {
+      out_dir = dnmpc::createRunDirectory(runs_dir, scenario.name, std::time(nullptr));
+      std::printf("dnmpc-launch: run directory %s\n", out_dir.c_str());
+      std::fflush(stdout);
+    }
     if (!in_process) {
       dnmpc::installStopHandlers();
       dnmpc::MultiProcessOptions options;
@@ -119,7 +135,9 @@ int main(int argc, char** argv) {
       options.simulator = simulator;
       options.compensate_latency = compensate_latency;
       options.added_compute_delay_s = added_delay_ms * 1e-3;
-      return dnmpc::runMultiProcess(scenario, options, dnmpc::g_stop_requested);
+      const int status = dnmpc::runMultiProcess(scenario, options, dnmpc::g_stop_requested);
+      if (status == 0) std::printf("run directory: %s\n", out_dir.c_str());
+      return status;
     }
     if (simulator || compensate_latency || added_delay_ms > 0.0) {
       std::cerr << "dnmpc-launch: --simulator, --compensate-latency and --added-compute-delay-ms "
@@ -145,6 +163,7 @@ int main(int argc, char** argv) {
                 scenario.agents.size(), result.wall_time_s, out_dir.c_str());
     std::fflush(stdout);
     if (!no_report && !dnmpc::runReportIfPresent("", out_dir)) return 1;
+    std::printf("run directory: %s\n", out_dir.c_str());
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "dnmpc-launch: " << e.what() << "\n";

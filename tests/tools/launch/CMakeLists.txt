@@ -28,3 +28,13 @@ add_executable(dds_intruder dds_intruder_main.cc plain_dds_intruder.cc plain_dds
 target_link_libraries(dds_intruder PRIVATE dnmpc::idl fastrtps CLI11::CLI11 dnmpc_warnings)
 target_include_directories(dds_intruder PRIVATE ${PROJECT_SOURCE_DIR})
 set_target_properties(dds_intruder PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+
+# Run directories named after the scenario, and dnmpc-launch without --out (in-process, short).
+dnmpc_add_test(run_directory_test
+  SOURCES run_directory_test.cc
+  LIBS dnmpc::launch)
+target_compile_definitions(run_directory_test PRIVATE
+  DNMPC_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}"
+  DNMPC_LAUNCH_PATH="$<TARGET_FILE:dnmpc-launch>")
+target_include_directories(run_directory_test PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(run_directory_test dnmpc-launch)

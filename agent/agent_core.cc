@@ -515,6 +515,7 @@ void AgentCore::step(std::uint64_t step_index, std::int64_t now_ns, const State&
   r.fallback = c.fallback != FallbackReason::kNone;
   r.fallback_reason = static_cast<std::int32_t>(c.fallback);
   r.solves = c.solves;
+  r.solver_retries = c.solve.retries;
   r.collision_terms = c.collision_terms;
   r.plan_slack = c.plan.slack;
   r.separation_slack_m = c.plan.separation_slack_m;

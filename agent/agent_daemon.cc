@@ -88,7 +88,7 @@ class Daemon {
         sensing_(AgentCore::sensingEnabled(scenario)),
         delays_(scenario.delay),
         core_(scenario, options.agent_id,
-              std::make_unique<IpoptSolver>(solverSettings(scenario, options))),
+              makeIpoptSolver(solverSettings(scenario, options))),
         inbox_(options.agent_id, delays_),
         watch_(core_.inNeighbours(), scenario.delay.loss_threshold_s),
         plant_(scenario, options.agent_id),

@@ -43,7 +43,7 @@ ClosedLoopResult runClosedLoop(const ScenarioSettings& scenario, const ClosedLoo
   for (const AgentSettings& a : scenario.agents) {
     Agent agent;
     agent.core =
-        std::make_unique<AgentCore>(scenario, a.id, std::make_unique<IpoptSolver>(options.solver));
+        std::make_unique<AgentCore>(scenario, a.id, makeIpoptSolver(options.solver));
     if (!hub) hub = std::make_unique<InMemoryHub>(agent.core->topology());
     agent.bus = hub->endpoint(a.id);
     agent.inbox = std::make_unique<DelayInbox>(a.id, delays);

@@ -189,6 +189,7 @@ void readStepsCsv(std::istream& in, const std::string& source_name,
                  "fallback",
                  "fallback_reason",
                  "solves",
+                 "retries",
                  "collision_terms",
                  "plan_slack",
                  "separation_slack_m",
@@ -224,6 +225,7 @@ void readStepsCsv(std::istream& in, const std::string& source_name,
     r.fallback = csv.flag("fallback");
     r.fallback_reason = csv.int32("fallback_reason");
     r.solves = csv.int32("solves");
+    r.solver_retries = csv.int32("retries");
     r.collision_terms = csv.int32("collision_terms");
     r.plan_slack = csv.number("plan_slack");
     r.separation_slack_m = csv.number("separation_slack_m");

@@ -487,6 +487,7 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
     agent_solve_ms[a].push_back(r.solve_time_s * 1e3);
     fit_ms.push_back(r.codec_fit_time_s * 1e3);
     iterations_sum += r.iterations;
+    m.solver_retries += r.solver_retries;
     if (r.fallback) {
       ++m.solver_fallbacks;
       ++am.solver_fallbacks;

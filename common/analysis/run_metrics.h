@@ -159,6 +159,7 @@ struct RunMetrics {
   double solve_ms_max = 0.0;
   double iterations_mean = 0.0;
   int solver_fallbacks = 0;
+  int solver_retries = 0;  // solves repeated with MUMPS after the LDL^T one failed
   // Soft constraints: the terminal-set slack sigma and (constraint mode) the separation slack.
   double plan_slack_max = 0.0;
   int plan_slack_steps = 0;  // agent-steps with sigma > 1e-6

@@ -73,6 +73,7 @@ struct AgentStepReport {
   bool fallback = false;            // true when the applied input did not come from a solve
   std::int32_t fallback_reason = 0; // FallbackReason (nmpc)
   std::int32_t solves = 0;          // 2 when a re-solve switched the potential on
+  std::int32_t solver_retries = 0;  // solves repeated with MUMPS after a failure (retrying_solver.h)
   std::int32_t collision_terms = 0; // neighbours on collision course in the accepted plan
   double plan_slack = 0.0;          // sigma: > 0 when the plan leaves the terminal set
   double separation_slack_m = 0.0;  // constraint mode: largest separation slack of the plan [m]

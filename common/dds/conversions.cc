@@ -158,6 +158,7 @@ void toIdl(const AgentStepReport& report, dnmpc_idl::AgentStepReport* idl) {
   idl->fallback(report.fallback);
   idl->fallback_reason(report.fallback_reason);
   idl->solves(report.solves);
+  idl->solver_retries(report.solver_retries);
   idl->collision_terms(report.collision_terms);
   idl->plan_slack(report.plan_slack);
   idl->separation_slack_m(report.separation_slack_m);
@@ -184,6 +185,7 @@ void fromIdl(const dnmpc_idl::AgentStepReport& idl, AgentStepReport* report) {
   report->fallback = idl.fallback();
   report->fallback_reason = idl.fallback_reason();
   report->solves = idl.solves();
+  report->solver_retries = idl.solver_retries();
   report->collision_terms = idl.collision_terms();
   report->plan_slack = idl.plan_slack();
   report->separation_slack_m = idl.separation_slack_m();

@@ -6,9 +6,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <memory>
 #include <stdexcept>
+#include <utility>
 
 #include "common/ipopt/ma27_compatible.h"
+#include "common/nmpc/retrying_solver.h"
 
 namespace dnmpc {
 namespace {
@@ -226,6 +229,15 @@ IpoptSolver::IpoptSolver(const IpoptSettings& settings) : impl_(std::make_unique
 }
 
 IpoptSolver::~IpoptSolver() = default;
+
+std::unique_ptr<NlpSolver> makeIpoptSolver(const IpoptSettings& settings) {
+  auto primary = std::make_unique<IpoptSolver>(settings);
+  if (settings.linear_solver != "ldlt" || !settings.retry_with_mumps) return primary;
+  IpoptSettings mumps = settings;
+  mumps.linear_solver = "mumps";
+  return std::make_unique<RetryingSolver>(std::move(primary),
+                                          std::make_unique<IpoptSolver>(mumps));
+}
 
 SolveResult IpoptSolver::solve(NonlinearProgram& problem, Eigen::VectorXd* solution) {
   const auto start = std::chrono::steady_clock::now();

@@ -27,6 +27,9 @@ struct IpoptSettings {
   double initial_barrier = 1e-3;       // Ipopt `mu_init`: small, since the start is a warm start
   std::string barrier_strategy = "monotone";  // Ipopt `mu_strategy`
   int mumps_scaling = 0;               // Ipopt `mumps_scaling` (0: none; 77: automatic)
+  // "ldlt" only, used by makeIpoptSolver: a solve that fails (not converged, not for its time
+  // budget) or ends with a non-finite iterate is repeated once with MUMPS.
+  bool retry_with_mumps = true;
   // Further Ipopt options as "name=value" (numbers, integers or strings), for experiments.
   std::vector<std::string> extra_options;
 };
@@ -44,5 +47,10 @@ class IpoptSolver final : public NlpSolver {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// The solver the agents use: an IpoptSolver with these settings, wrapped in a RetryingSolver
+// whose fallback is the same settings with MUMPS when linear_solver is "ldlt" and
+// retry_with_mumps is set.
+std::unique_ptr<NlpSolver> makeIpoptSolver(const IpoptSettings& settings = IpoptSettings{});
 
 }  // namespace dnmpc

@@ -339,6 +339,7 @@ ControlStep LocalController::step(const State& state, const StateSamples& goal,
       problem_.setData(data_, first);
       const SolveResult second = solver_->solve(problem_, &solution_);
       out.solve.iterations += second.iterations;
+      out.solve.retries += second.retries;
       out.solve.solve_time_s += second.solve_time_s;
       out.solve.status = second.status;
       out.solve.message = second.message;

@@ -64,6 +64,7 @@ struct SolveResult {
   double solve_time_s = 0.0;  // wall time
   double objective = 0.0;
   std::string message;        // the solver's own status name
+  int retries = 0;            // solves repeated with a fallback solver (retrying_solver.h)
 };
 
 // What a local controller needs from a solver; implemented by the Ipopt adapter.

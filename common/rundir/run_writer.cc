@@ -137,7 +137,7 @@ void RunWriter::writeStep(const AgentStepReport& r) {
   steps_ << ',' << r.solver_status << ',' << r.iterations << ',';
   put(steps_, r.solve_time_s * 1e3);
   steps_ << ',' << (r.fallback ? 1 : 0) << ',' << r.fallback_reason << ',' << r.solves << ','
-         << r.collision_terms << ',';
+         << r.solver_retries << ',' << r.collision_terms << ',';
   put(steps_, r.plan_slack);
   steps_ << ',';
   put(steps_, r.separation_slack_m);

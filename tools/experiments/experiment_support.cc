@@ -1,6 +1,5 @@
 #include "tools/experiments/experiment_support.h"
 
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdio>
@@ -11,27 +10,13 @@
 
 #include "common/analysis/run_data.h"
 #include "common/settings/scenario_validation.h"
+#include "tools/launch/child_process.h"
 #include "tools/report/report.h"
 
 namespace dnmpc::experiments {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string shellQuote(const std::string& text) {
-  std::string quoted = "'";
-  for (char ch : text) quoted += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return quoted + "'";
-}
-
-int runCommand(const std::string& command, std::string* output) {
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return -1;
-  char buffer[512];
-  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) output->append(buffer);
-  const int status = pclose(pipe);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
 std::string csvField(const std::string& text) {
   if (text.find_first_of(",\"\n") == std::string::npos) return text;
@@ -139,8 +124,7 @@ bool plotExperiment(const ExperimentContext& context, const std::string& name) {
     return false;
   }
   std::string output;
-  const int status = runCommand(shellQuote(context.python) + " " + shellQuote(script) + " " +
-                                    shellQuote(name) + " " + shellQuote(context.out_directory),
+  const int status = runToCompletion({context.python, script, name, context.out_directory},
                                 &output);
   if (status != 0) {
     *context.log << "warning: the plotting script failed (exit " << status << "):\n" << output;

@@ -11,6 +11,7 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -112,6 +113,29 @@ std::string ChildProcess::statusText() const {
     return "killed by signal " + std::to_string(signal_) + " (" + ::strsignal(signal_) + ")";
   }
   return "exit " + std::to_string(*exit_code_);
+}
+
+int runToCompletion(const std::vector<std::string>& argv, std::string* output) {
+  if (argv.empty()) throw std::invalid_argument("runToCompletion: no program given");
+  static int counter = 0;
+  const std::string path =
+      (std::filesystem::temp_directory_path() /
+       ("dnmpc_child_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".log"))
+          .string();
+  int code = -1;
+  {
+    ChildProcess child(ChildSpec{argv[0], argv, path, false, {}});
+    while (!child.waitFor(std::chrono::hours(1))) {
+    }
+    code = child.exitCode().value_or(-1);
+  }
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  output->append(text.str());
+  std::error_code ignored;
+  std::filesystem::remove(path, ignored);
+  return code;
 }
 
 std::string executableDirectory() {

@@ -53,6 +53,11 @@ class ChildProcess {
   int signal_ = 0;
 };
 
+// Runs argv (no shell) to its end, stdout and stderr into *output (through a temporary file);
+// returns ChildProcess::exitCode (127: argv[0] could not be executed). Throws
+// std::invalid_argument for an empty argv, std::runtime_error when no process can be made.
+int runToCompletion(const std::vector<std::string>& argv, std::string* output);
+
 // The directory of the running executable (/proc/self/exe), to find the sibling programs.
 std::string executableDirectory();
 

@@ -6,7 +6,7 @@ target_include_directories(dnmpc_report PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(dnmpc_report PRIVATE DNMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(dnmpc_report
   PUBLIC dnmpc::analysis dnmpc::settings nlohmann_json::nlohmann_json
-  PRIVATE dnmpc::settings_yaml yaml-cpp dnmpc_warnings)
+  PRIVATE dnmpc::settings_yaml dnmpc::child_process yaml-cpp dnmpc_warnings)
 
 add_executable(dnmpc-report main.cc)
 target_link_libraries(dnmpc-report PRIVATE dnmpc::report CLI11::CLI11 dnmpc_warnings)

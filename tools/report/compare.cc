@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "common/analysis/run_data.h"
+#include "tools/launch/child_process.h"
 #include "tools/report/report.h"
 
 namespace dnmpc::report {
@@ -117,8 +118,7 @@ void plotComparison(const CompareOptions& options, CompareResult& result,
     const std::string info_path = data_dir + "/compare_info.json";
     writeText(info_path, info.dump(2));
     std::string output;
-    const int status = runCommand(
-        shellQuote(options.python) + " " + shellQuote(script) + " " + shellQuote(info_path), &output);
+    const int status = runToCompletion({options.python, script, info_path}, &output);
     if (!output.empty()) log << output;
     if (status != 0) {
       result.plot_note = "the plotting script failed (exit " + std::to_string(status) + "): " + output;

@@ -1,6 +1,5 @@
 #include "tools/report/report.h"
 
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,6 +11,7 @@
 #include <stdexcept>
 
 #include "common/analysis/run_data.h"
+#include "tools/launch/child_process.h"
 #include "common/settings/scenario_graph.h"
 #include "common/settings/scenario_validation.h"
 #include "common/settings/scenario_yaml.h"
@@ -40,28 +40,6 @@ Json countsObject(const Map& counts) {
 }
 
 }  // namespace
-
-std::string shellQuote(const std::string& text) {
-  std::string quoted = "'";
-  for (char ch : text) {
-    if (ch == '\'') {
-      quoted += "'\\''";
-    } else {
-      quoted.push_back(ch);
-    }
-  }
-  return quoted + "'";
-}
-
-// Runs a shell command, its stdout and stderr into `output`; returns the exit status.
-int runCommand(const std::string& command, std::string* output) {
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return -1;
-  char buffer[512];
-  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) output->append(buffer);
-  const int status = pclose(pipe);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
 void writeText(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::trunc);
@@ -299,7 +277,8 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunAnalysis& 
   row("solve time p50 / p99 / max", format(m.solve_ms_p50) + " / " + format(m.solve_ms_p99) +
                                         " / " + format(m.solve_ms_max) + " ms");
   row("solver fallbacks", std::to_string(m.solver_fallbacks) + " of " +
-                              std::to_string(m.steps * m.agent_count) + " agent-steps");
+                              std::to_string(m.agent_steps) + " agent-steps");
+  row("solves repeated with MUMPS after the LDL^T failed", std::to_string(m.solver_retries));
   row("terminal-set slack max (agent-steps > 0)",
       format(m.plan_slack_max) + " (" + std::to_string(m.plan_slack_steps) + ")");
   row("separation slack max (agent-steps > 0)",
@@ -537,6 +516,7 @@ Json metricsToJson(const RunAnalysis& analysis) {
   j["solve_ms_max"] = m.solve_ms_max;
   j["iterations_mean"] = m.iterations_mean;
   j["solver_fallbacks"] = m.solver_fallbacks;
+  j["solver_retries"] = m.solver_retries;
   j["plan_slack_max"] = m.plan_slack_max;
   j["plan_slack_steps"] = m.plan_slack_steps;
   j["filter_bound_met_steps"] = m.filter_bound_met_steps;
@@ -643,7 +623,7 @@ std::string findPlotScript(const std::string& executable_path) {
 
 bool pythonHasMatplotlib(const std::string& python) {
   std::string output;
-  return runCommand(shellQuote(python) + " -c 'import matplotlib, numpy'", &output) == 0;
+  return runToCompletion({python, "-c", "import matplotlib, numpy"}, &output) == 0;
 }
 
 LoadedRun loadRun(const std::string& dir, const std::string& scenario_file) {
@@ -699,8 +679,9 @@ ReportResult writeReport(const ReportOptions& options, std::ostream& log) {
                          "python3-matplotlib); metrics.json is complete without them.";
     } else {
       std::string output;
-      const int status = runCommand(shellQuote(options.python) + " " + shellQuote(script) + " " +
-                                        shellQuote(dir) + (options.replay ? "" : " --no-replay"),
+      std::vector<std::string> argv{options.python, script, dir};
+      if (!options.replay) argv.push_back("--no-replay");
+      const int status = runToCompletion(argv,
                                     &output);
       if (status != 0) {
         result.plot_note =

@@ -60,10 +60,6 @@ void writeSeriesCsv(const std::string& path, const RunSeries& series);
 // smallest offset (at most 1e-6 R) to R, beside r (the identity), for Fig. 3's cycle panels.
 // Columns gains,cycle,r,composed (cycle "1-2-3").
 void writeCycleCurvesCsv(const std::string& path, const RunAnalysis& analysis, int samples = 80);
-// The text in single quotes for /bin/sh.
-std::string shellQuote(const std::string& text);
-// Runs a shell command, its stdout and stderr into `output`; returns the exit status.
-int runCommand(const std::string& command, std::string* output);
 // A run directory read and checked: the scenario (scenario_path, or DIR/scenario.yaml when
 // empty), validated, and the logs with at least one step. Throws RunDataError naming what is
 // missing (not a directory, no scenario.yaml, no steps) or ScenarioError with the line.

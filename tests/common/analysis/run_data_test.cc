@@ -34,6 +34,7 @@ TEST(RunDataTest, ReadsBackWhatTheRunWriterWrote) {
   written.steps[3].filter_bound_met = true;
   written.steps[3].potential = 0.25;
   written.steps[3].collision_terms = 1;
+  written.steps[3].solver_retries = 1;
   written.steps[3].state(kTheta) = -1.0 / 3.0;
   testing::writeRun(dir, "", written.steps, written.packets);
 
@@ -53,6 +54,7 @@ TEST(RunDataTest, ReadsBackWhatTheRunWriterWrote) {
     EXPECT_EQ(b.fallback, a.fallback);
     EXPECT_EQ(b.fallback_reason, a.fallback_reason);
     EXPECT_EQ(b.collision_terms, a.collision_terms);
+    EXPECT_EQ(b.solver_retries, a.solver_retries);
     EXPECT_EQ(b.filter_bound_met, a.filter_bound_met);
     EXPECT_NEAR(b.solve_time_s, a.solve_time_s, 1e-12);
     EXPECT_NEAR(b.step_cpu_time_s, a.step_cpu_time_s, 1e-12);
@@ -75,8 +77,8 @@ TEST(RunDataTest, ABadNumberNamesFileLineAndColumn) {
   std::vector<AgentStepReport> reports = readTrajectoriesCsv(trajectories, "t.csv");
   ASSERT_EQ(reports.size(), 2u);
   std::istringstream steps(std::string(kStepsHeader) +
-                           "\n0,1,1,0,0,1,1,0,0,1,0,0,0,0,0,0,0,84,6,413,1\n"
-                           "0.1,1,abc,0,0,1,1,0,0,1,0,0,0,0,0,0,0,84,6,413,1\n");
+                           "\n0,1,1,0,0,1,1,0,0,1,0,0,0,0,0,0,0,0,84,6,413,1\n"
+                           "0.1,1,abc,0,0,1,1,0,0,1,0,0,0,0,0,0,0,0,84,6,413,1\n");
   EXPECT_EQ(errorOf([&] { readStepsCsv(steps, "steps.csv", &reports); }),
             "steps.csv:3:3: (cost) expected a number, found 'abc'");
 }
@@ -103,7 +105,7 @@ TEST(RunDataTest, StepsMustPairWithTrajectories) {
   std::istringstream trajectories(std::string(kTrajectoriesHeader) + "\n0,1,0,0,0,0,0,0,0,0\n");
   std::vector<AgentStepReport> reports = readTrajectoriesCsv(trajectories, "t.csv");
   std::istringstream other_agent(std::string(kStepsHeader) +
-                                 "\n0,2,1,0,0,1,1,0,0,1,0,0,0,0,0,0,0,84,6,413,1\n");
+                                 "\n0,2,1,0,0,1,1,0,0,1,0,0,0,0,0,0,0,0,84,6,413,1\n");
   EXPECT_EQ(errorOf([&] { readStepsCsv(other_agent, "s.csv", &reports); }),
             "s.csv:2:2: (agent) expected agent 1 as in trajectories.csv, found 2");
   std::istringstream empty(std::string(kStepsHeader) + "\n");

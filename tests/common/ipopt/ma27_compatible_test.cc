@@ -200,5 +200,37 @@ TEST(Ma27CompatibleTest, IpoptWithOurLdltMatchesIpoptWithMumps) {
   }
 }
 
+// The agents' solver (makeIpoptSolver): an LDL^T solve that fails is solved again with MUMPS.
+// A zero-pivot tolerance of 0.999 declares nearly every pivot zero, so our factorisation reports
+// the KKT matrices singular and Ipopt gives up; the retry with MUMPS converges from the same
+// start, and the count says so.
+TEST(Ma27CompatibleTest, ASolveTheLdltFailsIsRetriedWithMumps) {
+  const VehicleModel model(VehicleParameters{}, 0.1);
+  IpoptSettings broken;
+  broken.linear_solver = "ldlt";
+  broken.zero_pivot_tolerance = 0.999;
+  IpoptSettings alone = broken;
+  alone.retry_with_mumps = false;
+  LocalController retrying(model, straightLineConfig(), makeIpoptSolver(broken));
+  LocalController without(model, straightLineConfig(), makeIpoptSolver(alone));
+  State x = State::Zero();
+  x(kVx) = 3.0;
+  x(kY) = 2.0;
+  StateSamples goal = StateSamples::Zero(kStateSize, 21);
+  for (int k = 0; k <= 20; ++k) {
+    goal(kX, k) = 0.3 * k;
+    goal(kVx, k) = 3.0;
+  }
+  const ControlStep failed = without.step(x, goal, {});
+  ASSERT_FALSE(isConverged(failed.solve.status)) << "the premise: " << failed.solve.message;
+  EXPECT_EQ(failed.solve.retries, 0);
+  EXPECT_NE(failed.fallback, FallbackReason::kNone);
+  const ControlStep out = retrying.step(x, goal, {});
+  EXPECT_EQ(out.solve.retries, 1);
+  EXPECT_TRUE(isConverged(out.solve.status)) << out.solve.message;
+  EXPECT_EQ(out.fallback, FallbackReason::kNone);
+  EXPECT_GE(out.solve.iterations, failed.solve.iterations);  // the failed solve counts too
+}
+
 }  // namespace
 }  // namespace dnmpc

@@ -58,6 +58,7 @@ AgentStepReport fullReport() {
   r.fallback = true;
   r.fallback_reason = 3;
   r.solves = 2;
+  r.solver_retries = 1;
   r.collision_terms = 1;
   r.plan_slack = 1e-3;
   r.separation_slack_m = 0.25;
@@ -85,6 +86,7 @@ void expectEqual(const AgentStepReport& a, const AgentStepReport& b) {
   EXPECT_EQ(a.fallback, b.fallback);
   EXPECT_EQ(a.fallback_reason, b.fallback_reason);
   EXPECT_EQ(a.solves, b.solves);
+  EXPECT_EQ(a.solver_retries, b.solver_retries);
   EXPECT_EQ(a.collision_terms, b.collision_terms);
   EXPECT_EQ(a.plan_slack, b.plan_slack);
   EXPECT_EQ(a.separation_slack_m, b.separation_slack_m);

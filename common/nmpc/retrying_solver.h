@@ -1,0 +1,26 @@
+// A solve that fails with one solver is repeated once with another (IpoptSolver: our LDL^T,
+// then MUMPS; makeIpoptSolver in common/ipopt/ipopt_solver.h builds that pair). The retry
+// starts from the same starting point; the result is the retry's, with both solves' iterations
+// and time and SolveResult::retries counting it. A solve stopped by its CPU-time budget is not
+// repeated: in real time the step's time is gone.
+#pragma once
+
+#include <memory>
+
+#include "common/nmpc/nonlinear_program.h"
+
+namespace dnmpc {
+
+class RetryingSolver final : public NlpSolver {
+ public:
+  // Throws std::invalid_argument when either is null.
+  RetryingSolver(std::unique_ptr<NlpSolver> primary, std::unique_ptr<NlpSolver> fallback);
+
+  SolveResult solve(NonlinearProgram& problem, Eigen::VectorXd* solution) override;
+
+ private:
+  std::unique_ptr<NlpSolver> primary_;
+  std::unique_ptr<NlpSolver> fallback_;
+};
+
+}  // namespace dnmpc

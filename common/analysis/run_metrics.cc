@@ -108,56 +108,26 @@ DecreaseTest decreaseTest(const RunGrid& grid, const RunMetrics& m, const Eigen:
   return test;
 }
 
-}  // namespace
+// What every family of metrics reads, and the analysis it fills.
+struct MetricsContext {
+  const ScenarioSettings& scenario;
+  const RunData& run;
+  const MetricsOptions& options;
+  const RunGrid& grid;
+  RunAnalysis& analysis;
+};
 
-double quantile(std::vector<double> values, double q) {
-  if (values.empty()) return kNan;
-  std::sort(values.begin(), values.end());
-  const double position = std::clamp(q, 0.0, 1.0) * static_cast<double>(values.size() - 1);
-  const std::size_t lower = static_cast<std::size_t>(std::floor(position));
-  const std::size_t upper = std::min(lower + 1, values.size() - 1);
-  const double fraction = position - static_cast<double>(lower);
-  return values[lower] + fraction * (values[upper] - values[lower]);
-}
-
-RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
-                       const MetricsOptions& options) {
-  validateOptions(options);
-  const RunGrid grid(scenario, run.steps);
+// Separation from the true positions at every step: nearest and minimum distances, collisions
+// as maximal runs of steps with a pair inside R_min.
+void separationMetrics(const MetricsContext& c) {
+  const ScenarioSettings& scenario = c.scenario;
+  const RunGrid& grid = c.grid;
   const int times = grid.timeCount();
   const int agents = grid.agentCount();
-  const double sample_time_s = scenario.horizon.sample_time_s;
-  const double safety_radius_m = scenario.collision.safety_radius_m;
-
-  RunAnalysis analysis;
+  RunAnalysis& analysis = c.analysis;
   RunMetrics& m = analysis.metrics;
   RunSeries& s = analysis.series;
-  m.scenario = scenario.name;
-  m.sample_time_s = sample_time_s;
-  m.steps = times;
-  m.agent_count = agents;
-  m.sim_duration_s = times * sample_time_s;
-  m.safety_radius_m = safety_radius_m;
-  m.agents.resize(static_cast<std::size_t>(agents));
-  for (int a = 0; a < agents; ++a) {
-    m.agents[a].id = grid.agentIds()[a];
-    m.agents[a].role = agentRoleName(scenario.agents[a].role);
-  }
-
-  s.agent_ids = grid.agentIds();
-  s.times_s.resize(static_cast<std::size_t>(times));
-  for (int t = 0; t < times; ++t) s.times_s[t] = grid.time_s(t);
-  s.formation_error_m = Eigen::MatrixXd::Constant(times, agents, kNan);
-  s.formation_window.assign(static_cast<std::size_t>(times), false);
-  s.own_error_norm = Eigen::MatrixXd::Constant(times, agents, kNan);
-  s.goal_position_error_m = Eigen::MatrixXd::Constant(times, agents, kNan);
-  s.nearest_separation_m = Eigen::MatrixXd::Constant(times, agents, kNan);
-  s.min_separation_m = Eigen::VectorXd::Constant(times, kNan);
-  s.small_gain_value = Eigen::MatrixXd::Constant(times, agents, kNan);
-  s.small_gain_max_gain = Eigen::MatrixXd::Constant(times, agents, kNan);
-  s.small_gain_block_gain = Eigen::MatrixXd::Constant(times, agents, kNan);
-
-  // --- Separation and collisions -------------------------------------------------------------
+  const double safety_radius_m = scenario.collision.safety_radius_m;
   // open_event[a * agents + b]: index into collision_events of the pair's ongoing event, or -1.
   std::vector<int> open_event(static_cast<std::size_t>(agents * agents), -1);
   std::vector<bool> pair_collided(static_cast<std::size_t>(agents * agents), false);
@@ -216,8 +186,14 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
   m.collisions = static_cast<int>(m.collision_events.size());
   m.collision_pairs =
       static_cast<int>(std::count(pair_collided.begin(), pair_collided.end(), true));
+}
 
-  // --- Constraint violations -----------------------------------------------------------------
+// Inputs and yaw rates against their bounds.
+void constraintMetrics(const MetricsContext& c) {
+  const ScenarioSettings& scenario = c.scenario;
+  RunAnalysis& analysis = c.analysis;
+  RunMetrics& m = analysis.metrics;
+  const RunData& run = c.run;
   for (const AgentStepReport& r : run.steps) {
     const double thrust_excess = r.input.cwiseAbs().maxCoeff() - scenario.constraints.max_thrust_n;
     const double yaw_excess = std::abs(r.state(kOmega)) - scenario.constraints.max_yaw_rate_radps;
@@ -226,8 +202,20 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
     m.max_input_violation_n = std::max(m.max_input_violation_n, thrust_excess);
     m.max_yaw_rate_violation_radps = std::max(m.max_yaw_rate_violation_radps, yaw_excess);
   }
+}
 
-  // --- Goals: formation error and every agent's own error ------------------------------------
+// The followers' formation error against the goal from the leader's true state, every agent's
+// own error against its goal, synchronisation, the settled and corner windows.
+void goalMetrics(const MetricsContext& c) {
+  const ScenarioSettings& scenario = c.scenario;
+  const RunGrid& grid = c.grid;
+  const int times = grid.timeCount();
+  const int agents = grid.agentCount();
+  RunAnalysis& analysis = c.analysis;
+  RunMetrics& m = analysis.metrics;
+  RunSeries& s = analysis.series;
+  const MetricsOptions& options = c.options;
+  const double sample_time_s = scenario.horizon.sample_time_s;
   const int leader_id = leaderId(scenario);
   const int leader = leader_id >= 0 ? grid.agentIndex(leader_id) : -1;
   std::vector<std::optional<WaypointPath>> paths(static_cast<std::size_t>(agents));
@@ -313,8 +301,19 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
       }
     }
   }
+}
 
-  // --- Small gain ----------------------------------------------------------------------------
+// The three small-gain checks (small_gain.h, small_gain_cycles.h, THEORY.md): pointwise, cycle
+// condition, decrease test, with Remark 1's and the corrected gains.
+void smallGainMetrics(const MetricsContext& c) {
+  const ScenarioSettings& scenario = c.scenario;
+  const RunGrid& grid = c.grid;
+  const int times = grid.timeCount();
+  const int agents = grid.agentCount();
+  RunAnalysis& analysis = c.analysis;
+  RunMetrics& m = analysis.metrics;
+  RunSeries& s = analysis.series;
+  const MetricsOptions& options = c.options;
   std::map<int, double> neighbour_bounds;
   for (int a = 0; a < agents; ++a) {
     double bound = 0.0;
@@ -472,8 +471,18 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
       am.small_gain_pointwise_all_fraction = static_cast<double>(agent_full[a]) / agent_checked[a];
     }
   }
+}
 
-  // --- Solver, codec, CPU, repulsion ---------------------------------------------------------
+// Solver statuses, fallbacks and retries, soft-constraint slacks, solve-time percentiles, CPU,
+// codec error and sizes, the first repulsion.
+void solverAndCodecMetrics(const MetricsContext& c) {
+  const ScenarioSettings& scenario = c.scenario;
+  const RunGrid& grid = c.grid;
+  const int agents = grid.agentCount();
+  RunAnalysis& analysis = c.analysis;
+  RunMetrics& m = analysis.metrics;
+  RunSeries& s = analysis.series;
+  const RunData& run = c.run;
   std::vector<double> solve_ms, fit_ms;
   std::vector<std::vector<double>> agent_solve_ms(static_cast<std::size_t>(agents));
   std::vector<double> agent_codec_sum(static_cast<std::size_t>(agents), 0.0);
@@ -560,8 +569,15 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
     m.compression_factor_payload_only =
         compressionFactor(m.payload_floats, 0, scenario.horizon.prediction_steps);
   }
+}
 
-  // --- Packets -------------------------------------------------------------------------------
+// Packets sent, relayed, accepted and dropped, and the delays of the accepted ones.
+void packetMetrics(const MetricsContext& c) {
+  const RunGrid& grid = c.grid;
+  const int agents = grid.agentCount();
+  RunAnalysis& analysis = c.analysis;
+  RunMetrics& m = analysis.metrics;
+  const RunData& run = c.run;
   std::vector<double> delays;
   std::map<int, std::vector<double>> delays_by_hop;
   std::vector<std::vector<double>> agent_delays(static_cast<std::size_t>(agents));
@@ -600,6 +616,64 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
   }
   for (const auto& [hop, values_s] : delays_by_hop) m.mean_delay_by_hop_s[hop] = meanOf(values_s);
   for (int a = 0; a < agents; ++a) m.agents[a].mean_delay_s = meanOf(agent_delays[a]);
+}
+
+}  // namespace
+
+double quantile(std::vector<double> values, double q) {
+  if (values.empty()) return kNan;
+  std::sort(values.begin(), values.end());
+  const double position = std::clamp(q, 0.0, 1.0) * static_cast<double>(values.size() - 1);
+  const std::size_t lower = static_cast<std::size_t>(std::floor(position));
+  const std::size_t upper = std::min(lower + 1, values.size() - 1);
+  const double fraction = position - static_cast<double>(lower);
+  return values[lower] + fraction * (values[upper] - values[lower]);
+}
+
+RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
+                       const MetricsOptions& options) {
+  validateOptions(options);
+  const RunGrid grid(scenario, run.steps);
+  const int times = grid.timeCount();
+  const int agents = grid.agentCount();
+  const double sample_time_s = scenario.horizon.sample_time_s;
+  const double safety_radius_m = scenario.collision.safety_radius_m;
+
+  RunAnalysis analysis;
+  RunMetrics& m = analysis.metrics;
+  RunSeries& s = analysis.series;
+  m.scenario = scenario.name;
+  m.sample_time_s = sample_time_s;
+  m.steps = times;
+  m.agent_count = agents;
+  m.sim_duration_s = times * sample_time_s;
+  m.safety_radius_m = safety_radius_m;
+  m.agents.resize(static_cast<std::size_t>(agents));
+  for (int a = 0; a < agents; ++a) {
+    m.agents[a].id = grid.agentIds()[a];
+    m.agents[a].role = agentRoleName(scenario.agents[a].role);
+  }
+
+  s.agent_ids = grid.agentIds();
+  s.times_s.resize(static_cast<std::size_t>(times));
+  for (int t = 0; t < times; ++t) s.times_s[t] = grid.time_s(t);
+  s.formation_error_m = Eigen::MatrixXd::Constant(times, agents, kNan);
+  s.formation_window.assign(static_cast<std::size_t>(times), false);
+  s.own_error_norm = Eigen::MatrixXd::Constant(times, agents, kNan);
+  s.goal_position_error_m = Eigen::MatrixXd::Constant(times, agents, kNan);
+  s.nearest_separation_m = Eigen::MatrixXd::Constant(times, agents, kNan);
+  s.min_separation_m = Eigen::VectorXd::Constant(times, kNan);
+  s.small_gain_value = Eigen::MatrixXd::Constant(times, agents, kNan);
+  s.small_gain_max_gain = Eigen::MatrixXd::Constant(times, agents, kNan);
+  s.small_gain_block_gain = Eigen::MatrixXd::Constant(times, agents, kNan);
+
+  const MetricsContext context{scenario, run, options, grid, analysis};
+  separationMetrics(context);
+  constraintMetrics(context);
+  goalMetrics(context);
+  smallGainMetrics(context);
+  solverAndCodecMetrics(context);
+  packetMetrics(context);
   return analysis;
 }
 

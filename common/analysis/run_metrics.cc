@@ -62,18 +62,12 @@ void validateOptions(const MetricsOptions& options) {
         "small_gain_k must be finite and > 0");
 }
 
-struct DecreaseTest {
-  int steps = 0;  // eligible agent-steps away from the corners
-  double fraction = kUndefined;
-  int corner_steps = 0;
-  double corner_fraction = kUndefined;
-};
-
 // The decrease test of run_metrics.h: `gains` holds max_j gamma_ij(V_j) per step and agent (NaN:
 // no neighbour with a value), the offsets c_i from `network`.
-DecreaseTest decreaseTest(const RunGrid& grid, const RunMetrics& m, const Eigen::MatrixXd& values,
-                          const Eigen::MatrixXd& gains, const SmallGainNetwork& network) {
-  DecreaseTest test;
+SmallGainDecreaseTest decreaseTest(const RunGrid& grid, const RunMetrics& m,
+                                   const Eigen::MatrixXd& values, const Eigen::MatrixXd& gains,
+                                   const SmallGainNetwork& network) {
+  SmallGainDecreaseTest test;
   int decreased = 0, corner_decreased = 0;
   for (Eigen::Index t = 0; t + 1 < values.rows(); ++t) {
     const double time_s = grid.time_s(static_cast<int>(t));
@@ -108,25 +102,12 @@ DecreaseTest decreaseTest(const RunGrid& grid, const RunMetrics& m, const Eigen:
   return test;
 }
 
-// What every family of metrics reads, and the analysis it fills.
-struct MetricsContext {
-  const ScenarioSettings& scenario;
-  const RunData& run;
-  const MetricsOptions& options;
-  const RunGrid& grid;
-  RunAnalysis& analysis;
-};
-
 // Separation from the true positions at every step: nearest and minimum distances, collisions
 // as maximal runs of steps with a pair inside R_min.
-void separationMetrics(const MetricsContext& c) {
-  const ScenarioSettings& scenario = c.scenario;
-  const RunGrid& grid = c.grid;
+void separationMetrics(const ScenarioSettings& scenario, const RunGrid& grid, RunMetrics& m,
+                       RunSeries& s) {
   const int times = grid.timeCount();
   const int agents = grid.agentCount();
-  RunAnalysis& analysis = c.analysis;
-  RunMetrics& m = analysis.metrics;
-  RunSeries& s = analysis.series;
   const double safety_radius_m = scenario.collision.safety_radius_m;
   // open_event[a * agents + b]: index into collision_events of the pair's ongoing event, or -1.
   std::vector<int> open_event(static_cast<std::size_t>(agents * agents), -1);
@@ -189,11 +170,7 @@ void separationMetrics(const MetricsContext& c) {
 }
 
 // Inputs and yaw rates against their bounds.
-void constraintMetrics(const MetricsContext& c) {
-  const ScenarioSettings& scenario = c.scenario;
-  RunAnalysis& analysis = c.analysis;
-  RunMetrics& m = analysis.metrics;
-  const RunData& run = c.run;
+void constraintMetrics(const ScenarioSettings& scenario, const RunData& run, RunMetrics& m) {
   for (const AgentStepReport& r : run.steps) {
     const double thrust_excess = r.input.cwiseAbs().maxCoeff() - scenario.constraints.max_thrust_n;
     const double yaw_excess = std::abs(r.state(kOmega)) - scenario.constraints.max_yaw_rate_radps;
@@ -206,15 +183,10 @@ void constraintMetrics(const MetricsContext& c) {
 
 // The followers' formation error against the goal from the leader's true state, every agent's
 // own error against its goal, synchronisation, the settled and corner windows.
-void goalMetrics(const MetricsContext& c) {
-  const ScenarioSettings& scenario = c.scenario;
-  const RunGrid& grid = c.grid;
+void goalMetrics(const ScenarioSettings& scenario, const MetricsOptions& options,
+                 const RunGrid& grid, RunMetrics& m, RunSeries& s) {
   const int times = grid.timeCount();
   const int agents = grid.agentCount();
-  RunAnalysis& analysis = c.analysis;
-  RunMetrics& m = analysis.metrics;
-  RunSeries& s = analysis.series;
-  const MetricsOptions& options = c.options;
   const double sample_time_s = scenario.horizon.sample_time_s;
   const int leader_id = leaderId(scenario);
   const int leader = leader_id >= 0 ? grid.agentIndex(leader_id) : -1;
@@ -305,15 +277,12 @@ void goalMetrics(const MetricsContext& c) {
 
 // The three small-gain checks (small_gain.h, small_gain_cycles.h, THEORY.md): pointwise, cycle
 // condition, decrease test, with Remark 1's and the corrected gains.
-void smallGainMetrics(const MetricsContext& c) {
-  const ScenarioSettings& scenario = c.scenario;
-  const RunGrid& grid = c.grid;
+void smallGainMetrics(const ScenarioSettings& scenario, const MetricsOptions& options,
+                      const RunGrid& grid, RunAnalysis& analysis) {
   const int times = grid.timeCount();
   const int agents = grid.agentCount();
-  RunAnalysis& analysis = c.analysis;
   RunMetrics& m = analysis.metrics;
   RunSeries& s = analysis.series;
-  const MetricsOptions& options = c.options;
   std::map<int, double> neighbour_bounds;
   for (int a = 0; a < agents; ++a) {
     double bound = 0.0;
@@ -435,18 +404,9 @@ void smallGainMetrics(const MetricsContext& c) {
         checkSmallGainCycles(analysis.small_gain_corrected, largest_value);
   }
   // The decrease test (run_metrics.h), corners counted apart, with either gain set.
-  const DecreaseTest remark_one =
-      decreaseTest(grid, m, s.small_gain_value, s.small_gain_max_gain, network);
-  m.small_gain_decrease_steps = remark_one.steps;
-  m.small_gain_decrease_fraction = remark_one.fraction;
-  m.small_gain_decrease_corner_steps = remark_one.corner_steps;
-  m.small_gain_decrease_corner_fraction = remark_one.corner_fraction;
-  const DecreaseTest corrected =
+  m.small_gain_decrease = decreaseTest(grid, m, s.small_gain_value, s.small_gain_max_gain, network);
+  m.small_gain_corrected_decrease =
       decreaseTest(grid, m, s.small_gain_value, corrected_max_gain, analysis.small_gain_corrected);
-  m.small_gain_corrected_decrease_steps = corrected.steps;
-  m.small_gain_corrected_decrease_fraction = corrected.fraction;
-  m.small_gain_corrected_decrease_corner_steps = corrected.corner_steps;
-  m.small_gain_corrected_decrease_corner_fraction = corrected.corner_fraction;
   m.small_gain_above_offset_steps = outside;
   if (outside > 0) {
     m.small_gain_pointwise_above_offset_lemma2_fraction =
@@ -475,14 +435,9 @@ void smallGainMetrics(const MetricsContext& c) {
 
 // Solver statuses, fallbacks and retries, soft-constraint slacks, solve-time percentiles, CPU,
 // codec error and sizes, the first repulsion.
-void solverAndCodecMetrics(const MetricsContext& c) {
-  const ScenarioSettings& scenario = c.scenario;
-  const RunGrid& grid = c.grid;
+void solverAndCodecMetrics(const ScenarioSettings& scenario, const RunData& run,
+                           const RunGrid& grid, RunMetrics& m, RunSeries& s) {
   const int agents = grid.agentCount();
-  RunAnalysis& analysis = c.analysis;
-  RunMetrics& m = analysis.metrics;
-  RunSeries& s = analysis.series;
-  const RunData& run = c.run;
   std::vector<double> solve_ms, fit_ms;
   std::vector<std::vector<double>> agent_solve_ms(static_cast<std::size_t>(agents));
   std::vector<double> agent_codec_sum(static_cast<std::size_t>(agents), 0.0);
@@ -572,12 +527,8 @@ void solverAndCodecMetrics(const MetricsContext& c) {
 }
 
 // Packets sent, relayed, accepted and dropped, and the delays of the accepted ones.
-void packetMetrics(const MetricsContext& c) {
-  const RunGrid& grid = c.grid;
+void packetMetrics(const RunData& run, const RunGrid& grid, RunMetrics& m) {
   const int agents = grid.agentCount();
-  RunAnalysis& analysis = c.analysis;
-  RunMetrics& m = analysis.metrics;
-  const RunData& run = c.run;
   std::vector<double> delays;
   std::map<int, std::vector<double>> delays_by_hop;
   std::vector<std::vector<double>> agent_delays(static_cast<std::size_t>(agents));
@@ -667,13 +618,12 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
   s.small_gain_max_gain = Eigen::MatrixXd::Constant(times, agents, kNan);
   s.small_gain_block_gain = Eigen::MatrixXd::Constant(times, agents, kNan);
 
-  const MetricsContext context{scenario, run, options, grid, analysis};
-  separationMetrics(context);
-  constraintMetrics(context);
-  goalMetrics(context);
-  smallGainMetrics(context);
-  solverAndCodecMetrics(context);
-  packetMetrics(context);
+  separationMetrics(scenario, grid, analysis.metrics, analysis.series);
+  constraintMetrics(scenario, run, analysis.metrics);
+  goalMetrics(scenario, options, grid, analysis.metrics, analysis.series);
+  smallGainMetrics(scenario, options, grid, analysis);
+  solverAndCodecMetrics(scenario, run, grid, analysis.metrics, analysis.series);
+  packetMetrics(run, grid, analysis.metrics);
   return analysis;
 }
 

@@ -71,6 +71,15 @@ struct CollisionEvent {
   double min_separation_m = 0.0;
 };
 
+// The decrease test (above): eligible agent-steps and the fraction of them at which V_i
+// decreased, away from corners and near them.
+struct SmallGainDecreaseTest {
+  int steps = 0;
+  double fraction = kUndefined;
+  int corner_steps = 0;
+  double corner_fraction = kUndefined;
+};
+
 struct AgentMetrics {
   int id = 0;
   std::string role;
@@ -191,18 +200,10 @@ struct RunMetrics {
   double small_gain_pointwise_above_offset_lemma2_fraction = kUndefined;  // of them, Lemma 2 holds
   double small_gain_pointwise_above_offset_all_fraction =
       kUndefined;  // of them, all neighbours hold
-  // Decrease test above: eligible agent-steps and the fraction of them at which V_i decreased,
-  // away from corners and near them.
-  int small_gain_decrease_steps = 0;
-  double small_gain_decrease_fraction = kUndefined;
-  int small_gain_decrease_corner_steps = 0;
-  double small_gain_decrease_corner_fraction = kUndefined;
-  // The same test with the corrected gains chi_ij (and their offsets c_i): how often their
-  // premise holds at all, and whether V_i fell there.
-  int small_gain_corrected_decrease_steps = 0;
-  double small_gain_corrected_decrease_fraction = kUndefined;
-  int small_gain_corrected_decrease_corner_steps = 0;
-  double small_gain_corrected_decrease_corner_fraction = kUndefined;
+  // Decrease test above with Remark 1's gains, and with the corrected gains chi_ij (and their
+  // offsets c_i): how often the premise holds at all, and whether V_i fell there.
+  SmallGainDecreaseTest small_gain_decrease;
+  SmallGainDecreaseTest small_gain_corrected_decrease;
   bool strongly_connected = false;
   std::vector<std::vector<int>> blocks;
   // The cycle condition with the same (Remark 1) gains, small_gain_cycles.h, on (0, R] with R

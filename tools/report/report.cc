@@ -1,6 +1,5 @@
 #include "tools/report/report.h"
 
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,10 +10,10 @@
 #include <stdexcept>
 
 #include "common/analysis/run_data.h"
-#include "tools/launch/child_process.h"
 #include "common/settings/scenario_graph.h"
 #include "common/settings/scenario_validation.h"
 #include "common/settings/scenario_yaml.h"
+#include "tools/launch/child_process.h"
 
 #ifndef DNMPC_SOURCE_DIR
 #define DNMPC_SOURCE_DIR ""
@@ -276,8 +275,8 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunAnalysis& 
       format(m.codec_position_rms_m) + " / " + format(m.codec_max_error_m) + " m");
   row("solve time p50 / p99 / max", format(m.solve_ms_p50) + " / " + format(m.solve_ms_p99) +
                                         " / " + format(m.solve_ms_max) + " ms");
-  row("solver fallbacks", std::to_string(m.solver_fallbacks) + " of " +
-                              std::to_string(m.agent_steps) + " agent-steps");
+  row("solver fallbacks",
+      std::to_string(m.solver_fallbacks) + " of " + std::to_string(m.agent_steps) + " agent-steps");
   row("solves repeated with MUMPS after the LDL^T failed", std::to_string(m.solver_retries));
   row("terminal-set slack max (agent-steps > 0)",
       format(m.plan_slack_max) + " (" + std::to_string(m.plan_slack_steps) + ")");
@@ -315,23 +314,19 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunAnalysis& 
       format(100.0 * m.small_gain_pointwise_above_offset_lemma2_fraction, "%.1f") + " % / " +
           format(100.0 * m.small_gain_pointwise_above_offset_all_fraction, "%.1f") + " % of " +
           std::to_string(m.small_gain_above_offset_steps) + " agent-steps");
-  const auto decrease = [&](int steps, double fraction, int corner_steps, double corner_fraction) {
+  const auto decrease = [&](const SmallGainDecreaseTest& test) {
     const auto part = [](int count, double share, const char* where) {
       return count == 0 ? std::string("no eligible agent-step ") + where
                         : format(100.0 * share, "%.1f") + " % of " + std::to_string(count) +
                               " agent-steps " + where;
     };
-    return part(steps, fraction, "away from corners") + "; " +
-           part(corner_steps, corner_fraction, "near corners (reference jumps)");
+    return part(test.steps, test.fraction, "away from corners") + "; " +
+           part(test.corner_steps, test.corner_fraction, "near corners (reference jumps)");
   };
   row("decrease test along the trajectory: V_i fell at the next step where V_i > c_i and "
       "V_i > max_j gamma_ij(V_j) (Remark 1's gains)",
-      decrease(m.small_gain_decrease_steps, m.small_gain_decrease_fraction,
-               m.small_gain_decrease_corner_steps, m.small_gain_decrease_corner_fraction));
-  row("the same decrease test with the corrected gains",
-      decrease(m.small_gain_corrected_decrease_steps, m.small_gain_corrected_decrease_fraction,
-               m.small_gain_corrected_decrease_corner_steps,
-               m.small_gain_corrected_decrease_corner_fraction));
+      decrease(m.small_gain_decrease));
+  row("the same decrease test with the corrected gains", decrease(m.small_gain_corrected_decrease));
 
   md << "\n## Per agent\n\n| agent | role | block | formation RMS m | min sep m (with) | "
         "solve p50/p99 ms | fallbacks | CPU s | codec RMS m | first repulsion s (sep m) | "
@@ -421,6 +416,14 @@ Json cyclesJson(const SmallGainCycleCheck& check, const SmallGainNetwork& networ
                                 {"linear_product", c.linear_product}});
   }
   return cycles;
+}
+
+// PREFIX_steps, PREFIX_fraction, PREFIX_corner_steps, PREFIX_corner_fraction.
+void putDecreaseTest(Json* j, const std::string& prefix, const SmallGainDecreaseTest& test) {
+  (*j)[prefix + "_steps"] = test.steps;
+  (*j)[prefix + "_fraction"] = test.fraction;
+  (*j)[prefix + "_corner_steps"] = test.corner_steps;
+  (*j)[prefix + "_corner_fraction"] = test.corner_fraction;
 }
 
 Json edgesJson(const SmallGainNetwork& network) {
@@ -541,15 +544,8 @@ Json metricsToJson(const RunAnalysis& analysis) {
       m.small_gain_pointwise_above_offset_lemma2_fraction;
   j["small_gain_pointwise_above_offset_all_fraction"] =
       m.small_gain_pointwise_above_offset_all_fraction;
-  j["small_gain_decrease_steps"] = m.small_gain_decrease_steps;
-  j["small_gain_decrease_fraction"] = m.small_gain_decrease_fraction;
-  j["small_gain_decrease_corner_steps"] = m.small_gain_decrease_corner_steps;
-  j["small_gain_decrease_corner_fraction"] = m.small_gain_decrease_corner_fraction;
-  j["small_gain_corrected_decrease_steps"] = m.small_gain_corrected_decrease_steps;
-  j["small_gain_corrected_decrease_fraction"] = m.small_gain_corrected_decrease_fraction;
-  j["small_gain_corrected_decrease_corner_steps"] = m.small_gain_corrected_decrease_corner_steps;
-  j["small_gain_corrected_decrease_corner_fraction"] =
-      m.small_gain_corrected_decrease_corner_fraction;
+  putDecreaseTest(&j, "small_gain_decrease", m.small_gain_decrease);
+  putDecreaseTest(&j, "small_gain_corrected_decrease", m.small_gain_corrected_decrease);
   j["strongly_connected"] = m.strongly_connected;
   j["small_gain_cycles"] =
       cyclesJson(m.small_gain_cycles, analysis.small_gain,
@@ -681,8 +677,7 @@ ReportResult writeReport(const ReportOptions& options, std::ostream& log) {
       std::string output;
       std::vector<std::string> argv{options.python, script, dir};
       if (!options.replay) argv.push_back("--no-replay");
-      const int status = runToCompletion(argv,
-                                    &output);
+      const int status = runToCompletion(argv, &output);
       if (status != 0) {
         result.plot_note =
             "the plotting script failed (exit " + std::to_string(status) + "): " + output;

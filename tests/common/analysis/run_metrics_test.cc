@@ -168,20 +168,20 @@ TEST(RunMetricsTest, DecreaseTestCountsEligibleStepsAndSeparatesCorners) {
   testing::writeRun(dir, "", pair.steps, pair.packets);
   const RunData data = readRunDirectory(dir);
   const RunMetrics m = analyseRun(leaderFollowerScenario(), data, noSettling()).metrics;
-  EXPECT_EQ(m.small_gain_decrease_steps, 17);
-  EXPECT_DOUBLE_EQ(m.small_gain_decrease_fraction, 2.0 / 17.0);
-  EXPECT_EQ(m.small_gain_decrease_corner_steps, 0);  // the corner is at t = 50 s
-  EXPECT_TRUE(std::isnan(m.small_gain_decrease_corner_fraction));
+  EXPECT_EQ(m.small_gain_decrease.steps, 17);
+  EXPECT_DOUBLE_EQ(m.small_gain_decrease.fraction, 2.0 / 17.0);
+  EXPECT_EQ(m.small_gain_decrease.corner_steps, 0);  // the corner is at t = 50 s
+  EXPECT_TRUE(std::isnan(m.small_gain_decrease.corner_fraction));
 
   // A corner window from 0.35 s: steps 4..8 are near it. Away: steps 0..3 of both (8, the
   // leader's fall at 0); near: the leader's 4, 6, 7, 8 and the follower's 4..8 (9, its fall at 5).
   MetricsOptions early_corner = noSettling();
   early_corner.corner_lead_s = 50.0 - 0.35;
   const RunMetrics c = analyseRun(leaderFollowerScenario(), data, early_corner).metrics;
-  EXPECT_EQ(c.small_gain_decrease_steps, 8);
-  EXPECT_DOUBLE_EQ(c.small_gain_decrease_fraction, 1.0 / 8.0);
-  EXPECT_EQ(c.small_gain_decrease_corner_steps, 9);
-  EXPECT_DOUBLE_EQ(c.small_gain_decrease_corner_fraction, 1.0 / 9.0);
+  EXPECT_EQ(c.small_gain_decrease.steps, 8);
+  EXPECT_DOUBLE_EQ(c.small_gain_decrease.fraction, 1.0 / 8.0);
+  EXPECT_EQ(c.small_gain_decrease.corner_steps, 9);
+  EXPECT_DOUBLE_EQ(c.small_gain_decrease.corner_fraction, 1.0 / 9.0);
 }
 
 // Two independent agents on a line: A1 stays at the origin, A2 at x = d_k.

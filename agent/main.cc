@@ -11,13 +11,13 @@
 #include <string>
 #include <vector>
 
+#include "agent/agent_daemon.h"
 #include "common/core/crash_report.h"
 #include "common/core/stop_signal.h"
-#include "agent/agent_daemon.h"
 #include "common/dds/participant.h"
-#include "common/settings/scenario_error.h"
-#include "common/settings/scenario_validation.h"
-#include "common/settings/scenario_yaml.h"
+#include "tools/cli/command_line.h"
+#include "tools/cli/fleet_options.h"
+#include "tools/cli/scenario_file.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"dnmpc-agent: one vehicle of a formation, as a Fast DDS daemon"};
@@ -30,14 +30,9 @@ int main(int argc, char** argv) {
   app.add_option("--mode", mode, "lockstep (ticks from dnmpc-record --clock) or realtime")
       ->check(CLI::IsMember({"lockstep", "realtime"}))
       ->capture_default_str();
-  app.add_option("--domain", options.domain_id, "DDS domain id")
-      ->check(CLI::Range(0, dnmpc::kDdsMaxDomainId))
-      ->capture_default_str();
-  app.add_option("--partition", options.partition,
-                 "DDS partition: runs in different partitions never meet");
-  app.add_option("--keystore", options.keystore,
-                 "DDS Security: authenticate as agent_<id> of this keystore (dnmpc-keys init)")
-      ->check(CLI::ExistingDirectory);
+  dnmpc::cli::addFleetOptions(app, &options.domain_id, &options.partition, &options.keystore,
+                              "agent_<id>",
+                              "DDS partition: runs in different partitions never meet");
   app.add_option("--discovery-timeout-s", options.discovery_timeout_s,
                  "give up when the peers are not all there after this long")
       ->check(CLI::PositiveNumber)
@@ -81,12 +76,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--ipopt", options.ipopt_options, "extra Ipopt option name=value (repeatable)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& error) {
-    const int code = app.exit(error);
-    return code == 0 ? 0 : 2;
-  }
+  if (const auto code = dnmpc::cli::parse(app, argc, argv)) return *code;
   options.mode = mode == "realtime" ? dnmpc::DaemonMode::kRealTime : dnmpc::DaemonMode::kLockstep;
   options.added_compute_delay_s = added_delay_ms * 1e-3;
   const std::map<std::string, dnmpc::DaemonLogLevel> levels = {
@@ -98,14 +88,9 @@ int main(int argc, char** argv) {
   dnmpc::installStopHandlers();
   dnmpc::installCrashReporter("dnmpc-agent");
   try {
-    dnmpc::ScenarioSettings scenario;
-    try {
-      scenario = dnmpc::loadScenarioFile(scenario_path);
-      dnmpc::validateScenario(scenario);
-    } catch (const dnmpc::ScenarioError& error) {
-      std::cerr << "dnmpc-agent: bad scenario: " << error.what() << "\n";
-      return 2;
-    }
+    const auto loaded = dnmpc::cli::loadValidScenario("dnmpc-agent", scenario_path);
+    if (!loaded) return 2;
+    const dnmpc::ScenarioSettings& scenario = *loaded;
     return dnmpc::runAgentDaemon(scenario, options, dnmpc::g_stop_requested);
   } catch (const dnmpc::DaemonError& error) {
     std::cerr << "dnmpc-agent: " << error.what() << "\n";

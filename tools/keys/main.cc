@@ -10,21 +10,20 @@
 #include <iostream>
 #include <string>
 
-#include "common/settings/scenario_error.h"
-#include "common/settings/scenario_validation.h"
-#include "common/settings/scenario_yaml.h"
+#include "tools/cli/command_line.h"
+#include "tools/cli/scenario_file.h"
 #include "tools/keys/keystore.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"dnmpc-keys: the DDS Security keystore of a scenario (identity and permissions "
-               "CAs, one certificate and signed permissions per agent, recorder and operator)"};
+  CLI::App app{
+      "dnmpc-keys: the DDS Security keystore of a scenario (identity and permissions "
+      "CAs, one certificate and signed permissions per agent, recorder and operator)"};
   app.require_subcommand(1);
   CLI::App* init = app.add_subcommand("init", "make a keystore in a new or empty directory");
   std::string directory;
   std::string scenario_path;
   dnmpc::KeystoreOptions options;
-  init->add_option("DIR", directory, "keystore directory (must not exist or be empty)")
-      ->required();
+  init->add_option("DIR", directory, "keystore directory (must not exist or be empty)")->required();
   init->add_option("--scenario", scenario_path, "scenario YAML whose agents get identities")
       ->required()
       ->check(CLI::ExistingFile);
@@ -32,21 +31,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 36500))
       ->capture_default_str();
   init->add_flag("--quiet", options.quiet, "no progress lines");
+  if (const auto code = dnmpc::cli::parse(app, argc, argv)) return *code;
   try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& error) {
-    const int code = app.exit(error);
-    return code == 0 ? 0 : 2;
-  }
-  try {
-    dnmpc::ScenarioSettings scenario;
-    try {
-      scenario = dnmpc::loadScenarioFile(scenario_path);
-      dnmpc::validateScenario(scenario);
-    } catch (const dnmpc::ScenarioError& error) {
-      std::cerr << "dnmpc-keys: bad scenario: " << error.what() << "\n";
-      return 2;
-    }
+    const auto loaded = dnmpc::cli::loadValidScenario("dnmpc-keys", scenario_path);
+    if (!loaded) return 2;
+    const dnmpc::ScenarioSettings& scenario = *loaded;
     dnmpc::createKeystore(directory, dnmpc::keystoreIdentities(scenario), options);
     return 0;
   } catch (const std::invalid_argument& error) {

@@ -19,10 +19,10 @@
 #include "common/dds/endpoints.h"
 #include "common/dds/participant.h"
 #include "common/dds/security.h"
-#include "common/settings/scenario_error.h"
 #include "common/settings/scenario_graph.h"
-#include "common/settings/scenario_validation.h"
-#include "common/settings/scenario_yaml.h"
+#include "tools/cli/command_line.h"
+#include "tools/cli/fleet_options.h"
+#include "tools/cli/scenario_file.h"
 
 namespace {
 
@@ -62,32 +62,18 @@ int main(int argc, char** argv) {
                  "scenario YAML: the fleet's, with the new mission.waypoints_m and "
                  "formation_offset_m")
       ->required();
-  app.add_option("--domain", domain_id, "DDS domain id of the fleet")
-      ->check(CLI::Range(0, dnmpc::kDdsMaxDomainId))
-      ->capture_default_str();
-  app.add_option("--partition", partition, "DDS partition of the fleet");
-  app.add_option("--keystore", keystore,
-                 "DDS Security: authenticate as the operator of this keystore")
-      ->check(CLI::ExistingDirectory);
+  dnmpc::cli::addFleetOptions(app, &domain_id, &partition, &keystore, "the operator",
+                              "DDS partition of the fleet");
   app.add_option("--timeout-s", timeout_s,
                  "wait this long for the fleet, then for the leader to take the mission up")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  if (const auto code = dnmpc::cli::parse(app, argc, argv)) return *code;
   try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& error) {
-    const int code = app.exit(error);
-    return code == 0 ? 0 : 2;
-  }
-  try {
-    dnmpc::ScenarioSettings scenario;
-    try {
-      scenario = dnmpc::loadScenarioFile(scenario_path);
-      dnmpc::validateScenario(scenario);
-    } catch (const dnmpc::ScenarioError& error) {
-      std::cerr << "dnmpc-mission: bad scenario, nothing sent: " << error.what() << "\n";
-      return 2;
-    }
+    const auto loaded =
+        dnmpc::cli::loadValidScenario("dnmpc-mission", scenario_path, ", nothing sent");
+    if (!loaded) return 2;
+    const dnmpc::ScenarioSettings& scenario = *loaded;
     if (dnmpc::leaderId(scenario) < 0) {
       std::cerr << "dnmpc-mission: scenario '" << scenario.name
                 << "' has no leader: there is no mission to change; nothing sent\n";
@@ -149,9 +135,8 @@ int main(int argc, char** argv) {
         return 0;
       }
     }
-    std::cerr << "dnmpc-mission: the leader did not take mission "
-              << request.mission.mission_id << " up within " << timeout_s
-              << " s (its log says why)\n";
+    std::cerr << "dnmpc-mission: the leader did not take mission " << request.mission.mission_id
+              << " up within " << timeout_s << " s (its log says why)\n";
     return 3;
   } catch (const std::invalid_argument& error) {
     std::cerr << "dnmpc-mission: " << error.what() << "\n";

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "tools/cli/command_line.h"
 #include "tools/profile/participant_profile.h"
 
 int main(int argc, char** argv) {
@@ -45,12 +46,7 @@ int main(int argc, char** argv) {
                  "dnmpc program running there)")
       ->capture_default_str();
   app.add_option("--out", out_path, "write the profile here (default: standard output)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& error) {
-    const int code = app.exit(error);
-    return code == 0 ? 0 : 2;
-  }
+  if (const auto code = dnmpc::cli::parse(app, argc, argv)) return *code;
   std::string xml;
   try {
     options.discovery = dnmpc::discoveryRoleFromText(discovery);

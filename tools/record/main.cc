@@ -11,9 +11,9 @@
 #include "common/core/crash_report.h"
 #include "common/core/stop_signal.h"
 #include "common/dds/participant.h"
-#include "common/settings/scenario_error.h"
-#include "common/settings/scenario_validation.h"
-#include "common/settings/scenario_yaml.h"
+#include "tools/cli/command_line.h"
+#include "tools/cli/fleet_options.h"
+#include "tools/cli/scenario_file.h"
 #include "tools/record/recorder.h"
 
 int main(int argc, char** argv) {
@@ -23,13 +23,8 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", scenario_path, "scenario YAML file (the agents' one)")->required();
   app.add_option("--out", options.out_dir, "run directory to write (created)")->required();
   app.add_flag("--clock", options.clock, "be the lockstep clock (agents in --mode lockstep)");
-  app.add_option("--domain", options.domain_id, "DDS domain id")
-      ->check(CLI::Range(0, dnmpc::kDdsMaxDomainId))
-      ->capture_default_str();
-  app.add_option("--partition", options.partition, "DDS partition of the run");
-  app.add_option("--keystore", options.keystore,
-                 "DDS Security: authenticate as the recorder of this keystore (dnmpc-keys init)")
-      ->check(CLI::ExistingDirectory);
+  dnmpc::cli::addFleetOptions(app, &options.domain_id, &options.partition, &options.keystore,
+                              "the recorder");
   app.add_option("--duration-s", options.duration_s,
                  "clock: simulated time to run (default: the scenario's)")
       ->check(CLI::PositiveNumber);
@@ -46,23 +41,13 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_flag("--progress", options.progress, "progress line on stderr");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& error) {
-    const int code = app.exit(error);
-    return code == 0 ? 0 : 2;
-  }
+  if (const auto code = dnmpc::cli::parse(app, argc, argv)) return *code;
   dnmpc::installStopHandlers();
   dnmpc::installCrashReporter("dnmpc-record");
   try {
-    dnmpc::ScenarioSettings scenario;
-    try {
-      scenario = dnmpc::loadScenarioFile(scenario_path);
-      dnmpc::validateScenario(scenario);
-    } catch (const dnmpc::ScenarioError& error) {
-      std::cerr << "dnmpc-record: bad scenario: " << error.what() << "\n";
-      return 2;
-    }
+    const auto loaded = dnmpc::cli::loadValidScenario("dnmpc-record", scenario_path);
+    if (!loaded) return 2;
+    const dnmpc::ScenarioSettings& scenario = *loaded;
     return dnmpc::runRecorder(scenario, options, dnmpc::g_stop_requested);
   } catch (const std::invalid_argument& error) {
     std::cerr << "dnmpc-record: " << error.what() << "\n";

@@ -13,9 +13,9 @@
 #include "common/core/crash_report.h"
 #include "common/core/stop_signal.h"
 #include "common/dds/participant.h"
-#include "common/settings/scenario_error.h"
-#include "common/settings/scenario_validation.h"
-#include "common/settings/scenario_yaml.h"
+#include "tools/cli/command_line.h"
+#include "tools/cli/fleet_options.h"
+#include "tools/cli/scenario_file.h"
 #include "tools/sim/simulator.h"
 
 int main(int argc, char** argv) {
@@ -32,13 +32,8 @@ int main(int argc, char** argv) {
   app.add_option("--mode", mode, "lockstep (ticks from dnmpc-record --clock) or realtime")
       ->check(CLI::IsMember({"lockstep", "realtime"}))
       ->capture_default_str();
-  app.add_option("--domain", options.domain_id, "DDS domain id")
-      ->check(CLI::Range(0, dnmpc::kDdsMaxDomainId))
-      ->capture_default_str();
-  app.add_option("--partition", options.partition, "DDS partition of the run");
-  app.add_option("--keystore", options.keystore,
-                 "DDS Security: authenticate as the simulator of this keystore (dnmpc-keys init)")
-      ->check(CLI::ExistingDirectory);
+  dnmpc::cli::addFleetOptions(app, &options.domain_id, &options.partition, &options.keystore,
+                              "the simulator");
   app.add_option("--out", options.out_dir,
                  "write DIR/simulator.csv: true state and command held per vehicle and step");
   app.add_option("--duration-s", options.duration_s,
@@ -56,24 +51,14 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_flag("--quiet", options.quiet, "print errors only");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& error) {
-    const int code = app.exit(error);
-    return code == 0 ? 0 : 2;
-  }
+  if (const auto code = dnmpc::cli::parse(app, argc, argv)) return *code;
   options.mode = mode == "realtime" ? dnmpc::DaemonMode::kRealTime : dnmpc::DaemonMode::kLockstep;
   dnmpc::installStopHandlers();
   dnmpc::installCrashReporter("dnmpc-sim");
   try {
-    dnmpc::ScenarioSettings scenario;
-    try {
-      scenario = dnmpc::loadScenarioFile(scenario_path);
-      dnmpc::validateScenario(scenario);
-    } catch (const dnmpc::ScenarioError& error) {
-      std::cerr << "dnmpc-sim: bad scenario: " << error.what() << "\n";
-      return 2;
-    }
+    const auto loaded = dnmpc::cli::loadValidScenario("dnmpc-sim", scenario_path);
+    if (!loaded) return 2;
+    const dnmpc::ScenarioSettings& scenario = *loaded;
     return dnmpc::runSimulator(scenario, options, dnmpc::g_stop_requested);
   } catch (const dnmpc::DaemonError& error) {
     std::cerr << error.what() << "\n";

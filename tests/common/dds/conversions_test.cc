@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "common/dds/endpoints.h"
+#include "tests/common/dds/cdr_round_trip.h"
 
 namespace dnmpc {
 namespace {
@@ -43,20 +44,7 @@ void expectEqual(const TrajectoryPacket& expected, const TrajectoryPacket& actua
   EXPECT_EQ(expected.signature, actual.signature);
 }
 
-// Serialises and deserialises through the generated CDR code, as the wire does.
-template <typename Message>
-Message throughCdr(const Message& message) {
-  typename TopicTraits<Message>::IdlType sent;
-  toIdl(message, &sent);
-  typename TopicTraits<Message>::PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&sent)());
-  EXPECT_TRUE(type.serialize(&sent, &payload));
-  typename TopicTraits<Message>::IdlType received;
-  EXPECT_TRUE(type.deserialize(&payload, &received));
-  Message result;
-  fromIdl(received, &result);
-  return result;
-}
+using testing::throughCdr;
 
 TEST(TrajectoryPacketConversion, RoundTripKeepsEveryField) {
   TrajectoryPacket packet = makePacket(84, 12);

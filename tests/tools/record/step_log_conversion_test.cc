@@ -13,23 +13,12 @@
 #include "common/dds/endpoints.h"
 #include "common/settings/scenario_settings.h"
 #include "tests/common/dds/dds_test_support.h"
+#include "tests/common/dds/cdr_round_trip.h"
 
 namespace dnmpc {
 namespace {
 
-template <typename Message>
-Message throughCdr(const Message& message) {
-  typename TopicTraits<Message>::IdlType sent;
-  toIdl(message, &sent);
-  typename TopicTraits<Message>::PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&sent)());
-  EXPECT_TRUE(type.serialize(&sent, &payload));
-  typename TopicTraits<Message>::IdlType received;
-  EXPECT_TRUE(type.deserialize(&payload, &received));
-  Message result;
-  fromIdl(received, &result);
-  return result;
-}
+using testing::throughCdr;
 
 void expectEqual(const PacketEvent& a, const PacketEvent& b) {
   EXPECT_EQ(a.kind, b.kind);

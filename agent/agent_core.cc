@@ -514,6 +514,7 @@ void AgentCore::step(std::uint64_t step_index, std::int64_t now_ns, const State&
   r.solve_time_s = c.solve.solve_time_s;
   r.fallback = c.fallback != FallbackReason::kNone;
   r.fallback_reason = static_cast<std::int32_t>(c.fallback);
+  r.fallback_plan = static_cast<std::int32_t>(c.fallback_plan);
   r.solves = c.solves;
   r.solver_retries = c.solve.retries;
   r.collision_terms = c.collision_terms;

@@ -188,6 +188,7 @@ void readStepsCsv(std::istream& in, const std::string& source_name,
                  "solve_ms",
                  "fallback",
                  "fallback_reason",
+                 "fallback_plan",
                  "solves",
                  "retries",
                  "collision_terms",
@@ -224,6 +225,7 @@ void readStepsCsv(std::istream& in, const std::string& source_name,
     r.solve_time_s = csv.number("solve_ms") * 1e-3;
     r.fallback = csv.flag("fallback");
     r.fallback_reason = csv.int32("fallback_reason");
+    r.fallback_plan = csv.int32("fallback_plan");
     r.solves = csv.int32("solves");
     r.solver_retries = csv.int32("retries");
     r.collision_terms = csv.int32("collision_terms");

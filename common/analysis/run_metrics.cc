@@ -456,6 +456,7 @@ void solverAndCodecMetrics(const ScenarioSettings& scenario, const RunData& run,
       ++m.solver_fallbacks;
       ++am.solver_fallbacks;
       ++m.fallback_reason_counts[toString(static_cast<FallbackReason>(r.fallback_reason))];
+      ++m.fallback_plan_counts[toString(static_cast<FallbackPlan>(r.fallback_plan))];
     }
     ++m.solver_status_counts[toString(static_cast<SolveStatus>(r.solver_status))];
     m.plan_slack_max = std::max(m.plan_slack_max, r.plan_slack);

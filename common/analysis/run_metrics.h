@@ -180,7 +180,8 @@ struct RunMetrics {
   int filter_bound_met_steps = 0;
   int agent_steps = 0;  // step reports in the run (the denominator of the counts above)
   std::map<std::string, int> solver_status_counts;
-  std::map<std::string, int> fallback_reason_counts;
+  std::map<std::string, int> fallback_reason_counts;  // by cause (FallbackReason)
+  std::map<std::string, int> fallback_plan_counts;    // by the plan applied instead
   double cpu_s_per_sim_s = 0.0;
 
   double first_repulsion_time_s = kUndefined;

@@ -71,7 +71,8 @@ struct AgentStepReport {
   std::int32_t iterations = 0;      // solver iterations
   double solve_time_s = 0.0;        // wall time of the solve (not deterministic)
   bool fallback = false;            // true when the applied input did not come from a solve
-  std::int32_t fallback_reason = 0; // FallbackReason (nmpc)
+  std::int32_t fallback_reason = 0; // FallbackReason (nmpc): why the solver's plan was not used
+  std::int32_t fallback_plan = 0;   // FallbackPlan (nmpc): what was applied instead
   std::int32_t solves = 0;          // 2 when a re-solve switched the potential on
   std::int32_t solver_retries = 0;  // solves repeated with MUMPS after a failure (retrying_solver.h)
   std::int32_t collision_terms = 0; // neighbours on collision course in the accepted plan

@@ -157,6 +157,7 @@ void toIdl(const AgentStepReport& report, dnmpc_idl::AgentStepReport* idl) {
   idl->solve_time_s(report.solve_time_s);
   idl->fallback(report.fallback);
   idl->fallback_reason(report.fallback_reason);
+  idl->fallback_plan(report.fallback_plan);
   idl->solves(report.solves);
   idl->solver_retries(report.solver_retries);
   idl->collision_terms(report.collision_terms);
@@ -184,6 +185,7 @@ void fromIdl(const dnmpc_idl::AgentStepReport& idl, AgentStepReport* report) {
   report->solve_time_s = idl.solve_time_s();
   report->fallback = idl.fallback();
   report->fallback_reason = idl.fallback_reason();
+  report->fallback_plan = idl.fallback_plan();
   report->solves = idl.solves();
   report->solver_retries = idl.solver_retries();
   report->collision_terms = idl.collision_terms();

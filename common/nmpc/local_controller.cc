@@ -13,9 +13,17 @@ namespace dnmpc {
 const char* toString(FallbackReason reason) {
   switch (reason) {
     case FallbackReason::kNone: return "none";
-    case FallbackReason::kSolverFailed: return "shifted_previous_plan";
-    case FallbackReason::kNoPreviousPlan: return "auxiliary_law";
-    case FallbackReason::kNonFinite: return "non_finite_solution";
+    case FallbackReason::kNotConverged: return "not_converged";
+    case FallbackReason::kNonFinite: return "non_finite";
+  }
+  return "unknown";
+}
+
+const char* toString(FallbackPlan plan) {
+  switch (plan) {
+    case FallbackPlan::kNone: return "none";
+    case FallbackPlan::kShiftedPreviousPlan: return "shifted_previous_plan";
+    case FallbackPlan::kAuxiliaryLaw: return "auxiliary_law";
   }
   return "unknown";
 }
@@ -351,12 +359,13 @@ ControlStep LocalController::step(const State& state, const StateSamples& goal,
 
   const bool finite = out.plan.states.allFinite() && out.plan.inputs.allFinite();
   if (!isConverged(out.solve.status) || !finite) {
-    out.fallback = finite ? FallbackReason::kSolverFailed : FallbackReason::kNonFinite;
+    out.fallback = finite ? FallbackReason::kNotConverged : FallbackReason::kNonFinite;
     if (has_previous_plan_) {
       out.plan = warm;  // the shifted previous plan
+      out.fallback_plan = FallbackPlan::kShiftedPreviousPlan;
     } else {
       rollOut(state, /*feedback=*/true, &out.plan);
-      out.fallback = FallbackReason::kNoPreviousPlan;
+      out.fallback_plan = FallbackPlan::kAuxiliaryLaw;
     }
   }
   out.applied_input = saturate(out.plan.inputs.col(0));

@@ -16,32 +16,41 @@
 namespace dnmpc {
 
 struct LocalControllerConfig {
-  LocalProblemConfig problem;              // horizons, weights, terminal ingredients, bounds
-  CollisionSettings collision;             // potential on/off, R_min, filter kind
-  SpatialFilterBoundTerms filter_bound;    // constant parts of a_bar_t (Theorem T:Collav)
-  double lipschitz_region_norm = 10.0;     // |z_o| of section V's Lipschitz constants
-  double disturbance_gain = 0.0;           // estimation.disturbance_gain (0: off)
+  LocalProblemConfig problem;            // horizons, weights, terminal ingredients, bounds
+  CollisionSettings collision;           // potential on/off, R_min, filter kind
+  SpatialFilterBoundTerms filter_bound;  // constant parts of a_bar_t (Theorem T:Collav)
+  double lipschitz_region_norm = 10.0;   // |z_o| of section V's Lipschitz constants
+  double disturbance_gain = 0.0;         // estimation.disturbance_gain (0: off)
 };
 
 // What the agent knows of one neighbour at solve time, sampled at its own times t + kT.
 struct NeighbourInput {
   int id = 0;
-  StateSamples plan;                                  // decoded, delay-corrected, 6 x (N_p + 1)
+  StateSamples plan;                                     // decoded, delay-corrected, 6 x (N_p + 1)
   Eigen::Matrix<double, 2, Eigen::Dynamic> alignment_m;  // a_ij,k in the world frame (2 x (N_p+1))
-  StateMatrix weight = StateMatrix::Zero();           // S_ij; zero: collision avoidance only
+  StateMatrix weight = StateMatrix::Zero();              // S_ij; zero: collision avoidance only
   // Constraint mode: the separation margin on top of R_min at each sample (N_p + 1): codec
   // error bound and plan age for a decoded plan, growing prediction margin for an agent only
   // sensed (its plan then is a constant-velocity prediction). Empty: zero margin.
   Eigen::VectorXd margin_m;
 };
 
+// Why the solver's plan was not used (a cause); ControlStep::fallback_plan says what was used
+// instead.
 enum class FallbackReason : int {
   kNone = 0,
-  kSolverFailed = 1,        // not optimal/acceptable: the shifted previous plan is applied
-  kNoPreviousPlan = 2,      // ... and there was none: the auxiliary law, saturated
-  kNonFinite = 3,           // the solution contained NaN/Inf
+  kNotConverged = 1,  // the solve ended neither optimal nor acceptable (after any retry)
+  kNonFinite = 2,     // the solution contained NaN or Inf
 };
-const char* toString(FallbackReason reason);
+const char* toString(FallbackReason reason);  // "none", "not_converged", "non_finite"
+
+// The plan applied when the solver's was not.
+enum class FallbackPlan : int {
+  kNone = 0,
+  kShiftedPreviousPlan = 1,  // the previous step's plan, shifted by the steps that passed
+  kAuxiliaryLaw = 2,         // no previous plan: the terminal (auxiliary) law, saturated
+};
+const char* toString(FallbackPlan plan);  // "none", "shifted_previous_plan", "auxiliary_law"
 
 struct ControlStep {
   Input applied_input = Input::Zero();  // within the bounds, always finite
@@ -49,12 +58,13 @@ struct ControlStep {
   SolveResult solve;                    // of the last solve of this step
   int solves = 0;                       // 1, or 2 after a re-solve with the potential switched on
   FallbackReason fallback = FallbackReason::kNone;
-  double cost = 0.0;                    // J of the plan (the paper's V)
-  double potential = 0.0;               // Phi of the plan
-  int collision_terms = 0;              // neighbours on collision course (potential) or under
-                                        // separation constraints (constraints mode)
-  SpatialFilterDesign filter_design;    // a_bar_t and the ratio used this step
-  State disturbance = State::Zero();    // the offset added to each predicted step (0: off)
+  FallbackPlan fallback_plan = FallbackPlan::kNone;
+  double cost = 0.0;                  // J of the plan (the paper's V)
+  double potential = 0.0;             // Phi of the plan
+  int collision_terms = 0;            // neighbours on collision course (potential) or under
+                                      // separation constraints (constraints mode)
+  SpatialFilterDesign filter_design;  // a_bar_t and the ratio used this step
+  State disturbance = State::Zero();  // the offset added to each predicted step (0: off)
 };
 
 class LocalController {

@@ -136,7 +136,8 @@ void RunWriter::writeStep(const AgentStepReport& r) {
   put(steps_, r.potential);
   steps_ << ',' << r.solver_status << ',' << r.iterations << ',';
   put(steps_, r.solve_time_s * 1e3);
-  steps_ << ',' << (r.fallback ? 1 : 0) << ',' << r.fallback_reason << ',' << r.solves << ','
+  steps_ << ',' << (r.fallback ? 1 : 0) << ',' << r.fallback_reason << ',' << r.fallback_plan
+         << ',' << r.solves << ','
          << r.solver_retries << ',' << r.collision_terms << ',';
   put(steps_, r.plan_slack);
   steps_ << ',';

@@ -24,7 +24,8 @@ namespace dnmpc {
 inline constexpr const char* kTrajectoriesHeader =
     "t_s,agent,x_m,vx_mps,y_m,vy_mps,theta_rad,omega_radps,u_right_n,u_left_n";
 inline constexpr const char* kStepsHeader =
-    "t_s,agent,cost,potential,solver_status,iterations,solve_ms,fallback,fallback_reason,solves,"
+    "t_s,agent,cost,potential,solver_status,iterations,solve_ms,fallback,fallback_reason,"
+    "fallback_plan,solves,"
     "retries,"
     "collision_terms,plan_slack,separation_slack_m,filter_bound_met,codec_max_error_m,"
     "codec_rms_m,codec_fit_ms,payload_floats,overhead_floats,wire_bytes,step_cpu_ms";

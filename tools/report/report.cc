@@ -528,6 +528,7 @@ Json metricsToJson(const RunAnalysis& analysis) {
   j["separation_slack_steps"] = m.separation_slack_steps;
   j["solver_status_counts"] = countsObject(m.solver_status_counts);
   j["fallback_reason_counts"] = countsObject(m.fallback_reason_counts);
+  j["fallback_plan_counts"] = countsObject(m.fallback_plan_counts);
   j["cpu_s_per_sim_s"] = m.cpu_s_per_sim_s;
   j["first_repulsion_time_s"] = m.first_repulsion_time_s;
   j["separation_at_first_repulsion_m"] = m.separation_at_first_repulsion_m;

@@ -30,6 +30,7 @@ TEST(RunDataTest, ReadsBackWhatTheRunWriterWrote) {
   testing::SyntheticPairRun written = syntheticPairRun();
   written.steps[3].fallback = true;
   written.steps[3].fallback_reason = 1;
+  written.steps[3].fallback_plan = 2;
   written.steps[3].solver_status = 2;
   written.steps[3].filter_bound_met = true;
   written.steps[3].potential = 0.25;
@@ -53,6 +54,7 @@ TEST(RunDataTest, ReadsBackWhatTheRunWriterWrote) {
     EXPECT_EQ(b.solver_status, a.solver_status);
     EXPECT_EQ(b.fallback, a.fallback);
     EXPECT_EQ(b.fallback_reason, a.fallback_reason);
+    EXPECT_EQ(b.fallback_plan, a.fallback_plan);
     EXPECT_EQ(b.collision_terms, a.collision_terms);
     EXPECT_EQ(b.solver_retries, a.solver_retries);
     EXPECT_EQ(b.filter_bound_met, a.filter_bound_met);
@@ -77,8 +79,8 @@ TEST(RunDataTest, ABadNumberNamesFileLineAndColumn) {
   std::vector<AgentStepReport> reports = readTrajectoriesCsv(trajectories, "t.csv");
   ASSERT_EQ(reports.size(), 2u);
   std::istringstream steps(std::string(kStepsHeader) +
-                           "\n0,1,1,0,0,1,1,0,0,1,0,0,0,0,0,0,0,0,84,6,413,1\n"
-                           "0.1,1,abc,0,0,1,1,0,0,1,0,0,0,0,0,0,0,0,84,6,413,1\n");
+                           "\n0,1,1,0,0,1,1,0,0,0,1,0,0,0,0,0,0,0,0,84,6,413,1\n"
+                           "0.1,1,abc,0,0,1,1,0,0,0,1,0,0,0,0,0,0,0,0,84,6,413,1\n");
   EXPECT_EQ(errorOf([&] { readStepsCsv(steps, "steps.csv", &reports); }),
             "steps.csv:3:3: (cost) expected a number, found 'abc'");
 }
@@ -105,7 +107,7 @@ TEST(RunDataTest, StepsMustPairWithTrajectories) {
   std::istringstream trajectories(std::string(kTrajectoriesHeader) + "\n0,1,0,0,0,0,0,0,0,0\n");
   std::vector<AgentStepReport> reports = readTrajectoriesCsv(trajectories, "t.csv");
   std::istringstream other_agent(std::string(kStepsHeader) +
-                                 "\n0,2,1,0,0,1,1,0,0,1,0,0,0,0,0,0,0,0,84,6,413,1\n");
+                                 "\n0,2,1,0,0,1,1,0,0,0,1,0,0,0,0,0,0,0,0,84,6,413,1\n");
   EXPECT_EQ(errorOf([&] { readStepsCsv(other_agent, "s.csv", &reports); }),
             "s.csv:2:2: (agent) expected agent 1 as in trajectories.csv, found 2");
   std::istringstream empty(std::string(kStepsHeader) + "\n");

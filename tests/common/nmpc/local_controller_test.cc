@@ -74,8 +74,9 @@ TEST(LocalControllerTest, SolverFailuresFallBackToBoundedInputs) {
   for (int step = 0; step < 30; ++step) {
     const ControlStep out = controller.step(x, straightGoal(0.1 * step, 20, -8.0), {});
     EXPECT_EQ(out.solve.status, SolveStatus::kFailed);
-    EXPECT_EQ(out.fallback,
-              step == 0 ? FallbackReason::kNoPreviousPlan : FallbackReason::kNonFinite);
+    EXPECT_EQ(out.fallback, FallbackReason::kNonFinite);
+    EXPECT_EQ(out.fallback_plan,
+              step == 0 ? FallbackPlan::kAuxiliaryLaw : FallbackPlan::kShiftedPreviousPlan);
     ASSERT_TRUE(out.applied_input.allFinite());
     EXPECT_LE(out.applied_input.cwiseAbs().maxCoeff(), 6.0 + 1e-12);
     x = model.step(x, out.applied_input);
@@ -85,8 +86,8 @@ TEST(LocalControllerTest, SolverFailuresFallBackToBoundedInputs) {
   EXPECT_EQ(failing->calls, 30);
 }
 
-// A finite solve that did not converge: the shifted previous plan is applied (kSolverFailed),
-// after the auxiliary law at the first step (kNoPreviousPlan).
+// A finite solve that did not converge (kNotConverged): the shifted previous plan is applied,
+// after the auxiliary law at the first step.
 TEST(LocalControllerTest, UnconvergedSolvesApplyTheShiftedPreviousPlan) {
   const VehicleModel model(VehicleParameters{}, 0.1);
   LocalController controller(model, smallConfig(), std::make_unique<StallingSolver>());
@@ -96,8 +97,9 @@ TEST(LocalControllerTest, UnconvergedSolvesApplyTheShiftedPreviousPlan) {
   for (int step = 0; step < 5; ++step) {
     const ControlStep out = controller.step(x, straightGoal(0.1 * step, 20, -2.0), {});
     EXPECT_EQ(out.solve.status, SolveStatus::kMaxIterations);
-    EXPECT_EQ(out.fallback,
-              step == 0 ? FallbackReason::kNoPreviousPlan : FallbackReason::kSolverFailed);
+    EXPECT_EQ(out.fallback, FallbackReason::kNotConverged);
+    EXPECT_EQ(out.fallback_plan,
+              step == 0 ? FallbackPlan::kAuxiliaryLaw : FallbackPlan::kShiftedPreviousPlan);
     EXPECT_LE(out.applied_input.cwiseAbs().maxCoeff(), 6.0 + 1e-12);
     if (step > 0) {
       for (int k = 1; k + 1 < previous.plan.inputs.cols(); ++k) {
@@ -121,6 +123,7 @@ TEST(LocalControllerTest, IpoptTracksAStraightReferenceWithinBounds) {
     const ControlStep out = controller.step(x, straightGoal(0.1 * step, 20, 0.0), {});
     EXPECT_TRUE(isConverged(out.solve.status)) << out.solve.message;
     EXPECT_EQ(out.fallback, FallbackReason::kNone);
+    EXPECT_EQ(out.fallback_plan, FallbackPlan::kNone);
     EXPECT_LE(out.applied_input.cwiseAbs().maxCoeff(), 6.0 + 1e-6);
     x = model.step(x, out.applied_input);
     EXPECT_LE(std::abs(x(kOmega)), 1.0 + 1e-6);
@@ -210,7 +213,8 @@ TEST(LocalControllerTest, SkippedStepsShiftTheWarmStartAndKeepTheDisturbanceEsti
   const ControlStep planned = stalling.step(y, straightGoal(0.0, 20, -2.0), {});
   for (int k = 0; k < 4; ++k) y = model.step(y, planned.applied_input);
   const ControlStep skipped = stalling.step(y, straightGoal(0.4, 20, -2.0), {}, 4);
-  ASSERT_EQ(skipped.fallback, FallbackReason::kSolverFailed);
+  ASSERT_EQ(skipped.fallback, FallbackReason::kNotConverged);
+  ASSERT_EQ(skipped.fallback_plan, FallbackPlan::kShiftedPreviousPlan);
   const int n = static_cast<int>(planned.plan.inputs.cols());
   for (int k = 1; k + 4 < n - 1; ++k) {  // (the first input is re-derived from the state)
     EXPECT_EQ(skipped.plan.inputs.col(k), planned.plan.inputs.col(k + 4)) << "k = " << k;

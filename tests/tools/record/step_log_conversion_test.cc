@@ -45,7 +45,8 @@ AgentStepReport fullReport() {
   r.iterations = 12;
   r.solve_time_s = 0.0234;
   r.fallback = true;
-  r.fallback_reason = 3;
+  r.fallback_reason = 2;
+  r.fallback_plan = 1;
   r.solves = 2;
   r.solver_retries = 1;
   r.collision_terms = 1;
@@ -74,6 +75,7 @@ void expectEqual(const AgentStepReport& a, const AgentStepReport& b) {
   EXPECT_EQ(a.solve_time_s, b.solve_time_s);
   EXPECT_EQ(a.fallback, b.fallback);
   EXPECT_EQ(a.fallback_reason, b.fallback_reason);
+  EXPECT_EQ(a.fallback_plan, b.fallback_plan);
   EXPECT_EQ(a.solves, b.solves);
   EXPECT_EQ(a.solver_retries, b.solver_retries);
   EXPECT_EQ(a.collision_terms, b.collision_terms);

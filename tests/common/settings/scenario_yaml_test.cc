@@ -476,8 +476,8 @@ TEST(ShippedScenarioTest, CrossingAgentsMeetAtTheCentreWithoutAvoidance) {
 }
 
 TEST(ScenarioRoundTripTest, ShippedScenariosRoundTrip) {
-  for (const char* file : {"paper_weak.yaml", "paper_strong.yaml", "crossing.yaml",
-                           "crossing_potential.yaml", "crossing8.yaml"}) {
+  for (const char* file : {"paper_weak.yaml", "paper_strong.yaml", "paper_weak_lmi.yaml",
+                           "crossing.yaml", "crossing_potential.yaml", "crossing8.yaml"}) {
     const ScenarioSettings loaded = loadScenarioFile(scenarioPath(file));
     const std::string yaml = scenarioToYaml(loaded);
     const ScenarioSettings again = parseScenario(yaml, std::string(file) + " as run");

@@ -54,58 +54,21 @@ LocalProblem::LocalProblem(const VehicleModel& model, const LocalProblemConfig& 
       config_(config),
       horizon_(config.prediction_steps),
       control_(config.control_steps) {
-  if (horizon_ < 1 || control_ < 1 || control_ > horizon_) {
-    throw std::invalid_argument("LocalProblem: need 1 <= control_steps <= prediction_steps, got " +
-                                std::to_string(control_) + " and " + std::to_string(horizon_));
-  }
+  reshape(0, 0);  // checks the horizons
   tail_gain_.assign(horizon_ + 1, GainMatrix::Zero());
   positions_.resize(2, horizon_ + 1);
-  reshape(0, 0);
 }
 
-int LocalProblem::stateOffset(int k) const { return 2 * std::min(k, control_) + 6 * (k - 1); }
-int LocalProblem::inputOffset(int k) const { return 8 * k; }
-
 void LocalProblem::reshape(int collision_count, int separation_count) {
-  if (collision_count == collision_count_ && separation_count == separation_count_) return;
-  collision_count_ = collision_count;
-  separation_count_ = separation_count;
-  const int tail = config_.soft_tail_constraints ? horizon_ - control_ : 0;
-  slack_index_ = 2 * control_ + 6 * horizon_;
-  lifted_ = collision_count > 0;
-  cost_index_ = slack_index_ + 1;
-  dimensions_.variables = lifted_ ? cost_index_ + 1 + collision_count : slack_index_ + 1;
-  separation_slack_index_ = dimensions_.variables;
-  dimensions_.variables += separation_count * horizon_;
-
-  yaw_row_ = 6 * horizon_;
-  tail_input_row_ = yaw_row_ + 2 * tail;
-  terminal_row_ = tail_input_row_ + 4 * tail;
-  cost_row_ = terminal_row_ + 1;
-  distance_row_ = cost_row_ + 1;
-  dimensions_.constraints = lifted_ ? distance_row_ + collision_count : terminal_row_ + 1;
-  separation_row_ = dimensions_.constraints;
-  dimensions_.constraints += separation_count * horizon_;
-
-  dimensions_.jacobian_nonzeros = 6 * horizon_ + 36 * (horizon_ - 1) + 12 * control_  // dynamics
-                                  + 4 * tail                                          // yaw
-                                  + 28 * tail                                         // tail inputs
-                                  + 7                                                 // terminal
-                                  + (lifted_ ? 1 + 2 * control_ + 6 * horizon_ : 0)   // cost
-                                  + collision_count * (1 + 2 * horizon_)              // distances
-                                  + separation_count * 3 * horizon_;                  // separations
-
-  hessian_block_start_.assign(horizon_ + 1, 0);
-  int count = 3;  // u_0
-  for (int k = 1; k <= horizon_; ++k) {
-    hessian_block_start_[k] = count;
-    count += (k < control_) ? 36 : 21;
+  if (collision_count == layout_.collision_count &&
+      separation_count == layout_.separation_count) {
+    return;
   }
-  hessian_lifted_start_ = count;
-  const int lifted = lifted_ ? collision_count + 1 : 0;
-  dimensions_.hessian_nonzeros = count + lifted * (lifted + 1) / 2;
+  layout_ = NlpLayout(horizon_, control_, config_.soft_tail_constraints, collision_count,
+                      separation_count);
+  const int lifted = layout_.lifted ? collision_count + 1 : 0;
   lifted_block_.setZero(lifted, lifted);
-  start_.setZero(dimensions_.variables);
+  start_.setZero(layout_.dimensions.variables);
 }
 
 StateMatrix headingFrame(double heading_rad) {
@@ -199,18 +162,18 @@ void LocalProblem::setData(const LocalProblemData& data, const LocalPlan& warm_s
   const State terminal_error = start.states.col(horizon_) - data_.goal.col(horizon_);
   slack = std::max(slack, terminal_error.dot(terminal_weight_world_ * terminal_error) -
                               config_.terminal_level);
-  start_(slack_index_) = slack + 1e-6;
+  start_(layout_.slack_index) = slack + 1e-6;
   // Separation slacks that make the warm start feasible for the half-planes.
-  for (int j = 0; j < separation_count_; ++j) {
+  for (int j = 0; j < layout_.separation_count; ++j) {
     const SeparationConstraint& c = data_.separations[j];
     for (int k = 1; k <= horizon_; ++k) {
       const double need = c.lower_m(k) - separationValue(c, k, positionOf(start.states.col(k)));
       start_(separationSlackIndex(j, k)) = std::max(0.0, need) + 1e-6;
     }
   }
-  if (!lifted_) return;
-  start_(cost_index_) = cost(start);
-  for (int j = 0; j < collision_count_; ++j) {
+  if (!layout_.lifted) return;
+  start_(layout_.cost_index) = cost(start);
+  for (int j = 0; j < layout_.collision_count; ++j) {
     const NeighbourPotentialTerm& c = data_.collisions[j];
     planarPositions(start.states, positions_);
     start_(distanceIndex(j)) =
@@ -244,9 +207,9 @@ void LocalProblem::fromVector(const Eigen::Ref<const Eigen::VectorXd>& z, LocalP
   plan->inputs.resize(kInputSize, horizon_);
   for (int k = 0; k <= horizon_; ++k) plan->states.col(k) = stateAt(z, k);
   for (int k = 0; k < horizon_; ++k) plan->inputs.col(k) = inputAt(z, k);
-  plan->slack = z(slack_index_);
+  plan->slack = z(layout_.slack_index);
   plan->separation_slack_m = 0.0;
-  for (int j = 0; j < separation_count_; ++j) {
+  for (int j = 0; j < layout_.separation_count; ++j) {
     for (int k = 1; k <= horizon_; ++k) {
       plan->separation_slack_m = std::max(plan->separation_slack_m, z(separationSlackIndex(j, k)));
     }
@@ -316,10 +279,10 @@ void LocalProblem::bounds(Eigen::Ref<Eigen::VectorXd> variable_lower,
     variable_lower(stateOffset(k) + kOmega) = -config_.max_yaw_rate_radps;
     variable_upper(stateOffset(k) + kOmega) = config_.max_yaw_rate_radps;
   }
-  variable_lower(slack_index_) = 0.0;
-  if (lifted_) variable_lower(cost_index_) = 0.0;
-  for (int j = 0; j < collision_count_; ++j) variable_lower(distanceIndex(j)) = 1e-9;
-  for (int j = 0; j < separation_count_; ++j) {
+  variable_lower(layout_.slack_index) = 0.0;
+  if (layout_.lifted) variable_lower(layout_.cost_index) = 0.0;
+  for (int j = 0; j < layout_.collision_count; ++j) variable_lower(distanceIndex(j)) = 1e-9;
+  for (int j = 0; j < layout_.separation_count; ++j) {
     for (int k = 1; k <= horizon_; ++k) variable_lower(separationSlackIndex(j, k)) = 0.0;
   }
 
@@ -327,21 +290,21 @@ void LocalProblem::bounds(Eigen::Ref<Eigen::VectorXd> variable_lower,
   constraint_upper.setZero();
   const int tail = config_.soft_tail_constraints ? horizon_ - control_ : 0;
   for (int i = 0; i < tail; ++i) {
-    constraint_lower(yaw_row_ + 2 * i) = -kInfinity;
-    constraint_upper(yaw_row_ + 2 * i) = config_.max_yaw_rate_radps;
-    constraint_lower(yaw_row_ + 2 * i + 1) = -config_.max_yaw_rate_radps;
-    constraint_upper(yaw_row_ + 2 * i + 1) = kInfinity;
+    constraint_lower(layout_.yawRow(i)) = -kInfinity;
+    constraint_upper(layout_.yawRow(i)) = config_.max_yaw_rate_radps;
+    constraint_lower(layout_.yawRow(i) + 1) = -config_.max_yaw_rate_radps;
+    constraint_upper(layout_.yawRow(i) + 1) = kInfinity;
     for (int input = 0; input < kInputSize; ++input) {
-      const int row = tail_input_row_ + 4 * i + 2 * input;
+      const int row = layout_.tailInputRow(i, input);
       constraint_lower(row) = -kInfinity;
       constraint_upper(row) = config_.max_thrust_n;
       constraint_lower(row + 1) = -config_.max_thrust_n;
       constraint_upper(row + 1) = kInfinity;
     }
   }
-  constraint_lower(terminal_row_) = -kInfinity;
-  constraint_upper(terminal_row_) = config_.terminal_level;
-  for (int j = 0; j < separation_count_; ++j) {
+  constraint_lower(layout_.terminal_row) = -kInfinity;
+  constraint_upper(layout_.terminal_row) = config_.terminal_level;
+  for (int j = 0; j < layout_.separation_count; ++j) {
     for (int k = 1; k <= horizon_; ++k) {
       constraint_lower(separationRow(j, k)) = data_.separations[j].lower_m(k);
       constraint_upper(separationRow(j, k)) = kInfinity;
@@ -351,26 +314,28 @@ void LocalProblem::bounds(Eigen::Ref<Eigen::VectorXd> variable_lower,
 
 double LocalProblem::objective(const Eigen::Ref<const Eigen::VectorXd>& z) {
   double separation = 0.0;
-  for (int j = 0; j < separation_count_; ++j) {
+  for (int j = 0; j < layout_.separation_count; ++j) {
     for (int k = 1; k <= horizon_; ++k) separation += separationPenalty(k) * z(separationSlackIndex(j, k));
   }
-  if (!lifted_) return costOf(z) + config_.soft_constraint_penalty * z(slack_index_) + separation;
+  if (!layout_.lifted) {
+    return costOf(z) + config_.soft_constraint_penalty * z(layout_.slack_index) + separation;
+  }
   double factor = 1.0;
-  for (int j = 0; j < collision_count_; ++j) {
+  for (int j = 0; j < layout_.collision_count; ++j) {
     factor += data_.collisions[j].coefficient / z(distanceIndex(j));
   }
-  return (z(cost_index_) + config_.potential_cost_floor) * factor +
-         config_.soft_constraint_penalty * z(slack_index_) + separation;
+  return (z(layout_.cost_index) + config_.potential_cost_floor) * factor +
+         config_.soft_constraint_penalty * z(layout_.slack_index) + separation;
 }
 
 void LocalProblem::objectiveGradient(const Eigen::Ref<const Eigen::VectorXd>& z,
                                      Eigen::Ref<Eigen::VectorXd> gradient) {
   gradient.setZero();
-  gradient(slack_index_) = config_.soft_constraint_penalty;
-  for (int j = 0; j < separation_count_; ++j) {
+  gradient(layout_.slack_index) = config_.soft_constraint_penalty;
+  for (int j = 0; j < layout_.separation_count; ++j) {
     for (int k = 1; k <= horizon_; ++k) gradient(separationSlackIndex(j, k)) = separationPenalty(k);
   }
-  if (!lifted_) {
+  if (!layout_.lifted) {
     for (int k = 0; k < control_; ++k) {
       gradient.segment<kInputSize>(inputOffset(k)) =
           2.0 * config_.input_weight *
@@ -382,13 +347,14 @@ void LocalProblem::objectiveGradient(const Eigen::Ref<const Eigen::VectorXd>& z,
     return;
   }
   double factor = 1.0;
-  for (int j = 0; j < collision_count_; ++j) {
+  for (int j = 0; j < layout_.collision_count; ++j) {
     const double c = data_.collisions[j].coefficient;
     const double d = z(distanceIndex(j));
     factor += c / d;
-    gradient(distanceIndex(j)) = -(z(cost_index_) + config_.potential_cost_floor) * c / (d * d);
+    gradient(distanceIndex(j)) =
+        -(z(layout_.cost_index) + config_.potential_cost_floor) * c / (d * d);
   }
-  gradient(cost_index_) = factor;
+  gradient(layout_.cost_index) = factor;
 }
 
 State LocalProblem::costStateGradient(const Eigen::Ref<const Eigen::VectorXd>& z, int k) const {
@@ -408,15 +374,16 @@ State LocalProblem::costStateGradient(const Eigen::Ref<const Eigen::VectorXd>& z
 
 void LocalProblem::constraints(const Eigen::Ref<const Eigen::VectorXd>& z,
                                Eigen::Ref<Eigen::VectorXd> g) {
-  const double slack = z(slack_index_);
+  const double slack = z(layout_.slack_index);
   for (int k = 0; k < horizon_; ++k) {
     const State x = stateAt(z, k);
     const Input u = inputAt(z, k);
-    g.segment<kStateSize>(6 * k) = stateAt(z, k + 1) - model_.step(x, u) - data_.model_offset;
+    g.segment<kStateSize>(layout_.dynamicsRow(k)) =
+        stateAt(z, k + 1) - model_.step(x, u) - data_.model_offset;
     if (k >= control_ && config_.soft_tail_constraints) {
       const int i = k - control_;
       for (int input = 0; input < kInputSize; ++input) {
-        const int row = tail_input_row_ + 4 * i + 2 * input;
+        const int row = layout_.tailInputRow(i, input);
         g(row) = u(input) - slack;
         g(row + 1) = u(input) + slack;
       }
@@ -425,27 +392,27 @@ void LocalProblem::constraints(const Eigen::Ref<const Eigen::VectorXd>& z,
   for (int k = control_ + 1; config_.soft_tail_constraints && k <= horizon_; ++k) {
     const int i = k - control_ - 1;
     const double omega = z(stateOffset(k) + kOmega);
-    g(yaw_row_ + 2 * i) = omega - slack;
-    g(yaw_row_ + 2 * i + 1) = omega + slack;
+    g(layout_.yawRow(i)) = omega - slack;
+    g(layout_.yawRow(i) + 1) = omega + slack;
   }
   const State terminal_error = stateAt(z, horizon_) - data_.goal.col(horizon_);
   const double terminal = terminal_error.dot(terminal_weight_world_ * terminal_error);
-  g(terminal_row_) = terminal - slack;
-  for (int j = 0; j < separation_count_; ++j) {
+  g(layout_.terminal_row) = terminal - slack;
+  for (int j = 0; j < layout_.separation_count; ++j) {
     const SeparationConstraint& c = data_.separations[j];
     for (int k = 1; k <= horizon_; ++k) {
       g(separationRow(j, k)) =
           separationValue(c, k, positionOf(stateAt(z, k))) + z(separationSlackIndex(j, k));
     }
   }
-  if (!lifted_) return;
-  g(cost_row_) = z(cost_index_) - costOf(z);
-  for (int j = 0; j < collision_count_; ++j) {
+  if (!layout_.lifted) return;
+  g(layout_.cost_row) = z(layout_.cost_index) - costOf(z);
+  for (int j = 0; j < layout_.collision_count; ++j) {
     const NeighbourPotentialTerm& c = data_.collisions[j];
     if (j == 0) {
       for (int k = 0; k <= horizon_; ++k) positions_.col(k) = positionOf(stateAt(z, k));
     }
-    g(distance_row_ + j) =
+    g(layout_.distance_row + j) =
         z(distanceIndex(j)) -
         weightedDistance(positions_, c.positions_m, c.weights, config_.distance_smoothing_m);
   }
@@ -460,55 +427,55 @@ void LocalProblem::jacobianStructure(Eigen::Ref<Eigen::VectorXi> rows,
     ++n;
   };
   for (int k = 0; k < horizon_; ++k) {
-    for (int i = 0; i < kStateSize; ++i) add(6 * k + i, stateOffset(k + 1) + i);
+    for (int i = 0; i < kStateSize; ++i) add(layout_.dynamicsRow(k) + i, stateOffset(k + 1) + i);
     if (k >= 1) {
       for (int i = 0; i < kStateSize; ++i)
-        for (int c = 0; c < kStateSize; ++c) add(6 * k + i, stateOffset(k) + c);
+        for (int c = 0; c < kStateSize; ++c) add(layout_.dynamicsRow(k) + i, stateOffset(k) + c);
     }
     if (k < control_) {
       for (int i = 0; i < kStateSize; ++i)
-        for (int c = 0; c < kInputSize; ++c) add(6 * k + i, inputOffset(k) + c);
+        for (int c = 0; c < kInputSize; ++c) add(layout_.dynamicsRow(k) + i, inputOffset(k) + c);
     }
   }
   const int tail_end = config_.soft_tail_constraints ? horizon_ : control_;
   for (int k = control_ + 1; k <= tail_end; ++k) {
-    const int row = yaw_row_ + 2 * (k - control_ - 1);
+    const int row = layout_.yawRow(k - control_ - 1);
     add(row, stateOffset(k) + kOmega);
-    add(row, slack_index_);
+    add(row, layout_.slack_index);
     add(row + 1, stateOffset(k) + kOmega);
-    add(row + 1, slack_index_);
+    add(row + 1, layout_.slack_index);
   }
   for (int k = control_; k < tail_end; ++k) {
     for (int input = 0; input < kInputSize; ++input) {
-      const int row = tail_input_row_ + 4 * (k - control_) + 2 * input;
+      const int row = layout_.tailInputRow(k - control_, input);
       for (int side = 0; side < 2; ++side) {
         for (int c = 0; c < kStateSize; ++c) add(row + side, stateOffset(k) + c);
-        add(row + side, slack_index_);
+        add(row + side, layout_.slack_index);
       }
     }
   }
-  for (int c = 0; c < kStateSize; ++c) add(terminal_row_, stateOffset(horizon_) + c);
-  add(terminal_row_, slack_index_);
-  if (lifted_) add(cost_row_, cost_index_);
-  for (int k = 0; lifted_ && k < control_; ++k)
-    for (int c = 0; c < kInputSize; ++c) add(cost_row_, inputOffset(k) + c);
-  for (int k = 1; lifted_ && k <= horizon_; ++k)
-    for (int c = 0; c < kStateSize; ++c) add(cost_row_, stateOffset(k) + c);
-  for (int j = 0; j < collision_count_; ++j) {
-    add(distance_row_ + j, distanceIndex(j));
+  for (int c = 0; c < kStateSize; ++c) add(layout_.terminal_row, stateOffset(horizon_) + c);
+  add(layout_.terminal_row, layout_.slack_index);
+  if (layout_.lifted) add(layout_.cost_row, layout_.cost_index);
+  for (int k = 0; layout_.lifted && k < control_; ++k)
+    for (int c = 0; c < kInputSize; ++c) add(layout_.cost_row, inputOffset(k) + c);
+  for (int k = 1; layout_.lifted && k <= horizon_; ++k)
+    for (int c = 0; c < kStateSize; ++c) add(layout_.cost_row, stateOffset(k) + c);
+  for (int j = 0; j < layout_.collision_count; ++j) {
+    add(layout_.distance_row + j, distanceIndex(j));
     for (int k = 1; k <= horizon_; ++k) {
-      add(distance_row_ + j, stateOffset(k) + kX);
-      add(distance_row_ + j, stateOffset(k) + kY);
+      add(layout_.distance_row + j, stateOffset(k) + kX);
+      add(layout_.distance_row + j, stateOffset(k) + kY);
     }
   }
-  for (int j = 0; j < separation_count_; ++j) {
+  for (int j = 0; j < layout_.separation_count; ++j) {
     for (int k = 1; k <= horizon_; ++k) {
       add(separationRow(j, k), stateOffset(k) + kX);
       add(separationRow(j, k), stateOffset(k) + kY);
       add(separationRow(j, k), separationSlackIndex(j, k));
     }
   }
-  if (n != dimensions_.jacobian_nonzeros) {
+  if (n != layout_.dimensions.jacobian_nonzeros) {
     throw std::logic_error("LocalProblem: Jacobian structure count mismatch");
   }
 }
@@ -553,17 +520,17 @@ void LocalProblem::jacobianValues(const Eigen::Ref<const Eigen::VectorXd>& z,
       2.0 * terminal_weight_world_ * (stateAt(z, horizon_) - data_.goal.col(horizon_));
   for (int c = 0; c < kStateSize; ++c) values(n++) = terminal_gradient(c);
   values(n++) = -1.0;
-  if (lifted_) values(n++) = 1.0;
-  for (int k = 0; lifted_ && k < control_; ++k) {
+  if (layout_.lifted) values(n++) = 1.0;
+  for (int k = 0; layout_.lifted && k < control_; ++k) {
     const Input gradient = 2.0 * config_.input_weight *
                            (z.segment<kInputSize>(inputOffset(k)) - data_.reference_input.col(k));
     for (int c = 0; c < kInputSize; ++c) values(n++) = -gradient(c);
   }
-  for (int k = 1; lifted_ && k <= horizon_; ++k) {
+  for (int k = 1; layout_.lifted && k <= horizon_; ++k) {
     const State gradient = costStateGradient(z, k);
     for (int c = 0; c < kStateSize; ++c) values(n++) = -gradient(c);
   }
-  for (int j = 0; j < collision_count_; ++j) {
+  for (int j = 0; j < layout_.collision_count; ++j) {
     const NeighbourPotentialTerm& coll = data_.collisions[j];
     values(n++) = 1.0;
     for (int k = 1; k <= horizon_; ++k) {
@@ -573,7 +540,7 @@ void LocalProblem::jacobianValues(const Eigen::Ref<const Eigen::VectorXd>& z,
       values(n++) = -coll.weights(k) * d.gradient(1);
     }
   }
-  for (int j = 0; j < separation_count_; ++j) {
+  for (int j = 0; j < layout_.separation_count; ++j) {
     const SeparationConstraint& c = data_.separations[j];
     for (int k = 1; k <= horizon_; ++k) {
       if (c.distance_form) {
@@ -603,8 +570,8 @@ void LocalProblem::hessianStructure(Eigen::Ref<Eigen::VectorXi> rows,
   };
   lowerTriangle(inputOffset(0), kInputSize);
   for (int k = 1; k <= horizon_; ++k) lowerTriangle(stateOffset(k), k < control_ ? kZ : kStateSize);
-  if (lifted_) lowerTriangle(cost_index_, collision_count_ + 1);
-  if (n != dimensions_.hessian_nonzeros) {
+  if (layout_.lifted) lowerTriangle(layout_.cost_index, layout_.collision_count + 1);
+  if (n != layout_.dimensions.hessian_nonzeros) {
     throw std::logic_error("LocalProblem: Hessian structure count mismatch");
   }
 }
@@ -614,8 +581,8 @@ void LocalProblem::hessianValues(const Eigen::Ref<const Eigen::VectorXd>& z,
                                  const Eigen::Ref<const Eigen::VectorXd>& multipliers,
                                  Eigen::Ref<Eigen::VectorXd> values) {
   // J enters through the lifted row s_J - J = 0 (its multiplier) or directly the objective.
-  const double cost_scale = lifted_ ? -multipliers(cost_row_) : objective_factor;
-  const double terminal_multiplier = multipliers(terminal_row_);
+  const double cost_scale = layout_.lifted ? -multipliers(layout_.cost_row) : objective_factor;
+  const double terminal_multiplier = multipliers(layout_.terminal_row);
   const Eigen::Matrix2d input_hessian = 2.0 * config_.input_weight;
   StageMatrix dynamics;
   int n = 0;
@@ -630,7 +597,7 @@ void LocalProblem::hessianValues(const Eigen::Ref<const Eigen::VectorXd>& z,
     if (k < horizon_) {
       // Dynamics row block k is x_{k+1} - F(x_k, u_k): its Hessian is -F''.
       contractedStepHessian(model_, x, inputAt(z, k),
-                            multipliers.segment<kStateSize>(6 * k), &dynamics);
+                            multipliers.segment<kStateSize>(layout_.dynamicsRow(k)), &dynamics);
       stage -= dynamics;
       stage.topLeftCorner<kStateSize, kStateSize>() += cost_scale * stage_state_hessian_[k];
       stage.bottomRightCorner<kInputSize, kInputSize>() += cost_scale * input_hessian;
@@ -638,17 +605,17 @@ void LocalProblem::hessianValues(const Eigen::Ref<const Eigen::VectorXd>& z,
       stage.topLeftCorner<kStateSize, kStateSize>() +=
           (terminal_multiplier + cost_scale) * 2.0 * terminal_weight_world_;
     }
-    for (int j = 0; j < collision_count_; ++j) {
+    for (int j = 0; j < layout_.collision_count; ++j) {
       const NeighbourPotentialTerm& coll = data_.collisions[j];
       const SmoothDistance d = smoothDistanceWithDerivatives(positionOf(x), coll.positions_m.col(k),
                                                              config_.distance_smoothing_m);
-      const double scale = -multipliers(distance_row_ + j) * coll.weights(k);
+      const double scale = -multipliers(layout_.distance_row + j) * coll.weights(k);
       stage(kX, kX) += scale * d.hessian(0, 0);
       stage(kX, kY) += scale * d.hessian(0, 1);
       stage(kY, kX) += scale * d.hessian(1, 0);
       stage(kY, kY) += scale * d.hessian(1, 1);
     }
-    for (int j = 0; k >= 1 && j < separation_count_; ++j) {
+    for (int j = 0; k >= 1 && j < layout_.separation_count; ++j) {
       const SeparationConstraint& c = data_.separations[j];
       if (!c.distance_form) continue;  // half-planes are linear
       const SmoothDistance d = smoothDistanceWithDerivatives(positionOf(x), c.centres.col(k),
@@ -673,12 +640,12 @@ void LocalProblem::hessianValues(const Eigen::Ref<const Eigen::VectorXd>& z,
     }
   }
 
-  if (!lifted_) return;
+  if (!layout_.lifted) return;
   // (s_J, D_1..D_m) block of objective_factor * (s_J + J_0)(1 + sum_j c_j / D_j).
   Eigen::MatrixXd& block = lifted_block_;
   block.setZero();
-  const double s = z(cost_index_) + config_.potential_cost_floor;
-  for (int j = 0; j < collision_count_; ++j) {
+  const double s = z(layout_.cost_index) + config_.potential_cost_floor;
+  for (int j = 0; j < layout_.collision_count; ++j) {
     const double c = data_.collisions[j].coefficient;
     const double d = z(distanceIndex(j));
     block(1 + j, 0) = -objective_factor * c / (d * d);

@@ -25,6 +25,7 @@
 #include "common/core/types.h"
 #include "common/core/vehicle_model.h"
 #include "common/nmpc/model_derivatives.h"
+#include "common/nmpc/nlp_layout.h"
 #include "common/nmpc/nonlinear_program.h"
 #include "common/potential/collision_potential.h"
 
@@ -138,7 +139,7 @@ class LocalProblem final : public NonlinearProgram {
   void fromVector(const Eigen::Ref<const Eigen::VectorXd>& z, LocalPlan* plan) const;
 
   // NonlinearProgram
-  NlpDimensions dimensions() const override { return dimensions_; }
+  NlpDimensions dimensions() const override { return layout_.dimensions; }
   void bounds(Eigen::Ref<Eigen::VectorXd> variable_lower, Eigen::Ref<Eigen::VectorXd> variable_upper,
               Eigen::Ref<Eigen::VectorXd> constraint_lower,
               Eigen::Ref<Eigen::VectorXd> constraint_upper) const override;
@@ -157,17 +158,18 @@ class LocalProblem final : public NonlinearProgram {
                      const Eigen::Ref<const Eigen::VectorXd>& multipliers,
                      Eigen::Ref<Eigen::VectorXd> values) override;
 
-  // Layout, public for tests and diagnostics.
-  int stateOffset(int k) const;  // k = 1..N_p
-  int inputOffset(int k) const;  // k = 0..N_c - 1
-  int slackIndex() const { return slack_index_; }
-  bool lifted() const { return lifted_; }
-  int costIndex() const { return cost_index_; }  // valid when lifted()
-  int distanceIndex(int j) const { return cost_index_ + 1 + j; }
+  // Layout (nlp_layout.h), public for tests and diagnostics.
+  const NlpLayout& layout() const { return layout_; }
+  int stateOffset(int k) const { return layout_.stateOffset(k); }  // k = 1..N_p
+  int inputOffset(int k) const { return layout_.inputOffset(k); }  // k = 0..N_c - 1
+  int slackIndex() const { return layout_.slack_index; }
+  bool lifted() const { return layout_.lifted; }
+  int costIndex() const { return layout_.cost_index; }  // valid when lifted()
+  int distanceIndex(int j) const { return layout_.distanceIndex(j); }
   int separationSlackIndex(int j, int k) const {  // k = 1..N_p
-    return separation_slack_index_ + j * horizon_ + (k - 1);
+    return layout_.separationSlackIndex(j, k);
   }
-  int separationRow(int j, int k) const { return separation_row_ + j * horizon_ + (k - 1); }
+  int separationRow(int j, int k) const { return layout_.separationRow(j, k); }
   double separationPenalty(int k) const;  // k = 1..N_p
 
  private:
@@ -203,25 +205,9 @@ class LocalProblem final : public NonlinearProgram {
   StateMatrices neighbour_weight_;     // S_ij,k = T_k' S_ij T_k, index j * N_p + k
   StateMatrices stage_state_hessian_;  // 2 (Q_k + sum_j S_ij,k)
 
-  // Layout.
-  int collision_count_ = -1;
-  bool lifted_ = false;     // J lifted into s_J (only when a collision term is active)
-  Eigen::MatrixXd lifted_block_;
+  NlpLayout layout_;
+  Eigen::MatrixXd lifted_block_;     // scratch: the (s_J, D) Hessian block
   mutable PlanarSamples positions_;  // scratch: own planned positions
-  int slack_index_ = 0;
-  int cost_index_ = 0;
-  int yaw_row_ = 0;         // first soft yaw-rate row
-  int tail_input_row_ = 0;  // first soft tail-input row
-  int terminal_row_ = 0;
-  int cost_row_ = 0;
-  int distance_row_ = 0;
-  int separation_count_ = -1;
-  int separation_slack_index_ = 0;  // after every other variable
-  int separation_row_ = 0;          // after every other row
-  NlpDimensions dimensions_;
-  // Hessian layout: one dense block per stage, then the (s_J, D) block.
-  std::vector<int> hessian_block_start_;  // per stage, index into values
-  int hessian_lifted_start_ = 0;
 };
 
 }  // namespace dnmpc

@@ -32,7 +32,7 @@
 
 #include "common/bus/packets.h"
 #include "common/core/types.h"
-#include "common/dds/daemon_messages.h"
+#include "common/bus/daemon_messages.h"
 #include "common/settings/scenario_settings.h"
 
 namespace dnmpc {

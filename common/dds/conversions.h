@@ -6,7 +6,7 @@
 #pragma once
 
 #include "common/bus/packets.h"
-#include "common/dds/daemon_messages.h"
+#include "common/bus/daemon_messages.h"
 #include "idl/dnmpc.h"
 
 namespace dnmpc {

@@ -5,7 +5,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "common/bus/packets.h"
-#include "common/dds/daemon_messages.h"
+#include "common/bus/daemon_messages.h"
 #include "common/dds/topic_qos.h"
 #include "idl/dnmpcPubSubTypes.h"
 #include "idl/dnmpcTypeObject.h"

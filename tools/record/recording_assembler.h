@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include "common/dds/daemon_messages.h"
+#include "common/bus/daemon_messages.h"
 #include "common/rundir/run_writer.h"
 
 namespace dnmpc {

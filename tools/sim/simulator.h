@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "common/dds/daemon_messages.h"
+#include "common/bus/daemon_messages.h"
 #include "common/settings/scenario_settings.h"
 
 namespace dnmpc {

@@ -12,7 +12,7 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "common/dds/daemon_messages.h"
+#include "common/bus/daemon_messages.h"
 #include "common/dds/endpoints.h"
 #include "common/dds/participant.h"
 #include "tests/common/dds/dds_test_support.h"

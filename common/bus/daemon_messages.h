@@ -1,7 +1,6 @@
 // Messages between the agent daemons and the recorder that common/bus/packets.h does not
-// have: the per-step log record and the real-time start. Plain value types (no Fast DDS type);
-// conversions.h maps them onto idl/dnmpc.idl. They sit here because the multi-process run is
-// their only user; they could move to common/bus/packets.h beside AgentStepReport.
+// have: the per-step log record and the real-time start. Plain value types (no Fast DDS type),
+// beside packets.h; common/dds/conversions.h maps them onto idl/dnmpc.idl.
 #pragma once
 
 #include <cstdint>

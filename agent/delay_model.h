@@ -24,7 +24,9 @@ class DelayModel {
   const DelaySettings& settings() const { return settings_; }
 
  private:
+  enum class Distribution { kUniform, kFixed, kNone };
   DelaySettings settings_;
+  Distribution distribution_ = Distribution::kUniform;  // settings_.distribution, parsed once
 };
 
 }  // namespace dnmpc

@@ -374,12 +374,12 @@ void AgentCore::buildNeighbours(std::int64_t now_ns, const State& state) {
   const int n = scenario_.horizon.prediction_steps;
   const std::vector<int>& in = topology_.inNeighbours(agent_.id);
   neighbours_.resize(in.size());
+  neighbour_plan_stamps_s_.resize(in.size());
   std::size_t used = 0;
   for (int j : in) {
     const auto plan = known_.find(j);
     if (plan == known_.end()) continue;  // nothing heard yet
     const AgentSettings& other = *agents_by_id_.at(j);
-    neighbour_plan_stamps_s_.resize(used + 1);
     neighbour_plan_stamps_s_[used] = plan->second.trajectory.startTime_s();
     NeighbourInput& input = neighbours_[used++];
     input.id = j;

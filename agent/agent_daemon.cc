@@ -646,8 +646,6 @@ class Daemon {
     if (log->has_plan) {
       log->plan = out.plan;
       core_.neighbourPlanBeliefs(&log->neighbour_plans);
-    } else {
-      log->neighbour_plans.clear();
     }
     log->mode = options_.mode;
     log->delivery_timeout_count = delivery_timeouts_;

@@ -298,7 +298,6 @@ void smallGainMetrics(const ScenarioSettings& scenario, const MetricsOptions& op
   analysis.small_gain = designSmallGainNetwork(scenario, neighbour_bounds, options.small_gain_k);
   analysis.small_gain_corrected = designSmallGainNetwork(
       scenario, neighbour_bounds, kCorrectedSmallGainK, SmallGainGains::kCorrected);
-  m.small_gain_corrected_k = analysis.small_gain_corrected.k;
   const SmallGainNetwork& network = analysis.small_gain;
   m.small_gain_k = network.k;
   m.strongly_connected = network.strongly_connected;
@@ -464,7 +463,6 @@ void solverAndCodecMetrics(const ScenarioSettings& scenario, const RunData& run,
     m.separation_slack_max_m = std::max(m.separation_slack_max_m, r.separation_slack_m);
     m.separation_slack_steps += r.separation_slack_m > 1e-6 ? 1 : 0;
     m.filter_bound_met_steps += r.filter_bound_met ? 1 : 0;
-    ++m.agent_steps;
     cpu_s += r.step_cpu_time_s;
     am.cpu_s += r.step_cpu_time_s;
     codec_sum += r.codec_rms_m * r.codec_rms_m;
@@ -493,6 +491,7 @@ void solverAndCodecMetrics(const ScenarioSettings& scenario, const RunData& run,
       }
     }
   }
+  m.agent_steps = static_cast<int>(run.steps.size());
   const double step_count = static_cast<double>(run.steps.size());
   if (!run.steps.empty()) {
     m.solve_ms_p50 = quantile(solve_ms, 0.5);

@@ -212,7 +212,6 @@ struct RunMetrics {
   SmallGainCycleCheck small_gain_cycles;
   // The same cycle condition with the gains in the correct orientation (small_gain.h,
   // THEORY.md) at the decrease margin k = kCorrectedSmallGainK, on the same (0, R].
-  double small_gain_corrected_k = kCorrectedSmallGainK;
   SmallGainCycleCheck small_gain_cycles_corrected;
 
   std::vector<AgentMetrics> agents;  // scenario order

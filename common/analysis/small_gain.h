@@ -9,10 +9,12 @@
 // Correct orientation (THEORY.md derives it), with k >= 0 the decrease margin
 // (V_i(t+1) - V_i(t) <= -(k / (1 + k)) lambda_Q,min^i |e_i|^2 + constants when V_i >= chi_ij(V_j)
 // for every in-neighbour j) and rho^i = lambda_Qf,max^i / lambda_Q,min^i:
-//   a = 2 (1 + k) rho^i (N_p - 1) w_max^i lambda_S,max^i / sqrt(lambda_Q,min^j),
+//   a = 4 (1 + k) rho^i (N_p - 1) w_max^i lambda_S,max^i / sqrt(lambda_Q,min^j),
 //   b = 2 ((1 + k) rho^i + N_p) (M^i - 1) lambda_S,max^i / lambda_Q,min^j.
 // The corrected gains grow with k where Remark 1's shrink as 1 / (k + 1); k = 0 gives the
-// smallest of them, so a cycle that fails at k = 0 fails for every k.
+// smallest of them, so a cycle that fails at k = 0 fails for every k. k = 0 itself certifies
+// nothing (no decrease margin): a cycle holding there, strictly on (r*, R], holds on each
+// [r* + e, R] for some small k > 0 too, which is what a certificate needs.
 // Conventions the paper leaves open (README, "The paper's claims beside what this project
 // measures"):
 //  - the neighbours of i are its in-neighbours, the agents whose plans it receives: gamma_ij is

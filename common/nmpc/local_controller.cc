@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-#include <utility>
 
 #include "common/core/angles.h"
 
@@ -159,20 +158,24 @@ void LocalController::rollOut(const State& state, bool feedback, LocalPlan* plan
   }
 }
 
-void LocalController::shiftPlan(const LocalPlan& previous, const State& state,
+void LocalController::shiftPlan(const LocalPlan& previous, const State& state, int steps,
                                 LocalPlan* shifted) const {
   const int n = config_.problem.prediction_steps;
+  const int s = std::clamp(steps, 1, n);
   shifted->states.resize(kStateSize, n + 1);
   shifted->inputs.resize(kInputSize, n);
-  shifted->states.leftCols(n) = previous.states.rightCols(n);
+  shifted->states.leftCols(n + 1 - s) = previous.states.rightCols(n + 1 - s);
+  shifted->inputs.leftCols(n - s) = previous.inputs.rightCols(n - s);
+  // The tail the shift opens is the auxiliary law rolled on from the previous plan's end.
+  for (int k = n - s; k < n; ++k) {
+    const State last = shifted->states.col(k);
+    const Input u = saturate(data_.reference_input.col(n - 1) +
+                             config_.problem.terminal_gain * (headingFrame(data_.goal(kTheta, n)) *
+                                                              (last - data_.goal.col(n))));
+    shifted->inputs.col(k) = u;
+    shifted->states.col(k + 1) = model_.step(last, u) + data_.model_offset;
+  }
   shifted->states.col(0) = state;
-  shifted->inputs.leftCols(n - 1) = previous.inputs.rightCols(n - 1);
-  const State last = previous.states.col(n);
-  const Input u = saturate(data_.reference_input.col(n - 1) +
-                           config_.problem.terminal_gain *
-                               (headingFrame(data_.goal(kTheta, n)) * (last - data_.goal.col(n))));
-  shifted->inputs.col(n - 1) = u;
-  shifted->states.col(n) = model_.step(last, u) + data_.model_offset;
   shifted->slack = previous.slack;
 }
 
@@ -303,14 +306,8 @@ ControlStep LocalController::step(const State& state, const StateSamples& goal,
 
   LocalPlan warm;
   if (has_previous_plan_) {
-    shiftPlan(previous_plan_, state, &warm);
-    // Skipped steps: shifted once per sample period that passed (at most a whole horizon).
-    const int extra = std::min(steps_since_previous, config_.problem.prediction_steps) - 1;
-    LocalPlan spare;
-    for (int k = 0; k < extra; ++k) {
-      shiftPlan(warm, state, &spare);
-      std::swap(warm, spare);
-    }
+    // Skipped steps: shifted by every sample period that passed (at most a whole horizon).
+    shiftPlan(previous_plan_, state, steps_since_previous, &warm);
   } else {
     // First step: the reference input open loop, a smooth guess whatever the initial error
     // (the high-gain law, saturated, can swing the heading around far from cruise).

@@ -90,7 +90,10 @@ class LocalController {
   // Rolls the model out from the state under the reference input, plus (feedback) the
   // auxiliary law, saturated: the first guess (open loop) and the last-resort fallback (law).
   void rollOut(const State& state, bool feedback, LocalPlan* plan) const;
-  void shiftPlan(const LocalPlan& previous, const State& state, LocalPlan* shifted) const;
+  // The previous plan moved on by `steps` sample periods (clamped to 1..N_p), starting at
+  // `state`; the tail it opens is the auxiliary law rolled on from the previous plan's end.
+  void shiftPlan(const LocalPlan& previous, const State& state, int steps,
+                 LocalPlan* shifted) const;
   // Schedules neighbours' collision terms from the positions of `reference`; returns count.
   int scheduleCollisions(const LocalPlan& reference, const std::vector<NeighbourInput>& neighbours,
                          const std::vector<bool>& force_on);

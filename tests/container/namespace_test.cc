@@ -273,7 +273,8 @@ TEST_F(NamespaceTest, AFleetOnSixHostsWritesTheInProcessRunsBytes) {
   auto fleet = startFleet(network, scenario_path, run, true);
   expectAllExitCleanly(fleet, run);
 
-  for (const char* file : {"trajectories.csv", "packets.csv", "plans.csv"}) {
+  for (const char* file :
+       {"trajectories.csv", "packets.csv", "plans.csv", "neighbour_plans.csv"}) {
     EXPECT_EQ(readFile(run + "/" + file), readFile(in_process + "/" + file)) << file;
   }
   const std::map<std::string, std::string> summary = readSummary(run);
@@ -297,7 +298,8 @@ TEST_F(NamespaceTest, AFleetDiscoveringThroughTheRecordersHostWritesTheSameBytes
   const std::string run = root() + "/lockstep_server";
   auto fleet = startFleet(network, scenario_path, run, true, 0, true);
   expectAllExitCleanly(fleet, run);
-  for (const char* file : {"trajectories.csv", "packets.csv", "plans.csv"}) {
+  for (const char* file :
+       {"trajectories.csv", "packets.csv", "plans.csv", "neighbour_plans.csv"}) {
     EXPECT_EQ(readFile(run + "/" + file), readFile(in_process + "/" + file)) << file;
   }
   EXPECT_EQ(readSummary(run).at("agents_lost"), "[]");
@@ -305,7 +307,9 @@ TEST_F(NamespaceTest, AFleetDiscoveringThroughTheRecordersHostWritesTheSameBytes
   EXPECT_NE(client.find("<discoveryProtocol>CLIENT</discoveryProtocol>"), std::string::npos);
   EXPECT_NE(client.find("<address>" + network.address(0) + "</address>"), std::string::npos);
   EXPECT_EQ(client.find("<initialPeersList>"), std::string::npos) << client;
-  EXPECT_NE(readFile(run + ".record.log.profile.xml").find("SERVER"), std::string::npos);
+  EXPECT_NE(readFile(run + ".record.log.profile.xml")
+                .find("<discoveryProtocol>SERVER</discoveryProtocol>"),
+            std::string::npos);
 }
 
 // Real time, 20 s: agent 3's link loses 20 % of the packets each way all run long, agent 2's

@@ -34,8 +34,8 @@ inline int columnIndex(const std::string& path, const std::string& name, bool re
   return -1;
 }
 
-// A CSV file as rows of fields, header dropped; a last line still being written (no newline
-// yet) is left out.
+// A CSV file as rows of fields, header and empty lines dropped; a last line still being
+// written (no newline yet) is left out.
 inline std::vector<std::vector<std::string>> readCsv(const std::string& path) {
   std::vector<std::vector<std::string>> rows;
   std::ifstream in(path);
@@ -43,6 +43,7 @@ inline std::vector<std::vector<std::string>> readCsv(const std::string& path) {
   std::getline(in, line);
   while (std::getline(in, line)) {
     if (in.eof()) break;
+    if (line.empty()) continue;
     std::vector<std::string> fields;
     std::stringstream row(line);
     for (std::string field; std::getline(row, field, ',');) fields.push_back(field);

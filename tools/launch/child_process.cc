@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <csignal>
 #include <cstring>
@@ -117,7 +118,7 @@ std::string ChildProcess::statusText() const {
 
 int runToCompletion(const std::vector<std::string>& argv, std::string* output) {
   if (argv.empty()) throw std::invalid_argument("runToCompletion: no program given");
-  static int counter = 0;
+  static std::atomic<int> counter{0};
   const std::string path =
       (std::filesystem::temp_directory_path() /
        ("dnmpc_child_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".log"))

@@ -286,8 +286,10 @@ def figure_small_gain_cycles(info, curves, metrics, out):
         ax.legend(fontsize=7, loc="upper left")
     for k in range(len(cycles), rows * cols):
         axes[k // cols][k % cols].axis("off")
+    total = len((metrics.get("small_gain_cycles") or {}).get("cycles", []))
+    shown = f" ({len(cycles)} of {total} cycles: the largest offsets)" if total > len(cycles) else ""
     fig.suptitle(f"{info['scenario']}: the cycle condition (composed gain below the identity "
-                 f"on (r*, max V])")
+                 f"on (r*, max V]){shown}")
     fig.tight_layout()
     fig.savefig(out, dpi=DPI)
     plt.close(fig)

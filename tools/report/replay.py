@@ -88,7 +88,7 @@ def write_replay(run, info, traj, plans, packets, figures, with_mp4=True, belief
             mask = plans["agent"] == a
             stamps = plans["stamp_s"][mask]
             plans_by_agent[a] = (stamps, plans["x_m"][mask], plans["y_m"][mask])
-    # beliefs_by_agent[a]: (stamps, neighbours, step, x, y) of what a believed.
+    # beliefs_by_agent[a]: (stamps, neighbours, x, y) of what a believed.
     beliefs_by_agent = {}
     if beliefs is not None and len(beliefs.get("stamp_s", [])):
         for a in agents:

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -106,10 +107,24 @@ void writeSeriesCsv(const std::string& path, const RunSeries& s) {
   if (!out) throw std::runtime_error("error while writing '" + path + "'");
 }
 
-void writeCycleCurvesCsv(const std::string& path, const RunAnalysis& analysis, int samples) {
+void writeCycleCurvesCsv(const std::string& path, const RunAnalysis& analysis, int samples,
+                         std::size_t max_cycles) {
   std::ofstream out(path, std::ios::trunc);
   if (!out) throw std::runtime_error("cannot write '" + path + "'");
   out << "gains,cycle,r,composed\n";
+  // The cycles drawn: those with the largest offsets under Remark 1's gains (the nearest to
+  // failing there), the same cycles for both gain sets.
+  std::vector<const SmallGainCycle*> ranked;
+  for (const SmallGainCycle& cycle : analysis.metrics.small_gain_cycles.cycles) {
+    ranked.push_back(&cycle);
+  }
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](const SmallGainCycle* a, const SmallGainCycle* b) {
+                     return a->offset > b->offset;
+                   });
+  if (ranked.size() > max_cycles) ranked.resize(max_cycles);
+  std::set<std::vector<int>> drawn;
+  for (const SmallGainCycle* cycle : ranked) drawn.insert(cycle->agents);
   const std::pair<const SmallGainCycleCheck*, const SmallGainNetwork*> checks[] = {
       {&analysis.metrics.small_gain_cycles, &analysis.small_gain},
       {&analysis.metrics.small_gain_cycles_corrected, &analysis.small_gain_corrected}};
@@ -121,6 +136,7 @@ void writeCycleCurvesCsv(const std::string& path, const RunAnalysis& analysis, i
       if (cycle.offset > 0.0) lowest = std::min(lowest, 0.1 * cycle.offset);
     }
     for (const SmallGainCycle& cycle : check->cycles) {
+      if (drawn.count(cycle.agents) == 0) continue;
       std::vector<int> indices;
       for (int id : cycle.agents) {
         for (std::size_t k = 0; k < network->agents.size(); ++k) {
@@ -286,7 +302,7 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunAnalysis& 
       std::to_string(m.filter_bound_met_steps) + " of " + std::to_string(m.agent_steps) +
           " agent-steps; at the others collision.min_weight_ratio = " +
           format(scenario.collision.min_weight_ratio) +
-          " was used (the bound a_t is ~1e-8 with section V's numbers: README, errata)");
+          " was used (README, errata: Corollary 1's bound)");
   std::string statuses;
   for (const auto& [status, count] : m.solver_status_counts) {
     statuses += (statuses.empty() ? "" : ", ") + status + " " + std::to_string(count);
@@ -298,7 +314,7 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunAnalysis& 
           "), on (r*, max V = " + format(m.small_gain_cycles.upper) + "]",
       cycleSummary(m.small_gain_cycles));
   row("small gain, cycle condition with the gains in the correct orientation (k = " +
-          format(m.small_gain_corrected_k) + ")",
+          format(analysis.small_gain_corrected.k) + ")",
       cycleSummary(m.small_gain_cycles_corrected));
   row("small gain pointwise, eq. SGC_expanded within blocks (Lemma 2, agent-steps)",
       format(100.0 * m.small_gain_pointwise_lemma2_fraction, "%.1f") +

@@ -55,11 +55,13 @@ std::string findPlotScript(const std::string& executable_path);
 // report_data/series.csv: per step and agent, the series behind the figures (columns in the
 // header; an empty field is "no value").
 void writeSeriesCsv(const std::string& path, const RunSeries& series);
-// report_data/small_gain_cycles.csv: for every cycle of both checks (gains remark_1 |
-// corrected), its composed gain at `samples` values of r log-spaced from a decade below the
-// smallest offset (at most 1e-6 R) to R, beside r (the identity), for Fig. 3's cycle panels.
-// Columns gains,cycle,r,composed (cycle "1-2-3").
-void writeCycleCurvesCsv(const std::string& path, const RunAnalysis& analysis, int samples = 80);
+// report_data/small_gain_cycles.csv, for Fig. 3's cycle panels: for at most max_cycles cycles
+// (the largest offsets under Remark 1's gains first), with both gain sets (gains remark_1 |
+// corrected), the composed gain at `samples` values of r log-spaced from a decade below the
+// smallest offset (at most 1e-6 R) to R, beside r (the identity). Columns gains,cycle,r,composed
+// (cycle "1-2-3").
+void writeCycleCurvesCsv(const std::string& path, const RunAnalysis& analysis, int samples = 80,
+                         std::size_t max_cycles = 12);
 // A run directory read and checked: the scenario (scenario_path, or DIR/scenario.yaml when
 // empty), validated, and the logs with at least one step. Throws RunDataError naming what is
 // missing (not a directory, no scenario.yaml, no steps) or ScenarioError with the line.

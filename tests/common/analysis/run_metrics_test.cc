@@ -138,10 +138,6 @@ TEST(RunMetricsTest, LocalNeighbourBoundShrinksTheGainsWhereTheNeighboursAreOnTr
   EXPECT_DOUBLE_EQ(m.small_gain_pointwise_local_lemma2_fraction, 1.0);  // one block: the same
 }
 
-// The decrease test on hand-chosen costs. Leader V_1: 1, 0.5, then 0.8 (falls once, at t = 0);
-// follower V_2: 4, except 1e8 at step 5 (falls once, at t = 5). At step 5 gamma_12(1e8) =
-// a 1e4 + b 1e8 ~ 1e4 > V_1 = 0.8, so the leader is not eligible there; the follower (S = 0,
-// gamma = 0, c = 0) always is. The last step has no successor. Eligible: 8 + 9 = 17, fell: 2.
 TEST(RunMetricsTest, FilterBoundCountsTheAgentStepsWhereItHeld) {
   const std::string dir = testing::freshDirectory("run_metrics_filter_bound");
   testing::SyntheticPairRun pair = testing::syntheticPairRun();
@@ -157,6 +153,10 @@ TEST(RunMetricsTest, FilterBoundCountsTheAgentStepsWhereItHeld) {
   EXPECT_EQ(m.agent_steps, 20);  // 10 steps of 2 agents
 }
 
+// The decrease test on hand-chosen costs. Leader V_1: 1, 0.5, then 0.8 (falls once, at t = 0);
+// follower V_2: 4, except 1e8 at step 5 (falls once, at t = 5). At step 5 gamma_12(1e8) =
+// a 1e4 + b 1e8 ~ 1e4 > V_1 = 0.8, so the leader is not eligible there; the follower (S = 0,
+// gamma = 0, c = 0) always is. The last step has no successor. Eligible: 8 + 9 = 17, fell: 2.
 TEST(RunMetricsTest, DecreaseTestCountsEligibleStepsAndSeparatesCorners) {
   const std::string dir = testing::freshDirectory("run_metrics_decrease");
   testing::SyntheticPairRun pair = testing::syntheticPairRun();

@@ -70,13 +70,13 @@ SmallGainNetwork handNetwork() {
 TEST(SmallGainTest, CorrectedGainWithRoundNumbers) {
   // N_p = 5, w = 1, lambda_S = 1, own lambda_Q = 0.5 and lambda_Qf = 2 (rho = 4), the
   // neighbour's lambda_Q = 0.25, M = 2. At k = 0:
-  //   a = 2 * 1 * 4 * 4 * 1 * 1 / sqrt(0.25) = 64, b = 2 * (4 + 5) * 1 * 1 / 0.25 = 72;
-  // at k = 1 (rho counted twice): a = 128, b = 2 * (8 + 5) / 0.25 = 104.
+  //   a = 4 * 1 * 4 * 4 * 1 * 1 / sqrt(0.25) = 128, b = 2 * (4 + 5) * 1 * 1 / 0.25 = 72;
+  // at k = 1 (rho counted twice): a = 256, b = 2 * (8 + 5) / 0.25 = 104.
   const SmallGainFunction at_zero = correctedGain(5, 1.0, 1.0, 0.5, 2.0, 0.25, 2, 0.0);
-  EXPECT_DOUBLE_EQ(at_zero.sqrt_coefficient, 64.0);
+  EXPECT_DOUBLE_EQ(at_zero.sqrt_coefficient, 128.0);
   EXPECT_DOUBLE_EQ(at_zero.linear_coefficient, 72.0);
   const SmallGainFunction at_one = correctedGain(5, 1.0, 1.0, 0.5, 2.0, 0.25, 2, 1.0);
-  EXPECT_DOUBLE_EQ(at_one.sqrt_coefficient, 128.0);
+  EXPECT_DOUBLE_EQ(at_one.sqrt_coefficient, 256.0);
   EXPECT_DOUBLE_EQ(at_one.linear_coefficient, 104.0);
   // Remark 1's gain from the same numbers at k = 1 is a = 4, b = 2 (the test above): the
   // orientation turns 1 / (k + 1) into (1 + k) and brings in Q_f and the horizon.
@@ -219,7 +219,7 @@ TEST(SmallGainTest, ScenarioWeightsGiveTheSectionFiveGains) {
 }
 
 TEST(SmallGainTest, CorrectedGainsOfTheSectionFiveWeightsFailEveryCycle) {
-  // README, "The paper's theory, checked": with section V's Q and S, the gains in the correct
+  // common/analysis/THEORY.md, "Verdicts": with section V's Q and S, the gains in the correct
   // orientation do not certify the block {1, 2, 3} at any decrease margin (k = 0 gives the
   // smallest gains), while Remark 1's pass with k = 5e3.
   const ScenarioSettings scenario = paperWeakScenario();
@@ -228,7 +228,7 @@ TEST(SmallGainTest, CorrectedGainsOfTheSectionFiveWeightsFailEveryCycle) {
       designSmallGainNetwork(scenario, bounds, kCorrectedSmallGainK, SmallGainGains::kCorrected);
   EXPECT_EQ(corrected.gains, SmallGainGains::kCorrected);
   // A4 hears A2 (S = 0.25 Q, lambda 0.25; M = 2): by the formula with A4's own Q_f,
-  //   a = 2 rho 49 * 4 * 0.25 / sqrt(0.1), b = 2 (rho + 50) * 0.25 / 0.1, rho = lambda_Qf / 0.1.
+  //   a = 4 rho 49 * 4 * 0.25 / sqrt(0.1), b = 2 (rho + 50) * 0.25 / 0.1, rho = lambda_Qf / 0.1.
   const double lambda_qf = Eigen::SelfAdjointEigenSolver<StateMatrix>(
                                designAgentTerminal(scenario, scenario.agents[3]).terminal_weight)
                                .eigenvalues()
@@ -237,7 +237,7 @@ TEST(SmallGainTest, CorrectedGainsOfTheSectionFiveWeightsFailEveryCycle) {
   const double rho = lambda_qf / 0.1;
   EXPECT_DOUBLE_EQ(corrected.agents[3].parameters.lambda_qf_max, lambda_qf);
   EXPECT_NEAR(corrected.agents[3].edges[0].gain.sqrt_coefficient,
-              2.0 * rho * 49.0 * 4.0 * 0.25 / std::sqrt(0.1), 1e-9 * rho);
+              4.0 * rho * 49.0 * 4.0 * 0.25 / std::sqrt(0.1), 1e-9 * rho);
   EXPECT_NEAR(corrected.agents[3].edges[0].gain.linear_coefficient, 2.0 * (rho + 50.0) * 0.25 / 0.1,
               1e-9 * rho);
   // Between followers b alone exceeds 2 * 50 * 0.25 / 0.1 = 250 per edge, so every cycle's

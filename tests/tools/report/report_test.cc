@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include "common/analysis/small_gain_cycles.h"
 #include "common/settings/scenario_yaml.h"
 #include "tests/common/analysis/synthetic_run.h"
 #include "tests/support/run_files.h"
@@ -110,6 +111,45 @@ TEST(ReportTest, MetricsJsonHasEveryKey) {
   const std::string markdown = readFile(dir + "/report.md");
   EXPECT_NE(markdown.find("# Run report: synthetic_pair"), std::string::npos);
   EXPECT_NE(markdown.find("No figures"), std::string::npos);
+}
+
+// The curves of Fig. 3's cycle panels on a hand-made 2-cycle whose two gains differ, so that
+// the order of the composition shows: gamma_21(r) = 8 sqrt(r) + 2 r and gamma_12(r) =
+// 4 sqrt(r) + 2 r (Remark 1 with N_p = 5, k = 1, lambda_S = 1, lambda_Q = 0.25, w_max 1 and 2).
+// Cycle 1-2 composes gamma_12 o gamma_21 (small_gain_cycles.h).
+TEST(ReportTest, CycleCurvesAreTheComposedGainsInTheCyclesOrder) {
+  const Topology topology({1, 2}, {{2}, {1}});
+  SmallGainAgentParameters one;
+  one.lambda_s_max = 1.0;
+  one.lambda_q_min = 0.25;
+  one.neighbour_bound = 1.0;
+  SmallGainAgentParameters two = one;
+  two.neighbour_bound = 2.0;
+  RunAnalysis analysis;
+  analysis.small_gain = makeSmallGainNetwork(topology, {one, two}, 5, 1.0);
+  ASSERT_DOUBLE_EQ(analysis.small_gain.agents[0].edges[0].gain.sqrt_coefficient, 4.0);
+  ASSERT_DOUBLE_EQ(analysis.small_gain.agents[1].edges[0].gain.sqrt_coefficient, 8.0);
+  analysis.small_gain_corrected = analysis.small_gain;  // the same curves under the other name
+  analysis.small_gain_corrected.gains = SmallGainGains::kCorrected;
+  analysis.metrics.small_gain_cycles = checkSmallGainCycles(analysis.small_gain, 100.0);
+  analysis.metrics.small_gain_cycles_corrected = analysis.metrics.small_gain_cycles;
+  const std::string path = dnmpc::testing::freshDirectory("report_cycle_curves") + "/c.csv";
+  writeCycleCurvesCsv(path, analysis, 5);
+  const auto rows = dnmpc::testing::readCsv(path);
+  ASSERT_EQ(rows.size(), 10u);  // 5 samples x 2 gain sets
+  const int r_column = dnmpc::testing::columnIndex(path, "r");
+  const int composed_column = dnmpc::testing::columnIndex(path, "composed");
+  for (const auto& row : rows) {
+    const double r = std::stod(row[r_column]);
+    const double inner = 8.0 * std::sqrt(r) + 2.0 * r;
+    EXPECT_NEAR(std::stod(row[composed_column]), 4.0 * std::sqrt(inner) + 2.0 * inner,
+                1e-7 * (1.0 + inner))
+        << r;
+  }
+  EXPECT_DOUBLE_EQ(std::stod(rows.back()[r_column]), 100.0);  // up to R
+  // At most max_cycles cycles are drawn.
+  writeCycleCurvesCsv(path, analysis, 5, 0);
+  EXPECT_TRUE(dnmpc::testing::readCsv(path).empty());
 }
 
 TEST(ReportTest, CycleCurvesComposeTheGainsOfMetricsJson) {

@@ -13,6 +13,7 @@
 #include "common/core/time_arithmetic.h"
 #include "common/graph/formation.h"
 #include "common/settings/scenario_graph.h"
+#include "common/settings/setting_names.h"
 #include "common/terminal/agent_terminal.h"
 
 namespace dnmpc {
@@ -63,7 +64,7 @@ AgentDesign designAgent(const ScenarioSettings& scenario, const AgentSettings& a
   c.problem.control_steps = scenario.horizon.control_steps;
   c.problem.state_weight = design.state_weight;
   c.problem.input_weight = design.input_weight;
-  c.problem.reference_frame_cost = scenario.weights.cost_frame == "reference";
+  c.problem.reference_frame_cost = scenario.weights.cost_frame == CostFrame::kReference;
   c.problem.terminal_gain = terminal.gain;
   c.problem.terminal_weight = terminal.terminal_weight;
   c.problem.terminal_level = terminal.level;
@@ -116,7 +117,7 @@ AgentCore::AgentCore(const ScenarioSettings& scenario, int agent_id,
   }
   const int n = scenario_.horizon.prediction_steps;
   if (const int floats = payloadFloats(scenario_.codec, n); floats > kMaxPayloadFloats) {
-    throw std::invalid_argument("codec.kind " + scenario_.codec.kind +
+    throw std::invalid_argument("codec.kind " + settingName(scenario_.codec.kind) +
                                 " with horizon.prediction_steps = " + std::to_string(n) +
                                 ", codec.chebyshev_coefficients = " +
                                 std::to_string(scenario_.codec.chebyshev_coefficients) + " needs " +
@@ -130,7 +131,7 @@ AgentCore::AgentCore(const ScenarioSettings& scenario, int agent_id,
 }
 
 bool AgentCore::constraintMode(const ScenarioSettings& scenario) {
-  return scenario.collision.enabled && scenario.collision.mode == "constraints";
+  return scenario.collision.enabled && scenario.collision.mode == CollisionMode::kConstraints;
 }
 
 bool AgentCore::sensingEnabled(const ScenarioSettings& scenario) {

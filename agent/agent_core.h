@@ -76,7 +76,7 @@ class AgentCore {
   // Whether this scenario uses sensed states at all (constraint mode with a sensing radius):
   // transports need not carry them otherwise.
   static bool sensingEnabled(const ScenarioSettings& scenario);
-  // collision.mode == "constraints" with collision enabled.
+  // collision.mode constraints with collision enabled.
   static bool constraintMode(const ScenarioSettings& scenario);
   // A live mission change (dnmpc-mission, README "Changing the mission"): from start_s on the
   // leader's reference is `waypoints_m` at the cruise speed, timed from start_s, and every
@@ -144,7 +144,7 @@ class AgentCore {
   std::uint64_t sensing_drops_ = 0;
   std::uint64_t sensed_corrections_ = 0;
   double sensed_correction_sum_m_ = 0.0;
-  bool constraint_mode_ = false;  // collision.mode == "constraints" (and enabled), parsed once
+  bool constraint_mode_ = false;  // collision.mode constraints (and enabled), parsed once
   // mission.max_reference_lead_m > 0: the time the own reference has reached (never back).
   double reference_time_s_ = -std::numeric_limits<double>::infinity();
   double mission_start_s_ = 0.0;  // time origin of mission_path_ (changeMission)

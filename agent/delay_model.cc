@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <stdexcept>
-#include <string>
 
 namespace dnmpc {
 
@@ -14,15 +13,6 @@ std::uint64_t mix64(std::uint64_t value) {
 }
 
 DelayModel::DelayModel(const DelaySettings& settings) : settings_(settings) {
-  const std::string& d = settings.distribution;
-  if (d == "fixed") {
-    distribution_ = Distribution::kFixed;
-  } else if (d == "none") {
-    distribution_ = Distribution::kNone;
-  } else if (d != "uniform") {
-    throw std::invalid_argument("delay.distribution: expected uniform, fixed or none, got '" + d +
-                                "'");
-  }
   if (!(settings.min_delay_s >= 0.0) || !(settings.max_delay_s >= settings.min_delay_s) ||
       !std::isfinite(settings.max_delay_s)) {
     throw std::invalid_argument("delay: need 0 <= min_delay_s <= max_delay_s (finite)");
@@ -34,8 +24,8 @@ DelayModel::DelayModel(const DelaySettings& settings) : settings_(settings) {
 
 double DelayModel::hopDelay_s(int origin_id, int sender_id, int receiver_id,
                               std::uint64_t sequence) const {
-  if (distribution_ == Distribution::kNone) return 0.0;
-  if (distribution_ == Distribution::kFixed) return settings_.max_delay_s;
+  if (settings_.distribution == DelayDistribution::kNone) return 0.0;
+  if (settings_.distribution == DelayDistribution::kFixed) return settings_.max_delay_s;
   std::uint64_t key = mix64(settings_.seed);
   key = mix64(key ^ static_cast<std::uint32_t>(origin_id));
   key = mix64(key ^ (static_cast<std::uint64_t>(static_cast<std::uint32_t>(sender_id)) << 32));

@@ -15,7 +15,7 @@ std::uint64_t mix64(std::uint64_t value);
 
 class DelayModel {
  public:
-  // Throws std::invalid_argument for an unknown distribution or inconsistent bounds.
+  // Throws std::invalid_argument for inconsistent bounds.
   explicit DelayModel(const DelaySettings& settings);
 
   // Delay of one hop of packet (origin, sequence) from sender to receiver.
@@ -24,9 +24,7 @@ class DelayModel {
   const DelaySettings& settings() const { return settings_; }
 
  private:
-  enum class Distribution { kUniform, kFixed, kNone };
   DelaySettings settings_;
-  Distribution distribution_ = Distribution::kUniform;  // settings_.distribution, parsed once
 };
 
 }  // namespace dnmpc

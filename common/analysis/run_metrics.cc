@@ -16,6 +16,7 @@
 #include "common/nmpc/nonlinear_program.h"
 #include "common/settings/scenario_graph.h"
 #include "common/settings/scenario_validation.h"
+#include "common/settings/setting_names.h"
 
 namespace dnmpc {
 namespace {
@@ -510,7 +511,7 @@ void solverAndCodecMetrics(const ScenarioSettings& scenario, const RunData& run,
         agent_codec_count[a] > 0 ? std::sqrt(agent_codec_sum[a] / agent_codec_count[a]) : kNan;
   }
 
-  m.codec = scenario.codec.kind;
+  m.codec = settingName(scenario.codec.kind);
   m.raw_floats = kStateSize * scenario.horizon.prediction_steps;
   m.raw_wire_bytes = wireBytes(kStateSize * (scenario.horizon.prediction_steps + 1), 0);
   if (!packet_sizes.empty()) {
@@ -602,7 +603,7 @@ RunAnalysis analyseRun(const ScenarioSettings& scenario, const RunData& run,
   m.agents.resize(static_cast<std::size_t>(agents));
   for (int a = 0; a < agents; ++a) {
     m.agents[a].id = grid.agentIds()[a];
-    m.agents[a].role = agentRoleName(scenario.agents[a].role);
+    m.agents[a].role = settingName(scenario.agents[a].role);
   }
 
   s.agent_ids = grid.agentIds();

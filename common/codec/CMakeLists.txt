@@ -13,4 +13,4 @@ add_library(dnmpc_codec
 add_library(dnmpc::codec ALIAS dnmpc_codec)
 target_include_directories(dnmpc_codec PUBLIC ${PROJECT_SOURCE_DIR})
 # CodecSettings comes from the header-only common/settings/scenario_settings.h.
-target_link_libraries(dnmpc_codec PUBLIC dnmpc::core Eigen3::Eigen PRIVATE dnmpc_warnings)
+target_link_libraries(dnmpc_codec PUBLIC dnmpc::core dnmpc::settings Eigen3::Eigen PRIVATE dnmpc_warnings)

@@ -6,6 +6,7 @@
 
 #include "common/codec/codec_layout.h"
 #include "common/codec/trajectory_encoder.h"
+#include "common/settings/setting_names.h"
 
 namespace dnmpc {
 
@@ -54,7 +55,7 @@ DecodeResult DecodedTrajectoryBuilder::build(const EncodedTrajectory& encoded) {
     case CodecKind::kNeuralNetwork:
     case CodecKind::kChebyshev:
     case CodecKind::kRaw:
-      codec = codecName(encoded.codec);
+      codec = settingName(encoded.codec);
       break;
     default:
       return fail("codec: expected id 1 (nn), 2 (chebyshev) or 3 (raw), found " +

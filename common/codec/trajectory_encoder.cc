@@ -1,6 +1,7 @@
 #include "common/codec/trajectory_encoder.h"
 
 #include <stdexcept>
+#include <string>
 
 #include "common/codec/chebyshev_encoder.h"
 #include "common/codec/neural_network_encoder.h"
@@ -10,40 +11,35 @@
 namespace dnmpc {
 
 std::unique_ptr<TrajectoryEncoder> makeEncoder(const CodecSettings& settings) {
-  if (settings.kind == "nn") {
-    NeuralNetworkEncoderOptions options;
-    options.hidden_neurons = settings.nn_hidden_neurons;
-    options.max_iterations = settings.nn_max_iterations;
-    // Cold fits start far from the optimum: give each a multiple of the warm budget.
-    options.fallback_iterations = 4 * settings.nn_max_iterations;
-    return std::make_unique<NeuralNetworkEncoder>(options);
+  switch (settings.kind) {
+    case CodecKind::kNeuralNetwork: {
+      NeuralNetworkEncoderOptions options;
+      options.hidden_neurons = settings.nn_hidden_neurons;
+      options.max_iterations = settings.nn_max_iterations;
+      // Cold fits start far from the optimum: give each a multiple of the warm budget.
+      options.fallback_iterations = 4 * settings.nn_max_iterations;
+      return std::make_unique<NeuralNetworkEncoder>(options);
+    }
+    case CodecKind::kChebyshev:
+      return std::make_unique<ChebyshevEncoder>(settings.chebyshev_coefficients);
+    case CodecKind::kRaw:
+      return std::make_unique<RawEncoder>();
   }
-  if (settings.kind == "chebyshev") {
-    return std::make_unique<ChebyshevEncoder>(settings.chebyshev_coefficients);
-  }
-  if (settings.kind == "raw") return std::make_unique<RawEncoder>();
-  throw std::invalid_argument("codec.kind must be \"nn\", \"chebyshev\" or \"raw\", got \"" +
-                              settings.kind + "\"");
+  throw std::invalid_argument("codec.kind: not a codec (" +
+                              std::to_string(static_cast<int>(settings.kind)) + ")");
 }
 
 int payloadFloats(const CodecSettings& settings, int prediction_steps) {
-  if (settings.kind == "nn") return TanhNetwork::parameterCount(settings.nn_hidden_neurons);
-  if (settings.kind == "chebyshev") return kStateSize * settings.chebyshev_coefficients;
-  if (settings.kind == "raw") return kStateSize * (prediction_steps + 1);
-  throw std::invalid_argument("codec.kind must be \"nn\", \"chebyshev\" or \"raw\", got \"" +
-                              settings.kind + "\"");
-}
-
-std::string codecName(CodecKind kind) {
-  switch (kind) {
+  switch (settings.kind) {
     case CodecKind::kNeuralNetwork:
-      return "nn";
+      return TanhNetwork::parameterCount(settings.nn_hidden_neurons);
     case CodecKind::kChebyshev:
-      return "chebyshev";
+      return kStateSize * settings.chebyshev_coefficients;
     case CodecKind::kRaw:
-      return "raw";
+      return kStateSize * (prediction_steps + 1);
   }
-  return "unknown";
+  throw std::invalid_argument("codec.kind: not a codec (" +
+                              std::to_string(static_cast<int>(settings.kind)) + ")");
 }
 
 }  // namespace dnmpc

@@ -36,15 +36,12 @@ class TrajectoryEncoder {
 // Largest horizon a packet may describe; decodeTrajectory rejects longer ones.
 inline constexpr int kMaxHorizonSteps = 10000;
 
-// "nn", "chebyshev" or "raw"; throws std::invalid_argument naming codec.kind otherwise, and
-// for out-of-range nn_hidden_neurons, nn_max_iterations or chebyshev_coefficients.
+// The codec of settings.kind; throws std::invalid_argument for out-of-range nn_hidden_neurons,
+// nn_max_iterations or chebyshev_coefficients.
 std::unique_ptr<TrajectoryEncoder> makeEncoder(const CodecSettings& settings);
 
 // Payload floats of the plans the codec of `settings` encodes over prediction_steps steps
-// (codec_layout.h); throws std::invalid_argument for an unknown codec.kind.
+// (codec_layout.h).
 int payloadFloats(const CodecSettings& settings, int prediction_steps);
-
-// "nn", "chebyshev", "raw" (the CodecSettings::kind spelling), "unknown" for other values.
-std::string codecName(CodecKind kind);
 
 }  // namespace dnmpc

@@ -45,13 +45,9 @@ LocalController::LocalController(const VehicleModel& model, const LocalControlle
   spinning(kOmega) = 1.0;
   yaw_decay_ = model_.step(spinning, Input::Zero())(kOmega);
   yaw_gain_ = model_.step(State::Zero(), Input(0.5, -0.5))(kOmega);
-  if (config_.collision.mode != "potential" && config_.collision.mode != "constraints") {
-    throw std::invalid_argument(
-        "LocalController: collision.mode must be potential or constraints, got '" +
-        config_.collision.mode + "'");
-  }
-  constraint_mode_ = config_.collision.enabled && config_.collision.mode == "constraints";
-  distance_form_ = config_.collision.constraint_form == "distance";
+  constraint_mode_ =
+      config_.collision.enabled && config_.collision.mode == CollisionMode::kConstraints;
+  distance_form_ = config_.collision.constraint_form == ConstraintForm::kDistance;
   data_.separation_penalty = config_.collision.constraint_penalty;
   data_.separation_penalty_ratio = config_.collision.constraint_penalty_ratio;
 }

@@ -122,8 +122,8 @@ class LocalController {
   bool has_last_ = false;
   State disturbance_ = State::Zero();
   FilterParameters filter_;
-  bool constraint_mode_ = false;  // collision.mode == "constraints", parsed once
-  bool distance_form_ = false;    // collision.constraint_form == "distance"
+  bool constraint_mode_ = false;  // collision.mode constraints (and enabled)
+  bool distance_form_ = false;    // collision.constraint_form distance
   std::vector<bool> separated_;   // per neighbour: under separation constraints this solve
   Eigen::VectorXd solution_;
   double yaw_decay_ = 1.0;  // omega+ = yaw_decay_ omega + yaw_gain_ (u_R - u_L)

@@ -6,28 +6,6 @@
 
 namespace dnmpc {
 
-FilterKind parseFilterKind(const std::string& name) {
-  if (name == "spatial") return FilterKind::kSpatial;
-  if (name == "average") return FilterKind::kAverage;
-  if (name == "forgetting") return FilterKind::kForgetting;
-  throw std::invalid_argument(
-      "collision.filter: expected \"spatial\", \"average\" or "
-      "\"forgetting\", got \"" +
-      name + "\"");
-}
-
-const char* filterKindName(FilterKind kind) {
-  switch (kind) {
-    case FilterKind::kSpatial:
-      return "spatial";
-    case FilterKind::kAverage:
-      return "average";
-    case FilterKind::kForgetting:
-      return "forgetting";
-  }
-  return "unknown";
-}
-
 void computeFilterWeights(const FilterParameters& filter,
                           const Eigen::Ref<const Eigen::VectorXd>& reference_distances_m,
                           Eigen::Ref<Eigen::VectorXd> weights) {

@@ -4,20 +4,10 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <string>
+
+#include "common/settings/scenario_settings.h"  // FilterKind (collision.filter)
 
 namespace dnmpc {
-
-enum class FilterKind {
-  kSpatial,     // lambda strictly decreasing in d_k: the paper's spatial filter (Corollary 1)
-  kAverage,     // lambda = 1: plain average distance (ablation)
-  kForgetting,  // lambda_k = f^k: time-based forgetting factor (ablation)
-};
-
-// Parses CollisionSettings::filter ("spatial" | "average" | "forgetting"); throws
-// std::invalid_argument naming the value and the accepted ones.
-FilterKind parseFilterKind(const std::string& name);
-const char* filterKindName(FilterKind kind);
 
 // What the weights need besides the distances.
 struct FilterParameters {

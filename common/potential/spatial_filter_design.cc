@@ -93,7 +93,7 @@ SpatialFilterDesign designSpatialFilter(const SpatialFilterBoundTerms& terms, do
 FilterParameters filterParameters(const CollisionSettings& settings,
                                   const SpatialFilterDesign& design) {
   FilterParameters filter;
-  filter.kind = parseFilterKind(settings.filter);
+  filter.kind = settings.filter;
   filter.weight_ratio = design.weight_ratio;
   filter.forgetting_factor = settings.forgetting_factor;
   return filter;

@@ -1,6 +1,6 @@
 # Scenario settings: the plain structs and their semantic validation (pure: Eigen, std and the
 # graph module), and the YAML adapter that maps files onto them.
-add_library(dnmpc_settings scenario_validation.cc scenario_graph.cc)
+add_library(dnmpc_settings setting_names.cc scenario_validation.cc scenario_graph.cc)
 add_library(dnmpc::settings ALIAS dnmpc_settings)
 target_include_directories(dnmpc_settings PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dnmpc_settings

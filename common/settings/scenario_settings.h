@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "common/codec/encoded_trajectory.h"
 #include "common/core/types.h"
 #include "common/core/vehicle_model.h"
 
@@ -19,6 +20,21 @@ enum class AgentRole {
   kFollower,     // tracks the leader's decoded plan plus its formation offset
   kIndependent,  // tracks its own waypoints_m; neighbours matter only for collisions
 };
+
+// The enum settings below are written in YAML by their names (setting_names.h): the names are
+// those after each enumerator.
+enum class TerminalMethod { kLqr, kLmi };                  // lqr | lmi
+enum class CostFrame { kReference, kWorld };               // reference | world
+enum class DelayDistribution { kUniform, kFixed, kNone };  // uniform | fixed | none
+enum class CollisionMode { kPotential, kConstraints };     // potential | constraints
+enum class ConstraintForm { kHalfPlanes, kDistance };      // half_planes | distance
+// The collision potential's filter weights (common/potential/filter_weights.h).
+enum class FilterKind {
+  kSpatial,     // spatial: lambda strictly decreasing in d_k, the paper's filter (Corollary 1)
+  kAverage,     // average: lambda = 1, plain average distance (ablation)
+  kForgetting,  // forgetting: lambda_k = f^k, a time-based forgetting factor (ablation)
+};
+// codec.kind is the packets' CodecKind (common/codec/encoded_trajectory.h): nn | chebyshev | raw
 
 // One vehicle.
 struct AgentSettings {
@@ -60,11 +76,12 @@ struct WeightSettings {
       (Eigen::Matrix<double, kInputSize, 1>() << 0.01, 0.01).finished();
   double neighbour_weight_scale = 0.25;        // S^ij = scale * Q
   double leader_neighbour_weight_scale = 0.2;  // S^1j = scale * S^ij
-  std::string terminal_method = "lqr";         // "lqr" (Lyapunov equation) | "lmi" (Problem 2)
-  // Frame of Q and S_ij: "reference" weighs the error along and across the reference's heading
-  // (the controller is the same in every direction; at heading 0 it is the paper's Q), "world"
+  // lqr (Lyapunov equation) | lmi (Problem 2)
+  TerminalMethod terminal_method = TerminalMethod::kLqr;
+  // Frame of Q and S_ij: reference weighs the error along and across the reference's heading
+  // (the controller is the same in every direction; at heading 0 it is the paper's Q), world
   // weighs world x and y (the paper as printed).
-  std::string cost_frame = "reference";
+  CostFrame cost_frame = CostFrame::kReference;
   // The auxiliary law k_f and Q_f are designed with R_aux = scale * R (>= 1). Q_f then still
   // satisfies the Lyapunov inequality with R itself, and a gentler K keeps the law's tail well
   // behaved far from cruise: with scale 1 the solver often hit its iteration limit.
@@ -79,7 +96,8 @@ struct ConstraintSettings {
 
 // Simulated network delay (the kernel here has no netem; the delay is the application's).
 struct DelaySettings {
-  std::string distribution = "uniform";  // "uniform" in [min, max] | "fixed" (= max) | "none"
+  // uniform in [min, max] | fixed (= max) | none
+  DelayDistribution distribution = DelayDistribution::kUniform;
   double min_delay_s = 0.1;              // T
   double max_delay_s = 0.6;              // 6T
   bool per_hop = true;                   // relayed packets draw one delay per hop
@@ -92,7 +110,7 @@ struct DelaySettings {
 
 // Trajectory compression (codec.h).
 struct CodecSettings {
-  std::string kind = "nn";             // "nn" (the paper's network) | "chebyshev" | "raw"
+  CodecKind kind = CodecKind::kNeuralNetwork;  // nn (the paper's network) | chebyshev | raw
   int nn_hidden_neurons = 6;           // H_L; 6 gives the paper's 84 weights and biases
   int nn_max_iterations = 30;          // Levenberg-Marquardt iterations per warm-started fit
   int chebyshev_coefficients = 14;     // per state; 6 x 14 = 84 floats, the paper's budget
@@ -102,22 +120,22 @@ struct CodecSettings {
 struct CollisionSettings {
   bool enabled = true;                 // false: no potential (ablation)
   double safety_radius_m = 5.0;        // R_min
-  // "spatial" (weights decreasing with distance, Corollary 1), "average" (lambda = 1) or
-  // "forgetting" (weights decreasing with the time index): the latter two for ablations.
-  std::string filter = "spatial";
+  // spatial (weights decreasing with distance, Corollary 1), average (lambda = 1) or
+  // forgetting (weights decreasing with the time index): the latter two for ablations.
+  FilterKind filter = FilterKind::kSpatial;
   double design_margin = 2.0;          // b_bar > 1 of Corollary 1
   double min_weight_ratio = 10.0;      // lambda_max / lambda_min used when a_t gives less
-  double forgetting_factor = 0.95;     // per step, for filter = "forgetting"
+  double forgetting_factor = 0.95;     // per step, for filter forgetting
   // J_0 in (J + J_0)(1 + Phi): the paper's J (1 + Phi) has J_0 = 0, so an agent exactly on its
   // reference (J = 0) feels no repulsion; a constant J_0 leaves the optimum unchanged when no
   // neighbour is on collision course.
   double potential_cost_floor = 0.0;
 
-  // How separation is kept. "potential": the paper's (J + J_0)(1 + Phi) above, a soft penalty.
-  // "constraints": for every nearby agent, ||p_i(k) - p_j(k)|| >= R_min + margin_j(k) over the
+  // How separation is kept. potential: the paper's (J + J_0)(1 + Phi) above, a soft penalty.
+  // constraints: for every nearby agent, ||p_i(k) - p_j(k)|| >= R_min + margin_j(k) over the
   // horizon as half-planes re-linearised at each step's warm start, with an exact-penalty slack
   // (common/nmpc/local_problem.h); the potential is then off.
-  std::string mode = "potential";
+  CollisionMode mode = CollisionMode::kPotential;
   // Constraint mode. The margin of neighbour j at prediction step k is the codec's error
   // bound (carried by the packet) + plan_age_margin_mps * a + plan_age_margin_mps2 * a^2 / 2
   // for a decoded plan of age a (the neighbour has re-planned meanwhile: the drift of a plan
@@ -139,11 +157,11 @@ struct CollisionSettings {
   // Agents within this distance are sensed (position and velocity, one step old) whether or
   // not a communication link exists; 0: only agents with a plan count.
   double sensing_radius_m = 40.0;
-  // "half_planes": linear rows n_k . (p_k - q_k) >= R_min + margin_k, normals from the warm
-  // start (with the passing offset below); "distance": the exact nonconvex row
+  // half_planes: linear rows n_k . (p_k - q_k) >= R_min + margin_k, normals from the warm
+  // start (with the passing offset below); distance: the exact nonconvex row
   // |p_k - q_k| >= R_min + margin_k with its exact Hessian (no side chosen in advance; the
   // passing offset is then unused).
-  std::string constraint_form = "half_planes";
+  ConstraintForm constraint_form = ConstraintForm::kHalfPlanes;
   // A neighbour gets constraint rows when the warm start comes within R_min + margin + this.
   double activation_distance_m = 10.0;
   // Exact penalty per metre of slack (one slack per neighbour and prediction step).

@@ -6,15 +6,10 @@
 #include <stdexcept>
 
 #include "common/graph/topology.h"
+#include "common/settings/setting_names.h"
 
 namespace dnmpc {
 namespace {
-
-std::string joinNames(const std::vector<std::string>& names) {
-  std::string joined;
-  for (const std::string& name : names) joined += (joined.empty() ? "" : ", ") + name;
-  return joined;
-}
 
 std::string numberText(double value) {
   std::ostringstream text;
@@ -66,13 +61,6 @@ void requireAtLeast(const std::string& key_path, int value, int minimum) {
   if (value < minimum) {
     fail(key_path,
          "expected an integer >= " + std::to_string(minimum) + ", got " + std::to_string(value));
-  }
-}
-
-void requireOneOf(const std::string& key_path, const std::string& value,
-                  const std::vector<std::string>& names) {
-  if (std::find(names.begin(), names.end(), value) == names.end()) {
-    fail(key_path, "unknown value '" + value + "'; expected one of " + joinNames(names));
   }
 }
 
@@ -139,7 +127,7 @@ void validateAgents(const ScenarioSettings& settings) {
       requirePolyline(path + ".waypoints_m", agent.waypoints_m, 2, "for an independent agent");
     } else if (!agent.waypoints_m.empty()) {
       fail(path + ".waypoints_m",
-           "only independent agents have their own waypoints; the " + agentRoleName(agent.role) +
+           "only independent agents have their own waypoints; the " + settingName(agent.role) +
                (agent.role == AgentRole::kLeader ? " flies mission.waypoints_m"
                                                  : " follows the leader's plan"));
     }
@@ -208,66 +196,6 @@ void validateAgents(const ScenarioSettings& settings) {
 
 }  // namespace
 
-const std::vector<std::string>& agentRoleNames() {
-  static const std::vector<std::string> names{"leader", "follower", "independent"};
-  return names;
-}
-
-const std::vector<std::string>& terminalMethodNames() {
-  static const std::vector<std::string> names{"lqr", "lmi"};
-  return names;
-}
-
-const std::vector<std::string>& costFrameNames() {
-  static const std::vector<std::string> names{"reference", "world"};
-  return names;
-}
-
-const std::vector<std::string>& delayDistributionNames() {
-  static const std::vector<std::string> names{"uniform", "fixed", "none"};
-  return names;
-}
-
-const std::vector<std::string>& codecKindNames() {
-  static const std::vector<std::string> names{"nn", "chebyshev", "raw"};
-  return names;
-}
-
-const std::vector<std::string>& collisionFilterNames() {
-  static const std::vector<std::string> names{"spatial", "average", "forgetting"};
-  return names;
-}
-
-const std::vector<std::string>& constraintFormNames() {
-  static const std::vector<std::string> names{"half_planes", "distance"};
-  return names;
-}
-
-const std::vector<std::string>& collisionModeNames() {
-  static const std::vector<std::string> names{"potential", "constraints"};
-  return names;
-}
-
-std::string agentRoleName(AgentRole role) {
-  switch (role) {
-    case AgentRole::kLeader:
-      return "leader";
-    case AgentRole::kFollower:
-      return "follower";
-    case AgentRole::kIndependent:
-      return "independent";
-  }
-  return "unknown";
-}
-
-AgentRole agentRoleFromName(const std::string& name) {
-  if (name == "leader") return AgentRole::kLeader;
-  if (name == "follower") return AgentRole::kFollower;
-  if (name == "independent") return AgentRole::kIndependent;
-  throw std::invalid_argument("unknown role '" + name + "'; expected one of " +
-                              joinNames(agentRoleNames()));
-}
-
 void validateScenario(const ScenarioSettings& settings) {
   if (settings.name.empty()) fail("name", "expected a non-empty name (it names run directories)");
   requirePositive("duration_s", settings.duration_s);
@@ -288,8 +216,6 @@ void validateScenario(const ScenarioSettings& settings) {
   requireNonNegative("weights.neighbour_weight_scale", weights.neighbour_weight_scale);
   requireNonNegative("weights.leader_neighbour_weight_scale",
                      weights.leader_neighbour_weight_scale);
-  requireOneOf("weights.terminal_method", weights.terminal_method, terminalMethodNames());
-  requireOneOf("weights.cost_frame", weights.cost_frame, costFrameNames());
   if (!(weights.auxiliary_input_weight_scale >= 1.0) ||
       !std::isfinite(weights.auxiliary_input_weight_scale)) {
     fail("weights.auxiliary_input_weight_scale",
@@ -303,7 +229,6 @@ void validateScenario(const ScenarioSettings& settings) {
   requirePositive("constraints.max_speed_mps", constraints.max_speed_mps);
 
   const DelaySettings& delay = settings.delay;
-  requireOneOf("delay.distribution", delay.distribution, delayDistributionNames());
   requireNonNegative("delay.min_delay_s", delay.min_delay_s);
   requireNonNegative("delay.max_delay_s", delay.max_delay_s);
   if (delay.max_delay_s < delay.min_delay_s) {
@@ -314,14 +239,12 @@ void validateScenario(const ScenarioSettings& settings) {
   requirePositive("delay.loss_threshold_s", delay.loss_threshold_s);
 
   const CodecSettings& codec = settings.codec;
-  requireOneOf("codec.kind", codec.kind, codecKindNames());
   requireAtLeast("codec.nn_hidden_neurons", codec.nn_hidden_neurons, 1);
   requireAtLeast("codec.nn_max_iterations", codec.nn_max_iterations, 1);
   requireAtLeast("codec.chebyshev_coefficients", codec.chebyshev_coefficients, 1);
 
   const CollisionSettings& collision = settings.collision;
   requirePositive("collision.safety_radius_m", collision.safety_radius_m);
-  requireOneOf("collision.filter", collision.filter, collisionFilterNames());
   requireFinite("collision.design_margin", collision.design_margin);
   if (!(collision.design_margin > 1.0)) {
     fail("collision.design_margin",
@@ -338,7 +261,6 @@ void validateScenario(const ScenarioSettings& settings) {
          "expected a factor in (0, 1], got " + numberText(collision.forgetting_factor));
   }
   requireNonNegative("collision.potential_cost_floor", collision.potential_cost_floor);
-  requireOneOf("collision.mode", collision.mode, collisionModeNames());
   requireNonNegative("collision.plan_age_margin_mps", collision.plan_age_margin_mps);
   requireNonNegative("collision.plan_age_margin_mps2", collision.plan_age_margin_mps2);
   requireNonNegative("collision.prediction_margin_mps", collision.prediction_margin_mps);
@@ -350,7 +272,6 @@ void validateScenario(const ScenarioSettings& settings) {
          "expected collision.sensing_radius_m > 0 with it (the correction uses sensed states), "
          "got sensing_radius_m " + numberText(collision.sensing_radius_m));
   }
-  requireOneOf("collision.constraint_form", collision.constraint_form, constraintFormNames());
   requireNonNegative("collision.activation_distance_m", collision.activation_distance_m);
   requirePositive("collision.constraint_penalty", collision.constraint_penalty);
   requireFinite("collision.constraint_penalty_ratio", collision.constraint_penalty_ratio);

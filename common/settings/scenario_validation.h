@@ -11,25 +11,10 @@
 
 namespace dnmpc {
 
-// The accepted strings of the string-valued enum fields.
-const std::vector<std::string>& agentRoleNames();          // leader, follower, independent
-const std::vector<std::string>& terminalMethodNames();     // weights.terminal_method
-const std::vector<std::string>& costFrameNames();          // weights.cost_frame
-const std::vector<std::string>& delayDistributionNames();  // delay.distribution
-const std::vector<std::string>& codecKindNames();          // codec.kind
-const std::vector<std::string>& collisionFilterNames();    // collision.filter
-const std::vector<std::string>& collisionModeNames();      // collision.mode
-const std::vector<std::string>& constraintFormNames();     // collision.constraint_form
-
-// "leader" | "follower" | "independent".
-std::string agentRoleName(AgentRole role);
-// Throws std::invalid_argument naming the accepted strings for anything else.
-AgentRole agentRoleFromName(const std::string& name);
-
 // Throws ScenarioError with the key path of the first problem found (e.g.
 // "agents[2].in_neighbours[0]"): non-finite numbers; non-positive sample time, duration,
 // vehicle parameters, limits or safety radius; N_p < 1, N_c < 1 or N_c > N_p; negative weights
-// or delays; max_delay < min_delay; design_margin <= 1; unknown enum strings; duplicate or
+// or delays; max_delay < min_delay; design_margin <= 1; duplicate or
 // negative agent ids; unknown, self or duplicate neighbours; no leader while there are
 // followers or more than one leader; a leader with a nonzero formation offset; own waypoints on
 // a non-independent agent; an independent agent with fewer than two waypoints; fewer than two

@@ -10,9 +10,12 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <optional>
 #include <sstream>
+#include <type_traits>
 
 #include "common/settings/scenario_validation.h"
+#include "common/settings/setting_names.h"
 
 namespace dnmpc {
 namespace {
@@ -112,15 +115,17 @@ void readValue(const Reader& reader, const YAML::Node& node, const std::string& 
   *value = node.Scalar();
 }
 
-void readValue(const Reader& reader, const YAML::Node& node, const std::string& path,
-               AgentRole* role) {
+// An enum setting by its name (setting_names.h).
+template <typename Enum>
+void readEnum(const Reader& reader, const YAML::Node& node, const std::string& path, Enum* value) {
   std::string name;
   readValue(reader, node, path, &name);
-  try {
-    *role = agentRoleFromName(name);
-  } catch (const std::invalid_argument& error) {
-    reader.fail(node, path, error.what());
+  const std::optional<Enum> parsed = settingFromName<Enum>(name);
+  if (!parsed) {
+    reader.fail(node, path,
+                "unknown value '" + name + "'; expected one of " + settingNameList<Enum>());
   }
+  *value = *parsed;
 }
 
 template <int Size>
@@ -189,7 +194,6 @@ void writeValue(YAML::Emitter& out, bool value) { out << (value ? "true" : "fals
 void writeValue(YAML::Emitter& out, const std::string& value) {
   out << YAML::DoubleQuoted << value;
 }
-void writeValue(YAML::Emitter& out, AgentRole role) { out << agentRoleName(role); }
 
 template <int Size>
 void writeValue(YAML::Emitter& out, const Eigen::Matrix<double, Size, 1>& vector) {
@@ -253,8 +257,8 @@ std::string allowedKeys() {
 }
 
 template <typename Struct>
-void readValue(const Reader& reader, const YAML::Node& node, const std::string& path,
-               Struct* value) {
+void readStruct(const Reader& reader, const YAML::Node& node, const std::string& path,
+                Struct* value) {
   if (!node.IsMap()) {
     reader.fail(
         node, path,
@@ -294,14 +298,29 @@ void readValue(const Reader& reader, const YAML::Node& node, const std::string& 
   }
 }
 
+// A settings struct by its field table, an enum by its name.
+template <typename Struct>
+void readValue(const Reader& reader, const YAML::Node& node, const std::string& path,
+               Struct* value) {
+  if constexpr (std::is_enum_v<Struct>) {
+    readEnum(reader, node, path, value);
+  } else {
+    readStruct(reader, node, path, value);
+  }
+}
+
 template <typename Struct>
 void writeValue(YAML::Emitter& out, const Struct& value) {
-  out << YAML::BeginMap;
-  for (const Field<Struct>& entry : fieldsOf<Struct>()) {
-    out << YAML::Key << entry.name << YAML::Value;
-    entry.write(out, value);
+  if constexpr (std::is_enum_v<Struct>) {
+    out << settingName(value);
+  } else {
+    out << YAML::BeginMap;
+    for (const Field<Struct>& entry : fieldsOf<Struct>()) {
+      out << YAML::Key << entry.name << YAML::Value;
+      entry.write(out, value);
+    }
+    out << YAML::EndMap;
   }
-  out << YAML::EndMap;
 }
 
 // Tables in dependency order: a struct's table comes after the tables of its members.

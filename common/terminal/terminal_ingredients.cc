@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/settings/setting_names.h"
 #include "common/terminal/discrete_lqr.h"
 #include "common/terminal/lmi_terminal_design.h"
 #include "common/terminal/nonlinear_terminal_check.h"
@@ -27,12 +28,8 @@ void requireSymmetricPsd(const StateMatrix& matrix, const char* name) {
 TerminalIngredients designTerminalIngredients(const VehicleModel& model, double cruise_speed_mps,
                                               const StateMatrix& Q, const InputWeight& R,
                                               const StateMatrix& S_sum, double max_thrust_n,
-                                              double max_yaw_rate_radps, const std::string& method,
+                                              double max_yaw_rate_radps, TerminalMethod method,
                                               const TerminalDesignSettings& settings) {
-  if (method != "lqr" && method != "lmi") {
-    throw std::invalid_argument("weights.terminal_method: expected \"lqr\" or \"lmi\", got \"" +
-                                method + "\"");
-  }
   if (!(settings.lyapunov_margin > 0.0) || !std::isfinite(settings.lyapunov_margin)) {
     throw std::invalid_argument("terminal design: lyapunov_margin must be > 0, got " +
                                 std::to_string(settings.lyapunov_margin));
@@ -50,7 +47,7 @@ TerminalIngredients designTerminalIngredients(const VehicleModel& model, double 
   ingredients.method = method;
   ingredients.cruise_input = linearization.cruise_input;
   ingredients.cruise_speed_mps = cruise_speed_mps;
-  if (method == "lqr") {
+  if (method == TerminalMethod::kLqr) {
     ingredients.gain = lqr.gain;
     ingredients.terminal_weight = (1.0 + settings.lyapunov_margin) * lqr.cost_to_go;
   } else {
@@ -78,7 +75,7 @@ TerminalIngredients designTerminalIngredients(const VehicleModel& model, double 
   ingredients.lyapunov_max_eigenvalue =
       Eigen::SelfAdjointEigenSolver<StateMatrix>(residual).eigenvalues().maxCoeff();
   if (!(ingredients.lyapunov_max_eigenvalue <= 0.0)) {
-    throw std::runtime_error("terminal design (" + method +
+    throw std::runtime_error("terminal design (" + settingName(method) +
                              "): the Lyapunov residual has a positive eigenvalue " +
                              std::to_string(ingredients.lyapunov_max_eigenvalue));
   }

@@ -3,8 +3,8 @@
 //   A_c' Q_f A_c - Q_f + Q + K' R K + S_sum <= 0   (with slack, see TerminalDesignSettings)
 // and the level a of X_f = {e : e' Q_f e <= a} on which the law respects |u| <= u_max and
 // |omega| <= omega_max and the nonlinear terminal condition holds. Offline, once per agent.
-//   "lqr": K, P from the DARE with weights (Q + S_sum, R); Q_f = (1 + delta) P.
-//   "lmi": the largest-volume set under Q_f <= kappa P (lmi_terminal_design.h).
+//   lqr: K, P from the DARE with weights (Q + S_sum, R); Q_f = (1 + delta) P.
+//   lmi: the largest-volume set under Q_f <= kappa P (lmi_terminal_design.h).
 // Both: linear_level in closed form (terminal_set.h), then level = the largest value <=
 // linear_level passing the sampled nonlinear check (nonlinear_terminal_check.h).
 #pragma once
@@ -13,6 +13,7 @@
 
 #include "common/core/types.h"
 #include "common/core/vehicle_model.h"
+#include "common/settings/scenario_settings.h"  // TerminalMethod
 #include "common/terminal/cruise_linearization.h"
 #include "common/terminal/terminal_design_settings.h"
 
@@ -31,17 +32,16 @@ struct TerminalIngredients {
   double volume = 0.0;                   // exp(log_volume)
   double lyapunov_max_eigenvalue = 0.0;  // of the residual above (<= -delta min eig(Q + S_sum))
   StateMatrix closed_loop = StateMatrix::Zero();  // A + B K of the linearisation
-  std::string method;                             // "lqr" | "lmi"
+  TerminalMethod method = TerminalMethod::kLqr;
 };
 
-// Throws std::invalid_argument for an unknown method, v0 <= 0, an uncontrollable
+// Throws std::invalid_argument for v0 <= 0, an uncontrollable
 // linearisation, weights that are not symmetric (semi)definite (Q, S_sum psd with Q + S_sum
 // pd; R pd), a cruise input at or above max_thrust_n, or bad settings; std::runtime_error if a
 // design fails its own checks.
 TerminalIngredients designTerminalIngredients(
     const VehicleModel& model, double cruise_speed_mps, const StateMatrix& Q, const InputWeight& R,
-    const StateMatrix& S_sum, double max_thrust_n, double max_yaw_rate_radps,
-    const std::string& method /* "lqr" | "lmi" */,
+    const StateMatrix& S_sum, double max_thrust_n, double max_yaw_rate_radps, TerminalMethod method,
     const TerminalDesignSettings& settings = TerminalDesignSettings());
 
 }  // namespace dnmpc

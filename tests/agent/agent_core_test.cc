@@ -34,7 +34,7 @@ TrajectoryPacket planPacketFrom(int origin, int sender, int hop, std::uint64_t s
     plan.states(kY, k) = y0_m;
   }
   CodecSettings raw;
-  raw.kind = "raw";
+  raw.kind = CodecKind::kRaw;
   TrajectoryPacket p;
   p.origin_id = origin;
   p.sender_id = sender;
@@ -285,7 +285,7 @@ TEST(AgentCoreTest, RejectsAnIdThatIsNotInTheScenario) {
 // A packet carries at most kMaxPayloadFloats (idl/dnmpc.idl): raw samples fit N_p = 681.
 TEST(AgentCoreTest, RefusesACodecWhosePlansExceedThePacketsBound) {
   ScenarioSettings scenario = paperWeak();
-  scenario.codec.kind = "raw";
+  scenario.codec.kind = CodecKind::kRaw;
   scenario.horizon.prediction_steps = 682;
   try {
     AgentCore core(scenario, 1, std::make_unique<IpoptSolver>());

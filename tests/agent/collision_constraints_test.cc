@@ -24,7 +24,7 @@ std::string scenarioPath(const std::string& name) {
 
 CollisionRunScore runAndScore(const std::string& file, ScenarioSettings* scenario) {
   *scenario = loadScenarioFile(scenarioPath(file));
-  EXPECT_EQ(scenario->collision.mode, "constraints") << file;
+  EXPECT_EQ(scenario->collision.mode, CollisionMode::kConstraints) << file;
   const ClosedLoopResult result = runClosedLoop(*scenario, ClosedLoopOptions{});
   return scoreCollisionRun(*scenario, result.reports);
 }

@@ -57,9 +57,6 @@ TEST(DelayModelTest, DrawsAreUniformInBoundsAndKeyedNotOrdered) {
 
 TEST(DelayModelTest, RejectsBadSettings) {
   DelaySettings bad = paperDelays();
-  bad.distribution = "gaussian";
-  EXPECT_THROW(DelayModel{bad}, std::invalid_argument);
-  bad = paperDelays();
   bad.max_delay_s = 0.05;
   EXPECT_THROW(DelayModel{bad}, std::invalid_argument);
 }

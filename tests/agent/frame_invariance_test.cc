@@ -18,6 +18,7 @@
 #include "common/core/angles.h"
 #include "common/settings/scenario_validation.h"
 #include "common/settings/scenario_yaml.h"
+#include "common/settings/setting_names.h"
 #include "tools/bench/frame_benchmark.h"
 #include "tools/scenario/scenario_generator.h"
 
@@ -35,9 +36,9 @@ ClosedLoopResult run(const ScenarioSettings& scenario, double duration_s) {
   return runClosedLoop(scenario, options);
 }
 
-ScenarioSettings paperWeak(const std::string& codec) {
+ScenarioSettings paperWeak(CodecKind codec) {
   ScenarioSettings scenario = loadScenarioFile(scenarioPath("paper_weak.yaml"));
-  EXPECT_EQ(scenario.weights.cost_frame, "reference");
+  EXPECT_EQ(scenario.weights.cost_frame, CostFrame::kReference);
   scenario.codec.kind = codec;
   validateScenario(scenario);
   return scenario;
@@ -46,7 +47,7 @@ ScenarioSettings paperWeak(const std::string& codec) {
 struct FrameCase {
   double rotate_deg;
   bool mirror;
-  std::string codec;
+  CodecKind codec;
 };
 
 class FrameInvarianceTest : public ::testing::TestWithParam<FrameCase> {};
@@ -70,20 +71,22 @@ TEST_P(FrameInvarianceTest, TransformedPaperScenarioFliesTheTransformedRun) {
   EXPECT_LE(d.heading_rad, 0.01) << d;
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    PaperWeak, FrameInvarianceTest,
-    ::testing::Values(FrameCase{90.0, false, "raw"}, FrameCase{45.0, false, "chebyshev"},
-                      FrameCase{60.0, true, "chebyshev"}),
-    [](const auto& info) {
-      return "Rotate" + std::to_string(static_cast<int>(info.param.rotate_deg)) +
-             (info.param.mirror ? "Mirror" : "") + "_" + info.param.codec;
-    });
+INSTANTIATE_TEST_SUITE_P(PaperWeak, FrameInvarianceTest,
+                         ::testing::Values(FrameCase{90.0, false, CodecKind::kRaw},
+                                           FrameCase{45.0, false, CodecKind::kChebyshev},
+                                           FrameCase{60.0, true, CodecKind::kChebyshev}),
+                         [](const auto& info) {
+                           return "Rotate" +
+                                  std::to_string(static_cast<int>(info.param.rotate_deg)) +
+                                  (info.param.mirror ? "Mirror" : "") + "_" +
+                                  settingName(info.param.codec);
+                         });
 
 // The test above can fail: with Q in the world frame (the paper as printed) the 90-degree copy
 // leaves the original within seconds (1.8 m in the first second when the issue was filed).
 TEST(FrameInvarianceWorldCostTest, WorldFrameCostDependsOnTheDirection) {
-  ScenarioSettings original = paperWeak("raw");
-  original.weights.cost_frame = "world";
+  ScenarioSettings original = paperWeak(CodecKind::kRaw);
+  original.weights.cost_frame = CostFrame::kWorld;
   scenario::TransformOptions transform;
   transform.rotation_rad = kPi / 2.0;
   const ScenarioSettings moved = scenario::transformScenario(original, transform).settings;

@@ -14,6 +14,7 @@
 
 #include "common/analysis/run_metrics.h"  // quantile: the one percentile of the project
 #include "common/codec/codec.h"
+#include "common/settings/setting_names.h"
 #include "tools/bench/bench_json.h"
 #include "tools/bench/recorded_plans.h"
 #include "tools/bench/synthetic_plans.h"
@@ -108,7 +109,7 @@ std::unique_ptr<TrajectoryEncoder> makeBenchmarkEncoder(const std::string& codec
     return std::make_unique<NeuralNetworkEncoder>(options);
   }
   CodecSettings settings = base;
-  settings.kind = codec;
+  settings.kind = requireSettingName<CodecKind>("--codecs", codec);
   return makeEncoder(settings);
 }
 

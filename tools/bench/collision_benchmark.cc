@@ -23,6 +23,7 @@
 #include "common/settings/scenario_graph.h"
 #include "common/settings/scenario_validation.h"
 #include "common/settings/scenario_yaml.h"
+#include "common/settings/setting_names.h"
 #include "tools/bench/bench_json.h"
 #include "tools/scenario/scenario_generator.h"
 
@@ -471,7 +472,7 @@ CLI::App* addCollisionBenchmarkCommand(CLI::App* app, CollisionBenchmarkOptions*
       ->check(CLI::PositiveNumber);
   command->add_option("--modes", options->modes, "collision.mode values, comma-separated")
       ->delimiter(',')
-      ->check(CLI::IsMember(collisionModeNames()))
+      ->check(CLI::IsMember(settingNames<CollisionMode>()))
       ->capture_default_str();
   command->add_option("--duration-s", options->duration_s,
                       "simulated time of every run (default: the generated one, longest "
@@ -512,7 +513,7 @@ int runCollisionBenchmark(const CollisionBenchmarkOptions& options, std::ostream
         crossing.radius_m = radius_m;
         crossing.seed = static_cast<std::uint64_t>(seed);
         ScenarioSettings settings = scenario::randomCrossing(base, crossing).settings;
-        settings.collision.mode = mode;
+        settings.collision.mode = requireSettingName<CollisionMode>("--modes", mode);
         if (options.duration_s > 0.0) settings.duration_s = options.duration_s;
         validateScenario(settings);
         CollisionRun run;

@@ -8,6 +8,7 @@
 #include "common/core/angles.h"
 #include "common/settings/scenario_validation.h"
 #include "common/settings/scenario_yaml.h"
+#include "common/settings/setting_names.h"
 
 namespace dnmpc::bench {
 namespace {
@@ -70,7 +71,7 @@ CLI::App* addFrameBenchmarkCommand(CLI::App* app, FrameBenchmarkOptions* options
   command->add_option("--perturb-m", options->perturb_m,
                       "move agent 1's initial x by this much in the transformed run, m");
   command->add_option("--codec", options->codec, "override codec.kind (nn, chebyshev, raw)")
-      ->check(CLI::IsMember(codecKindNames()));
+      ->check(CLI::IsMember(settingNames<CodecKind>()));
   command->add_option("--duration-s", options->duration_s, "simulated time (default: the scenario's)")
       ->check(CLI::PositiveNumber);
   command->add_option("--report-s", options->report_s,
@@ -87,7 +88,9 @@ int runFrameBenchmark(const FrameBenchmarkOptions& options, std::ostream& out, s
     return 2;
   }
   ScenarioSettings original = loadScenarioFile(options.scenario_path);
-  if (!options.codec.empty()) original.codec.kind = options.codec;
+  if (!options.codec.empty()) {
+    original.codec.kind = requireSettingName<CodecKind>("--codec", options.codec);
+  }
   if (options.duration_s > 0.0) original.duration_s = options.duration_s;
   validateScenario(original);
   scenario::TransformOptions transform;
@@ -100,7 +103,7 @@ int runFrameBenchmark(const FrameBenchmarkOptions& options, std::ostream& out, s
   ClosedLoopOptions run_options;
   run_options.duration_s = original.duration_s;
   err << "dnmpc-bench frame: running " << original.name << " (" << original.duration_s
-      << " s, codec " << original.codec.kind << ")\n";
+      << " s, codec " << settingName(original.codec.kind) << ")\n";
   const ClosedLoopResult a = runClosedLoop(original, run_options);
   err << "dnmpc-bench frame: running " << moved.name << "\n";
   const ClosedLoopResult b = runClosedLoop(moved, run_options);

@@ -3,12 +3,14 @@
 #pragma once
 
 #include <ostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "agent/closed_loop.h"
 #include "common/analysis/run_metrics.h"
 #include "common/settings/scenario_settings.h"
+#include "common/settings/setting_names.h"
 
 namespace dnmpc::experiments {
 
@@ -67,5 +69,17 @@ std::string scenarioPath(const ExperimentContext& context, const std::string& pa
 // Comma-separated numbers ("2,4,6"); throws std::invalid_argument naming the option otherwise.
 std::vector<double> parseNumberList(const std::string& text, const std::string& option_name);
 std::vector<std::string> parseNameList(const std::string& text);
+
+// Comma-separated names of an enum setting ("nn,raw", setting_names.h); throws
+// std::invalid_argument naming the option, the name and the accepted ones otherwise.
+template <typename Enum>
+std::vector<Enum> parseSettingList(const std::string& text, const std::string& option_name) {
+  std::vector<Enum> values;
+  for (const std::string& name : parseNameList(text)) {
+    values.push_back(requireSettingName<Enum>(option_name, name));
+  }
+  if (values.empty()) throw std::invalid_argument(option_name + ": expected at least one name");
+  return values;
+}
 
 }  // namespace dnmpc::experiments

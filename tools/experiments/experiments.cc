@@ -37,19 +37,22 @@ std::int64_t bytesOnTheWire(const RunData& data) {
   return bytes;
 }
 
-CodecSettings codecWithSize(const CodecSettings& base, const std::string& kind, int size) {
+CodecSettings codecWithSize(const CodecSettings& base, CodecKind kind, int size) {
   CodecSettings codec = base;
   codec.kind = kind;
-  if (kind == "nn" && size > 0) codec.nn_hidden_neurons = size;
-  if (kind == "chebyshev" && size > 0) codec.chebyshev_coefficients = size;
+  if (kind == CodecKind::kNeuralNetwork && size > 0) codec.nn_hidden_neurons = size;
+  if (kind == CodecKind::kChebyshev && size > 0) codec.chebyshev_coefficients = size;
   return codec;
 }
 
 std::string codecLabel(const CodecSettings& codec) {
-  if (codec.kind == "nn") return "nn H=" + std::to_string(codec.nn_hidden_neurons);
-  if (codec.kind == "chebyshev")
+  if (codec.kind == CodecKind::kNeuralNetwork) {
+    return "nn H=" + std::to_string(codec.nn_hidden_neurons);
+  }
+  if (codec.kind == CodecKind::kChebyshev) {
     return "chebyshev K=" + std::to_string(codec.chebyshev_coefficients);
-  return codec.kind;
+  }
+  return settingName(codec.kind);
 }
 
 // When repulsion shows in the motion: the first step, from the first step with a collision term
@@ -126,12 +129,13 @@ int runFiltersExperiment(const ExperimentContext& context, const FiltersOptions&
       {options.paper_scenario, options.paper_duration_s}};
   for (const auto& [path, duration_s] : scenarios) {
     const ScenarioSettings base = loadScenarioFile(scenarioPath(context, path));
-    for (const std::string& filter : options.filters) {
+    for (const std::optional<FilterKind>& kind : options.filters) {
       ScenarioSettings scenario = base;
-      if (filter == "off") {
-        scenario.collision.enabled = false;
+      const std::string filter = kind ? settingName(*kind) : "off";
+      if (kind) {
+        scenario.collision.filter = *kind;
       } else {
-        scenario.collision.filter = filter;
+        scenario.collision.enabled = false;
       }
       scenario.name = base.name + "_" + filter;
       progressLine(context, "filters: " + base.name + " with filter " + filter);
@@ -195,12 +199,12 @@ int runCodecsExperiment(const ExperimentContext& context, const CodecsOptions& o
 
   std::vector<CodecSettings> configs;
   for (double h : options.nn_hidden) {
-    configs.push_back(codecWithSize(base.codec, "nn", static_cast<int>(h)));
+    configs.push_back(codecWithSize(base.codec, CodecKind::kNeuralNetwork, static_cast<int>(h)));
   }
   for (double k : options.chebyshev_coefficients) {
-    configs.push_back(codecWithSize(base.codec, "chebyshev", static_cast<int>(k)));
+    configs.push_back(codecWithSize(base.codec, CodecKind::kChebyshev, static_cast<int>(k)));
   }
-  configs.push_back(codecWithSize(base.codec, "raw", 0));
+  configs.push_back(codecWithSize(base.codec, CodecKind::kRaw, 0));
 
   Table rd;
   rd.title = "Rate-distortion on recorded closed-loop plans (" + base.name + ")";
@@ -230,12 +234,12 @@ int runCodecsExperiment(const ExperimentContext& context, const CodecsOptions& o
         ++plans;
       }
     }
-    const std::string size = codec.kind == "nn" ? std::to_string(codec.nn_hidden_neurons)
-                             : codec.kind == "chebyshev"
-                                 ? std::to_string(codec.chebyshev_coefficients)
-                                 : "-";
+    const std::string size =
+        codec.kind == CodecKind::kNeuralNetwork ? std::to_string(codec.nn_hidden_neurons)
+        : codec.kind == CodecKind::kChebyshev   ? std::to_string(codec.chebyshev_coefficients)
+                                                : "-";
     rd.rows.push_back(
-        {codec.kind, size, cell(static_cast<long long>(payload)),
+        {settingName(codec.kind), size, cell(static_cast<long long>(payload)),
          cell(static_cast<long long>(overhead)), cell(static_cast<long long>(payload + overhead)),
          cell(compressionFactor(payload, overhead, horizon_steps), 3),
          cell(static_cast<long long>(wire)), cell(plans > 0 ? std::sqrt(squares / plans) : NAN),
@@ -264,10 +268,10 @@ int runCodecsExperiment(const ExperimentContext& context, const CodecsOptions& o
                   "fallbacks",
                   "cpu_s_per_sim_s",
                   "duration_s"};
-  for (const std::string& kind : options.closed_loop_codecs) {
+  for (const CodecKind kind : options.closed_loop_codecs) {
     ScenarioSettings scenario = base;
     scenario.codec.kind = kind;
-    scenario.name = base.name + "_" + kind;
+    scenario.name = base.name + "_" + settingName(kind);
     progressLine(context, "codecs: closed loop with " + codecLabel(scenario.codec));
     const RunOutcome run =
         runAndAnalyse(context, scenario, "codecs_" + scenario.name, options.closed_loop_duration_s);
@@ -314,11 +318,11 @@ int runDelaysExperiment(const ExperimentContext& context, const DelaysOptions& o
     ScenarioSettings scenario = base;
     const double max_delay_s = steps * sample_time_s;
     if (steps == 0.0) {
-      scenario.delay.distribution = "none";
+      scenario.delay.distribution = DelayDistribution::kNone;
       scenario.delay.min_delay_s = 0.0;
       scenario.delay.max_delay_s = 0.0;
     } else {
-      scenario.delay.distribution = "uniform";
+      scenario.delay.distribution = DelayDistribution::kUniform;
       scenario.delay.min_delay_s = std::min(sample_time_s, max_delay_s);
       scenario.delay.max_delay_s = max_delay_s;
     }
@@ -448,10 +452,10 @@ int runWireExperiment(const ExperimentContext& context, const WireOptions& optio
   std::string plans_directory;
   std::vector<RunMetrics> measured;
   std::vector<std::pair<std::int64_t, std::int64_t>> traffic;  // packets, bytes
-  for (const std::string& kind : options.codecs) {
+  for (const CodecKind kind : options.codecs) {
     ScenarioSettings scenario = base;
     scenario.codec.kind = kind;
-    scenario.name = base.name + "_" + kind;
+    scenario.name = base.name + "_" + settingName(kind);
     progressLine(context, "wire: closed loop with " + codecLabel(scenario.codec));
     const RunOutcome run =
         runAndAnalyse(context, scenario, "wire_" + scenario.name, options.duration_s, 10);
@@ -465,7 +469,7 @@ int runWireExperiment(const ExperimentContext& context, const WireOptions& optio
   }
   double raw_bytes = measured.empty() ? 0.0 : measured.front().raw_wire_bytes;
   for (std::size_t k = 0; k < measured.size(); ++k) {
-    if (options.codecs[k] == "raw") raw_bytes = measured[k].wire_bytes_mean;
+    if (options.codecs[k] == CodecKind::kRaw) raw_bytes = measured[k].wire_bytes_mean;
   }
   for (std::size_t k = 0; k < measured.size(); ++k) {
     const RunMetrics& m = measured[k];
@@ -497,12 +501,15 @@ int runWireExperiment(const ExperimentContext& context, const WireOptions& optio
   }
   const PlannedTrajectory& plan = sequences.front().plans.front();
   std::vector<CodecSettings> configs;
-  for (double h : options.nn_hidden) configs.push_back(codecWithSize(base.codec, "nn", int(h)));
-  for (double k : options.chebyshev_coefficients) {
-    configs.push_back(codecWithSize(base.codec, "chebyshev", static_cast<int>(k)));
+  for (double h : options.nn_hidden) {
+    configs.push_back(codecWithSize(base.codec, CodecKind::kNeuralNetwork, static_cast<int>(h)));
   }
-  configs.push_back(codecWithSize(base.codec, "raw", 0));
-  const int raw_wire = wireBytes(makeEncoder(codecWithSize(base.codec, "raw", 0))->encode(plan));
+  for (double k : options.chebyshev_coefficients) {
+    configs.push_back(codecWithSize(base.codec, CodecKind::kChebyshev, static_cast<int>(k)));
+  }
+  configs.push_back(codecWithSize(base.codec, CodecKind::kRaw, 0));
+  const int raw_wire =
+      wireBytes(makeEncoder(codecWithSize(base.codec, CodecKind::kRaw, 0))->encode(plan));
   for (const CodecSettings& codec : configs) {
     const EncodedTrajectory encoded = makeEncoder(codec)->encode(plan);
     sizes.rows.push_back({codecLabel(codec), cell(static_cast<long long>(encoded.payload.size())),

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,7 +26,9 @@ struct FiltersOptions {
   std::string paper_scenario = "scenarios/paper_weak.yaml";
   double crossing_duration_s = 20.0;  // the four meet at the origin near t = 10 s
   double paper_duration_s = 40.0;     // convergence and the first corner (t = 30 s)
-  std::vector<std::string> filters = {"spatial", "average", "forgetting", "off"};
+  // Filters compared; nothing: the potential off.
+  std::vector<std::optional<FilterKind>> filters = {FilterKind::kSpatial, FilterKind::kAverage,
+                                                    FilterKind::kForgetting, std::nullopt};
   double evasion_threshold_m = 1.0;  // deviation from the own goal that counts as evading
 };
 int runFiltersExperiment(const ExperimentContext& context, const FiltersOptions& options);
@@ -38,7 +41,8 @@ struct CodecsOptions {
   std::vector<double> nn_hidden = {2, 4, 6, 8, 10};
   std::vector<double> chebyshev_coefficients = {4, 6, 8, 10, 12, 14, 16, 18, 20};
   double closed_loop_duration_s = 40.0;  // through the first corner
-  std::vector<std::string> closed_loop_codecs = {"nn", "chebyshev", "raw"};
+  std::vector<CodecKind> closed_loop_codecs = {CodecKind::kNeuralNetwork, CodecKind::kChebyshev,
+                                               CodecKind::kRaw};
 };
 int runCodecsExperiment(const ExperimentContext& context, const CodecsOptions& options);
 
@@ -53,7 +57,8 @@ int runDelaysExperiment(const ExperimentContext& context, const DelaysOptions& o
 struct WireOptions {
   std::string scenario = "scenarios/paper_weak.yaml";
   double duration_s = 5.0;
-  std::vector<std::string> codecs = {"nn", "chebyshev", "raw"};
+  std::vector<CodecKind> codecs = {CodecKind::kNeuralNetwork, CodecKind::kChebyshev,
+                                   CodecKind::kRaw};
   std::vector<double> nn_hidden = {2, 4, 6, 8, 10};
   std::vector<double> chebyshev_coefficients = {4, 8, 14, 20};
 };

@@ -14,6 +14,8 @@
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "tools/experiments/experiments.h"
@@ -24,6 +26,9 @@
 
 int main(int argc, char** argv) {
   using namespace dnmpc::experiments;
+  using dnmpc::CodecKind;
+  using dnmpc::FilterKind;
+  using dnmpc::requireSettingName;
   CLI::App app{"dnmpc-experiment: closed-loop experiments with tables (markdown, CSV) and plots"};
   app.require_subcommand(1);
   ExperimentContext context;
@@ -167,13 +172,21 @@ int main(int argc, char** argv) {
     context.out_directory = out_directory + "/" + chosen->get_name();
     std::filesystem::create_directories(context.out_directory);
     if (filters_app->parsed()) {
-      filters.filters = parseNameList(filter_list);
+      filters.filters.clear();
+      for (const std::string& name : parseNameList(filter_list)) {
+        if (name == "off") {
+          filters.filters.push_back(std::nullopt);
+        } else {
+          filters.filters.push_back(requireSettingName<FilterKind>("--filters", name));
+        }
+      }
+      if (filters.filters.empty()) throw std::invalid_argument("--filters: expected at least one");
       return runFiltersExperiment(context, filters);
     }
     if (codecs_app->parsed()) {
       codecs.nn_hidden = parseNumberList(nn_sizes, "--nn-hidden");
       codecs.chebyshev_coefficients = parseNumberList(chebyshev_sizes, "--chebyshev");
-      codecs.closed_loop_codecs = parseNameList(closed_loop_codecs);
+      codecs.closed_loop_codecs = parseSettingList<CodecKind>(closed_loop_codecs, "--closed-loop");
       return runCodecsExperiment(context, codecs);
     }
     if (delays_app->parsed()) {
@@ -192,7 +205,7 @@ int main(int argc, char** argv) {
       return runLatencyExperiment(context, latency);
     }
     if (wire_app->parsed()) {
-      wire.codecs = parseNameList(wire_codecs);
+      wire.codecs = parseSettingList<CodecKind>(wire_codecs, "--codecs");
       return runWireExperiment(context, wire);
     }
   } catch (const std::exception& e) {

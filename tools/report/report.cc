@@ -14,6 +14,7 @@
 #include "common/settings/scenario_graph.h"
 #include "common/settings/scenario_validation.h"
 #include "common/settings/scenario_yaml.h"
+#include "common/settings/setting_names.h"
 #include "tools/launch/child_process.h"
 
 #ifndef DNMPC_SOURCE_DIR
@@ -180,7 +181,7 @@ Json plotInfo(const ScenarioSettings& scenario, const RunMetrics& m) {
   for (const AgentSettings& a : scenario.agents) {
     Json agent = Json::object();
     agent["id"] = a.id;
-    agent["role"] = agentRoleName(a.role);
+    agent["role"] = settingName(a.role);
     agent["formation_offset_m"] = vectorJson(a.formation_offset_m);
     Json waypoints = Json::array();
     for (const Vector2& w : a.waypoints_m) waypoints.push_back(vectorJson(w));
@@ -233,10 +234,11 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunAnalysis& 
   if (!scenario.description.empty()) md << scenario.description << "\n\n";
   md << "Simulated " << format(m.sim_duration_s) << " s (" << m.steps
      << " steps of T = " << format(m.sample_time_s) << " s), " << m.agent_count
-     << " agents, codec `" << m.codec << "`, collision filter `" << scenario.collision.filter << "`"
+     << " agents, codec `" << m.codec << "`, collision filter `"
+     << settingName(scenario.collision.filter) << "`"
      << (scenario.collision.enabled ? "" : " (collision potential disabled)") << ", delays "
-     << scenario.delay.distribution << " in [" << format(scenario.delay.min_delay_s) << ", "
-     << format(scenario.delay.max_delay_s) << "] s per hop. Definitions of every number: "
+     << settingName(scenario.delay.distribution) << " in [" << format(scenario.delay.min_delay_s)
+     << ", " << format(scenario.delay.max_delay_s) << "] s per hop. Definitions of every number: "
      << "`common/analysis/run_metrics.h`; all of them are in `metrics.json`.\n\n";
 
   md << "## Summary\n\n| metric | value |\n|---|---|\n";

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -129,7 +130,7 @@ std::vector<int> followerInNeighbours(FormationTopology topology, int k,
 
 // A relay chain so long that a plan can outlive the loss threshold on its way.
 std::vector<std::string> relayWarnings(const ScenarioSettings& settings) {
-  if (settings.delay.distribution == "none") return {};
+  if (settings.delay.distribution == DelayDistribution::kNone) return {};
   const std::vector<int> hops = scenarioTopology(settings).hopsFrom(leaderId(settings));
   const auto worst = std::max_element(hops.begin(), hops.end());
   const double worst_age_s = *worst * settings.delay.max_delay_s;
@@ -143,39 +144,26 @@ std::vector<std::string> relayWarnings(const ScenarioSettings& settings) {
 
 }  // namespace
 
-const std::vector<std::string>& formationShapeNames() {
-  static const std::vector<std::string> names = {"wedge", "line", "grid"};
-  return names;
-}
-
-const std::vector<std::string>& formationTopologyNames() {
-  static const std::vector<std::string> names = {"chain", "k-nearest", "all"};
-  return names;
-}
-
 namespace {
 
 template <typename Enum>
-Enum enumFromName(const std::string& option, const std::string& name,
-                  const std::vector<std::string>& names) {
-  const auto found = std::find(names.begin(), names.end(), name);
-  if (found == names.end()) {
-    std::string expected;
-    for (const std::string& n : names) expected += (expected.empty() ? "" : ", ") + n;
-    throw ScenarioGeneratorError(option,
-                                 option + " " + name + ": expected one of " + expected);
+Enum formationEnumFromName(const std::string& option, const std::string& name) {
+  const std::optional<Enum> value = settingFromName<Enum>(name);
+  if (!value) {
+    throw ScenarioGeneratorError(
+        option, option + " " + name + ": expected one of " + settingNameList<Enum>());
   }
-  return static_cast<Enum>(found - names.begin());
+  return *value;
 }
 
 }  // namespace
 
 FormationShape formationShapeFromName(const std::string& name) {
-  return enumFromName<FormationShape>("--shape", name, formationShapeNames());
+  return formationEnumFromName<FormationShape>("--shape", name);
 }
 
 FormationTopology formationTopologyFromName(const std::string& name) {
-  return enumFromName<FormationTopology>("--topology", name, formationTopologyNames());
+  return formationEnumFromName<FormationTopology>("--topology", name);
 }
 
 GeneratedScenario randomCrossing(const ScenarioSettings& base, const RandomCrossingOptions& options) {
@@ -315,8 +303,8 @@ GeneratedScenario formation(const ScenarioSettings& base, const FormationOptions
                     heading_rad + heading_perturbation_rad, speed_mps);
     settings.agents.push_back(agent);
   }
-  const std::string shape_name = formationShapeNames()[static_cast<int>(options.shape)];
-  const std::string topology_name = formationTopologyNames()[static_cast<int>(options.topology)];
+  const std::string shape_name = settingName(options.shape);
+  const std::string topology_name = settingName(options.topology);
   settings.name = !options.name.empty() ? options.name
                                         : "formation_" + shape_name + "_" + topology_name + "_n" +
                                               std::to_string(n) + "_s" +
@@ -406,3 +394,28 @@ std::string scenarioFileText(const ScenarioSettings& settings, const std::string
 }
 
 }  // namespace dnmpc::scenario
+
+namespace dnmpc {
+
+template <>
+const std::vector<SettingName<scenario::FormationShape>>&
+settingNameTable<scenario::FormationShape>() {
+  using scenario::FormationShape;
+  static const std::vector<SettingName<FormationShape>> table{{FormationShape::kWedge, "wedge"},
+                                                              {FormationShape::kLine, "line"},
+                                                              {FormationShape::kGrid, "grid"}};
+  return table;
+}
+
+template <>
+const std::vector<SettingName<scenario::FormationTopology>>&
+settingNameTable<scenario::FormationTopology>() {
+  using scenario::FormationTopology;
+  static const std::vector<SettingName<FormationTopology>> table{
+      {FormationTopology::kChain, "chain"},
+      {FormationTopology::kKNearest, "k-nearest"},
+      {FormationTopology::kAll, "all"}};
+  return table;
+}
+
+}  // namespace dnmpc

@@ -37,6 +37,7 @@
 #include <vector>
 
 #include "common/settings/scenario_settings.h"
+#include "common/settings/setting_names.h"
 
 namespace dnmpc::scenario {
 
@@ -64,8 +65,7 @@ struct RandomCrossingOptions {
 enum class FormationShape { kWedge, kLine, kGrid };
 enum class FormationTopology { kChain, kKNearest, kAll };
 
-const std::vector<std::string>& formationShapeNames();     // wedge, line, grid
-const std::vector<std::string>& formationTopologyNames();  // chain, k-nearest, all
+// Names: wedge, line, grid and chain, k-nearest, all (their tables: settingNameTable below).
 // Throw ScenarioGeneratorError naming --shape / --topology and the accepted names.
 FormationShape formationShapeFromName(const std::string& name);
 FormationTopology formationTopologyFromName(const std::string& name);
@@ -119,3 +119,12 @@ double minimumStartSeparation(const ScenarioSettings& settings);
 std::string scenarioFileText(const ScenarioSettings& settings, const std::string& command_line);
 
 }  // namespace dnmpc::scenario
+
+namespace dnmpc {
+template <>
+const std::vector<SettingName<scenario::FormationShape>>&
+settingNameTable<scenario::FormationShape>();
+template <>
+const std::vector<SettingName<scenario::FormationTopology>>&
+settingNameTable<scenario::FormationTopology>();
+}  // namespace dnmpc

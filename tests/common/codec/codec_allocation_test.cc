@@ -7,6 +7,7 @@
 #include <new>
 
 #include "common/codec/codec.h"
+#include "common/settings/setting_names.h"
 #include "tests/common/codec/test_plans.h"
 
 namespace {
@@ -34,7 +35,7 @@ long allocationsDuring(const std::function<void()>& work) {
 }
 
 TEST(CodecAllocationTest, SamplingAndResamplingAllocateNothing) {
-  for (const std::string kind : {"nn", "chebyshev", "raw"}) {
+  for (const CodecKind kind : {CodecKind::kNeuralNetwork, CodecKind::kChebyshev, CodecKind::kRaw}) {
     CodecSettings settings;
     settings.kind = kind;
     const DecodeResult decoded =
@@ -48,7 +49,7 @@ TEST(CodecAllocationTest, SamplingAndResamplingAllocateNothing) {
         sink += trajectory.sample(trajectory.startTime_s() + t)(kX);
       resample(trajectory, trajectory.startTime_s() + 0.3, 0.1, 50, &out);
     };
-    EXPECT_EQ(allocationsDuring(work), 0) << kind;
+    EXPECT_EQ(allocationsDuring(work), 0) << settingName(kind);
     EXPECT_TRUE(std::isfinite(sink));
   }
 }

@@ -8,6 +8,7 @@
 
 #include "common/codec/codec.h"
 #include "common/core/angles.h"
+#include "common/settings/setting_names.h"
 #include "tests/common/codec/test_plans.h"
 
 namespace dnmpc {
@@ -17,8 +18,7 @@ using testing::makePlan;
 using testing::PlanShape;
 
 struct CodecCase {
-  std::string kind;
-  CodecKind codec;
+  CodecKind kind;
   int payload_floats;
   int overhead_floats;
   double max_position_error_m;  // what each codec must achieve on the test plans
@@ -26,9 +26,9 @@ struct CodecCase {
 };
 
 const CodecCase kCodecs[] = {
-    {"nn", CodecKind::kNeuralNetwork, 84, 6, 0.1, 1.0},
-    {"chebyshev", CodecKind::kChebyshev, 84, 0, 0.05, 1.0},
-    {"raw", CodecKind::kRaw, 6 * 51, 0, 1e-4, 1e-4},
+    {CodecKind::kNeuralNetwork, 84, 6, 0.1, 1.0},
+    {CodecKind::kChebyshev, 84, 0, 0.05, 1.0},
+    {CodecKind::kRaw, 6 * 51, 0, 1e-4, 1e-4},
 };
 
 class CodecRoundTripTest : public ::testing::TestWithParam<std::tuple<int, PlanShape>> {};
@@ -39,11 +39,11 @@ TEST_P(CodecRoundTripTest, DecodedPlanIsWithinTheReportedBound) {
   CodecSettings settings;
   settings.kind = codec.kind;
   const auto encoder = makeEncoder(settings);
-  EXPECT_EQ(encoder->kind(), codec.codec);
+  EXPECT_EQ(encoder->kind(), codec.kind);
 
   EncodeStats stats;
   const EncodedTrajectory encoded = encoder->encode(plan, &stats);
-  EXPECT_EQ(encoded.codec, codec.codec);
+  EXPECT_EQ(encoded.codec, codec.kind);
   EXPECT_EQ(encoded.stamp_ns, plan.stamp_ns);
   EXPECT_EQ(encoded.sample_time_s, plan.sample_time_s);
   EXPECT_EQ(encoded.horizon_steps, 50);
@@ -59,7 +59,7 @@ TEST_P(CodecRoundTripTest, DecodedPlanIsWithinTheReportedBound) {
   const DecodeResult decoded = decodeTrajectory(encoded);
   ASSERT_TRUE(decoded.trajectory.has_value()) << decoded.error;
   const DecodedTrajectory& trajectory = *decoded.trajectory;
-  EXPECT_EQ(trajectory.codec(), codec.codec);
+  EXPECT_EQ(trajectory.codec(), codec.kind);
   EXPECT_DOUBLE_EQ(trajectory.startTime_s(), plan.stamp_ns * 1e-9);
   EXPECT_NEAR(trajectory.endTime_s(), plan.stamp_ns * 1e-9 + 5.0, 1e-9);
   EXPECT_EQ(trajectory.errorBound_m(), static_cast<double>(encoded.error_bound_m));
@@ -79,8 +79,8 @@ TEST_P(CodecRoundTripTest, DecodedPlanIsWithinTheReportedBound) {
   EXPECT_NEAR(max_state_error, stats.max_state_error, 1e-9);
   // The other states are reproduced too, not only the positions.
   EXPECT_LT(stats.max_state_error, codec.max_state_error);
-  std::printf("%s: max position error %.3g m, max state error %.3g\n", codec.kind.c_str(),
-              stats.max_position_error_m, stats.max_state_error);
+  std::printf("%s: max position error %.3g m, max state error %.3g\n",
+              settingName(codec.kind).c_str(), stats.max_position_error_m, stats.max_state_error);
 
   // Between samples a smooth plan stays close as well (midpoints, against the exact dynamics).
   const VehicleModel half_step(VehicleParameters{}, 0.05);
@@ -108,10 +108,10 @@ TEST_P(CodecRoundTripTest, CompressionFactorCountsTheOverhead) {
 }
 
 std::string caseName(const ::testing::TestParamInfo<std::tuple<int, PlanShape>>& info) {
-  const std::string kind = kCodecs[std::get<0>(info.param)].kind;
-  return (kind == "nn"    ? std::string("NeuralNetwork")
-          : kind == "raw" ? "Raw"
-                          : "Chebyshev") +
+  const CodecKind kind = kCodecs[std::get<0>(info.param)].kind;
+  return (kind == CodecKind::kNeuralNetwork ? std::string("NeuralNetwork")
+          : kind == CodecKind::kRaw         ? "Raw"
+                                            : "Chebyshev") +
          testing::planShapeName(std::get<1>(info.param));
 }
 
@@ -132,30 +132,31 @@ TEST(CodecSizeTest, PaperCompressionFactor) {
   EXPECT_EQ(wireBytes(84, 6), 53 + 360);
 }
 
-TEST(MakeEncoderTest, BuildsEachKindAndRejectsUnknownOnes) {
+TEST(MakeEncoderTest, BuildsEachKindAndRejectsValuesThatAreNoCodec) {
   CodecSettings settings;
-  settings.kind = "nn";
+  settings.kind = CodecKind::kNeuralNetwork;
   EXPECT_EQ(makeEncoder(settings)->kind(), CodecKind::kNeuralNetwork);
-  settings.kind = "chebyshev";
+  settings.kind = CodecKind::kChebyshev;
   EXPECT_EQ(makeEncoder(settings)->kind(), CodecKind::kChebyshev);
-  settings.kind = "raw";
+  settings.kind = CodecKind::kRaw;
   EXPECT_EQ(makeEncoder(settings)->kind(), CodecKind::kRaw);
-  for (const std::string bad : {"", "NN", "zip", "chebychev"}) {
-    settings.kind = bad;
+  // Names are checked where they are read (scenario_yaml_test); a value outside the enum (a
+  // corrupted or cast one) is still refused here, by name of the key.
+  for (const int bad : {0, 4, 255}) {
+    settings.kind = static_cast<CodecKind>(bad);
     try {
       makeEncoder(settings);
-      ADD_FAILURE() << "accepted kind \"" << bad << "\"";
+      ADD_FAILURE() << "accepted codec " << bad;
     } catch (const std::invalid_argument& error) {
       EXPECT_NE(std::string(error.what()).find("codec.kind"), std::string::npos) << error.what();
-      EXPECT_NE(std::string(error.what()).find("\"" + bad + "\""), std::string::npos)
-          << error.what();
     }
+    EXPECT_THROW(payloadFloats(settings, 50), std::invalid_argument) << bad;
   }
 }
 
 TEST(MakeEncoderTest, RejectsOutOfRangeCodecSettings) {
   CodecSettings settings;
-  settings.kind = "nn";
+  settings.kind = CodecKind::kNeuralNetwork;
   for (int hidden : {0, -1, kMaxHiddenNeurons + 1}) {
     settings.nn_hidden_neurons = hidden;
     EXPECT_THROW(makeEncoder(settings), std::invalid_argument) << hidden;
@@ -163,25 +164,25 @@ TEST(MakeEncoderTest, RejectsOutOfRangeCodecSettings) {
   settings.nn_hidden_neurons = 6;
   settings.nn_max_iterations = 0;
   EXPECT_THROW(makeEncoder(settings), std::invalid_argument);
-  settings.kind = "chebyshev";
+  settings.kind = CodecKind::kChebyshev;
   settings.chebyshev_coefficients = 0;
   EXPECT_THROW(makeEncoder(settings), std::invalid_argument);
 }
 
 TEST(EncoderInputTest, RejectsMalformedPlans) {
-  for (const std::string kind : {"nn", "chebyshev", "raw"}) {
+  for (const CodecKind kind : {CodecKind::kNeuralNetwork, CodecKind::kChebyshev, CodecKind::kRaw}) {
     CodecSettings settings;
     settings.kind = kind;
     const auto encoder = makeEncoder(settings);
     PlannedTrajectory plan = makePlan(PlanShape::kTurning);
     plan.states(kY, 7) = std::nan("");
-    EXPECT_THROW(encoder->encode(plan), std::invalid_argument) << kind;
+    EXPECT_THROW(encoder->encode(plan), std::invalid_argument) << settingName(kind);
     plan = makePlan(PlanShape::kTurning);
     plan.sample_time_s = 0.0;
-    EXPECT_THROW(encoder->encode(plan), std::invalid_argument) << kind;
+    EXPECT_THROW(encoder->encode(plan), std::invalid_argument) << settingName(kind);
     plan.sample_time_s = 0.1;
     plan.states.conservativeResize(kStateSize, 1);
-    EXPECT_THROW(encoder->encode(plan), std::invalid_argument) << kind;
+    EXPECT_THROW(encoder->encode(plan), std::invalid_argument) << settingName(kind);
   }
   // Fewer samples than Chebyshev coefficients cannot be fitted.
   ChebyshevEncoder chebyshev(14);
@@ -189,15 +190,15 @@ TEST(EncoderInputTest, RejectsMalformedPlans) {
 }
 
 TEST(EncoderInputTest, ShortHorizonsRoundTrip) {
-  for (const std::string kind : {"nn", "chebyshev", "raw"}) {
+  for (const CodecKind kind : {CodecKind::kNeuralNetwork, CodecKind::kChebyshev, CodecKind::kRaw}) {
     CodecSettings settings;
     settings.kind = kind;
     settings.chebyshev_coefficients = 4;
     const PlannedTrajectory plan = makePlan(PlanShape::kTurning, 0, 3);
     EncodeStats stats;
     const EncodedTrajectory encoded = makeEncoder(settings)->encode(plan, &stats);
-    ASSERT_TRUE(decodeTrajectory(encoded).trajectory.has_value()) << kind;
-    EXPECT_LT(stats.max_position_error_m, 0.01) << kind;
+    ASSERT_TRUE(decodeTrajectory(encoded).trajectory.has_value()) << settingName(kind);
+    EXPECT_LT(stats.max_position_error_m, 0.01) << settingName(kind);
   }
 }
 

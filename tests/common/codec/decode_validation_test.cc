@@ -10,6 +10,7 @@
 
 #include "common/codec/codec.h"
 #include "common/codec/codec_layout.h"
+#include "common/settings/setting_names.h"
 #include "tests/common/codec/test_plans.h"
 
 namespace dnmpc {
@@ -19,8 +20,8 @@ using testing::makePlan;
 using testing::PlanShape;
 
 // The encoder's packet for a turning plan, encoded once per codec (the fuzz test copies it).
-const EncodedTrajectory& validPacket(const std::string& kind) {
-  static std::map<std::string, EncodedTrajectory> packets;
+const EncodedTrajectory& validPacket(CodecKind kind) {
+  static std::map<CodecKind, EncodedTrajectory> packets;
   auto found = packets.find(kind);
   if (found == packets.end()) {
     CodecSettings settings;
@@ -42,13 +43,13 @@ void expectRejected(const EncodedTrajectory& encoded, const std::string& field,
   EXPECT_NE(result.error.find("expected"), std::string::npos) << result.error;
 }
 
-class DecodeValidationTest : public ::testing::TestWithParam<std::string> {
+class DecodeValidationTest : public ::testing::TestWithParam<CodecKind> {
  protected:
   void mutate(const std::function<void(EncodedTrajectory*)>& change, const std::string& field,
               const std::string& what) {
     EncodedTrajectory encoded = validPacket(GetParam());
     change(&encoded);
-    expectRejected(encoded, field, GetParam() + ": " + what);
+    expectRejected(encoded, field, settingName(GetParam()) + ": " + what);
   }
 };
 
@@ -73,8 +74,8 @@ TEST_P(DecodeValidationTest, RejectsBadHorizons) {
   }
   // A sane horizon that does not match the payload is a size error (the network's payload does
   // not depend on the horizon).
-  if (GetParam() != "nn") {
-    const int horizon = GetParam() == "raw" ? 49 : 5;
+  if (GetParam() != CodecKind::kNeuralNetwork) {
+    const int horizon = GetParam() == CodecKind::kRaw ? 49 : 5;
     mutate([horizon](EncodedTrajectory* e) { e->horizon_steps = horizon; }, "payload",
            "horizon not matching the payload");
   }
@@ -99,7 +100,7 @@ TEST_P(DecodeValidationTest, RejectsWrongPayloadSizes) {
   // The IDL's bound, whatever the codec and horizon claim.
   mutate([](EncodedTrajectory* e) { e->payload.resize(kMaxPayloadFloats + 1, 0.0f); },
          "at most 4096", "one float beyond the type's bound");
-  if (GetParam() == "nn") {
+  if (GetParam() == CodecKind::kNeuralNetwork) {
     // 13 H + 6 with H beyond the limit.
     mutate(
         [](EncodedTrajectory* e) {
@@ -115,7 +116,7 @@ TEST_P(DecodeValidationTest, RejectsWrongNormalisationSizes) {
          "one float more");
   mutate([](EncodedTrajectory* e) { e->normalisation.resize(kMaxNormalisationFloats + 1, 1.0f); },
          "at most 4096 and 64", "one float beyond the type's bound");
-  if (GetParam() == "nn") {
+  if (GetParam() == CodecKind::kNeuralNetwork) {
     mutate([](EncodedTrajectory* e) { e->normalisation.pop_back(); }, "normalisation",
            "one float fewer");
     mutate([](EncodedTrajectory* e) { e->normalisation.clear(); }, "normalisation", "empty");
@@ -130,7 +131,7 @@ TEST_P(DecodeValidationTest, RejectsNonFiniteFloats) {
       mutate([bad, index](EncodedTrajectory* e) { e->payload[index] = bad; },
              "payload[" + std::to_string(index) + "]", "non-finite payload");
     }
-    if (GetParam() == "nn") {
+    if (GetParam() == CodecKind::kNeuralNetwork) {
       mutate([bad](EncodedTrajectory* e) { e->normalisation[3] = bad; }, "normalisation[3]",
              "non-finite normalisation");
     }
@@ -188,7 +189,11 @@ TEST_P(DecodeValidationTest, SurvivesRandomMutations) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllCodecs, DecodeValidationTest,
-                         ::testing::Values("nn", "chebyshev", "raw"));
+                         ::testing::Values(CodecKind::kNeuralNetwork, CodecKind::kChebyshev,
+                                           CodecKind::kRaw),
+                         [](const ::testing::TestParamInfo<CodecKind>& info) {
+                           return settingName(info.param);
+                         });
 
 }  // namespace
 }  // namespace dnmpc

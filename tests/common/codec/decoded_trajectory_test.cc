@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "common/codec/codec.h"
+#include "common/settings/setting_names.h"
 #include "tests/common/codec/test_plans.h"
 
 namespace dnmpc {
@@ -15,7 +16,7 @@ namespace {
 using testing::makePlan;
 using testing::PlanShape;
 
-DecodedTrajectory encodeAndDecode(const std::string& kind, const PlannedTrajectory& plan) {
+DecodedTrajectory encodeAndDecode(CodecKind kind, const PlannedTrajectory& plan) {
   CodecSettings settings;
   settings.kind = kind;
   const DecodeResult result = decodeTrajectory(makeEncoder(settings)->encode(plan));
@@ -23,7 +24,7 @@ DecodedTrajectory encodeAndDecode(const std::string& kind, const PlannedTrajecto
   return *result.trajectory;
 }
 
-class DecodedTrajectoryTest : public ::testing::TestWithParam<std::string> {};
+class DecodedTrajectoryTest : public ::testing::TestWithParam<CodecKind> {};
 
 TEST_P(DecodedTrajectoryTest, ClampsBeforeTheFirstSample) {
   const DecodedTrajectory trajectory = encodeAndDecode(GetParam(), makePlan(PlanShape::kTurning));
@@ -113,7 +114,11 @@ TEST_P(DecodedTrajectoryTest, CopiesSampleIdentically) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllCodecs, DecodedTrajectoryTest,
-                         ::testing::Values("nn", "chebyshev", "raw"));
+                         ::testing::Values(CodecKind::kNeuralNetwork, CodecKind::kChebyshev,
+                                           CodecKind::kRaw),
+                         [](const ::testing::TestParamInfo<CodecKind>& info) {
+                           return settingName(info.param);
+                         });
 
 }  // namespace
 }  // namespace dnmpc

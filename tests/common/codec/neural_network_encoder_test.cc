@@ -97,7 +97,7 @@ TEST(NeuralNetworkEncoderTest, ResetForgetsThePreviousWeights) {
 TEST(NeuralNetworkEncoderTest, HiddenLayerSizeSetsThePayload) {
   for (int hidden : {2, 4, 6, 10}) {
     CodecSettings settings;
-    settings.kind = "nn";
+    settings.kind = CodecKind::kNeuralNetwork;
     settings.nn_hidden_neurons = hidden;
     EncodeStats stats;
     const EncodedTrajectory encoded =

@@ -238,7 +238,7 @@ TEST(LocalControllerTest, SeparationConstraintsKeepTheDistanceAndPassOnTheRight)
   c.problem.terminal_gain.setZero();
   c.problem.terminal_level = 1e6;
   c.collision.enabled = true;
-  c.collision.mode = "constraints";
+  c.collision.mode = CollisionMode::kConstraints;
   c.collision.safety_radius_m = 5.0;
   const double margin = 0.5;
   const VehicleModel model(VehicleParameters{}, 0.1);

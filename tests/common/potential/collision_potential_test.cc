@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "common/settings/setting_names.h"
+
 namespace dnmpc {
 namespace {
 
@@ -65,7 +67,7 @@ TEST(CollisionPotential, GrowsAsTheTrajectoriesApproach) {
       std::vector<NeighbourPotentialTerm> terms(1);
       scheduleNeighbourTerm(filterOf(kind), kSafetyRadiusM, own, neighbour, &terms[0]);
       const double potential = collisionPotential(own, terms, kSmoothingM);
-      EXPECT_GT(potential, previous) << filterKindName(kind) << " at " << lateral_m << " m";
+      EXPECT_GT(potential, previous) << settingName(kind) << " at " << lateral_m << " m";
       previous = potential;
     }
   }
@@ -107,7 +109,7 @@ TEST(CollisionPotential, NegativeGradientIncreasesTheWeightedAverageDistance) {
           weightedDistance(own, term.positions_m, term.weights, kSmoothingM) / term.weights.sum();
       const double after_m =
           weightedDistance(moved, term.positions_m, term.weights, kSmoothingM) / term.weights.sum();
-      EXPECT_GT(after_m, before_m) << filterKindName(kind);
+      EXPECT_GT(after_m, before_m) << settingName(kind);
     }
     EXPECT_LT(collisionPotential(moved, terms, kSmoothingM),
               collisionPotential(own, terms, kSmoothingM));

@@ -72,9 +72,6 @@ TEST(FilterWeights, ForgettingWeightsDecreaseWithTheTimeIndex) {
 }
 
 TEST(FilterWeights, RejectsBadSettings) {
-  EXPECT_THROW(parseFilterKind("gaussian"), std::invalid_argument);
-  EXPECT_EQ(parseFilterKind("forgetting"), FilterKind::kForgetting);
-  EXPECT_STREQ(filterKindName(parseFilterKind("spatial")), "spatial");
   Eigen::VectorXd weights(3);
   FilterParameters filter;
   filter.weight_ratio = 1.0;  // not strictly decreasing

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "common/potential/collision_potential.h"
+#include "common/settings/setting_names.h"
 #include "tests/support/finite_difference.h"
 
 namespace dnmpc {
@@ -182,7 +183,7 @@ TEST_P(PotentialDerivativeSweep, MatchesFiniteDifferences) {
 std::string sweepName(const ::testing::TestParamInfo<SweepParameter>& info) {
   const auto [derivative, separation_m, kind, seed] = info.param;
   const int separation_mm = static_cast<int>(separation_m * 1000.0);
-  return std::string(derivativeName(derivative)) + "_" + filterKindName(kind) + "_sep" +
+  return std::string(derivativeName(derivative)) + "_" + settingName(kind) + "_sep" +
          std::to_string(separation_mm) + "mm_seed" + std::to_string(seed);
 }
 

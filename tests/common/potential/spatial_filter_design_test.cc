@@ -94,7 +94,7 @@ TEST(SpatialFilterDesign, CapsTheRatioAndRejectsBadSettings) {
 
 TEST(SpatialFilterDesign, FilterParametersComeFromTheSettings) {
   CollisionSettings settings;
-  settings.filter = "forgetting";
+  settings.filter = FilterKind::kForgetting;
   settings.forgetting_factor = 0.9;
   SpatialFilterDesign design;
   design.weight_ratio = 7.0;
@@ -102,8 +102,6 @@ TEST(SpatialFilterDesign, FilterParametersComeFromTheSettings) {
   EXPECT_EQ(filter.kind, FilterKind::kForgetting);
   EXPECT_DOUBLE_EQ(filter.forgetting_factor, 0.9);
   EXPECT_DOUBLE_EQ(filter.weight_ratio, 7.0);
-  settings.filter = "nearest";
-  EXPECT_THROW(filterParameters(settings, design), std::invalid_argument);
 }
 
 }  // namespace

@@ -9,3 +9,7 @@ dnmpc_add_test(scenario_yaml_test
 # The shipped scenarios are read from the source tree (DNMPC_SOURCE_DIR under ctest).
 target_compile_definitions(scenario_yaml_test
   PRIVATE DNMPC_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+dnmpc_add_test(setting_names_test
+  SOURCES setting_names_test.cc
+  LIBS dnmpc::settings)

@@ -109,14 +109,6 @@ TEST(ScenarioValidationTest, IndependentAgentsNeedNoLeader) {
   EXPECT_EQ(validationErrorOf(settings).keyPath(), "mission.waypoints_m[0]");
 }
 
-TEST(ScenarioValidationTest, RoleNamesRoundTrip) {
-  for (AgentRole role : {AgentRole::kLeader, AgentRole::kFollower, AgentRole::kIndependent}) {
-    EXPECT_EQ(agentRoleFromName(agentRoleName(role)), role);
-  }
-  EXPECT_EQ(agentRoleNames().size(), 3u);
-  EXPECT_THROW(agentRoleFromName("Leader"), std::invalid_argument);
-}
-
 TEST(ScenarioErrorTest, MessageFormats) {
   EXPECT_EQ(std::string(ScenarioError("a.b", "bad").what()), "a.b: bad");
   EXPECT_EQ(std::string(ScenarioError("f.yaml", 23, "agents[2].id", "bad").what()),

@@ -232,7 +232,7 @@ const std::vector<BadFileCase>& badFileCases() {
        "mass_kg: 0", "expected a positive number"},
       // Unknown enum strings.
       {"UnknownRole", "    role: leader", "    role: leeder", "agents[0].role", "role: leeder",
-       "unknown role 'leeder'; expected one of leader, follower, independent"},
+       "unknown value 'leeder'; expected one of leader, follower, independent"},
       {"UnknownCodecKind", "  kind: nn", "  kind: zip", "codec.kind", "kind: zip",
        "unknown value 'zip'; expected one of nn, chebyshev, raw"},
       {"UnknownCollisionFilter", "  filter: spatial", "  filter: median", "collision.filter",
@@ -387,11 +387,11 @@ TEST(ShippedScenarioTest, PaperWeakIsTheSectionVSetUp) {
   EXPECT_EQ(settings.weights.leader_neighbour_weight_scale, 0.2);
   EXPECT_EQ(settings.collision.safety_radius_m, 5.0);
   EXPECT_EQ(settings.constraints.max_speed_mps, 40.0);
-  EXPECT_EQ(settings.delay.distribution, "uniform");
+  EXPECT_EQ(settings.delay.distribution, DelayDistribution::kUniform);
   EXPECT_DOUBLE_EQ(settings.delay.min_delay_s, settings.horizon.sample_time_s);
   EXPECT_DOUBLE_EQ(settings.delay.max_delay_s, 6.0 * settings.horizon.sample_time_s);
   EXPECT_TRUE(settings.delay.per_hop);
-  EXPECT_EQ(settings.codec.kind, "nn");
+  EXPECT_EQ(settings.codec.kind, CodecKind::kNeuralNetwork);
   EXPECT_NEAR(settings.duration_s, 80.0, 10.0);
 
   const Topology topology = scenarioTopology(settings);
@@ -523,30 +523,30 @@ TEST(ScenarioRoundTripTest, EveryFieldAndAwkwardValuesRoundTrip) {
   settings.weights.input_weight_diag << 0.3, 0.7;
   settings.weights.neighbour_weight_scale = 0.1;
   settings.weights.leader_neighbour_weight_scale = 0.0;
-  settings.weights.terminal_method = "lmi";
-  settings.weights.cost_frame = "world";
+  settings.weights.terminal_method = TerminalMethod::kLmi;
+  settings.weights.cost_frame = CostFrame::kWorld;
   settings.weights.auxiliary_input_weight_scale = 250.0;
   settings.constraints.max_thrust_n = 5.5;
   settings.constraints.max_yaw_rate_radps = 0.9;
   settings.constraints.max_speed_mps = 30.0;
-  settings.delay.distribution = "fixed";
+  settings.delay.distribution = DelayDistribution::kFixed;
   settings.delay.min_delay_s = 0.0;
   settings.delay.max_delay_s = 0.3;
   settings.delay.per_hop = false;
   settings.delay.loss_threshold_s = 0.7;
   settings.delay.seed = 18446744073709551615u;
-  settings.codec.kind = "chebyshev";
+  settings.codec.kind = CodecKind::kChebyshev;
   settings.codec.nn_hidden_neurons = 9;
   settings.codec.nn_max_iterations = 3;
   settings.codec.chebyshev_coefficients = 20;
   settings.collision.enabled = false;
   settings.collision.safety_radius_m = 4.5;
-  settings.collision.filter = "forgetting";
+  settings.collision.filter = FilterKind::kForgetting;
   settings.collision.design_margin = 1.5;
   settings.collision.min_weight_ratio = 1.0;
   settings.collision.forgetting_factor = 0.9;
   settings.collision.potential_cost_floor = 0.25;
-  settings.collision.mode = "constraints";
+  settings.collision.mode = CollisionMode::kConstraints;
   settings.collision.plan_age_margin_mps = 0.7;
   settings.collision.plan_age_margin_mps2 = 4.5;
   settings.collision.prediction_margin_mps = 0.3;
@@ -554,7 +554,7 @@ TEST(ScenarioRoundTripTest, EveryFieldAndAwkwardValuesRoundTrip) {
   settings.collision.clearance_m = 0.75;
   settings.collision.sensed_plan_correction = true;
   settings.collision.sensing_radius_m = 25.0;
-  settings.collision.constraint_form = "distance";
+  settings.collision.constraint_form = ConstraintForm::kDistance;
   settings.collision.activation_distance_m = 7.5;
   settings.collision.constraint_penalty = 123.0;
   settings.collision.constraint_penalty_ratio = 7.0;

@@ -13,6 +13,7 @@
 #include <tuple>
 
 #include "common/core/angles.h"
+#include "common/settings/setting_names.h"
 #include "common/terminal/discrete_lqr.h"
 #include "common/terminal/nonlinear_terminal_check.h"
 #include "common/terminal/terminal_set.h"
@@ -36,7 +37,7 @@ StateMatrix stateWeight() {
 InputWeight inputWeight() { return 0.01 * InputWeight::Identity(); }
 StateMatrix neighbourWeightSum() { return 0.5 * stateWeight(); }
 
-TerminalIngredients design(const std::string& method, double speed_mps) {
+TerminalIngredients design(TerminalMethod method, double speed_mps) {
   return designTerminalIngredients(model(), speed_mps, stateWeight(), inputWeight(),
                                    neighbourWeightSum(), kMaxThrustN, kMaxYawRateRadps, method);
 }
@@ -56,7 +57,7 @@ std::vector<State> boundaryPoints(const StateMatrix& terminal_weight, double lev
   return points;
 }
 
-using DesignCase = std::tuple<std::string, double>;
+using DesignCase = std::tuple<TerminalMethod, double>;
 
 class TerminalDesignTest : public ::testing::TestWithParam<DesignCase> {
  protected:
@@ -148,12 +149,13 @@ TEST_P(TerminalDesignTest, NonlinearClosedLoopStaysInTheSetAndConverges) {
 }
 
 std::string designCaseName(const ::testing::TestParamInfo<DesignCase>& info) {
-  return std::get<0>(info.param) + "_v" +
+  return settingName(std::get<0>(info.param)) + "_v" +
          std::to_string(static_cast<int>(std::get<1>(info.param))) + "mps";
 }
 
 INSTANTIATE_TEST_SUITE_P(BothMethods, TerminalDesignTest,
-                         ::testing::Combine(::testing::Values("lqr", "lmi"),
+                         ::testing::Combine(::testing::Values(TerminalMethod::kLqr,
+                                                              TerminalMethod::kLmi),
                                             ::testing::Values(1.0, 3.0, 10.0)),
                          designCaseName);
 
@@ -162,8 +164,8 @@ INSTANTIATE_TEST_SUITE_P(BothMethods, TerminalDesignTest,
 // and thrust errors, where the thrust-heading coupling is strongest).
 TEST(TerminalIngredients, LmiSetIsAtLeastTheLqrSetOnTheConstraints) {
   for (double speed_mps : {1.0, 3.0, 10.0}) {
-    const TerminalIngredients lqr = design("lqr", speed_mps);
-    const TerminalIngredients lmi = design("lmi", speed_mps);
+    const TerminalIngredients lqr = design(TerminalMethod::kLqr, speed_mps);
+    const TerminalIngredients lmi = design(TerminalMethod::kLmi, speed_mps);
     std::printf(
         "v0 %4.1f m/s  ln vol: constraints lqr %.3f lmi %.3f | nonlinear check lqr %.3f "
         "lmi %.3f\n",
@@ -187,8 +189,8 @@ TEST(TerminalIngredients, LmiWithTheTightestCapIsTheLqrDesign) {
   settings.terminal_cost_cap = (1.0 + settings.lyapunov_margin) * 1.0001;
   const TerminalIngredients lmi =
       designTerminalIngredients(model(), 3.0, stateWeight(), inputWeight(), neighbourWeightSum(),
-                                kMaxThrustN, kMaxYawRateRadps, "lmi", settings);
-  const TerminalIngredients lqr = design("lqr", 3.0);
+                                kMaxThrustN, kMaxYawRateRadps, TerminalMethod::kLmi, settings);
+  const TerminalIngredients lqr = design(TerminalMethod::kLqr, 3.0);
   EXPECT_NEAR(lmi.linear_log_volume, lqr.linear_log_volume, 1e-2);
   EXPECT_LT((lmi.gain - lqr.gain).norm(), 2e-2 * lqr.gain.norm());
   EXPECT_LT((lmi.terminal_weight - lqr.terminal_weight).norm(), 2e-2 * lqr.terminal_weight.norm());
@@ -197,7 +199,7 @@ TEST(TerminalIngredients, LmiWithTheTightestCapIsTheLqrDesign) {
 // The law is applied in the reference's frame; the dynamics are rotation equivariant, so the
 // error trajectory does not depend on the reference heading.
 TEST(TerminalIngredients, LawInTheReferenceFrameIsRotationEquivariant) {
-  const TerminalIngredients ingredients = design("lqr", 3.0);
+  const TerminalIngredients ingredients = design(TerminalMethod::kLqr, 3.0);
   const auto frame = [](double heading_rad) {
     StateMatrix rotation = StateMatrix::Identity();  // world = rotation * frame
     const double c = std::cos(heading_rad);
@@ -236,22 +238,21 @@ TEST(TerminalIngredients, LawInTheReferenceFrameIsRotationEquivariant) {
 }
 
 TEST(TerminalIngredients, RejectsBadInput) {
-  EXPECT_THROW(design("lqr", 0.0), std::invalid_argument);  // uncontrollable at rest
-  EXPECT_THROW(design("lmi", 0.0), std::invalid_argument);
-  EXPECT_THROW(design("riccati", 3.0), std::invalid_argument);
+  EXPECT_THROW(design(TerminalMethod::kLqr, 0.0), std::invalid_argument);  // uncontrollable at rest
+  EXPECT_THROW(design(TerminalMethod::kLmi, 0.0), std::invalid_argument);
   // 40 m/s needs 6 N per thruster: no margin left for K e.
-  EXPECT_THROW(design("lqr", 40.0), std::invalid_argument);
+  EXPECT_THROW(design(TerminalMethod::kLqr, 40.0), std::invalid_argument);
   TerminalDesignSettings settings;
   settings.terminal_cost_cap = 1.5;  // below 1 + lyapunov_margin
   EXPECT_THROW(
       designTerminalIngredients(model(), 3.0, stateWeight(), inputWeight(), neighbourWeightSum(),
-                                kMaxThrustN, kMaxYawRateRadps, "lmi", settings),
+                                kMaxThrustN, kMaxYawRateRadps, TerminalMethod::kLmi, settings),
       std::invalid_argument);
   StateMatrix indefinite = stateWeight();
   indefinite(2, 2) = -1.0;
   EXPECT_THROW(
       designTerminalIngredients(model(), 3.0, indefinite, inputWeight(), neighbourWeightSum(),
-                                kMaxThrustN, kMaxYawRateRadps, "lqr"),
+                                kMaxThrustN, kMaxYawRateRadps, TerminalMethod::kLqr),
       std::invalid_argument);
 }
 

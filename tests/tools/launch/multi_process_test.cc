@@ -130,7 +130,7 @@ class MultiProcessTest : public ::testing::Test {
   static std::string writeConstraintCrossing(const std::string& name, double duration_s,
                                              ScenarioSettings* settings = nullptr) {
     ScenarioSettings scenario = loadScenarioFile(testing::sourcePath("scenarios/crossing.yaml"));
-    scenario.collision.mode = "constraints";
+    scenario.collision.mode = CollisionMode::kConstraints;
     scenario.duration_s = duration_s;
     const std::string path = root() + "/" + name + ".yaml";
     std::ofstream(path) << scenarioToYaml(scenario);
@@ -537,7 +537,7 @@ TEST_F(MultiProcessTest, ADriverWrittenWithPlainDdsControlsAnAgentsVehicle) {
 
 TEST_F(MultiProcessTest, ADisturbedPlantFliesTheSameInFourProcessesAsInOne) {
   ScenarioSettings scenario = disturbedCrossing(5);
-  scenario.collision.mode = "constraints";
+  scenario.collision.mode = CollisionMode::kConstraints;
   const std::string scenario_path = root() + "/crossing_disturbed_3s.yaml";
   std::ofstream(scenario_path) << scenarioToYaml(scenario);
   const std::string in_process = reference(scenario_path);

@@ -233,7 +233,7 @@ TEST(TrajectoryPacketConversion, ARelaysSendTimeTravelsInThePaddingBeforeTheSequ
 TEST(TrajectoryPacketConversion, WireSizeOfARealPapersCodecPacket) {
   // A cruise plan of the paper's horizon (N_p = 50), encoded by the paper's 6-6-6 network.
   CodecSettings settings;
-  settings.kind = "nn";
+  settings.kind = CodecKind::kNeuralNetwork;
   std::unique_ptr<TrajectoryEncoder> encoder = makeEncoder(settings);
   PlannedTrajectory plan;
   plan.stamp_ns = 0;

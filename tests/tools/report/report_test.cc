@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -25,11 +26,12 @@ namespace fs = std::filesystem;
 
 using dnmpc::testing::readFile;
 
-std::string syntheticRunDirectory(const std::string& name, const std::string& codec_kind = "") {
+std::string syntheticRunDirectory(const std::string& name,
+                                  std::optional<CodecKind> codec_kind = std::nullopt) {
   const std::string dir = dnmpc::testing::freshDirectory(name);
   const dnmpc::testing::SyntheticPairRun pair = dnmpc::testing::syntheticPairRun();
   ScenarioSettings scenario = dnmpc::testing::leaderFollowerScenario();
-  if (!codec_kind.empty()) scenario.codec.kind = codec_kind;
+  if (codec_kind) scenario.codec.kind = *codec_kind;
   dnmpc::testing::writeRun(dir, scenarioToYaml(scenario), pair.steps, pair.packets);
   return dir;
 }
@@ -325,8 +327,8 @@ TEST(ReportTest, ReplayHasAFramePerStepAndHighlightsThePairInsideRmin) {
 // Two runs of one scenario with different codecs: both listed, codec.kind (and nothing else)
 // named as the difference with each value, every metric in adjacent columns.
 TEST(CompareTest, ListsBothRunsAndTheScenarioKeysThatDiffer) {
-  const std::string a = syntheticRunDirectory("compare_a", "nn");
-  const std::string b = syntheticRunDirectory("compare_b", "chebyshev");
+  const std::string a = syntheticRunDirectory("compare_a", CodecKind::kNeuralNetwork);
+  const std::string b = syntheticRunDirectory("compare_b", CodecKind::kChebyshev);
   CompareOptions options;
   options.runs = {a, b};
   options.out_path = dnmpc::testing::freshDirectory("compare_out") + "/compare.md";
@@ -358,8 +360,8 @@ TEST(CompareTest, OverlaidFiguresWhenMatplotlibIsThere) {
     GTEST_SKIP() << "/usr/bin/python3 has no matplotlib";
   }
   CompareOptions options;
-  options.runs = {syntheticRunDirectory("compare_fig_a", "raw"),
-                  syntheticRunDirectory("compare_fig_b", "nn")};
+  options.runs = {syntheticRunDirectory("compare_fig_a", CodecKind::kRaw),
+                  syntheticRunDirectory("compare_fig_b", CodecKind::kNeuralNetwork)};
   const std::string out_dir = dnmpc::testing::freshDirectory("compare_fig_out");
   options.out_path = out_dir + "/ab.md";
   std::ostringstream log;

@@ -1,7 +1,10 @@
 #include "common/linsolve/sparse_ldlt.h"
 
+#include <amd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <iterator>
 #include <set>
 #include <utility>
@@ -93,6 +96,193 @@ std::vector<int> minimumDegreeOrder(const SymmetricGraph& graph, const std::vect
     }
   }
   return order;
+}
+
+namespace {
+
+// Matching of placed delayed nodes to distinct placed non-delayed neighbours (Kuhn's augmenting
+// paths), built up as an order is walked.
+class PrefixMatching {
+ public:
+  PrefixMatching(const SymmetricGraph& graph, const std::vector<char>& delayed)
+      : graph_(graph),
+        delayed_(delayed),
+        mate_(static_cast<std::size_t>(graph.size), -1),
+        stamp_(static_cast<std::size_t>(graph.size), 0),
+        placed_(static_cast<std::size_t>(graph.size), 0) {}
+  bool isDelayed(int i) const {
+    return i < static_cast<int>(delayed_.size()) && delayed_[i] != 0;
+  }
+  bool placed(int i) const { return placed_[i] != 0; }
+  void place(int i) { placed_[i] = 1; }
+  // Matches the delayed node c to a placed non-delayed neighbour, re-matching others along an
+  // augmenting path; false (nothing changed) if there is none.
+  bool augment(int c) {
+    ++current_;
+    return search(c);
+  }
+
+ private:
+  bool search(int c) {
+    for (int p = graph_.start[c]; p < graph_.start[c + 1]; ++p) {
+      const int v = graph_.adjacent[p];
+      if (!placed_[v] || isDelayed(v) || stamp_[v] == current_) continue;
+      stamp_[v] = current_;
+      if (mate_[v] == -1 || search(mate_[v])) {
+        mate_[v] = c;
+        return true;
+      }
+    }
+    return false;
+  }
+  const SymmetricGraph& graph_;
+  const std::vector<char>& delayed_;
+  std::vector<int> mate_;  // non-delayed node -> the delayed node matched to it
+  std::vector<int> stamp_;
+  std::vector<char> placed_;
+  int current_ = 0;
+};
+
+bool hasNonDelayedNeighbour(const SymmetricGraph& graph, const PrefixMatching& m, int i) {
+  for (int p = graph.start[i]; p < graph.start[i + 1]; ++p) {
+    if (!m.isDelayed(graph.adjacent[p])) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::vector<int> delayNodesAfterANeighbour(const SymmetricGraph& graph,
+                                           const std::vector<char>& delayed,
+                                           const std::vector<int>& order) {
+  const int n = graph.size;
+  PrefixMatching matching(graph, delayed);
+  std::vector<int> position(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) position[order[k]] = k;
+  // waiting on v: nodes to try again right after v is placed (singly linked lists).
+  std::vector<int> first_waiting(static_cast<std::size_t>(n), -1);
+  std::vector<int> last_waiting(static_cast<std::size_t>(n), -1);
+  std::vector<int> next_waiting(static_cast<std::size_t>(n), -1);
+  std::vector<int> isolated, queue, result;
+  result.reserve(static_cast<std::size_t>(n));
+  auto wait = [&](int node, int on) {
+    next_waiting[node] = -1;
+    if (first_waiting[on] == -1) {
+      first_waiting[on] = node;
+    } else {
+      next_waiting[last_waiting[on]] = node;
+    }
+    last_waiting[on] = node;
+  };
+  for (int k = 0; k < n; ++k) {
+    queue.assign(1, order[k]);
+    for (std::size_t q = 0; q < queue.size(); ++q) {
+      const int node = queue[q];
+      bool go = !matching.isDelayed(node);
+      const bool matchable = !go && hasNonDelayedNeighbour(graph, matching, node);
+      if (matchable) {
+        go = matching.augment(node);
+      } else if (!go) {
+        // Only delayed neighbours: one of them placed is all that helps.
+        for (int p = graph.start[node]; p < graph.start[node + 1] && !go; ++p) {
+          go = matching.placed(graph.adjacent[p]);
+        }
+      }
+      if (!go) {
+        // Wait for the next neighbour in `order` not visited yet (non-delayed if it has such
+        // neighbours): its placement makes the node matchable.
+        int next = -1;
+        for (int p = graph.start[node]; p < graph.start[node + 1]; ++p) {
+          const int v = graph.adjacent[p];
+          if (matching.placed(v) || position[v] <= k || (matchable && matching.isDelayed(v))) {
+            continue;
+          }
+          if (next == -1 || position[v] < position[next]) next = v;
+        }
+        if (next != -1) {
+          wait(node, next);
+          continue;
+        }
+        if (graph.start[node + 1] == graph.start[node]) {
+          isolated.push_back(node);
+          continue;
+        }
+        // No order can help this one (its neighbours are placed and matched elsewhere, or
+        // waiting themselves): it goes now.
+      }
+      matching.place(node);
+      result.push_back(node);
+      for (int w = first_waiting[node]; w != -1; w = next_waiting[w]) queue.push_back(w);
+      first_waiting[node] = -1;
+    }
+  }
+  for (const int node : isolated) result.push_back(node);
+  return result;
+}
+
+int delayedNodesWithoutAMatchedNeighbour(const SymmetricGraph& graph,
+                                         const std::vector<char>& delayed,
+                                         const std::vector<int>& order) {
+  PrefixMatching matching(graph, delayed);
+  int count = 0;
+  for (const int node : order) {
+    if (matching.isDelayed(node) && !matching.augment(node)) ++count;
+    matching.place(node);
+  }
+  return count;
+}
+
+int delayedNodesWithoutAnEarlierNeighbour(const SymmetricGraph& graph,
+                                          const std::vector<char>& delayed,
+                                          const std::vector<int>& order) {
+  const int n = graph.size;
+  std::vector<int> position(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) position[order[k]] = k;
+  int count = 0;
+  for (int i = 0; i < n && i < static_cast<int>(delayed.size()); ++i) {
+    if (delayed[i] == 0) continue;
+    bool earlier = false;
+    for (int p = graph.start[i]; p < graph.start[i + 1] && !earlier; ++p) {
+      earlier = position[graph.adjacent[p]] < position[i];
+    }
+    count += earlier ? 0 : 1;
+  }
+  return count;
+}
+
+std::vector<int> approximateMinimumDegreeOrder(const SymmetricGraph& graph,
+                                               const std::vector<char>& delayed) {
+  const int n = graph.size;
+  if (n == 0) return {};
+  std::vector<int> permutation(static_cast<std::size_t>(n));
+  // The graph is a valid AMD input as it is: columns sorted, no duplicates, no diagonal, both
+  // triangles.
+  const int status = amd_order(n, graph.start.data(), graph.adjacent.data(), permutation.data(),
+                               nullptr, nullptr);
+  if (status != AMD_OK) return minimumDegreeOrder(graph, delayed);
+  return delayNodesAfterANeighbour(graph, delayed, permutation);
+}
+
+const char* toString(Ordering ordering) {
+  return ordering == Ordering::kApproximateMinimumDegree ? "amd" : "md";
+}
+
+bool parseOrdering(const char* name, Ordering* ordering) {
+  if (std::strcmp(name, "md") == 0) {
+    *ordering = Ordering::kMinimumDegree;
+  } else if (std::strcmp(name, "amd") == 0) {
+    *ordering = Ordering::kApproximateMinimumDegree;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+std::vector<int> eliminationOrder(const SymmetricGraph& graph, const std::vector<char>& delayed,
+                                  Ordering ordering) {
+  return ordering == Ordering::kApproximateMinimumDegree
+             ? approximateMinimumDegreeOrder(graph, delayed)
+             : minimumDegreeOrder(graph, delayed);
 }
 
 std::int64_t eliminationTree(int n, const int* ap, const int* ai, int* work, int* column_counts,
@@ -261,12 +451,12 @@ bool analyseSymbolic(int n, int entries, const int* rows, const int* cols, int b
 }
 
 bool SparseLdlt::analyse(int n, const std::vector<int>& rows, const std::vector<int>& cols,
-                         const std::vector<char>& delayed) {
+                         const std::vector<char>& delayed, Ordering ordering) {
   const int entries = static_cast<int>(rows.size());
   if (cols.size() != rows.size()) return false;
   SymmetricGraph graph;
   if (!buildGraph(n, entries, rows.data(), cols.data(), 0, &graph)) return false;
-  std::vector<int> order = minimumDegreeOrder(graph, delayed);
+  std::vector<int> order = eliminationOrder(graph, delayed, ordering);
   SymbolicFactor symbolic;
   if (!analyseSymbolic(n, entries, rows.data(), cols.data(), 0, order, &symbolic)) return false;
   n_ = n;
@@ -300,6 +490,25 @@ std::vector<double> SparseLdlt::solve(const std::vector<double>& b) const {
   std::vector<double> x(static_cast<std::size_t>(n_));
   for (int k = 0; k < n_; ++k) x[order_[k]] = permuted[k];
   return x;
+}
+
+std::vector<double> SparseLdlt::absoluteFactorProduct(const std::vector<double>& v) const {
+  // w = |L|^T v, then |D| w, then |L| w, all in the permuted numbering (L has a unit diagonal).
+  std::vector<double> w(static_cast<std::size_t>(n_));
+  for (int k = 0; k < n_; ++k) w[k] = std::abs(v[order_[k]]);
+  const std::vector<int>& lp = symbolic_.lp;
+  for (int k = 0; k < n_; ++k) {
+    double sum = w[k];
+    for (int p = lp[k]; p < lp[k + 1]; ++p) sum += std::abs(lx_[p]) * w[li_[p]];
+    w[k] = sum;
+  }
+  for (int k = 0; k < n_; ++k) w[k] *= std::abs(d_[k]);
+  for (int k = n_ - 1; k >= 0; --k) {
+    for (int p = lp[k]; p < lp[k + 1]; ++p) w[li_[p]] += std::abs(lx_[p]) * w[k];
+  }
+  std::vector<double> result(static_cast<std::size_t>(n_));
+  for (int k = 0; k < n_; ++k) result[order_[k]] = w[k];
+  return result;
 }
 
 }  // namespace dnmpc::linsolve

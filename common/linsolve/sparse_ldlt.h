@@ -41,6 +41,49 @@ bool buildGraph(int n, int entries, const int* rows, const int* cols, int base,
 // are left, the one of least degree goes. Ties go to the lower index: deterministic.
 std::vector<int> minimumDegreeOrder(const SymmetricGraph& graph, const std::vector<char>& delayed);
 
+// SuiteSparse's approximate minimum degree (amd_order, default controls, dense rows detected as
+// AMD does) on the pattern, then delayNodesAfterANeighbour so that the same rule holds as for
+// minimumDegreeOrder: a node with delayed[i] != 0 comes after at least one of its neighbours.
+// Falls back to minimumDegreeOrder if AMD reports an error (out of memory).
+std::vector<int> approximateMinimumDegreeOrder(const SymmetricGraph& graph,
+                                               const std::vector<char>& delayed);
+
+// The fix-up: walks `order` and keeps every delayed node back until the delayed nodes placed
+// so far can be matched to distinct non-delayed neighbours placed before them (augmenting
+// paths); a node kept back waits for its next non-delayed neighbour in `order` and follows it.
+// The relative order of all other nodes is kept. Why a matching and not just "one neighbour
+// before it": with J's rows c1, c2 both meeting only the eliminated variable v, the Schur
+// complement on {c1, c2} is -J H^-1 J^T restricted to v, rank one, and the second pivot is an
+// exact zero; a matching (J on the eliminated variables structurally of full row rank) rules
+// that out for generic values. Delayed nodes with only delayed neighbours wait for any one of
+// them; a delayed node without neighbours goes last; one that no order can help (its
+// non-delayed neighbours placed and matched elsewhere) goes at once and is counted by
+// delayedNodesWithoutAMatchedNeighbour.
+std::vector<int> delayNodesAfterANeighbour(const SymmetricGraph& graph,
+                                           const std::vector<char>& delayed,
+                                           const std::vector<int>& order);
+
+// Number of delayed nodes none of whose neighbours precedes it in `order` (0 for the orders
+// above unless a delayed node has no neighbour at all).
+int delayedNodesWithoutAnEarlierNeighbour(const SymmetricGraph& graph,
+                                          const std::vector<char>& delayed,
+                                          const std::vector<int>& order);
+
+// Delayed nodes that, walking `order`, cannot be matched to a distinct earlier non-delayed
+// neighbour (the fix-up's condition; 0 for its orders unless no order can satisfy it).
+int delayedNodesWithoutAMatchedNeighbour(const SymmetricGraph& graph,
+                                         const std::vector<char>& delayed,
+                                         const std::vector<int>& order);
+
+enum class Ordering {
+  kMinimumDegree,         // minimumDegreeOrder (the hand-written one)
+  kApproximateMinimumDegree,  // approximateMinimumDegreeOrder (SuiteSparse AMD + fix-up)
+};
+const char* toString(Ordering ordering);           // "md" / "amd"
+bool parseOrdering(const char* name, Ordering* ordering);
+std::vector<int> eliminationOrder(const SymmetricGraph& graph, const std::vector<char>& delayed,
+                                  Ordering ordering);
+
 // Elimination tree and column counts of L for the permuted upper triangle (ap, ai). parent[k] is
 // -1 for a root. work: n ints. Returns the number of nonzeros of L, or -1 if an entry lies
 // below the diagonal.
@@ -91,11 +134,16 @@ class SparseLdlt {
   // marks rows with a structurally or numerically zero diagonal (see minimumDegreeOrder).
   // Returns false on an index out of range.
   bool analyse(int n, const std::vector<int>& rows, const std::vector<int>& cols,
-               const std::vector<char>& delayed);
+               const std::vector<char>& delayed,
+               Ordering ordering = Ordering::kMinimumDegree);
   // values[e] belongs to entry e of analyse(); duplicates are summed.
   Inertia factorize(const std::vector<double>& values, double zero_pivot_tolerance = 1e-12);
   // Solves A x = b for the last factorised values.
   std::vector<double> solve(const std::vector<double>& b) const;
+  // (|L| |D| |L|^T) v in the original numbering, for v >= 0: the matrix that bounds the
+  // backward error of the factorisation and solve (Higham, "Accuracy and Stability of Numerical
+  // Algorithms", 2nd ed., thm. 9.3 / 10.x: (A + dA) x = b with |dA| <= gamma (|A| + |L||D||L^T|)).
+  std::vector<double> absoluteFactorProduct(const std::vector<double>& v) const;
 
   int size() const { return n_; }
   std::int64_t factorNonzeros() const { return symbolic_.factorNonzeros(); }

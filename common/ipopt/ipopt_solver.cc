@@ -30,12 +30,13 @@ class ProgramAdapter final : public Ipopt::TNLP {
   };
 
   ProgramAdapter(NonlinearProgram& program, Eigen::VectorXd* solution, Duals* duals,
-                 bool use_duals)
+                 bool use_duals, const std::function<void(const IpoptIteration&)>& on_iteration)
       : program_(program),
         dimensions_(program.dimensions()),
         solution_(solution),
         duals_(duals),
-        use_duals_(use_duals) {}
+        use_duals_(use_duals),
+        on_iteration_(on_iteration) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
@@ -121,6 +122,20 @@ class ProgramAdapter final : public Ipopt::TNLP {
     duals_->lower_bounds = Eigen::Map<const Eigen::VectorXd>(z_l, n);
     duals_->upper_bounds = Eigen::Map<const Eigen::VectorXd>(z_u, n);
   }
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Index iter, Number, Number, Number,
+                             Number mu, Number, Number, Number, Number, Index,
+                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    if (on_iteration_) {
+      IpoptIteration report;
+      report.iteration = iter;
+      report.mu = mu;
+      report.restoration = mode == Ipopt::RestorationPhaseMode;
+      report.variables = dimensions_.variables;
+      report.constraints = dimensions_.constraints;
+      on_iteration_(report);
+    }
+    return true;
+  }
 
  private:
   NonlinearProgram& program_;
@@ -128,6 +143,7 @@ class ProgramAdapter final : public Ipopt::TNLP {
   Eigen::VectorXd* solution_;
   Duals* duals_;
   bool use_duals_;
+  const std::function<void(const IpoptIteration&)>& on_iteration_;
 };
 
 SolveStatus toStatus(Ipopt::ApplicationReturnStatus status) {
@@ -243,7 +259,8 @@ SolveResult IpoptSolver::solve(NonlinearProgram& problem, Eigen::VectorXd* solut
   const auto start = std::chrono::steady_clock::now();
   solution->resize(0);  // finalize_solution fills it; empty afterwards means Ipopt stopped early
   Ipopt::SmartPtr<Ipopt::TNLP> adapter = new ProgramAdapter(
-      problem, solution, &impl_->duals, impl_->settings.warm_start_multipliers);
+      problem, solution, &impl_->duals, impl_->settings.warm_start_multipliers,
+      impl_->settings.on_iteration);
   const Ipopt::ApplicationReturnStatus status = impl_->application->OptimizeTNLP(adapter);
   SolveResult result;
   result.solve_time_s =

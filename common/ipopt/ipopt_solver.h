@@ -2,6 +2,7 @@
 // visible here. One Ipopt application is created per solver and reused for every solve.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -9,6 +10,15 @@
 #include "common/nmpc/nonlinear_program.h"
 
 namespace dnmpc {
+
+// What Ipopt reports after an interior-point iteration (IpoptSettings::on_iteration).
+struct IpoptIteration {
+  int iteration = 0;       // 0: the starting point, before any step of this solve
+  double mu = 0.0;         // barrier parameter of the step that led here
+  bool restoration = false;
+  int variables = 0;       // the NLP's (Ipopt's KKT has variables + slacks + constraints rows)
+  int constraints = 0;     // = the negative eigenvalues Ipopt wants of its KKT matrix
+};
 
 struct IpoptSettings {
   double tolerance = 1e-6;             // Ipopt `tol`
@@ -32,6 +42,11 @@ struct IpoptSettings {
   bool retry_with_mumps = true;
   // Further Ipopt options as "name=value" (numbers, integers or strings), for experiments.
   std::vector<std::string> extra_options;
+  // Called at the end of every interior-point iteration (Ipopt's intermediate callback, from its
+  // convergence check), with the barrier parameter the iteration's step was computed with: the
+  // KKT factorisations since the previous call belong to that mu. For tools (dnmpc-bench
+  // kkt-capture); empty in the agents.
+  std::function<void(const IpoptIteration&)> on_iteration;
 };
 
 class IpoptSolver final : public NlpSolver {

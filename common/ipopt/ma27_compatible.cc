@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <list>
 #include <mutex>
+#include <utility>
 #include <vector>
 
 #include "common/linsolve/sparse_ldlt.h"
@@ -86,6 +87,13 @@ int clampToInt(std::int64_t value) {
   return static_cast<int>(std::min<std::int64_t>(value, 0x7fffffff));
 }
 
+std::atomic<int> g_ordering{static_cast<int>(linsolve::Ordering::kMinimumDegree)};
+
+std::function<void(const KktFactorisation&)>& kktObserver() {
+  static std::function<void(const KktFactorisation&)> observer;
+  return observer;
+}
+
 // Ipopt builds a new linear solver for every solve, and an NMPC agent solves the same sparsity
 // pattern over and over: the orders of the most recent patterns are kept (process-wide, exact
 // comparison of the pattern, so a hit is the order the computation would give).
@@ -93,10 +101,11 @@ class OrderCache {
  public:
   // The order for the pattern and delayed rows; false on an index out of range.
   bool find(int n, int nz, const int* irn, const int* icn, const std::vector<char>& delayed,
-            std::vector<int>* order) {
+            linsolve::Ordering ordering, std::vector<int>* order) {
     const std::lock_guard<std::mutex> lock(mutex_);
     for (auto it = entries_.begin(); it != entries_.end(); ++it) {
-      if (it->n == n && static_cast<int>(it->irn.size()) == nz && it->delayed == delayed &&
+      if (it->n == n && it->ordering == ordering && static_cast<int>(it->irn.size()) == nz &&
+          it->delayed == delayed &&
           std::equal(it->irn.begin(), it->irn.end(), irn) &&
           std::equal(it->icn.begin(), it->icn.end(), icn)) {
         *order = it->order;
@@ -106,9 +115,9 @@ class OrderCache {
     }
     linsolve::SymmetricGraph graph;
     if (!linsolve::buildGraph(n, nz, irn, icn, 1, &graph)) return false;
-    *order = linsolve::minimumDegreeOrder(graph, delayed);
-    entries_.push_front(Entry{n, std::vector<int>(irn, irn + nz), std::vector<int>(icn, icn + nz),
-                              delayed, *order});
+    *order = linsolve::eliminationOrder(graph, delayed, ordering);
+    entries_.push_front(Entry{n, ordering, std::vector<int>(irn, irn + nz),
+                              std::vector<int>(icn, icn + nz), delayed, *order});
     if (entries_.size() > kCapacity) entries_.pop_back();
     return true;
   }
@@ -117,6 +126,7 @@ class OrderCache {
   static constexpr std::size_t kCapacity = 64;  // a few patterns per agent, many agents
   struct Entry {
     int n;
+    linsolve::Ordering ordering;
     std::vector<int> irn, icn;
     std::vector<char> delayed;
     std::vector<int> order;
@@ -134,7 +144,9 @@ OrderCache& orderCache() {
 bool orderInto(int n, int nz, const int* irn, const int* icn, const std::vector<char>& delayed,
                int* ikeep) {
   std::vector<int> order;
-  if (!orderCache().find(n, nz, irn, icn, delayed, &order)) return false;
+  if (!orderCache().find(n, nz, irn, icn, delayed, ma27CompatibleOrdering(), &order)) {
+    return false;
+  }
   std::copy(order.begin(), order.end(), keptOrder(ikeep));
   for (int i = 0; i < n; ++i) keptDelayed(ikeep, n)[i] = delayed[i] ? 1 : 0;
   keptMagic(ikeep, n) = kMagic;
@@ -297,6 +309,17 @@ void factorize(int* n_in, int* nz_in, const int* irn, const int* icn, double* a,
   info[kRealsUsed] = clampToInt(layout.reals());
   info[kIntsUsed] = clampToInt(layout.ints());
   if (inertia.zero > 0) fail(info, 3, n - inertia.zero);
+  if (const auto& observer = kktObserver()) {
+    KktFactorisation report;
+    report.n = n;
+    report.nz = nz;
+    report.irn = irn;
+    report.icn = icn;
+    report.values = a;
+    report.negative = inertia.negative;
+    report.zero = inertia.zero;
+    observer(report);
+  }
 }
 
 void solve(int* n_in, double* a, int* /*la*/, int* iw, int* /*liw*/, double* w, int* /*maxfrt*/,
@@ -312,6 +335,18 @@ void solve(int* n_in, double* a, int* /*la*/, int* iw, int* /*liw*/, double* w, 
 }
 
 }  // namespace ma27
+
+void setMa27CompatibleOrdering(linsolve::Ordering ordering) {
+  g_ordering.store(static_cast<int>(ordering), std::memory_order_relaxed);
+}
+
+linsolve::Ordering ma27CompatibleOrdering() {
+  return static_cast<linsolve::Ordering>(g_ordering.load(std::memory_order_relaxed));
+}
+
+void setKktObserver(std::function<void(const KktFactorisation&)> observer) {
+  kktObserver() = std::move(observer);
+}
 
 void installMa27CompatibleLdlt() {
   static std::once_flag installed;

@@ -5,10 +5,34 @@
 // owns (IKEEP, IW, A), as with MA27, so any number of Ipopt applications may use it at once.
 #pragma once
 
+#include <functional>
+
+#include "common/linsolve/sparse_ldlt.h"
+
 namespace dnmpc {
 
 // Installs the functions once per process; afterwards Ipopt's `linear_solver ma27` uses them.
 void installMa27CompatibleLdlt();
+
+// The elimination order of every later analysis in this process (MA27's interface has no slot
+// for it; the order cache keeps the orders of both kinds apart). Default: kMinimumDegree.
+void setMa27CompatibleOrdering(linsolve::Ordering ordering);
+linsolve::Ordering ma27CompatibleOrdering();
+
+// One factorisation as Ipopt handed it over (1-based triplets of one triangle, Ipopt's arrays,
+// valid only during the call) and the inertia our LDL^T found.
+struct KktFactorisation {
+  int n = 0;
+  int nz = 0;
+  const int* irn = nullptr;
+  const int* icn = nullptr;
+  const double* values = nullptr;
+  int negative = 0;
+  int zero = 0;
+};
+// Called after every successful numeric factorisation (process-wide, for tools: dnmpc-bench
+// kkt-capture); set it while no solve runs, an empty function removes it.
+void setKktObserver(std::function<void(const KktFactorisation&)> observer);
 
 // The four entry points, with MA27's Fortran argument lists (exposed for the tests).
 namespace ma27 {

@@ -1,4 +1,5 @@
-// dnmpc-bench: benchmarks of the core, one subcommand each (codec, nmpc, collision, frame).
+// dnmpc-bench: benchmarks of the core, one subcommand each (codec, nmpc, collision, frame,
+// kkt-capture, ldlt-order).
 #include <CLI/CLI.hpp>
 #include <cstring>
 #include <iostream>
@@ -7,6 +8,8 @@
 #include "tools/bench/codec_benchmark.h"
 #include "tools/bench/collision_benchmark.h"
 #include "tools/bench/frame_benchmark.h"
+#include "tools/bench/kkt_capture.h"
+#include "tools/bench/ldlt_order_benchmark.h"
 #include "tools/bench/nmpc_benchmark.h"
 #include "tools/scenario/scenario_generator.h"
 
@@ -22,6 +25,10 @@ int main(int argc, char** argv) {
       dnmpc::bench::addCollisionBenchmarkCommand(&app, &collision_options);
   dnmpc::bench::FrameBenchmarkOptions frame_options;
   CLI::App* frame_command = dnmpc::bench::addFrameBenchmarkCommand(&app, &frame_options);
+  dnmpc::bench::KktCaptureOptions kkt_options;
+  CLI::App* kkt_command = dnmpc::bench::addKktCaptureCommand(&app, &kkt_options);
+  dnmpc::bench::LdltOrderBenchmarkOptions order_options;
+  CLI::App* order_command = dnmpc::bench::addLdltOrderBenchmarkCommand(&app, &order_options);
 
   // CLI11 would report an unknown subcommand as an unexpected argument; say what it is.
   if (argc >= 2 && argv[1][0] != '-') {
@@ -60,6 +67,12 @@ int main(int argc, char** argv) {
     }
     if (frame_command->parsed()) {
       return dnmpc::bench::runFrameBenchmark(frame_options, std::cout, std::cerr);
+    }
+    if (kkt_command->parsed()) {
+      return dnmpc::bench::runKktCapture(kkt_options, std::cout, std::cerr);
+    }
+    if (order_command->parsed()) {
+      return dnmpc::bench::runLdltOrderBenchmark(order_options, std::cout, std::cerr);
     }
   } catch (const dnmpc::scenario::ScenarioGeneratorError& error) {
     std::cerr << "dnmpc-bench: " << error.what() << "\n";

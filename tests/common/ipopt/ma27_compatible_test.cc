@@ -7,9 +7,15 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
 #include <vector>
 
 #include "common/ipopt/ipopt_solver.h"
+#include "common/linsolve/matrix_market.h"
+#include "common/linsolve/sparse_ldlt.h"
 #include "common/nmpc/local_controller.h"
 
 namespace dnmpc {
@@ -230,6 +236,123 @@ TEST(Ma27CompatibleTest, ASolveTheLdltFailsIsRetriedWithMumps) {
   EXPECT_TRUE(isConverged(out.solve.status)) << out.solve.message;
   EXPECT_EQ(out.fallback, FallbackReason::kNone);
   EXPECT_GE(out.solve.iterations, failed.solve.iterations);  // the failed solve counts too
+}
+
+// The KKT matrices captured from paper_weak (tests/data/kkt) through the four entry points,
+// with both orders: MA27's INFO(15) is the inertia Ipopt wanted, and the solution is the one
+// SparseLdlt computes with the same order (the same kernels on Ipopt's arrays: bit for bit).
+// The observer sees the factorisation (what `dnmpc-bench kkt-capture` records).
+TEST(Ma27CompatibleTest, CapturedKktMatricesThroughTheEntryPoints) {
+  const char* root = std::getenv("DNMPC_SOURCE_DIR");
+  const std::filesystem::path dir =
+      std::filesystem::path(root != nullptr ? root : ".") / "tests" / "data" / "kkt";
+  std::vector<std::filesystem::path> files;
+  if (std::filesystem::is_directory(dir)) {
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+      if (entry.path().extension() == ".mtx") files.push_back(entry.path());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  ASSERT_GE(files.size(), 3u) << dir << " (run with DNMPC_SOURCE_DIR set)";
+  int observed = 0, observed_negative = -1;
+  setKktObserver([&](const KktFactorisation& f) {
+    ++observed;
+    observed_negative = f.negative;
+  });
+  for (const auto& path : files) {
+    SCOPED_TRACE(path.filename().string());
+    std::ifstream stream(path);
+    linsolve::SymmetricMatrixFile m;
+    std::string error;
+    ASSERT_TRUE(linsolve::readMatrixMarket(stream, &m, &error)) << error;
+    const int expected = std::stoi(m.info.at("expected_negative_eigenvalues"));
+    Kkt kkt;
+    kkt.n = m.n;
+    kkt.irn.clear();
+    kkt.icn.clear();
+    for (std::size_t e = 0; e < m.rows.size(); ++e) {
+      kkt.irn.push_back(m.rows[e] + 1);
+      kkt.icn.push_back(m.cols[e] + 1);
+    }
+    kkt.values = m.values;
+    std::vector<char> delayed(static_cast<std::size_t>(m.n), 1);
+    for (std::size_t e = 0; e < m.rows.size(); ++e) {
+      if (m.rows[e] == m.cols[e] && m.values[e] != 0.0) delayed[m.rows[e]] = 0;
+    }
+    for (const linsolve::Ordering ordering : {linsolve::Ordering::kMinimumDegree,
+                                              linsolve::Ordering::kApproximateMinimumDegree}) {
+      SCOPED_TRACE(linsolve::toString(ordering));
+      setMa27CompatibleOrdering(ordering);
+      Ma27Run run;
+      analyse(kkt, &run);
+      ASSERT_EQ(run.info[0], 0);
+      run.a.assign(run.info[4], 0.0);
+      run.iw.assign(run.info[5], 0);
+      const int before = observed;
+      ASSERT_EQ(factorize(kkt, &run), 0);
+      EXPECT_EQ(run.info[14], expected);
+      EXPECT_EQ(observed, before + 1);
+      EXPECT_EQ(observed_negative, expected);
+      linsolve::SparseLdlt reference;
+      ASSERT_TRUE(reference.analyse(m.n, m.rows, m.cols, delayed, ordering));
+      ASSERT_EQ(reference.factorize(m.values, run.cntl[0]).negative, expected);
+      Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(m.n, -1.0, 1.0);
+      Eigen::VectorXd x = b;
+      std::vector<double> w(run.maxfrt);
+      std::vector<int> iw1(std::max(run.nsteps, 1));
+      int n = m.n, la = static_cast<int>(run.a.size()), liw = static_cast<int>(run.iw.size());
+      ma27::solve(&n, run.a.data(), &la, run.iw.data(), &liw, w.data(), &run.maxfrt, x.data(),
+                  iw1.data(), &run.nsteps, run.icntl, run.cntl);
+      const std::vector<double> x_reference =
+          reference.solve(std::vector<double>(b.data(), b.data() + m.n));
+      EXPECT_EQ(std::vector<double>(x.data(), x.data() + m.n), x_reference);
+    }
+  }
+  setKktObserver({});
+  setMa27CompatibleOrdering(linsolve::Ordering::kMinimumDegree);
+}
+
+// What kkt-capture relies on: Ipopt's intermediate callback comes once per iteration, from 0,
+// with a non-increasing mu (monotone strategy), and the last factorisation before each callback
+// has the inertia Ipopt wants: as many negative eigenvalues as the NLP has constraints.
+TEST(Ma27CompatibleTest, IterationCallbackTagsTheFactorisationsWithTheirMu) {
+  const VehicleModel model(VehicleParameters{}, 0.1);
+  struct Seen {
+    int iteration;
+    double mu;
+    int constraints;
+    int last_negative;  // -1: no factorisation since the previous callback
+  };
+  std::vector<Seen> seen;
+  int last_negative = -1;
+  setKktObserver([&](const KktFactorisation& f) { last_negative = f.zero == 0 ? f.negative : -2; });
+  IpoptSettings settings;
+  settings.on_iteration = [&](const IpoptIteration& it) {
+    seen.push_back({it.iteration, it.mu, it.constraints, last_negative});
+    last_negative = -1;
+  };
+  LocalController controller(model, straightLineConfig(), std::make_unique<IpoptSolver>(settings));
+  State x = State::Zero();
+  x(kVx) = 3.0;
+  x(kY) = 2.0;
+  x(kTheta) = 0.3;
+  StateSamples goal = StateSamples::Zero(kStateSize, 21);
+  for (int k = 0; k <= 20; ++k) {
+    goal(kX, k) = 0.3 * k;
+    goal(kVx, k) = 3.0;
+  }
+  const ControlStep out = controller.step(x, goal, {});
+  setKktObserver({});
+  ASSERT_TRUE(isConverged(out.solve.status)) << out.solve.message;
+  ASSERT_GE(seen.size(), 2u);
+  EXPECT_EQ(seen.front().iteration, 0);
+  EXPECT_EQ(static_cast<int>(seen.size()), out.solve.iterations + 1);
+  for (std::size_t i = 1; i < seen.size(); ++i) {
+    EXPECT_EQ(seen[i].iteration, static_cast<int>(i));
+    EXPECT_LE(seen[i].mu, seen[i - 1].mu);
+    EXPECT_GT(seen[i].constraints, 0);
+    EXPECT_EQ(seen[i].last_negative, seen[i].constraints) << "iteration " << i;
+  }
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <limits>
 #include <random>
 
 namespace dnmpc::linsolve {
@@ -63,9 +64,10 @@ Triplets kkt(int stages, double delta, int negative, unsigned seed) {
   return t;
 }
 
-void expectSolves(const Triplets& t, double tolerance) {
+void expectSolves(const Triplets& t, double tolerance,
+                  Ordering ordering = Ordering::kMinimumDegree) {
   SparseLdlt ldlt;
-  ASSERT_TRUE(ldlt.analyse(t.n, t.rows, t.cols, t.delayed));
+  ASSERT_TRUE(ldlt.analyse(t.n, t.rows, t.cols, t.delayed, ordering));
   const Inertia inertia = ldlt.factorize(t.values);
   ASSERT_EQ(inertia.zero, 0);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(t.dense);
@@ -81,6 +83,32 @@ void expectSolves(const Triplets& t, double tolerance) {
       t.dense * Eigen::Map<const Eigen::VectorXd>(x.data(), t.n) -
       Eigen::Map<const Eigen::VectorXd>(b.data(), t.n);
   EXPECT_LT(residual.norm(), tolerance * Eigen::Map<const Eigen::VectorXd>(b.data(), t.n).norm());
+}
+
+// The theorem's bound instead of a fixed tolerance (the fixed ones above were set for the
+// hand-written order; the growth of |L||D||L^T| depends on the order): no zero pivot, the
+// dense inertia, and |b - A x| <= gamma_3n (|L||D||L^T|)|x| componentwise (Higham, 2nd ed.,
+// thm. 9.4 with U = D L^T), the residual taken in long double.
+void expectBackwardStable(const Triplets& t, Ordering ordering) {
+  SparseLdlt ldlt;
+  ASSERT_TRUE(ldlt.analyse(t.n, t.rows, t.cols, t.delayed, ordering));
+  const Inertia inertia = ldlt.factorize(t.values);
+  ASSERT_EQ(inertia.zero, 0);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(t.dense);
+  EXPECT_EQ(inertia.negative, static_cast<int>((eigen.eigenvalues().array() < 0.0).count()));
+  std::mt19937 random(7);
+  std::normal_distribution<double> normal;
+  std::vector<double> b(t.n);
+  for (double& v : b) v = normal(random);
+  const std::vector<double> x = ldlt.solve(b);
+  const std::vector<double> bound = ldlt.absoluteFactorProduct(x);
+  const double u = std::numeric_limits<double>::epsilon() / 2.0;
+  const double gamma = 3.0 * t.n * u / (1.0 - 3.0 * t.n * u);
+  for (int i = 0; i < t.n; ++i) {
+    long double r = b[i];
+    for (int j = 0; j < t.n; ++j) r -= static_cast<long double>(t.dense(i, j)) * x[j];
+    EXPECT_LE(static_cast<double>(std::abs(r)), gamma * bound[i]) << "row " << i;
+  }
 }
 
 TEST(SparseLdltTest, SolvesRegularisedKktMatricesWithTheirInertia) {
@@ -162,6 +190,135 @@ TEST(SparseLdltTest, RejectsIndicesOutOfRange) {
   EXPECT_FALSE(buildGraph(3, 2, one_based, one_based, 1, &graph));  // 0 is below base 1
   SparseLdlt ldlt;
   EXPECT_FALSE(ldlt.analyse(3, {0, 3}, {0, 0}, {}));
+}
+
+
+// The AMD order (SuiteSparse + the fix-up) on the same KKT matrices: a permutation, every
+// zero-diagonal row after a neighbour, and the factorisations as good as with the hand-written
+// order (same tolerances as above).
+TEST(SparseLdltTest, AmdOrderKeepsDelayedRowsAfterANeighbourAndSolves) {
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const Triplets t = kkt(20, 0.0, 0, seed);
+    SymmetricGraph graph;
+    ASSERT_TRUE(
+        buildGraph(t.n, static_cast<int>(t.rows.size()), t.rows.data(), t.cols.data(), 0, &graph));
+    const std::vector<int> order = approximateMinimumDegreeOrder(graph, t.delayed);
+    std::vector<int> sorted = order;
+    std::sort(sorted.begin(), sorted.end());
+    for (int i = 0; i < t.n; ++i) ASSERT_EQ(sorted[i], i);
+    EXPECT_EQ(delayedNodesWithoutAnEarlierNeighbour(graph, t.delayed, order), 0);
+    EXPECT_EQ(delayedNodesWithoutAMatchedNeighbour(graph, t.delayed, order), 0);
+    EXPECT_EQ(delayedNodesWithoutAnEarlierNeighbour(
+                  graph, t.delayed, minimumDegreeOrder(graph, t.delayed)),
+              0);
+    expectBackwardStable(t, Ordering::kApproximateMinimumDegree);
+    expectBackwardStable(kkt(20, 1e-8, 0, seed), Ordering::kApproximateMinimumDegree);
+    expectBackwardStable(kkt(10, 1e-8, 4, seed), Ordering::kApproximateMinimumDegree);
+    expectBackwardStable(t, Ordering::kMinimumDegree);
+  }
+}
+
+// Why a fix-up is needed: AMD alone may take a zero-diagonal row of least degree first, whose
+// pivot is the bare zero ([0 1; 1 2] again: both nodes have degree 1).
+TEST(SparseLdltTest, FixUpMovesADelayedNodeBehindTheNextNeighbour) {
+  // Path 0 - 1 - 2 - 3, nodes 0 and 3 delayed, the order as given.
+  const int rows[] = {1, 2, 3};
+  const int cols[] = {0, 1, 2};
+  SymmetricGraph path;
+  ASSERT_TRUE(buildGraph(4, 3, rows, cols, 0, &path));
+  const std::vector<char> delayed = {1, 0, 0, 1};
+  EXPECT_EQ(delayedNodesWithoutAnEarlierNeighbour(path, delayed, {0, 1, 2, 3}), 1);
+  EXPECT_EQ(delayNodesAfterANeighbour(path, delayed, {0, 1, 2, 3}), (std::vector<int>{1, 0, 2, 3}));
+  // 3 first: it waits for 2, which waits for nothing; 0 waits for 1.
+  EXPECT_EQ(delayNodesAfterANeighbour(path, delayed, {3, 0, 2, 1}), (std::vector<int>{2, 3, 1, 0}));
+  // Two delayed neighbours in a row wait in a chain: 0 for 1, 1 for 2.
+  EXPECT_EQ(delayNodesAfterANeighbour(path, {1, 1, 0, 0}, {0, 1, 2, 3}),
+            (std::vector<int>{2, 1, 0, 3}));
+  // A delayed node without neighbours goes last; one with only waiting delayed neighbours at
+  // once (and is the one counted).
+  SymmetricGraph pair;
+  const int r2[] = {1};
+  const int c2[] = {0};
+  ASSERT_TRUE(buildGraph(3, 1, r2, c2, 0, &pair));
+  const std::vector<int> fixed = delayNodesAfterANeighbour(pair, {1, 1, 1}, {2, 0, 1});
+  EXPECT_EQ(fixed, (std::vector<int>{1, 0, 2}));
+  EXPECT_EQ(delayedNodesWithoutAnEarlierNeighbour(pair, {1, 1, 1}, fixed), 2);
+  // The 2 x 2 example through SparseLdlt with AMD: no zero pivot.
+  const std::vector<double> values = {0.0, 1.0, 2.0};
+  SparseLdlt ldlt;
+  ASSERT_TRUE(ldlt.analyse(2, {0, 1, 1}, {0, 0, 1}, {1, 0}, Ordering::kApproximateMinimumDegree));
+  EXPECT_EQ(ldlt.order(), (std::vector<int>{1, 0}));
+  const Inertia inertia = ldlt.factorize(values);
+  EXPECT_EQ(inertia.zero, 0);
+  EXPECT_EQ(inertia.negative, 1);
+}
+
+// Why one earlier neighbour is not enough: v, c1, c2, w with H = diag(2, 3) on (v, w) and
+// constraints c1 = v, c2 = v + w. In the order v, c1, c2, w both constraints follow a neighbour,
+// but after v and c1 the pivot of c2 is -1/2 - (-1/2) = 0 exactly. The fix-up keeps c2 back
+// until w (a variable it can be matched to) is eliminated.
+TEST(SparseLdltTest, FixUpMatchesEveryDelayedRowToItsOwnEarlierVariable) {
+  // Nodes: v = 0, w = 1, c1 = 2, c2 = 3.
+  const std::vector<int> rows = {0, 1, 2, 3, 3, 2, 3};
+  const std::vector<int> cols = {0, 1, 0, 0, 1, 2, 3};
+  const std::vector<double> values = {2.0, 3.0, 1.0, 1.0, 1.0, 0.0, 0.0};
+  const std::vector<char> delayed = {0, 0, 1, 1};
+  SymmetricGraph graph;
+  ASSERT_TRUE(buildGraph(4, 7, rows.data(), cols.data(), 0, &graph));
+  const std::vector<int> naive = {0, 2, 3, 1};
+  EXPECT_EQ(delayedNodesWithoutAnEarlierNeighbour(graph, delayed, naive), 0);
+  EXPECT_EQ(delayedNodesWithoutAMatchedNeighbour(graph, delayed, naive), 1);
+  const std::vector<int> fixed = delayNodesAfterANeighbour(graph, delayed, naive);
+  EXPECT_EQ(fixed, (std::vector<int>{0, 2, 1, 3}));
+  EXPECT_EQ(delayedNodesWithoutAMatchedNeighbour(graph, delayed, fixed), 0);
+  // The numbers: in the naive order the third pivot is an exact zero; fixed, the inertia is
+  // (2, 2, 0) as for any KKT matrix with a positive definite H and full-rank J.
+  std::vector<double> permuted_pivots;
+  for (const std::vector<int>& order : {naive, fixed}) {
+    SymbolicFactor symbolic;
+    ASSERT_TRUE(analyseSymbolic(4, 7, rows.data(), cols.data(), 0, order, &symbolic));
+    std::vector<double> ax(symbolic.ai.size(), 0.0);
+    for (std::size_t e = 0; e < values.size(); ++e) ax[symbolic.entry_slot[e]] += values[e];
+    std::vector<int> li(static_cast<std::size_t>(symbolic.factorNonzeros())), iwork(16);
+    std::vector<double> lx(li.size()), d(4), d_inverse(4), fwork(4);
+    const Inertia inertia = factorize(4, symbolic.ap.data(), symbolic.ai.data(), ax.data(),
+                                      symbolic.lp.data(), symbolic.parent.data(), 1e-12, li.data(),
+                                      lx.data(), d.data(), d_inverse.data(), iwork.data(),
+                                      fwork.data());
+    if (order == naive) {
+      EXPECT_EQ(d[2], 0.0);
+      EXPECT_EQ(inertia.zero, 1);
+    } else {
+      EXPECT_EQ(inertia.zero, 0);
+      EXPECT_EQ(inertia.positive, 2);
+      EXPECT_EQ(inertia.negative, 2);
+    }
+  }
+}
+
+TEST(SparseLdltTest, OrderingNamesRoundTrip) {
+  for (const Ordering o : {Ordering::kMinimumDegree, Ordering::kApproximateMinimumDegree}) {
+    Ordering parsed{};
+    ASSERT_TRUE(parseOrdering(toString(o), &parsed));
+    EXPECT_EQ(parsed, o);
+  }
+  Ordering parsed{};
+  EXPECT_FALSE(parseOrdering("metis", &parsed));
+}
+
+// |L||D||L^T| for [a b; b c] eliminated in the given order is [|a| |b|; |b| b^2/|a| + |c - b^2/a|].
+TEST(SparseLdltTest, AbsoluteFactorProductOfATwoByTwo) {
+  const double a = -2.0, b = 3.0, c = 1.0;
+  SparseLdlt ldlt;
+  ASSERT_TRUE(ldlt.analyse(2, {0, 1, 1}, {0, 0, 1}, {0, 0}));
+  ASSERT_EQ(ldlt.order(), (std::vector<int>{0, 1}));
+  ASSERT_EQ(ldlt.factorize({a, b, c}).zero, 0);
+  const std::vector<double> first = ldlt.absoluteFactorProduct({1.0, 0.0});
+  const std::vector<double> second = ldlt.absoluteFactorProduct({0.0, 1.0});
+  EXPECT_DOUBLE_EQ(first[0], 2.0);
+  EXPECT_DOUBLE_EQ(first[1], 3.0);
+  EXPECT_DOUBLE_EQ(second[0], 3.0);
+  EXPECT_DOUBLE_EQ(second[1], 4.5 + 5.5);
 }
 
 }  // namespace

@@ -58,19 +58,23 @@ CLI::App* addKktCaptureCommand(CLI::App* app, KktCaptureOptions* options) {
       ->capture_default_str();
   command->add_option("--out", options->out_dir, "directory for the .mtx files (created)")
       ->required();
-  command->add_option("--duration-s", options->duration_s, "simulated time (default: the scenario's)")
+  command
+      ->add_option("--duration-s", options->duration_s, "simulated time (default: the scenario's)")
       ->check(CLI::PositiveNumber);
-  command->add_option("--max-mu", options->max_mu,
-                      "capture a solve's last iteration with barrier parameter <= this")
+  command
+      ->add_option("--max-mu", options->max_mu,
+                   "capture a solve's last iteration with barrier parameter <= this")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  command->add_option("--hardest", options->hardest,
-                      "matrices from the solves with most iterations, one per step")
+  command
+      ->add_option("--hardest", options->hardest,
+                   "matrices from the solves with most iterations, one per step")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  command->add_option("--spread", options->spread,
-                      "matrices from the first qualifying solve after each of this many evenly "
-                      "spaced times")
+  command
+      ->add_option("--spread", options->spread,
+                   "matrices from the first qualifying solve after each of this many evenly "
+                   "spaced times")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   return command;

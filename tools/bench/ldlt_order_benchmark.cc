@@ -92,8 +92,8 @@ int matrixBenchmark(const LdltOrderBenchmarkOptions& options, std::ostream& out,
         return 1;
       }
       linsolve::SymbolicFactor symbolic;
-      linsolve::analyseSymbolic(m.n, static_cast<int>(m.rows.size()), m.rows.data(),
-                                m.cols.data(), 0, ldlt.order(), &symbolic);
+      linsolve::analyseSymbolic(m.n, static_cast<int>(m.rows.size()), m.rows.data(), m.cols.data(),
+                                0, ldlt.order(), &symbolic);
       double flops = 0.0;
       for (int k = 0; k < m.n; ++k) {
         const double c = symbolic.lp[k + 1] - symbolic.lp[k];
@@ -207,8 +207,9 @@ CLI::App* addLdltOrderBenchmarkCommand(CLI::App* app, LdltOrderBenchmarkOptions*
                     "run the in-process closed loop of --scenario once per order instead");
   command->add_option("--scenario", options->scenario_path, "scenario YAML (with --closed-loop)")
       ->capture_default_str();
-  command->add_option("--duration-s", options->duration_s,
-                      "simulated time (with --closed-loop; default: the scenario's)")
+  command
+      ->add_option("--duration-s", options->duration_s,
+                   "simulated time (with --closed-loop; default: the scenario's)")
       ->check(CLI::PositiveNumber);
   return command;
 }

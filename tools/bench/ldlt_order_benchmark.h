@@ -20,7 +20,7 @@ struct LdltOrderBenchmarkOptions {
   int repeat = 200;
   bool closed_loop = false;
   std::string scenario_path = "scenarios/paper_weak.yaml";
-  double duration_s = -1.0;                          // < 0: the scenario's
+  double duration_s = -1.0;                         // < 0: the scenario's
   std::vector<std::string> orders = {"md", "amd"};  // in this order
 };
 

@@ -100,9 +100,9 @@ TEST(CapturedKktTest, FactorisesWithTheExpectedInertiaAndABackwardStableSolve) {
     const double smallest = lambda.cwiseAbs().minCoeff();
     const double eigen_error = m.n * u * norm2;
     const int dense_negative = static_cast<int>((lambda.array() < 0.0).count());
-    std::cout << "  " << path.filename().string() << ": n " << m.n << ", mu "
-              << m.info.at("mu") << ", |lambda| in [" << smallest << ", " << norm2
-              << "], cond_2 " << norm2 / smallest << ", negative " << dense_negative << "\n";
+    std::cout << "  " << path.filename().string() << ": n " << m.n << ", mu " << m.info.at("mu")
+              << ", |lambda| in [" << smallest << ", " << norm2 << "], cond_2 " << norm2 / smallest
+              << ", negative " << dense_negative << "\n";
     if (smallest > eigen_error) {
       EXPECT_EQ(dense_negative, expected) << "Ipopt's accepted matrix has the wanted inertia";
     }
@@ -145,7 +145,8 @@ TEST(CapturedKktTest, FactorisesWithTheExpectedInertiaAndABackwardStableSolve) {
         }
         if (rhs == 0) {
           std::cout << "    " << toString(ordering) << ": nnz(L) " << ldlt.factorNonzeros()
-                    << ", relative residual " << r_max / (a.cwiseAbs().rowwise().sum().maxCoeff() * x_max)
+                    << ", relative residual "
+                    << r_max / (a.cwiseAbs().rowwise().sum().maxCoeff() * x_max)
                     << ", residual / bound at most " << worst << "\n";
         }
       }
@@ -175,8 +176,8 @@ TEST(CapturedKktTest, WithoutDeltaCTheZeroDiagonalRowsAreKeptBack) {
     const std::vector<char> delayed = zeroDiagonalRows(m);
     ASSERT_EQ(std::count(delayed.begin(), delayed.end(), 1), constraints);
     SymmetricGraph graph;
-    ASSERT_TRUE(buildGraph(m.n, static_cast<int>(m.rows.size()), m.rows.data(), m.cols.data(), 0,
-                           &graph));
+    ASSERT_TRUE(
+        buildGraph(m.n, static_cast<int>(m.rows.size()), m.rows.data(), m.cols.data(), 0, &graph));
     const std::vector<int> amd = approximateMinimumDegreeOrder(graph, delayed);
     EXPECT_EQ(delayedNodesWithoutAnEarlierNeighbour(graph, delayed, amd), 0);
     EXPECT_EQ(delayedNodesWithoutAMatchedNeighbour(graph, delayed, amd), 0);

@@ -1,6 +1,6 @@
 # The agent's logic (shared by the in-process closed loop and the DDS daemon).
-add_library(dnmpc_agent delay_model.cc delay_inbox.cc agent_core.cc closed_loop.cc vehicle_simulator.cc
-            plan_signature.cc)
+add_library(dnmpc_agent delay_model.cc delay_inbox.cc agent_core.cc agent_stepper.cc closed_loop.cc
+            vehicle_simulator.cc plan_signature.cc)
 add_library(dnmpc::agent ALIAS dnmpc_agent)
 target_include_directories(dnmpc_agent PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dnmpc_agent

@@ -6,18 +6,18 @@
 #include <cstdarg>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
-#include <map>
 #include <string>
 #include <thread>
 
 #include "agent/agent_core.h"
+#include "agent/agent_stepper.h"
 #include "agent/daemon_protocol.h"
 #include "agent/delay_inbox.h"
 #include "agent/delay_model.h"
 #include "agent/openssl_plan_signature.h"
-#include "agent/vehicle_simulator.h"
 #include "common/dds/dds_trajectory_bus.h"
 #include "common/dds/endpoints.h"
 #include "common/dds/participant.h"
@@ -87,12 +87,10 @@ class Daemon {
         sample_time_ns_(sampleTimeNs(scenario)),
         sensing_(AgentCore::sensingEnabled(scenario)),
         delays_(scenario.delay),
-        core_(scenario, options.agent_id,
-              makeIpoptSolver(solverSettings(scenario, options))),
+        core_(scenario, options.agent_id, makeIpoptSolver(solverSettings(scenario, options))),
         inbox_(options.agent_id, delays_),
         watch_(core_.inNeighbours(), scenario.delay.loss_threshold_s),
-        plant_(scenario, options.agent_id),
-        state_(core_.settings().initial_state),
+        control_(&core_, &inbox_, scenario, options.agent_id, options.external_vehicle),
         participant_(participantOptions(options)),
         bus_(participant_, options.agent_id,
              std::vector<std::int32_t>(core_.inNeighbours().begin(), core_.inNeighbours().end())),
@@ -351,7 +349,7 @@ class Daemon {
           continue;
         }
         // The new path starts where the leader is (unless its first waypoint is there).
-        const Vector2 here(state_(kX), state_(kY));
+        const Vector2 here(control_.state()(kX), control_.state()(kY));
         if ((change.waypoints_m.front() - here).norm() > 1.0) {
           change.waypoints_m.insert(change.waypoints_m.begin(), here);
         }
@@ -550,37 +548,22 @@ class Daemon {
     // agent already sent change nothing (nor does the order of arrival).
     if (sensing_) senseArrivedStates(now_ns);
     if (has_mission_) updateMission(now_ns);
-    released_.clear();
-    inbox_.release(now_ns, &released_);
-    core_.receive(released_, now_ns, &out);
     // The state the controller plans from: the vehicle's measurement (--external-vehicle) or
     // the own plant's; with latency compensation predicted to when the command will act.
-    State measured;
-    std::int64_t measured_ns = now_ns;
-    if (measurement_reader_) {
-      const VehicleMeasurement measurement = awaitMeasurement(n, now_ns);
-      measured = measurement.state;
-      measured_ns = measurement.stamp_ns;
-      state_ = measured;  // the log has what the vehicle measured (the truth is the vehicle's)
-    } else {
-      measured = plant_.measure(n, state_);
-    }
-    const double measurement_age_s = static_cast<double>(now_ns - measured_ns) * 1e-9;
-    double predicted_s = 0.0;
-    if (options_.compensate_latency) {
-      predicted_s = measurement_age_s + expected_delay_s_;
-      measured = core_.model().predict(measured, applied_input_, predicted_s);
-    }
-    core_.step(n, now_ns, measured, &out);
+    std::optional<VehicleMeasurement> measurement;
+    if (measurement_reader_) measurement = awaitMeasurement(n, now_ns);
+    const PlannedFrom from = control_.plan(
+        n, now_ns, measurement ? &*measurement : nullptr,
+        options_.compensate_latency ? std::optional<double>(expected_delay_s_) : std::nullopt,
+        &out);
     if (options_.added_compute_delay_s > 0.0) {
       std::this_thread::sleep_for(std::chrono::duration<double>(options_.added_compute_delay_s));
     }
-    out.report.state = state_;  // the log has the true state, the controller the measured
     // Real time: the command is ready this long after its tick; until then the vehicle keeps
     // the previous one (in lockstep computing takes no simulated time).
     const double command_delay_s =
         options_.mode == DaemonMode::kRealTime ? secondsSince(tick_) : 0.0;
-    if (command_writer_) publishCommand(n, now_ns, measured_ns, command_delay_s, out);
+    if (command_writer_) publishCommand(n, now_ns, from.measured_ns, command_delay_s, out);
     // What the next step's compensation predicts over: the delays of the recent steps (an
     // exponential average over about ten, the first step's cold solve left out).
     ++delays_seen_;
@@ -628,13 +611,10 @@ class Daemon {
       info("own packet: %d floats payload, %u bytes serialised (CDR)", out.report.payload_floats,
            serializedSizeBytes(out.outgoing.back()));
     }
-    if (!measurement_reader_) {
-      state_ = plant_.stepHeld(n, state_, applied_input_, out.input, command_delay_s);
-    }
-    applied_input_ = out.input;
+    control_.actuate(n, out.input, command_delay_s);
     log->command_delay_s = command_delay_s;
-    log->measurement_age_s = measurement_age_s;
-    log->predicted_s = predicted_s;
+    log->measurement_age_s = from.measurement_age_s;
+    log->predicted_s = from.predicted_s;
 
     log->agent_id = options_.agent_id;
     log->step = n;
@@ -830,12 +810,15 @@ class Daemon {
         if (next_step == 0 && representable && tick.step > 0 && !tick.stop) {
           for (const Rejoin& rejoin : tick.rejoining) {
             if (rejoin.agent_id != options_.agent_id || !rejoin.state.allFinite()) continue;
-            state_ = rejoin.state;  // --external-vehicle: replaced by the vehicle's measurement
+            // --external-vehicle: replaced by the vehicle's measurement.
+            control_.setState(rejoin.state);
             next_step = tick.step;
             rejoins = true;
-            info("rejoining the run at step %llu from x = %.2f m, y = %.2f m (the clock's "
-                 "resume state: the vehicle drifted without input since it was last recorded)",
-                 static_cast<unsigned long long>(tick.step), state_(0), state_(2));
+            info(
+                "rejoining the run at step %llu from x = %.2f m, y = %.2f m (the clock's "
+                "resume state: the vehicle drifted without input since it was last recorded)",
+                static_cast<unsigned long long>(tick.step), control_.state()(0),
+                control_.state()(2));
           }
           if (!rejoins && !under_way_said) {
             info("the run is under way (tick %llu): waiting for the clock to admit this agent",
@@ -911,8 +894,8 @@ class Daemon {
     return start.start_unix_ns;
   }
 
-  // Real time, --rejoin: the run's start and the first step this process takes, with state_
-  // set to where the vehicle drifted by then from the recorder's resume point.
+  // Real time, --rejoin: the run's start and the first step this process takes, with the
+  // vehicle set to where the vehicle drifted by then from the recorder's resume point.
   std::uint64_t resumeFromRecorder(std::uint64_t steps, std::int64_t* start_unix_ns) {
     ResumePoint point;
     bool found = false;
@@ -951,13 +934,14 @@ class Daemon {
       throw DaemonError(3, "agent " + std::to_string(options_.agent_id) + ": the run is over (" +
                                std::to_string(steps) + " steps); nothing to rejoin");
     }
-    state_ = resumeState(scenario_, point, first);
+    control_.setState(resumeState(scenario_, point, first));
     const std::string since =
         point.recorded ? "the vehicle drifted without input since step " +
                              std::to_string(point.step) + ", its last recorded"
                        : "no step of it was recorded: drifted from its initial state";
     info("rejoining the run at step %llu from x = %.2f m, y = %.2f m (%s)",
-         static_cast<unsigned long long>(first), state_(0), state_(2), since.c_str());
+         static_cast<unsigned long long>(first), control_.state()(0), control_.state()(2),
+         since.c_str());
     return first;
   }
 
@@ -1022,11 +1006,7 @@ class Daemon {
                static_cast<unsigned long long>(skipped_before),
                static_cast<unsigned long long>(next));
         }
-        if (!measurement_reader_) {
-          for (std::uint64_t k = n + 1; k < next; ++k) {
-            state_ = plant_.step(k, state_, applied_input_);
-          }
-        }
+        for (std::uint64_t k = n + 1; k < next; ++k) control_.coast(k);
       }
       n = next;
     }
@@ -1048,9 +1028,9 @@ class Daemon {
   AgentCore core_;
   DelayInbox inbox_;
   NeighbourWatch watch_;
-  VehicleSimulator plant_;  // the own vehicle (unused with --external-vehicle)
-  State state_;             // its true state (--external-vehicle: the newest measurement)
-  Input applied_input_ = Input::Zero();  // the last command the vehicle received
+  // The step shared with the in-process loop, with the own vehicle (--external-vehicle: its
+  // newest measurement) and the last command it received.
+  AgentStepper control_;
   SteadyClock::time_point tick_{};       // real time: the nominal wall time of this step
   // DDS: the participant outlives every endpoint (declared first, destroyed last).
   DdsParticipant participant_;
@@ -1074,7 +1054,6 @@ class Daemon {
   // Scratch reused every step.
   std::vector<TrajectoryPacket> staged_;
   std::vector<TrajectoryPacket> arriving_;
-  std::vector<TrajectoryPacket> released_;
   std::vector<VehicleStateSample> sensed_;
   std::vector<VehicleMeasurement> measurements_;
   std::optional<VehicleMeasurement> measured_;  // newest own measurement not after the step

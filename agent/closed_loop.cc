@@ -6,8 +6,8 @@
 #include <optional>
 
 #include "agent/agent_core.h"
+#include "agent/agent_stepper.h"
 #include "agent/delay_inbox.h"
-#include "agent/vehicle_simulator.h"
 #include "common/bus/in_memory_bus.h"
 #include "common/rundir/run_writer.h"
 #include "common/settings/scenario_yaml.h"
@@ -32,8 +32,7 @@ ClosedLoopResult runClosedLoop(const ScenarioSettings& scenario, const ClosedLoo
     std::unique_ptr<AgentCore> core;
     std::unique_ptr<TrajectoryBus> bus;
     std::unique_ptr<DelayInbox> inbox;
-    std::unique_ptr<VehicleSimulator> plant;  // the true vehicle (simulation: section)
-    State state;                              // its true state
+    std::unique_ptr<AgentStepper> control;  // with the true vehicle (simulation: section)
   };
   std::vector<Agent> agents;
   std::vector<int> ids;
@@ -47,8 +46,8 @@ ClosedLoopResult runClosedLoop(const ScenarioSettings& scenario, const ClosedLoo
     if (!hub) hub = std::make_unique<InMemoryHub>(agent.core->topology());
     agent.bus = hub->endpoint(a.id);
     agent.inbox = std::make_unique<DelayInbox>(a.id, delays);
-    agent.plant = std::make_unique<VehicleSimulator>(scenario, a.id);
-    agent.state = a.initial_state;
+    agent.control = std::make_unique<AgentStepper>(agent.core.get(), agent.inbox.get(), scenario,
+                                                   a.id, /*external_vehicle=*/false);
     agents.push_back(std::move(agent));
   }
 
@@ -56,7 +55,6 @@ ClosedLoopResult runClosedLoop(const ScenarioSettings& scenario, const ClosedLoo
   result.reports.reserve(steps * agents.size());
   ClosedLoopProgress progress;
   progress.steps = steps;
-  std::vector<TrajectoryPacket> released;
   std::vector<TrajectoryPacket> arrived;
   std::vector<PacketEvent> drops;
   const bool sensing = AgentCore::sensingEnabled(scenario);
@@ -68,11 +66,7 @@ ClosedLoopResult runClosedLoop(const ScenarioSettings& scenario, const ClosedLoo
     // only afterwards, so the order of agents within a step never matters.
     for (Agent& agent : agents) {
       AgentStepOutput out;
-      released.clear();
-      agent.inbox->release(now_ns, &released);
-      agent.core->receive(released, now_ns, &out);
-      agent.core->step(n, now_ns, agent.plant->measure(n, agent.state), &out);
-      out.report.state = agent.state;  // the log has the true state, the controller the measured
+      agent.control->plan(n, now_ns, nullptr, std::nullopt, &out);
       for (const TrajectoryPacket& packet : out.outgoing) agent.bus->publish(packet);
       for (const PacketEvent& e : out.events) {
         if (e.kind == PacketEventKind::kSent) ++result.packets_sent;
@@ -91,7 +85,7 @@ ClosedLoopResult runClosedLoop(const ScenarioSettings& scenario, const ClosedLoo
       progress.worst_solve_ms = std::max(progress.worst_solve_ms, out.report.solve_time_s * 1e3);
       result.reports.push_back(out.report);
       if (sensing) sensed.push_back(out.own_state);
-      agent.state = agent.plant->step(n, agent.state, out.input);
+      agent.control->actuate(n, out.input, 0.0);  // computing takes no simulated time
     }
     // Sensed states of this step reach everybody before the next one (the daemons publish
     // them with their packets; an agent uses only states stamped before its step).

@@ -1,6 +1,6 @@
 # Mirrors agent/.
 dnmpc_add_test(agent_test
-  SOURCES delay_inbox_test.cc agent_core_test.cc
+  SOURCES delay_inbox_test.cc agent_core_test.cc agent_stepper_test.cc
   LIBS dnmpc::agent dnmpc::settings_yaml)
 # The plant behind the controllers: the model by default, disturbances against physics.
 dnmpc_add_test(vehicle_simulator_test SOURCES vehicle_simulator_test.cc

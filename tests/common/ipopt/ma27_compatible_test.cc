@@ -17,6 +17,7 @@
 #include "common/linsolve/matrix_market.h"
 #include "common/linsolve/sparse_ldlt.h"
 #include "common/nmpc/local_controller.h"
+#include "tests/support/captured_kkt.h"
 
 namespace dnmpc {
 namespace {
@@ -243,17 +244,8 @@ TEST(Ma27CompatibleTest, ASolveTheLdltFailsIsRetriedWithMumps) {
 // SparseLdlt computes with the same order (the same kernels on Ipopt's arrays: bit for bit).
 // The observer sees the factorisation (what `dnmpc-bench kkt-capture` records).
 TEST(Ma27CompatibleTest, CapturedKktMatricesThroughTheEntryPoints) {
-  const char* root = std::getenv("DNMPC_SOURCE_DIR");
-  const std::filesystem::path dir =
-      std::filesystem::path(root != nullptr ? root : ".") / "tests" / "data" / "kkt";
-  std::vector<std::filesystem::path> files;
-  if (std::filesystem::is_directory(dir)) {
-    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-      if (entry.path().extension() == ".mtx") files.push_back(entry.path());
-    }
-  }
-  std::sort(files.begin(), files.end());
-  ASSERT_GE(files.size(), 3u) << dir << " (run with DNMPC_SOURCE_DIR set)";
+  const std::vector<std::filesystem::path> files = dnmpc::testing::capturedKktMatrices();
+  ASSERT_GE(files.size(), 3u) << "tests/data/kkt (run with DNMPC_SOURCE_DIR set)";
   int observed = 0, observed_negative = -1;
   setKktObserver([&](const KktFactorisation& f) {
     ++observed;

@@ -26,23 +26,12 @@
 
 #include "common/linsolve/matrix_market.h"
 #include "common/linsolve/sparse_ldlt.h"
+#include "tests/support/captured_kkt.h"
 
 namespace dnmpc::linsolve {
 namespace {
 
-std::vector<std::filesystem::path> capturedMatrices() {
-  const char* root = std::getenv("DNMPC_SOURCE_DIR");
-  const std::filesystem::path dir =
-      std::filesystem::path(root != nullptr ? root : ".") / "tests" / "data" / "kkt";
-  std::vector<std::filesystem::path> files;
-  if (std::filesystem::is_directory(dir)) {
-    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-      if (entry.path().extension() == ".mtx") files.push_back(entry.path());
-    }
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
+using dnmpc::testing::capturedKktMatrices;
 
 SymmetricMatrixFile load(const std::filesystem::path& path) {
   std::ifstream stream(path);
@@ -73,7 +62,7 @@ std::vector<char> zeroDiagonalRows(const SymmetricMatrixFile& m) {
 }
 
 TEST(CapturedKktTest, TheCapturedMatricesAreThere) {
-  const auto files = capturedMatrices();
+  const auto files = capturedKktMatrices();
   ASSERT_GE(files.size(), 3u) << "tests/data/kkt (run with DNMPC_SOURCE_DIR set)";
   for (const auto& path : files) {
     const SymmetricMatrixFile m = load(path);
@@ -86,7 +75,7 @@ TEST(CapturedKktTest, TheCapturedMatricesAreThere) {
 
 TEST(CapturedKktTest, FactorisesWithTheExpectedInertiaAndABackwardStableSolve) {
   const double u = std::numeric_limits<double>::epsilon() / 2.0;
-  for (const auto& path : capturedMatrices()) {
+  for (const auto& path : capturedKktMatrices()) {
     SCOPED_TRACE(path.filename().string());
     const SymmetricMatrixFile m = load(path);
     const Eigen::MatrixXd a = dense(m);
@@ -162,7 +151,7 @@ TEST(CapturedKktTest, FactorisesWithTheExpectedInertiaAndABackwardStableSolve) {
 // eigenvalues where those are reliable; the hand-written order is measured alongside.
 TEST(CapturedKktTest, WithoutDeltaCTheZeroDiagonalRowsAreKeptBack) {
   const double u = std::numeric_limits<double>::epsilon() / 2.0;
-  for (const auto& path : capturedMatrices()) {
+  for (const auto& path : capturedKktMatrices()) {
     SCOPED_TRACE(path.filename().string());
     SymmetricMatrixFile m = load(path);
     const int constraints = std::stoi(m.info.at("expected_negative_eigenvalues"));

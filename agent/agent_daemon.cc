@@ -895,7 +895,7 @@ class Daemon {
   }
 
   // Real time, --rejoin: the run's start and the first step this process takes, with the
-  // vehicle set to where the vehicle drifted by then from the recorder's resume point.
+  // vehicle placed where it drifted by then from the recorder's resume point.
   std::uint64_t resumeFromRecorder(std::uint64_t steps, std::int64_t* start_unix_ns) {
     ResumePoint point;
     bool found = false;

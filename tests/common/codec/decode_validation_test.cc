@@ -191,9 +191,7 @@ TEST_P(DecodeValidationTest, SurvivesRandomMutations) {
 INSTANTIATE_TEST_SUITE_P(AllCodecs, DecodeValidationTest,
                          ::testing::Values(CodecKind::kNeuralNetwork, CodecKind::kChebyshev,
                                            CodecKind::kRaw),
-                         [](const ::testing::TestParamInfo<CodecKind>& info) {
-                           return settingName(info.param);
-                         });
+                         testing::codecTestName<::testing::TestParamInfo<CodecKind>>);
 
 }  // namespace
 }  // namespace dnmpc

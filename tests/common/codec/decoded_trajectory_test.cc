@@ -116,9 +116,7 @@ TEST_P(DecodedTrajectoryTest, CopiesSampleIdentically) {
 INSTANTIATE_TEST_SUITE_P(AllCodecs, DecodedTrajectoryTest,
                          ::testing::Values(CodecKind::kNeuralNetwork, CodecKind::kChebyshev,
                                            CodecKind::kRaw),
-                         [](const ::testing::TestParamInfo<CodecKind>& info) {
-                           return settingName(info.param);
-                         });
+                         testing::codecTestName<::testing::TestParamInfo<CodecKind>>);
 
 }  // namespace
 }  // namespace dnmpc

@@ -7,6 +7,7 @@
 
 #include "common/codec/encoded_trajectory.h"
 #include "common/core/vehicle_model.h"
+#include "common/settings/setting_names.h"
 
 namespace dnmpc::testing {
 
@@ -67,6 +68,12 @@ inline PlannedTrajectory makePlan(PlanShape shape, int shift = 0, int horizon_st
     x = model.step(x, planInput(shape, step, model));
   }
   return plan;
+}
+
+// Test names of a suite parameterised by codec: nn, chebyshev, raw.
+template <typename ParamInfo>
+std::string codecTestName(const ParamInfo& info) {
+  return settingName(info.param);
 }
 
 }  // namespace dnmpc::testing

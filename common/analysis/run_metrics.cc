@@ -205,8 +205,8 @@ void goalMetrics(const ScenarioSettings& scenario, const MetricsOptions& options
                         : scenario.horizon.prediction_steps * sample_time_s;
   m.corner_settle_s = options.corner_settle_s;
   if (leader >= 0) m.corner_times_s = cornerTimes(scenario);
-  double window_sum = 0.0, settled_sum = 0.0;
-  int settled_count = 0;
+  double window_sum = 0.0, settled_sum = 0.0, path_frame_sum = 0.0;
+  int settled_count = 0, path_frame_count = 0;
   std::vector<double> agent_sum(static_cast<std::size_t>(agents), 0.0);
   std::vector<int> agent_count(static_cast<std::size_t>(agents), 0);
   bool any_follower = false;
@@ -240,6 +240,18 @@ void goalMetrics(const ScenarioSettings& scenario, const MetricsOptions& options
           settled_sum += error_m * error_m;
           ++settled_count;
         }
+        if (in_window && paths[leader]) {
+          State path_aligned = leader_report->state;
+          path_aligned(kTheta) = paths[leader]->referenceAt(time_s)(kTheta);
+          const double path_error_m =
+              (position(r->state) -
+               position(formationGoalState(
+                   path_aligned,
+                   settings.formation_offset_m - scenario.agents[leader].formation_offset_m)))
+                  .norm();
+          path_frame_sum += path_error_m * path_error_m;
+          ++path_frame_count;
+        }
         if (in_window) {
           window_sum += error_m * error_m;
           ++m.formation_error_samples;
@@ -268,6 +280,7 @@ void goalMetrics(const ScenarioSettings& scenario, const MetricsOptions& options
   if (any_follower) {
     m.formation_error_rms_m = rootMeanSquare(window_sum, m.formation_error_samples);
     m.formation_error_rms_after_settle_m = rootMeanSquare(settled_sum, settled_count);
+    m.formation_error_path_frame_rms_m = rootMeanSquare(path_frame_sum, path_frame_count);
     for (int a = 0; a < agents; ++a) {
       if (scenario.agents[a].role == AgentRole::kFollower) {
         m.agents[a].formation_error_rms_m = rootMeanSquare(agent_sum[a], agent_count[a]);

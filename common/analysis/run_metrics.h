@@ -15,8 +15,12 @@
 //   straight": t >= settle_time_s and t outside [t_c - corner_lead_s, t_c + corner_settle_s] for
 //   each corner time t_c of the mission path (arrival of the reference at an interior waypoint).
 //   corner_lead_s defaults to the prediction horizon N_p T: the leader's plan sees the corner that
-//   early and starts to turn. synchronisation_time_s: the first step at which every follower is
-//   within sync_threshold_m of its goal.
+//   early and starts to turn. formation_error_path_frame_rms_m: the same window, the offsets
+//   turned by the leader's reference heading (the direction of its mission path there) instead
+//   of its true heading: the slots the followers are asked to fly, without the leader's yaw
+//   corrections (a hovercraft yaws to counter a lateral push) swinging them about it, which at
+//   offsets of 15-30 m dominates the error above under gusts. synchronisation_time_s: the first
+//   step at which every follower is within sync_threshold_m of its goal.
 // Packets: counts of the packet log's events; delays are age_s (now - plan stamp, relays
 //   included) of accepted packets.
 // Codec: payload and overhead floats of the own packets (the most frequent size), the paper's
@@ -134,6 +138,7 @@ struct RunMetrics {
   double formation_error_max_m = kUndefined;
   int formation_error_samples = 0;                         // (follower, step) samples in the window
   double formation_error_rms_after_settle_m = kUndefined;  // t >= settle, corners included
+  double formation_error_path_frame_rms_m = kUndefined;    // the window, the path's heading
   double synchronisation_time_s = kUndefined;
   double settle_time_s = 0.0;  // the window actually used
   double corner_lead_s = 0.0;

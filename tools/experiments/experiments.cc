@@ -387,6 +387,7 @@ int runDisturbancesExperiment(const ExperimentContext& context,
                    "mass_factor",
                    "position_noise_m",
                    "formation_error_rms_m",
+                   "formation_error_path_frame_rms_m",
                    "formation_error_rms_after_settle_m",
                    "min_separation_m",
                    "collisions",
@@ -416,8 +417,9 @@ int runDisturbancesExperiment(const ExperimentContext& context,
       const RunMetrics& m = run.analysis.metrics;
       table.rows.push_back(
           {c.label, cell(gain, 3), cell(c.gust_n, 3), cell(c.mass_factor, 3), cell(c.noise_m, 3),
-           cell(m.formation_error_rms_m), cell(m.formation_error_rms_after_settle_m),
-           cell(m.min_separation_m), cell(static_cast<long long>(m.collisions)),
+           cell(m.formation_error_rms_m), cell(m.formation_error_path_frame_rms_m),
+           cell(m.formation_error_rms_after_settle_m), cell(m.min_separation_m),
+           cell(static_cast<long long>(m.collisions)),
            cell(static_cast<long long>(m.solver_fallbacks)), cell(m.cpu_s_per_sim_s)});
     }
   }

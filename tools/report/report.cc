@@ -264,6 +264,8 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunAnalysis& 
           " follower-steps (t >= " + format(m.settle_time_s) + " s, excluding [t_c - " +
           format(m.corner_lead_s) + ", t_c + " + format(m.corner_settle_s) + "] s at corners)");
   row("formation error max in that window", withUnit(m.formation_error_max_m, "m"));
+  row("formation error RMS in that window, slots turned by the leader's path heading",
+      withUnit(m.formation_error_path_frame_rms_m, "m"));
   row("formation error RMS after settling, corners included",
       withUnit(m.formation_error_rms_after_settle_m, "m"));
   row("synchronisation time (all followers within the sync threshold)",
@@ -498,6 +500,7 @@ Json metricsToJson(const RunAnalysis& analysis) {
   j["formation_error_max_m"] = m.formation_error_max_m;
   j["formation_error_samples"] = m.formation_error_samples;
   j["formation_error_rms_after_settle_m"] = m.formation_error_rms_after_settle_m;
+  j["formation_error_path_frame_rms_m"] = m.formation_error_path_frame_rms_m;
   Json window = Json::object();
   window["settle_time_s"] = m.settle_time_s;
   window["corner_lead_s"] = m.corner_lead_s;

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "common/analysis/run_grid.h"
+#include "common/core/angles.h"
 #include "tests/common/analysis/synthetic_run.h"
 
 namespace dnmpc {
@@ -59,6 +60,23 @@ TEST(RunMetricsTest, FormationErrorAgainstTheLeadersTrueTrajectory) {
   MetricsOptions loose = noSettling();
   loose.sync_threshold_m = 3.5;
   EXPECT_DOUBLE_EQ(analysePair(loose).metrics.synchronisation_time_s, 0.0);
+}
+
+// The leader yawed a quarter turn while flying east: the slots turned by its true heading swing
+// 10 m sideways, those turned by its path's heading (east) stay where the follower is 3 m off.
+TEST(RunMetricsTest, PathFrameFormationErrorIgnoresTheLeadersYaw) {
+  EXPECT_NEAR(analysePair(noSettling()).metrics.formation_error_path_frame_rms_m, 3.0, 1e-9);
+  const std::string dir = testing::freshDirectory("run_metrics_yawed_leader");
+  testing::SyntheticPairRun pair = testing::syntheticPairRun();
+  for (AgentStepReport& r : pair.steps) {
+    if (r.agent_id == 1) r.state(kTheta) = kPi / 2.0;
+  }
+  testing::writeRun(dir, "", pair.steps, pair.packets);
+  const RunMetrics m =
+      analyseRun(leaderFollowerScenario(), readRunDirectory(dir), noSettling()).metrics;
+  // Follower (2t - 10, 3); true-heading goal (2t, 0) + R(90 deg) (-10, 0) = (2t, -10).
+  EXPECT_NEAR(m.formation_error_rms_m, std::sqrt(100.0 + 169.0), 1e-9);
+  EXPECT_NEAR(m.formation_error_path_frame_rms_m, 3.0, 1e-9);
 }
 
 TEST(RunMetricsTest, SettlingAndCornerWindowsExcludeSteps) {

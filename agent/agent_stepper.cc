@@ -15,6 +15,9 @@ AgentStepper::AgentStepper(AgentCore* core, DelayInbox* inbox, const ScenarioSet
 PlannedFrom AgentStepper::plan(std::uint64_t n, std::int64_t now_ns,
                                const VehicleMeasurement* measurement,
                                std::optional<double> compensation_s, AgentStepOutput* out) {
+  if (external_vehicle_ && measurement == nullptr) {
+    throw std::invalid_argument("AgentStepper::plan: an external vehicle needs its measurement");
+  }
   released_.clear();
   inbox_->release(now_ns, &released_);
   core_->receive(released_, now_ns, out);
@@ -22,9 +25,6 @@ PlannedFrom AgentStepper::plan(std::uint64_t n, std::int64_t now_ns,
   from.measured_ns = now_ns;
   State measured;
   if (external_vehicle_) {
-    if (measurement == nullptr) {
-      throw std::invalid_argument("AgentStepper::plan: an external vehicle needs its measurement");
-    }
     measured = measurement->state;
     from.measured_ns = measurement->stamp_ns;
     state_ = measured;  // the truth is the vehicle's: the logs show what it measured

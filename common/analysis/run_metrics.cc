@@ -15,7 +15,6 @@
 #include "common/nmpc/local_controller.h"
 #include "common/nmpc/nonlinear_program.h"
 #include "common/settings/scenario_graph.h"
-#include "common/settings/scenario_validation.h"
 #include "common/settings/setting_names.h"
 
 namespace dnmpc {

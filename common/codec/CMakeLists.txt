@@ -12,5 +12,6 @@ add_library(dnmpc_codec
   trajectory_encoder.cc)
 add_library(dnmpc::codec ALIAS dnmpc_codec)
 target_include_directories(dnmpc_codec PUBLIC ${PROJECT_SOURCE_DIR})
-# CodecSettings comes from the header-only common/settings/scenario_settings.h.
+# CodecSettings comes from common/settings/scenario_settings.h, the codecs' names from its
+# setting_names.h (dnmpc::settings).
 target_link_libraries(dnmpc_codec PUBLIC dnmpc::core dnmpc::settings Eigen3::Eigen PRIVATE dnmpc_warnings)

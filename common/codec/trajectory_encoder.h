@@ -4,7 +4,6 @@
 #pragma once
 
 #include <memory>
-#include <string>
 
 #include "common/codec/encoded_trajectory.h"
 #include "common/settings/scenario_settings.h"

@@ -348,6 +348,11 @@ void setKktObserver(std::function<void(const KktFactorisation&)> observer) {
   kktObserver() = std::move(observer);
 }
 
+Ma27CompatibleHooksReset::~Ma27CompatibleHooksReset() {
+  setKktObserver({});
+  setMa27CompatibleOrdering(linsolve::Ordering::kMinimumDegree);
+}
+
 void installMa27CompatibleLdlt() {
   static std::once_flag installed;
   std::call_once(installed, [] {

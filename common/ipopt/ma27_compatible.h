@@ -15,7 +15,8 @@ namespace dnmpc {
 void installMa27CompatibleLdlt();
 
 // The elimination order of every later analysis in this process (MA27's interface has no slot
-// for it; the order cache keeps the orders of both kinds apart). Default: kMinimumDegree.
+// for it; the order cache keeps the orders of both kinds apart). Default: kMinimumDegree. Set it
+// while no solve runs: a factorisation that re-orders reads it again.
 void setMa27CompatibleOrdering(linsolve::Ordering ordering);
 linsolve::Ordering ma27CompatibleOrdering();
 
@@ -31,7 +32,20 @@ struct KktFactorisation {
   int zero = 0;
 };
 // Called after every successful numeric factorisation (process-wide, for tools: dnmpc-bench
-// kkt-capture); set it while no solve runs, an empty function removes it.
+// kkt-capture); set it while no solve runs, an empty function removes it. It is called on the
+// solving thread without a lock: with solves on several threads at once the observer must
+// synchronise itself, and factorisations can only be matched to one solve's iterations
+// (IpoptSettings::on_iteration) when one solve runs at a time, as in the in-process loop.
+
+// Restores the default order and removes the observer when it goes out of scope, so that a
+// test or tool that returns early (an exception, a failed assertion) leaves neither behind.
+class Ma27CompatibleHooksReset {
+ public:
+  Ma27CompatibleHooksReset() = default;
+  Ma27CompatibleHooksReset(const Ma27CompatibleHooksReset&) = delete;
+  Ma27CompatibleHooksReset& operator=(const Ma27CompatibleHooksReset&) = delete;
+  ~Ma27CompatibleHooksReset();
+};
 void setKktObserver(std::function<void(const KktFactorisation&)> observer);
 
 // The four entry points, with MA27's Fortran argument lists (exposed for the tests).

@@ -79,15 +79,14 @@ bool readMatrixMarket(std::istream& in, SymmetricMatrixFile* matrix, std::string
   }
   std::istringstream size_line(line);
   long long rows = 0, cols = 0, entries = 0;
+  // A lower triangle holds at most n (n + 1) / 2 entries; more is a corrupt header (and the
+  // vectors grow with what is read, not with what the header claims).
   if (!(size_line >> rows >> cols >> entries) || rows != cols || rows < 0 || entries < 0 ||
-      rows > 0x7fffffff || entries > 0x7fffffff) {
+      rows > 0x7fffffff || entries > 0x7fffffff || entries > rows * (rows + 1) / 2) {
     *error = "bad size line: " + line;
     return false;
   }
   result.n = static_cast<int>(rows);
-  result.rows.reserve(static_cast<std::size_t>(entries));
-  result.cols.reserve(static_cast<std::size_t>(entries));
-  result.values.reserve(static_cast<std::size_t>(entries));
   for (long long e = 0; e < entries; ++e) {
     long long i = 0, j = 0;
     double value = 0.0;

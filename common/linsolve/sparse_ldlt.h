@@ -1,6 +1,7 @@
 // Sparse LDL^T factorisation of symmetric indefinite matrices with 1x1 pivots in a fixed order,
 // for the small KKT systems of the interior-point method (a few hundred to a few thousand rows,
-// banded by the horizon). Pure std; the Ipopt adapter (common/ipopt/ma27_compatible.cc) stores
+// banded by the horizon). Pure std (SuiteSparse's AMD behind approximateMinimumDegreeOrder, not in
+// this header); the Ipopt adapter (common/ipopt/ma27_compatible.cc) stores
 // everything in the caller's arrays, so the kernels below work on raw storage.
 //
 // Why a fixed order is enough here: Ipopt regularises the KKT matrix itself (delta_w on the

@@ -1,5 +1,6 @@
-# Scenario settings: the plain structs and their semantic validation (pure: Eigen, std and the
-# graph module), and the YAML adapter that maps files onto them.
+# Scenario settings: the plain structs, their enums' names and their semantic validation (pure:
+# Eigen, std, the graph module and the packets' CodecKind from common/codec/encoded_trajectory.h),
+# and the YAML adapter that maps files onto them.
 add_library(dnmpc_settings setting_names.cc scenario_validation.cc scenario_graph.cc)
 add_library(dnmpc::settings ALIAS dnmpc_settings)
 target_include_directories(dnmpc_settings PUBLIC ${PROJECT_SOURCE_DIR})

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
-#include <stdexcept>
 
 #include "common/graph/topology.h"
 #include "common/settings/setting_names.h"

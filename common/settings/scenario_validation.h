@@ -3,9 +3,6 @@
 // file name and line to the key path of the error.
 #pragma once
 
-#include <string>
-#include <vector>
-
 #include "common/settings/scenario_error.h"
 #include "common/settings/scenario_settings.h"
 

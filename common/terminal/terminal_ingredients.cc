@@ -47,15 +47,22 @@ TerminalIngredients designTerminalIngredients(const VehicleModel& model, double 
   ingredients.method = method;
   ingredients.cruise_input = linearization.cruise_input;
   ingredients.cruise_speed_mps = cruise_speed_mps;
-  if (method == TerminalMethod::kLqr) {
-    ingredients.gain = lqr.gain;
-    ingredients.terminal_weight = (1.0 + settings.lyapunov_margin) * lqr.cost_to_go;
-  } else {
-    const LmiTerminalDesign design =
-        designLmiTerminal(linearization, M, R, lqr, max_thrust_n, max_yaw_rate_radps,
-                          settings.lyapunov_margin, settings.terminal_cost_cap);
-    ingredients.gain = design.gain;
-    ingredients.terminal_weight = design.terminal_weight;
+  switch (method) {
+    case TerminalMethod::kLqr:
+      ingredients.gain = lqr.gain;
+      ingredients.terminal_weight = (1.0 + settings.lyapunov_margin) * lqr.cost_to_go;
+      break;
+    case TerminalMethod::kLmi: {
+      const LmiTerminalDesign design =
+          designLmiTerminal(linearization, M, R, lqr, max_thrust_n, max_yaw_rate_radps,
+                            settings.lyapunov_margin, settings.terminal_cost_cap);
+      ingredients.gain = design.gain;
+      ingredients.terminal_weight = design.terminal_weight;
+      break;
+    }
+    default:
+      throw std::invalid_argument("weights.terminal_method: not a method (" +
+                                  std::to_string(static_cast<int>(method)) + ")");
   }
   ingredients.linear_level =
       terminalLevel(ingredients.gain, ingredients.terminal_weight, ingredients.cruise_input,

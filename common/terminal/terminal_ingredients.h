@@ -9,8 +9,6 @@
 // linear_level passing the sampled nonlinear check (nonlinear_terminal_check.h).
 #pragma once
 
-#include <string>
-
 #include "common/core/types.h"
 #include "common/core/vehicle_model.h"
 #include "common/settings/scenario_settings.h"  // TerminalMethod

@@ -6,7 +6,9 @@
 
 #include <cstdlib>
 #include <memory>
+#include <optional>
 #include <stdexcept>
+#include <string>
 
 #include "common/ipopt/ipopt_solver.h"
 #include "common/settings/scenario_yaml.h"
@@ -14,16 +16,20 @@
 namespace dnmpc {
 namespace {
 
-ScenarioSettings paperWeak() {
+// paper_weak with a noisy position sensor, so that the measured state is not the true one.
+ScenarioSettings paperWeakWithNoise() {
   const char* root = std::getenv("DNMPC_SOURCE_DIR");
-  return loadScenarioFile(std::string(root != nullptr ? root : ".") + "/scenarios/paper_weak.yaml");
+  ScenarioSettings scenario =
+      loadScenarioFile(std::string(root != nullptr ? root : ".") + "/scenarios/paper_weak.yaml");
+  scenario.simulation.position_noise_m = 0.1;
+  return scenario;
 }
 
 class AgentStepperTest : public ::testing::Test {
  protected:
   // The leader (agent 1): it hears no one, so the inbox stays empty.
   AgentStepperTest()
-      : scenario_(paperWeak()),
+      : scenario_(paperWeakWithNoise()),
         delays_(scenario_.delay),
         core_(scenario_, 1, std::make_unique<IpoptSolver>()),
         inbox_(1, delays_),
@@ -46,6 +52,7 @@ TEST_F(AgentStepperTest, OwnVehiclePlansFromItsStateAndMovesWithTheCommandHeld) 
   EXPECT_EQ(from.predicted_s, 0.0);
   EXPECT_EQ(out.own_state.state, plant_.measure(0, start));  // planned from the sensor
   EXPECT_EQ(out.report.state, start);                        // logged: the true state
+  EXPECT_NE(out.own_state.state, out.report.state);
   ASSERT_NE(out.input, Input::Zero());  // the leader accelerates to cruise: a command to hold
 
   // The command arrives 40 ms into the step: the previous one (zero) is held until then.
@@ -78,6 +85,7 @@ TEST_F(AgentStepperTest, ExternalVehicleIsMeasuredAndMovedByItsDriver) {
   AgentStepper stepper(&core_, &inbox_, scenario_, 1, /*external_vehicle=*/true);
   AgentStepOutput out;
   EXPECT_THROW(stepper.plan(0, 0, nullptr, std::nullopt, &out), std::invalid_argument);
+  EXPECT_TRUE(out.events.empty());  // refused before anything was taken from the inbox
   VehicleMeasurement measurement;
   measurement.agent_id = 1;
   measurement.stamp_ns = -20'000'000;  // 20 ms old at the step

@@ -23,6 +23,13 @@ namespace dnmpc::bench {
 
 namespace {
 
+// The codec kinds (setting_names.h) and nn-cold, the network without warm starts.
+std::vector<std::string> codecBenchmarkNames() {
+  std::vector<std::string> names = settingNames<CodecKind>();
+  names.push_back("nn-cold");
+  return names;
+}
+
 using Clock = std::chrono::steady_clock;
 
 // One encode of one plan.
@@ -194,7 +201,7 @@ CLI::App* addCodecBenchmarkCommand(CLI::App* app, CodecBenchmarkOptions* options
       ->add_option("--codecs", options->codecs,
                    "Codecs to run: nn, chebyshev, raw, nn-cold (no warm start)")
       ->delimiter(',')
-      ->check(CLI::IsMember({"nn", "chebyshev", "raw", "nn-cold"}))
+      ->check(CLI::IsMember(codecBenchmarkNames()))
       ->capture_default_str();
   command
       ->add_option("--nn-hidden-neurons", options->codec.nn_hidden_neurons,

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -69,13 +70,13 @@ CLI::App* addKktCaptureCommand(CLI::App* app, KktCaptureOptions* options) {
   command
       ->add_option("--hardest", options->hardest,
                    "matrices from the solves with most iterations, one per step")
-      ->check(CLI::NonNegativeNumber)
+      ->check(CLI::Range(0, 100))
       ->capture_default_str();
   command
       ->add_option("--spread", options->spread,
                    "matrices from the first qualifying solve after each of this many evenly "
                    "spaced times")
-      ->check(CLI::NonNegativeNumber)
+      ->check(CLI::Range(0, 100))
       ->capture_default_str();
   return command;
 }
@@ -83,6 +84,18 @@ CLI::App* addKktCaptureCommand(CLI::App* app, KktCaptureOptions* options) {
 int runKktCapture(const KktCaptureOptions& options, std::ostream& out, std::ostream& err) {
   const ScenarioSettings scenario = loadScenarioFile(options.scenario_path);
   validateScenario(scenario);
+  if (options.hardest + options.spread == 0) {
+    err << "dnmpc-bench: --hardest 0 and --spread 0 capture nothing\n";
+    return 2;
+  }
+  // Before the run, so that an unusable --out does not cost the whole closed loop.
+  std::error_code made;
+  std::filesystem::create_directories(options.out_dir, made);
+  if (made || !std::filesystem::is_directory(options.out_dir)) {
+    err << "dnmpc-bench: cannot create --out " << options.out_dir
+        << (made ? ": " + made.message() : std::string()) << "\n";
+    return 2;
+  }
   const double duration_s = options.duration_s > 0.0 ? options.duration_s : scenario.duration_s;
   std::vector<double> targets;
   for (int i = 0; i < options.spread; ++i) {
@@ -129,6 +142,7 @@ int runKktCapture(const KktCaptureOptions& options, std::ostream& out, std::ostr
     best.reset();
   };
 
+  const Ma27CompatibleHooksReset reset;  // the observer goes if the run throws
   setKktObserver([&](const KktFactorisation& f) {
     if (!pending) pending.emplace();
     pending->n = f.n;
@@ -202,7 +216,6 @@ int runKktCapture(const KktCaptureOptions& options, std::ostream& out, std::ostr
         << " with our LDL^T; raise --max-mu\n";
     return 1;
   }
-  std::filesystem::create_directories(options.out_dir);
   out << "file                                 n    entries  mu        iter/solve  expected_neg "
          "ldlt_neg ldlt_zero\n";
   for (const Candidate& c : chosen) {

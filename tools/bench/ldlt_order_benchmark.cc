@@ -158,6 +158,7 @@ int closedLoopBenchmark(const LdltOrderBenchmarkOptions& options, std::ostream& 
       err << "dnmpc-bench: unknown order " << name << " (md or amd)\n";
       return 2;
     }
+    const Ma27CompatibleHooksReset reset;  // md again after this order's run, or if it throws
     setMa27CompatibleOrdering(ordering);
     ClosedLoopOptions loop;
     loop.duration_s = options.duration_s;

@@ -28,7 +28,6 @@ int main(int argc, char** argv) {
   using namespace dnmpc::experiments;
   using dnmpc::CodecKind;
   using dnmpc::FilterKind;
-  using dnmpc::requireSettingName;
   CLI::App app{"dnmpc-experiment: closed-loop experiments with tables (markdown, CSV) and plots"};
   app.require_subcommand(1);
   ExperimentContext context;
@@ -177,7 +176,13 @@ int main(int argc, char** argv) {
         if (name == "off") {
           filters.filters.push_back(std::nullopt);
         } else {
-          filters.filters.push_back(requireSettingName<FilterKind>("--filters", name));
+          const std::optional<FilterKind> kind = dnmpc::settingFromName<FilterKind>(name);
+          if (!kind) {
+            throw std::invalid_argument("--filters: unknown value '" + name +
+                                        "'; expected one of " +
+                                        dnmpc::settingNameList<FilterKind>() + ", off");
+          }
+          filters.filters.push_back(*kind);
         }
       }
       if (filters.filters.empty()) throw std::invalid_argument("--filters: expected at least one");

@@ -246,6 +246,7 @@ TEST(Ma27CompatibleTest, ASolveTheLdltFailsIsRetriedWithMumps) {
 TEST(Ma27CompatibleTest, CapturedKktMatricesThroughTheEntryPoints) {
   const std::vector<std::filesystem::path> files = dnmpc::testing::capturedKktMatrices();
   ASSERT_GE(files.size(), 3u) << "tests/data/kkt (run with DNMPC_SOURCE_DIR set)";
+  const Ma27CompatibleHooksReset reset;  // also when an assertion returns early
   int observed = 0, observed_negative = -1;
   setKktObserver([&](const KktFactorisation& f) {
     ++observed;
@@ -300,8 +301,6 @@ TEST(Ma27CompatibleTest, CapturedKktMatricesThroughTheEntryPoints) {
       EXPECT_EQ(std::vector<double>(x.data(), x.data() + m.n), x_reference);
     }
   }
-  setKktObserver({});
-  setMa27CompatibleOrdering(linsolve::Ordering::kMinimumDegree);
 }
 
 // What kkt-capture relies on: Ipopt's intermediate callback comes once per iteration, from 0,
@@ -317,6 +316,7 @@ TEST(Ma27CompatibleTest, IterationCallbackTagsTheFactorisationsWithTheirMu) {
   };
   std::vector<Seen> seen;
   int last_negative = -1;
+  const Ma27CompatibleHooksReset reset;
   setKktObserver([&](const KktFactorisation& f) { last_negative = f.zero == 0 ? f.negative : -2; });
   IpoptSettings settings;
   settings.on_iteration = [&](const IpoptIteration& it) {

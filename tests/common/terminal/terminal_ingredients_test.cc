@@ -240,6 +240,7 @@ TEST(TerminalIngredients, LawInTheReferenceFrameIsRotationEquivariant) {
 TEST(TerminalIngredients, RejectsBadInput) {
   EXPECT_THROW(design(TerminalMethod::kLqr, 0.0), std::invalid_argument);  // uncontrollable at rest
   EXPECT_THROW(design(TerminalMethod::kLmi, 0.0), std::invalid_argument);
+  EXPECT_THROW(design(static_cast<TerminalMethod>(7), 3.0), std::invalid_argument);  // a cast
   // 40 m/s needs 6 N per thruster: no margin left for K e.
   EXPECT_THROW(design(TerminalMethod::kLqr, 40.0), std::invalid_argument);
   TerminalDesignSettings settings;

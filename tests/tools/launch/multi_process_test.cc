@@ -1214,13 +1214,23 @@ TEST_F(MultiProcessTest, AKilledAgentIsDroppedAndTheOthersFinish) {
   EXPECT_EQ(last_silent[4], "");
 }
 
-// Agent 3's recorded trajectory around its restart: rows up to its last step k of the dead
-// process and from its rejoin step n on, nothing in between, every row once, and the first
-// row after the gap where its vehicle drifted to without input (resumeState of row k). Also:
-// the others heard it again after it rejoined. Returns n (0 when it never rejoined).
+// Agent 3's recorded trajectory around its restart: rows 0..k of the dead process and from the
+// rejoin step n on (the one the restarted process's log names), nothing in between (there may
+// be nothing to skip: a clock still waiting for step k + 1 admits the new process there), every
+// row once, and the row at n where its vehicle drifted to without input (resumeState of row k).
+// Also: the others heard it again after it rejoined. Returns n (0 when it never rejoined).
 std::uint64_t expectOneConsistentTrajectoryAcrossTheRestart(const ScenarioSettings& scenario,
                                                             const std::string& run,
+                                                            const std::string& restarted_log,
                                                             std::uint64_t steps) {
+  const std::string log = readFile(restarted_log);
+  const std::string said = "rejoining the run at step ";
+  const std::size_t at = log.find(said);
+  if (at == std::string::npos) {
+    ADD_FAILURE() << "the restarted agent 3 never says it rejoined:\n" << log;
+    return 0;
+  }
+  const std::uint64_t n = std::stoull(log.substr(at + said.size()));
   const std::string path = run + "/trajectories.csv";
   const int t = columnIndex(path, "t_s");
   const int agent = columnIndex(path, "agent");
@@ -1234,17 +1244,13 @@ std::uint64_t expectOneConsistentTrajectoryAcrossTheRestart(const ScenarioSettin
     EXPECT_TRUE(rows.emplace(step, row).second) << "agent 3 recorded twice at step " << step;
   }
   // The steps form two runs 0..k and n..steps-1.
-  std::uint64_t k = 0;
-  while (rows.count(k + 1) > 0) ++k;
-  const auto after = rows.upper_bound(k);
-  if (after == rows.end()) {
-    ADD_FAILURE() << "agent 3 has no rows after step " << k << ": it did not rejoin";
+  if (rows.lower_bound(n) == rows.begin()) {
+    ADD_FAILURE() << "agent 3 has no rows before its rejoin step " << n;
     return 0;
   }
-  const std::uint64_t n = after->first;
-  EXPECT_GT(n, k + 1) << "no gap: the dead process cannot have recorded step " << k + 1;
-  // In real time the restarted process may skip late steps (its first solves are cold): those
-  // it says it skipped (daemon.csv skipped_before) need no row.
+  const std::uint64_t k = std::prev(rows.lower_bound(n))->first;
+  // In real time either process may skip late steps (the restarted one's first solves are
+  // cold): those it says it skipped (daemon.csv skipped_before) need no row.
   std::set<std::uint64_t> skipped;
   const std::string daemon = run + "/daemon.csv";
   const int daemon_agent = columnIndex(daemon, "agent");
@@ -1254,8 +1260,12 @@ std::uint64_t expectOneConsistentTrajectoryAcrossTheRestart(const ScenarioSettin
     if (row.at(daemon_agent) != "3") continue;
     const std::uint64_t step = std::stoull(row.at(daemon_step));
     const std::uint64_t gap = std::stoull(row.at(skipped_before));
-    if (step <= n) continue;
-    for (std::uint64_t g = 1; g <= gap; ++g) skipped.insert(step - g);
+    if (step == n) continue;  // the rejoin step's gap is the restart itself
+    for (std::uint64_t g = 1; g <= gap && g <= step; ++g) skipped.insert(step - g);
+  }
+  for (std::uint64_t step = 0; step <= k; ++step) {
+    EXPECT_EQ(rows.count(step) + skipped.count(step), 1u)
+        << "agent 3 neither recorded nor skipped at step " << step << " before dying";
   }
   for (std::uint64_t step = n; step < steps; ++step) {
     EXPECT_EQ(rows.count(step) + skipped.count(step), 1u)
@@ -1342,7 +1352,8 @@ TEST_F(MultiProcessTest, AKilledAgentRestartedInLockstepRejoinsTheRun) {
       });
   const std::map<int, int> rows = rowsPerAgent(run);
   for (int id : {1, 2, 4, 5}) EXPECT_EQ(rows.at(id), 60) << id;
-  const std::uint64_t n = expectOneConsistentTrajectoryAcrossTheRestart(scenario, run, 60);
+  const std::uint64_t n =
+      expectOneConsistentTrajectoryAcrossTheRestart(scenario, run, restarted_log, 60);
   EXPECT_NE(readFile(restarted_log).find("rejoining the run at step " + std::to_string(n)),
             std::string::npos)
       << readFile(restarted_log);
@@ -1374,7 +1385,8 @@ TEST_F(MultiProcessTest, AKilledAgentRestartedInRealTimeWithRejoinResumesTheRun)
       });
   const std::map<int, int> steps = stepsAccountedFor(run, {3});
   for (int id : {1, 2, 4, 5}) EXPECT_EQ(steps.at(id), 120) << id;
-  const std::uint64_t n = expectOneConsistentTrajectoryAcrossTheRestart(scenario, run, 120);
+  const std::uint64_t n =
+      expectOneConsistentTrajectoryAcrossTheRestart(scenario, run, restarted_log, 120);
   EXPECT_NE(readFile(restarted_log).find("rejoining the run at step " + std::to_string(n)),
             std::string::npos)
       << readFile(restarted_log);

@@ -143,7 +143,7 @@ class SparseLdlt {
   std::vector<double> solve(const std::vector<double>& b) const;
   // (|L| |D| |L|^T) v in the original numbering, for v >= 0: the matrix that bounds the
   // backward error of the factorisation and solve (Higham, "Accuracy and Stability of Numerical
-  // Algorithms", 2nd ed., thm. 9.3 / 10.x: (A + dA) x = b with |dA| <= gamma (|A| + |L||D||L^T|)).
+  // Algorithms", 2nd ed., thm. 9.4 with U = D L^T: (A + dA) x = b with |dA| <= gamma_3n |L||D||L^T|).
   std::vector<double> absoluteFactorProduct(const std::vector<double>& v) const;
 
   int size() const { return n_; }

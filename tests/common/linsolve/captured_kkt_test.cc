@@ -75,6 +75,7 @@ TEST(CapturedKktTest, TheCapturedMatricesAreThere) {
 
 TEST(CapturedKktTest, FactorisesWithTheExpectedInertiaAndABackwardStableSolve) {
   const double u = std::numeric_limits<double>::epsilon() / 2.0;
+  int dense_checked = 0;  // matrices whose dense inertia is reliable enough to compare with
   for (const auto& path : capturedKktMatrices()) {
     SCOPED_TRACE(path.filename().string());
     const SymmetricMatrixFile m = load(path);
@@ -94,6 +95,7 @@ TEST(CapturedKktTest, FactorisesWithTheExpectedInertiaAndABackwardStableSolve) {
               << ", negative " << dense_negative << "\n";
     if (smallest > eigen_error) {
       EXPECT_EQ(dense_negative, expected) << "Ipopt's accepted matrix has the wanted inertia";
+      ++dense_checked;
     }
     const std::vector<char> delayed = zeroDiagonalRows(m);
     for (const Ordering ordering :
@@ -108,7 +110,10 @@ TEST(CapturedKktTest, FactorisesWithTheExpectedInertiaAndABackwardStableSolve) {
       if (smallest > eigen_error) {
         EXPECT_EQ(inertia.negative, dense_negative);
       }
-      const double gamma = 3.0 * m.n * u / (1.0 - 3.0 * m.n * u);
+      // gamma_{3n + 4}: the theorem's 3n, and a few roundings more because the kernels multiply
+      // by a rounded 1 / d_k instead of dividing (one in the factor, one in the solve per term).
+      const double k_roundings = 3.0 * m.n + 4.0;
+      const double gamma = k_roundings * u / (1.0 - k_roundings * u);
       std::mt19937 random(2024);
       std::normal_distribution<double> normal;
       for (int rhs = 0; rhs < 3; ++rhs) {
@@ -141,6 +146,7 @@ TEST(CapturedKktTest, FactorisesWithTheExpectedInertiaAndABackwardStableSolve) {
       }
     }
   }
+  EXPECT_GE(dense_checked, 1) << "no captured matrix was compared with its dense inertia";
 }
 
 // The captured matrices carry Ipopt's Jacobian regularisation (-delta_c = -1e-8 mu^(1/4) on

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "common/rundir/recorder_summary.h"
+
 namespace dnmpc::testing {
 
 inline std::string readFile(const std::string& path) {
@@ -53,17 +55,9 @@ inline std::vector<std::vector<std::string>> readCsv(const std::string& path) {
   return rows;
 }
 
-// "key: value" lines of DIRECTORY/recorder_summary.yaml.
+// "key: value" lines of DIRECTORY/recorder_summary.yaml (common/rundir/recorder_summary.h).
 inline std::map<std::string, std::string> readSummary(const std::string& directory) {
-  std::map<std::string, std::string> values;
-  std::ifstream in(directory + "/recorder_summary.yaml");
-  for (std::string line; std::getline(in, line);) {
-    const std::size_t colon = line.find(": ");
-    if (!line.empty() && line[0] != '#' && colon != std::string::npos) {
-      values[line.substr(0, colon)] = line.substr(colon + 2);
-    }
-  }
-  return values;
+  return readRecorderSummary(directory);
 }
 
 }  // namespace dnmpc::testing

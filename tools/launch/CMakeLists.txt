@@ -9,7 +9,7 @@ add_library(dnmpc_launch STATIC multi_process_run.cc run_directory.cc)
 add_library(dnmpc::launch ALIAS dnmpc_launch)
 target_include_directories(dnmpc_launch PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dnmpc_launch
-  PUBLIC dnmpc::settings dnmpc::dds dnmpc::child_process
+  PUBLIC dnmpc::settings dnmpc::dds dnmpc::child_process dnmpc::rundir
   PRIVATE dnmpc::agent_daemon dnmpc::keys dnmpc::profile dnmpc_warnings)
 
 add_executable(dnmpc-launch main.cc)

@@ -17,6 +17,7 @@
 
 #include "agent/daemon_protocol.h"
 #include "common/dds/participant.h"
+#include "common/rundir/recorder_summary.h"
 #include "tools/keys/keystore.h"
 #include "tools/launch/child_process.h"
 #include "tools/profile/participant_profile.h"
@@ -40,18 +41,6 @@ std::string requireProgram(const std::string& directory, const std::string& name
                              "' (dnmpc-launch runs the binaries next to itself; build them)");
   }
   return path;
-}
-
-// "key: value" lines of recorder_summary.yaml.
-std::map<std::string, std::string> readSummary(const std::string& path) {
-  std::map<std::string, std::string> values;
-  std::ifstream in(path);
-  for (std::string line; std::getline(in, line);) {
-    const std::size_t colon = line.find(": ");
-    if (line.empty() || line[0] == '#' || colon == std::string::npos) continue;
-    values[line.substr(0, colon)] = line.substr(colon + 2);
-  }
-  return values;
 }
 
 }  // namespace
@@ -265,8 +254,7 @@ int runMultiProcess(const ScenarioSettings& scenario, const MultiProcessOptions&
                    tailOfFile(log, killed ? 40 : 5).c_str());
     }
   }
-  const std::map<std::string, std::string> summary =
-      readSummary(options.out_dir + "/recorder_summary.yaml");
+  const std::map<std::string, std::string> summary = readRecorderSummary(options.out_dir);
   auto value = [&](const std::string& key) {
     const auto found = summary.find(key);
     return found == summary.end() ? std::string("?") : found->second;

@@ -15,6 +15,7 @@
 #include "common/dds/endpoints.h"
 #include "common/dds/participant.h"
 #include "common/dds/security.h"
+#include "common/rundir/recorder_summary.h"
 #include "common/rundir/run_writer.h"
 #include "common/settings/scenario_graph.h"
 #include "common/settings/scenario_yaml.h"
@@ -487,7 +488,7 @@ class Recorder {
                                             static_cast<double>(stats.real_time_steps)
                                       : 0.0)
         << "\n";
-    const std::string path = options_.out_dir + "/recorder_summary.yaml";
+    const std::string path = options_.out_dir + "/" + kRecorderSummaryFile;
     std::ofstream file(path, std::ios::trunc);
     if (!file) throw std::runtime_error("cannot write '" + path + "'");
     file << out.str();

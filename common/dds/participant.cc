@@ -118,6 +118,25 @@ DomainParticipantQos qosFromProfilesFile(const std::string& profiles_file,
   return qos;
 }
 
+// The publisher or subscriber of these partitions from *cache, created with `qos` plus the
+// partitions on first use; throws DdsError naming `what` when Fast DDS refuses it.
+template <typename Entity, typename Qos, typename Create>
+Entity* entityInPartitions(std::map<std::vector<std::string>, Entity*>* cache,
+                           const std::vector<std::string>& partitions, Qos qos, Create create,
+                           const std::string& what) {
+  Entity*& entity = (*cache)[partitions];
+  if (entity == nullptr) {
+    for (const std::string& partition : partitions) qos.partition().push_back(partition.c_str());
+    entity = create(qos);
+    if (entity == nullptr) {
+      cache->erase(partitions);
+      throw DdsError("Fast DDS refused a " + what + " in " + std::to_string(partitions.size()) +
+                     " partitions");
+    }
+  }
+  return entity;
+}
+
 }  // namespace
 
 ParticipantOptions participantOptionsFromEnvironment(int domain_id, const std::string& name) {
@@ -310,35 +329,19 @@ DdsParticipant::~DdsParticipant() {
 eprosima::fastdds::dds::Publisher* DdsParticipant::publisherIn(
     const std::vector<std::string>& partitions) {
   std::lock_guard<std::mutex> lock(topics_mutex_);
-  auto& publisher = partition_publishers_[partitions];
-  if (publisher == nullptr) {
-    eprosima::fastdds::dds::PublisherQos qos = eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT;
-    for (const std::string& partition : partitions) qos.partition().push_back(partition.c_str());
-    publisher = participant_->create_publisher(qos);
-    if (publisher == nullptr) {
-      partition_publishers_.erase(partitions);
-      throw DdsError("Fast DDS refused a publisher of participant '" + options_.name +
-                     "' in " + std::to_string(partitions.size()) + " partitions");
-    }
-  }
-  return publisher;
+  return entityInPartitions(
+      &partition_publishers_, partitions, eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT,
+      [&](const auto& qos) { return participant_->create_publisher(qos); },
+      "publisher of participant '" + options_.name + "'");
 }
 
 eprosima::fastdds::dds::Subscriber* DdsParticipant::subscriberIn(
     const std::vector<std::string>& partitions) {
   std::lock_guard<std::mutex> lock(topics_mutex_);
-  auto& subscriber = partition_subscribers_[partitions];
-  if (subscriber == nullptr) {
-    eprosima::fastdds::dds::SubscriberQos qos = eprosima::fastdds::dds::SUBSCRIBER_QOS_DEFAULT;
-    for (const std::string& partition : partitions) qos.partition().push_back(partition.c_str());
-    subscriber = participant_->create_subscriber(qos);
-    if (subscriber == nullptr) {
-      partition_subscribers_.erase(partitions);
-      throw DdsError("Fast DDS refused a subscriber of participant '" + options_.name +
-                     "' in " + std::to_string(partitions.size()) + " partitions");
-    }
-  }
-  return subscriber;
+  return entityInPartitions(
+      &partition_subscribers_, partitions, eprosima::fastdds::dds::SUBSCRIBER_QOS_DEFAULT,
+      [&](const auto& qos) { return participant_->create_subscriber(qos); },
+      "subscriber of participant '" + options_.name + "'");
 }
 
 eprosima::fastdds::dds::Topic* DdsParticipant::topic(

@@ -443,6 +443,20 @@ TEST(ShippedScenarioTest, PaperStrongIsStronglyConnected) {
   testing::expectSettingsEqual(strong_with_weak_graph, weak);
 }
 
+// The disturbance case of the README: paper_weak's controllers, only the plant differs.
+TEST(ShippedScenarioTest, PaperWeakGustsIsPaperWeakWithADisturbedPlant) {
+  const ScenarioSettings weak = loadScenarioFile(scenarioPath("paper_weak.yaml"));
+  const ScenarioSettings gusts = loadScenarioFile(scenarioPath("paper_weak_gusts.yaml"));
+  EXPECT_EQ(gusts.name, "paper_weak_gusts");
+  EXPECT_EQ(gusts.simulation.gust_force_n, 0.5);
+  EXPECT_EQ(gusts.simulation.mass_factor, 1.2);
+  ScenarioSettings undisturbed = gusts;
+  undisturbed.name = weak.name;
+  undisturbed.description = weak.description;
+  undisturbed.simulation = weak.simulation;
+  testing::expectSettingsEqual(undisturbed, weak);
+}
+
 TEST(ShippedScenarioTest, CrossingAgentsMeetAtTheCentreWithoutAvoidance) {
   const ScenarioSettings settings = loadScenarioFile(scenarioPath("crossing_potential.yaml"));
   ASSERT_EQ(settings.agents.size(), 4u);
@@ -476,8 +490,9 @@ TEST(ShippedScenarioTest, CrossingAgentsMeetAtTheCentreWithoutAvoidance) {
 }
 
 TEST(ScenarioRoundTripTest, ShippedScenariosRoundTrip) {
-  for (const char* file : {"paper_weak.yaml", "paper_strong.yaml", "paper_weak_lmi.yaml",
-                           "crossing.yaml", "crossing_potential.yaml", "crossing8.yaml"}) {
+  for (const char* file :
+       {"paper_weak.yaml", "paper_strong.yaml", "paper_weak_lmi.yaml", "paper_weak_gusts.yaml",
+        "crossing.yaml", "crossing_potential.yaml", "crossing8.yaml"}) {
     const ScenarioSettings loaded = loadScenarioFile(scenarioPath(file));
     const std::string yaml = scenarioToYaml(loaded);
     const ScenarioSettings again = parseScenario(yaml, std::string(file) + " as run");

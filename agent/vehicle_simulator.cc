@@ -105,38 +105,60 @@ State VehicleSimulator::step(std::uint64_t step, const State& x, const Input& u)
 
 State VehicleSimulator::stepHeld(std::uint64_t step, const State& x, const Input& previous,
                                  const Input& command, double switch_s) const {
-  return stepSegments(step, x, previous, {CommandChange{switch_s, command}});
+  const CommandChange change{switch_s, command};
+  return stepSegments(step, x, previous, &change, 1);
 }
 
 State VehicleSimulator::stepSegments(std::uint64_t step, const State& x, const Input& held,
                                      const std::vector<CommandChange>& changes) const {
+  return stepSegments(step, x, held, changes.data(), changes.size());
+}
+
+State VehicleSimulator::stepSegments(std::uint64_t step, const State& x, const Input& held,
+                                     const CommandChange* changes, std::size_t count) const {
   // The parts [start, end) with their input; a change at or before the start (or at the same
-  // offset as the next) only replaces the input the part starts with.
-  Input current = held;
-  double part_start_s = 0.0;
-  std::vector<std::pair<double, Input>> parts;  // (end offset, input)
-  for (const CommandChange& change : changes) {
-    const double at_s = std::min(std::max(change.offset_s, 0.0), sample_time_s_);
-    if (at_s > part_start_s) {
-      parts.emplace_back(at_s, current);
-      part_start_s = at_s;
+  // offset as the next) only replaces the input the part starts with. Counted first: a single
+  // part is the plain step.
+  const auto offset = [&](std::size_t c) {
+    return std::min(std::max(changes[c].offset_s, 0.0), sample_time_s_);
+  };
+  int parts = 0;
+  Input single = held;
+  {
+    Input current = held;
+    double part_start_s = 0.0;
+    for (std::size_t c = 0; c < count; ++c) {
+      if (offset(c) > part_start_s) {
+        ++parts;
+        single = current;
+        part_start_s = offset(c);
+      }
+      current = changes[c].input;
     }
-    current = change.input;
+    if (part_start_s < sample_time_s_) {
+      ++parts;
+      single = current;
+    }
   }
-  if (part_start_s < sample_time_s_) parts.emplace_back(sample_time_s_, current);
-  if (parts.size() == 1) return this->step(step, x, parts.front().second);
+  if (parts == 1) return this->step(step, x, single);
   // Substeps by where each part ends (they add up to `substeps` when no part is too short).
   const double start_s = static_cast<double>(step) * sample_time_s_;
   State state = x;
-  double from_s = 0.0;
+  double part_start_s = 0.0;
   long used = 0;
-  for (const auto& [end_s, input] : parts) {
+  const auto integratePart = [&](double end_s, const Input& input) {
     const long upto = std::lround(settings_.substeps * (end_s / sample_time_s_));
     const int pieces = static_cast<int>(std::max(1L, upto - used));
     used = std::max(used + 1, upto);
-    state = integrate(state, input, start_s + from_s, end_s - from_s, pieces);
-    from_s = end_s;
+    state = integrate(state, input, start_s + part_start_s, end_s - part_start_s, pieces);
+    part_start_s = end_s;
+  };
+  Input current = held;
+  for (std::size_t c = 0; c < count; ++c) {
+    if (offset(c) > part_start_s) integratePart(offset(c), current);
+    current = changes[c].input;
   }
+  if (part_start_s < sample_time_s_) integratePart(sample_time_s_, current);
   return state;
 }
 

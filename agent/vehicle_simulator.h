@@ -16,6 +16,7 @@
 // bit, and measure() the true state.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -47,6 +48,9 @@ class VehicleSimulator {
   };
   State stepSegments(std::uint64_t step, const State& x, const Input& held,
                      const std::vector<CommandChange>& changes) const;
+  // The same over changes[0..count) (allocates nothing: the per-step paths use it).
+  State stepSegments(std::uint64_t step, const State& x, const Input& held,
+                     const CommandChange* changes, std::size_t count) const;
   // What the vehicle's sensors report of its true state x at step `step`.
   State measure(std::uint64_t step, const State& x) const;
   // The disturbance force [N] (wind and gust, world frame) on the vehicle at time_s.

@@ -251,8 +251,12 @@ std::unique_ptr<NlpSolver> makeIpoptSolver(const IpoptSettings& settings) {
   if (settings.linear_solver != "ldlt" || !settings.retry_with_mumps) return primary;
   IpoptSettings mumps = settings;
   mumps.linear_solver = "mumps";
-  return std::make_unique<RetryingSolver>(std::move(primary),
-                                          std::make_unique<IpoptSolver>(mumps));
+  // Real time (a CPU budget B per solve): the retry gets B / 2 and only follows a first solve
+  // that took at most B / 2, so both together stay within B.
+  const double half_budget_s = settings.max_cpu_time_s > 0.0 ? settings.max_cpu_time_s / 2 : 0.0;
+  if (half_budget_s > 0.0) mumps.max_cpu_time_s = half_budget_s;
+  return std::make_unique<RetryingSolver>(std::move(primary), std::make_unique<IpoptSolver>(mumps),
+                                          half_budget_s);
 }
 
 SolveResult IpoptSolver::solve(NonlinearProgram& problem, Eigen::VectorXd* solution) {

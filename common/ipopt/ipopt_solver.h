@@ -65,7 +65,8 @@ class IpoptSolver final : public NlpSolver {
 
 // The solver the agents use: an IpoptSolver with these settings, wrapped in a RetryingSolver
 // whose fallback is the same settings with MUMPS when linear_solver is "ldlt" and
-// retry_with_mumps is set.
+// retry_with_mumps is set. With max_cpu_time_s = B > 0 the retry has B / 2 and is made only
+// after a first solve of at most B / 2 (wall time), so a step's two solves stay within B.
 std::unique_ptr<NlpSolver> makeIpoptSolver(const IpoptSettings& settings = IpoptSettings{});
 
 }  // namespace dnmpc

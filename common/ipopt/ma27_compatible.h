@@ -31,11 +31,12 @@ struct KktFactorisation {
   int negative = 0;
   int zero = 0;
 };
-// Called after every successful numeric factorisation (process-wide, for tools: dnmpc-bench
-// kkt-capture); set it while no solve runs, an empty function removes it. It is called on the
-// solving thread without a lock: with solves on several threads at once the observer must
-// synchronise itself, and factorisations can only be matched to one solve's iterations
-// (IpoptSettings::on_iteration) when one solve runs at a time, as in the in-process loop.
+// Called after every numeric factorisation, one with zero pivots too (KktFactorisation::zero;
+// Ipopt then sees a singular factor) (process-wide, for tools: dnmpc-bench kkt-capture); set it
+// while no solve runs, an empty function removes it. It is called on the solving thread without a
+// lock: with solves on several threads at once the observer must synchronise itself, and
+// factorisations can only be matched to one solve's iterations (IpoptSettings::on_iteration) when
+// one solve runs at a time, as in the in-process loop.
 
 // Restores the default order and removes the observer when it goes out of scope, so that a
 // test or tool that returns early (an exception, a failed assertion) leaves neither behind.

@@ -163,11 +163,12 @@ void LocalController::shiftPlan(const LocalPlan& previous, const State& state, i
   shifted->states.leftCols(n + 1 - s) = previous.states.rightCols(n + 1 - s);
   shifted->inputs.leftCols(n - s) = previous.inputs.rightCols(n - s);
   // The tail the shift opens is the auxiliary law rolled on from the previous plan's end.
+  const StateMatrix goal_frame = headingFrame(data_.goal(kTheta, n));
   for (int k = n - s; k < n; ++k) {
     const State last = shifted->states.col(k);
-    const Input u = saturate(data_.reference_input.col(n - 1) +
-                             config_.problem.terminal_gain * (headingFrame(data_.goal(kTheta, n)) *
-                                                              (last - data_.goal.col(n))));
+    const Input u =
+        saturate(data_.reference_input.col(n - 1) +
+                 config_.problem.terminal_gain * (goal_frame * (last - data_.goal.col(n))));
     shifted->inputs.col(k) = u;
     shifted->states.col(k + 1) = model_.step(last, u) + data_.model_offset;
   }

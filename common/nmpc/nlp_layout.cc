@@ -58,13 +58,10 @@ NlpLayout::NlpLayout(int horizon_steps, int control_steps, bool soft_tail_constr
       dynamics + yaw + tail_inputs + terminal + cost + distances + separation_rows;
 
   // Hessian entries: (u_0), then (x_k, u_k) while k < N_c and (x_k) after, then (s_J, D).
-  hessian_block_start.assign(static_cast<std::size_t>(horizon) + 1, 0);
   int count = lowerTriangle(kInputSize);
   for (int k = 1; k <= horizon; ++k) {
-    hessian_block_start[static_cast<std::size_t>(k)] = count;
     count += lowerTriangle(k < control ? kStateSize + kInputSize : kStateSize);
   }
-  hessian_lifted_start = count;
   dimensions.hessian_nonzeros = count + (lifted ? lowerTriangle(collision_count + 1) : 0);
 }
 

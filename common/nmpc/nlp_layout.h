@@ -10,7 +10,6 @@
 #pragma once
 
 #include <algorithm>
-#include <vector>
 
 #include "common/core/types.h"
 #include "common/nmpc/nonlinear_program.h"
@@ -54,10 +53,9 @@ struct NlpLayout {
   int cost_row = 0;        // valid when lifted
   int distance_row = 0;    // valid when lifted
   int separation_row = 0;  // after every other row
+  // Lower-triangle Hessian nonzeros count one dense block per stage block (u_0 first), then the
+  // (s_J, D) block.
   NlpDimensions dimensions;
-  // Lower-triangle Hessian: one dense block per stage block (u_0 first), then the (s_J, D) block.
-  std::vector<int> hessian_block_start;  // per stage k = 1..N_p, index into the values
-  int hessian_lifted_start = 0;
 };
 
 }  // namespace dnmpc

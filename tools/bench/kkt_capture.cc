@@ -193,7 +193,6 @@ int runKktCapture(const KktCaptureOptions& options, std::ostream& out, std::ostr
   };
   const ClosedLoopResult result = runClosedLoop(scenario, loop);
   finishSolve();
-  setKktObserver({});
 
   std::vector<Candidate> chosen;
   std::sort(hardest.begin(), hardest.end(), [](const Candidate& a, const Candidate& b) {

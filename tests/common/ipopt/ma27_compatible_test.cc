@@ -177,6 +177,17 @@ LocalControllerConfig straightLineConfig() {
   return c;
 }
 
+// The goal of straightLineConfig's horizon: eastward at 3 m/s along y = 0, from x = 0.3 m per
+// step times first_step.
+StateSamples straightLineGoal(int first_step = 0) {
+  StateSamples goal = StateSamples::Zero(kStateSize, 21);
+  for (int k = 0; k <= 20; ++k) {
+    goal(kX, k) = 3.0 * 0.1 * (first_step + k);
+    goal(kVx, k) = 3.0;
+  }
+  return goal;
+}
+
 TEST(Ma27CompatibleTest, IpoptWithOurLdltMatchesIpoptWithMumps) {
   const VehicleModel model(VehicleParameters{}, 0.1);
   IpoptSettings ldlt;
@@ -190,11 +201,7 @@ TEST(Ma27CompatibleTest, IpoptWithOurLdltMatchesIpoptWithMumps) {
   x(kY) = 2.0;
   x(kTheta) = 0.3;
   for (int step = 0; step < 30; ++step) {
-    StateSamples goal = StateSamples::Zero(kStateSize, 21);
-    for (int k = 0; k <= 20; ++k) {
-      goal(kX, k) = 3.0 * 0.1 * (step + k);
-      goal(kVx, k) = 3.0;
-    }
+    const StateSamples goal = straightLineGoal(step);
     const ControlStep a = with_ldlt.step(x, goal, {});
     const ControlStep b = with_mumps.step(x, goal, {});
     ASSERT_TRUE(isConverged(a.solve.status)) << a.solve.message << " at step " << step;
@@ -223,11 +230,7 @@ TEST(Ma27CompatibleTest, ASolveTheLdltFailsIsRetriedWithMumps) {
   State x = State::Zero();
   x(kVx) = 3.0;
   x(kY) = 2.0;
-  StateSamples goal = StateSamples::Zero(kStateSize, 21);
-  for (int k = 0; k <= 20; ++k) {
-    goal(kX, k) = 0.3 * k;
-    goal(kVx, k) = 3.0;
-  }
+  const StateSamples goal = straightLineGoal();
   const ControlStep failed = without.step(x, goal, {});
   ASSERT_FALSE(isConverged(failed.solve.status)) << "the premise: " << failed.solve.message;
   EXPECT_EQ(failed.solve.retries, 0);
@@ -328,13 +331,8 @@ TEST(Ma27CompatibleTest, IterationCallbackTagsTheFactorisationsWithTheirMu) {
   x(kVx) = 3.0;
   x(kY) = 2.0;
   x(kTheta) = 0.3;
-  StateSamples goal = StateSamples::Zero(kStateSize, 21);
-  for (int k = 0; k <= 20; ++k) {
-    goal(kX, k) = 0.3 * k;
-    goal(kVx, k) = 3.0;
-  }
+  const StateSamples goal = straightLineGoal();
   const ControlStep out = controller.step(x, goal, {});
-  setKktObserver({});
   ASSERT_TRUE(isConverged(out.solve.status)) << out.solve.message;
   ASSERT_GE(seen.size(), 2u);
   EXPECT_EQ(seen.front().iteration, 0);

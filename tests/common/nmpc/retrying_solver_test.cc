@@ -79,11 +79,12 @@ struct Outcome {
   std::vector<double> first_starts, second_starts;
 };
 
-Outcome run(SolveStatus first_status, double first_value) {
+Outcome run(SolveStatus first_status, double first_value, double retry_within_s = 0.0) {
   Outcome o;
   RetryingSolver solver(
       std::make_unique<ScriptedSolver>(first_status, first_value, 7, &o.first_starts),
-      std::make_unique<ScriptedSolver>(SolveStatus::kOptimal, 1.0, 4, &o.second_starts));
+      std::make_unique<ScriptedSolver>(SolveStatus::kOptimal, 1.0, 4, &o.second_starts),
+      retry_within_s);
   Parabola problem;
   o.result = solver.solve(problem, &o.solution);
   return o;
@@ -127,6 +128,18 @@ TEST(RetryingSolverTest, ATimeLimitStopIsNotRepeated) {
   EXPECT_EQ(o.result.status, SolveStatus::kTimeLimit);
 }
 
+// The first solve takes 0.07 s (7 iterations of 0.01 s): with 0.05 s left for a retry there is
+// none, with 0.1 s there is.
+TEST(RetryingSolverTest, AFailedSolveThatTookTooLongIsNotRepeated) {
+  const Outcome late = run(SolveStatus::kMaxIterations, 3.0, 0.05);
+  EXPECT_TRUE(late.second_starts.empty());
+  EXPECT_EQ(late.result.retries, 0);
+  EXPECT_EQ(late.result.status, SolveStatus::kMaxIterations);
+  const Outcome in_time = run(SolveStatus::kMaxIterations, 3.0, 0.1);
+  EXPECT_EQ(in_time.result.retries, 1);
+  EXPECT_EQ(in_time.result.status, SolveStatus::kOptimal);
+}
+
 TEST(RetryingSolverTest, BothSolversAreRequired) {
   std::vector<double> starts;
   EXPECT_THROW(RetryingSolver(
@@ -135,6 +148,10 @@ TEST(RetryingSolverTest, BothSolversAreRequired) {
   EXPECT_THROW(RetryingSolver(
                    std::make_unique<ScriptedSolver>(SolveStatus::kOptimal, 1, 1, &starts), nullptr),
                std::invalid_argument);
+  EXPECT_THROW(
+      RetryingSolver(std::make_unique<ScriptedSolver>(SolveStatus::kOptimal, 1, 1, &starts),
+                     std::make_unique<ScriptedSolver>(SolveStatus::kOptimal, 1, 1, &starts), -1.0),
+      std::invalid_argument);
 }
 
 }  // namespace

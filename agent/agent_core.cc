@@ -12,6 +12,7 @@
 #include "common/codec/codec_size.h"
 #include "common/core/time_arithmetic.h"
 #include "common/graph/formation.h"
+#include "common/potential/collision_potential.h"
 #include "common/settings/scenario_graph.h"
 #include "common/settings/setting_names.h"
 #include "common/terminal/agent_terminal.h"
@@ -375,15 +376,14 @@ void AgentCore::buildNeighbours(std::int64_t now_ns, const State& state) {
   const int n = scenario_.horizon.prediction_steps;
   const std::vector<int>& in = topology_.inNeighbours(agent_.id);
   neighbours_.resize(in.size());
-  neighbour_plan_stamps_s_.resize(in.size());
   std::size_t used = 0;
   for (int j : in) {
     const auto plan = known_.find(j);
     if (plan == known_.end()) continue;  // nothing heard yet
     const AgentSettings& other = *agents_by_id_.at(j);
-    neighbour_plan_stamps_s_[used] = plan->second.trajectory.startTime_s();
     NeighbourInput& input = neighbours_[used++];
     input.id = j;
+    input.plan_stamp_s = plan->second.trajectory.startTime_s();
     resample(plan->second.trajectory, time_s, t_s, n, &input.plan);
     input.weight = interactionWeight(scenario_, agent_, other);
     input.alignment_m.resize(2, n + 1);
@@ -412,7 +412,6 @@ void AgentCore::buildNeighbours(std::int64_t now_ns, const State& state) {
     }
   }
   neighbours_.resize(used);
-  neighbour_plan_stamps_s_.resize(used);
   if (!constraint_mode_ || collision.sensing_radius_m <= 0.0) return;
 
   // Every other agent within the sensing radius counts, link or not: predicted at constant
@@ -442,8 +441,8 @@ void AgentCore::buildNeighbours(std::int64_t now_ns, const State& state) {
           collision.clearance_m +
           std::min(collision.max_margin_m, collision.prediction_margin_mps * ahead_s);
     }
+    input.plan_stamp_s = std::numeric_limits<double>::quiet_NaN();
     neighbours_.push_back(std::move(input));
-    neighbour_plan_stamps_s_.push_back(std::numeric_limits<double>::quiet_NaN());
   }
 }
 
@@ -453,12 +452,10 @@ void AgentCore::neighbourPlanBeliefs(std::vector<NeighbourPlanBelief>* out) cons
     const NeighbourInput& input = neighbours_[i];
     NeighbourPlanBelief& belief = (*out)[i];
     belief.neighbour_id = input.id;
-    belief.plan_stamp_s = neighbour_plan_stamps_s_[i];
+    belief.plan_stamp_s = input.plan_stamp_s;
     belief.positions_m.resize(2 * static_cast<std::size_t>(input.plan.cols()));
-    for (Eigen::Index k = 0; k < input.plan.cols(); ++k) {
-      belief.positions_m[2 * static_cast<std::size_t>(k)] = input.plan(kX, k);
-      belief.positions_m[2 * static_cast<std::size_t>(k) + 1] = input.plan(kY, k);
-    }
+    planarPositions(input.plan,
+                    Eigen::Map<PlanarSamples>(belief.positions_m.data(), 2, input.plan.cols()));
   }
 }
 

@@ -157,8 +157,6 @@ class AgentCore {
   StateSamples goal_;
   StateSamples leader_samples_;
   std::vector<NeighbourInput> neighbours_;
-  // The start time of the received plan each of neighbours_ came from (NaN: sensed).
-  std::vector<double> neighbour_plan_stamps_s_;
   std::optional<std::uint64_t> previous_step_;  // the step index of the last step()
 };
 

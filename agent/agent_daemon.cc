@@ -24,6 +24,7 @@
 #include "common/dds/security.h"
 #include "common/dds/topic_qos.h"
 #include "common/ipopt/ipopt_solver.h"
+#include "common/rundir/run_writer.h"
 #include "common/settings/scenario_graph.h"
 
 namespace dnmpc {
@@ -621,8 +622,7 @@ class Daemon {
     log->final_record = false;
     log->report = out.report;
     log->events = std::move(out.events);
-    log->has_plan = options_.plan_every_steps > 0 &&
-                    n % static_cast<std::uint64_t>(options_.plan_every_steps) == 0;
+    log->has_plan = plansLoggedAt(options_.plan_every_steps, n);
     if (log->has_plan) {
       log->plan = out.plan;
       core_.neighbourPlanBeliefs(&log->neighbour_plans);

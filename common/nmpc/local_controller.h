@@ -33,6 +33,9 @@ struct NeighbourInput {
   // error bound and plan age for a decoded plan, growing prediction margin for an agent only
   // sensed (its plan then is a constant-velocity prediction). Empty: zero margin.
   Eigen::VectorXd margin_m;
+  // For the logs (neighbour_plans.csv), not the solve: column 0 time of the decoded plan this
+  // input came from; NaN for an agent only sensed.
+  double plan_stamp_s = 0.0;
 };
 
 // Why the solver's plan was not used (a cause); ControlStep::fallback_plan says what was used

@@ -182,7 +182,7 @@ class LocalProblem final : public NonlinearProgram {
   // Stage k < N_p of J: |x - g_k|^2_{Q_k} + |u - u_ref,k|^2_R + sum_j |x - target_jk|^2_{S_ij,k}.
   double stageCost(int k, const State& x, const Input& u) const;
   const StateMatrix& neighbourWeight(int j, int k) const {
-    return neighbour_weight_[static_cast<std::size_t>(j) * horizon_ + k];
+    return neighbour_weight_[static_cast<std::size_t>(j) * layout_.horizon + k];
   }
   // The left side of separation row k without its slack: n_k . p, or the smoothed distance
   // from the centre in the distance form.
@@ -192,8 +192,6 @@ class LocalProblem final : public NonlinearProgram {
 
   VehicleModel model_;
   LocalProblemConfig config_;
-  int horizon_;
-  int control_;
   LocalProblemData data_;
   Eigen::VectorXd start_;
 

@@ -19,7 +19,7 @@ NlpLayout::NlpLayout(int horizon_steps, int control_steps, bool soft_tail_constr
       separation_count(separations),
       lifted(collisions > 0) {
   if (horizon < 1 || control < 1 || control > horizon) {
-    throw std::invalid_argument("LocalProblem: need 1 <= control_steps <= prediction_steps, got " +
+    throw std::invalid_argument("NlpLayout: need 1 <= control_steps <= prediction_steps, got " +
                                 std::to_string(control) + " and " + std::to_string(horizon));
   }
   if (collisions < 0 || separations < 0) {

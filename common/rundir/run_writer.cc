@@ -167,7 +167,7 @@ void RunWriter::writePacketEvent(const PacketEvent& e) {
 }
 
 bool RunWriter::logsPlanAt(std::uint64_t step_index) const {
-  return plan_every_steps_ > 0 && step_index % static_cast<std::uint64_t>(plan_every_steps_) == 0;
+  return plansLoggedAt(plan_every_steps_, step_index);
 }
 
 void RunWriter::writeNeighbourPlans(int agent_id, std::uint64_t step_index, std::int64_t stamp_ns,

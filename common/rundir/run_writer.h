@@ -75,6 +75,13 @@ class SimulatorLogWriter {
   std::ofstream out_;
 };
 
+// Whether plans (plans.csv, neighbour_plans.csv) are logged at step_index: every
+// plan_every_steps-th step from 0; never when plan_every_steps <= 0. The daemon decides with it
+// what its step log carries, the writer what it writes.
+inline bool plansLoggedAt(int plan_every_steps, std::uint64_t step_index) {
+  return plan_every_steps > 0 && step_index % static_cast<std::uint64_t>(plan_every_steps) == 0;
+}
+
 class RunWriter {
  public:
   // Creates the directory (and parents) and the CSV files with their headers. Throws
@@ -87,7 +94,7 @@ class RunWriter {
   void writePacketEvent(const PacketEvent& event);
   // Writes the plan if step_index is a multiple of plan_every_steps.
   void writePlan(int agent_id, std::uint64_t step_index, const PlannedTrajectory& plan);
-  // Whether step_index is one at which plans are written.
+  // Whether step_index is one at which plans are written (plansLoggedAt).
   bool logsPlanAt(std::uint64_t step_index) const;
   // neighbour_plans.csv rows of the agent's step at stamp_ns, when logsPlanAt(step_index).
   void writeNeighbourPlans(int agent_id, std::uint64_t step_index, std::int64_t stamp_ns,

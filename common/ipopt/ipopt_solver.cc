@@ -3,13 +3,19 @@
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
+#include <IpUtils.hpp>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <stdexcept>
+#include <string>
 #include <utility>
+#include <vector>
 
+#include "common/ipopt/ipopt_clock.h"
 #include "common/ipopt/ma27_compatible.h"
 #include "common/nmpc/retrying_solver.h"
 
@@ -29,14 +35,17 @@ class ProgramAdapter final : public Ipopt::TNLP {
     Eigen::VectorXd upper_bounds;
   };
 
-  ProgramAdapter(NonlinearProgram& program, Eigen::VectorXd* solution, Duals* duals,
-                 bool use_duals, const std::function<void(const IpoptIteration&)>& on_iteration)
-      : program_(program),
-        dimensions_(program.dimensions()),
-        solution_(solution),
-        duals_(duals),
-        use_duals_(use_duals),
-        on_iteration_(on_iteration) {}
+  ProgramAdapter(Duals* duals, bool use_duals,
+                 const std::function<void(const IpoptIteration&)>& on_iteration)
+      : duals_(duals), use_duals_(use_duals), on_iteration_(on_iteration) {}
+
+  // The program and solution of the next solve. Ipopt's ReOptimizeTNLP needs the same TNLP
+  // object again, so one adapter serves every solve of one sparsity structure.
+  void bind(NonlinearProgram& program, Eigen::VectorXd* solution) {
+    program_ = &program;
+    dimensions_ = program.dimensions();
+    solution_ = solution;
+  }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
@@ -49,13 +58,13 @@ class ProgramAdapter final : public Ipopt::TNLP {
   }
   bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
                        Number* g_u) override {
-    program_.bounds(Eigen::Map<Eigen::VectorXd>(x_l, n), Eigen::Map<Eigen::VectorXd>(x_u, n),
+    program_->bounds(Eigen::Map<Eigen::VectorXd>(x_l, n), Eigen::Map<Eigen::VectorXd>(x_u, n),
                     Eigen::Map<Eigen::VectorXd>(g_l, m), Eigen::Map<Eigen::VectorXd>(g_u, m));
     return true;
   }
   bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_l, Number* z_u,
                           Index m, bool init_lambda, Number* lambda) override {
-    if (init_x) program_.startingPoint(Eigen::Map<Eigen::VectorXd>(x, n));
+    if (init_x) program_->startingPoint(Eigen::Map<Eigen::VectorXd>(x, n));
     const bool reuse = use_duals_ && duals_->constraints.size() == m &&
                        duals_->lower_bounds.size() == n;
     if (init_z) {
@@ -79,25 +88,25 @@ class ProgramAdapter final : public Ipopt::TNLP {
     return true;
   }
   bool eval_f(Index n, const Number* x, bool, Number& obj_value) override {
-    obj_value = program_.objective(Eigen::Map<const Eigen::VectorXd>(x, n));
+    obj_value = program_->objective(Eigen::Map<const Eigen::VectorXd>(x, n));
     return std::isfinite(obj_value);
   }
   bool eval_grad_f(Index n, const Number* x, bool, Number* grad_f) override {
-    program_.objectiveGradient(Eigen::Map<const Eigen::VectorXd>(x, n),
+    program_->objectiveGradient(Eigen::Map<const Eigen::VectorXd>(x, n),
                                Eigen::Map<Eigen::VectorXd>(grad_f, n));
     return true;
   }
   bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
-    program_.constraints(Eigen::Map<const Eigen::VectorXd>(x, n), Eigen::Map<Eigen::VectorXd>(g, m));
+    program_->constraints(Eigen::Map<const Eigen::VectorXd>(x, n), Eigen::Map<Eigen::VectorXd>(g, m));
     return true;
   }
   bool eval_jac_g(Index n, const Number* x, bool, Index, Index nele_jac, Index* i_row,
                   Index* j_col, Number* values) override {
     if (values == nullptr) {
-      program_.jacobianStructure(Eigen::Map<Eigen::VectorXi>(i_row, nele_jac),
+      program_->jacobianStructure(Eigen::Map<Eigen::VectorXi>(i_row, nele_jac),
                                  Eigen::Map<Eigen::VectorXi>(j_col, nele_jac));
     } else {
-      program_.jacobianValues(Eigen::Map<const Eigen::VectorXd>(x, n),
+      program_->jacobianValues(Eigen::Map<const Eigen::VectorXd>(x, n),
                               Eigen::Map<Eigen::VectorXd>(values, nele_jac));
     }
     return true;
@@ -105,10 +114,10 @@ class ProgramAdapter final : public Ipopt::TNLP {
   bool eval_h(Index n, const Number* x, bool, Number obj_factor, Index m, const Number* lambda,
               bool, Index nele_hess, Index* i_row, Index* j_col, Number* values) override {
     if (values == nullptr) {
-      program_.hessianStructure(Eigen::Map<Eigen::VectorXi>(i_row, nele_hess),
+      program_->hessianStructure(Eigen::Map<Eigen::VectorXi>(i_row, nele_hess),
                                 Eigen::Map<Eigen::VectorXi>(j_col, nele_hess));
     } else {
-      program_.hessianValues(Eigen::Map<const Eigen::VectorXd>(x, n), obj_factor,
+      program_->hessianValues(Eigen::Map<const Eigen::VectorXd>(x, n), obj_factor,
                              Eigen::Map<const Eigen::VectorXd>(lambda, m),
                              Eigen::Map<Eigen::VectorXd>(values, nele_hess));
     }
@@ -138,9 +147,9 @@ class ProgramAdapter final : public Ipopt::TNLP {
   }
 
  private:
-  NonlinearProgram& program_;
+  NonlinearProgram* program_ = nullptr;
   NlpDimensions dimensions_;
-  Eigen::VectorXd* solution_;
+  Eigen::VectorXd* solution_ = nullptr;
   Duals* duals_;
   bool use_duals_;
   const std::function<void(const IpoptIteration&)>& on_iteration_;
@@ -178,12 +187,118 @@ const char* ipoptStatusName(Ipopt::ApplicationReturnStatus status) {
   }
 }
 
+// What Ipopt keeps of a program between solves with warm_start_same_structure (its
+// OrigIpoptNLP and TNLPAdapter): the sparsity, which variables and constraints have finite,
+// equal or no bounds (fixed variables and equality constraints are split off once), and the
+// NLP scaling, determined once from the gradients at the starting point. Two programs that
+// agree in all of it, scaling included, are solved by the kept objects exactly as by new ones
+// (paper_weak's closed loop is byte-identical either way; README, "Solver cost").
+struct KeptStructure {
+  NlpDimensions dimensions;
+  Eigen::VectorXi jacobian_rows, jacobian_columns, hessian_rows, hessian_columns;
+  std::vector<std::uint8_t> variable_bounds, constraint_bounds;  // boundPattern
+  // Ipopt's scaling of this program: the objective's factor, and whether it scales no
+  // constraint; known = false when it cannot be predicted (then the objects are built again).
+  bool scaling_known = false;
+  double objective_scale = 1.0;
+
+  static std::uint8_t boundPattern(double lower, double upper) {
+    constexpr double kInfinity = 1e19;  // Ipopt's nlp_lower/upper_bound_inf
+    return static_cast<std::uint8_t>((lower > -kInfinity ? 1 : 0) | (upper < kInfinity ? 2 : 0) |
+                                     (lower == upper ? 4 : 0));
+  }
+
+  // max_gradient < 0: every program counts as scaled (a scaling Ipopt always applies).
+  void read(NonlinearProgram& program, double max_gradient) {
+    dimensions = program.dimensions();
+    const int n = dimensions.variables;
+    const int m = dimensions.constraints;
+    jacobian_rows.resize(dimensions.jacobian_nonzeros);
+    jacobian_columns.resize(dimensions.jacobian_nonzeros);
+    hessian_rows.resize(dimensions.hessian_nonzeros);
+    hessian_columns.resize(dimensions.hessian_nonzeros);
+    program.jacobianStructure(jacobian_rows, jacobian_columns);
+    program.hessianStructure(hessian_rows, hessian_columns);
+    lower_.resize(n);
+    upper_.resize(n);
+    constraint_lower_.resize(m);
+    constraint_upper_.resize(m);
+    program.bounds(lower_, upper_, constraint_lower_, constraint_upper_);
+    variable_bounds.resize(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) variable_bounds[i] = boundPattern(lower_(i), upper_(i));
+    constraint_bounds.resize(static_cast<std::size_t>(m));
+    for (int i = 0; i < m; ++i) {
+      constraint_bounds[i] = boundPattern(constraint_lower_(i), constraint_upper_(i));
+    }
+    scaling_known = false;
+    if (max_gradient < 0.0) return;
+    // Ipopt's gradient-based scaling (3.11, GradientScaling) from the starting point z0: the
+    // objective's factor is max_gradient / max |grad f(z0)| where that is < 1 (else 1), and a
+    // constraint row is scaled when its largest Jacobian entry at z0 exceeds max_gradient.
+    // Here the objective's gradient usually peaks at a constant 1000 (a slack's linear cost), so
+    // its factor is the same 0.1 solve after solve. The test takes all variables, fixed ones
+    // included, so a borderline row counts as scaled (then the objects are built again).
+    start_.resize(n);
+    gradient_.resize(n);
+    jacobian_.resize(dimensions.jacobian_nonzeros);
+    program.startingPoint(start_);
+    program.objectiveGradient(start_, gradient_);
+    program.jacobianValues(start_, jacobian_);
+    const double largest_gradient = n == 0 ? 0.0 : gradient_.cwiseAbs().maxCoeff();
+    objective_scale = largest_gradient > max_gradient ? max_gradient / largest_gradient : 1.0;
+    scaling_known = jacobian_.size() == 0 || jacobian_.cwiseAbs().maxCoeff() <= max_gradient;
+  }
+
+  // The kept objects can solve `next` as new ones would.
+  bool servesAlso(const KeptStructure& next) const {
+    const NlpDimensions& a = dimensions;
+    const NlpDimensions& b = next.dimensions;
+    return scaling_known && next.scaling_known && objective_scale == next.objective_scale &&
+           a.variables == b.variables &&
+           a.constraints == b.constraints && a.jacobian_nonzeros == b.jacobian_nonzeros &&
+           a.hessian_nonzeros == b.hessian_nonzeros && jacobian_rows == next.jacobian_rows &&
+           jacobian_columns == next.jacobian_columns && hessian_rows == next.hessian_rows &&
+           hessian_columns == next.hessian_columns && variable_bounds == next.variable_bounds &&
+           constraint_bounds == next.constraint_bounds;
+  }
+
+ private:
+  Eigen::VectorXd lower_, upper_, constraint_lower_, constraint_upper_;  // scratch
+  Eigen::VectorXd start_, gradient_, jacobian_;
+};
+
+// A solve that ended in one of these leaves Ipopt's objects as a converged or stopped run does:
+// the next solve of the same structure may reuse them. After any other end (an exception, an
+// invalid number, an internal error) the next solve builds them again.
+bool leavesReusableObjects(Ipopt::ApplicationReturnStatus status) {
+  switch (status) {
+    case Ipopt::Solve_Succeeded:
+    case Ipopt::Solved_To_Acceptable_Level:
+    case Ipopt::Maximum_Iterations_Exceeded:
+    case Ipopt::Maximum_CpuTime_Exceeded:
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+    case Ipopt::Infeasible_Problem_Detected:
+    case Ipopt::Restoration_Failed: return true;
+    default: return false;
+  }
+}
+
 }  // namespace
 
 struct IpoptSolver::Impl {
   IpoptSettings settings;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> application;
   ProgramAdapter::Duals duals;
+  // The adapter and structure Ipopt's objects were built for (null: build them on the next
+  // solve). With the same structure, ReOptimizeTNLP with warm_start_same_structure keeps Ipopt's
+  // algorithm objects, spaces and the linear solver's symbolic analysis instead of building
+  // them again (README, "Solver cost").
+  Ipopt::SmartPtr<ProgramAdapter> adapter;
+  KeptStructure built_for, next;
+  // Ipopt's nlp_scaling_max_gradient when its scaling is gradient-based, +inf with no scaling,
+  // -1 for a scaling that always changes the program (kept objects never reused then).
+  double max_gradient = -1.0;
+  int rebuilds = 0;  // objectBuilds()
 };
 
 IpoptSolver::IpoptSolver(const IpoptSettings& settings) : impl_(std::make_unique<Impl>()) {
@@ -242,9 +357,21 @@ IpoptSolver::IpoptSolver(const IpoptSettings& settings) : impl_(std::make_unique
   if (impl_->application->Initialize() != Ipopt::Solve_Succeeded) {
     throw std::runtime_error("IpoptSolver: Ipopt failed to initialise (check the options)");
   }
+  std::string scaling;
+  options.GetStringValue("nlp_scaling_method", scaling, "");
+  double objective_target = 0.0, constraint_target = 0.0;
+  options.GetNumericValue("nlp_scaling_obj_target_gradient", objective_target, "");
+  options.GetNumericValue("nlp_scaling_constr_target_gradient", constraint_target, "");
+  if (scaling == "none") {
+    impl_->max_gradient = std::numeric_limits<double>::infinity();
+  } else if (scaling == "gradient-based" && objective_target == 0.0 && constraint_target == 0.0) {
+    options.GetNumericValue("nlp_scaling_max_gradient", impl_->max_gradient, "");
+  }
 }
 
 IpoptSolver::~IpoptSolver() = default;
+
+int IpoptSolver::objectBuilds() const { return impl_->rebuilds; }
 
 std::unique_ptr<NlpSolver> makeIpoptSolver(const IpoptSettings& settings) {
   auto primary = std::make_unique<IpoptSolver>(settings);
@@ -262,10 +389,22 @@ std::unique_ptr<NlpSolver> makeIpoptSolver(const IpoptSettings& settings) {
 SolveResult IpoptSolver::solve(NonlinearProgram& problem, Eigen::VectorXd* solution) {
   const auto start = std::chrono::steady_clock::now();
   solution->resize(0);  // finalize_solution fills it; empty afterwards means Ipopt stopped early
-  Ipopt::SmartPtr<Ipopt::TNLP> adapter = new ProgramAdapter(
-      problem, solution, &impl_->duals, impl_->settings.warm_start_multipliers,
-      impl_->settings.on_iteration);
-  const Ipopt::ApplicationReturnStatus status = impl_->application->OptimizeTNLP(adapter);
+  Impl& impl = *impl_;
+  impl.next.read(problem, impl.max_gradient);
+  const bool reuse = Ipopt::IsValid(impl.adapter) && impl.built_for.servesAlso(impl.next);
+  if (!reuse) {
+    impl.adapter = new ProgramAdapter(&impl.duals, impl.settings.warm_start_multipliers,
+                                      impl.settings.on_iteration);
+    std::swap(impl.built_for, impl.next);
+    ++impl.rebuilds;
+  }
+  impl.adapter->bind(problem, solution);
+  impl.application->Options()->SetStringValue("warm_start_same_structure", reuse ? "yes" : "no");
+  const Ipopt::SmartPtr<Ipopt::TNLP> tnlp = Ipopt::GetRawPtr(impl.adapter);
+  const Ipopt::ApplicationReturnStatus status = reuse
+                                                    ? impl.application->ReOptimizeTNLP(tnlp)
+                                                    : impl.application->OptimizeTNLP(tnlp);
+  if (!leavesReusableObjects(status)) impl.adapter = nullptr;
   SolveResult result;
   result.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -285,3 +424,11 @@ SolveResult IpoptSolver::solve(NonlinearProgram& problem, Eigen::VectorXd* solut
 }
 
 }  // namespace dnmpc
+
+// Ipopt's clock (common/ipopt/ipopt_clock.h): these take the place of libipopt's definitions.
+// They are in this file, not in ipopt_clock.cc, so that every program that solves with Ipopt
+// links them (a static library's member is only linked when something uses it).
+namespace Ipopt {
+Number CpuTime() { return dnmpc::ipoptThreadCpuTime_s(); }
+Number SysTime() { return 0.0; }
+}  // namespace Ipopt

@@ -1,5 +1,6 @@
 // Ipopt adapter: solves a NonlinearProgram. It only delegates (STYLE.md 1); no Ipopt type is
-// visible here. One Ipopt application is created per solver and reused for every solve.
+// visible here. One Ipopt application is created per solver and reused for every solve, and so
+// are its algorithm objects while the program's sparsity structure stays the same.
 #pragma once
 
 #include <functional>
@@ -57,6 +58,11 @@ class IpoptSolver final : public NlpSolver {
   IpoptSolver& operator=(const IpoptSolver&) = delete;
 
   SolveResult solve(NonlinearProgram& problem, Eigen::VectorXd* solution) override;
+
+  // How many solves built Ipopt's objects anew: the first, each one whose program has another
+  // sparsity structure than the previous one's, and each after a solve that ended in an error.
+  // The others reuse them (Ipopt's ReOptimizeTNLP with warm_start_same_structure).
+  int objectBuilds() const;
 
  private:
   struct Impl;

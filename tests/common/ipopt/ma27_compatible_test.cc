@@ -18,9 +18,13 @@
 #include "common/linsolve/sparse_ldlt.h"
 #include "common/nmpc/local_controller.h"
 #include "tests/support/captured_kkt.h"
+#include "tests/support/straight_line.h"
 
 namespace dnmpc {
 namespace {
+
+using testing::straightLineConfig;
+using testing::straightLineGoal;
 
 // [H J^T; J 0] with H = diag(4, 3, -1) + couplings and J = [1 1 0; 0 1 1], given as 1-based
 // lower-triangle triplets with one entry split in two (Ipopt's triplets may repeat).
@@ -162,30 +166,6 @@ TEST(Ma27CompatibleTest, StructureLeftInReusedMemoryByAnotherAnalysisIsNotTruste
   b.iw = a.iw;  // stale content: the first solver's structure, magic number and checksum
   ASSERT_EQ(factorize(second, &b), 0);
   EXPECT_LT(residualAfterSolve(second, &b), 1e-12);
-}
-
-LocalControllerConfig straightLineConfig() {
-  LocalControllerConfig c;
-  c.problem.prediction_steps = 20;
-  c.problem.control_steps = 5;
-  c.problem.state_weight = Eigen::Matrix<double, 6, 1>(0.1, 0.1, 1, 0.1, 1, 0.1).asDiagonal();
-  c.problem.input_weight = 0.01 * InputWeight::Identity();
-  c.problem.terminal_weight = 10.0 * c.problem.state_weight;
-  c.problem.terminal_level = 1e3;
-  c.problem.terminal_gain.setZero();
-  c.collision.enabled = false;
-  return c;
-}
-
-// The goal of straightLineConfig's horizon: eastward at 3 m/s along y = 0, from x = 0.3 m per
-// step times first_step.
-StateSamples straightLineGoal(int first_step = 0) {
-  StateSamples goal = StateSamples::Zero(kStateSize, 21);
-  for (int k = 0; k <= 20; ++k) {
-    goal(kX, k) = 3.0 * 0.1 * (first_step + k);
-    goal(kVx, k) = 3.0;
-  }
-  return goal;
 }
 
 TEST(Ma27CompatibleTest, IpoptWithOurLdltMatchesIpoptWithMumps) {

@@ -1,0 +1,48 @@
+#include "common/ipopt/ipopt_clock.h"
+
+#include <dlfcn.h>
+#include <time.h>
+
+#include <algorithm>
+
+namespace dnmpc {
+namespace {
+
+double clockSeconds(clockid_t clock) {
+  timespec ts{};
+  clock_gettime(clock, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+struct CoarseCpuClock {
+  double cpu_s = -1.0;   // thread CPU time at the last kernel read
+  double wall_s = 0.0;   // CLOCK_MONOTONIC at that read
+  double returned_s = 0.0;
+};
+
+}  // namespace
+
+double ipoptThreadCpuTime_s() {
+  thread_local CoarseCpuClock clock;
+  const double wall_s = clockSeconds(CLOCK_MONOTONIC);  // vDSO: no system call
+  if (clock.cpu_s < 0.0 || wall_s - clock.wall_s >= kIpoptClockResync_s) {
+    clock.cpu_s = clockSeconds(CLOCK_THREAD_CPUTIME_ID);
+    clock.wall_s = wall_s;
+    clock.returned_s = std::max(clock.returned_s, clock.cpu_s);
+  } else {
+    clock.returned_s = std::max(clock.returned_s, clock.cpu_s + (wall_s - clock.wall_s));
+  }
+  return clock.returned_s;
+}
+
+bool ipoptClockInterposed() {
+  // The dynamic linker's global lookup, the one that binds libipopt's PLT entry.
+  void* bound = dlsym(RTLD_DEFAULT, "_ZN5Ipopt7CpuTimeEv");
+  Dl_info where{};
+  if (bound == nullptr || dladdr(bound, &where) == 0) return false;
+  Dl_info ours{};
+  if (dladdr(reinterpret_cast<void*>(&ipoptThreadCpuTime_s), &ours) == 0) return false;
+  return where.dli_fbase == ours.dli_fbase;
+}
+
+}  // namespace dnmpc

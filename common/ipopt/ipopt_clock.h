@@ -1,0 +1,24 @@
+// The clock Ipopt times itself with. Ipopt 3.11 reads the process's CPU time with
+// getrusage(RUSAGE_SELF) (Ipopt::CpuTime, and Ipopt::SysTime for its system-time statistic) at
+// the start and end of every timed task, a few hundred times per interior-point iteration; on
+// these machines one getrusage costs about 3 us, which made it 18 % of an agent's CPU (README,
+// "Solver cost"). ipopt_clock.cc defines Ipopt::CpuTime and Ipopt::SysTime itself: libipopt
+// calls them through its PLT, so the definitions linked into our programs take the place of
+// the library's (ELF symbol interposition, as a malloc replacement does). Ipopt's max_cpu_time
+// then counts the solving thread's CPU time, not the whole process's (a daemon's DDS threads
+// are not the solve), read from the kernel at most every kResync_s and advanced by the wall
+// clock in between, so it runs ahead by less than kResync_s when the thread is preempted.
+// Ipopt's system-time statistic reads 0 (nothing in dnmpc uses it).
+#pragma once
+
+namespace dnmpc {
+
+// The solving thread's CPU time in seconds as Ipopt sees it (non-decreasing per thread).
+double ipoptThreadCpuTime_s();
+inline constexpr double kIpoptClockResync_s = 5e-4;
+
+// True when libipopt's calls of Ipopt::CpuTime reach ipoptThreadCpuTime_s (the dynamic linker
+// resolved the symbol to our definition, not to the library's).
+bool ipoptClockInterposed();
+
+}  // namespace dnmpc

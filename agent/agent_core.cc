@@ -129,7 +129,6 @@ AgentCore::AgentCore(const ScenarioSettings& scenario, int agent_id,
   constraint_mode_ = constraintMode(scenario_);
   goal_.resize(kStateSize, n + 1);
   leader_samples_.resize(kStateSize, n + 1);
-  frame_angle_.resize(n + 1);
 }
 
 bool AgentCore::constraintMode(const ScenarioSettings& scenario) {
@@ -302,23 +301,17 @@ void AgentCore::buildGoal(double time_s, const State& state) {
       reference_time_s_ = reference_time_s;
     }
     path.fillReference(reference_time_s, t_s, goal_);
-    frame_angle_ = goal_.row(kTheta);  // the reference moves along its heading
     return;
   }
   // Follower: the leader's decoded plan (directly or relayed), else its mission reference
-  // until the first packet arrives; then the formation offset in the leader's body frame (or
-  // its course frame: mission.formation_frame).
+  // until the first packet arrives; then the formation offset in the leader's body frame.
   const auto leader_plan = known_.find(*leader_id_);
   if (leader_plan != known_.end()) {
     resample(leader_plan->second.trajectory, time_s, t_s, n, &leader_samples_);
   } else {
     mission_path_->fillReference(time_s - mission_start_s_, t_s, leader_samples_);
   }
-  formationGoalSamples(leader_samples_, agent_.formation_offset_m - leader_offset_m_, goal_,
-                       scenario_.mission.formation_frame);
-  for (int k = 0; k <= n; ++k) {
-    frame_angle_(k) = formationFrameAngle(leader_samples_.col(k), scenario_.mission.formation_frame);
-  }
+  formationGoalSamples(leader_samples_, agent_.formation_offset_m - leader_offset_m_, goal_);
 }
 
 void AgentCore::changeMission(const std::vector<Vector2>& waypoints_m,
@@ -399,7 +392,7 @@ void AgentCore::buildNeighbours(std::int64_t now_ns, const State& state) {
     for (int k = 0; k <= n; ++k) {
       input.alignment_m.col(k) = formation
                                      ? relativeAlignment(agent_.formation_offset_m,
-                                                         other.formation_offset_m, frame_angle_(k))
+                                                         other.formation_offset_m, goal_(kTheta, k))
                                      : Vector2::Zero();
     }
     if (constraint_mode_) {

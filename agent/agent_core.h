@@ -156,7 +156,6 @@ class AgentCore {
   // Scratch, sized once.
   StateSamples goal_;
   StateSamples leader_samples_;
-  Eigen::RowVectorXd frame_angle_;  // the formation frame's angle at each goal sample
   std::vector<NeighbourInput> neighbours_;
   std::optional<std::uint64_t> previous_step_;  // the step index of the last step()
 };

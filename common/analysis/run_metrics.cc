@@ -230,8 +230,7 @@ void goalMetrics(const ScenarioSettings& scenario, const MetricsOptions& options
       if (settings.role == AgentRole::kFollower && leader_report != nullptr) {
         goal = formationGoalState(
             leader_report->state,
-            settings.formation_offset_m - scenario.agents[leader].formation_offset_m,
-            scenario.mission.formation_frame);
+            settings.formation_offset_m - scenario.agents[leader].formation_offset_m);
         const double error_m = (position(r->state) - position(*goal)).norm();
         s.formation_error_m(t, a) = error_m;
         any_follower = followers_seen = true;

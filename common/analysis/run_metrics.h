@@ -10,8 +10,7 @@
 // Constraint violations: max over steps of |u_R|, |u_L| - max_thrust_n and |omega| -
 //   max_yaw_rate_radps, floored at 0 (the applied input and the true yaw rate).
 // Formation error: for each follower, the distance of its true position from the formation goal
-//   built from the LEADER'S TRUE state and the offsets (formationGoalState, in the scenario's
-//   mission.formation_frame: the leader's heading or its course), at every step.
+//   built from the LEADER'S TRUE state and the offsets (formationGoalState), at every step.
 //   formation_error_rms_m is the RMS over followers and the steps that are "settled and
 //   straight": t >= settle_time_s and t outside [t_c - corner_lead_s, t_c + corner_settle_s] for
 //   each corner time t_c of the mission path (arrival of the reference at an interior waypoint).

@@ -26,21 +26,10 @@ Eigen::Matrix2d headingRotation(double heading_rad) {
   return rotation;
 }
 
-double formationFrameAngle(const Eigen::Ref<const State>& leader_state, FormationFrame frame) {
-  const double heading = leader_state(kTheta);
-  if (frame == FormationFrame::kHeading) return heading;
-  const double c = std::cos(heading);
-  const double s = std::sin(heading);
-  const double forward = c * leader_state(kVx) + s * leader_state(kVy);
-  const double left = -s * leader_state(kVx) + c * leader_state(kVy);
-  return heading + std::atan2(left, forward + kCourseBlendSpeed_mps);
-}
-
 State formationGoalState(const Eigen::Ref<const State>& leader_state,
-                         const Eigen::Ref<const Vector2>& offset_m, FormationFrame frame) {
-  const double angle = formationFrameAngle(leader_state, frame);
+                         const Eigen::Ref<const Vector2>& offset_m) {
   Vector2 world_offset_m;
-  world_offset_m.noalias() = headingRotation(angle) * offset_m;
+  world_offset_m.noalias() = headingRotation(leader_state(kTheta)) * offset_m;
   State goal = leader_state;
   goal(kX) += world_offset_m.x();
   goal(kY) += world_offset_m.y();
@@ -59,14 +48,14 @@ StateMatrix formationGoalJacobian(const Eigen::Ref<const State>& leader_state,
 
 void formationGoalSamples(const Eigen::Ref<const StateSamples>& leader_samples,
                           const Eigen::Ref<const Vector2>& offset_m,
-                          Eigen::Ref<StateSamples> goal_samples, FormationFrame frame) {
+                          Eigen::Ref<StateSamples> goal_samples) {
   if (goal_samples.cols() != leader_samples.cols()) {
     throw std::invalid_argument("formationGoalSamples: goal_samples has " +
                                 std::to_string(goal_samples.cols()) + " columns, expected " +
                                 std::to_string(leader_samples.cols()));
   }
   for (Eigen::Index k = 0; k < leader_samples.cols(); ++k) {
-    goal_samples.col(k) = formationGoalState(leader_samples.col(k), offset_m, frame);
+    goal_samples.col(k) = formationGoalState(leader_samples.col(k), offset_m);
   }
 }
 

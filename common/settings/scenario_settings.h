@@ -11,7 +11,6 @@
 #include "common/codec/encoded_trajectory.h"
 #include "common/core/types.h"
 #include "common/core/vehicle_model.h"
-#include "common/graph/formation.h"
 
 namespace dnmpc {
 
@@ -36,7 +35,6 @@ enum class FilterKind {
   kForgetting,  // forgetting: lambda_k = f^k, a time-based forgetting factor (ablation)
 };
 // codec.kind is the packets' CodecKind (common/codec/encoded_trajectory.h): nn | chebyshev | raw
-// mission.formation_frame is FormationFrame (common/graph/formation.h): heading | course
 
 // One vehicle.
 struct AgentSettings {
@@ -61,10 +59,6 @@ struct MissionSettings {
   // a vehicle held up (in a crowd) resumes at cruise speed instead of sprinting after a
   // reference that ran away. 0: the reference runs on the clock alone (the paper).
   double max_reference_lead_m = 0.0;
-  // heading | course: the frame that turns the formation offsets (common/graph/formation.h):
-  // the leader's body frame (the paper), or its course over ground, which keeps the slots on
-  // its track while an underactuated leader crabs against side wind.
-  FormationFrame formation_frame = FormationFrame::kHeading;
 };
 
 struct HorizonSettings {

@@ -377,7 +377,6 @@ const std::vector<Field<MissionSettings>>& fieldsOf<MissionSettings>() {
       field("waypoints_m", &S::waypoints_m),
       field("cruise_speed_mps", &S::cruise_speed_mps),
       field("max_reference_lead_m", &S::max_reference_lead_m),
-      field("formation_frame", &S::formation_frame),
   };
   return fields;
 }

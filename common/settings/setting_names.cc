@@ -25,13 +25,6 @@ const std::vector<SettingName<CostFrame>>& settingNameTable<CostFrame>() {
 }
 
 template <>
-const std::vector<SettingName<FormationFrame>>& settingNameTable<FormationFrame>() {
-  static const std::vector<SettingName<FormationFrame>> table{
-      {FormationFrame::kHeading, "heading"}, {FormationFrame::kCourse, "course"}};
-  return table;
-}
-
-template <>
 const std::vector<SettingName<DelayDistribution>>& settingNameTable<DelayDistribution>() {
   static const std::vector<SettingName<DelayDistribution>> table{
       {DelayDistribution::kUniform, "uniform"},

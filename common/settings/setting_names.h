@@ -30,8 +30,6 @@ const std::vector<SettingName<TerminalMethod>>& settingNameTable<TerminalMethod>
 template <>
 const std::vector<SettingName<CostFrame>>& settingNameTable<CostFrame>();
 template <>
-const std::vector<SettingName<FormationFrame>>& settingNameTable<FormationFrame>();
-template <>
 const std::vector<SettingName<DelayDistribution>>& settingNameTable<DelayDistribution>();
 template <>
 const std::vector<SettingName<CodecKind>>& settingNameTable<CodecKind>();

@@ -11,7 +11,6 @@ namespace dnmpc {
 namespace {
 
 double distance(const Vector2& a, const Vector2& b) { return (a - b).norm(); }
-Vector2 position(const State& state) { return Vector2(state(kX), state(kY)); }
 
 TEST(FormationTest, TriangleHasThePapersDistances) {
   const std::vector<Vector2> offsets = triangleFormationOffsets();
@@ -82,52 +81,6 @@ TEST(FormationTest, GoalRotatesWithTheLeaderAtALeftTurn) {
   }
 }
 
-// A leader tracking east at 3 m/s while yawed 0.5 rad to the left (crabbing against a push
-// from the north): the heading frame swings the slots by the yaw, the course frame keeps them
-// where they are when it flies straight.
-TEST(FormationTest, CourseFrameKeepsTheSlotsOnTheTrackWhileTheLeaderCrabs) {
-  const Vector2 offset_m(-12.0, 7.5);
-  State straight;
-  straight << 100.0, 3.0, 50.0, 0.0, 0.0, 0.0;
-  State crabbing = straight;
-  crabbing(kTheta) = 0.5;
-  const State on_track = formationGoalState(straight, offset_m, FormationFrame::kHeading);
-  const State course = formationGoalState(crabbing, offset_m, FormationFrame::kCourse);
-  const State heading = formationGoalState(crabbing, offset_m, FormationFrame::kHeading);
-  // The blend speed leaks kCourseBlendSpeed_mps / 3 m/s of the yaw (about 3 %).
-  const double leak_rad = 0.5 * 2.0 * kCourseBlendSpeed_mps / 3.0;
-  EXPECT_LT(std::abs(formationFrameAngle(crabbing, FormationFrame::kCourse)), leak_rad);
-  EXPECT_LT((position(course) - position(on_track)).norm(), leak_rad * offset_m.norm());
-  EXPECT_GT((position(heading) - position(on_track)).norm(), 0.45 * offset_m.norm())
-      << "the heading frame swings the slot by the yaw";
-  // The leader's velocity, heading and yaw rate.
-  EXPECT_EQ(course(kVx), crabbing(kVx));
-  EXPECT_EQ(course(kVy), crabbing(kVy));
-  EXPECT_EQ(course(kTheta), crabbing(kTheta));
-  EXPECT_EQ(course(kOmega), crabbing(kOmega));
-  // The distance to the leader is kept.
-  EXPECT_NEAR((position(course) - position(crabbing)).norm(), offset_m.norm(), 1e-12);
-}
-
-TEST(FormationTest, CourseFrameIsContinuousWithTheHeadingAndTheHeadingAtRest) {
-  State leader;
-  for (double heading : {-7.0, -kPi, 0.3, kPi, 2.0 * kPi + 0.1, 9.0}) {
-    // Moving along its heading: the course is the heading itself, not wrapped to (-pi, pi].
-    leader << 0.0, 3.0 * std::cos(heading), 0.0, 3.0 * std::sin(heading), heading, 0.0;
-    EXPECT_NEAR(formationFrameAngle(leader, FormationFrame::kCourse), heading, 1e-12);
-    // At rest: the heading.
-    leader(kVx) = leader(kVy) = 0.0;
-    EXPECT_NEAR(formationFrameAngle(leader, FormationFrame::kCourse), heading, 1e-12);
-    EXPECT_EQ(formationFrameAngle(leader, FormationFrame::kHeading), heading);
-  }
-  // Sliding sideways to the left at walking pace: the course turns towards the slide, less
-  // than a quarter turn because of the blend.
-  leader << 0.0, 0.0, 0.0, 1.0, 0.0, 0.0;
-  const double angle = formationFrameAngle(leader, FormationFrame::kCourse);
-  EXPECT_GT(angle, 1.4);
-  EXPECT_LT(angle, kPi / 2.0);
-}
-
 TEST(FormationTest, GoalJacobianMatchesFiniteDifferences) {
   const Vector2 offset_m(-25.98, -15.0);
   for (double heading : {-2.5, -0.3, 0.0, 0.7, 1.9}) {
@@ -149,12 +102,6 @@ TEST(FormationTest, GoalSamplesApplyTheOffsetPerColumn) {
   formationGoalSamples(leader, offset_m, goals);
   for (int k = 0; k < 4; ++k) {
     EXPECT_LT((goals.col(k) - formationGoalState(leader.col(k), offset_m)).norm(), 1e-15);
-  }
-  formationGoalSamples(leader, offset_m, goals, FormationFrame::kCourse);
-  for (int k = 0; k < 4; ++k) {
-    EXPECT_LT((goals.col(k) - formationGoalState(leader.col(k), offset_m, FormationFrame::kCourse))
-                  .norm(),
-              1e-15);
   }
   StateSamples wrong(kStateSize, 3);
   EXPECT_THROW(formationGoalSamples(leader, offset_m, wrong), std::invalid_argument);

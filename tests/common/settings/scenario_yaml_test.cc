@@ -243,9 +243,6 @@ const std::vector<BadFileCase>& badFileCases() {
        "weights.terminal_method", "terminal_method: mpc", "expected one of lqr, lmi"},
       {"UnknownCostFrame", "  terminal_method: lqr", "  terminal_method: lqr\n  cost_frame: body",
        "weights.cost_frame", "cost_frame: body", "expected one of reference, world"},
-      {"UnknownFormationFrame", "  cruise_speed_mps: 3.0",
-       "  cruise_speed_mps: 3.0\n  formation_frame: body", "mission.formation_frame",
-       "formation_frame: body", "expected one of heading, course"},
       // Agents and topology.
       {"DuplicateAgentId", "  - id: 3", "  - id: 2", "agents[2].id", "- id: 2",
        "duplicate agent id 2 (also agents[1].id)", 2},
@@ -534,7 +531,6 @@ TEST(ScenarioRoundTripTest, EveryFieldAndAwkwardValuesRoundTrip) {
   settings.mission.waypoints_m = {Vector2(0, 0), Vector2(0.1, 0.2)};
   settings.mission.cruise_speed_mps = 2.9;
   settings.mission.max_reference_lead_m = 6.5;
-  settings.mission.formation_frame = FormationFrame::kCourse;
   settings.horizon.sample_time_s = 0.05;
   settings.horizon.prediction_steps = 33;
   settings.horizon.control_steps = 33;

@@ -15,8 +15,8 @@ double clockSeconds(clockid_t clock) {
 }
 
 struct CoarseCpuClock {
-  double cpu_s = -1.0;   // thread CPU time at the last kernel read
-  double wall_s = 0.0;   // CLOCK_MONOTONIC at that read
+  double cpu_s = -1.0;  // thread CPU time at the last kernel read
+  double wall_s = 0.0;  // CLOCK_MONOTONIC at that read
   double returned_s = 0.0;
 };
 

@@ -2,7 +2,7 @@
 // getrusage(RUSAGE_SELF) (Ipopt::CpuTime, and Ipopt::SysTime for its system-time statistic) at
 // the start and end of every timed task, a few hundred times per interior-point iteration; on
 // these machines one getrusage costs about 3 us, which made it 18 % of an agent's CPU (README,
-// "Solver cost"). ipopt_clock.cc defines Ipopt::CpuTime and Ipopt::SysTime itself: libipopt
+// "A fleet of 50"). ipopt_clock.cc defines Ipopt::CpuTime and Ipopt::SysTime itself: libipopt
 // calls them through its PLT, so the definitions linked into our programs take the place of
 // the library's (ELF symbol interposition, as a malloc replacement does). Ipopt's max_cpu_time
 // then counts the solving thread's CPU time, not the whole process's (a daemon's DDS threads

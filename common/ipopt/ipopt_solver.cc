@@ -35,17 +35,27 @@ class ProgramAdapter final : public Ipopt::TNLP {
     Eigen::VectorXd upper_bounds;
   };
 
-  ProgramAdapter(Duals* duals, bool use_duals,
+  // cpu_budget_s > 0: the solve stops (timedOut()) at the end of the first iteration after it
+  // has used that much of its thread's CPU time. Ipopt's own max_cpu_time cannot be used with
+  // kept objects: Ipopt 3.11 takes its start time once, in the first solve (IpoptData's
+  // cpu_time_start_ is set only while it is -1), so from then on it would count every solve since.
+  ProgramAdapter(Duals* duals, bool use_duals, double cpu_budget_s,
                  const std::function<void(const IpoptIteration&)>& on_iteration)
-      : duals_(duals), use_duals_(use_duals), on_iteration_(on_iteration) {}
+      : duals_(duals),
+        use_duals_(use_duals),
+        cpu_budget_s_(cpu_budget_s),
+        on_iteration_(on_iteration) {}
 
-  // The program and solution of the next solve. Ipopt's ReOptimizeTNLP needs the same TNLP
-  // object again, so one adapter serves every solve of one sparsity structure.
+  // The program and solution of the next solve, which starts now. Ipopt's ReOptimizeTNLP needs
+  // the same TNLP object again, so one adapter serves every solve of one sparsity structure.
   void bind(NonlinearProgram& program, Eigen::VectorXd* solution) {
     program_ = &program;
     dimensions_ = program.dimensions();
     solution_ = solution;
+    timed_out_ = false;
+    cpu_start_s_ = ipoptThreadCpuTime_s();
   }
+  bool timedOut() const { return timed_out_; }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
@@ -59,7 +69,7 @@ class ProgramAdapter final : public Ipopt::TNLP {
   bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
                        Number* g_u) override {
     program_->bounds(Eigen::Map<Eigen::VectorXd>(x_l, n), Eigen::Map<Eigen::VectorXd>(x_u, n),
-                    Eigen::Map<Eigen::VectorXd>(g_l, m), Eigen::Map<Eigen::VectorXd>(g_u, m));
+                     Eigen::Map<Eigen::VectorXd>(g_l, m), Eigen::Map<Eigen::VectorXd>(g_u, m));
     return true;
   }
   bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_l, Number* z_u,
@@ -93,21 +103,22 @@ class ProgramAdapter final : public Ipopt::TNLP {
   }
   bool eval_grad_f(Index n, const Number* x, bool, Number* grad_f) override {
     program_->objectiveGradient(Eigen::Map<const Eigen::VectorXd>(x, n),
-                               Eigen::Map<Eigen::VectorXd>(grad_f, n));
+                                Eigen::Map<Eigen::VectorXd>(grad_f, n));
     return true;
   }
   bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
-    program_->constraints(Eigen::Map<const Eigen::VectorXd>(x, n), Eigen::Map<Eigen::VectorXd>(g, m));
+    program_->constraints(Eigen::Map<const Eigen::VectorXd>(x, n),
+                          Eigen::Map<Eigen::VectorXd>(g, m));
     return true;
   }
   bool eval_jac_g(Index n, const Number* x, bool, Index, Index nele_jac, Index* i_row,
                   Index* j_col, Number* values) override {
     if (values == nullptr) {
       program_->jacobianStructure(Eigen::Map<Eigen::VectorXi>(i_row, nele_jac),
-                                 Eigen::Map<Eigen::VectorXi>(j_col, nele_jac));
+                                  Eigen::Map<Eigen::VectorXi>(j_col, nele_jac));
     } else {
       program_->jacobianValues(Eigen::Map<const Eigen::VectorXd>(x, n),
-                              Eigen::Map<Eigen::VectorXd>(values, nele_jac));
+                               Eigen::Map<Eigen::VectorXd>(values, nele_jac));
     }
     return true;
   }
@@ -115,11 +126,11 @@ class ProgramAdapter final : public Ipopt::TNLP {
               bool, Index nele_hess, Index* i_row, Index* j_col, Number* values) override {
     if (values == nullptr) {
       program_->hessianStructure(Eigen::Map<Eigen::VectorXi>(i_row, nele_hess),
-                                Eigen::Map<Eigen::VectorXi>(j_col, nele_hess));
+                                 Eigen::Map<Eigen::VectorXi>(j_col, nele_hess));
     } else {
       program_->hessianValues(Eigen::Map<const Eigen::VectorXd>(x, n), obj_factor,
-                             Eigen::Map<const Eigen::VectorXd>(lambda, m),
-                             Eigen::Map<Eigen::VectorXd>(values, nele_hess));
+                              Eigen::Map<const Eigen::VectorXd>(lambda, m),
+                              Eigen::Map<Eigen::VectorXd>(values, nele_hess));
     }
     return true;
   }
@@ -143,6 +154,10 @@ class ProgramAdapter final : public Ipopt::TNLP {
       report.constraints = dimensions_.constraints;
       on_iteration_(report);
     }
+    if (cpu_budget_s_ > 0.0 && ipoptThreadCpuTime_s() - cpu_start_s_ >= cpu_budget_s_) {
+      timed_out_ = true;
+      return false;  // Ipopt stops with User_Requested_Stop
+    }
     return true;
   }
 
@@ -152,6 +167,9 @@ class ProgramAdapter final : public Ipopt::TNLP {
   Eigen::VectorXd* solution_ = nullptr;
   Duals* duals_;
   bool use_duals_;
+  double cpu_budget_s_;
+  double cpu_start_s_ = 0.0;
+  bool timed_out_ = false;
   const std::function<void(const IpoptIteration&)>& on_iteration_;
 };
 
@@ -192,7 +210,7 @@ const char* ipoptStatusName(Ipopt::ApplicationReturnStatus status) {
 // equal or no bounds (fixed variables and equality constraints are split off once), and the
 // NLP scaling, determined once from the gradients at the starting point. Two programs that
 // agree in all of it, scaling included, are solved by the kept objects exactly as by new ones
-// (paper_weak's closed loop is byte-identical either way; README, "Solver cost").
+// (paper_weak's closed loop is byte-identical either way; README, "A fleet of 50").
 struct KeptStructure {
   NlpDimensions dimensions;
   Eigen::VectorXi jacobian_rows, jacobian_columns, hessian_rows, hessian_columns;
@@ -235,9 +253,10 @@ struct KeptStructure {
     // Ipopt's gradient-based scaling (3.11, GradientScaling) from the starting point z0: the
     // objective's factor is max_gradient / max |grad f(z0)| where that is < 1 (else 1), and a
     // constraint row is scaled when its largest Jacobian entry at z0 exceeds max_gradient.
-    // Here the objective's gradient usually peaks at a constant 1000 (a slack's linear cost), so
-    // its factor is the same 0.1 solve after solve. The test takes all variables, fixed ones
-    // included, so a borderline row counts as scaled (then the objects are built again).
+    // Here the objective's gradient peaks at a constant (the exact penalty on a slack, 1e3 on the
+    // soft constraints' sigma), so its factor is the same solve after solve. The test takes all
+    // variables, fixed ones included, so a borderline row counts as scaled (then the objects are
+    // built again).
     start_.resize(n);
     gradient_.resize(n);
     jacobian_.resize(dimensions.jacobian_nonzeros);
@@ -254,12 +273,11 @@ struct KeptStructure {
     const NlpDimensions& a = dimensions;
     const NlpDimensions& b = next.dimensions;
     return scaling_known && next.scaling_known && objective_scale == next.objective_scale &&
-           a.variables == b.variables &&
-           a.constraints == b.constraints && a.jacobian_nonzeros == b.jacobian_nonzeros &&
-           a.hessian_nonzeros == b.hessian_nonzeros && jacobian_rows == next.jacobian_rows &&
-           jacobian_columns == next.jacobian_columns && hessian_rows == next.hessian_rows &&
-           hessian_columns == next.hessian_columns && variable_bounds == next.variable_bounds &&
-           constraint_bounds == next.constraint_bounds;
+           a.variables == b.variables && a.constraints == b.constraints &&
+           a.jacobian_nonzeros == b.jacobian_nonzeros && a.hessian_nonzeros == b.hessian_nonzeros &&
+           jacobian_rows == next.jacobian_rows && jacobian_columns == next.jacobian_columns &&
+           hessian_rows == next.hessian_rows && hessian_columns == next.hessian_columns &&
+           variable_bounds == next.variable_bounds && constraint_bounds == next.constraint_bounds;
   }
 
  private:
@@ -278,7 +296,8 @@ bool leavesReusableObjects(Ipopt::ApplicationReturnStatus status) {
     case Ipopt::Maximum_CpuTime_Exceeded:
     case Ipopt::Search_Direction_Becomes_Too_Small:
     case Ipopt::Infeasible_Problem_Detected:
-    case Ipopt::Restoration_Failed: return true;
+    case Ipopt::Restoration_Failed:
+    case Ipopt::User_Requested_Stop: return true;
     default: return false;
   }
 }
@@ -291,8 +310,9 @@ struct IpoptSolver::Impl {
   ProgramAdapter::Duals duals;
   // The adapter and structure Ipopt's objects were built for (null: build them on the next
   // solve). With the same structure, ReOptimizeTNLP with warm_start_same_structure keeps Ipopt's
-  // algorithm objects, spaces and the linear solver's symbolic analysis instead of building
-  // them again (README, "Solver cost").
+  // algorithm objects, its vector and matrix spaces and the NLP's index maps instead of
+  // building them again (README, "A fleet of 50"). Ipopt's MA27 interface still analyses the
+  // matrix anew in every solve.
   Ipopt::SmartPtr<ProgramAdapter> adapter;
   KeptStructure built_for, next;
   // Ipopt's nlp_scaling_max_gradient when its scaling is gradient-based, +inf with no scaling,
@@ -309,7 +329,7 @@ IpoptSolver::IpoptSolver(const IpoptSettings& settings) : impl_(std::make_unique
   options.SetNumericValue("acceptable_tol", settings.acceptable_tolerance);
   options.SetIntegerValue("acceptable_iter", settings.acceptable_iterations);
   options.SetIntegerValue("max_iter", settings.max_iterations);
-  if (settings.max_cpu_time_s > 0.0) options.SetNumericValue("max_cpu_time", settings.max_cpu_time_s);
+  // settings.max_cpu_time_s is kept by ProgramAdapter, not given to Ipopt (see there).
   options.SetIntegerValue("print_level", settings.print_level);
   options.SetStringValue("sb", "yes");  // no banner
   if (settings.linear_solver == "ldlt") {
@@ -362,7 +382,10 @@ IpoptSolver::IpoptSolver(const IpoptSettings& settings) : impl_(std::make_unique
   double objective_target = 0.0, constraint_target = 0.0;
   options.GetNumericValue("nlp_scaling_obj_target_gradient", objective_target, "");
   options.GetNumericValue("nlp_scaling_constr_target_gradient", constraint_target, "");
-  if (scaling == "none") {
+  double user_time_limit_s = 0.0;
+  if (options.GetNumericValue("max_cpu_time", user_time_limit_s, "")) {
+    impl_->max_gradient = -1.0;  // Ipopt's own limit, from extra_options: never keep the objects
+  } else if (scaling == "none") {
     impl_->max_gradient = std::numeric_limits<double>::infinity();
   } else if (scaling == "gradient-based" && objective_target == 0.0 && constraint_target == 0.0) {
     options.GetNumericValue("nlp_scaling_max_gradient", impl_->max_gradient, "");
@@ -394,22 +417,26 @@ SolveResult IpoptSolver::solve(NonlinearProgram& problem, Eigen::VectorXd* solut
   const bool reuse = Ipopt::IsValid(impl.adapter) && impl.built_for.servesAlso(impl.next);
   if (!reuse) {
     impl.adapter = new ProgramAdapter(&impl.duals, impl.settings.warm_start_multipliers,
-                                      impl.settings.on_iteration);
+                                      impl.settings.max_cpu_time_s, impl.settings.on_iteration);
     std::swap(impl.built_for, impl.next);
     ++impl.rebuilds;
   }
   impl.adapter->bind(problem, solution);
   impl.application->Options()->SetStringValue("warm_start_same_structure", reuse ? "yes" : "no");
   const Ipopt::SmartPtr<Ipopt::TNLP> tnlp = Ipopt::GetRawPtr(impl.adapter);
-  const Ipopt::ApplicationReturnStatus status = reuse
-                                                    ? impl.application->ReOptimizeTNLP(tnlp)
-                                                    : impl.application->OptimizeTNLP(tnlp);
+  const Ipopt::ApplicationReturnStatus status =
+      reuse ? impl.application->ReOptimizeTNLP(tnlp) : impl.application->OptimizeTNLP(tnlp);
+  const bool timed_out = impl.adapter->timedOut();
   if (!leavesReusableObjects(status)) impl.adapter = nullptr;
   SolveResult result;
   result.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.status = toStatus(status);
   result.message = ipoptStatusName(status);
+  if (status == Ipopt::User_Requested_Stop && timed_out) {
+    result.status = SolveStatus::kTimeLimit;
+    result.message = "Maximum_CpuTime_Exceeded";
+  }
   Ipopt::SmartPtr<Ipopt::SolveStatistics> statistics = impl_->application->Statistics();
   if (Ipopt::IsValid(statistics)) {
     result.iterations = statistics->IterationCount();

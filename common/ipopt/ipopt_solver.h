@@ -26,8 +26,10 @@ struct IpoptSettings {
   double acceptable_tolerance = 1e-4;  // Ipopt `acceptable_tol`
   int acceptable_iterations = 5;       // Ipopt `acceptable_iter`
   int max_iterations = 100;            // Ipopt `max_iter`; the deterministic budget (lockstep)
-  double max_cpu_time_s = 0.0;         // Ipopt `max_cpu_time` when > 0 (real-time mode only:
-                                       // a time limit makes runs non-deterministic)
+  double max_cpu_time_s = 0.0;         // > 0: a solve stops (kTimeLimit) after the iteration in
+                                       // which it used this much of its thread's CPU time, as
+                                       // Ipopt's `max_cpu_time` (real-time mode only: a time
+                                       // limit makes runs non-deterministic)
   int print_level = 0;                 // Ipopt `print_level`
   // "ldlt": our sparse LDL^T (common/linsolve) via Ipopt's MA27 interface; or any Ipopt
   // `linear_solver` value that this Ipopt has ("mumps").

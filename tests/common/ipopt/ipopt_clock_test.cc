@@ -63,5 +63,32 @@ TEST(IpoptClockTest, MaxCpuTimeStillStopsASolve) {
   EXPECT_EQ(step.solve.status, SolveStatus::kTimeLimit) << step.solve.message;
 }
 
+// The budget is per solve, also while Ipopt's objects are kept between solves (Ipopt 3.11 takes
+// its own max_cpu_time start once, at the first solve: 30 solves of a few ms each under a 50 ms
+// budget then all timed out after the first few).
+TEST(IpoptClockTest, TheBudgetIsPerSolveWhenIpoptsObjectsAreKept) {
+  const VehicleModel model(VehicleParameters{}, 0.1);
+  IpoptSettings budget;
+  budget.max_cpu_time_s = 0.05;
+  budget.retry_with_mumps = false;
+  auto solver = std::make_unique<IpoptSolver>(budget);
+  const IpoptSolver& view = *solver;
+  LocalController controller(model, testing::straightLineConfig(), std::move(solver));
+  State x = State::Zero();
+  x(kVx) = 3.0;
+  x(kY) = 2.0;
+  double cpu_s = 0.0;
+  constexpr int kSteps = 40;
+  for (int step = 0; step < kSteps; ++step) {
+    const double before = ipoptThreadCpuTime_s();
+    const ControlStep out = controller.step(x, testing::straightLineGoal(step), {});
+    cpu_s += ipoptThreadCpuTime_s() - before;
+    ASSERT_TRUE(isConverged(out.solve.status)) << out.solve.message << " at step " << step;
+    x = model.step(x, out.applied_input);
+  }
+  ASSERT_GT(cpu_s, budget.max_cpu_time_s) << "the premise: together the solves exceed one budget";
+  EXPECT_LT(view.objectBuilds(), kSteps) << "the premise: the objects were kept";
+}
+
 }  // namespace
 }  // namespace dnmpc

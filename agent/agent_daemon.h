@@ -54,8 +54,8 @@ struct DaemonOptions {
   double added_compute_delay_s = 0.0;
   bool wait_for_recorder = false;      // real time: wait for dnmpc-record before starting
                                        // (lockstep always waits for it: it is the clock)
-  // Ipopt max_cpu_time per solve: < 0 chooses 0 (no limit) in lockstep, where a time limit
-  // would break determinism, and 0.5 T in real time.
+  // CPU-time limit per solve (IpoptSettings::max_cpu_time_s): < 0 chooses 0 (no limit) in
+  // lockstep, where a time limit would break determinism, and 0.5 T in real time.
   double max_solve_time_s = -1.0;
   int plan_every_steps = 10;         // raw plan in the step log every n-th step (0: never)
   // Lockstep: wait this long for what the tick says the previous step wrote (the clock gives

@@ -69,7 +69,8 @@ int main(int argc, char** argv) {
                  "slower computer would (latency experiments)")
       ->check(CLI::PositiveNumber);
   app.add_option("--max-solve-time-s", options.max_solve_time_s,
-                 "Ipopt max_cpu_time per solve (default: none in lockstep, T/2 in real time)")
+                 "CPU-time limit per solve, of the solving thread (default: none in lockstep, "
+                 "T/2 in real time)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--plan-every-steps", options.plan_every_steps,
                  "send the raw plan to the recorder every n-th step (0: never)")

@@ -944,10 +944,15 @@ TEST_F(MultiProcessTest, ACertifiedAgentCannotSpeakForAnotherNorAlterARelayedPla
 // A file the fleet cannot take (other agents) is refused with its reason and nothing is sent.
 TEST_F(MultiProcessTest, AMissionChangedMidRunIsTakenUpByTheWholeFleet) {
   ScenarioSettings scenario;
-  const std::string scenario_path = writeScenario("paper_25s", 25.0, &scenario);
+  constexpr double kDurationS = 30.0;
+  const std::string scenario_path = writeScenario("paper_30s", kDurationS, &scenario);
   ScenarioSettings line = scenario;
-  // A new heading at once (about 28 degrees left), then straight to the end of the run.
-  line.mission.waypoints_m = {Vector2(60.0, 30.0), Vector2(150.0, 78.0)};
+  // A new heading at once (about 28 degrees left), then straight to the end of the run: the
+  // leader flies from where it is to the first waypoint, so it lies far ahead, nearly in line
+  // with the second, and wherever the leader is when the mission arrives the path has no
+  // second turn within the run (an earlier version's turned again 17 s after the change, inside
+  // the settling window when the mission came late).
+  line.mission.waypoints_m = {Vector2(600.0, 320.0), Vector2(900.0, 480.0)};
   const std::map<int, Vector2> abreast = {{1, Vector2(0.0, 0.0)},   {2, Vector2(0.0, 12.0)},
                                           {3, Vector2(0.0, -12.0)}, {4, Vector2(0.0, 24.0)},
                                           {5, Vector2(0.0, -24.0)}};
@@ -987,7 +992,8 @@ TEST_F(MultiProcessTest, AMissionChangedMidRunIsTakenUpByTheWholeFleet) {
   EXPECT_EQ(missions[1].at(1), "1");
   const double change_s = std::stod(missions[1].at(0));
   EXPECT_GT(change_s, 0.0);
-  EXPECT_LT(change_s, 10.0);
+  ASSERT_LT(change_s, kDurationS - 15.0)
+      << "the mission took effect too late in the run to see the fleet settle";
   for (int id = 2; id <= 5; ++id) {
     EXPECT_NE(readFile(run + "/logs/agent_" + std::to_string(id) + ".log")
                   .find("mission 1 from the leader"),
@@ -1005,7 +1011,7 @@ TEST_F(MultiProcessTest, AMissionChangedMidRunIsTakenUpByTheWholeFleet) {
     for (int i = 0; i < kStateSize; ++i) s(i) = std::stod(row.at(x + i));
     states[std::lround(std::stod(row.at(t)) * 10.0)][std::stoi(row.at(agent))] = s;
   }
-  ASSERT_EQ(states.size(), 250u);
+  ASSERT_EQ(states.size(), static_cast<std::size_t>(kDurationS * 10));
   const double r_min = scenario.collision.safety_radius_m;
   const double sync_m = MetricsOptions{}.sync_threshold_m;
   double worst_after_settling_m = 0.0;

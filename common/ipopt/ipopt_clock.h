@@ -2,12 +2,14 @@
 // getrusage(RUSAGE_SELF) (Ipopt::CpuTime, and Ipopt::SysTime for its system-time statistic) at
 // the start and end of every timed task, a few hundred times per interior-point iteration; on
 // these machines one getrusage costs about 3 us, which made it 18 % of an agent's CPU (README,
-// "A fleet of 50"). ipopt_clock.cc defines Ipopt::CpuTime and Ipopt::SysTime itself: libipopt
-// calls them through its PLT, so the definitions linked into our programs take the place of
-// the library's (ELF symbol interposition, as a malloc replacement does). Ipopt's max_cpu_time
-// then counts the solving thread's CPU time, not the whole process's (a daemon's DDS threads
-// are not the solve), read from the kernel at most every kResync_s and advanced by the wall
-// clock in between, so it runs ahead by less than kResync_s when the thread is preempted.
+// "A fleet of 50"). ipopt_solver.cc defines Ipopt::CpuTime and Ipopt::SysTime itself: Debian's
+// libipopt calls them through its PLT (objdump: 161 calls of CpuTime@plt), so the definitions
+// linked into our programs take the place of the library's (ELF symbol interposition, as a
+// malloc replacement does; a libipopt linked with -Bsymbolic would keep its own, only slower).
+// Ipopt's clock is then the solving thread's CPU time, not the whole process's (a daemon's DDS
+// threads are not the solve), read from the kernel at most every kIpoptClockResync_s and
+// advanced by the wall clock in between, so it runs ahead by less than that when the thread is
+// preempted. The solve's CPU budget (IpoptSettings::max_cpu_time_s) reads the same clock.
 // Ipopt's system-time statistic reads 0 (nothing in dnmpc uses it).
 #pragma once
 

@@ -1,9 +1,11 @@
 #include "common/ipopt/ipopt_solver.h"
 
 #include <IpIpoptApplication.hpp>
+#include <IpIpoptCalculatedQuantities.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
 #include <IpUtils.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -36,14 +38,17 @@ class ProgramAdapter final : public Ipopt::TNLP {
   };
 
   // cpu_budget_s > 0: the solve stops (timedOut()) at the end of the first iteration after it
-  // has used that much of its thread's CPU time. Ipopt's own max_cpu_time cannot be used with
-  // kept objects: Ipopt 3.11 takes its start time once, in the first solve (IpoptData's
-  // cpu_time_start_ is set only while it is -1), so from then on it would count every solve since.
-  ProgramAdapter(Duals* duals, bool use_duals, double cpu_budget_s,
+  // has used that much of its thread's CPU time, unless that iterate meets Ipopt's tolerance
+  // `tol` (Ipopt's own max_cpu_time also lets a converged iterate win: it checks the time after
+  // the convergence test). Ipopt's own max_cpu_time cannot be used with kept objects: Ipopt 3.11
+  // takes its start time once, in the first solve (IpoptData's cpu_time_start_ is set only while
+  // it is -1), so from then on it would count every solve since.
+  ProgramAdapter(Duals* duals, bool use_duals, double cpu_budget_s, double tolerance,
                  const std::function<void(const IpoptIteration&)>& on_iteration)
       : duals_(duals),
         use_duals_(use_duals),
         cpu_budget_s_(cpu_budget_s),
+        tolerance_(tolerance),
         on_iteration_(on_iteration) {}
 
   // The program and solution of the next solve, which starts now. Ipopt's ReOptimizeTNLP needs
@@ -144,7 +149,8 @@ class ProgramAdapter final : public Ipopt::TNLP {
   }
   bool intermediate_callback(Ipopt::AlgorithmMode mode, Index iter, Number, Number, Number,
                              Number mu, Number, Number, Number, Number, Index,
-                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+                             const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities* quantities) override {
     if (on_iteration_) {
       IpoptIteration report;
       report.iteration = iter;
@@ -155,6 +161,9 @@ class ProgramAdapter final : public Ipopt::TNLP {
       on_iteration_(report);
     }
     if (cpu_budget_s_ > 0.0 && ipoptThreadCpuTime_s() - cpu_start_s_ >= cpu_budget_s_) {
+      const bool converged = mode == Ipopt::RegularMode && quantities != nullptr &&
+                             quantities->curr_nlp_error() <= tolerance_;
+      if (converged) return true;  // Ipopt ends it as optimal in this same check
       timed_out_ = true;
       return false;  // Ipopt stops with User_Requested_Stop
     }
@@ -168,6 +177,7 @@ class ProgramAdapter final : public Ipopt::TNLP {
   Duals* duals_;
   bool use_duals_;
   double cpu_budget_s_;
+  double tolerance_;
   double cpu_start_s_ = 0.0;
   bool timed_out_ = false;
   const std::function<void(const IpoptIteration&)>& on_iteration_;
@@ -254,16 +264,19 @@ struct KeptStructure {
     // objective's factor is max_gradient / max |grad f(z0)| where that is < 1 (else 1), and a
     // constraint row is scaled when its largest Jacobian entry at z0 exceeds max_gradient.
     // Here the objective's gradient peaks at a constant (the exact penalty on a slack, 1e3 on the
-    // soft constraints' sigma), so its factor is the same solve after solve. The test takes all
-    // variables, fixed ones included, so a borderline row counts as scaled (then the objects are
-    // built again).
+    // soft constraints' sigma), so its factor is the same solve after solve. The Jacobian test
+    // takes all columns, fixed variables' included, so a borderline row counts as scaled (then
+    // the objects are built again).
     start_.resize(n);
     gradient_.resize(n);
     jacobian_.resize(dimensions.jacobian_nonzeros);
     program.startingPoint(start_);
     program.objectiveGradient(start_, gradient_);
     program.jacobianValues(start_, jacobian_);
-    const double largest_gradient = n == 0 ? 0.0 : gradient_.cwiseAbs().maxCoeff();
+    double largest_gradient = 0.0;  // over the free variables, as Ipopt (fixed ones are removed)
+    for (int i = 0; i < n; ++i) {
+      if (lower_(i) != upper_(i)) largest_gradient = std::max(largest_gradient, std::abs(gradient_(i)));
+    }
     objective_scale = largest_gradient > max_gradient ? max_gradient / largest_gradient : 1.0;
     scaling_known = jacobian_.size() == 0 || jacobian_.cwiseAbs().maxCoeff() <= max_gradient;
   }
@@ -285,19 +298,16 @@ struct KeptStructure {
   Eigen::VectorXd start_, gradient_, jacobian_;
 };
 
-// A solve that ended in one of these leaves Ipopt's objects as a converged or stopped run does:
-// the next solve of the same structure may reuse them. After any other end (an exception, an
-// invalid number, an internal error) the next solve builds them again.
+// A solve that ended in one of these leaves Ipopt's objects fit for the next solve of the same
+// structure (checked: the paper run with its iteration-limit fallbacks is byte-identical with
+// kept objects). After any other end the next solve builds them again: after our budget's
+// User_Requested_Stop, kept objects failed the next solve with Ipopt_Internal_Error
+// (IpoptClockTest.AConvergedIterateWinsOverASpentBudget), and the rarer ends are not tested.
 bool leavesReusableObjects(Ipopt::ApplicationReturnStatus status) {
   switch (status) {
     case Ipopt::Solve_Succeeded:
     case Ipopt::Solved_To_Acceptable_Level:
-    case Ipopt::Maximum_Iterations_Exceeded:
-    case Ipopt::Maximum_CpuTime_Exceeded:
-    case Ipopt::Search_Direction_Becomes_Too_Small:
-    case Ipopt::Infeasible_Problem_Detected:
-    case Ipopt::Restoration_Failed:
-    case Ipopt::User_Requested_Stop: return true;
+    case Ipopt::Maximum_Iterations_Exceeded: return true;
     default: return false;
   }
 }
@@ -382,9 +392,13 @@ IpoptSolver::IpoptSolver(const IpoptSettings& settings) : impl_(std::make_unique
   double objective_target = 0.0, constraint_target = 0.0;
   options.GetNumericValue("nlp_scaling_obj_target_gradient", objective_target, "");
   options.GetNumericValue("nlp_scaling_constr_target_gradient", constraint_target, "");
-  double user_time_limit_s = 0.0;
-  if (options.GetNumericValue("max_cpu_time", user_time_limit_s, "")) {
-    impl_->max_gradient = -1.0;  // Ipopt's own limit, from extra_options: never keep the objects
+  double user_value = 0.0;
+  if (options.GetNumericValue("max_cpu_time", user_value, "") ||
+      options.GetNumericValue("nlp_lower_bound_inf", user_value, "") ||
+      options.GetNumericValue("nlp_upper_bound_inf", user_value, "")) {
+    // From extra_options: Ipopt's own time limit (counted from the first solve with kept
+    // objects), or other infinite bounds than KeptStructure's: never keep the objects.
+    impl_->max_gradient = -1.0;
   } else if (scaling == "none") {
     impl_->max_gradient = std::numeric_limits<double>::infinity();
   } else if (scaling == "gradient-based" && objective_target == 0.0 && constraint_target == 0.0) {
@@ -417,7 +431,8 @@ SolveResult IpoptSolver::solve(NonlinearProgram& problem, Eigen::VectorXd* solut
   const bool reuse = Ipopt::IsValid(impl.adapter) && impl.built_for.servesAlso(impl.next);
   if (!reuse) {
     impl.adapter = new ProgramAdapter(&impl.duals, impl.settings.warm_start_multipliers,
-                                      impl.settings.max_cpu_time_s, impl.settings.on_iteration);
+                                      impl.settings.max_cpu_time_s, impl.settings.tolerance,
+                                      impl.settings.on_iteration);
     std::swap(impl.built_for, impl.next);
     ++impl.rebuilds;
   }

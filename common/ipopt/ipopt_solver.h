@@ -27,9 +27,10 @@ struct IpoptSettings {
   int acceptable_iterations = 5;       // Ipopt `acceptable_iter`
   int max_iterations = 100;            // Ipopt `max_iter`; the deterministic budget (lockstep)
   double max_cpu_time_s = 0.0;         // > 0: a solve stops (kTimeLimit) after the iteration in
-                                       // which it used this much of its thread's CPU time, as
-                                       // Ipopt's `max_cpu_time` (real-time mode only: a time
-                                       // limit makes runs non-deterministic)
+                                       // which it used this much of its thread's CPU time,
+                                       // unless that iterate meets `tol` (as with Ipopt's
+                                       // `max_cpu_time`; real-time mode only: a time limit
+                                       // makes runs non-deterministic)
   int print_level = 0;                 // Ipopt `print_level`
   // "ldlt": our sparse LDL^T (common/linsolve) via Ipopt's MA27 interface; or any Ipopt
   // `linear_solver` value that this Ipopt has ("mumps").
@@ -61,8 +62,9 @@ class IpoptSolver final : public NlpSolver {
 
   SolveResult solve(NonlinearProgram& problem, Eigen::VectorXd* solution) override;
 
-  // How many solves built Ipopt's objects anew: the first, each one whose program has another
-  // sparsity structure than the previous one's, and each after a solve that ended in an error.
+  // How many solves built Ipopt's objects anew: the first, each one whose program differs from
+  // the one the objects were built for in its sparsity, its pattern of finite, equal and
+  // infinite bounds or Ipopt's scaling of it, and each after a solve that ended in an error.
   // The others reuse them (Ipopt's ReOptimizeTNLP with warm_start_same_structure).
   int objectBuilds() const;
 

@@ -146,7 +146,8 @@ TEST(IpoptSolverTest, KeptObjectsSolveTheClosedLoopExactlyAsNewOnes) {
   }
   // Far off, the scaling changes from step to step and the objects are built again; nearer the
   // goal it settles and they are kept.
-  EXPECT_LT(kept_view.objectBuilds(), kSteps) << "no solve kept the objects";
+  // (Steps that built the objects match by construction; the test is in those that kept them.)
+  EXPECT_LE(kept_view.objectBuilds(), kSteps - 5) << "fewer than 5 solves kept the objects";
 }
 
 }  // namespace

@@ -1,7 +1,5 @@
 #include "agent/agent_core.h"
 
-#include <time.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -12,6 +10,7 @@
 #include "common/codec/codec_size.h"
 #include "common/core/time_arithmetic.h"
 #include "common/graph/formation.h"
+#include "common/core/cpu_time.h"
 #include "common/potential/collision_potential.h"
 #include "common/settings/scenario_graph.h"
 #include "common/settings/setting_names.h"
@@ -19,12 +18,6 @@
 
 namespace dnmpc {
 namespace {
-
-double threadCpuTime_s() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 const AgentSettings& findAgent(const ScenarioSettings& scenario, int agent_id) {
   for (const AgentSettings& a : scenario.agents) {

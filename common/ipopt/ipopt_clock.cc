@@ -1,18 +1,13 @@
 #include "common/ipopt/ipopt_clock.h"
 
 #include <dlfcn.h>
-#include <time.h>
 
 #include <algorithm>
 
+#include "common/core/cpu_time.h"
+
 namespace dnmpc {
 namespace {
-
-double clockSeconds(clockid_t clock) {
-  timespec ts{};
-  clock_gettime(clock, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 struct CoarseCpuClock {
   double cpu_s = -1.0;  // thread CPU time at the last kernel read
@@ -26,7 +21,7 @@ double ipoptThreadCpuTime_s() {
   thread_local CoarseCpuClock clock;
   const double wall_s = clockSeconds(CLOCK_MONOTONIC);  // vDSO: no system call
   if (clock.cpu_s < 0.0 || wall_s - clock.wall_s >= kIpoptClockResync_s) {
-    clock.cpu_s = clockSeconds(CLOCK_THREAD_CPUTIME_ID);
+    clock.cpu_s = threadCpuTime_s();
     clock.wall_s = wall_s;
     clock.returned_s = std::max(clock.returned_s, clock.cpu_s);
   } else {

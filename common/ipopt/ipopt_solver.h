@@ -1,6 +1,6 @@
 // Ipopt adapter: solves a NonlinearProgram. It only delegates (STYLE.md 1); no Ipopt type is
 // visible here. One Ipopt application is created per solver and reused for every solve, and so
-// are its algorithm objects while the program's sparsity structure stays the same.
+// are its algorithm objects while the program keeps its shape (objectBuilds).
 #pragma once
 
 #include <functional>
@@ -64,8 +64,9 @@ class IpoptSolver final : public NlpSolver {
 
   // How many solves built Ipopt's objects anew: the first, each one whose program differs from
   // the one the objects were built for in its sparsity, its pattern of finite, equal and
-  // infinite bounds or Ipopt's scaling of it, and each after a solve that ended in an error.
-  // The others reuse them (Ipopt's ReOptimizeTNLP with warm_start_same_structure).
+  // infinite bounds or Ipopt's scaling of it, and each after a solve that ended other than
+  // optimal, acceptable or at the iteration limit (a time-out included). The others reuse them
+  // (Ipopt's ReOptimizeTNLP with warm_start_same_structure).
   int objectBuilds() const;
 
  private:

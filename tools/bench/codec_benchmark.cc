@@ -14,6 +14,7 @@
 
 #include "common/analysis/run_metrics.h"  // quantile: the one percentile of the project
 #include "common/codec/codec.h"
+#include "common/core/cpu_time.h"
 #include "common/settings/setting_names.h"
 #include "tools/bench/bench_json.h"
 #include "tools/bench/recorded_plans.h"
@@ -143,12 +144,6 @@ BenchJson summaryJson(const Summary& s) {
   j["fallbacks"] = s.fallbacks;
   j["decode_failures"] = s.decode_failures;
   return j;
-}
-
-double threadCpuTime_s() {
-  timespec now{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
-  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
 }
 
 // Max position error halfway between the samples, where receivers with other sample times or

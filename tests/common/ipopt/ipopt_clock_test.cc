@@ -4,12 +4,12 @@
 #include "common/ipopt/ipopt_clock.h"
 
 #include <gtest/gtest.h>
-#include <time.h>
 
 #include <chrono>
 #include <memory>
 #include <thread>
 
+#include "common/core/cpu_time.h"
 #include "common/ipopt/ipopt_solver.h"
 #include "common/nmpc/local_controller.h"
 #include "tests/support/straight_line.h"
@@ -17,27 +17,21 @@
 namespace dnmpc {
 namespace {
 
-double threadCpu_s() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
 TEST(IpoptClockTest, LibipoptBindsToOurDefinition) { EXPECT_TRUE(ipoptClockInterposed()); }
 
 TEST(IpoptClockTest, FollowsTheThreadCpuTimeWithinTheResyncInterval) {
   const double clock_start = ipoptThreadCpuTime_s();
-  const double cpu_start = threadCpu_s();
+  const double cpu_start = threadCpuTime_s();
   volatile double sink = 0.0;
   double last = clock_start;
-  while (threadCpu_s() - cpu_start < 0.05) {  // 50 ms of work, read as Ipopt reads it
+  while (threadCpuTime_s() - cpu_start < 0.05) {  // 50 ms of work, read as Ipopt reads it
     for (int i = 0; i < 1000; ++i) sink = sink + 1e-9 * i;
     const double now = ipoptThreadCpuTime_s();
     ASSERT_GE(now, last) << "the clock went back";
     last = now;
   }
   const double clock_elapsed = ipoptThreadCpuTime_s() - clock_start;
-  const double cpu_elapsed = threadCpu_s() - cpu_start;
+  const double cpu_elapsed = threadCpuTime_s() - cpu_start;
   // Behind by at most what was consumed since its last kernel read, ahead by at most the wall
   // time it was advanced by while preempted: either way less than one resync interval.
   EXPECT_NEAR(clock_elapsed, cpu_elapsed, 2 * kIpoptClockResync_s);

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "common/ipopt/ipopt_solver.h"
+#include "tests/support/straight_line.h"
 
 namespace dnmpc {
 namespace {
@@ -39,18 +40,10 @@ class StallingSolver final : public NlpSolver {
 };
 
 LocalControllerConfig smallConfig() {
-  LocalControllerConfig c;
-  c.problem.prediction_steps = 20;
-  c.problem.control_steps = 5;
-  c.problem.state_weight = Eigen::Matrix<double, 6, 1>(0.1, 0.1, 1, 0.1, 1, 0.1).asDiagonal();
-  c.problem.input_weight = 0.01 * InputWeight::Identity();
-  c.problem.terminal_weight = 10.0 * c.problem.state_weight;
-  c.problem.terminal_level = 1e3;
+  LocalControllerConfig c = testing::straightLineConfig();
   // A deliberately aggressive law: saturated, it would spin the vehicle without the governor.
-  c.problem.terminal_gain.setZero();
   c.problem.terminal_gain(kRight, kY) = 30.0;
   c.problem.terminal_gain(kLeft, kY) = -30.0;
-  c.collision.enabled = false;
   return c;
 }
 

@@ -13,7 +13,19 @@ using StateInputHessian = Eigen::Matrix<double, kStateSize + kInputSize, kStateS
 // The hovercraft is nonlinear only through thrust * (cos, sin)(theta), and theta, omega never
 // depend on positions or velocities, so only the (theta, omega, u_R, u_L) block (the last four
 // entries of z) is nonzero; the rest of `hessian` is set to zero.
+//
+// Computed in closed form from that structure (model_derivatives.cc): in every RK4 stage s the
+// heading theta_s is affine in (theta, omega, u_R, u_L), and the step's outputs are affine in
+// the stage terms P_s = T cos(theta_s), Q_s = T sin(theta_s), T = u_R + u_L, with coefficients
+// that depend only on the mass, the drag and T (the x and y channels share them). So the
+// Hessian is sum_s of alpha_s d2 P_s + beta_s d2 Q_s, each a rank-two 4 x 4 term.
 void contractedStepHessian(const VehicleModel& model, const State& x, const Input& u,
                            const State& weights, StateInputHessian* hessian);
+
+// The same by forward-mode second-order automatic differentiation through rk4StepT (the code
+// that computes the step's values): the reference the closed form is tested against, about
+// ten times slower.
+void contractedStepHessianByDuals(const VehicleModel& model, const State& x, const Input& u,
+                                  const State& weights, StateInputHessian* hessian);
 
 }  // namespace dnmpc

@@ -122,7 +122,10 @@ DataReaderQos lockstepReaderQos() {
 }
 
 DataWriterQos stepReportWriterQos() {
-  return writerQos(kReliable, kVolatile, kKeepLast, kDdsReliableDepthPerAgent, kDdsMaxAgents);
+  DataWriterQos qos =
+      writerQos(kReliable, kVolatile, kKeepLast, kDdsReliableDepthPerAgent, kDdsMaxAgents);
+  qos.reliable_writer_qos().times.heartbeatPeriod = toDuration(kDdsRecordHeartbeatPeriod);
+  return qos;
 }
 
 DataReaderQos stepReportReaderQos() {

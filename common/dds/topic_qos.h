@@ -17,6 +17,13 @@ inline constexpr std::int32_t kDdsReliableDepthPerAgent = 1024;
 // Heartbeat period of the reliable topics: a lost sample is repaired within a few ms instead
 // of the default 3 s, which would stall lockstep (FASTDDS-NOTES: zero loss at 5 % drop).
 inline constexpr std::chrono::milliseconds kDdsHeartbeatPeriod{5};
+// Heartbeat period of the records for the recorder (step logs and reports), which nobody waits
+// on: a writer heartbeats every period while a sample is unacknowledged, so with 5 ms and a
+// recorder that fell behind (50 agents in real time, both cores busy) the recorder got 50
+// writers' heartbeats every 5 ms, its socket overflowed (half of all datagrams dropped), the
+// repairs of what it dropped overflowed it again, and the fleet never caught up (50-80 % of
+// steps overran). With 100 ms: no datagram dropped, a fifth of the bytes (README, fleet).
+inline constexpr std::chrono::milliseconds kDdsRecordHeartbeatPeriod{100};
 
 // Trajectory packets: latest plans per origin. RELIABLE with KEEP_LAST 4 per instance (keyed
 // by origin): a newer plan replaces an unacknowledged older one once 4 are newer, so the writer

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "common/analysis/real_time_timing.h"
 #include "common/analysis/run_data.h"
 #include "common/core/stop_signal.h"
 #include "common/settings/scenario_validation.h"
@@ -16,39 +17,6 @@
 #include "tools/launch/multi_process_run.h"
 
 namespace dnmpc::experiments {
-
-namespace {
-
-// Over the agent-steps from t >= after_s: mean and largest command delay, overrun rate.
-struct Timing {
-  double mean_delay_ms = 0.0;
-  double max_delay_ms = 0.0;
-  double overrun_rate = 0.0;
-  double mean_predicted_ms = 0.0;
-  std::uint64_t skipped_steps = 0;  // over the whole run
-};
-
-Timing timingOf(const std::vector<DaemonStepRow>& rows, double after_s) {
-  Timing timing;
-  std::size_t count = 0;
-  std::size_t overruns = 0;
-  for (const DaemonStepRow& row : rows) {
-    timing.skipped_steps += row.skipped_before;
-    if (static_cast<double>(row.time_ns) * 1e-9 < after_s) continue;
-    ++count;
-    timing.mean_delay_ms += row.command_delay_s * 1e3;
-    timing.mean_predicted_ms += row.predicted_s * 1e3;
-    timing.max_delay_ms = std::max(timing.max_delay_ms, row.command_delay_s * 1e3);
-    overruns += row.overrun ? 1 : 0;
-  }
-  if (count == 0) return timing;
-  timing.mean_delay_ms /= static_cast<double>(count);
-  timing.mean_predicted_ms /= static_cast<double>(count);
-  timing.overrun_rate = static_cast<double>(overruns) / static_cast<double>(count);
-  return timing;
-}
-
-}  // namespace
 
 int runLatencyExperiment(const ExperimentContext& context, const LatencyOptions& options) {
   const ScenarioSettings base = loadScenarioFile(scenarioPath(context, options.scenario));
@@ -100,14 +68,15 @@ int runLatencyExperiment(const ExperimentContext& context, const LatencyOptions&
                                  std::to_string(code) + " (its logs/ say why)");
       }
       const RunOutcome outcome = analyseRunDirectory(context, scenario, directory);
-      const Timing timing = timingOf(readDaemonFile(directory), 5.0);
+      const RealTimeTiming timing =
+          realTimeTiming(readDaemonFile(directory), kRealTimeSettledAfterS);
       long long held = 0;
       for (const SimulatedVehicleRow& row : readSimulatorFile(directory)) {
         held += row.command_offset_s < 0.0 ? 1 : 0;
       }
       const RunMetrics& m = outcome.analysis.metrics;
       table.rows.push_back({cell(added_ms, 3), compensate ? "on" : "off",
-                            cell(timing.mean_delay_ms), cell(timing.max_delay_ms),
+                            cell(timing.mean_command_delay_ms), cell(timing.max_command_delay_ms),
                             cell(timing.mean_predicted_ms), cell(timing.overrun_rate),
                             cell(static_cast<long long>(timing.skipped_steps)),
                             cell(held), cell(m.formation_error_rms_m),
@@ -122,8 +91,9 @@ int runLatencyExperiment(const ExperimentContext& context, const LatencyOptions&
       "(dnmpc-agent --added-compute-delay-ms), as a slower computer would. Compensation: "
       "dnmpc-agent --compensate-latency, the measurement predicted over the recent delays "
       "under the command in force. Command delay (daemon.csv command_delay_ms) and overruns over "
-      "the agent-steps from t = 5 s; skipped steps: late steps the agents went past (a step "
-      "ending more than a period after the next tick); held vehicle-steps: simulator.csv rows "
+      "the agent-steps from t = 5 s (common/analysis/real_time_timing.h), and so are the "
+      "skipped steps: late steps the agents went past (a step ending more than a period after "
+      "the next tick); held vehicle-steps: simulator.csv rows "
       "where no command meant for the step arrived within it. Formation error RMS over "
       "followers on the settled "
       "straight segments (common/analysis/run_metrics.h).";

@@ -464,6 +464,23 @@ Json edgesJson(const SmallGainNetwork& network) {
 
 }  // namespace
 
+Json realTimeTimingJson(const RealTimeTiming& timing) {
+  Json j = Json::object();
+  j["after_s"] = timing.after_s;
+  j["agent_steps"] = timing.agent_steps;
+  j["overruns"] = timing.overruns;
+  j["overrun_rate"] = timing.overrun_rate;
+  j["deadline_misses"] = timing.deadline_misses;
+  j["deadline_miss_rate"] = timing.deadline_miss_rate;
+  j["skipped_steps"] = timing.skipped_steps;
+  j["mean_command_delay_ms"] = timing.mean_command_delay_ms;
+  j["max_command_delay_ms"] = timing.max_command_delay_ms;
+  j["definition"] =
+      "real-time agent-steps (daemon.csv) from t = after_s: overrun = longer than T, deadline "
+      "miss = ended after its tick + T, skipped = late steps skipped just before them";
+  return j;
+}
+
 Json metricsToJson(const RunAnalysis& analysis) {
   const RunMetrics& m = analysis.metrics;
   Json j = Json::object();
@@ -673,7 +690,13 @@ ReportResult writeReport(const ReportOptions& options, std::ostream& log) {
   ReportResult result;
   result.analysis = analyseRun(scenario, run, options.metrics);
   const RunMetrics& m = result.analysis.metrics;
-  writeText(dir + "/metrics.json", metricsToJson(result.analysis).dump(2));
+  Json metrics = metricsToJson(result.analysis);
+  // Multi-process real-time runs: their timing from t = 5 s (daemon.csv).
+  if (fs::is_regular_file(dir + "/daemon.csv", error)) {
+    const RealTimeTiming timing = realTimeTiming(readDaemonFile(dir), kRealTimeSettledAfterS);
+    if (timing.agent_steps > 0) metrics["real_time_after_5s"] = realTimeTimingJson(timing);
+  }
+  writeText(dir + "/metrics.json", metrics.dump(2));
   fs::create_directories(dir + "/report_data", error);
   if (error)
     throw std::runtime_error("cannot create '" + dir + "/report_data': " + error.message());

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "common/analysis/real_time_timing.h"
 #include "common/analysis/run_data.h"
 #include "common/analysis/run_metrics.h"
 #include "common/settings/scenario_settings.h"
@@ -45,6 +46,8 @@ using Json = nlohmann::ordered_json;
 
 // The metrics as the JSON object written to metrics.json (NaN becomes null).
 Json metricsToJson(const RunAnalysis& analysis);
+// metrics.json "real_time_after_5s" (common/analysis/real_time_timing.h).
+Json realTimeTimingJson(const RealTimeTiming& timing);
 
 // The plotting script: beside the source tree this executable was configured from
 // (DNMPC_SOURCE_DIR at build time), or ../../tools/report/plot_run.py from the executable's

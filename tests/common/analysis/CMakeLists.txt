@@ -3,6 +3,7 @@
 # of a real 2 s closed loop (Ipopt, a few seconds).
 dnmpc_add_test(analysis_test
   SOURCES run_data_test.cc run_metrics_test.cc small_gain_test.cc small_gain_cycles_test.cc
+          real_time_timing_test.cc
   LIBS dnmpc::analysis dnmpc::rundir dnmpc::graph dnmpc::terminal)
 
 dnmpc_add_test(analysis_closed_loop_test

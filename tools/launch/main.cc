@@ -93,8 +93,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-report", no_report, "do not run dnmpc-report at the end");
   double max_solve_time_s = -1.0;
   app.add_option("--max-solve-time-s", max_solve_time_s,
-                 "multi-process: Ipopt CPU-time limit per solve (default: none in lockstep, "
-                 "T/2 in real time; 0: none)")
+                 "multi-process: Ipopt CPU-time limit per solve (default: none in lockstep; "
+                 "in real time T/2, or with more agents than cores 4 x T x cores / agents if "
+                 "less; 0: none)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--duration-s", duration_s, "simulated time, overrides the scenario's")
       ->check(CLI::PositiveNumber);

@@ -1,7 +1,9 @@
 #include "tools/launch/multi_process_run.h"
 
+#include <sched.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -58,6 +60,19 @@ bool runReportIfPresent(const std::string& bin_dir, const std::string& out_dir) 
   return true;
 }
 
+double sharedHostSolveBudget_s(double sample_time_s, int agents, int cores) {
+  const double own_core = 0.5 * sample_time_s;
+  if (agents <= cores) return own_core;
+  return std::min(own_core, kSolveBudgetShares * sample_time_s * cores / agents);
+}
+
+int usableCores() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) != 0) return 1;
+  return std::max(1, CPU_COUNT(&set));
+}
+
 int runMultiProcess(const ScenarioSettings& scenario, const MultiProcessOptions& options,
                     const std::atomic<bool>& stop_requested) {
   const std::string bin_dir = options.bin_dir.empty() ? executableDirectory() : options.bin_dir;
@@ -75,6 +90,19 @@ int runMultiProcess(const ScenarioSettings& scenario, const MultiProcessOptions&
     partition = "dnmpc_launch_" + std::to_string(::getpid()) + "_" + suffix;
   }
   const bool lockstep = options.mode == DaemonMode::kLockstep;
+  double max_solve_time_s = options.max_solve_time_s;
+  if (max_solve_time_s < 0.0 && !lockstep) {
+    const int agents = static_cast<int>(scenario.agents.size());
+    const int cores = usableCores();
+    max_solve_time_s =
+        sharedHostSolveBudget_s(scenario.horizon.sample_time_s, agents, cores);
+    if (max_solve_time_s < 0.5 * scenario.horizon.sample_time_s) {
+      std::fprintf(stderr,
+                   "dnmpc-launch: real time, %d agents on %d cores: a solve gets at most %.1f ms "
+                   "of CPU (%g times the share T x cores / agents; --max-solve-time-s sets it)\n",
+                   agents, cores, max_solve_time_s * 1e3, kSolveBudgetShares);
+    }
+  }
   const std::string logs_dir = options.out_dir + "/logs";
   std::error_code error;
   std::filesystem::create_directories(logs_dir, error);
@@ -153,9 +181,8 @@ int runMultiProcess(const ScenarioSettings& scenario, const MultiProcessOptions&
         spec.argv.insert(spec.argv.end(), {"--duration-s", numberText(options.duration_s)});
       }
     }
-    if (options.max_solve_time_s >= 0.0) {
-      spec.argv.insert(spec.argv.end(),
-                       {"--max-solve-time-s", numberText(options.max_solve_time_s)});
+    if (max_solve_time_s >= 0.0) {
+      spec.argv.insert(spec.argv.end(), {"--max-solve-time-s", numberText(max_solve_time_s)});
     }
     for (const std::string& option : options.ipopt_options) {
       spec.argv.insert(spec.argv.end(), {"--ipopt", option});

@@ -22,6 +22,18 @@ namespace dnmpc {
 // and 20 % less CPU and 5-7 times fewer bytes.
 inline constexpr int kDiscoveryServerFromAgents = 20;
 
+// Real time, many agents on one host: the CPU budget of one solve (dnmpc-agent
+// --max-solve-time-s) when the user sets none. The agent's own default is T/2, right for an
+// agent with a core of its own; agents sharing `cores` get at most kSolveBudgetShares times
+// their share of them, T * cores / agents. Without it a few long solves (50-100 iterations after
+// skipped steps, 40-50 ms of CPU) put the others behind, who then skip steps and solve longer in
+// turn: 50 agents on 2 cores overran 0.3-4.3 % of their steps after the first 5 s (5 runs), and
+// 0.01-0.5 % with a 15 ms budget (3 runs, README "A fleet of 50"), every solve optimal after 5 s.
+inline constexpr double kSolveBudgetShares = 4.0;
+double sharedHostSolveBudget_s(double sample_time_s, int agents, int cores);
+// Cores this process may run on (sched_getaffinity), at least 1.
+int usableCores();
+
 struct MultiProcessOptions {
   std::string scenario_path;  // passed to every child as it is
   std::string out_dir;        // run directory
@@ -35,7 +47,9 @@ struct MultiProcessOptions {
   double grace_period_s = 5.0;             // after SIGINT, before SIGKILL
   double discovery_timeout_s = 60.0;       // for the agents and the clock
   std::vector<std::string> ipopt_options;  // passed to every agent
-  double max_solve_time_s = -1.0;          // >= 0: every agent's --max-solve-time-s
+  // >= 0: every agent's --max-solve-time-s; < 0: none in lockstep (the agent's default), in
+  // real time sharedHostSolveBudget_s for the scenario's agents on usableCores().
+  double max_solve_time_s = -1.0;
   // DDS Security: every child gets --keystore this (empty: none); with secure and no keystore,
   // a keystore for the run is made in out_dir/keystore first.
   std::string keystore;

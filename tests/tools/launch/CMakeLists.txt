@@ -30,6 +30,10 @@ target_include_directories(dds_intruder PRIVATE ${PROJECT_SOURCE_DIR})
 set_target_properties(dds_intruder PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
 # Run directories named after the scenario, and dnmpc-launch without --out (in-process, short).
+dnmpc_add_test(multi_process_run_test
+  SOURCES multi_process_run_test.cc
+  LIBS dnmpc::launch)
+
 dnmpc_add_test(run_directory_test
   SOURCES run_directory_test.cc
   LIBS dnmpc::launch)

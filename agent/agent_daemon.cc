@@ -95,7 +95,9 @@ class Daemon {
         participant_(participantOptions(options)),
         bus_(participant_, options.agent_id,
              std::vector<std::int32_t>(core_.inNeighbours().begin(), core_.inNeighbours().end())),
-        log_writer_(participant_) {
+        log_writer_(participant_, options.mode == DaemonMode::kRealTime
+                                      ? realTimeStepLogWriterQos()
+                                      : TopicTraits<AgentStepLog>::writerQos()) {
     joined_ = SteadyClock::now();
     for (const AgentSettings& agent : scenario.agents) ids_.push_back(agent.id);
     if (!options.keystore.empty()) {

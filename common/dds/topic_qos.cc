@@ -122,9 +122,12 @@ DataReaderQos lockstepReaderQos() {
 }
 
 DataWriterQos stepReportWriterQos() {
-  DataWriterQos qos =
-      writerQos(kReliable, kVolatile, kKeepLast, kDdsReliableDepthPerAgent, kDdsMaxAgents);
-  qos.reliable_writer_qos().times.heartbeatPeriod = toDuration(kDdsRecordHeartbeatPeriod);
+  return writerQos(kReliable, kVolatile, kKeepLast, kDdsReliableDepthPerAgent, kDdsMaxAgents);
+}
+
+DataWriterQos realTimeStepLogWriterQos() {
+  DataWriterQos qos = stepReportWriterQos();
+  qos.reliable_writer_qos().times.heartbeatPeriod = toDuration(kDdsRealTimeLogHeartbeatPeriod);
   return qos;
 }
 

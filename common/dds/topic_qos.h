@@ -17,13 +17,15 @@ inline constexpr std::int32_t kDdsReliableDepthPerAgent = 1024;
 // Heartbeat period of the reliable topics: a lost sample is repaired within a few ms instead
 // of the default 3 s, which would stall lockstep (FASTDDS-NOTES: zero loss at 5 % drop).
 inline constexpr std::chrono::milliseconds kDdsHeartbeatPeriod{5};
-// Heartbeat period of the records for the recorder (step logs and reports), which nobody waits
-// on: a writer heartbeats every period while a sample is unacknowledged, so with 5 ms and a
-// recorder that fell behind (50 agents in real time, both cores busy) the recorder got 50
-// writers' heartbeats every 5 ms, its socket overflowed (half of all datagrams dropped), the
-// repairs of what it dropped overflowed it again, and the fleet never caught up (50-80 % of
-// steps overran). With 100 ms: no datagram dropped, a fifth of the bytes (README, fleet).
-inline constexpr std::chrono::milliseconds kDdsRecordHeartbeatPeriod{100};
+// Heartbeat period of a real-time agent's step log for the recorder (realTimeStepLogWriterQos),
+// which no one waits on in real time: a writer heartbeats every period while a sample is
+// unacknowledged, so with 5 ms and a recorder that fell behind (50 agents in real time, both
+// cores busy) the recorder got 50 writers' heartbeats every 5 ms, its socket overflowed (half
+// of all datagrams dropped), the repairs of what it dropped overflowed it again, and the fleet
+// never caught up (50-80 % of steps overran). With 100 ms: no datagram dropped, a fifth of the
+// bytes (README "A fleet of 50"). Lockstep keeps 5 ms: its clock ticks only once every agent's
+// log of the step arrived (agent/daemon_protocol.h), so a lost log would stall the fleet.
+inline constexpr std::chrono::milliseconds kDdsRealTimeLogHeartbeatPeriod{100};
 
 // Trajectory packets: latest plans per origin. RELIABLE with KEEP_LAST 4 per instance (keyed
 // by origin): a newer plan replaces an unacknowledged older one once 4 are newer, so the writer
@@ -67,6 +69,8 @@ eprosima::fastdds::dds::DataReaderQos lockstepReaderQos();
 // unless the recorder falls 1024 steps behind, and a matched reader that never acknowledges (a
 // stranger's) cannot fill the history and block the agents, as it could with KEEP_ALL.
 eprosima::fastdds::dds::DataWriterQos stepReportWriterQos();
+// The same with kDdsRealTimeLogHeartbeatPeriod: a real-time agent's step log.
+eprosima::fastdds::dds::DataWriterQos realTimeStepLogWriterQos();
 eprosima::fastdds::dds::DataReaderQos stepReportReaderQos();
 
 }  // namespace dnmpc

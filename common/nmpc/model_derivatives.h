@@ -17,8 +17,10 @@ using StateInputHessian = Eigen::Matrix<double, kStateSize + kInputSize, kStateS
 // Computed in closed form from that structure (model_derivatives.cc): in every RK4 stage s the
 // heading theta_s is affine in (theta, omega, u_R, u_L), and the step's outputs are affine in
 // the stage terms P_s = T cos(theta_s), Q_s = T sin(theta_s), T = u_R + u_L, with coefficients
-// that depend only on the mass, the drag and T (the x and y channels share them). So the
-// Hessian is sum_s of alpha_s d2 P_s + beta_s d2 Q_s, each a rank-two 4 x 4 term.
+// that depend only on the mass, the linear drag and the sample time (the x and y channels
+// share them). So the Hessian is sum_s of alpha_s d2 P_s + beta_s d2 Q_s, each of rank two.
+// The test against contractedStepHessianByDuals differentiates in those four variables only:
+// a model nonlinear in the positions or velocities is caught by the finite-difference test.
 void contractedStepHessian(const VehicleModel& model, const State& x, const Input& u,
                            const State& weights, StateInputHessian* hessian);
 

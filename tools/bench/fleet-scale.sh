@@ -10,7 +10,8 @@
 #   CPU s per simulated s per agent: user + system CPU of every process of the run (agents,
 #     recorder, launcher; start-up, discovery and shut-down included) / duration / agents;
 #   real time: overrun rate (agent steps longer than T, recorder_summary.yaml overrun_rate) and
-#     the steps skipped by agents more than a step behind; lockstep: wall s per simulated s;
+#     the steps skipped by agents more than a step behind, overall and from t = 5 s (dnmpc-report
+#     metrics.json real_time_after_5s); lockstep: wall s per simulated s;
 #   discovery s: from the recorder's start until it had matched every agent (discovery_s);
 #   DDS bytes per simulated s per agent: all loopback bytes of the run / duration / agents.
 set -euo pipefail
@@ -27,6 +28,11 @@ trap 'rm -rf "$work"' EXIT
 source "$here/tools/bench/isolated-launch.sh"
 
 summary_value() { awk -v key="$1" -F': ' '$1 == key { print $2 }' "$2/recorder_summary.yaml"; }
+# A key of the real_time_after_5s block of metrics.json (dnmpc-report writes it indented).
+metric_value() {
+  awk -v key="\"$1\"" -F': *' '/"real_time_after_5s"/ { inside = 1 }
+    inside && $1 ~ key { gsub(/[ ,]/, "", $2); print $2; exit }' "$2/metrics.json"
+}
 
 run_one() {  # $1 agents, $2 mode, $3 discovery
   local agents="$1" mode="$2" discovery="$3"
@@ -49,6 +55,14 @@ run_one() {  # $1 agents, $2 mode, $3 discovery
   discovery_s=$(summary_value discovery_s "$out")
   if [ "$mode" = realtime ]; then
     timing="$(summary_value overrun_rate "$out"): $(summary_value overrun_steps "$out") overruns in $(summary_value real_time_steps "$out") steps run, $(summary_value skipped_steps "$out") skipped"
+    # From t = 5 s (dnmpc-report's metrics.json real_time_after_5s, the README's figure).
+    if "$bin/dnmpc-report" "$out" --no-plots > "$out.report.log" 2>&1; then
+      local steps5 overruns5 skipped5
+      steps5=$(metric_value agent_steps "$out")
+      overruns5=$(metric_value overruns "$out")
+      skipped5=$(metric_value skipped_steps "$out")
+      timing="$timing; from 5 s: $(awk -v o="$overruns5" -v n="$steps5" 'BEGIN { printf "%.2f %%", (n > 0 ? 100 * o / n : 0) }') ($overruns5 in $steps5, $skipped5 skipped)"
+    fi
   else
     timing="$(summary_value wall_s_per_sim_s "$out") wall s per sim s"
   fi

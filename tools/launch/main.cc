@@ -94,8 +94,8 @@ int main(int argc, char** argv) {
   double max_solve_time_s = -1.0;
   app.add_option("--max-solve-time-s", max_solve_time_s,
                  "multi-process: Ipopt CPU-time limit per solve (default: none in lockstep; "
-                 "in real time T/2, or with more agents than cores 4 x T x cores / agents if "
-                 "less; 0: none)")
+                 "in real time the smaller of T/2 and 4 x T x cores / agents, the latter from "
+                 "8 agents per core on; 0: none)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--duration-s", duration_s, "simulated time, overrides the scenario's")
       ->check(CLI::PositiveNumber);

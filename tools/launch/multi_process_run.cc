@@ -62,8 +62,9 @@ bool runReportIfPresent(const std::string& bin_dir, const std::string& out_dir) 
 
 double sharedHostSolveBudget_s(double sample_time_s, int agents, int cores) {
   const double own_core = 0.5 * sample_time_s;
-  if (agents <= cores) return own_core;
-  return std::min(own_core, kSolveBudgetShares * sample_time_s * cores / agents);
+  if (agents < 1) return own_core;
+  return std::min(own_core,
+                  kSolveBudgetShares * sample_time_s * std::max(cores, 1) / agents);
 }
 
 int usableCores() {

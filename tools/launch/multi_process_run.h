@@ -24,11 +24,11 @@ inline constexpr int kDiscoveryServerFromAgents = 20;
 
 // Real time, many agents on one host: the CPU budget of one solve (dnmpc-agent
 // --max-solve-time-s) when the user sets none. The agent's own default is T/2, right for an
-// agent with a core of its own; agents sharing `cores` get at most kSolveBudgetShares times
-// their share of them, T * cores / agents. Without it a few long solves (50-100 iterations after
-// skipped steps, 40-50 ms of CPU) put the others behind, who then skip steps and solve longer in
-// turn: 50 agents on 2 cores overran 0.3-4.3 % of their steps after the first 5 s (5 runs), and
-// 0.01-0.5 % with a 15 ms budget (3 runs, README "A fleet of 50"), every solve optimal after 5 s.
+// agent with a core of its own; agents sharing `cores` (at least 1) get at most
+// kSolveBudgetShares times their share of them, T * cores / agents, which is less than T/2 from
+// 8 agents per core on. Without it a few long solves (50-100 iterations after skipped steps,
+// 40-50 ms of CPU) put the others behind, who then skip steps and solve longer in turn
+// (README "A fleet of 50": 50 agents on 2 cores, the overruns from t = 5 s with and without).
 inline constexpr double kSolveBudgetShares = 4.0;
 double sharedHostSolveBudget_s(double sample_time_s, int agents, int cores);
 // Cores this process may run on (sched_getaffinity), at least 1.

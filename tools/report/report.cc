@@ -475,6 +475,7 @@ Json realTimeTimingJson(const RealTimeTiming& timing) {
   j["skipped_steps"] = timing.skipped_steps;
   j["mean_command_delay_ms"] = timing.mean_command_delay_ms;
   j["max_command_delay_ms"] = timing.max_command_delay_ms;
+  j["mean_predicted_ms"] = timing.mean_predicted_ms;
   j["definition"] =
       "real-time agent-steps (daemon.csv) from t = after_s: overrun = longer than T, deadline "
       "miss = ended after its tick + T, skipped = late steps skipped just before them";
@@ -692,9 +693,14 @@ ReportResult writeReport(const ReportOptions& options, std::ostream& log) {
   const RunMetrics& m = result.analysis.metrics;
   Json metrics = metricsToJson(result.analysis);
   // Multi-process real-time runs: their timing from t = 5 s (daemon.csv).
+  // A daemon.csv that cannot be read costs this block only, said on the log.
   if (fs::is_regular_file(dir + "/daemon.csv", error)) {
-    const RealTimeTiming timing = realTimeTiming(readDaemonFile(dir), kRealTimeSettledAfterS);
-    if (timing.agent_steps > 0) metrics["real_time_after_5s"] = realTimeTimingJson(timing);
+    try {
+      const RealTimeTiming timing = realTimeTiming(readDaemonFile(dir), kRealTimeSettledAfterS);
+      if (timing.agent_steps > 0) metrics["real_time_after_5s"] = realTimeTimingJson(timing);
+    } catch (const RunDataError& e) {
+      log << "dnmpc-report: no real-time timing in metrics.json: " << e.what() << "\n";
+    }
   }
   writeText(dir + "/metrics.json", metrics.dump(2));
   fs::create_directories(dir + "/report_data", error);

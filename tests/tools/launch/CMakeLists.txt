@@ -29,11 +29,12 @@ target_link_libraries(dds_intruder PRIVATE dnmpc::idl fastrtps CLI11::CLI11 dnmp
 target_include_directories(dds_intruder PRIVATE ${PROJECT_SOURCE_DIR})
 set_target_properties(dds_intruder PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
-# Run directories named after the scenario, and dnmpc-launch without --out (in-process, short).
+# The launcher's real-time solve budget for agents sharing the host's cores (no process started).
 dnmpc_add_test(multi_process_run_test
   SOURCES multi_process_run_test.cc
   LIBS dnmpc::launch)
 
+# Run directories named after the scenario, and dnmpc-launch without --out (in-process, short).
 dnmpc_add_test(run_directory_test
   SOURCES run_directory_test.cc
   LIBS dnmpc::launch)

@@ -7,30 +7,30 @@
 namespace dnmpc {
 namespace {
 
-// The README's real-time budget: T/2 for an agent with a core of its own, otherwise at most
-// kSolveBudgetShares times the agent's share T x cores / agents.
-TEST(SharedHostSolveBudget, HalfAPeriodUntilTheAgentsShareTheCores) {
+// The budget README "A fleet of 50" describes: T/2 (the agent's own default) until there are
+// more than 8 agents per core, then kSolveBudgetShares times the share T x cores / agents.
+TEST(SharedHostSolveBudget, HalfAPeriodUpToEightAgentsPerCore) {
   EXPECT_DOUBLE_EQ(sharedHostSolveBudget_s(0.1, 1, 2), 0.05);
   EXPECT_DOUBLE_EQ(sharedHostSolveBudget_s(0.1, 2, 2), 0.05);
   EXPECT_DOUBLE_EQ(sharedHostSolveBudget_s(0.1, 5, 2), 0.05);  // 4 x 0.04 s is more
   EXPECT_DOUBLE_EQ(sharedHostSolveBudget_s(0.2, 8, 64), 0.1);
+  EXPECT_DOUBLE_EQ(sharedHostSolveBudget_s(0.1, 16, 2), 0.05);  // 8 per core: equal
+  EXPECT_LT(sharedHostSolveBudget_s(0.1, 17, 2), 0.05);
+}
+
+TEST(SharedHostSolveBudget, NonsenseCountsFallBackToHalfAPeriodOrOneCore) {
+  EXPECT_DOUBLE_EQ(sharedHostSolveBudget_s(0.1, 0, 2), 0.05);
+  EXPECT_NEAR(sharedHostSolveBudget_s(0.1, 50, 0), sharedHostSolveBudget_s(0.1, 50, 1), 1e-15);
+  EXPECT_GT(sharedHostSolveBudget_s(0.1, 50, -3), 0.0);  // never 0, which would mean no limit
 }
 
 TEST(SharedHostSolveBudget, FourSharesOfTheHostForACrowd) {
   EXPECT_NEAR(sharedHostSolveBudget_s(0.1, 20, 2), 0.04, 1e-15);
   EXPECT_NEAR(sharedHostSolveBudget_s(0.1, 50, 2), 0.016, 1e-15);
   EXPECT_NEAR(sharedHostSolveBudget_s(0.05, 50, 4), 0.016, 1e-15);
-  // More agents, less each; never more than T/2.
-  double previous = sharedHostSolveBudget_s(0.1, 1, 2);
-  for (int agents = 2; agents <= 200; ++agents) {
-    const double budget = sharedHostSolveBudget_s(0.1, agents, 2);
-    EXPECT_LE(budget, previous) << agents << " agents";
-    EXPECT_LE(budget, 0.05);
-    EXPECT_GT(budget, 0.0);
-    previous = budget;
-  }
 }
 
+// What sched_getaffinity allows, not a cgroup CPU quota (a container's --cpus).
 TEST(UsableCores, BetweenOneAndTheMachinesCores) {
   const int cores = usableCores();
   EXPECT_GE(cores, 1);

@@ -19,10 +19,6 @@
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>
-        <!-- 4 MiB socket buffers (kDdsSocketBufferBytes; the kernel caps them at
-             net.core.rmem_max / wmem_max): the recorder hears every agent. -->
-        <sendBufferSize>4194304</sendBufferSize>
-        <receiveBufferSize>4194304</receiveBufferSize>
         <!-- Announce to 64 participant ids per host (default 4: agents 5+ never meet). -->
         <maxInitialPeersRange>64</maxInitialPeersRange>
       </transport_descriptor>

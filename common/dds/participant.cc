@@ -158,8 +158,6 @@ DomainParticipantQos loopbackParticipantQos(const std::string& name) {
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   udp->interfaceWhiteList = {"127.0.0.1"};
   udp->maxInitialPeersRange = kDdsMaxParticipantsPerHost;
-  udp->sendBufferSize = kDdsSocketBufferBytes;
-  udp->receiveBufferSize = kDdsSocketBufferBytes;
   qos.transport().use_builtin_transports = false;
   qos.transport().user_transports.clear();
   qos.transport().user_transports.push_back(udp);

@@ -41,12 +41,6 @@ inline constexpr std::chrono::milliseconds kDdsAnnouncementPeriod{500};
 // A participant unheard of for this long is removed (10 missed announcements).
 inline constexpr std::chrono::seconds kDdsLeaseDuration{5};
 
-// UDP socket buffers (SO_SNDBUF / SO_RCVBUF; the kernel caps them at net.core.wmem_max /
-// rmem_max). The recorder hears every agent: with the kernel's default 208 KiB its socket
-// overflowed in the start-up burst of a 50-agent real-time run (1537 datagrams dropped,
-// /proc/net/snmp RcvbufErrors, each one a repair to send); with 4 MiB none was.
-inline constexpr std::uint32_t kDdsSocketBufferBytes = 4u << 20;
-
 // Environment variable naming an XML profiles file (Fast DDS's own convention).
 inline constexpr const char* kDdsProfilesFileVariable = "FASTRTPS_DEFAULT_PROFILES_FILE";
 

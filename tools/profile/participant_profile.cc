@@ -129,8 +129,6 @@ std::string participantProfileXml(const ProfileOptions& options) {
       << "        <interfaceWhiteList>\n"
       << "          <address>" << address << "</address>\n"
       << "        </interfaceWhiteList>\n"
-      << "        <sendBufferSize>" << kDdsSocketBufferBytes << "</sendBufferSize>\n"
-      << "        <receiveBufferSize>" << kDdsSocketBufferBytes << "</receiveBufferSize>\n"
       << "        <maxInitialPeersRange>" << options.participants_per_host
       << "</maxInitialPeersRange>\n"
       << "      </transport_descriptor>\n"

@@ -67,7 +67,14 @@ run_one() {  # $1 agents, $2 mode, $3 discovery
     timing="$(summary_value wall_s_per_sim_s "$out") wall s per sim s"
   fi
   local failed=""
-  [ "$status" -eq 0 ] || failed=" (dnmpc-launch exit $status: a process failed)"
+  if [ "$status" -ne 0 ]; then
+    # Kept for the post-mortem: the work directory goes at exit.
+    local kept
+    kept="$(mktemp -d /tmp/dnmpc_fleet_failed.XXXXXX)"
+    cp -r "$out" "$out.log" "$kept/" 2>/dev/null || true
+    failed=" (dnmpc-launch exit $status: a process failed; run kept in $kept)"
+    echo "fleet-scale: $agents agents, $mode, $discovery: dnmpc-launch exit $status, run kept in $kept" >&2
+  fi
   printf '| %d | %s | %s | %s | %s | %s | %s |%s\n' "$agents" "$mode" "$discovery" "$cpu" \
     "$timing" "$discovery_s" "$bytes" "$failed"
 }

@@ -115,6 +115,48 @@ TEST(ReportTest, MetricsJsonHasEveryKey) {
   EXPECT_NE(markdown.find("No figures"), std::string::npos);
 }
 
+// A multi-process real-time run's daemon.csv: metrics.json gets its timing from t = 5 s (the
+// README's "from 5 s" figures); a daemon.csv it cannot read costs that block only.
+TEST(ReportTest, RealTimeRunsGetTheirTimingFromFiveSeconds) {
+  const std::string dir = syntheticRunDirectory("report_real_time");
+  const std::string header =
+      "t_s,agent,step,mode,tick_lateness_ms,step_wall_ms,overrun,overrun_count,deadline_missed,"
+      "delivery_timeouts,silent_neighbours,command_delay_ms,measurement_age_ms,predicted_ms,"
+      "skipped_before\n";
+  {
+    std::ofstream daemon(dir + "/daemon.csv");
+    daemon << header << "1,1,10,realtime,0,150,1,1,1,0,,150,0,0,2\n"
+           << "5,1,50,realtime,0,120,1,2,1,0,,120,0,0,1\n"
+           << "5,2,50,realtime,0,20,0,0,0,0,,20,0,0,0\n"
+           << "5.1,1,51,realtime,0,30,0,2,0,0,,30,0,0,0\n"
+           << "5.1,2,51,realtime,0,30,0,0,0,0,,30,0,0,0\n";
+  }
+  ReportOptions options = optionsFor(dir);
+  options.plots = false;
+  std::ostringstream log;
+  ASSERT_EQ(writeReport(options, log).exit_code, 0) << log.str();
+  const Json timing = Json::parse(readFile(dir + "/metrics.json")).at("real_time_after_5s");
+  EXPECT_DOUBLE_EQ(timing.at("after_s").get<double>(), 5.0);
+  EXPECT_EQ(timing.at("agent_steps").get<int>(), 4);
+  EXPECT_EQ(timing.at("overruns").get<int>(), 1);
+  EXPECT_DOUBLE_EQ(timing.at("overrun_rate").get<double>(), 0.25);
+  EXPECT_EQ(timing.at("skipped_steps").get<int>(), 1);
+  EXPECT_DOUBLE_EQ(timing.at("max_command_delay_ms").get<double>(), 120.0);
+
+  {
+    std::ofstream daemon(dir + "/daemon.csv");
+    daemon << header << "5,1,50,sometimes,0,120,1,2,1,0,,120,0,0,1\n";
+  }
+  std::ostringstream bad_log;
+  ASSERT_EQ(writeReport(options, bad_log).exit_code, 0) << bad_log.str();
+  const Json metrics = Json::parse(readFile(dir + "/metrics.json"));
+  EXPECT_FALSE(metrics.contains("real_time_after_5s"));
+  EXPECT_TRUE(metrics.contains("collisions"));
+  EXPECT_NE(bad_log.str().find("no real-time timing in metrics.json"), std::string::npos)
+      << bad_log.str();
+  EXPECT_NE(bad_log.str().find("daemon.csv"), std::string::npos) << bad_log.str();
+}
+
 // The curves of Fig. 3's cycle panels on a hand-made 2-cycle whose two gains differ, so that
 // the order of the composition shows: gamma_21(r) = 8 sqrt(r) + 2 r and gamma_12(r) =
 // 4 sqrt(r) + 2 r (Remark 1 with N_p = 5, k = 1, lambda_S = 1, lambda_Q = 0.25, w_max 1 and 2).

@@ -22,8 +22,9 @@ inline constexpr std::chrono::milliseconds kDdsHeartbeatPeriod{5};
 // unacknowledged, so with 5 ms and a recorder that fell behind (50 agents in real time, both
 // cores busy) the recorder got 50 writers' heartbeats every 5 ms, its socket overflowed (half
 // of all datagrams dropped), the repairs of what it dropped overflowed it again, and the fleet
-// never caught up (50-80 % of steps overran). With 100 ms: no datagram dropped, a fifth of the
-// bytes (README "A fleet of 50"). Lockstep keeps 5 ms: its clock ticks only once every agent's
+// never caught up (50-80 % of steps overran). With 100 ms: 1 100-4 700 datagrams dropped
+// instead of about 150 000 in 8 of 9 runs, a fifth of the bytes (README "A fleet of 50"; in the
+// ninth 18 000, and the recorder lost agents). Lockstep keeps 5 ms: its clock ticks only once every agent's
 // log of the step arrived (agent/daemon_protocol.h), so a lost log would stall the fleet.
 inline constexpr std::chrono::milliseconds kDdsRealTimeLogHeartbeatPeriod{100};
 

@@ -94,7 +94,8 @@ class Daemon {
         control_(&core_, &inbox_, scenario, options.agent_id, options.external_vehicle),
         participant_(participantOptions(options)),
         bus_(participant_, options.agent_id,
-             std::vector<std::int32_t>(core_.inNeighbours().begin(), core_.inNeighbours().end())),
+             std::vector<std::int32_t>(core_.inNeighbours().begin(), core_.inNeighbours().end()),
+             planDelivery(options)),
         log_writer_(participant_, options.mode == DaemonMode::kRealTime
                                       ? realTimeStepLogWriterQos()
                                       : TopicTraits<AgentStepLog>::writerQos()) {
@@ -957,9 +958,10 @@ class Daemon {
     const SteadyClock::time_point start =
         SteadyClock::now() + std::chrono::nanoseconds(start_unix_ns - unixNow_ns());
     const auto period = std::chrono::nanoseconds(sample_time_ns_);
-    info("real time: %llu steps of %.3f s from %.3f s from now",
+    info("real time: %llu steps of %.3f s from %.3f s from now; plans received %s",
          static_cast<unsigned long long>(steps), scenario_.horizon.sample_time_s,
-         std::chrono::duration<double>(start - SteadyClock::now()).count());
+         std::chrono::duration<double>(start - SteadyClock::now()).count(),
+         planDelivery(options_) == PlanDelivery::kBestEffort ? "best effort" : "reliably");
     const double relay_wait_s = 0.25 * scenario_.horizon.sample_time_s;
     std::uint64_t skipped_before = 0;
     for (std::uint64_t n = first_step; n < steps;) {
@@ -1082,6 +1084,12 @@ class Daemon {
 
 }  // namespace
 
+PlanDelivery planDelivery(const DaemonOptions& options) {
+  if (options.plan_delivery) return *options.plan_delivery;
+  return options.mode == DaemonMode::kRealTime ? PlanDelivery::kBestEffort
+                                               : PlanDelivery::kReliable;
+}
+
 int runAgentDaemon(const ScenarioSettings& scenario, const DaemonOptions& options,
                    const std::atomic<bool>& stop_requested) {
   if (options.discovery_timeout_s <= 0.0) {
@@ -1101,6 +1109,11 @@ int runAgentDaemon(const ScenarioSettings& scenario, const DaemonOptions& option
     throw std::invalid_argument(
         "--added-compute-delay-ms is for real-time mode and must be > 0 (lockstep computing "
         "takes no simulated time)");
+  }
+  if (options.mode == DaemonMode::kLockstep && planDelivery(options) != PlanDelivery::kReliable) {
+    throw std::invalid_argument(
+        "best-effort plan delivery is for real-time mode: lockstep waits for every plan of a "
+        "step, so a lost one would stall it (use --plan-delivery reliable)");
   }
   if (options.rejoin && !options.wait_for_recorder) {
     throw std::invalid_argument(

@@ -15,11 +15,13 @@
 
 #include <atomic>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "common/bus/daemon_messages.h"
+#include "common/bus/trajectory_bus.h"
 #include "common/settings/scenario_settings.h"
 
 namespace dnmpc {
@@ -58,6 +60,10 @@ struct DaemonOptions {
   // lockstep, where a time limit would break determinism, and 0.5 T in real time.
   double max_solve_time_s = -1.0;
   int plan_every_steps = 10;         // raw plan in the step log every n-th step (0: never)
+  // How the in-neighbours' plans are received (common/bus/trajectory_bus.h): empty chooses
+  // reliable in lockstep, which needs it, and best effort in real time; best effort in
+  // lockstep is refused.
+  std::optional<PlanDelivery> plan_delivery;
   // Lockstep: wait this long for what the tick says the previous step wrote (the clock gives
   // up on a dead writer first); also the longest wait for acknowledgements before a writer
   // replaces a plan copy.
@@ -78,6 +84,10 @@ class DaemonError : public std::runtime_error {
  private:
   int exit_code_;
 };
+
+// The plan delivery the options make: their own, or the mode's (reliable in lockstep, best
+// effort in real time).
+PlanDelivery planDelivery(const DaemonOptions& options);
 
 // Runs the agent until the run ends (lockstep: the clock's stop tick; real time: the last
 // step) or stop_requested becomes true. Returns 0; throws DaemonError, std::invalid_argument

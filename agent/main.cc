@@ -76,8 +76,18 @@ int main(int argc, char** argv) {
                  "send the raw plan to the recorder every n-th step (0: never)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  std::string plan_delivery;
+  app.add_option("--plan-delivery", plan_delivery,
+                 "reliable (a lost plan is repaired) or best-effort (it is not, and the next "
+                 "replaces it); default: reliable in lockstep, which needs it, best-effort in "
+                 "real time")
+      ->check(CLI::IsMember({"reliable", "best-effort"}));
   app.add_option("--ipopt", options.ipopt_options, "extra Ipopt option name=value (repeatable)");
   if (const auto code = dnmpc::cli::parse(app, argc, argv)) return *code;
+  if (!plan_delivery.empty()) {
+    options.plan_delivery = plan_delivery == "reliable" ? dnmpc::PlanDelivery::kReliable
+                                                        : dnmpc::PlanDelivery::kBestEffort;
+  }
   options.mode = mode == "realtime" ? dnmpc::DaemonMode::kRealTime : dnmpc::DaemonMode::kLockstep;
   options.added_compute_delay_s = added_delay_ms * 1e-3;
   const std::map<std::string, dnmpc::DaemonLogLevel> levels = {

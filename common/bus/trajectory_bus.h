@@ -9,6 +9,13 @@
 
 namespace dnmpc {
 
+// How an agent receives its in-neighbours' plans over a network bus (the in-memory bus loses
+// nothing). kReliable: a lost plan is repaired, which lockstep needs (determinism). kBestEffort:
+// a lost plan stays lost and the next step's replaces it, which real time can afford: a repair
+// comes after a heartbeat and an acknowledgement, a datagram each per plan and receiver (with
+// 50 agents on 2 cores about 70 000 of 180 000 datagrams of a 22 s run, README "A fleet of 50").
+enum class PlanDelivery { kReliable, kBestEffort };
+
 class TrajectoryBus {
  public:
   virtual ~TrajectoryBus() = default;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "common/dds/sender_filter.h"
+#include "common/dds/topic_qos.h"
 
 namespace dnmpc {
 namespace {
@@ -56,7 +57,8 @@ std::string DdsTrajectoryBus::planPartition(const std::string& partition, std::i
 }
 
 DdsTrajectoryBus::DdsTrajectoryBus(DdsParticipant& participant, std::int32_t agent_id,
-                                   const std::vector<std::int32_t>& in_neighbour_ids)
+                                   const std::vector<std::int32_t>& in_neighbour_ids,
+                                   PlanDelivery delivery)
     : agent_id_(agent_id),
       in_neighbour_ids_(checkedInNeighbours(agent_id, in_neighbour_ids)),
       writer_(participant, TopicTraits<TrajectoryPacket>::writerQos(),
@@ -67,7 +69,9 @@ DdsTrajectoryBus::DdsTrajectoryBus(DdsParticipant& participant, std::int32_t age
       partitions.push_back(planPartition(participant.options().partition, id));
     }
     reader_ = std::make_unique<DdsReader<TrajectoryPacket>>(
-        participant, TopicTraits<TrajectoryPacket>::readerQos(),
+        participant,
+        delivery == PlanDelivery::kBestEffort ? realTimeTrajectoryReaderQos()
+                                              : TopicTraits<TrajectoryPacket>::readerQos(),
         inNeighbourFilter(agent_id_, in_neighbour_ids_), participant.subscriberIn(partitions));
   }
 }

@@ -34,9 +34,11 @@ namespace dnmpc {
 class DdsTrajectoryBus final : public TrajectoryBus {
  public:
   // Throws std::invalid_argument for negative or repeated ids, the agent listed as its own
-  // in-neighbour, or more in-neighbours than a filter takes parameters.
+  // in-neighbour, or more in-neighbours than a filter takes parameters. `delivery` is the
+  // reader's (the writer is RELIABLE and serves both kinds of reader: topic_qos.h).
   DdsTrajectoryBus(DdsParticipant& participant, std::int32_t agent_id,
-                   const std::vector<std::int32_t>& in_neighbour_ids);
+                   const std::vector<std::int32_t>& in_neighbour_ids,
+                   PlanDelivery delivery = PlanDelivery::kReliable);
 
   // Throws std::invalid_argument when packet.sender_id is not this agent: the filter trusts
   // sender_id, so a bus never speaks for another agent.
@@ -53,8 +55,9 @@ class DdsTrajectoryBus final : public TrajectoryBus {
   // Matched trajectory writers of this agent's reader: its in-neighbours' writers (0 when
   // the agent has no in-neighbours, hence no reader).
   int waitForMatchedWriters(int expected, std::chrono::nanoseconds timeout) const;
-  // True once every matched reader acknowledged all packets published so far (before a copy
-  // that could replace an unacknowledged one: topic_qos.h).
+  // True once every matched reliable reader acknowledged all packets published so far (before
+  // a copy that could replace an unacknowledged one: topic_qos.h); a best-effort reader counts
+  // as acknowledged once a packet is sent to it.
   bool waitForDelivery(std::chrono::nanoseconds timeout);
   // Blocks until a received packet is waiting for receive() or the timeout passes (false at
   // once without in-neighbours).

@@ -92,6 +92,12 @@ DataReaderQos trajectoryReaderQos() {
   return qos;
 }
 
+DataReaderQos realTimeTrajectoryReaderQos() {
+  DataReaderQos qos = trajectoryReaderQos();
+  qos.reliability().kind = ReliabilityQosPolicyKind::BEST_EFFORT_RELIABILITY_QOS;
+  return qos;
+}
+
 DataWriterQos vehicleStateWriterQos() {
   return writerQos(kReliable, kVolatile, kKeepLast, kVehicleStateDepthPerAgent, kDdsMaxAgents);
 }

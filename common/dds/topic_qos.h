@@ -24,9 +24,13 @@ inline constexpr std::chrono::milliseconds kDdsHeartbeatPeriod{5};
 // of all datagrams dropped), the repairs of what it dropped overflowed it again, and the fleet
 // never caught up (50-80 % of steps overran). With 100 ms: 1 100-4 700 datagrams dropped
 // instead of about 150 000 in 8 of 9 runs, a fifth of the bytes (README "A fleet of 50"; in the
-// ninth 18 000, and the recorder lost agents). Lockstep keeps 5 ms: its clock ticks only once every agent's
-// log of the step arrived (agent/daemon_protocol.h), so a lost log would stall the fleet.
-inline constexpr std::chrono::milliseconds kDdsRealTimeLogHeartbeatPeriod{100};
+// ninth 18 000, and the recorder lost agents). With 500 ms a writer heartbeats once per 5 steps
+// of T = 0.1 s instead of once per step, and the recorder acknowledges as often: about 16 000
+// fewer datagrams in a 50-agent run of 22 s. A lost log is repaired up to 0.5 s later and an
+// agent's last one can hold its exit as long (it waits for the acknowledgement). Lockstep keeps 5
+// ms: its clock ticks only once every agent's log of the step arrived (agent/daemon_protocol.h), so
+// a lost log would stall the fleet.
+inline constexpr std::chrono::milliseconds kDdsRealTimeLogHeartbeatPeriod{500};
 
 // Trajectory packets: latest plans per origin. RELIABLE with KEEP_LAST 4 per instance (keyed
 // by origin): a newer plan replaces an unacknowledged older one once 4 are newer, so the writer
@@ -41,6 +45,11 @@ eprosima::fastdds::dds::DataWriterQos trajectoryWriterQos();
 // The reader keeps 4 samples per origin, not 1: relays deliver copies of the same origin
 // from several senders at once, and the listener drains the history immediately anyway.
 eprosima::fastdds::dds::DataReaderQos trajectoryReaderQos();
+// The same reader BEST_EFFORT (PlanDelivery::kBestEffort, real time): it matches the RELIABLE
+// writer, which then sends it each plan once, with no heartbeat to answer and no repair. In a
+// 50-agent real-time run (2 cores) that took the datagrams from about 180 000 to 115 000 and
+// the overruns from 5 s on from 0.6-1.9 % to 0.04-0.2 % (README "A fleet of 50").
+eprosima::fastdds::dds::DataReaderQos realTimeTrajectoryReaderQos();
 
 // Vehicle states: latest states per vehicle (keyed by agent). RELIABLE with KEEP_LAST 2 per
 // instance: a state is repaired while it is among the two newest, which is all a consumer

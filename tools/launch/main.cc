@@ -81,6 +81,12 @@ int main(int argc, char** argv) {
                  "multi-process, real time: every agent waits this long after each solve, as a "
                  "slower computer would (dnmpc-agent --added-compute-delay-ms)")
       ->check(CLI::PositiveNumber);
+  std::string plan_delivery;
+  app.add_option("--plan-delivery", plan_delivery,
+                 "multi-process: how the agents receive plans, reliable or best-effort "
+                 "(dnmpc-agent --plan-delivery; default: reliable in lockstep, best-effort in "
+                 "real time)")
+      ->check(CLI::IsMember({"reliable", "best-effort"}));
   std::string discovery = "auto";
   app.add_option("--discovery", discovery,
                  "multi-process: simple (every participant announces itself to the others), "
@@ -135,14 +141,20 @@ int main(int argc, char** argv) {
       options.keystore = keystore;
       options.simulator = simulator;
       options.compensate_latency = compensate_latency;
+      options.plan_delivery = plan_delivery;
+      if (options.mode == dnmpc::DaemonMode::kLockstep && plan_delivery == "best-effort") {
+        std::cerr << "dnmpc-launch: --plan-delivery best-effort is for --mode realtime: lockstep "
+                     "waits for every plan of a step, so a lost one would stall it\n";
+        return 2;
+      }
       options.added_compute_delay_s = added_delay_ms * 1e-3;
       const int status = dnmpc::runMultiProcess(scenario, options, dnmpc::g_stop_requested);
       if (status == 0) std::printf("run directory: %s\n", out_dir.c_str());
       return status;
     }
-    if (simulator || compensate_latency || added_delay_ms > 0.0) {
-      std::cerr << "dnmpc-launch: --simulator, --compensate-latency and --added-compute-delay-ms "
-                   "are for multi-process runs, not --in-process\n";
+    if (simulator || compensate_latency || added_delay_ms > 0.0 || !plan_delivery.empty()) {
+      std::cerr << "dnmpc-launch: --simulator, --compensate-latency, --added-compute-delay-ms "
+                   "and --plan-delivery are for multi-process runs, not --in-process\n";
       return 2;
     }
     dnmpc::ClosedLoopOptions options;

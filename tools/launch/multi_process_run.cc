@@ -190,6 +190,9 @@ int runMultiProcess(const ScenarioSettings& scenario, const MultiProcessOptions&
     }
     if (options.simulator) spec.argv.push_back("--external-vehicle");
     if (options.compensate_latency) spec.argv.push_back("--compensate-latency");
+    if (!options.plan_delivery.empty()) {
+      spec.argv.insert(spec.argv.end(), {"--plan-delivery", options.plan_delivery});
+    }
     if (options.added_compute_delay_s > 0.0) {
       spec.argv.insert(spec.argv.end(), {"--added-compute-delay-ms",
                                          numberText(options.added_compute_delay_s * 1e3)});

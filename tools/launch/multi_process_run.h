@@ -58,6 +58,9 @@ struct MultiProcessOptions {
   // every agent with --external-vehicle.
   bool simulator = false;
   bool compensate_latency = false;  // every agent's --compensate-latency
+  // Every agent's --plan-delivery ("reliable" or "best-effort"); empty: the agents' default
+  // (reliable in lockstep, best effort in real time).
+  std::string plan_delivery;
   double added_compute_delay_s = 0.0;  // > 0: every agent's --added-compute-delay-ms
   // Discovery: simple (each participant announces to the well-known ports of 127.0.0.1, or as
   // FASTRTPS_DEFAULT_PROFILES_FILE says), or server: the recorder's participant is a Fast DDS

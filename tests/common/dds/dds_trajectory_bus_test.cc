@@ -201,6 +201,31 @@ TEST(DdsTrajectoryBus, ConsecutivePlansOfOneOriginAllArriveWhenReceivedInTime) {
   for (std::size_t i = 0; i < received.size(); ++i) EXPECT_EQ(received[i].sequence, i + 1);
 }
 
+// Real time receives best effort (PlanDelivery): the plan writer stays RELIABLE, so one writer
+// serves a best-effort receiver (no heartbeats, no repair) and a reliable one side by side,
+// and the writer's wait for acknowledgements is not held up by the receiver that sends none.
+TEST(DdsTrajectoryBus, ABestEffortReceiverAndAReliableOneBothHearTheReliableWriter) {
+  DdsParticipant left(testParticipantOptions("mixed_left"));
+  DdsParticipant right(testParticipantOptions("mixed_right"));
+  DdsTrajectoryBus sender(left, 7, {});
+  DdsTrajectoryBus reliable(right, 8, {7}, PlanDelivery::kReliable);
+  DdsTrajectoryBus best_effort(right, 9, {7}, PlanDelivery::kBestEffort);
+  ASSERT_EQ(sender.waitForMatchedReaders(2, kDiscoveryTimeout), 2);
+  ASSERT_EQ(best_effort.waitForMatchedWriters(1, kDiscoveryTimeout), 1);
+  for (std::uint64_t sequence = 1; sequence <= 50; ++sequence) {
+    sender.publish(planOf(7, 7, sequence));
+    ASSERT_TRUE(sender.waitForDelivery(kDiscoveryTimeout)) << sequence;
+  }
+  // Paced by the acknowledgements, nothing overflows a socket on loopback: both get all 50.
+  for (DdsTrajectoryBus* receiver : {&reliable, &best_effort}) {
+    const std::vector<TrajectoryPacket> received = receiveUntilCount(*receiver, 50);
+    ASSERT_EQ(received.size(), 50u) << receiver->agentId();
+    for (std::size_t i = 0; i < received.size(); ++i) {
+      EXPECT_EQ(received[i].sequence, i + 1) << receiver->agentId();
+    }
+  }
+}
+
 TEST(DdsTrajectoryBus, RejectsBadTopologyAndForeignSenders) {
   DdsParticipant participant(testParticipantOptions("bus_checks"));
   EXPECT_THROW(DdsTrajectoryBus(participant, 2, {2}), std::invalid_argument);

@@ -1436,6 +1436,21 @@ TEST_F(MultiProcessTest, RealTimeRunRecordsEveryStepAndCountsOverruns) {
   EXPECT_EQ(std::to_string(overruns), summary.at("overrun_steps"));
   EXPECT_EQ(std::to_string(deadline_misses), summary.at("deadline_miss_steps"));
   RecordProperty("realtime_overrun_rate", summary.at("overrun_rate"));
+  // Real time receives plans best effort unless told otherwise (dnmpc-agent --plan-delivery),
+  // and every agent used its in-neighbours' plans (packets.csv: accepted; in the paper's
+  // topology the leader too hears A2 and A3).
+  for (int id = 1; id <= 5; ++id) {
+    const std::string agent_log = readFile(run + "/logs/agent_" + std::to_string(id) + ".log");
+    EXPECT_NE(agent_log.find("plans received best effort"), std::string::npos) << agent_log;
+  }
+  std::set<int> receivers;
+  const std::string packets = run + "/packets.csv";
+  const int agent = columnIndex(packets, "agent");
+  const int event = columnIndex(packets, "event");
+  for (const auto& row : readCsv(packets)) {
+    if (row.at(event) == "accepted") receivers.insert(std::stoi(row.at(agent)));
+  }
+  EXPECT_EQ(receivers, (std::set<int>{1, 2, 3, 4, 5}));
 }
 
 // An agent whose every step takes longer than T (150 ms of computing added to each solve)
@@ -1467,11 +1482,14 @@ TEST_F(MultiProcessTest, ARealTimeAgentMoreThanAStepBehindSkipsTheLateSteps) {
 TEST_F(MultiProcessTest, ConstraintModeRealTimeRunRecordsEveryStep) {
   const std::string scenario_path = writeConstraintCrossing("crossing_constraints_2s", 2.0);
   const std::string run = root() + "/crossing_constraints_realtime";
-  ASSERT_EQ(launch(scenario_path, run, {"--mode", "realtime"}), 0) << readFile(run + ".launch.log");
+  // Reliable plans in real time, as a lossy network may want (dnmpc-launch passes it on).
+  ASSERT_EQ(launch(scenario_path, run, {"--mode", "realtime", "--plan-delivery", "reliable"}), 0)
+      << readFile(run + ".launch.log");
   EXPECT_EQ(stepsAccountedFor(run), (std::map<int, int>{{1, 20}, {2, 20}, {3, 20}, {4, 20}}));
   for (int id = 1; id <= 4; ++id) {
     const std::string agent_log = readFile(run + "/logs/agent_" + std::to_string(id) + ".log");
     EXPECT_NE(agent_log.find("vehicle states: "), std::string::npos) << agent_log;
+    EXPECT_NE(agent_log.find("plans received reliably"), std::string::npos) << agent_log;
   }
 }
 
@@ -1521,6 +1539,31 @@ TEST_F(MultiProcessTest, BadScenarioOrIdExitsWithCode2) {
   ASSERT_TRUE(bad_file->waitFor(seconds(30)));
   EXPECT_EQ(bad_id->exitCode(), 2);
   EXPECT_EQ(bad_file->exitCode(), 2);
+}
+
+// Best-effort plans would stall lockstep at the first lost plan: the agent and the launcher
+// refuse them there, and the in-process loop has no plan delivery to choose.
+TEST_F(MultiProcessTest, BestEffortPlansAreRefusedInLockstep) {
+  const std::string scenario_path = writeScenario("paper_2s", 2.0);
+  auto agent = startAgent(scenario_path, 2, freshPartition(), root() + "/best_effort_agent.log",
+                          {"--plan-delivery", "best-effort"});
+  ASSERT_TRUE(agent->waitFor(seconds(30)));
+  EXPECT_EQ(agent->exitCode(), 2);
+  EXPECT_NE(readFile(root() + "/best_effort_agent.log")
+                .find("best-effort plan delivery is for real-time mode"),
+            std::string::npos)
+      << readFile(root() + "/best_effort_agent.log");
+  const std::string run = root() + "/best_effort_lockstep";
+  EXPECT_EQ(launch(scenario_path, run, {"--plan-delivery", "best-effort"}), 2);
+  EXPECT_NE(
+      readFile(run + ".launch.log").find("--plan-delivery best-effort is for --mode realtime"),
+      std::string::npos)
+      << readFile(run + ".launch.log");
+  const std::string in_process = root() + "/best_effort_in_process";
+  EXPECT_EQ(launch(scenario_path, in_process, {"--in-process", "--plan-delivery", "reliable"}), 2);
+  EXPECT_NE(readFile(in_process + ".launch.log").find("are for multi-process runs"),
+            std::string::npos)
+      << readFile(in_process + ".launch.log");
 }
 
 // The vehicle-interface and mission programs refuse bad input with exit 2 and name it: a

@@ -598,6 +598,8 @@ class Daemon {
     // The writer keeps kTrajectoryWriterDepthPerOrigin samples per origin and may be a step
     // ahead of its receivers (topic_qos.h): more than half that many copies of one origin in
     // one step (leader plans relayed at once) wait until the earlier ones are acknowledged.
+    // That guards reliable receivers only (lockstep, --plan-delivery reliable, a reliable
+    // reader of someone's own): a best-effort one counts as acknowledged once sent to.
     const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
         std::chrono::duration<double>(wait_for_copies_s));
     copies_per_origin_.clear();

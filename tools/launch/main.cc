@@ -112,6 +112,18 @@ int main(int argc, char** argv) {
   try {
     const dnmpc::ScenarioSettings scenario = dnmpc::loadScenarioFile(scenario_path);
     dnmpc::validateScenario(scenario);
+    // Refused before a run directory is made.
+    if (!in_process && mode != "realtime" && plan_delivery == "best-effort") {
+      std::cerr << "dnmpc-launch: --plan-delivery best-effort is for --mode realtime: lockstep "
+                   "waits for every plan of a step, so a lost one would stall it\n";
+      return 2;
+    }
+    if (in_process &&
+        (simulator || compensate_latency || added_delay_ms > 0.0 || !plan_delivery.empty())) {
+      std::cerr << "dnmpc-launch: --simulator, --compensate-latency, --added-compute-delay-ms "
+                   "and --plan-delivery are for multi-process runs, not --in-process\n";
+      return 2;
+    }
     if (out_dir.empty()) {
       out_dir = dnmpc::createRunDirectory(runs_dir, scenario.name, std::time(nullptr));
       std::printf("dnmpc-launch: run directory %s\n", out_dir.c_str());
@@ -142,20 +154,10 @@ int main(int argc, char** argv) {
       options.simulator = simulator;
       options.compensate_latency = compensate_latency;
       options.plan_delivery = plan_delivery;
-      if (options.mode == dnmpc::DaemonMode::kLockstep && plan_delivery == "best-effort") {
-        std::cerr << "dnmpc-launch: --plan-delivery best-effort is for --mode realtime: lockstep "
-                     "waits for every plan of a step, so a lost one would stall it\n";
-        return 2;
-      }
       options.added_compute_delay_s = added_delay_ms * 1e-3;
       const int status = dnmpc::runMultiProcess(scenario, options, dnmpc::g_stop_requested);
       if (status == 0) std::printf("run directory: %s\n", out_dir.c_str());
       return status;
-    }
-    if (simulator || compensate_latency || added_delay_ms > 0.0 || !plan_delivery.empty()) {
-      std::cerr << "dnmpc-launch: --simulator, --compensate-latency, --added-compute-delay-ms "
-                   "and --plan-delivery are for multi-process runs, not --in-process\n";
-      return 2;
     }
     dnmpc::ClosedLoopOptions options;
     options.duration_s = duration_s;

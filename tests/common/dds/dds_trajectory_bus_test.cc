@@ -126,23 +126,27 @@ TEST(DdsTrajectoryBus, NeighboursReceiveAndTheFilterDropsNonNeighbours) {
 // reader), but the content filter still keeps only the senders an agent listens to.
 TEST(DdsTrajectoryBus, AWriterInEveryPartitionStillPassesOnlyTheInNeighboursSenders) {
   const testing::IntraprocessDeliveryOff between_processes;
-  DdsParticipant agents(testParticipantOptions("wildcard_agents"));
-  DdsParticipant stranger(testParticipantOptions("wildcard_stranger"));
-  DdsTrajectoryBus agent2(agents, 2, {1});
-  DdsWriter<TrajectoryPacket> everywhere(
-      stranger, TopicTraits<TrajectoryPacket>::writerQos(),
-      stranger.publisherIn({stranger.options().partition + "/*"}));
-  ASSERT_EQ(everywhere.waitForMatchedReaders(1, kDiscoveryTimeout), 1);
-  ASSERT_EQ(agent2.waitForMatchedWriters(1, kDiscoveryTimeout), 1);
-  ASSERT_TRUE(everywhere.write(planOf(5, 5, 50)));  // not agent 2's in-neighbour
-  ASSERT_TRUE(everywhere.write(planOf(1, 1, 11)));  // claims to be the leader: passes
-  const std::vector<TrajectoryPacket> received = receiveUntilCount(agent2, 1);
-  ASSERT_EQ(received.size(), 1u);
-  EXPECT_EQ(received[0].sender_id, 1);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  std::vector<TrajectoryPacket> later;
-  agent2.receive(&later);
-  EXPECT_TRUE(later.empty());
+  // Both plan deliveries filter alike (best effort is the real-time default).
+  for (const PlanDelivery delivery : {PlanDelivery::kReliable, PlanDelivery::kBestEffort}) {
+    SCOPED_TRACE(delivery == PlanDelivery::kReliable ? "reliable" : "best effort");
+    DdsParticipant agents(testParticipantOptions("wildcard_agents"));
+    DdsParticipant stranger(testParticipantOptions("wildcard_stranger"));
+    DdsTrajectoryBus agent2(agents, 2, {1}, delivery);
+    DdsWriter<TrajectoryPacket> everywhere(
+        stranger, TopicTraits<TrajectoryPacket>::writerQos(),
+        stranger.publisherIn({stranger.options().partition + "/*"}));
+    ASSERT_EQ(everywhere.waitForMatchedReaders(1, kDiscoveryTimeout), 1);
+    ASSERT_EQ(agent2.waitForMatchedWriters(1, kDiscoveryTimeout), 1);
+    ASSERT_TRUE(everywhere.write(planOf(5, 5, 50)));  // not agent 2's in-neighbour
+    ASSERT_TRUE(everywhere.write(planOf(1, 1, 11)));  // claims to be the leader: passes
+    const std::vector<TrajectoryPacket> received = receiveUntilCount(agent2, 1);
+    ASSERT_EQ(received.size(), 1u);
+    EXPECT_EQ(received[0].sender_id, 1);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    std::vector<TrajectoryPacket> later;
+    agent2.receive(&later);
+    EXPECT_TRUE(later.empty());
+  }
 }
 
 // Agents that leave and join while another writes: Fast DDS 2.9 changes a writer's table of
@@ -201,28 +205,45 @@ TEST(DdsTrajectoryBus, ConsecutivePlansOfOneOriginAllArriveWhenReceivedInTime) {
   for (std::size_t i = 0; i < received.size(); ++i) EXPECT_EQ(received[i].sequence, i + 1);
 }
 
-// Real time receives best effort (PlanDelivery): the plan writer stays RELIABLE, so one writer
-// serves a best-effort receiver (no heartbeats, no repair) and a reliable one side by side,
-// and the writer's wait for acknowledgements is not held up by the receiver that sends none.
+// Real time receives best effort (PlanDelivery), between processes as the daemons do. The QoS
+// is applied: a BEST_EFFORT writer (as any participant may run) matches the best-effort
+// receiver and not the reliable one. The plan writer stays RELIABLE and serves both kinds of
+// receiver side by side, and its wait for acknowledgements is not held up by the best-effort
+// receiver, which sends none.
 TEST(DdsTrajectoryBus, ABestEffortReceiverAndAReliableOneBothHearTheReliableWriter) {
+  const testing::IntraprocessDeliveryOff between_processes;
   DdsParticipant left(testParticipantOptions("mixed_left"));
   DdsParticipant right(testParticipantOptions("mixed_right"));
+  DdsParticipant other(testParticipantOptions("mixed_best_effort_writer"));
   DdsTrajectoryBus sender(left, 7, {});
   DdsTrajectoryBus reliable(right, 8, {7}, PlanDelivery::kReliable);
   DdsTrajectoryBus best_effort(right, 9, {7}, PlanDelivery::kBestEffort);
+  eprosima::fastdds::dds::DataWriterQos best_effort_qos =
+      TopicTraits<TrajectoryPacket>::writerQos();
+  best_effort_qos.reliability().kind = eprosima::fastdds::dds::BEST_EFFORT_RELIABILITY_QOS;
+  DdsWriter<TrajectoryPacket> unreliable(
+      other, best_effort_qos,
+      other.publisherIn({DdsTrajectoryBus::planPartition(other.options().partition, 7)}));
   ASSERT_EQ(sender.waitForMatchedReaders(2, kDiscoveryTimeout), 2);
-  ASSERT_EQ(best_effort.waitForMatchedWriters(1, kDiscoveryTimeout), 1);
-  for (std::uint64_t sequence = 1; sequence <= 50; ++sequence) {
+  ASSERT_EQ(best_effort.waitForMatchedWriters(2, kDiscoveryTimeout), 2);
+  ASSERT_EQ(unreliable.waitForMatchedReaders(1, kDiscoveryTimeout), 1);
+  // (a reliable reader never matches a best-effort writer: FASTDDS-NOTES)
+  EXPECT_EQ(reliable.waitForMatchedWriters(2, std::chrono::seconds(1)), 1);
+  constexpr std::uint64_t kPlans = 50;
+  for (std::uint64_t sequence = 1; sequence <= kPlans; ++sequence) {
     sender.publish(planOf(7, 7, sequence));
     ASSERT_TRUE(sender.waitForDelivery(kDiscoveryTimeout)) << sequence;
   }
-  // Paced by the acknowledgements, nothing overflows a socket on loopback: both get all 50.
-  for (DdsTrajectoryBus* receiver : {&reliable, &best_effort}) {
-    const std::vector<TrajectoryPacket> received = receiveUntilCount(*receiver, 50);
-    ASSERT_EQ(received.size(), 50u) << receiver->agentId();
-    for (std::size_t i = 0; i < received.size(); ++i) {
-      EXPECT_EQ(received[i].sequence, i + 1) << receiver->agentId();
-    }
+  // The reliable receiver gets all of them in order; the best-effort one in order too, each at
+  // most once, and all but what the loopback may have dropped (paced by the acknowledgements,
+  // nothing fills a socket: in practice all 50).
+  const std::vector<TrajectoryPacket> all = receiveUntilCount(reliable, kPlans);
+  ASSERT_EQ(all.size(), kPlans);
+  for (std::size_t i = 0; i < all.size(); ++i) EXPECT_EQ(all[i].sequence, i + 1);
+  const std::vector<TrajectoryPacket> most = receiveUntilCount(best_effort, kPlans);
+  EXPECT_GE(most.size(), kPlans * 9 / 10);
+  for (std::size_t i = 1; i < most.size(); ++i) {
+    EXPECT_GT(most[i].sequence, most[i - 1].sequence) << i;
   }
 }
 

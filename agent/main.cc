@@ -77,11 +77,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   std::string plan_delivery;
-  app.add_option("--plan-delivery", plan_delivery,
-                 "reliable (a lost plan is repaired) or best-effort (it is not, and the next "
-                 "replaces it); default: reliable in lockstep, which needs it, best-effort in "
-                 "real time")
-      ->check(CLI::IsMember({"reliable", "best-effort"}));
+  dnmpc::cli::addPlanDeliveryOption(app, &plan_delivery);
   app.add_option("--ipopt", options.ipopt_options, "extra Ipopt option name=value (repeatable)");
   if (const auto code = dnmpc::cli::parse(app, argc, argv)) return *code;
   if (!plan_delivery.empty()) {

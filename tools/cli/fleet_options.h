@@ -22,4 +22,16 @@ inline void addFleetOptions(CLI::App& app, int* domain_id, std::string* partitio
       ->check(CLI::ExistingDirectory);
 }
 
+// dnmpc-agent's --plan-delivery ("reliable", "best-effort"; left empty: the mode's default),
+// which dnmpc-launch passes on to every agent; `prefix` starts the help ("multi-process: ").
+inline void addPlanDeliveryOption(CLI::App& app, std::string* plan_delivery,
+                                  const std::string& prefix = "") {
+  app.add_option("--plan-delivery", *plan_delivery,
+                 prefix +
+                     "how an agent receives its neighbours' plans: reliable (a lost plan is "
+                     "repaired) or best-effort (it is not, and the next replaces it); default: "
+                     "reliable in lockstep, which needs it, best-effort in real time")
+      ->check(CLI::IsMember({"reliable", "best-effort"}));
+}
+
 }  // namespace dnmpc::cli

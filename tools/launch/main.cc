@@ -19,6 +19,7 @@
 #include "common/dds/participant.h"
 #include "common/settings/scenario_validation.h"
 #include "common/settings/scenario_yaml.h"
+#include "tools/cli/fleet_options.h"
 #include "tools/launch/multi_process_run.h"
 #include "tools/launch/run_directory.h"
 
@@ -82,11 +83,7 @@ int main(int argc, char** argv) {
                  "slower computer would (dnmpc-agent --added-compute-delay-ms)")
       ->check(CLI::PositiveNumber);
   std::string plan_delivery;
-  app.add_option("--plan-delivery", plan_delivery,
-                 "multi-process: how the agents receive plans, reliable or best-effort "
-                 "(dnmpc-agent --plan-delivery; default: reliable in lockstep, best-effort in "
-                 "real time)")
-      ->check(CLI::IsMember({"reliable", "best-effort"}));
+  dnmpc::cli::addPlanDeliveryOption(app, &plan_delivery, "multi-process, every agent: ");
   std::string discovery = "auto";
   app.add_option("--discovery", discovery,
                  "multi-process: simple (every participant announces itself to the others), "

@@ -38,8 +38,8 @@ inline constexpr std::chrono::milliseconds kDdsRealTimeLogHeartbeatPeriod{500};
 // repair (determinism: a plan must not be lost on a busy loopback): its receivers wait for
 // each step's packets before the next (agent/daemon_protocol.h), and a writer is at most one
 // step ahead of them, so 2 copies of one origin per step are never replaced unreceived (an
-// agent waits for acknowledgements before writing a third). A lockstep reader that were
-// BEST_EFFORT would lose plans silently and stall the step; real-time readers are BEST_EFFORT
+// agent waits for acknowledgements before writing a third). A BEST_EFFORT lockstep reader
+// would lose plans silently and stall the step; real-time readers are BEST_EFFORT
 // (realTimeTrajectoryReaderQos below), the writer RELIABLE for both. VOLATILE: a late joiner
 // needs only the next plan.
 inline constexpr std::int32_t kTrajectoryWriterDepthPerOrigin = 4;

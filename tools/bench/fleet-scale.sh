@@ -57,11 +57,12 @@ run_one() {  # $1 agents, $2 mode, $3 discovery
     timing="$(summary_value overrun_rate "$out"): $(summary_value overrun_steps "$out") overruns in $(summary_value real_time_steps "$out") steps run, $(summary_value skipped_steps "$out") skipped"
     # From t = 5 s (dnmpc-report's metrics.json real_time_after_5s, the README's figure).
     if "$bin/dnmpc-report" "$out" --no-plots > "$out.report.log" 2>&1; then
-      local steps5 overruns5 skipped5
+      local steps5 overruns5 skipped5 rate5
       steps5=$(metric_value agent_steps "$out")
       overruns5=$(metric_value overruns "$out")
       skipped5=$(metric_value skipped_steps "$out")
-      timing="$timing; from 5 s: $(awk -v o="$overruns5" -v n="$steps5" 'BEGIN { printf "%.2f %%", (n > 0 ? 100 * o / n : 0) }') ($overruns5 in $steps5, $skipped5 skipped)"
+      rate5=$(metric_value overrun_rate "$out")  # dnmpc-report's, not computed again here
+      timing="$timing; from 5 s: $(awk -v r="$rate5" 'BEGIN { printf "%.2f %%", 100 * r }') ($overruns5 in $steps5, $skipped5 skipped)"
     fi
   else
     timing="$(summary_value wall_s_per_sim_s "$out") wall s per sim s"

@@ -222,6 +222,26 @@ class Daemon {
 
   // Every peer's participant is discovered and every endpoint this agent writes to or reads
   // from is matched, so that nothing sent from step 0 on is lost (VOLATILE topics).
+  // A second daemon with this id would double every packet and step report, but a name is not
+  // proof of anything: a stranger taking it must not keep the real agent from starting. So a
+  // namesake is reported, once, whenever it is discovered (while waiting for the peers or at
+  // any step: discovery may find it after every peer), and the agent goes on (with --keystore,
+  // strangers are not discovered at all).
+  void reportANamesake() {
+    if (namesake_reported_ || !participant_.namesakeDiscovered()) return;
+    namesake_reported_ = true;
+    const std::string own_name = agentParticipantName(options_.agent_id, options_.partition);
+    std::string guid_prefix = "unknown: it has left";
+    for (const DiscoveredParticipant& peer : participant_.discoveredParticipants()) {
+      if (peer.name == own_name) guid_prefix = peer.guid_prefix;
+    }
+    warn(
+        "another participant is named %s in this domain and partition (guid prefix %s): a "
+        "second copy of this agent (start each id once: the recorder would count duplicate "
+        "records) or a stranger using the name; going on",
+        own_name.c_str(), guid_prefix.c_str());
+  }
+
   void waitForPeers() {
     std::vector<std::string> names;
     for (int id : ids_) {
@@ -230,30 +250,11 @@ class Daemon {
     const bool lockstep = options_.mode == DaemonMode::kLockstep;
     const bool recorder = lockstep || options_.wait_for_recorder;
     if (recorder) names.push_back(recorderParticipantName(options_.partition));
-    // A second daemon with this id would double every packet and step report, but a name is
-    // not proof of anything: a stranger taking it must not keep the real agent from starting.
-    // So a namesake is reported, once, and the agent goes on (with --keystore, strangers are
-    // not discovered at all).
-    const std::string own_name = agentParticipantName(options_.agent_id, options_.partition);
-    bool namesake_reported = false;
-    auto report_a_namesake = [&] {
-      if (namesake_reported) return;
-      for (const DiscoveredParticipant& peer : participant_.discoveredParticipants()) {
-        if (peer.name == own_name) {
-          warn("another participant is named %s in this domain and partition (guid prefix %s): "
-               "a second copy of this agent (start each id once: the recorder would count "
-               "duplicate records) or a stranger using the name; starting anyway",
-               own_name.c_str(), peer.guid_prefix.c_str());
-          namesake_reported = true;
-          return;
-        }
-      }
-    };
     std::vector<std::string> missing_names = names;
     waitUntil(
         [&] {
           missing_names = participant_.waitForParticipants(names, kPollSlice);
-          report_a_namesake();
+          reportANamesake();
           return missing_names.empty();
         },
         [&] { return "participants not discovered: " + joined(missing_names); });
@@ -263,7 +264,7 @@ class Daemon {
     const bool listens = !core_.inNeighbours().empty();
     waitUntil(
         [&] {
-          report_a_namesake();  // a namesake discovered after the peers is still reported
+          reportANamesake();
           bool matched = bus_.waitForMatchedReaders(readers, kPollSlice) >= readers;
           if (listens)
             matched =
@@ -546,6 +547,7 @@ class Daemon {
   // wait_for_copies_s bounds the wait for acknowledgements before a third copy of one origin.
   void controlStep(std::uint64_t n, std::int64_t now_ns, double wait_for_copies_s,
                    AgentStepLog* log) {
+    reportANamesake();
     AgentStepOutput out;
     // Every state that arrived, before the plans as in agent/closed_loop.cc. The core uses
     // per agent the newest state stamped before now_ns, so states of this step that a faster
@@ -1030,6 +1032,7 @@ class Daemon {
   std::vector<int> ids_;
   bool is_leader_ = false;
   bool has_mission_ = false;
+  bool namesake_reported_ = false;  // reportANamesake
   DelayModel delays_;
   AgentCore core_;
   DelayInbox inbox_;

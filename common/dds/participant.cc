@@ -5,6 +5,7 @@
 #include <tinyxml2.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cassert>
 #include <condition_variable>
 #include <cstdlib>
@@ -186,6 +187,8 @@ DomainParticipantQos loopbackParticipantQos(const std::string& name) {
 // under a mutex and never creates or deletes entities.
 class DdsParticipant::DiscoveryListener : public eprosima::fastdds::dds::DomainParticipantListener {
  public:
+  explicit DiscoveryListener(std::string own_name) : own_name_(std::move(own_name)) {}
+
   void on_participant_discovery(
       eprosima::fastdds::dds::DomainParticipant* participant,
       eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
@@ -205,6 +208,7 @@ class DdsParticipant::DiscoveryListener : public eprosima::fastdds::dds::DomainP
     } else {
       DiscoveredParticipant record;
       record.name = info.info.m_participantName.to_string();
+      if (record.name == own_name_) namesake_seen_ = true;
       record.guid_prefix = guid_prefix.str();
       record.metatraffic_unicast_locators = toVector(info.info.metatraffic_locators.unicast);
       record.metatraffic_multicast_locators = toVector(info.info.metatraffic_locators.multicast);
@@ -223,6 +227,8 @@ class DdsParticipant::DiscoveryListener : public eprosima::fastdds::dds::DomainP
     std::lock_guard<std::mutex> lock(mutex_);
     return participants_;
   }
+
+  bool namesakeSeen() const { return namesake_seen_; }
 
   std::vector<std::string> waitFor(const std::vector<std::string>& names,
                                    std::chrono::nanoseconds timeout) const {
@@ -244,13 +250,15 @@ class DdsParticipant::DiscoveryListener : public eprosima::fastdds::dds::DomainP
   }
 
  private:
+  const std::string own_name_;
+  std::atomic<bool> namesake_seen_{false};
   mutable std::mutex mutex_;
   mutable std::condition_variable changed_;
   std::vector<DiscoveredParticipant> participants_;
 };
 
 DdsParticipant::DdsParticipant(const ParticipantOptions& options)
-    : options_(options), listener_(std::make_unique<DiscoveryListener>()) {
+    : options_(options), listener_(std::make_unique<DiscoveryListener>(options.name)) {
   if (options.domain_id < 0 || options.domain_id > kDdsMaxDomainId) {
     throw std::invalid_argument("DDS domain id " + std::to_string(options.domain_id) +
                                 " is out of range; expected 0.." + std::to_string(kDdsMaxDomainId));
@@ -402,6 +410,8 @@ void DdsParticipant::deleteContentFilteredTopic(
 std::vector<DiscoveredParticipant> DdsParticipant::discoveredParticipants() const {
   return listener_->participants();
 }
+
+bool DdsParticipant::namesakeDiscovered() const { return listener_->namesakeSeen(); }
 
 std::vector<std::string> DdsParticipant::waitForParticipants(
     const std::vector<std::string>& names, std::chrono::nanoseconds timeout) const {

@@ -112,6 +112,9 @@ class DdsParticipant {
 
   // Remote participants discovered and not (yet) removed, in discovery order.
   std::vector<DiscoveredParticipant> discoveredParticipants() const;
+  // True once a remote participant with this one's name was discovered (even if it left
+  // since). Lock-free and allocation-free: cheap enough to ask every control step.
+  bool namesakeDiscovered() const;
   // Blocks until every named participant is discovered or the timeout passes; returns the
   // names still missing (empty: all there), so a daemon can say which agents it waits for.
   std::vector<std::string> waitForParticipants(const std::vector<std::string>& names,

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <thread>
 
 #include "common/dds/dds_error.h"
 #include "common/dds/endpoints.h"
@@ -136,6 +137,26 @@ TEST(DdsParticipant, WaitForParticipantsNamesTheMissingOnes) {
   const std::vector<std::string> missing =
       second.waitForParticipants({first.options().name, absent}, std::chrono::milliseconds(1500));
   EXPECT_EQ(missing, std::vector<std::string>{absent});
+}
+
+// A namesake is any remote participant with the own name, whenever it is discovered; a
+// participant with another name is none, and the flag stays once the namesake has left.
+TEST(DdsParticipant, ANamesakeIsSeenWhenDiscoveredAndRemembered) {
+  DdsParticipant own(testParticipantOptions("namesake"));
+  DdsParticipant other(testParticipantOptions("someone_else"));
+  ASSERT_TRUE(own.waitForParticipants({other.options().name}, std::chrono::seconds(10)).empty());
+  EXPECT_FALSE(own.namesakeDiscovered());
+  EXPECT_FALSE(other.namesakeDiscovered());
+  {
+    DdsParticipant twin(testParticipantOptions("namesake"));
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (!own.namesakeDiscovered() && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    EXPECT_TRUE(own.namesakeDiscovered());
+    EXPECT_FALSE(other.namesakeDiscovered());
+  }
+  EXPECT_TRUE(own.namesakeDiscovered());
 }
 
 std::string writeTemporaryFile(const std::string& name, const std::string& content) {

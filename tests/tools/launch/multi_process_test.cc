@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -25,10 +26,10 @@
 #include "agent/agent_core.h"
 #include "agent/closed_loop.h"
 #include "agent/daemon_protocol.h"
-#include "common/dds/endpoints.h"
-#include "common/dds/security.h"
 #include "common/analysis/run_metrics.h"
 #include "common/core/vehicle_model.h"
+#include "common/dds/endpoints.h"
+#include "common/dds/security.h"
 #include "common/graph/formation.h"
 #include "common/settings/scenario_graph.h"
 #include "common/settings/scenario_yaml.h"
@@ -37,6 +38,7 @@
 #include "tests/support/run_files.h"
 #include "tests/tools/launch/plain_dds_driver.h"
 #include "tests/tools/launch/plain_dds_intruder.h"
+#include "tests/tools/launch/plain_dds_loopback.h"
 #include "tools/keys/keystore.h"
 #include "tools/launch/child_process.h"
 #include "tools/scenario/scenario_generator.h"
@@ -1049,13 +1051,26 @@ TEST_F(MultiProcessTest, AMissionChangedMidRunIsTakenUpByTheWholeFleet) {
 }
 
 // A stranger that takes agent 3's participant name before the run starts cannot keep the real
-// agent 3 from starting: it is reported in agent 3's log and the run is the in-process run.
+// agent 3 from starting: it is reported in agent 3's log (whenever agent 3 discovers it, which
+// may be after every peer) and the run is the in-process run. The stranger is a name and no
+// more: a bare participant of the plain Fast DDS API. (A stranger that also had a plan reader
+// before the start could stand in for a neighbour's reader in a writer's matched count, and the
+// neighbour miss step 0's plan: the known limit of counting matches without DDS Security, which
+// the attack tests avoid by joining runs under way, launchUnderWay.)
 TEST_F(MultiProcessTest, AStrangerWithAnAgentsNameDoesNotKeepItFromStarting) {
   const std::string scenario_path = writeScenario("paper_2s", 2.0);
   const std::string run = root() + "/namesake";
   const std::string partition = freshPartition();
-  testing::PlainDdsIntruder squatter(testing::testDomainId(), partition, {},
-                                     agentParticipantName(3, partition));
+  auto* factory = eprosima::fastdds::dds::DomainParticipantFactory::get_instance();
+  eprosima::fastdds::dds::DomainParticipant* squatter = factory->create_participant(
+      static_cast<eprosima::fastdds::dds::DomainId_t>(testing::testDomainId()),
+      testing::plainLoopbackQos(agentParticipantName(3, partition)));
+  ASSERT_NE(squatter, nullptr);
+  struct Deleted {
+    eprosima::fastdds::dds::DomainParticipantFactory* factory;
+    eprosima::fastdds::dds::DomainParticipant* participant;
+    ~Deleted() { factory->delete_participant(participant); }
+  } deleted{factory, squatter};
   ChildSpec spec;
   spec.name = "dnmpc-launch";
   spec.argv = {DNMPC_LAUNCH_PATH, scenario_path, "--out",  run,           "--quiet",

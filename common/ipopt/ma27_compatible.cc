@@ -71,9 +71,10 @@ struct Layout {
   std::int64_t slot() const { return ai() + nnz_a; }
   std::int64_t lp() const { return slot() + nz; }
   std::int64_t li() const { return lp() + n + 1; }
-  std::int64_t parent() const { return li() + nnz_l; }
-  std::int64_t iwork() const { return parent() + n; }
-  std::int64_t ints() const { return iwork() + 4 * n; }
+  std::int64_t row_start() const { return li() + nnz_l; }
+  std::int64_t row_column() const { return row_start() + n + 1; }
+  std::int64_t row_slot() const { return row_column() + nnz_l; }
+  std::int64_t ints() const { return row_slot() + nnz_l; }
   // A: the caller's values first
   std::int64_t ax() const { return nz; }
   std::int64_t lx() const { return ax() + nnz_a; }
@@ -287,7 +288,10 @@ void factorize(int* n_in, int* nz_in, const int* irn, const int* icn, double* a,
     std::copy(symbolic.ai.begin(), symbolic.ai.end(), iw + layout.ai());
     std::copy(symbolic.entry_slot.begin(), symbolic.entry_slot.end(), iw + layout.slot());
     std::copy(symbolic.lp.begin(), symbolic.lp.end(), iw + layout.lp());
-    std::copy(symbolic.parent.begin(), symbolic.parent.end(), iw + layout.parent());
+    std::copy(symbolic.li.begin(), symbolic.li.end(), iw + layout.li());
+    std::copy(symbolic.row_start.begin(), symbolic.row_start.end(), iw + layout.row_start());
+    std::copy(symbolic.row_column.begin(), symbolic.row_column.end(), iw + layout.row_column());
+    std::copy(symbolic.row_slot.begin(), symbolic.row_slot.end(), iw + layout.row_slot());
     iw[0] = kMagic;
   }
   if (layout.reals() > *la) {
@@ -301,9 +305,9 @@ void factorize(int* n_in, int* nz_in, const int* irn, const int* icn, double* a,
   std::fill(ax, ax + layout.nnz_a, 0.0);
   for (int e = 0; e < nz; ++e) ax[slot[e]] += a[e];
   const linsolve::Inertia inertia = linsolve::factorize(
-      n, ap, ai, ax, iw + layout.lp(), iw + layout.parent(), zeroPivotTolerance(cntl),
-      iw + layout.li(), a + layout.lx(), a + layout.d(), a + layout.d_inverse(),
-      iw + layout.iwork(), a + layout.fwork());
+      n, ap, ai, ax, iw + layout.lp(), iw + layout.li(), iw + layout.row_start(),
+      iw + layout.row_column(), iw + layout.row_slot(), zeroPivotTolerance(cntl), a + layout.lx(),
+      a + layout.d(), a + layout.d_inverse(), a + layout.fwork());
   *maxfrt = n;  // Ipopt hands solve() a work array W of this length
   info[kNegativeEigenvalues] = inertia.negative;
   info[kRealsUsed] = clampToInt(layout.reals());

@@ -312,34 +312,21 @@ std::int64_t eliminationTree(int n, const int* ap, const int* ai, int* work, int
   return total;
 }
 
-Inertia factorize(int n, const int* ap, const int* ai, const double* ax, const int* lp,
-                  const int* parent, double zero_pivot_tolerance, int* li, double* lx, double* d,
-                  double* d_inverse, int* iwork, double* fwork) {
-  int* marked = iwork;             // n: row pattern markers for the current row
-  int* pattern = iwork + n;        // n: nonzero columns of row k of L, in topological order
-  int* stack = iwork + 2 * n;      // n: path buffer while walking the tree
-  int* next_slot = iwork + 3 * n;  // n: next free position in each column of L
-  double* y = fwork;               // n: the sparse row being eliminated
-  for (int i = 0; i < n; ++i) {
-    marked[i] = 0;
-    y[i] = 0.0;
-    next_slot[i] = lp[i];
-  }
-  Inertia inertia;
+void rowPatterns(int n, const int* ap, const int* ai, const int* lp, const int* parent, int* li,
+                 int* row_start, int* row_column, int* row_slot) {
+  std::vector<char> marked(static_cast<std::size_t>(n), 0);
+  std::vector<int> pattern(static_cast<std::size_t>(n));  // row k's columns, topological order
+  std::vector<int> stack(static_cast<std::size_t>(n));    // path buffer while walking the tree
+  std::vector<int> next_slot(lp, lp + n);                 // next free position in each column
+  int q = 0;
   for (int k = 0; k < n; ++k) {
-    // Scatter column k of the upper triangle (= row k of the lower) and find the pattern of
-    // row k of L by walking the elimination tree from each entry.
-    double diagonal = 0.0;
-    double magnitude = 0.0;  // |a_kk| + sum |l_kc y_c|: what d_k is computed from
+    // Walk the elimination tree from each entry of column k of the upper triangle (= row k of
+    // the lower): the nodes met below k are the columns of row k of L.
+    row_start[k] = q;
     int pattern_size = 0;
     for (int p = ap[k]; p < ap[k + 1]; ++p) {
       const int i = ai[p];
-      if (i == k) {
-        diagonal += ax[p];
-        continue;
-      }
-      y[i] += ax[p];
-      if (marked[i]) continue;
+      if (i == k || marked[i]) continue;
       int depth = 0;
       for (int node = i; node != -1 && node < k && !marked[node]; node = parent[node]) {
         marked[node] = 1;
@@ -347,22 +334,52 @@ Inertia factorize(int n, const int* ap, const int* ai, const double* ax, const i
       }
       while (depth > 0) pattern[pattern_size++] = stack[--depth];
     }
-    const double ax_diagonal = diagonal;
-    // Eliminate: the pattern holds the columns in an order where each comes after its
-    // descendants when read backwards.
+    // Read backwards, each column comes after its descendants: the elimination order.
     for (int t = pattern_size - 1; t >= 0; --t) {
       const int c = pattern[t];
+      const int slot = next_slot[c]++;
+      li[slot] = k;
+      row_column[q] = c;
+      row_slot[q] = slot;
+      ++q;
+      marked[c] = 0;
+    }
+  }
+  row_start[n] = q;
+}
+
+Inertia factorize(int n, const int* ap, const int* ai, const double* ax, const int* lp,
+                  const int* li, const int* row_start, const int* row_column, const int* row_slot,
+                  double zero_pivot_tolerance, double* lx, double* d, double* d_inverse,
+                  double* fwork) {
+  double* y = fwork;  // n: the sparse row being eliminated
+  for (int i = 0; i < n; ++i) y[i] = 0.0;
+  Inertia inertia;
+  for (int k = 0; k < n; ++k) {
+    // Scatter column k of the upper triangle (= row k of the lower).
+    double diagonal = 0.0;
+    for (int p = ap[k]; p < ap[k + 1]; ++p) {
+      const int i = ai[p];
+      if (i == k) {
+        diagonal += ax[p];
+      } else {
+        y[i] += ax[p];
+      }
+    }
+    const double ax_diagonal = diagonal;
+    double magnitude = 0.0;  // |a_kk| + sum |l_kc y_c|: what d_k is computed from
+    // Eliminate row k's columns in the order of rowPatterns: L(k, c) is final once every
+    // column it depends on is done.
+    for (int q = row_start[k]; q < row_start[k + 1]; ++q) {
+      const int c = row_column[q];
       const double y_c = y[c];
-      const int end = next_slot[c];
+      const int end = row_slot[q];
       for (int p = lp[c]; p < end; ++p) y[li[p]] -= lx[p] * y_c;
       const double l_kc = y_c * d_inverse[c];
-      li[end] = k;
       lx[end] = l_kc;
       diagonal -= y_c * l_kc;
       magnitude += std::abs(y_c * l_kc);
-      next_slot[c] = end + 1;
       y[c] = 0.0;
-      marked[c] = 0;
     }
     d[k] = diagonal;
     // Zero when nothing is left or when cancellation has eaten all but a fraction
@@ -446,6 +463,14 @@ bool analyseSymbolic(int n, int entries, const int* rows, const int* cols, int b
   if (nonzeros < 0 || nonzeros > 0x7fffffff) return false;
   result.lp.assign(static_cast<std::size_t>(n) + 1, 0);
   for (int k = 0; k < n; ++k) result.lp[k + 1] = result.lp[k] + counts[k];
+  const std::size_t factor_nonzeros = static_cast<std::size_t>(nonzeros);
+  result.li.resize(factor_nonzeros);
+  result.row_start.resize(static_cast<std::size_t>(n) + 1);
+  result.row_column.resize(factor_nonzeros);
+  result.row_slot.resize(factor_nonzeros);
+  rowPatterns(n, result.ap.data(), result.ai.data(), result.lp.data(), result.parent.data(),
+              result.li.data(), result.row_start.data(), result.row_column.data(),
+              result.row_slot.data());
   *symbolic = std::move(result);
   return true;
 }
@@ -463,12 +488,10 @@ bool SparseLdlt::analyse(int n, const std::vector<int>& rows, const std::vector<
   order_ = std::move(order);
   symbolic_ = std::move(symbolic);
   const std::size_t size = static_cast<std::size_t>(n);
-  li_.assign(static_cast<std::size_t>(symbolic_.factorNonzeros()), 0);
-  lx_.assign(li_.size(), 0.0);
+  lx_.assign(static_cast<std::size_t>(symbolic_.factorNonzeros()), 0.0);
   ax_.assign(symbolic_.ai.size(), 0.0);
   d_.assign(size, 0.0);
   d_inverse_.assign(size, 0.0);
-  iwork_.assign(4 * size, 0);
   fwork_.assign(size, 0.0);
   return true;
 }
@@ -478,15 +501,17 @@ Inertia SparseLdlt::factorize(const std::vector<double>& values, double zero_piv
   const std::vector<int>& slot = symbolic_.entry_slot;
   for (std::size_t e = 0; e < slot.size() && e < values.size(); ++e) ax_[slot[e]] += values[e];
   return linsolve::factorize(n_, symbolic_.ap.data(), symbolic_.ai.data(), ax_.data(),
-                             symbolic_.lp.data(), symbolic_.parent.data(), zero_pivot_tolerance,
-                             li_.data(), lx_.data(), d_.data(), d_inverse_.data(), iwork_.data(),
+                             symbolic_.lp.data(), symbolic_.li.data(), symbolic_.row_start.data(),
+                             symbolic_.row_column.data(), symbolic_.row_slot.data(),
+                             zero_pivot_tolerance, lx_.data(), d_.data(), d_inverse_.data(),
                              fwork_.data());
 }
 
 std::vector<double> SparseLdlt::solve(const std::vector<double>& b) const {
   std::vector<double> permuted(static_cast<std::size_t>(n_));
   for (int k = 0; k < n_; ++k) permuted[k] = b[order_[k]];
-  solveInPlace(n_, symbolic_.lp.data(), li_.data(), lx_.data(), d_inverse_.data(), permuted.data());
+  solveInPlace(n_, symbolic_.lp.data(), symbolic_.li.data(), lx_.data(), d_inverse_.data(),
+               permuted.data());
   std::vector<double> x(static_cast<std::size_t>(n_));
   for (int k = 0; k < n_; ++k) x[order_[k]] = permuted[k];
   return x;
@@ -497,14 +522,15 @@ std::vector<double> SparseLdlt::absoluteFactorProduct(const std::vector<double>&
   std::vector<double> w(static_cast<std::size_t>(n_));
   for (int k = 0; k < n_; ++k) w[k] = std::abs(v[order_[k]]);
   const std::vector<int>& lp = symbolic_.lp;
+  const std::vector<int>& li = symbolic_.li;
   for (int k = 0; k < n_; ++k) {
     double sum = w[k];
-    for (int p = lp[k]; p < lp[k + 1]; ++p) sum += std::abs(lx_[p]) * w[li_[p]];
+    for (int p = lp[k]; p < lp[k + 1]; ++p) sum += std::abs(lx_[p]) * w[li[p]];
     w[k] = sum;
   }
   for (int k = 0; k < n_; ++k) w[k] *= std::abs(d_[k]);
   for (int k = n_ - 1; k >= 0; --k) {
-    for (int p = lp[k]; p < lp[k + 1]; ++p) w[li_[p]] += std::abs(lx_[p]) * w[k];
+    for (int p = lp[k]; p < lp[k + 1]; ++p) w[li[p]] += std::abs(lx_[p]) * w[k];
   }
   std::vector<double> result(static_cast<std::size_t>(n_));
   for (int k = 0; k < n_; ++k) result[order_[k]] = w[k];

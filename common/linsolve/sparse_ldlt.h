@@ -92,15 +92,29 @@ std::int64_t eliminationTree(int n, const int* ap, const int* ai, int* work, int
                              int* parent);
 
 // Everything about L that the values do not change, for one elimination order: the permuted
-// upper triangle of the pattern, where each entry's value goes, and L's column pointers and
-// elimination tree.
+// upper triangle of the pattern, where each entry's value goes, L's column pointers, elimination
+// tree and pattern, and each row's pattern in the order the factorisation eliminates it.
 struct SymbolicFactor {
   std::vector<int> ap, ai;      // permuted upper triangle by columns (rows i <= k in column k)
   std::vector<int> entry_slot;  // entry e -> its position in ai (duplicates share one)
   std::vector<int> lp;          // column pointers of L (n + 1)
   std::vector<int> parent;      // elimination tree (-1: root)
+  std::vector<int> li;          // rows of L by columns, increasing (lp.back() entries)
+  // Row k of L: the columns c of its entries L(k, c), row_start[k] <= q < row_start[k + 1], in
+  // the order factorize() eliminates them (each after its descendants in the tree), and where
+  // each entry lies in li / lx (row_slot[q]: entries lp[c] .. row_slot[q] - 1 of column c are
+  // the rows above k).
+  std::vector<int> row_start;  // n + 1
+  std::vector<int> row_column;
+  std::vector<int> row_slot;
   int factorNonzeros() const { return lp.empty() ? 0 : lp.back(); }
 };
+
+// The rows of L and each row's pattern (li, row_start, row_column, row_slot of SymbolicFactor)
+// from the permuted upper triangle, L's column pointers and the elimination tree; li and
+// row_column, row_slot hold lp[n] entries, row_start n + 1.
+void rowPatterns(int n, const int* ap, const int* ai, const int* lp, const int* parent, int* li,
+                 int* row_start, int* row_column, int* row_slot);
 
 // The symbolic factor of the entries (rows[e], cols[e]) (indices from `base`, either triangle,
 // duplicates allowed) for order[k] = the node eliminated k-th. Returns false on an index out of
@@ -114,14 +128,16 @@ struct Inertia {
   int zero = 0;  // pivots lost to cancellation: |d_k| <= tol * (|a_kk| + sum_c |l_kc y_c|)
 };
 
-// Numeric LDL^T. lp[0..n] must hold the column pointers from the column counts (lp[k+1] = lp[k] +
-// counts[k]); li/lx receive L, d the pivots, d_inverse their inverses (0 for a zero pivot, so a
-// solve stays finite). A pivot is zero when cancellation leaves less than zero_pivot_tolerance of
-// the terms it is computed from (a dual pivot -sum l^2 d of a constraint row never cancels, so
-// large barrier terms alone do not make it "zero"). iwork: 4n ints, fwork: n doubles.
+// Numeric LDL^T on the pattern of rowPatterns (the symbolic work is done once per pattern: this
+// is the arithmetic of the up-looking algorithm only). lx receives L's values (rows in li), d the
+// pivots, d_inverse their inverses (0 for a zero pivot, so a solve stays finite). A pivot is zero
+// when cancellation leaves less than zero_pivot_tolerance of the terms it is computed from (a
+// dual pivot -sum l^2 d of a constraint row never cancels, so large barrier terms alone do not
+// make it "zero"). fwork: n doubles.
 Inertia factorize(int n, const int* ap, const int* ai, const double* ax, const int* lp,
-                  const int* parent, double zero_pivot_tolerance, int* li, double* lx, double* d,
-                  double* d_inverse, int* iwork, double* fwork);
+                  const int* li, const int* row_start, const int* row_column, const int* row_slot,
+                  double zero_pivot_tolerance, double* lx, double* d, double* d_inverse,
+                  double* fwork);
 
 // Solves L D L^T x = b in place (x holds b on entry), in the permuted numbering.
 void solveInPlace(int n, const int* lp, const int* li, const double* lx, const double* d_inverse,
@@ -154,7 +170,6 @@ class SparseLdlt {
   int n_ = 0;
   std::vector<int> order_;  // order_[k]: original index of pivot k
   SymbolicFactor symbolic_;
-  std::vector<int> li_, iwork_;
   std::vector<double> ax_, lx_, d_, d_inverse_, fwork_;
 };
 

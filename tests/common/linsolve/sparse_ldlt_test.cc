@@ -279,12 +279,12 @@ TEST(SparseLdltTest, FixUpMatchesEveryDelayedRowToItsOwnEarlierVariable) {
     ASSERT_TRUE(analyseSymbolic(4, 7, rows.data(), cols.data(), 0, order, &symbolic));
     std::vector<double> ax(symbolic.ai.size(), 0.0);
     for (std::size_t e = 0; e < values.size(); ++e) ax[symbolic.entry_slot[e]] += values[e];
-    std::vector<int> li(static_cast<std::size_t>(symbolic.factorNonzeros())), iwork(16);
-    std::vector<double> lx(li.size()), d(4), d_inverse(4), fwork(4);
-    const Inertia inertia = factorize(4, symbolic.ap.data(), symbolic.ai.data(), ax.data(),
-                                      symbolic.lp.data(), symbolic.parent.data(), 1e-12, li.data(),
-                                      lx.data(), d.data(), d_inverse.data(), iwork.data(),
-                                      fwork.data());
+    std::vector<double> lx(static_cast<std::size_t>(symbolic.factorNonzeros())), d(4), d_inverse(4),
+        fwork(4);
+    const Inertia inertia = factorize(
+        4, symbolic.ap.data(), symbolic.ai.data(), ax.data(), symbolic.lp.data(),
+        symbolic.li.data(), symbolic.row_start.data(), symbolic.row_column.data(),
+        symbolic.row_slot.data(), 1e-12, lx.data(), d.data(), d_inverse.data(), fwork.data());
     if (order == naive) {
       EXPECT_EQ(d[2], 0.0);
       EXPECT_EQ(inertia.zero, 1);

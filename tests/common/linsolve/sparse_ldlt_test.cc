@@ -296,6 +296,65 @@ TEST(SparseLdltTest, FixUpMatchesEveryDelayedRowToItsOwnEarlierVariable) {
   }
 }
 
+TEST(SparseLdltTest, RowPatternsAreTheFillOfLInAnOrderThatRespectsDependencies) {
+  for (const unsigned seed : {3u, 11u}) {
+    const Triplets t = kkt(8, seed == 3u ? 0.1 : 0.0, 2, seed);
+    SymmetricGraph graph;
+    ASSERT_TRUE(
+        buildGraph(t.n, static_cast<int>(t.rows.size()), t.rows.data(), t.cols.data(), 0, &graph));
+    const std::vector<int> order = eliminationOrder(graph, t.delayed, Ordering::kMinimumDegree);
+    SymbolicFactor symbolic;
+    ASSERT_TRUE(analyseSymbolic(t.n, static_cast<int>(t.rows.size()), t.rows.data(), t.cols.data(),
+                                0, order, &symbolic));
+    // The fill by elimination on the permuted pattern (dense, booleans).
+    std::vector<int> position(t.n);
+    for (int k = 0; k < t.n; ++k) position[order[k]] = k;
+    std::vector<std::vector<char>> filled(t.n, std::vector<char>(t.n, 0));
+    for (std::size_t e = 0; e < t.rows.size(); ++e) {
+      const int i = position[t.rows[e]];
+      const int j = position[t.cols[e]];
+      filled[std::max(i, j)][std::min(i, j)] = 1;
+    }
+    for (int c = 0; c < t.n; ++c) {
+      for (int i = c + 1; i < t.n; ++i) {
+        if (!filled[i][c]) continue;
+        for (int j = c + 1; j < i; ++j) {
+          if (filled[j][c]) filled[i][j] = 1;
+        }
+      }
+    }
+    int expected_nonzeros = 0;
+    for (int i = 0; i < t.n; ++i) {
+      for (int c = 0; c < i; ++c) expected_nonzeros += filled[i][c];
+    }
+    ASSERT_EQ(symbolic.factorNonzeros(), expected_nonzeros);
+    ASSERT_EQ(symbolic.row_start[t.n], expected_nonzeros);
+    for (int k = 0; k < t.n; ++k) {
+      std::vector<int> done;
+      for (int q = symbolic.row_start[k]; q < symbolic.row_start[k + 1]; ++q) {
+        const int c = symbolic.row_column[q];
+        ASSERT_LT(c, k);
+        EXPECT_TRUE(filled[k][c]) << "L(" << k << ", " << c << ") is not in the fill";
+        ASSERT_GE(symbolic.row_slot[q], symbolic.lp[c]);
+        ASSERT_LT(symbolic.row_slot[q], symbolic.lp[c + 1]);
+        EXPECT_EQ(symbolic.li[symbolic.row_slot[q]], k);
+        // L(k, c) needs every L(k, c') with L(c, c') != 0 first.
+        for (int c2 = 0; c2 < c; ++c2) {
+          if (filled[c][c2] && filled[k][c2]) {
+            EXPECT_NE(std::find(done.begin(), done.end(), c2), done.end())
+                << "row " << k << ": column " << c << " before " << c2;
+          }
+        }
+        done.push_back(c);
+      }
+    }
+    for (int c = 0; c < t.n; ++c) {
+      EXPECT_TRUE(std::is_sorted(symbolic.li.begin() + symbolic.lp[c],
+                                 symbolic.li.begin() + symbolic.lp[c + 1]));
+    }
+  }
+}
+
 TEST(SparseLdltTest, OrderingNamesRoundTrip) {
   for (const Ordering o : {Ordering::kMinimumDegree, Ordering::kApproximateMinimumDegree}) {
     Ordering parsed{};

@@ -61,6 +61,15 @@ int checksum(const int* order, int n) {
   return static_cast<int>(sum & 0x7fffffffu);
 }
 
+// The order's checksum, kept in IKEEP after the analysis id (n >= 3) so that a factorisation
+// need not walk the order again; computed for smaller n.
+void keepChecksum(int* ikeep, int n) {
+  if (n >= 3) ikeep[2 * n + 2] = checksum(keptOrder(ikeep), n);
+}
+int keptChecksum(int* ikeep, int n) {
+  return n >= 3 ? ikeep[2 * n + 2] : checksum(keptOrder(ikeep), n);
+}
+
 // Offsets of the arrays in IW and A for given sizes.
 struct Layout {
   std::int64_t n, nz, nnz_a, nnz_l;
@@ -151,6 +160,7 @@ bool orderInto(int n, int nz, const int* irn, const int* icn, const std::vector<
   std::copy(order.begin(), order.end(), keptOrder(ikeep));
   for (int i = 0; i < n; ++i) keptDelayed(ikeep, n)[i] = delayed[i] ? 1 : 0;
   keptMagic(ikeep, n) = kMagic;
+  keepChecksum(ikeep, n);
   return true;
 }
 
@@ -216,26 +226,50 @@ void analyse(int* n_in, int* nz_in, const int* irn, const int* icn, int* /*iw*/,
   *ops = flops;
 }
 
-void factorize(int* n_in, int* nz_in, const int* irn, const int* icn, double* a, int* la, int* iw,
-               int* liw, int* ikeep, int* /*nsteps*/, int* maxfrt, int* /*iw1*/, int* /*icntl*/,
-               double* cntl, int* info) {
-  std::fill(info, info + kInfoSize, 0);
-  const int n = *n_in;
-  const int nz = *nz_in;
-  if (n < 1 || nz < 0 || keptMagic(ikeep, n) != kMagic) {
-    fail(info, -1, n);
-    return;
+namespace {
+
+// The structure in IW (valid for the current order and analysis) and A's values scattered into
+// the permuted upper triangle, when IW holds the structure of the current order, both arrays are
+// large enough and no row that the order does not delay has a zero diagonal in these values.
+// The diagonal of original row order[k] is the last entry of column k, summed from the same
+// entries in the same order as the full path sums it. Otherwise false: take the full path.
+bool scatterWithKeptStructure(int n, int nz, double* a, int la, const int* iw, int liw, int* ikeep,
+                              Layout* layout) {
+  const int analysis_id = keptAnalysisId(ikeep, n);
+  if (analysis_id == 0 || liw < kHeader || iw[0] != kMagic || iw[1] != n || iw[2] != nz ||
+      iw[6] != analysis_id || iw[5] != keptChecksum(ikeep, n)) {
+    return false;
   }
+  layout->nnz_a = iw[3];
+  layout->nnz_l = iw[4];
+  if (layout->ints() > liw || layout->reals() > la) return false;
+  const int* ap = iw + layout->ap();
+  const int* ai = iw + layout->ai();
+  const int* slot = iw + layout->slot();
+  double* ax = a + layout->ax();
+  std::fill(ax, ax + layout->nnz_a, 0.0);
+  for (int e = 0; e < nz; ++e) ax[slot[e]] += a[e];
+  const int* order = keptOrder(ikeep);
+  const int* kept_delayed = keptDelayed(ikeep, n);
+  for (int k = 0; k < n; ++k) {
+    const int last = ap[k + 1] - 1;
+    const double diagonal = last >= ap[k] && ai[last] == k ? ax[last] : 0.0;
+    if (diagonal == 0.0 && kept_delayed[order[k]] == 0) return false;
+  }
+  return true;
+}
+
+// The full path: orders again if a row that the order does not delay has a zero diagonal in
+// these values, writes the structure into IW unless IW holds the current order's, checks the
+// sizes and scatters A's values. False (INFO's flag set) on an error.
+bool prepareFactorisation(int n, int nz, const int* irn, const int* icn, double* a, int la, int* iw,
+                          int liw, int* ikeep, int* info, Layout* layout) {
   // Rows whose diagonal is zero in these values must wait for a neighbour; if the order does
   // not already delay them all, order again (Ipopt's KKT with delta_c = 0 has a zero block).
   // Reused per thread: no allocation per factorisation once the size is reached.
   thread_local std::vector<double> diagonal;
   diagonal.assign(static_cast<std::size_t>(n), 0.0);
   for (int e = 0; e < nz; ++e) {
-    if (irn[e] < 1 || irn[e] > n || icn[e] < 1 || icn[e] > n) {
-      fail(info, 1, 0);  // an index out of range (the analysis rejects the same)
-      return;
-    }
     if (irn[e] == icn[e]) diagonal[irn[e] - 1] += a[e];
   }
   const int* kept_delayed = keptDelayed(ikeep, n);
@@ -246,68 +280,100 @@ void factorize(int* n_in, int* nz_in, const int* irn, const int* icn, double* a,
     for (int i = 0; i < n; ++i) delayed[i] = kept_delayed[i] != 0 || diagonal[i] == 0.0;
     if (!orderInto(n, nz, irn, icn, delayed, ikeep)) {
       fail(info, 1, 0);
-      return;
+      return false;
     }
   }
   const int* order = keptOrder(ikeep);
-  const int order_sum = checksum(order, n);
+  const int order_sum = keptChecksum(ikeep, n);
   const int analysis_id = keptAnalysisId(ikeep, n);
-  const bool symbolic_valid = analysis_id != 0 && *liw >= kHeader && iw[0] == kMagic &&
-                              iw[1] == n && iw[2] == nz && iw[5] == order_sum &&
-                              iw[6] == analysis_id;
-  Layout layout{n, nz, 0, 0};
+  const bool symbolic_valid = analysis_id != 0 && liw >= kHeader && iw[0] == kMagic && iw[1] == n &&
+                              iw[2] == nz && iw[5] == order_sum && iw[6] == analysis_id;
   if (symbolic_valid) {
-    layout.nnz_a = iw[3];
-    layout.nnz_l = iw[4];
-    if (layout.ints() > *liw) {
-      fail(info, -3, clampToInt(layout.ints()));
-      return;
+    layout->nnz_a = iw[3];
+    layout->nnz_l = iw[4];
+    if (layout->ints() > liw) {
+      fail(info, -3, clampToInt(layout->ints()));
+      return false;
     }
   } else {
     linsolve::SymbolicFactor symbolic;
     if (!symbolicFor(n, nz, irn, icn, order, &symbolic)) {
       fail(info, -1, n);
-      return;
+      return false;
     }
-    layout.nnz_a = static_cast<std::int64_t>(symbolic.ai.size());
-    layout.nnz_l = symbolic.factorNonzeros();
-    if (layout.ints() > *liw) {
-      fail(info, -3, clampToInt(layout.ints()));
-      return;
+    layout->nnz_a = static_cast<std::int64_t>(symbolic.ai.size());
+    layout->nnz_l = symbolic.factorNonzeros();
+    if (layout->ints() > liw) {
+      fail(info, -3, clampToInt(layout->ints()));
+      return false;
     }
     iw[0] = 0;  // invalid until complete
     iw[1] = n;
     iw[2] = nz;
-    iw[3] = clampToInt(layout.nnz_a);
-    iw[4] = clampToInt(layout.nnz_l);
+    iw[3] = clampToInt(layout->nnz_a);
+    iw[4] = clampToInt(layout->nnz_l);
     iw[5] = order_sum;
     iw[6] = analysis_id;
     iw[7] = 0;
-    std::copy(order, order + n, iw + layout.order());
-    std::copy(symbolic.ap.begin(), symbolic.ap.end(), iw + layout.ap());
-    std::copy(symbolic.ai.begin(), symbolic.ai.end(), iw + layout.ai());
-    std::copy(symbolic.entry_slot.begin(), symbolic.entry_slot.end(), iw + layout.slot());
-    std::copy(symbolic.lp.begin(), symbolic.lp.end(), iw + layout.lp());
-    std::copy(symbolic.li.begin(), symbolic.li.end(), iw + layout.li());
-    std::copy(symbolic.row_start.begin(), symbolic.row_start.end(), iw + layout.row_start());
-    std::copy(symbolic.row_column.begin(), symbolic.row_column.end(), iw + layout.row_column());
-    std::copy(symbolic.row_slot.begin(), symbolic.row_slot.end(), iw + layout.row_slot());
+    std::copy(order, order + n, iw + layout->order());
+    std::copy(symbolic.ap.begin(), symbolic.ap.end(), iw + layout->ap());
+    std::copy(symbolic.ai.begin(), symbolic.ai.end(), iw + layout->ai());
+    std::copy(symbolic.entry_slot.begin(), symbolic.entry_slot.end(), iw + layout->slot());
+    std::copy(symbolic.lp.begin(), symbolic.lp.end(), iw + layout->lp());
+    std::copy(symbolic.li.begin(), symbolic.li.end(), iw + layout->li());
+    std::copy(symbolic.row_start.begin(), symbolic.row_start.end(), iw + layout->row_start());
+    std::copy(symbolic.row_column.begin(), symbolic.row_column.end(), iw + layout->row_column());
+    std::copy(symbolic.row_slot.begin(), symbolic.row_slot.end(), iw + layout->row_slot());
     iw[0] = kMagic;
   }
-  if (layout.reals() > *la) {
-    fail(info, -4, clampToInt(layout.reals()));
+  if (layout->reals() > la) {
+    fail(info, -4, clampToInt(layout->reals()));
+    return false;
+  }
+  const int* slot = iw + layout->slot();
+  double* ax = a + layout->ax();
+  std::fill(ax, ax + layout->nnz_a, 0.0);
+  for (int e = 0; e < nz; ++e) ax[slot[e]] += a[e];
+  return true;
+}
+
+}  // namespace
+
+void factorize(int* n_in, int* nz_in, const int* irn, const int* icn, double* a, int* la, int* iw,
+               int* liw, int* ikeep, int* /*nsteps*/, int* maxfrt, int* /*iw1*/, int* /*icntl*/,
+               double* cntl, int* info) {
+  std::fill(info, info + kInfoSize, 0);
+  const int n = *n_in;
+  const int nz = *nz_in;
+  if (n < 1 || nz < 0 || keptMagic(ikeep, n) != kMagic) {
+    fail(info, -1, n);
     return;
   }
-  const int* ap = iw + layout.ap();
-  const int* ai = iw + layout.ai();
-  const int* slot = iw + layout.slot();
-  double* ax = a + layout.ax();
-  std::fill(ax, ax + layout.nnz_a, 0.0);
-  for (int e = 0; e < nz; ++e) ax[slot[e]] += a[e];
-  const linsolve::Inertia inertia = linsolve::factorize(
-      n, ap, ai, ax, iw + layout.lp(), iw + layout.li(), iw + layout.row_start(),
-      iw + layout.row_column(), iw + layout.row_slot(), zeroPivotTolerance(cntl), a + layout.lx(),
-      a + layout.d(), a + layout.d_inverse(), a + layout.fwork());
+  // An index out of range is refused, not read (the analysis rejects the same). For an index i
+  // in [1, n] both i - 1 and n - i lie in [0, n - 1]; for any other int one of them, taken
+  // modulo 2^32, has its top bit set. One pass of ORs, which the compiler vectorises.
+  std::uint32_t signs = 0;
+  const std::uint32_t size = static_cast<std::uint32_t>(n);
+  for (int e = 0; e < nz; ++e) {
+    const std::uint32_t i = static_cast<std::uint32_t>(irn[e]);
+    const std::uint32_t j = static_cast<std::uint32_t>(icn[e]);
+    signs |= (i - 1u) | (size - i) | (j - 1u) | (size - j);
+  }
+  if ((signs & 0x80000000u) != 0) {
+    fail(info, 1, 0);
+    return;
+  }
+  // Nearly every factorisation of a solve has the structure of the one before: the short path.
+  Layout layout{n, nz, 0, 0};
+  if (!scatterWithKeptStructure(n, nz, a, *la, iw, *liw, ikeep, &layout) &&
+      !prepareFactorisation(n, nz, irn, icn, a, *la, iw, *liw, ikeep, info, &layout)) {
+    return;
+  }
+  const linsolve::Inertia inertia =
+      linsolve::factorize(n, iw + layout.ap(), iw + layout.ai(), a + layout.ax(), iw + layout.lp(),
+                          iw + layout.li(), iw + layout.row_start(), iw + layout.row_column(),
+                          iw + layout.row_slot(), zeroPivotTolerance(cntl), a + layout.lx(),
+                          a + layout.d(), a + layout.d_inverse(), a + layout.fwork());
   *maxfrt = n;  // Ipopt hands solve() a work array W of this length
   info[kNegativeEigenvalues] = inertia.negative;
   info[kRealsUsed] = clampToInt(layout.reals());

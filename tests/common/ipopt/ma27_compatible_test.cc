@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -121,9 +122,16 @@ TEST(Ma27CompatibleTest, AsksForMoreMemoryAndReportsSingularity) {
   }
   EXPECT_EQ(factorize(kkt, &run), 3);
   EXPECT_LT(run.info[1], kkt.n) << "the rank";
-  // An index out of range is refused, not read.
-  kkt.irn[0] = kkt.n + 1;
-  EXPECT_EQ(factorize(kkt, &run), 1);
+  // An index out of range is refused, not read: in either array, at either end of the int range.
+  for (const int bad :
+       {kkt.n + 1, 0, -1, std::numeric_limits<int>::min(), std::numeric_limits<int>::max()}) {
+    for (std::vector<int>* indices : {&kkt.irn, &kkt.icn}) {
+      Kkt broken = kkt;
+      (indices == &kkt.irn ? broken.irn : broken.icn)[2] = bad;
+      EXPECT_EQ(factorize(broken, &run), 1) << "index " << bad;
+    }
+  }
+  EXPECT_EQ(factorize(kkt, &run), 3) << "the unbroken matrix still factorises (singular)";
 }
 
 // Solves with the factor in run and returns the residual norm against the dense matrix.

@@ -18,6 +18,7 @@
 #include "agent/delay_inbox.h"
 #include "agent/delay_model.h"
 #include "agent/openssl_plan_signature.h"
+#include "common/core/cpu_time.h"
 #include "common/dds/dds_trajectory_bus.h"
 #include "common/dds/endpoints.h"
 #include "common/dds/participant.h"
@@ -720,7 +721,8 @@ class Daemon {
     }
   }
 
-  void publishLog(const AgentStepLog& log) {
+  void publishLog(AgentStepLog& log) {
+    log.process_cpu_s = processCpuTime_s();
     if (!log_writer_.write(log)) {
       ++log_failures_;
       warn("step %llu: the step log could not be written (recorder too slow?)",

@@ -26,6 +26,13 @@ struct RealTimeTiming {
   double mean_command_delay_ms = 0.0;
   double max_command_delay_ms = 0.0;
   double mean_predicted_ms = 0.0;
+  // Everything the agent processes cost (CPU, all threads) per simulated second and agent over
+  // the window: the sum over agents of the CPU between each one's first and last record at or
+  // after after_s (a restarted process's CPU added whole), over the sum of the simulated time
+  // between them (in real time the same as wall time). Agents with fewer than two such
+  // records, or without process_cpu_s, are left out; none left gives 0.
+  int cpu_agents = 0;
+  double cpu_s_per_sim_s_per_agent = 0.0;
 };
 
 // Lockstep rows are ignored; no real-time row at or after after_s gives agent_steps = 0.

@@ -51,6 +51,7 @@ class CsvReader {
   }
 
   int lineNumber() const { return line_number_; }
+  bool has(const std::string& name) const { return columns_.count(name) != 0; }
   const std::string& source() const { return source_; }
 
   const std::string& text(const std::string& name) const { return fields_[columns_.at(name)]; }
@@ -275,6 +276,8 @@ std::vector<DaemonStepRow> readDaemonCsv(std::istream& in, const std::string& so
   CsvReader csv(in, source_name,
                 {"t_s", "agent", "mode", "step_wall_ms", "overrun", "deadline_missed",
                  "command_delay_ms", "measurement_age_ms", "predicted_ms", "skipped_before"});
+  // process_cpu_s came later: a daemon.csv without it still reads, its CPU unknown.
+  const bool has_cpu = csv.has("process_cpu_s");
   std::vector<DaemonStepRow> rows;
   while (csv.next()) {
     DaemonStepRow row;
@@ -294,6 +297,10 @@ std::vector<DaemonStepRow> readDaemonCsv(std::istream& in, const std::string& so
     const long long skipped = csv.integer("skipped_before");
     if (skipped < 0) csv.failAt("skipped_before", "expected a step count >= 0");
     row.skipped_before = static_cast<std::uint64_t>(skipped);
+    if (has_cpu) {
+      row.process_cpu_s = csv.finiteNumber("process_cpu_s");
+      if (row.process_cpu_s < 0.0) csv.failAt("process_cpu_s", "expected a CPU time >= 0");
+    }
     rows.push_back(row);
   }
   return rows;

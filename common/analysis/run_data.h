@@ -54,6 +54,8 @@ struct DaemonStepRow {
   double measurement_age_s = 0.0;    // step time minus the measurement's stamp
   double predicted_s = 0.0;          // latency compensation's prediction (0: off)
   std::uint64_t skipped_before = 0;  // real time: late steps skipped just before this one
+  // The agent process's CPU time when it sent the record; -1: not in the file (an older one).
+  double process_cpu_s = -1.0;
 };
 std::vector<DaemonStepRow> readDaemonCsv(std::istream& csv, const std::string& source_name);
 

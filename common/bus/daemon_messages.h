@@ -53,6 +53,9 @@ struct AgentStepLog {
   std::uint64_t skipped_before = 0;
   std::uint64_t delivery_timeout_count = 0;     // lockstep: expected samples not arrived in time
   std::vector<std::int32_t> silent_neighbours;  // in-neighbours unheard for > loss threshold
+  // The agent process's CPU time (user + system, all its threads: solve, codec, DDS) when it
+  // sent this record: the difference between two records is everything the agent cost between.
+  double process_cpu_s = 0.0;
 };
 
 // Real time: the shared wall-clock start of step 0, chosen by the leader.

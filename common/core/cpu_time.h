@@ -1,5 +1,5 @@
 // The calling thread's CPU time (CLOCK_THREAD_CPUTIME_ID): what a step, a fit or a solve used of
-// the processor, whatever else the process's threads did meanwhile.
+// the processor, whatever else the process's threads did meanwhile; and the process's.
 #pragma once
 
 #include <time.h>
@@ -13,5 +13,8 @@ inline double clockSeconds(clockid_t clock) {
 }
 
 inline double threadCpuTime_s() { return clockSeconds(CLOCK_THREAD_CPUTIME_ID); }
+
+// The whole process's CPU time (CLOCK_PROCESS_CPUTIME_ID): every thread, user and system.
+inline double processCpuTime_s() { return clockSeconds(CLOCK_PROCESS_CPUTIME_ID); }
 
 }  // namespace dnmpc

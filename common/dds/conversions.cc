@@ -343,6 +343,7 @@ void toIdl(const AgentStepLog& log, dnmpc_idl::AgentStepLog* idl) {
   idl->skipped_before(log.skipped_before);
   idl->delivery_timeout_count(log.delivery_timeout_count);
   idl->silent_neighbours().assign(log.silent_neighbours.begin(), log.silent_neighbours.end());
+  idl->process_cpu_s(log.process_cpu_s);
 }
 
 void fromIdl(const dnmpc_idl::AgentStepLog& idl, AgentStepLog* log) {
@@ -379,6 +380,7 @@ void fromIdl(const dnmpc_idl::AgentStepLog& idl, AgentStepLog* log) {
   log->skipped_before = idl.skipped_before();
   log->delivery_timeout_count = idl.delivery_timeout_count();
   log->silent_neighbours.assign(idl.silent_neighbours().begin(), idl.silent_neighbours().end());
+  log->process_cpu_s = idl.process_cpu_s();
 }
 
 void toIdl(const RunStart& start, dnmpc_idl::RunStart* idl) {

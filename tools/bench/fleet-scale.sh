@@ -8,7 +8,9 @@
 # loopback counters count its bytes only. Needs root (for the namespace) and a build
 # (tools/build.sh). Prints a Markdown table, one row per run:
 #   CPU s per simulated s per agent: user + system CPU of every process of the run (agents,
-#     recorder, launcher; start-up, discovery and shut-down included) / duration / agents;
+#     recorder, launcher; start-up, discovery and shut-down included) / duration / agents; in
+#     real time also the agent processes' own from t = 5 s (metrics.json real_time_after_5s
+#     cpu_s_per_sim_s_per_agent, from daemon.csv process_cpu_s);
 #   real time: overrun rate (agent steps longer than T, recorder_summary.yaml overrun_rate) and
 #     the steps skipped by agents more than a step behind, overall and from t = 5 s (dnmpc-report
 #     metrics.json real_time_after_5s); lockstep: wall s per simulated s;
@@ -63,6 +65,7 @@ run_one() {  # $1 agents, $2 mode, $3 discovery
       skipped5=$(metric_value skipped_steps "$out")
       rate5=$(metric_value overrun_rate "$out")  # dnmpc-report's, not computed again here
       timing="$timing; from 5 s: $(awk -v r="$rate5" 'BEGIN { printf "%.2f %%", 100 * r }') ($overruns5 in $steps5, $skipped5 skipped)"
+      cpu="$cpu; from 5 s, agent processes: $(awk -v c="$(metric_value cpu_s_per_sim_s_per_agent "$out")" 'BEGIN { printf "%.4f", c }')"
     fi
   else
     timing="$(summary_value wall_s_per_sim_s "$out") wall s per sim s"

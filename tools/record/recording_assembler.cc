@@ -132,7 +132,9 @@ void RecordingAssembler::writeStepRecord(const AgentStepLog& log) {
   put(out, log.measurement_age_s * 1e3);
   out << ',';
   put(out, log.predicted_s * 1e3);
-  out << ',' << log.skipped_before << '\n';
+  out << ',' << log.skipped_before << ',';
+  put(out, log.process_cpu_s);
+  out << '\n';
 }
 
 void RecordingAssembler::writeDrops(Held* held) {

@@ -32,7 +32,7 @@ namespace dnmpc {
 inline constexpr const char* kDaemonStepsHeader =
     "t_s,agent,step,mode,tick_lateness_ms,step_wall_ms,overrun,overrun_count,deadline_missed,"
     "delivery_timeouts,silent_neighbours,command_delay_ms,measurement_age_ms,predicted_ms,"
-    "skipped_before";
+    "skipped_before,process_cpu_s";
 
 struct RecordingStats {
   std::uint64_t records = 0;  // step records (final ones not counted)

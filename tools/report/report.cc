@@ -476,9 +476,13 @@ Json realTimeTimingJson(const RealTimeTiming& timing) {
   j["mean_command_delay_ms"] = timing.mean_command_delay_ms;
   j["max_command_delay_ms"] = timing.max_command_delay_ms;
   j["mean_predicted_ms"] = timing.mean_predicted_ms;
+  j["cpu_agents"] = timing.cpu_agents;
+  j["cpu_s_per_sim_s_per_agent"] = timing.cpu_s_per_sim_s_per_agent;
   j["definition"] =
       "real-time agent-steps (daemon.csv) from t = after_s: overrun = longer than T, deadline "
-      "miss = ended after its tick + T, skipped = late steps skipped just before them";
+      "miss = ended after its tick + T, skipped = late steps skipped just before them; CPU = "
+      "the agent processes' CPU (all threads, process_cpu_s) between each agent's first and "
+      "last record from after_s, over the simulated time between them";
   return j;
 }
 

@@ -38,6 +38,38 @@ TEST(RealTimeTiming, CountsTheRealTimeStepsFromTheWindowOn) {
   EXPECT_DOUBLE_EQ(timing.mean_predicted_ms, 0.5);
 }
 
+// The agent processes' CPU from the window on: each agent's CPU between its first and last
+// record there over the simulated time between them, summed over the agents; a CPU time that
+// falls is a restarted process, whose CPU counts whole.
+TEST(RealTimeTiming, AgentProcessCpuPerSimulatedSecondFromTheWindowOn) {
+  std::istringstream csv(
+      "t_s,agent,step,mode,tick_lateness_ms,step_wall_ms,overrun,overrun_count,deadline_missed,"
+      "delivery_timeouts,silent_neighbours,command_delay_ms,measurement_age_ms,predicted_ms,"
+      "skipped_before,process_cpu_s\n"
+      "4.0,1,40,realtime,0,10,0,0,0,0,,10,0,0,0,0.5\n"  // before the window: not counted
+      "5.0,1,50,realtime,0,10,0,0,0,0,,10,0,0,0,1.0\n"
+      "5.0,2,50,realtime,0,10,0,0,0,0,,10,0,0,0,2.0\n"
+      "6.0,1,60,realtime,0,10,0,0,0,0,,10,0,0,0,1.02\n"
+      "6.0,2,60,realtime,0,10,0,0,0,0,,10,0,0,0,0.01\n"  // agent 2 restarted: 0.01 s new CPU
+      "7.0,1,70,realtime,0,10,0,0,0,0,,10,0,0,0,1.06\n"
+      "7.0,2,70,realtime,0,10,0,0,0,0,,10,0,0,0,0.04\n"
+      "7.0,3,70,realtime,0,10,0,0,0,0,,10,0,0,0,9.0\n");  // one record: no interval
+  const RealTimeTiming timing = realTimeTiming(readDaemonCsv(csv, "daemon.csv"), 5.0);
+  EXPECT_EQ(timing.agent_steps, 7u);
+  EXPECT_EQ(timing.cpu_agents, 2);
+  // agent 1: 0.06 CPU s in 2 s; agent 2: 0.01 + 0.03 in 2 s
+  EXPECT_NEAR(timing.cpu_s_per_sim_s_per_agent, (0.06 + 0.04) / 4.0, 1e-12);
+}
+
+TEST(RealTimeTiming, ADaemonCsvWithoutProcessCpuHasNoCpuFigure) {
+  const RealTimeTiming timing = realTimeTiming(
+      rowsOf("5,1,50,realtime,0,10,0,0,0,0,,10,0,0,0\n6,1,60,realtime,0,10,0,0,0,0,,10,0,0,0\n"),
+      5.0);
+  EXPECT_EQ(timing.agent_steps, 2u);
+  EXPECT_EQ(timing.cpu_agents, 0);
+  EXPECT_EQ(timing.cpu_s_per_sim_s_per_agent, 0.0);
+}
+
 TEST(RealTimeTiming, LockstepRowsAndAnEmptyWindowGiveNoSteps) {
   const RealTimeTiming lockstep =
       realTimeTiming(rowsOf("6,1,60,lockstep,0,1,0,0,0,0,,0,0,0,0\n"), 5.0);

@@ -181,9 +181,22 @@ TEST(RunDataTest, DaemonRowsReadTheirTimingColumns) {
   EXPECT_DOUBLE_EQ(rows[0].command_delay_s, 0.0425);
   EXPECT_DOUBLE_EQ(rows[0].predicted_s, 0.04);
   EXPECT_EQ(rows[0].skipped_before, 2u);
+  EXPECT_EQ(rows[0].process_cpu_s, -1.0) << "no process_cpu_s column: unknown";
   std::istringstream bad(header + "\n0.5,2,5,realtime,1.5,120,1,1,1,0,,42.5,0,40,-1\n");
   EXPECT_EQ(errorOf([&] { readDaemonCsv(bad, "d.csv"); }),
             "d.csv:2:15: (skipped_before) expected a step count >= 0");
+  std::istringstream with_cpu(header +
+                              ",process_cpu_s\n0.5,2,5,realtime,1.5,120,1,1,1,0,,42.5,0,40,2,"
+                              "3.25\n");
+  EXPECT_EQ(readDaemonCsv(with_cpu, "d.csv").at(0).process_cpu_s, 3.25);
+  std::istringstream negative_cpu(
+      header + ",process_cpu_s\n0.5,2,5,realtime,1.5,120,1,1,1,0,,42.5,0,40,2,-1\n");
+  EXPECT_EQ(errorOf([&] { readDaemonCsv(negative_cpu, "d.csv"); }),
+            "d.csv:2:16: (process_cpu_s) expected a CPU time >= 0");
+  std::istringstream nan_cpu(header +
+                             ",process_cpu_s\n0.5,2,5,realtime,1.5,120,1,1,1,0,,42.5,0,40,2,nan\n");
+  EXPECT_EQ(errorOf([&] { readDaemonCsv(nan_cpu, "d.csv"); }),
+            "d.csv:2:16: (process_cpu_s) expected a finite number, found 'nan'");
 }
 
 }  // namespace

@@ -1451,6 +1451,37 @@ TEST_F(MultiProcessTest, RealTimeRunRecordsEveryStepAndCountsOverruns) {
   EXPECT_EQ(std::to_string(overruns), summary.at("overrun_steps"));
   EXPECT_EQ(std::to_string(deadline_misses), summary.at("deadline_miss_steps"));
   RecordProperty("realtime_overrun_rate", summary.at("overrun_rate"));
+  // Each agent's process CPU (daemon.csv process_cpu_s, all its threads) never falls and grows
+  // by at least what its steps' own thread used (steps.csv step_cpu_ms) after the first record.
+  const int agent_column = columnIndex(daemon, "agent");
+  const int step_column = columnIndex(daemon, "step");
+  const int cpu_column = columnIndex(daemon, "process_cpu_s");
+  std::map<int, std::map<int, double>> process_cpu;  // agent -> step -> CPU s
+  for (const auto& row : readCsv(daemon)) {
+    process_cpu[std::stoi(row.at(agent_column))][std::stoi(row.at(step_column))] =
+        std::stod(row.at(cpu_column));
+  }
+  const std::string steps_csv = run + "/steps.csv";
+  const int steps_agent = columnIndex(steps_csv, "agent");
+  const int steps_time = columnIndex(steps_csv, "t_s");
+  const int steps_cpu = columnIndex(steps_csv, "step_cpu_ms");
+  std::map<int, double> step_cpu_after_first;  // agent -> sum of step_cpu_ms / 1e3 after step 0
+  for (const auto& row : readCsv(steps_csv)) {
+    if (std::stod(row.at(steps_time)) > 0.05) {
+      step_cpu_after_first[std::stoi(row.at(steps_agent))] += std::stod(row.at(steps_cpu)) * 1e-3;
+    }
+  }
+  ASSERT_EQ(process_cpu.size(), 5u);
+  for (const auto& [id, by_step] : process_cpu) {
+    double previous = 0.0;
+    for (const auto& [step, cpu_s] : by_step) {
+      EXPECT_GE(cpu_s, previous) << "agent " << id << " step " << step;
+      previous = cpu_s;
+    }
+    ASSERT_EQ(by_step.begin()->first, 0) << "agent " << id;
+    EXPECT_GE(by_step.rbegin()->second - by_step.begin()->second, step_cpu_after_first[id])
+        << "agent " << id;
+  }
   // Real time receives plans best effort unless told otherwise (dnmpc-agent --plan-delivery),
   // and every agent used its in-neighbours' plans (packets.csv: accepted; in the paper's
   // topology the leader too hears A2 and A3).

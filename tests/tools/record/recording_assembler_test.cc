@@ -127,6 +127,7 @@ TEST(RecordingAssembler, ShuffledRecordsGiveTheClosedLoopsFiles) {
   std::vector<AgentStepLog> logs;
   for (std::uint64_t n = 0; n < steps; ++n) {
     logs.push_back(makeLog(7, 3, n));
+    logs.back().process_cpu_s = 0.125 * static_cast<double>(n + 1);
     logs.push_back(makeLog(3, 7, n));
   }
   logs.push_back(makeFinal(7, 3, steps));
@@ -158,7 +159,12 @@ TEST(RecordingAssembler, ShuffledRecordsGiveTheClosedLoopsFiles) {
   }
   // daemon.csv: header and one row per step record, overrun flag of step 1 set.
   EXPECT_EQ(lineCount(actual.path() + "/daemon.csv"), 1 + 2 * static_cast<int>(steps));
-  EXPECT_NE(readFile(actual.path() + "/daemon.csv").find(",7,1,realtime,"), std::string::npos);
+  const std::string daemon = readFile(actual.path() + "/daemon.csv");
+  EXPECT_NE(daemon.find(",7,1,realtime,"), std::string::npos);
+  // The agent's process CPU is the last column (agent 7's step 3 sent it at 0.5 s).
+  EXPECT_EQ(daemon.substr(0, daemon.find('\n')), kDaemonStepsHeader);
+  EXPECT_NE(daemon.find(",7,3,realtime,"), std::string::npos);
+  EXPECT_NE(daemon.find(",0.5\n"), std::string::npos) << daemon;
 }
 
 TEST(RecordingAssembler, AStepWaitsForEveryAgentAndForTheDropsOfTheNextRecord) {
@@ -269,7 +275,8 @@ TEST(RecordingAssembler, StepsAnAgentSkippedAreNotWaitedFor) {
   // The drops the step-4 record carries (of the packets before the gap) are in packets.csv.
   const std::string packets = readFile(directory.path() + "/packets.csv");
   EXPECT_NE(packets.find("0.45,dropped,2,1,1,3,0,0.25,424,late"), std::string::npos) << packets;
-  EXPECT_NE(daemon_csv.str().find(",2\n"), std::string::npos);  // skipped_before of step 4
+  // skipped_before of step 4, then its process CPU (0: not set here)
+  EXPECT_NE(daemon_csv.str().find(",2,0\n"), std::string::npos) << daemon_csv.str();
 }
 
 TEST(RecordingAssembler, WriteAllWritesIncompleteStepsInOrder) {

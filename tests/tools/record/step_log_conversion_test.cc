@@ -143,6 +143,7 @@ TEST(AgentStepLogConversion, RoundTripKeepsEveryField) {
   log.deadline_missed = true;
   log.delivery_timeout_count = 1;
   log.silent_neighbours = {3, 5};
+  log.process_cpu_s = 12.375;
 
   const AgentStepLog back = throughCdr(log);
   EXPECT_EQ(back.agent_id, log.agent_id);
@@ -173,6 +174,7 @@ TEST(AgentStepLogConversion, RoundTripKeepsEveryField) {
   EXPECT_TRUE(back.deadline_missed);
   EXPECT_EQ(back.delivery_timeout_count, 1u);
   EXPECT_EQ(back.silent_neighbours, log.silent_neighbours);
+  EXPECT_EQ(back.process_cpu_s, log.process_cpu_s);
 }
 
 TEST(AgentStepLogConversion, AFinalRecordCarriesNoPlanAndAPartialPlanIsCutToWholeColumns) {

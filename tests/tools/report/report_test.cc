@@ -122,14 +122,14 @@ TEST(ReportTest, RealTimeRunsGetTheirTimingFromFiveSeconds) {
   const std::string header =
       "t_s,agent,step,mode,tick_lateness_ms,step_wall_ms,overrun,overrun_count,deadline_missed,"
       "delivery_timeouts,silent_neighbours,command_delay_ms,measurement_age_ms,predicted_ms,"
-      "skipped_before\n";
+      "skipped_before,process_cpu_s\n";
   {
     std::ofstream daemon(dir + "/daemon.csv");
-    daemon << header << "1,1,10,realtime,0,150,1,1,1,0,,150,0,0,2\n"
-           << "5,1,50,realtime,0,120,1,2,1,0,,120,0,0,1\n"
-           << "5,2,50,realtime,0,20,0,0,0,0,,20,0,0,0\n"
-           << "5.1,1,51,realtime,0,30,0,2,0,0,,30,0,0,0\n"
-           << "5.1,2,51,realtime,0,30,0,0,0,0,,30,0,0,0\n";
+    daemon << header << "1,1,10,realtime,0,150,1,1,1,0,,150,0,0,2,0.5\n"
+           << "5,1,50,realtime,0,120,1,2,1,0,,120,0,0,1,1.0\n"
+           << "5,2,50,realtime,0,20,0,0,0,0,,20,0,0,0,2.0\n"
+           << "5.1,1,51,realtime,0,30,0,2,0,0,,30,0,0,0,1.004\n"
+           << "5.1,2,51,realtime,0,30,0,0,0,0,,30,0,0,0,2.002\n";
   }
   ReportOptions options = optionsFor(dir);
   options.plots = false;
@@ -142,10 +142,13 @@ TEST(ReportTest, RealTimeRunsGetTheirTimingFromFiveSeconds) {
   EXPECT_DOUBLE_EQ(timing.at("overrun_rate").get<double>(), 0.25);
   EXPECT_EQ(timing.at("skipped_steps").get<int>(), 1);
   EXPECT_DOUBLE_EQ(timing.at("max_command_delay_ms").get<double>(), 120.0);
+  // The agent processes' CPU from 5 s: 0.004 + 0.002 CPU s over 0.1 + 0.1 simulated s.
+  EXPECT_EQ(timing.at("cpu_agents").get<int>(), 2);
+  EXPECT_NEAR(timing.at("cpu_s_per_sim_s_per_agent").get<double>(), 0.03, 1e-9);
 
   {
     std::ofstream daemon(dir + "/daemon.csv");
-    daemon << header << "5,1,50,sometimes,0,120,1,2,1,0,,120,0,0,1\n";
+    daemon << header << "5,1,50,sometimes,0,120,1,2,1,0,,120,0,0,1,1.0\n";
   }
   std::ostringstream bad_log;
   ASSERT_EQ(writeReport(options, bad_log).exit_code, 0) << bad_log.str();

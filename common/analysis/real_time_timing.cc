@@ -15,8 +15,9 @@ RealTimeTiming realTimeTiming(const std::vector<DaemonStepRow>& rows, double aft
   std::map<std::int32_t, std::vector<std::pair<std::int64_t, double>>> cpu_by_agent;
   for (const DaemonStepRow& row : rows) {
     if (!row.real_time || static_cast<double>(row.time_ns) * 1e-9 < after_s) continue;
-    if (row.process_cpu_s >= 0.0)
+    if (row.process_cpu_s >= 0.0) {
       cpu_by_agent[row.agent_id].emplace_back(row.time_ns, row.process_cpu_s);
+    }
     ++timing.agent_steps;
     timing.overruns += row.overrun ? 1 : 0;
     timing.deadline_misses += row.deadline_missed ? 1 : 0;
@@ -28,16 +29,17 @@ RealTimeTiming realTimeTiming(const std::vector<DaemonStepRow>& rows, double aft
   double cpu_s = 0.0;
   double sim_s = 0.0;
   for (auto& [agent, samples] : cpu_by_agent) {
-    if (samples.size() < 2) continue;
     std::sort(samples.begin(), samples.end());
+    // One process's CPU time never falls; a fall means records of two processes (an agent
+    // restarted with --rejoin), which the records cannot tell apart: such an agent is left out.
+    const bool one_process =
+        std::is_sorted(samples.begin(), samples.end(),
+                       [](const auto& a, const auto& b) { return a.second < b.second; });
+    const std::int64_t span_ns = samples.back().first - samples.front().first;
+    if (!one_process || span_ns <= 0) continue;
     ++timing.cpu_agents;
-    sim_s += static_cast<double>(samples.back().first - samples.front().first) * 1e-9;
-    for (std::size_t i = 1; i < samples.size(); ++i) {
-      const double step = samples[i].second - samples[i - 1].second;
-      // A CPU time that falls is a new process (an agent restarted with --rejoin): all of its
-      // CPU so far is new.
-      cpu_s += step >= 0.0 ? step : samples[i].second;
-    }
+    sim_s += static_cast<double>(span_ns) * 1e-9;
+    cpu_s += samples.back().second - samples.front().second;
   }
   if (sim_s > 0.0) timing.cpu_s_per_sim_s_per_agent = cpu_s / sim_s;
   if (timing.agent_steps == 0) return timing;

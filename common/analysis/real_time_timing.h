@@ -28,9 +28,10 @@ struct RealTimeTiming {
   double mean_predicted_ms = 0.0;
   // Everything the agent processes cost (CPU, all threads) per simulated second and agent over
   // the window: the sum over agents of the CPU between each one's first and last record at or
-  // after after_s (a restarted process's CPU added whole), over the sum of the simulated time
-  // between them (in real time the same as wall time). Agents with fewer than two such
-  // records, or without process_cpu_s, are left out; none left gives 0.
+  // after after_s, over the sum of the simulated time between them (in real time the same as
+  // wall time). Left out: agents without two records at different times there, without
+  // process_cpu_s, or whose CPU time falls (a restarted process: two processes' clocks);
+  // none left gives cpu_agents = 0 and 0.
   int cpu_agents = 0;
   double cpu_s_per_sim_s_per_agent = 0.0;
 };

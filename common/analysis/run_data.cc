@@ -297,7 +297,9 @@ std::vector<DaemonStepRow> readDaemonCsv(std::istream& in, const std::string& so
     const long long skipped = csv.integer("skipped_before");
     if (skipped < 0) csv.failAt("skipped_before", "expected a step count >= 0");
     row.skipped_before = static_cast<std::uint64_t>(skipped);
-    if (has_cpu) {
+    // Empty: the agent sent no usable CPU time (dnmpc-record writes none that is not finite
+    // and >= 0); the row's CPU is then unknown.
+    if (has_cpu && !csv.text("process_cpu_s").empty()) {
       row.process_cpu_s = csv.finiteNumber("process_cpu_s");
       if (row.process_cpu_s < 0.0) csv.failAt("process_cpu_s", "expected a CPU time >= 0");
     }

@@ -38,12 +38,15 @@ double zeroPivotTolerance(const double* cntl) {
 }
 
 // IKEEP (3n ints, kept by Ipopt across factorisations): the elimination order, then the rows
-// that the order delays until a neighbour is gone, then the magic number and (n >= 2) the id of
-// the analysis. IW and A are fresh arrays from Ipopt after every analysis and after every request
-// for more memory; freed memory can still hold an earlier solver's structure, so the structure in
-// IW is trusted only when it carries this analysis' id (and the current order's checksum).
+// that the order delays until a neighbour is gone, then the magic number, (n >= 2) the id of
+// the analysis and (n >= 3) the order's checksum. IW and A are fresh arrays from Ipopt after every
+// analysis and after every request for more memory; freed memory can still hold an earlier solver's
+// structure, so the structure in IW is trusted only when it carries this analysis' id (and the
+// current order's checksum).
 int* keptOrder(int* ikeep) { return ikeep; }
+const int* keptOrder(const int* ikeep) { return ikeep; }
 int* keptDelayed(int* ikeep, int n) { return ikeep + n; }
+const int* keptDelayed(const int* ikeep, int n) { return ikeep + n; }
 int& keptMagic(int* ikeep, int n) { return ikeep[2 * n]; }
 int keptAnalysisId(const int* ikeep, int n) { return n >= 2 ? ikeep[2 * n + 1] : 0; }
 
@@ -66,9 +69,7 @@ int checksum(const int* order, int n) {
 void keepChecksum(int* ikeep, int n) {
   if (n >= 3) ikeep[2 * n + 2] = checksum(keptOrder(ikeep), n);
 }
-int keptChecksum(int* ikeep, int n) {
-  return n >= 3 ? ikeep[2 * n + 2] : checksum(keptOrder(ikeep), n);
-}
+int keptChecksum(const int* ikeep, int n) { return n >= 3 ? ikeep[2 * n + 2] : checksum(ikeep, n); }
 
 // Offsets of the arrays in IW and A for given sizes.
 struct Layout {
@@ -233,8 +234,8 @@ namespace {
 // large enough and no row that the order does not delay has a zero diagonal in these values.
 // The diagonal of original row order[k] is the last entry of column k, summed from the same
 // entries in the same order as the full path sums it. Otherwise false: take the full path.
-bool scatterWithKeptStructure(int n, int nz, double* a, int la, const int* iw, int liw, int* ikeep,
-                              Layout* layout) {
+bool scatterWithKeptStructure(int n, int nz, double* a, int la, const int* iw, int liw,
+                              const int* ikeep, Layout* layout) {
   const int analysis_id = keptAnalysisId(ikeep, n);
   if (analysis_id == 0 || liw < kHeader || iw[0] != kMagic || iw[1] != n || iw[2] != nz ||
       iw[6] != analysis_id || iw[5] != keptChecksum(ikeep, n)) {

@@ -65,7 +65,12 @@ run_one() {  # $1 agents, $2 mode, $3 discovery
       skipped5=$(metric_value skipped_steps "$out")
       rate5=$(metric_value overrun_rate "$out")  # dnmpc-report's, not computed again here
       timing="$timing; from 5 s: $(awk -v r="$rate5" 'BEGIN { printf "%.2f %%", 100 * r }') ($overruns5 in $steps5, $skipped5 skipped)"
-      cpu="$cpu; from 5 s, agent processes: $(awk -v c="$(metric_value cpu_s_per_sim_s_per_agent "$out")" 'BEGIN { printf "%.4f", c }')"
+      local cpu_agents5 cpu5="n/a"
+      cpu_agents5=$(metric_value cpu_agents "$out")
+      if [ -n "$cpu_agents5" ] && [ "$cpu_agents5" -gt 0 ]; then
+        cpu5=$(awk -v c="$(metric_value cpu_s_per_sim_s_per_agent "$out")" 'BEGIN { printf "%.4f", c }')
+      fi
+      cpu="$cpu; from 5 s, agent processes: $cpu5 ($cpu_agents5 agents)"
     fi
   else
     timing="$(summary_value wall_s_per_sim_s "$out") wall s per sim s"

@@ -1,6 +1,7 @@
 #include "tools/record/recording_assembler.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace dnmpc {
@@ -133,7 +134,8 @@ void RecordingAssembler::writeStepRecord(const AgentStepLog& log) {
   out << ',';
   put(out, log.predicted_s * 1e3);
   out << ',' << log.skipped_before << ',';
-  put(out, log.process_cpu_s);
+  // A CPU time that cannot be one (from a sender gone wrong) is left empty: unknown.
+  if (std::isfinite(log.process_cpu_s) && log.process_cpu_s >= 0.0) put(out, log.process_cpu_s);
   out << '\n';
 }
 

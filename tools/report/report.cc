@@ -482,7 +482,8 @@ Json realTimeTimingJson(const RealTimeTiming& timing) {
       "real-time agent-steps (daemon.csv) from t = after_s: overrun = longer than T, deadline "
       "miss = ended after its tick + T, skipped = late steps skipped just before them; CPU = "
       "the agent processes' CPU (all threads, process_cpu_s) between each agent's first and "
-      "last record from after_s, over the simulated time between them";
+      "last record from after_s, over the simulated time between them, summed over the "
+      "cpu_agents agents with such records (not those restarted in the window)";
   return j;
 }
 

@@ -39,8 +39,8 @@ TEST(RealTimeTiming, CountsTheRealTimeStepsFromTheWindowOn) {
 }
 
 // The agent processes' CPU from the window on: each agent's CPU between its first and last
-// record there over the simulated time between them, summed over the agents; a CPU time that
-// falls is a restarted process, whose CPU counts whole.
+// record there over the simulated time between them, summed over the agents; an agent whose CPU
+// time falls (a restarted process) or with one record only is left out.
 TEST(RealTimeTiming, AgentProcessCpuPerSimulatedSecondFromTheWindowOn) {
   std::istringstream csv(
       "t_s,agent,step,mode,tick_lateness_ms,step_wall_ms,overrun,overrun_count,deadline_missed,"
@@ -50,15 +50,15 @@ TEST(RealTimeTiming, AgentProcessCpuPerSimulatedSecondFromTheWindowOn) {
       "5.0,1,50,realtime,0,10,0,0,0,0,,10,0,0,0,1.0\n"
       "5.0,2,50,realtime,0,10,0,0,0,0,,10,0,0,0,2.0\n"
       "6.0,1,60,realtime,0,10,0,0,0,0,,10,0,0,0,1.02\n"
-      "6.0,2,60,realtime,0,10,0,0,0,0,,10,0,0,0,0.01\n"  // agent 2 restarted: 0.01 s new CPU
+      "6.0,2,60,realtime,0,10,0,0,0,0,,10,0,0,0,0.01\n"  // agent 2 restarted: left out
       "7.0,1,70,realtime,0,10,0,0,0,0,,10,0,0,0,1.06\n"
       "7.0,2,70,realtime,0,10,0,0,0,0,,10,0,0,0,0.04\n"
       "7.0,3,70,realtime,0,10,0,0,0,0,,10,0,0,0,9.0\n");  // one record: no interval
   const RealTimeTiming timing = realTimeTiming(readDaemonCsv(csv, "daemon.csv"), 5.0);
   EXPECT_EQ(timing.agent_steps, 7u);
-  EXPECT_EQ(timing.cpu_agents, 2);
-  // agent 1: 0.06 CPU s in 2 s; agent 2: 0.01 + 0.03 in 2 s
-  EXPECT_NEAR(timing.cpu_s_per_sim_s_per_agent, (0.06 + 0.04) / 4.0, 1e-12);
+  EXPECT_EQ(timing.cpu_agents, 1);
+  // agent 1: 0.06 CPU s in 2 s
+  EXPECT_NEAR(timing.cpu_s_per_sim_s_per_agent, 0.03, 1e-12);
 }
 
 TEST(RealTimeTiming, ADaemonCsvWithoutProcessCpuHasNoCpuFigure) {

@@ -189,6 +189,9 @@ TEST(RunDataTest, DaemonRowsReadTheirTimingColumns) {
                               ",process_cpu_s\n0.5,2,5,realtime,1.5,120,1,1,1,0,,42.5,0,40,2,"
                               "3.25\n");
   EXPECT_EQ(readDaemonCsv(with_cpu, "d.csv").at(0).process_cpu_s, 3.25);
+  std::istringstream empty_cpu(header +
+                               ",process_cpu_s\n0.5,2,5,realtime,1.5,120,1,1,1,0,,42.5,0,40,2,\n");
+  EXPECT_EQ(readDaemonCsv(empty_cpu, "d.csv").at(0).process_cpu_s, -1.0) << "empty: unknown";
   std::istringstream negative_cpu(
       header + ",process_cpu_s\n0.5,2,5,realtime,1.5,120,1,1,1,0,,42.5,0,40,2,-1\n");
   EXPECT_EQ(errorOf([&] { readDaemonCsv(negative_cpu, "d.csv"); }),

@@ -122,15 +122,22 @@ TEST(Ma27CompatibleTest, AsksForMoreMemoryAndReportsSingularity) {
   }
   EXPECT_EQ(factorize(kkt, &run), 3);
   EXPECT_LT(run.info[1], kkt.n) << "the rank";
-  // An index out of range is refused, not read: in either array, at either end of the int range.
-  for (const int bad :
-       {kkt.n + 1, 0, -1, std::numeric_limits<int>::min(), std::numeric_limits<int>::max()}) {
-    for (std::vector<int>* indices : {&kkt.irn, &kkt.icn}) {
-      Kkt broken = kkt;
-      (indices == &kkt.irn ? broken.irn : broken.icn)[2] = bad;
-      EXPECT_EQ(factorize(broken, &run), 1) << "index " << bad;
+  // An index out of range is refused, not read: in either array, at either end of the int range,
+  // with the structure of the factorisation before in IW (the short path) and with a fresh IW.
+  const std::vector<int> kept_iw = run.iw;
+  for (const bool fresh : {false, true}) {
+    for (const int bad :
+         {kkt.n + 1, 0, -1, std::numeric_limits<int>::min(), std::numeric_limits<int>::max()}) {
+      for (const bool in_rows : {true, false}) {
+        Kkt broken = kkt;
+        (in_rows ? broken.irn : broken.icn)[2] = bad;
+        run.iw = kept_iw;
+        if (fresh) std::fill(run.iw.begin(), run.iw.end(), 0);
+        EXPECT_EQ(factorize(broken, &run), 1) << "index " << bad << (fresh ? ", fresh IW" : "");
+      }
     }
   }
+  run.iw = kept_iw;
   EXPECT_EQ(factorize(kkt, &run), 3) << "the unbroken matrix still factorises (singular)";
 }
 

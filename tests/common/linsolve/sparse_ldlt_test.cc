@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <functional>
 #include <limits>
 #include <random>
 
@@ -335,6 +336,8 @@ TEST(SparseLdltTest, RowPatternsAreTheFillOfLInAnOrderThatRespectsDependencies) 
         const int c = symbolic.row_column[q];
         ASSERT_LT(c, k);
         EXPECT_TRUE(filled[k][c]) << "L(" << k << ", " << c << ") is not in the fill";
+        EXPECT_EQ(std::find(done.begin(), done.end(), c), done.end())
+            << "L(" << k << ", " << c << ") twice";
         ASSERT_GE(symbolic.row_slot[q], symbolic.lp[c]);
         ASSERT_LT(symbolic.row_slot[q], symbolic.lp[c + 1]);
         EXPECT_EQ(symbolic.li[symbolic.row_slot[q]], k);
@@ -349,8 +352,11 @@ TEST(SparseLdltTest, RowPatternsAreTheFillOfLInAnOrderThatRespectsDependencies) 
       }
     }
     for (int c = 0; c < t.n; ++c) {
-      EXPECT_TRUE(std::is_sorted(symbolic.li.begin() + symbolic.lp[c],
-                                 symbolic.li.begin() + symbolic.lp[c + 1]));
+      EXPECT_TRUE(std::adjacent_find(symbolic.li.begin() + symbolic.lp[c],
+                                     symbolic.li.begin() + symbolic.lp[c + 1],
+                                     std::greater_equal<int>()) ==
+                  symbolic.li.begin() + symbolic.lp[c + 1])
+          << "column " << c << "'s rows are not strictly increasing";
     }
   }
 }

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <sstream>
 #include <string>
@@ -129,6 +130,8 @@ TEST(RecordingAssembler, ShuffledRecordsGiveTheClosedLoopsFiles) {
     logs.push_back(makeLog(7, 3, n));
     logs.back().process_cpu_s = 0.125 * static_cast<double>(n + 1);
     logs.push_back(makeLog(3, 7, n));
+    // A CPU time that cannot be one is written empty (unknown).
+    logs.back().process_cpu_s = n == 1 ? std::numeric_limits<double>::quiet_NaN() : -1.0;
   }
   logs.push_back(makeFinal(7, 3, steps));
   logs.push_back(makeFinal(3, 7, steps));
@@ -161,10 +164,32 @@ TEST(RecordingAssembler, ShuffledRecordsGiveTheClosedLoopsFiles) {
   EXPECT_EQ(lineCount(actual.path() + "/daemon.csv"), 1 + 2 * static_cast<int>(steps));
   const std::string daemon = readFile(actual.path() + "/daemon.csv");
   EXPECT_NE(daemon.find(",7,1,realtime,"), std::string::npos);
-  // The agent's process CPU is the last column (agent 7's step 3 sent it at 0.5 s).
+  // The agent's process CPU is the last column, on its own row: agent 7 sent 0.125 (n + 1) s at
+  // step n; agent 3's NaN and -1 are left empty.
   EXPECT_EQ(daemon.substr(0, daemon.find('\n')), kDaemonStepsHeader);
-  EXPECT_NE(daemon.find(",7,3,realtime,"), std::string::npos);
-  EXPECT_NE(daemon.find(",0.5\n"), std::string::npos) << daemon;
+  std::istringstream lines(daemon);
+  std::string line;
+  int rows_of_7 = 0;
+  int rows_of_3 = 0;
+  std::getline(lines, line);  // the header
+  while (std::getline(lines, line)) {
+    std::vector<std::string> fields;
+    std::istringstream row(line);
+    for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
+    if (line.back() == ',') fields.push_back("");  // getline drops an empty last field
+    ASSERT_GE(fields.size(), 3u) << line;
+    const std::string& cpu = fields.back();
+    if (fields[1] == "7") {
+      ++rows_of_7;
+      ASSERT_FALSE(cpu.empty()) << line;
+      EXPECT_EQ(std::stod(cpu), 0.125 * (std::stod(fields[2]) + 1.0)) << line;
+    } else {
+      ++rows_of_3;
+      EXPECT_EQ(cpu, "") << line;
+    }
+  }
+  EXPECT_EQ(rows_of_7, static_cast<int>(steps));
+  EXPECT_EQ(rows_of_3, static_cast<int>(steps));
 }
 
 TEST(RecordingAssembler, AStepWaitsForEveryAgentAndForTheDropsOfTheNextRecord) {

@@ -297,6 +297,86 @@ TEST(SparseLdltTest, FixUpMatchesEveryDelayedRowToItsOwnEarlierVariable) {
   }
 }
 
+// The up-looking LDL^T as Davis writes it ("Direct Methods for Sparse Linear Systems", ch. 4,
+// ldl_numeric): each row's pattern found by walking the elimination tree while it is
+// eliminated. The factorisation with the patterns found once must give the same L and D to the
+// last bit: the same operations in the same order.
+void referenceUpLookingLdlt(int n, const SymbolicFactor& symbolic, const std::vector<double>& ax,
+                            std::vector<double>* lx, std::vector<double>* d) {
+  const std::vector<int>& ap = symbolic.ap;
+  const std::vector<int>& ai = symbolic.ai;
+  const std::vector<int>& lp = symbolic.lp;
+  std::vector<int> li(static_cast<std::size_t>(symbolic.factorNonzeros()));
+  std::vector<int> marked(n, 0), pattern(n), stack(n), next_slot(lp.begin(), lp.end() - 1);
+  std::vector<double> y(n, 0.0), d_inverse(n);
+  lx->assign(li.size(), 0.0);
+  d->assign(n, 0.0);
+  for (int k = 0; k < n; ++k) {
+    double diagonal = 0.0;
+    int pattern_size = 0;
+    for (int p = ap[k]; p < ap[k + 1]; ++p) {
+      const int i = ai[p];
+      if (i == k) {
+        diagonal += ax[p];
+        continue;
+      }
+      y[i] += ax[p];
+      if (marked[i]) continue;
+      int depth = 0;
+      for (int node = i; node != -1 && node < k && !marked[node]; node = symbolic.parent[node]) {
+        marked[node] = 1;
+        stack[depth++] = node;
+      }
+      while (depth > 0) pattern[pattern_size++] = stack[--depth];
+    }
+    for (int t = pattern_size - 1; t >= 0; --t) {
+      const int c = pattern[t];
+      const double y_c = y[c];
+      const int end = next_slot[c];
+      for (int p = lp[c]; p < end; ++p) y[li[p]] -= (*lx)[p] * y_c;
+      const double l_kc = y_c * d_inverse[c];
+      li[end] = k;
+      (*lx)[end] = l_kc;
+      diagonal -= y_c * l_kc;
+      next_slot[c] = end + 1;
+      y[c] = 0.0;
+      marked[c] = 0;
+    }
+    (*d)[k] = diagonal;
+    d_inverse[k] = diagonal != 0.0 ? 1.0 / diagonal : 0.0;
+  }
+  EXPECT_EQ(li, symbolic.li) << "the reference puts L's entries where the symbolic factor does";
+}
+
+TEST(SparseLdltTest, FactorisationIsTheUpLookingAlgorithmBitForBit) {
+  for (const unsigned seed : {1u, 5u, 9u}) {
+    const Triplets t = kkt(12, seed == 9u ? 0.0 : 0.05, 3, seed);
+    for (const Ordering ordering :
+         {Ordering::kMinimumDegree, Ordering::kApproximateMinimumDegree}) {
+      SymmetricGraph graph;
+      ASSERT_TRUE(buildGraph(t.n, static_cast<int>(t.rows.size()), t.rows.data(), t.cols.data(), 0,
+                             &graph));
+      const std::vector<int> order = eliminationOrder(graph, t.delayed, ordering);
+      SymbolicFactor symbolic;
+      ASSERT_TRUE(analyseSymbolic(t.n, static_cast<int>(t.rows.size()), t.rows.data(),
+                                  t.cols.data(), 0, order, &symbolic));
+      std::vector<double> ax(symbolic.ai.size(), 0.0);
+      for (std::size_t e = 0; e < t.values.size(); ++e) ax[symbolic.entry_slot[e]] += t.values[e];
+      std::vector<double> lx(static_cast<std::size_t>(symbolic.factorNonzeros())), d(t.n),
+          d_inverse(t.n), fwork(t.n);
+      const Inertia inertia = factorize(
+          t.n, symbolic.ap.data(), symbolic.ai.data(), ax.data(), symbolic.lp.data(),
+          symbolic.li.data(), symbolic.row_start.data(), symbolic.row_column.data(),
+          symbolic.row_slot.data(), 1e-12, lx.data(), d.data(), d_inverse.data(), fwork.data());
+      ASSERT_EQ(inertia.zero, 0) << "seed " << seed;
+      std::vector<double> reference_lx, reference_d;
+      referenceUpLookingLdlt(t.n, symbolic, ax, &reference_lx, &reference_d);
+      EXPECT_EQ(lx, reference_lx) << "seed " << seed << ", " << toString(ordering);
+      EXPECT_EQ(d, reference_d) << "seed " << seed << ", " << toString(ordering);
+    }
+  }
+}
+
 TEST(SparseLdltTest, RowPatternsAreTheFillOfLInAnOrderThatRespectsDependencies) {
   for (const unsigned seed : {3u, 11u}) {
     const Triplets t = kkt(8, seed == 3u ? 0.1 : 0.0, 2, seed);

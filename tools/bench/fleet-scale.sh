@@ -68,9 +68,9 @@ run_one() {  # $1 agents, $2 mode, $3 discovery
       local cpu_agents5 cpu5="n/a"
       cpu_agents5=$(metric_value cpu_agents "$out")
       if [ -n "$cpu_agents5" ] && [ "$cpu_agents5" -gt 0 ]; then
-        cpu5=$(awk -v c="$(metric_value cpu_s_per_sim_s_per_agent "$out")" 'BEGIN { printf "%.4f", c }')
+        cpu5="$(awk -v c="$(metric_value cpu_s_per_sim_s_per_agent "$out")" 'BEGIN { printf "%.4f", c }') ($cpu_agents5 agents)"
       fi
-      cpu="$cpu; from 5 s, agent processes: $cpu5 ($cpu_agents5 agents)"
+      cpu="$cpu; from 5 s, agent processes: $cpu5"
     fi
   else
     timing="$(summary_value wall_s_per_sim_s "$out") wall s per sim s"

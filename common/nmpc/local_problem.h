@@ -24,7 +24,7 @@
 
 #include "common/core/types.h"
 #include "common/core/vehicle_model.h"
-#include "common/nmpc/model_derivatives.h"
+#include "common/core/model_derivatives.h"
 #include "common/nmpc/nlp_layout.h"
 #include "common/nmpc/nonlinear_program.h"
 #include "common/potential/collision_potential.h"

@@ -1,5 +1,6 @@
 # Mirrors common/
 add_subdirectory(core)
+add_subdirectory(vehicle)
 add_subdirectory(graph)
 add_subdirectory(settings)
 add_subdirectory(potential)

@@ -1,4 +1,4 @@
-#include "common/nmpc/model_derivatives.h"
+#include "common/core/model_derivatives.h"
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
-#include "common/nmpc/model_derivatives.h"
+#include "common/core/model_derivatives.h"
 
 #include <cmath>
 
-#include "common/nmpc/second_order.h"
+#include "common/core/second_order.h"
 
 namespace dnmpc {
 namespace {

@@ -1,0 +1,143 @@
+// A Vehicle whose derivatives come from automatic differentiation of its continuous dynamics,
+// written once, templated on the scalar. A model supplies a Dynamics type:
+//
+//   struct MyDynamics {
+//     static constexpr int kStates = 4, kInputs = 2, kPathConstraints = 0;
+//     template <typename S> Eigen::Matrix<S, kStates, 1> derivative(
+//         const Eigen::Matrix<S, kStates, 1>& x, const Eigen::Matrix<S, kInputs, 1>& u) const;
+//     // only when kPathConstraints > 0:
+//     template <typename S> Eigen::Matrix<S, kPathConstraints, 1> path(x, u) const;
+//   };
+//
+// and derives from AutodiffVehicle<MyDynamics> for the rest (description, bounds, cruise).
+// The step is one classical RK4 step (zero-order hold on u); its Jacobians come from Eigen's
+// forward-mode AutoDiffScalar and its second derivatives from SecondOrder (core/second_order.h),
+// both through the same code that computes its values.
+#pragma once
+
+#include <Eigen/Core>
+#include <unsupported/Eigen/AutoDiff>
+
+#include "common/core/second_order.h"
+#include "common/vehicle/vehicle.h"
+
+namespace dnmpc {
+
+template <typename Dynamics, typename Scalar>
+Eigen::Matrix<Scalar, Dynamics::kStates, 1> rk4Step(
+    const Dynamics& dynamics, const Eigen::Matrix<Scalar, Dynamics::kStates, 1>& x,
+    const Eigen::Matrix<Scalar, Dynamics::kInputs, 1>& u, double h) {
+  using StateT = Eigen::Matrix<Scalar, Dynamics::kStates, 1>;
+  const Scalar half(0.5 * h);
+  const Scalar full(h);
+  const Scalar sixth(h / 6.0);
+  const Scalar two(2.0);
+  const StateT k1 = dynamics.derivative(x, u);
+  const StateT x2 = x + k1 * half;
+  const StateT k2 = dynamics.derivative(x2, u);
+  const StateT x3 = x + k2 * half;
+  const StateT k3 = dynamics.derivative(x3, u);
+  const StateT x4 = x + k3 * full;
+  const StateT k4 = dynamics.derivative(x4, u);
+  return x + (k1 + k2 * two + k3 * two + k4) * sixth;
+}
+
+template <typename Dynamics>
+class AutodiffVehicle : public Vehicle {
+ public:
+  static constexpr int kStates = Dynamics::kStates;
+  static constexpr int kInputs = Dynamics::kInputs;
+  static constexpr int kPath = Dynamics::kPathConstraints;
+  static constexpr int kZ = kStates + kInputs;
+  using StateT = Eigen::Matrix<double, kStates, 1>;
+  using InputT = Eigen::Matrix<double, kInputs, 1>;
+
+  AutodiffVehicle(const Dynamics& dynamics, double sample_time_s)
+      : Vehicle(sample_time_s), dynamics_(dynamics) {}
+
+  const Dynamics& dynamics() const { return dynamics_; }
+
+  Vector continuousDynamics(ConstRef x, ConstRef u) const override {
+    return dynamics_.derivative(StateT(x), InputT(u));
+  }
+  Vector integrate(ConstRef x, ConstRef u, double h) const override {
+    return rk4Step<Dynamics, double>(dynamics_, StateT(x), InputT(u), h);
+  }
+  Vector step(ConstRef x, ConstRef u, Matrix* dfdx, Matrix* dfdu) const override {
+    using Ad = Eigen::AutoDiffScalar<Eigen::Matrix<double, kZ, 1>>;
+    Eigen::Matrix<Ad, kStates, 1> xs;
+    Eigen::Matrix<Ad, kInputs, 1> us;
+    seed(x, u, &xs, &us);
+    const Eigen::Matrix<Ad, kStates, 1> next = rk4Step<Dynamics, Ad>(dynamics_, xs, us, sampleTime());
+    dfdx->resize(kStates, kStates);
+    dfdu->resize(kStates, kInputs);
+    Vector value(kStates);
+    for (int i = 0; i < kStates; ++i) {
+      value(i) = next(i).value();
+      dfdx->row(i) = next(i).derivatives().template head<kStates>().transpose();
+      dfdu->row(i) = next(i).derivatives().template tail<kInputs>().transpose();
+    }
+    return value;
+  }
+  void contractedStepHessian(ConstRef x, ConstRef u, ConstRef weights,
+                             Matrix* hessian) const override {
+    using Dual = SecondOrder<kZ>;
+    Eigen::Matrix<Dual, kStates, 1> xs;
+    Eigen::Matrix<Dual, kInputs, 1> us;
+    seedSecondOrder(x, u, &xs, &us);
+    const Eigen::Matrix<Dual, kStates, 1> next =
+        rk4Step<Dynamics, Dual>(dynamics_, xs, us, sampleTime());
+    hessian->setZero(kZ, kZ);
+    for (int i = 0; i < kStates; ++i) hessian->noalias() += weights(i) * next(i).hessian;
+  }
+
+  int pathConstraintCount() const override { return kPath; }
+  Vector pathConstraints(ConstRef x, ConstRef u, Matrix* jacobian) const override {
+    if constexpr (kPath == 0) {
+      return Vehicle::pathConstraints(x, u, jacobian);
+    } else {
+      using Ad = Eigen::AutoDiffScalar<Eigen::Matrix<double, kZ, 1>>;
+      Eigen::Matrix<Ad, kStates, 1> xs;
+      Eigen::Matrix<Ad, kInputs, 1> us;
+      seed(x, u, &xs, &us);
+      const Eigen::Matrix<Ad, kPath, 1> c = dynamics_.path(xs, us);
+      Vector value(kPath);
+      if (jacobian != nullptr) jacobian->resize(kPath, kZ);
+      for (int i = 0; i < kPath; ++i) {
+        value(i) = c(i).value();
+        if (jacobian != nullptr) jacobian->row(i) = c(i).derivatives().transpose();
+      }
+      return value;
+    }
+  }
+  void contractedPathHessian(ConstRef x, ConstRef u, ConstRef weights,
+                             Matrix* hessian) const override {
+    hessian->setZero(kZ, kZ);
+    if constexpr (kPath > 0) {
+      using Dual = SecondOrder<kZ>;
+      Eigen::Matrix<Dual, kStates, 1> xs;
+      Eigen::Matrix<Dual, kInputs, 1> us;
+      seedSecondOrder(x, u, &xs, &us);
+      const Eigen::Matrix<Dual, kPath, 1> c = dynamics_.path(xs, us);
+      for (int i = 0; i < kPath; ++i) hessian->noalias() += weights(i) * c(i).hessian;
+    }
+  }
+
+ private:
+  template <typename Ad>
+  static void seed(ConstRef x, ConstRef u, Eigen::Matrix<Ad, kStates, 1>* xs,
+                   Eigen::Matrix<Ad, kInputs, 1>* us) {
+    for (int i = 0; i < kStates; ++i) (*xs)(i) = Ad(x(i), kZ, i);
+    for (int i = 0; i < kInputs; ++i) (*us)(i) = Ad(u(i), kZ, kStates + i);
+  }
+  template <typename Dual>
+  static void seedSecondOrder(ConstRef x, ConstRef u, Eigen::Matrix<Dual, kStates, 1>* xs,
+                              Eigen::Matrix<Dual, kInputs, 1>* us) {
+    for (int i = 0; i < kStates; ++i) (*xs)(i) = Dual::variable(x(i), i);
+    for (int i = 0; i < kInputs; ++i) (*us)(i) = Dual::variable(u(i), kStates + i);
+  }
+
+  Dynamics dynamics_;
+};
+
+}  // namespace dnmpc

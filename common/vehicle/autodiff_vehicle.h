@@ -53,7 +53,18 @@ class AutodiffVehicle : public Vehicle {
   using InputT = Eigen::Matrix<double, kInputs, 1>;
 
   AutodiffVehicle(const Dynamics& dynamics, double sample_time_s)
-      : Vehicle(sample_time_s), dynamics_(dynamics) {}
+      : Vehicle(sample_time_s), dynamics_(dynamics) {
+    // The path constraints' sparsity from their Jacobian at three fixed, generic points: an
+    // entry nonzero at any of them.
+    sparsity_.setConstant(kPath, kZ, false);
+    for (int point = 1; point <= 3; ++point) {
+      const Vector x = Vector::LinSpaced(kStates, 0.37 * point, -1.13 * point);
+      const Vector u = Vector::LinSpaced(kInputs, 0.71 * point, 0.29 * point);
+      Matrix jacobian;
+      AutodiffVehicle::pathConstraints(x, u, &jacobian);
+      sparsity_ = sparsity_.array() || (jacobian.array() != 0.0);
+    }
+  }
 
   const Dynamics& dynamics() const { return dynamics_; }
 
@@ -94,7 +105,9 @@ class AutodiffVehicle : public Vehicle {
   int pathConstraintCount() const override { return kPath; }
   Vector pathConstraints(ConstRef x, ConstRef u, Matrix* jacobian) const override {
     if constexpr (kPath == 0) {
-      return Vehicle::pathConstraints(x, u, jacobian);
+      (void)x, (void)u;
+      if (jacobian != nullptr) jacobian->resize(0, kZ);
+      return Vector(0);
     } else {
       using Ad = Eigen::AutoDiffScalar<Eigen::Matrix<double, kZ, 1>>;
       Eigen::Matrix<Ad, kStates, 1> xs;
@@ -109,6 +122,10 @@ class AutodiffVehicle : public Vehicle {
       }
       return value;
     }
+  }
+  const Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic>& pathConstraintSparsity()
+      const override {
+    return sparsity_;
   }
   void contractedPathHessian(ConstRef x, ConstRef u, ConstRef weights,
                              Matrix* hessian) const override {
@@ -138,6 +155,7 @@ class AutodiffVehicle : public Vehicle {
   }
 
   Dynamics dynamics_;
+  Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> sparsity_;
 };
 
 }  // namespace dnmpc

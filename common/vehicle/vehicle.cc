@@ -39,6 +39,12 @@ Vehicle::Vector Vehicle::pathConstraints(ConstRef, ConstRef, Matrix* jacobian) c
   return Vector(0);
 }
 
+const Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic>& Vehicle::pathConstraintSparsity()
+    const {
+  static const Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> none(0, 0);
+  return none;
+}
+
 void Vehicle::contractedPathHessian(ConstRef, ConstRef, ConstRef, Matrix* hessian) const {
   const int n = stateSize() + inputSize();
   hessian->setZero(n, n);

@@ -88,6 +88,9 @@ class Vehicle {
   virtual const BoxBounds& pathConstraintBounds() const;
   // c(x, u) and, when jacobian is not null, dc/dz (count x (nx + nu)).
   virtual Vector pathConstraints(ConstRef x, ConstRef u, Matrix* jacobian) const;
+  // Which entries of dc/dz can be nonzero (count x (nx + nu)); a model with path constraints
+  // says (the default has none).
+  virtual const Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic>& pathConstraintSparsity() const;
   // sum_i weights(i) d^2 c_i / dz^2, (nx + nu) square.
   virtual void contractedPathHessian(ConstRef x, ConstRef u, ConstRef weights,
                                      Matrix* hessian) const;

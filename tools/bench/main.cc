@@ -1,5 +1,5 @@
 // dnmpc-bench: benchmarks of the core, one subcommand each (codec, nmpc, collision, frame,
-// kkt-capture, ldlt-order).
+// kkt-capture, ldlt-order, model-crossing).
 #include <CLI/CLI.hpp>
 #include <cstring>
 #include <iostream>
@@ -10,6 +10,7 @@
 #include "tools/bench/frame_benchmark.h"
 #include "tools/bench/kkt_capture.h"
 #include "tools/bench/ldlt_order_benchmark.h"
+#include "tools/bench/model_crossing_benchmark.h"
 #include "tools/bench/nmpc_benchmark.h"
 #include "tools/scenario/scenario_generator.h"
 
@@ -29,6 +30,9 @@ int main(int argc, char** argv) {
   CLI::App* kkt_command = dnmpc::bench::addKktCaptureCommand(&app, &kkt_options);
   dnmpc::bench::LdltOrderBenchmarkOptions order_options;
   CLI::App* order_command = dnmpc::bench::addLdltOrderBenchmarkCommand(&app, &order_options);
+  dnmpc::bench::ModelCrossingOptions model_crossing_options;
+  CLI::App* model_crossing_command =
+      dnmpc::bench::addModelCrossingCommand(&app, &model_crossing_options);
 
   // CLI11 would report an unknown subcommand as an unexpected argument; say what it is.
   if (argc >= 2 && argv[1][0] != '-') {
@@ -56,6 +60,9 @@ int main(int argc, char** argv) {
     return 2;  // usage errors
   }
   try {
+    if (model_crossing_command->parsed()) {
+      return dnmpc::bench::runModelCrossing(model_crossing_options, std::cout, std::cerr);
+    }
     if (codec_command->parsed()) {
       return dnmpc::bench::runCodecBenchmark(codec_options, std::cout, std::cerr);
     }

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "common/settings/scenario_yaml.h"
+#include "common/vehicle/vehicle_registry.h"
 #include "tools/scenario/scenario_generator.h"
 
 namespace {
@@ -94,7 +95,8 @@ dnmpc::ScenarioSettings loadBase(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"dnmpc-scenario: generate scenario files (random crossings, formations)"};
+  CLI::App app{"dnmpc-scenario: generate scenario files (random crossings, formations) and list "
+               "the vehicle models"};
   app.require_subcommand(1);
 
   dnmpc::scenario::RandomCrossingOptions crossing;
@@ -172,13 +174,19 @@ int main(int argc, char** argv) {
   transform_command->add_option("--name", transform.name,
                                 "scenario name (default: <base name>_rot<D>[_mirror])");
 
+  CLI::App* models_command = app.add_subcommand(
+      "models",
+      "every registered vehicle model (a scenario's vehicle.model) with its states, inputs, "
+      "units and parameters (key [unit] = default, accepted range, meaning)");
+
   // CLI11 would report an unknown subcommand as an unexpected argument; say what it is.
   const std::string first = argc >= 2 ? argv[1] : "";
   if (!first.empty() && first[0] != '-' && first != crossing_command->get_name() &&
-      first != formation_command->get_name() && first != transform_command->get_name()) {
+      first != formation_command->get_name() && first != transform_command->get_name() &&
+      first != models_command->get_name()) {
     std::cerr << "dnmpc-scenario: unknown subcommand \"" << argv[1]
-              << "\"; expected random-crossing, formation or transform (see dnmpc-scenario "
-                 "--help)\n";
+              << "\"; expected random-crossing, formation, transform or models (see "
+                 "dnmpc-scenario --help)\n";
     return 2;
   }
   try {
@@ -190,6 +198,11 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& error) {
     app.exit(error);
     return 2;  // usage errors
+  }
+
+  if (models_command->parsed()) {
+    std::cout << dnmpc::describeVehicleModels() << std::flush;
+    return std::cout ? 0 : 1;
   }
 
   dnmpc::scenario::GeneratedScenario generated;

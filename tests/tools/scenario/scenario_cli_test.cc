@@ -147,3 +147,20 @@ TEST(ScenarioCliTest, RefusesBadFlagValuesNamingFlagValueAndExpectation) {
 }
 
 }  // namespace
+
+namespace {
+
+// `dnmpc-scenario models` lists every registered model as the registry describes it.
+TEST(ScenarioCliTest, ModelsListsEveryRegisteredModelWithItsComponentsAndParameters) {
+  std::string out;
+  ASSERT_EQ(runScenario("models", &out), 0) << out;
+  for (const char* expected :
+       {"hovercraft (default):", "unicycle:", "multirotor3d:", "x_m [m]", "u_right_n [N]",
+        "v_mps [m/s]", "omega_radps [rad/s]", "z_m [m]", "az_mps2 [m/s^2]",
+        "max_speed_mps [m/s] = 0.5, in (0, 5]", "max_tilt_rad [rad] = 0.5, in (0, 1.4]",
+        "mass_kg [kg] = 1, > 0"}) {
+    EXPECT_NE(out.find(expected), std::string::npos) << expected << " missing from:\n" << out;
+  }
+}
+
+}  // namespace

@@ -1,0 +1,50 @@
+// A crowd of one vehicle model flying in one process with the term-list controller: each agent
+// re-plans every step and receives its neighbours' plans of the step before (shifted by one
+// step, no codec and no network delay). What the model layer and the controller achieve on
+// their own, for the model benchmark (dnmpc-bench model-crossing) and its tests.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "common/nmpc/terms/model_controller.h"
+
+namespace dnmpc {
+
+struct CrowdAgent {
+  Eigen::VectorXd start;  // state
+  Eigen::VectorXd goal;   // position
+};
+
+struct CrowdSettings {
+  double duration_s = 60.0;
+  double cruise_speed_mps = 0.4;
+  double min_separation_m = 0.4;  // R_min: what the run is judged by
+  double goal_tolerance_m = 0.2;  // an agent within this of its goal at the end has arrived
+  ModelControllerConfig controller;  // separation_radius_m > 0 for constraint mode
+};
+
+struct CrowdResult {
+  double min_separation_m = 0.0;   // over every pair and step
+  int steps = 0;
+  int arrived = 0;                 // agents within goal_tolerance_m at the end
+  int fallbacks = 0;               // steps whose solve did not converge
+  std::vector<double> solve_times_s;
+  double max_input_violation = 0.0;  // of the planned u_0 against the boxes and path rows
+  std::vector<Eigen::MatrixXd> trajectories;  // per agent: nx x (steps + 1)
+};
+
+using SolverFactory = std::function<std::unique_ptr<NlpSolver>()>;
+
+CrowdResult flyCrowd(const Vehicle& vehicle, const std::vector<CrowdAgent>& agents,
+                     const CrowdSettings& settings, const SolverFactory& make_solver);
+
+// `count` agents on a circle (2D) or a sphere (3D, about altitude `radius_m` + 1 m) of
+// radius_m, starting at rest at random places no closer than spacing_m, each bound for the
+// antipodal point: a crossing through the centre. Seeded; throws when the places cannot be
+// drawn (too many agents for the spacing).
+std::vector<CrowdAgent> randomCrossing(const Vehicle& vehicle, int count, double radius_m,
+                                       double spacing_m, unsigned seed);
+
+}  // namespace dnmpc

@@ -1,0 +1,92 @@
+// The term-list controller with Ipopt in closed loop, for every shipped model: a single vehicle
+// reaches its goal within its limits, and small crossings keep every pair outside R_min.
+#include "common/nmpc/terms/model_controller.h"
+
+#include <gtest/gtest.h>
+
+#include "common/ipopt/ipopt_solver.h"
+#include "common/nmpc/terms/crowd_flight.h"
+#include "common/vehicle/vehicle_registry.h"
+
+namespace dnmpc {
+namespace {
+
+SolverFactory ipopt() {
+  return [] { return std::make_unique<IpoptSolver>(IpoptSettings{}); };
+}
+
+struct Leg {
+  std::string model;
+  Eigen::VectorXd start;  // state
+  Eigen::VectorXd goal;   // position
+  double speed_mps;
+};
+
+class SingleVehicle : public ::testing::TestWithParam<Leg> {};
+
+// Starting at rest, facing away from the goal where the model has a heading.
+TEST_P(SingleVehicle, ReachesItsGoalAndPlansWithinItsLimits) {
+  const Leg& leg = GetParam();
+  const auto vehicle = makeVehicle(leg.model, {}, 0.1);
+  CrowdSettings settings;
+  settings.duration_s = 40.0;
+  settings.cruise_speed_mps = leg.speed_mps;
+  const CrowdResult result = flyCrowd(*vehicle, {{leg.start, leg.goal}}, settings, ipopt());
+  EXPECT_EQ(result.arrived, 1) << "ended at "
+                               << vehicle->position(result.trajectories[0].rightCols(1)).transpose();
+  EXPECT_EQ(result.fallbacks, 0);
+  EXPECT_LT(result.max_input_violation, 1e-6);
+  // The flown states stay within the model's state boxes.
+  const Eigen::MatrixXd& t = result.trajectories[0];
+  for (Eigen::Index k = 0; k < t.cols(); ++k) {
+    EXPECT_TRUE((t.col(k).array() >= vehicle->stateBounds().lower.array() - 1e-9).all());
+    EXPECT_TRUE((t.col(k).array() <= vehicle->stateBounds().upper.array() + 1e-9).all());
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    ShippedModels, SingleVehicle,
+    ::testing::Values(Leg{"unicycle", Eigen::Vector4d(0.0, 0.0, M_PI, 0.0), Eigen::Vector2d(3.0, 1.0), 0.4},
+                      Leg{"multirotor3d", (Eigen::VectorXd(6) << 0, 0, 1, 0, 0, 0).finished(),
+                          Eigen::Vector3d(6.0, -2.0, 3.0), 1.5},
+                      Leg{"hovercraft", (Eigen::VectorXd(6) << 0, 0, 0, 0, M_PI / 2, 0).finished(),
+                          Eigen::Vector2d(8.0, 3.0), 2.0}),
+    [](const ::testing::TestParamInfo<Leg>& info) { return info.param.model; });
+
+struct CrossingCase {
+  std::string model;
+  int agents;
+  double radius_m;
+  double speed_mps;
+  unsigned seed;
+};
+
+class SmallCrossing : public ::testing::TestWithParam<CrossingCase> {};
+
+// What the model benchmark reports at scale, on a few untuned seeds: no pair inside R_min, every
+// agent at its goal.
+TEST_P(SmallCrossing, KeepsEveryPairOutsideTheSafetyRadiusAndArrives) {
+  const CrossingCase& c = GetParam();
+  const auto vehicle = makeVehicle(c.model, {}, 0.1);
+  CrowdSettings settings;
+  settings.min_separation_m = 0.5;
+  settings.cruise_speed_mps = c.speed_mps;
+  settings.duration_s = 2.0 * c.radius_m / c.speed_mps + 20.0;
+  settings.controller.separation_radius_m = settings.min_separation_m + 0.1;
+  const std::vector<CrowdAgent> agents =
+      randomCrossing(*vehicle, c.agents, c.radius_m, 3.0 * settings.min_separation_m, c.seed);
+  const CrowdResult result = flyCrowd(*vehicle, agents, settings, ipopt());
+  EXPECT_GE(result.min_separation_m, settings.min_separation_m);
+  EXPECT_EQ(result.arrived, c.agents);
+  EXPECT_LT(result.max_input_violation, 1e-6);
+}
+
+INSTANTIATE_TEST_SUITE_P(ShippedModels, SmallCrossing,
+                         ::testing::Values(CrossingCase{"unicycle", 4, 3.0, 0.4, 101},
+                                           CrossingCase{"multirotor3d", 4, 4.0, 1.0, 202}),
+                         [](const ::testing::TestParamInfo<CrossingCase>& info) {
+                           return info.param.model;
+                         });
+
+}  // namespace
+}  // namespace dnmpc

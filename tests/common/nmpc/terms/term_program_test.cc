@@ -1,0 +1,194 @@
+// The derivative sweep of the term list (STYLE.md 6): every term alone and all together, for
+// every registered vehicle model, against finite differences.
+#include "common/nmpc/terms/term_program.h"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <random>
+#include <set>
+
+#include "common/nmpc/terms/bounds_terms.h"
+#include "common/nmpc/terms/dynamics_term.h"
+#include "common/nmpc/terms/separation_term.h"
+#include "common/nmpc/terms/tracking_terms.h"
+#include "common/vehicle/vehicle_registry.h"
+#include "tests/support/finite_difference.h"
+
+namespace dnmpc {
+namespace {
+
+constexpr int kHorizon = 6;
+
+struct SweepCase {
+  std::string model;
+  std::string term;  // a term's name, or "all"
+};
+
+Eigen::MatrixXd randomSymmetric(int n, std::mt19937& rng) {
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Eigen::MatrixXd m(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) m(i, j) = unit(rng);
+  return 0.2 * m * m.transpose() + 0.1 * Eigen::MatrixXd::Identity(n, n);
+}
+
+Eigen::MatrixXd randomMatrix(int rows, int cols, double scale, std::mt19937& rng) {
+  std::uniform_real_distribution<double> unit(-scale, scale);
+  Eigen::MatrixXd m(rows, cols);
+  for (int i = 0; i < rows; ++i)
+    for (int j = 0; j < cols; ++j) m(i, j) = unit(rng);
+  return m;
+}
+
+class TermSweep : public ::testing::TestWithParam<SweepCase> {
+ protected:
+  void SetUp() override {
+    std::mt19937 rng(17u);
+    vehicle_ = makeVehicle(GetParam().model, {}, 0.1);
+    const int nx = vehicle_->stateSize();
+    const int nu = vehicle_->inputSize();
+    const int d = vehicle_->positionDimension();
+    layout_ = std::make_unique<StageLayout>(nx, nu, kHorizon);
+    auto dynamics = std::make_unique<DynamicsTerm>(*vehicle_, *layout_);
+    dynamics->setModelOffset(randomMatrix(nx, 1, 0.1, rng));
+    auto tracking = std::make_unique<StateTrackingTerm>("tracking", *layout_, 1, kHorizon - 1,
+                                                        randomSymmetric(nx, rng));
+    tracking->setTargets(randomMatrix(nx, kHorizon + 1, 3.0, rng));
+    auto terminal = std::make_unique<StateTrackingTerm>("terminal", *layout_, kHorizon, kHorizon,
+                                                        randomSymmetric(nx, rng));
+    terminal->setTargets(randomMatrix(nx, kHorizon + 1, 3.0, rng));
+    auto inputs = std::make_unique<InputTrackingTerm>(*layout_, randomSymmetric(nu, rng));
+    inputs->setReference(randomMatrix(nu, kHorizon, 2.0, rng));
+    auto separation = std::make_unique<SeparationTerm>(
+        *layout_, vehicle_->description().position_indices, 50.0, 3.0);
+    std::vector<HalfSpaces> halves;
+    for (int j = 0; j < 2; ++j) {
+      HalfSpaces h{randomMatrix(d, kHorizon + 1, 1.0, rng),
+                   randomMatrix(kHorizon + 1, 1, 4.0, rng)};
+      h.normals.colwise().normalize();
+      halves.push_back(h);
+    }
+    separation->setConstraints(halves);
+    owned_.push_back(std::move(dynamics));
+    owned_.push_back(std::move(tracking));
+    owned_.push_back(std::move(terminal));
+    owned_.push_back(std::move(inputs));
+    owned_.push_back(std::make_unique<BoxBoundsTerm>(*vehicle_, *layout_));
+    owned_.push_back(std::make_unique<PathConstraintTerm>(*vehicle_, *layout_));
+    owned_.push_back(std::move(separation));
+    std::vector<NlpTerm*> terms;
+    for (const auto& term : owned_) {
+      if (GetParam().term == "all" || GetParam().term == term->name()) terms.push_back(term.get());
+    }
+    ASSERT_FALSE(terms.empty()) << "no term named " << GetParam().term;
+    program_ = std::make_unique<TermProgram>(*layout_);
+    program_->setTerms(terms);
+    program_->setStart(randomMatrix(nx, 1, 1.0, rng), randomMatrix(layout_->stageVariables(), 1, 1.0, rng));
+    z_.resize(program_->dimensions().variables);
+    program_->startingPoint(z_);
+    z_ += randomMatrix(static_cast<int>(z_.size()), 1, 0.1, rng);
+    multipliers_ = randomMatrix(program_->dimensions().constraints, 1, 1.0, rng);
+  }
+
+  Eigen::MatrixXd denseJacobian(const Eigen::VectorXd& z) {
+    const NlpDimensions dims = program_->dimensions();
+    Eigen::VectorXi rows(dims.jacobian_nonzeros), cols(dims.jacobian_nonzeros);
+    Eigen::VectorXd values(dims.jacobian_nonzeros);
+    program_->jacobianStructure(rows, cols);
+    program_->jacobianValues(z, values);
+    Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(dims.constraints, dims.variables);
+    for (int i = 0; i < dims.jacobian_nonzeros; ++i) dense(rows(i), cols(i)) += values(i);
+    return dense;
+  }
+
+  std::unique_ptr<Vehicle> vehicle_;
+  std::unique_ptr<StageLayout> layout_;
+  std::vector<std::unique_ptr<NlpTerm>> owned_;
+  std::unique_ptr<TermProgram> program_;
+  Eigen::VectorXd z_;
+  Eigen::VectorXd multipliers_;
+};
+
+TEST_P(TermSweep, ObjectiveGradient) {
+  Eigen::VectorXd gradient(z_.size());
+  program_->objectiveGradient(z_, gradient);
+  const Eigen::VectorXd numeric = testing::numericalGradient(
+      [&](const Eigen::VectorXd& z) { return program_->objective(z); }, z_);
+  EXPECT_LT((numeric - gradient).cwiseAbs().maxCoeff(), 1e-6 * (1.0 + numeric.cwiseAbs().maxCoeff()));
+}
+
+TEST_P(TermSweep, ConstraintJacobianWithoutDuplicates) {
+  const NlpDimensions dims = program_->dimensions();
+  const Eigen::MatrixXd analytic = denseJacobian(z_);
+  const Eigen::MatrixXd numeric = testing::numericalJacobian(
+      [&](const Eigen::VectorXd& z) {
+        Eigen::VectorXd g(dims.constraints);
+        program_->constraints(z, g);
+        return g;
+      },
+      z_);
+  if (dims.constraints > 0) {
+    EXPECT_LT((numeric - analytic).cwiseAbs().maxCoeff() / (1.0 + numeric.cwiseAbs().maxCoeff()), 1e-7);
+  }
+  Eigen::VectorXi rows(dims.jacobian_nonzeros), cols(dims.jacobian_nonzeros);
+  program_->jacobianStructure(rows, cols);
+  std::set<std::pair<int, int>> seen;
+  for (int i = 0; i < dims.jacobian_nonzeros; ++i) {
+    EXPECT_TRUE(seen.insert({rows(i), cols(i)}).second) << rows(i) << "," << cols(i);
+  }
+}
+
+TEST_P(TermSweep, LagrangianHessian) {
+  const NlpDimensions dims = program_->dimensions();
+  const double objective_factor = 0.7;
+  const auto lagrangianGradient = [&](const Eigen::VectorXd& z) -> Eigen::VectorXd {
+    Eigen::VectorXd gradient(dims.variables);
+    program_->objectiveGradient(z, gradient);
+    return objective_factor * gradient + denseJacobian(z).transpose() * multipliers_;
+  };
+  const Eigen::MatrixXd numeric = testing::numericalHessian(lagrangianGradient, z_);
+  Eigen::VectorXi rows(dims.hessian_nonzeros), cols(dims.hessian_nonzeros);
+  Eigen::VectorXd values(dims.hessian_nonzeros);
+  program_->hessianStructure(rows, cols);
+  program_->hessianValues(z_, objective_factor, multipliers_, values);
+  Eigen::MatrixXd analytic = Eigen::MatrixXd::Zero(dims.variables, dims.variables);
+  std::set<std::pair<int, int>> seen;
+  for (int i = 0; i < dims.hessian_nonzeros; ++i) {
+    ASSERT_GE(rows(i), cols(i)) << "lower triangle only";
+    EXPECT_TRUE(seen.insert({rows(i), cols(i)}).second);
+    analytic(rows(i), cols(i)) += values(i);
+    if (rows(i) != cols(i)) analytic(cols(i), rows(i)) += values(i);
+  }
+  EXPECT_LT((numeric - analytic).cwiseAbs().maxCoeff() / (1.0 + numeric.cwiseAbs().maxCoeff()), 1e-6);
+}
+
+TEST_P(TermSweep, BoundsAreOrdered) {
+  const NlpDimensions dims = program_->dimensions();
+  Eigen::VectorXd vl(dims.variables), vu(dims.variables), cl(dims.constraints), cu(dims.constraints);
+  program_->bounds(vl, vu, cl, cu);
+  EXPECT_TRUE((vl.array() <= vu.array()).all());
+  EXPECT_TRUE((cl.array() <= cu.array()).all());
+}
+
+std::vector<SweepCase> everyTermTimesEveryModel() {
+  std::vector<SweepCase> cases;
+  for (const VehicleModelEntry& model : vehicleModels()) {
+    for (const char* term : {"dynamics", "tracking", "terminal", "input tracking", "box bounds",
+                             "path constraints", "separation", "all"}) {
+      cases.push_back({model.name, term});
+    }
+  }
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryTermAndModel, TermSweep, ::testing::ValuesIn(everyTermTimesEveryModel()),
+                         [](const ::testing::TestParamInfo<SweepCase>& info) {
+                           std::string name = info.param.model + "_" + info.param.term;
+                           for (char& c : name)
+                             if (c == ' ') c = '_';
+                           return name;
+                         });
+
+}  // namespace
+}  // namespace dnmpc

@@ -1,0 +1,130 @@
+#include "tools/bench/model_crossing_benchmark.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "common/ipopt/ipopt_solver.h"
+#include "common/nmpc/terms/crowd_flight.h"
+#include "common/vehicle/vehicle_registry.h"
+
+namespace dnmpc::bench {
+namespace {
+
+double percentile(std::vector<double> values, double p) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const std::size_t index =
+      static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(values.size()))) - 1;
+  return values[std::min(index, values.size() - 1)];
+}
+
+}  // namespace
+
+CLI::App* addModelCrossingCommand(CLI::App* app, ModelCrossingOptions* options) {
+  CLI::App* command = app->add_subcommand(
+      "model-crossing",
+      "generated crossings for any vehicle model with the term-list controller in one process: "
+      "success rate (no pair inside R_min, every agent at its goal), closest approach, solve "
+      "times");
+  std::string models;
+  for (const VehicleModelEntry& e : vehicleModels()) models += (models.empty() ? "" : ", ") + e.name;
+  command->add_option("--model", options->model, "vehicle model: " + models)->capture_default_str();
+  command->add_option("--agents", options->agents, "agent counts, one run per count and seed")
+      ->check(CLI::Range(2, 200))
+      ->capture_default_str();
+  command->add_option("--seeds", options->seeds, "seeds per agent count")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  command->add_option("--first-seed", options->first_seed, "first seed")->capture_default_str();
+  command->add_option("--min-separation-m", options->min_separation_m, "R_min, m")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  command->add_option("--margin-m", options->margin_m, "the plans keep R_min + margin, m")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  command->add_option("--speed-mps", options->speed_mps,
+                      "cruise speed (default 0.4 m/s in 2D, 1.0 m/s in 3D)");
+  command->add_option("--horizon-steps", options->horizon_steps, "N")
+      ->check(CLI::Range(2, 200))
+      ->capture_default_str();
+  command->add_option("--json", options->json_path, "also write the JSON object here");
+  return command;
+}
+
+int runModelCrossing(const ModelCrossingOptions& options, std::ostream& out, std::ostream& err) {
+  const auto vehicle = makeVehicle(options.model, {}, options.sample_time_s);
+  const bool three_d = vehicle->positionDimension() == 3;
+  const double speed = options.speed_mps > 0.0 ? options.speed_mps : (three_d ? 1.0 : 0.4);
+  const SolverFactory solver = [] { return std::make_unique<IpoptSolver>(IpoptSettings{}); };
+  nlohmann::json runs = nlohmann::json::array();
+  std::vector<double> solve_times;
+  int successes = 0;
+  int total = 0;
+  int inside_08 = 0;
+  double closest = std::numeric_limits<double>::infinity();
+  out << "model " << options.model << ", R_min " << options.min_separation_m << " m, speed "
+      << speed << " m/s, N " << options.horizon_steps << "\n";
+  out << "agents seed  closest_m arrived fallbacks result\n";
+  for (int agents : options.agents) {
+    // The circle grows with the crowd so that the starts can be 3 R_min apart.
+    const double radius = std::max(3.0, 3.0 * options.min_separation_m * agents / (three_d ? 6.0 : 3.0));
+    for (int s = 0; s < options.seeds; ++s) {
+      const unsigned seed = options.first_seed + static_cast<unsigned>(s);
+      CrowdSettings settings;
+      settings.min_separation_m = options.min_separation_m;
+      settings.cruise_speed_mps = speed;
+      settings.duration_s = 2.0 * radius / speed + 30.0;
+      settings.controller.horizon_steps = options.horizon_steps;
+      settings.controller.separation_radius_m = options.min_separation_m + options.margin_m;
+      const std::vector<CrowdAgent> crowd =
+          randomCrossing(*vehicle, agents, radius, 3.0 * options.min_separation_m, seed);
+      const CrowdResult r = flyCrowd(*vehicle, crowd, settings, solver);
+      const bool success = r.min_separation_m >= options.min_separation_m && r.arrived == agents;
+      successes += success ? 1 : 0;
+      ++total;
+      inside_08 += r.min_separation_m < 0.8 * options.min_separation_m ? 1 : 0;
+      closest = std::min(closest, r.min_separation_m);
+      solve_times.insert(solve_times.end(), r.solve_times_s.begin(), r.solve_times_s.end());
+      out << agents << " " << seed << " " << r.min_separation_m << " " << r.arrived << "/" << agents
+          << " " << r.fallbacks << " " << (success ? "ok" : "FAIL") << std::endl;
+      runs.push_back({{"agents", agents},
+                      {"seed", seed},
+                      {"radius_m", radius},
+                      {"closest_m", r.min_separation_m},
+                      {"arrived", r.arrived},
+                      {"fallbacks", r.fallbacks},
+                      {"max_input_violation", r.max_input_violation},
+                      {"success", success}});
+    }
+  }
+  const nlohmann::json summary{
+      {"model", options.model},
+      {"runs", total},
+      {"successes", successes},
+      {"success_rate", total > 0 ? static_cast<double>(successes) / total : 0.0},
+      {"runs_inside_0p8_rmin", inside_08},
+      {"closest_m", closest},
+      {"solve_ms_p50", 1e3 * percentile(solve_times, 50)},
+      {"solve_ms_p99", 1e3 * percentile(solve_times, 99)},
+      {"solve_ms_max", 1e3 * percentile(solve_times, 100)},
+      {"per_run", runs}};
+  out << "success " << successes << "/" << total << ", closest " << closest << " m, runs inside 0.8 R_min "
+      << inside_08 << ", solve p50 " << summary["solve_ms_p50"].get<double>() << " ms, p99 "
+      << summary["solve_ms_p99"].get<double>() << " ms\n";
+  nlohmann::json printed = summary;
+  printed.erase("per_run");
+  out << printed.dump() << "\n";
+  if (!options.json_path.empty()) {
+    std::ofstream file(options.json_path);
+    file << summary.dump(2) << "\n";
+    if (!file) {
+      err << "dnmpc-bench model-crossing: cannot write " << options.json_path << "\n";
+      return 1;
+    }
+  }
+  return 0;
+}
+
+}  // namespace dnmpc::bench

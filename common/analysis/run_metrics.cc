@@ -288,8 +288,8 @@ void goalMetrics(const ScenarioSettings& scenario, const MetricsOptions& options
   }
 }
 
-// The three small-gain checks (small_gain.h, small_gain_cycles.h, THEORY.md): pointwise, cycle
-// condition, decrease test, with Remark 1's and the corrected gains.
+// The three small-gain checks (small_gain.h, small_gain_cycles.h, docs/design/theory.md):
+// pointwise, cycle condition, decrease test, with Remark 1's and the corrected gains.
 void smallGainMetrics(const ScenarioSettings& scenario, const MetricsOptions& options,
                       const RunGrid& grid, RunAnalysis& analysis) {
   const int times = grid.timeCount();

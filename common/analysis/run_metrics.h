@@ -216,7 +216,7 @@ struct RunMetrics {
   // the largest V_i of the run: every simple cycle within a block and its offset r*.
   SmallGainCycleCheck small_gain_cycles;
   // The same cycle condition with the gains in the correct orientation (small_gain.h,
-  // THEORY.md) at the decrease margin k = kCorrectedSmallGainK, on the same (0, R].
+  // docs/design/theory.md) at the decrease margin k = kCorrectedSmallGainK, on the same (0, R].
   SmallGainCycleCheck small_gain_cycles_corrected;
 
   std::vector<AgentMetrics> agents;  // scenario order

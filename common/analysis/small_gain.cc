@@ -88,8 +88,8 @@ SmallGainFunction correctedGain(int prediction_steps, double neighbour_bound_w_m
                     neighbourhood_size);
   const double rho = lambda_qf_max_own / lambda_q_min_own;
   SmallGainFunction gain;
-  // sigma_2's Lipschitz constant of the interaction cost in w is 2 lambda_S w_max (THEORY.md,
-  // step 2), counted for w_t and w_{t+1}: the factor 4.
+  // sigma_2's Lipschitz constant of the interaction cost in w is 2 lambda_S w_max
+  // (docs/design/theory.md, step 2), counted for w_t and w_{t+1}: the factor 4.
   gain.sqrt_coefficient = 4.0 * (1.0 + k) * rho * static_cast<double>(prediction_steps - 1) *
                           neighbour_bound_w_max * lambda_s_max / std::sqrt(lambda_q_min_neighbour);
   gain.linear_coefficient = 2.0 * ((1.0 + k) * rho + static_cast<double>(prediction_steps)) *

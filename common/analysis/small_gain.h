@@ -1,12 +1,12 @@
 // Small-gain verification (Theorem 4 of the paper, T:SGC, eq. SGC_expanded; Lemma 2 for weakly
 // connected networks) with two sets of gains: Remark 1's, as printed, and gains derived in the
-// correct orientation from the same bounds (common/analysis/THEORY.md, "Gains in the correct
+// correct orientation from the same bounds (docs/design/theory.md, "Gains in the correct
 // orientation"). Both have the form gamma_ij(r) = a sqrt(r) + b r.
 //
 // Remark 1 (agents not on collision course), with k the paper's k-bar:
 //   a = (N_p - 1) w_max^i lambda_S,max^i / ((k + 1) sqrt(lambda_Q,min^j)),
 //   b = (M^i - 1) lambda_S,max^i / ((k + 1) lambda_Q,min^j).
-// Correct orientation (THEORY.md derives it), with k >= 0 the decrease margin
+// Correct orientation (docs/design/theory.md derives it), with k >= 0 the decrease margin
 // (V_i(t+1) - V_i(t) <= -(k / (1 + k)) lambda_Q,min^i |e_i|^2 + constants when V_i >= chi_ij(V_j)
 // for every in-neighbour j) and rho^i = lambda_Qf,max^i / lambda_Q,min^i:
 //   a = 4 (1 + k) rho^i (N_p - 1) w_max^i lambda_S,max^i / sqrt(lambda_Q,min^j),

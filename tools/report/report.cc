@@ -313,7 +313,8 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunAnalysis& 
   }
   row("solver status", statuses);
   row("CPU seconds per simulated second", format(m.cpu_s_per_sim_s));
-  // The three checks of the small-gain condition, each named for what it is (THEORY.md).
+  // The three checks of the small-gain condition, each named for what it is
+  // (docs/design/theory.md).
   row("small gain, cycle condition with Remark 1's gains (k = " + format(m.small_gain_k) +
           "), on (r*, max V = " + format(m.small_gain_cycles.upper) + "]",
       cycleSummary(m.small_gain_cycles));
@@ -366,7 +367,7 @@ std::string reportMarkdown(const ScenarioSettings& scenario, const RunAnalysis& 
   }
 
   md << "\n## Small-gain condition\n\nTheorem 4 (T:SGC) of the paper, checked three ways "
-        "(common/analysis/THEORY.md): pointwise (eq. SGC_expanded at each step's costs), as the "
+        "(docs/design/theory.md): pointwise (eq. SGC_expanded at each step's costs), as the "
         "cycle condition of the theorem it quotes, and by a decrease test along the trajectory. "
         "Gains gamma_ij(r) = a sqrt(r) + b r for each in-neighbour j.\n\n"
      << "Blocks (Lemma 2, in order; information flows from later blocks to earlier ones): ";
@@ -599,7 +600,7 @@ Json metricsToJson(const RunAnalysis& analysis) {
   j["small_gain_cycles_corrected"] =
       cyclesJson(m.small_gain_cycles_corrected, analysis.small_gain_corrected,
                  "the same cycle condition with the gains in the correct orientation "
-                 "(common/analysis/THEORY.md) at decrease margin k");
+                 "(docs/design/theory.md) at decrease margin k");
   Json blocks = Json::array();
   for (const auto& block : m.blocks) blocks.push_back(Json(block));
   j["blocks"] = blocks;

@@ -219,7 +219,7 @@ TEST(SmallGainTest, ScenarioWeightsGiveTheSectionFiveGains) {
 }
 
 TEST(SmallGainTest, CorrectedGainsOfTheSectionFiveWeightsFailEveryCycle) {
-  // common/analysis/THEORY.md, "Verdicts": with section V's Q and S, the gains in the correct
+  // docs/design/theory.md, "Verdicts": with section V's Q and S, the gains in the correct
   // orientation do not certify the block {1, 2, 3} at any decrease margin (k = 0 gives the
   // smallest gains), while Remark 1's pass with k = 5e3.
   const ScenarioSettings scenario = paperWeakScenario();

@@ -390,7 +390,7 @@ void AgentCore::buildNeighbours(std::int64_t now_ns, const State& state) {
     }
     if (constraint_mode_) {
       // The plan is as good as the codec's bound, and the neighbour has re-planned for as
-      // long as the packet travelled (README, "Collision constraints": the drift model).
+      // long as the packet travelled (docs/design/separation-constraints.md, "Margins").
       const double age_s = std::max(0.0, time_s - plan->second.trajectory.startTime_s());
       const double drift = collision.plan_age_margin_mps * age_s +
                            0.5 * collision.plan_age_margin_mps2 * age_s * age_s;

@@ -78,8 +78,8 @@ class AgentCore {
   static bool sensingEnabled(const ScenarioSettings& scenario);
   // collision.mode constraints with collision enabled.
   static bool constraintMode(const ScenarioSettings& scenario);
-  // A live mission change (dnmpc-mission, README "Changing the mission"): from start_s on the
-  // leader's reference is `waypoints_m` at the cruise speed, timed from start_s, and every
+  // A live mission change (dnmpc-mission, docs/operations.md, "Changing the mission"): from start_s
+  // on the leader's reference is `waypoints_m` at the cruise speed, timed from start_s, and every
   // agent in `offsets_m` takes that formation offset (leader's body frame; agents not named
   // keep theirs). Throws std::invalid_argument for a path WaypointPath refuses or an offset
   // that is not finite; nothing changes then.

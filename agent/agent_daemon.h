@@ -41,7 +41,7 @@ struct DaemonOptions {
   // Real time: this agent's earlier process died in a run under way; resume it from the
   // recorder's resume point (needs wait_for_recorder) at the next step instead of step 0.
   bool rejoin = false;
-  // The vehicle behind the interface (README "Connecting a vehicle"): each step's state is the
+  // The vehicle behind the interface (docs/vehicle-interface.md): each step's state is the
   // vehicle's measurement on dnmpc/vehicle_measurement (dnmpc-sim or a real vehicle's driver),
   // the command goes out on dnmpc/vehicle_command; the agent integrates no plant. Without it
   // the agent simulates its own vehicle (agent/vehicle_simulator.h) as the closed loop does.

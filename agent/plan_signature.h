@@ -3,8 +3,8 @@
 // The signed bytes are the plan and who made it (origin, sequence, stamp, sample time,
 // horizon, codec, payload, normalisation, error bound), not the fields a relay changes
 // (sender, hop count, send time). DDS permissions are per topic and cannot say whose plan a
-// sample carries; the signature can (README, "DDS Security"). Implemented over OpenSSL by
-// common/crypto/plan_signer.h; the core sees only these interfaces.
+// sample carries; the signature can (docs/security.md, "Whose plan it is"). Implemented over
+// OpenSSL by common/crypto/plan_signer.h; the core sees only these interfaces.
 #pragma once
 
 #include <cstdint>

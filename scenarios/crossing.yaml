@@ -46,7 +46,7 @@ mission:
   cruise_speed_mps: 3.0
   # 0: the reference runs on the clock, as in the paper. > 0 makes it wait for a vehicle held
   # up by others (no sprint afterwards), but then an exactly symmetric crowd can settle into a
-  # standoff (README, "Collision constraints").
+  # standoff (docs/design/separation-constraints.md).
   max_reference_lead_m: 0.0
 
 # --- Horizon, weights, constraints: the paper's section V values, but for Q ---------------------
@@ -57,8 +57,9 @@ horizon:
 weights:
   # In the reference's frame (weights.cost_frame: reference): along-track x, cross-track y. The
   # paper's Q weighs cross-track 10 times along-track; a crossing crowd then resists swerving and
-  # brakes into its constraints. Cross-track = along-track = 0.1 (README, "Collision success
-  # rate"): 24 of 30 unseen crossings (seeds 11-20, N = 4, 8, 12) against 20 of 30.
+  # brakes into its constraints. Cross-track = along-track = 0.1 (docs/measurements/
+  # 2026-12-16-collision-benchmark.md): 24 of 30 unseen crossings (seeds 11-20, N = 4, 8, 12)
+  # against 20 of 30.
   state_weight_diag: [0.1, 0.1, 0.1, 0.1, 1.0, 0.1]
   input_weight_diag: [0.01, 0.01]                     # R = 0.01 diag(1, 1)
   neighbour_weight_scale: 0.25
@@ -93,13 +94,14 @@ collision:
   max_margin_m: 2.5           # cap on those two parts of a margin (the codec's bound adds to it)
   # Added to every margin: the rows keep R_min + 0.5 m, so a jam whose rows cannot all hold (the
   # slack carries them) still stays outside R_min itself. Chosen on N = 12, seeds 11-30 (18 of 20
-  # against 17), checked on 80 unseen crossings (README, "Collision success rate").
+  # against 17), checked on 80 unseen crossings (docs/benchmarks.md, "Collision success rate").
   clearance_m: 0.5
   sensing_radius_m: 40.0      # agents this near count with or without a link
   activation_distance_m: 10.0 # constraint rows once the warm start comes this near R_min + margin
   constraint_penalty: 10000.0 # exact penalty per metre of slack and row, at k = N_p
-  # ... falling from 10 x that at k = 1: a violation soon costs more than one far ahead (README,
-  # "Collision success rate": N = 12, 17 of 20 unseen crossings against 13 of 20).
+  # ... falling from 10 x that at k = 1: a violation soon costs more than one far ahead (docs/
+  # measurements/2026-12-16-collision-benchmark.md: N = 12, 17 of 20 unseen crossings against 13 of
+  # 20).
   constraint_penalty_ratio: 10.0
   passing_offset_m: 2.0       # pass on the right
   # The potential's settings of crossing_potential.yaml, used when mode is potential (the

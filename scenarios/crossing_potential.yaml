@@ -82,6 +82,7 @@ collision:
   filter: spatial
   design_margin: 2.0
   # The paper's J (1 + Phi) has no repulsion when J = 0, and these agents start exactly on their
-  # references: J_0 in (J + J_0)(1 + Phi) gives the potential its strength (README, errata).
+  # references: J_0 in (J + J_0)(1 + Phi) gives the potential its strength
+  # (docs/design/model-and-errata.md).
   potential_cost_floor: 10000.0
   min_weight_ratio: 100.0  # lambda_max / lambda_min when Corollary 1's bound cannot be met

@@ -105,7 +105,8 @@ collision:
   design_margin: 2.0       # b_bar > 1
   min_weight_ratio: 10.0
   forgetting_factor: 0.95
-  # J_0 in (J + J_0)(1 + Phi) (README, errata). At the sharp corners the formation turns about
+  # J_0 in (J + J_0)(1 + Phi) (docs/design/model-and-errata.md). At the sharp corners the formation
+  # turns about
   # the leader, a follower's goal jumps by ~20 m and its J reaches ~1.4e4 while a neighbour
   # comes close. J (1 + Phi), Phi ~ R_min / d_bar <= ~1, can at most double that J: the pull to
   # the goal wins (J_0 = 0: 4.12 m at the 60 s corner, 3.99 m with delay seed 2). J_0 well

@@ -1,7 +1,8 @@
 # The paper's section V set-up (paper_weak.yaml) flown by a plant off the controllers' model:
 # gusts of 0.5 N (each force component N(0, 0.25 N^2), redrawn per vehicle every second) and the
 # vehicles' mass and yaw inertia 20 % above the model's, the case of issue 13's disturbance
-# target (README, "The plant off the model"). The controllers are paper_weak's, unchanged.
+# target (docs/reproducing-the-paper.md, "The plant off the model"). The controllers are
+# paper_weak's, unchanged.
 # Keys are the field names of common/settings/scenario_settings.h; a missing key keeps its
 # default. Units are in the key names (_m, _mps, _s, ...). State order everywhere:
 # (x_m, vx_mps, y_m, vy_mps, theta_rad, omega_radps).
@@ -109,7 +110,8 @@ collision:
   design_margin: 2.0       # b_bar > 1
   min_weight_ratio: 10.0
   forgetting_factor: 0.95
-  # J_0 in (J + J_0)(1 + Phi) (README, errata). At the sharp corners the formation turns about
+  # J_0 in (J + J_0)(1 + Phi) (docs/design/model-and-errata.md). At the sharp corners the formation
+  # turns about
   # the leader, a follower's goal jumps by ~20 m and its J reaches ~1.4e4 while a neighbour
   # comes close. J (1 + Phi), Phi ~ R_min / d_bar <= ~1, can at most double that J: the pull to
   # the goal wins (J_0 = 0: 4.12 m at the 60 s corner, 3.99 m with delay seed 2). J_0 well

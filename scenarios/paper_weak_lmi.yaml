@@ -1,7 +1,7 @@
 # The paper's section V set-up (El-Ferik, Siddiqui, Lewis), weakly connected network, with the
 # terminal weight and set of the paper's Problem 2 (the log-det LMI, Algorithm 1 line 2) instead
-# of paper_weak.yaml's Lyapunov-equation design; everything else is paper_weak.yaml's (README,
-# "Terminal design: LQR against the LMI").
+# of paper_weak.yaml's Lyapunov-equation design; everything else is paper_weak.yaml's (docs/
+# reproducing-the-paper.md, "Terminal design: LQR against the LMI").
 # Keys are the field names of common/settings/scenario_settings.h; a missing key keeps its
 # default. Units are in the key names (_m, _mps, _s, ...). State order everywhere:
 # (x_m, vx_mps, y_m, vy_mps, theta_rad, omega_radps).
@@ -109,7 +109,8 @@ collision:
   design_margin: 2.0       # b_bar > 1
   min_weight_ratio: 10.0
   forgetting_factor: 0.95
-  # J_0 in (J + J_0)(1 + Phi) (README, errata). At the sharp corners the formation turns about
+  # J_0 in (J + J_0)(1 + Phi) (docs/design/model-and-errata.md). At the sharp corners the formation
+  # turns about
   # the leader, a follower's goal jumps by ~20 m and its J reaches ~1.4e4 while a neighbour
   # comes close. J (1 + Phi), Phi ~ R_min / d_bar <= ~1, can at most double that J: the pull to
   # the goal wins (J_0 = 0: 4.12 m at the 60 s corner, 3.99 m with delay seed 2). J_0 well

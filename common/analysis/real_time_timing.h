@@ -12,7 +12,7 @@
 
 namespace dnmpc {
 
-// The window issue 10 and the README measure real time in: from t = 5 s.
+// The window issue 10 and docs/benchmarks.md measure real time in: from t = 5 s.
 inline constexpr double kRealTimeSettledAfterS = 5.0;
 
 struct RealTimeTiming {

@@ -15,8 +15,8 @@
 // smallest of them, so a cycle that fails at k = 0 fails for every k. k = 0 itself certifies
 // nothing (no decrease margin): a cycle holding there, strictly on (r*, R], holds on each
 // [r* + e, R] for some small k > 0 too, which is what a certificate needs.
-// Conventions the paper leaves open (README, "The paper's claims beside what this project
-// measures"):
+// Conventions the paper leaves open (docs/reproducing-the-paper.md, "The paper's claims beside what
+// this project measures"):
 //  - the neighbours of i are its in-neighbours, the agents whose plans it receives: gamma_ij is
 //    the influence of j's trajectory on i's cost, nonzero exactly where the connectivity matrix
 //    Gamma of common/graph/topology.h has gamma_ij = 1;

@@ -13,7 +13,8 @@ namespace dnmpc {
 // nothing). kReliable: a lost plan is repaired, which lockstep needs (determinism). kBestEffort:
 // a lost plan stays lost and the next step's replaces it, which real time can afford: a repair
 // comes after a heartbeat and an acknowledgement, a datagram each per plan and receiver (with
-// 50 agents on 2 cores about 70 000 of 180 000 datagrams of a 22 s run, README "A fleet of 50").
+// 50 agents on 2 cores about 70 000 of 180 000 datagrams of a 22 s run, docs/measurements/
+// 2026-12-22-fleet-of-50.md).
 enum class PlanDelivery { kReliable, kBestEffort };
 
 class TrajectoryBus {

@@ -97,7 +97,7 @@ EncodedTrajectory NeuralNetworkEncoder::encode(const PlannedTrajectory& plan, En
   // The fit sees each state relative to its mean over the window, added back into the output
   // bias b2 below: the ridge on b2 then does not depend on where the plan lies or which way it
   // heads, so a translated or rotated plan poses the same fit problem (the fit itself still
-  // takes discrete decisions, README "Frame invariance").
+  // takes discrete decisions, docs/design/frame-invariance.md).
   targets_ = unwrapped_.transpose();
   target_mean_ = targets_.colwise().mean().transpose();
   targets_.rowwise() -= target_mean_.transpose();

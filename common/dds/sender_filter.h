@@ -2,7 +2,8 @@
 // of deserialising it. Fast DDS 2.9's DDS-SQL filter turns every received sample into a
 // DynamicData to evaluate "sender_id = %0 OR ...", and building its members throws and catches
 // std::invalid_argument per member: with 50 agents every agent evaluated 50 agents' plans per
-// step that way, and unwinding was a quarter of the fleet's CPU (perf, README "A fleet of 50").
+// step that way, and unwinding was a quarter of the fleet's CPU (perf,
+// docs/measurements/2026-12-22-fleet-of-50.md).
 // This filter keeps exactly the samples the SQL filter kept (sender_id among the parameters),
 // reader-side as before, before the sample enters the reader's history.
 #pragma once

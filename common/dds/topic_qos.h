@@ -23,7 +23,8 @@ inline constexpr std::chrono::milliseconds kDdsHeartbeatPeriod{5};
 // cores busy) the recorder got 50 writers' heartbeats every 5 ms, its socket overflowed (half
 // of all datagrams dropped), the repairs of what it dropped overflowed it again, and the fleet
 // never caught up (50-80 % of steps overran). With 100 ms: 1 100-4 700 datagrams dropped
-// instead of about 150 000 in 8 of 9 runs, a fifth of the bytes (README "A fleet of 50"; in the
+// instead of about 150 000 in 8 of 9 runs, a fifth of the bytes
+// (docs/measurements/2026-12-22-fleet-of-50.md; in the
 // ninth 18 000, and the recorder lost agents). With 500 ms a writer heartbeats once per 5 steps
 // of T = 0.1 s instead of once per step, and the recorder acknowledges as often: about 16 000
 // fewer datagrams in a 50-agent run of 22 s. A lost log is repaired up to 0.5 s later and an
@@ -50,7 +51,8 @@ eprosima::fastdds::dds::DataReaderQos trajectoryReaderQos();
 // The same reader BEST_EFFORT (PlanDelivery::kBestEffort, real time): it matches the RELIABLE
 // writer, which then sends it each plan once, with no heartbeat to answer and no repair. In a
 // 50-agent real-time run (2 cores) that took the datagrams from about 180 000 to 115 000 and
-// the overruns from 5 s on from 0.6-1.9 % to 0.04-0.2 % (README "A fleet of 50").
+// the overruns from 5 s on from 0.6-1.9 % to 0.04-0.2 % (docs/measurements/
+// 2026-12-22-fleet-of-50.md).
 eprosima::fastdds::dds::DataReaderQos realTimeTrajectoryReaderQos();
 
 // Vehicle states: latest states per vehicle (keyed by agent). RELIABLE with KEEP_LAST 2 per

@@ -1,8 +1,9 @@
 // The clock Ipopt times itself with. Ipopt 3.11 reads the process's CPU time with
 // getrusage(RUSAGE_SELF) (Ipopt::CpuTime, and Ipopt::SysTime for its system-time statistic) at
 // the start and end of every timed task, a few hundred times per interior-point iteration; on
-// these machines one getrusage costs about 3 us, which made it 18 % of an agent's CPU (README,
-// "A fleet of 50"). ipopt_solver.cc defines Ipopt::CpuTime and Ipopt::SysTime itself: Debian's
+// these machines one getrusage costs about 3 us, which made it 18 % of an agent's CPU (docs/
+// measurements/2026-12-22-solver-cost.md). ipopt_solver.cc defines Ipopt::CpuTime and
+// Ipopt::SysTime itself: Debian's
 // libipopt calls them through its PLT (objdump: 161 calls of CpuTime@plt), so the definitions
 // linked into our programs take the place of the library's (ELF symbol interposition, as a
 // malloc replacement does; a libipopt linked with -Bsymbolic would keep its own, only slower).

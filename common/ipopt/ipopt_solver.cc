@@ -220,7 +220,8 @@ const char* ipoptStatusName(Ipopt::ApplicationReturnStatus status) {
 // equal or no bounds (fixed variables and equality constraints are split off once), and the
 // NLP scaling, determined once from the gradients at the starting point. Two programs that
 // agree in all of it, scaling included, are solved by the kept objects exactly as by new ones
-// (paper_weak's closed loop is byte-identical either way; README, "A fleet of 50").
+// (paper_weak's closed loop is byte-identical either way; docs/measurements/
+// 2026-12-22-solver-cost.md).
 struct KeptStructure {
   NlpDimensions dimensions;
   Eigen::VectorXi jacobian_rows, jacobian_columns, hessian_rows, hessian_columns;
@@ -321,7 +322,8 @@ struct IpoptSolver::Impl {
   // The adapter and structure Ipopt's objects were built for (null: build them on the next
   // solve). With the same structure, ReOptimizeTNLP with warm_start_same_structure keeps Ipopt's
   // algorithm objects, its vector and matrix spaces and the NLP's index maps instead of
-  // building them again (README, "A fleet of 50"). Ipopt's MA27 interface still analyses the
+  // building them again (docs/measurements/2026-12-22-solver-cost.md). Ipopt's MA27 interface still
+  // analyses the
   // matrix anew in every solve.
   Ipopt::SmartPtr<ProgramAdapter> adapter;
   KeptStructure built_for, next;
@@ -349,7 +351,8 @@ IpoptSolver::IpoptSolver(const IpoptSettings& settings) : impl_(std::make_unique
     // Our zero-pivot tolerance (see ma27_compatible.cc), fixed: raising it on an inaccurate
     // solve declares good pivots zero and stalls Ipopt, so Ipopt perturbs the matrix instead.
     // Measured on paper_weak (40 s, 2000 solves): 1e-12 left 1 solve at the iteration limit,
-    // 1e-14 and 1e-10 left 16 and 17 (README, "Linear solver").
+    // 1e-14 and 1e-10 left 16 and 17 (docs/measurements/
+    // 2026-12-14-linear-solver-and-cost-floor.md).
     options.SetNumericValue("ma27_pivtol", settings.zero_pivot_tolerance);
     options.SetNumericValue("ma27_pivtolmax", settings.zero_pivot_tolerance);
   } else {

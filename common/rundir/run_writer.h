@@ -1,4 +1,4 @@
-// Writes a run directory (README "Run directory"): the same files whether the run was the
+// Writes a run directory (docs/run-directory.md): the same files whether the run was the
 // in-process closed loop or separate DDS daemons recorded by dnmpc-record.
 //   scenario.yaml      the scenario as run (written by the caller, see scenarioToYaml)
 //   trajectories.csv   t_s, agent, true state, applied input: deterministic, no timings

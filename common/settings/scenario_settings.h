@@ -139,7 +139,8 @@ struct CollisionSettings {
   // Constraint mode. The margin of neighbour j at prediction step k is the codec's error
   // bound (carried by the packet) + plan_age_margin_mps * a + plan_age_margin_mps2 * a^2 / 2
   // for a decoded plan of age a (the neighbour has re-planned meanwhile: the drift of a plan
-  // from the flown path grows about quadratically with its age, README), or
+  // from the flown path grows about quadratically with its age,
+  // docs/design/separation-constraints.md), or
   // prediction_margin_mps * (time since j's sensed state) for a constant-velocity prediction of
   // an agent without a plan.
   double plan_age_margin_mps = 1.0;

@@ -78,7 +78,7 @@ TEST_P(PaperWeakClosedLoopTest, FliesInFormationThroughBothTurnsWithoutCollision
 
   const double r_min = scenario.collision.safety_radius_m;
   const double separation = minimumSeparation(steps);
-  // What the README claims for the paper scenarios: no pair ever inside R_min.
+  // What docs/reproducing-the-paper.md claims for the paper scenarios: no pair ever inside R_min.
   EXPECT_GE(separation, r_min);
   RecordProperty("min_separation_m", std::to_string(separation));
   expectConstraintsHold(scenario, result);
@@ -122,7 +122,8 @@ ClosedLoopResult runCrossing(bool potential, ScenarioSettings* scenario) {
   return runClosedLoop(*scenario, options);
 }
 
-// What the README claims for the paper's potential on a crossing: it pushes the agents apart
+// What docs/reproducing-the-paper.md claims for the paper's potential on a crossing: it pushes the
+// agents apart
 // (further than without it, which passes within 2 m), but it is a soft penalty and does not keep
 // R_min there; the constraint mode does (collision_constraints_test).
 TEST(ClosedLoopTest, PotentialPushesCrossingAgentsApart) {

@@ -1,6 +1,6 @@
 // Constraint mode (collision.mode: constraints) in closed loop, asserted on the step reports
 // with the collision benchmark's own score (tools/bench/collision_benchmark.h), so that the
-// README's promise and the benchmark's success are one definition: no pair inside R_min at any
+// docs' promise and the benchmark's success are one definition: no pair inside R_min at any
 // step, every agent within 2 m of its path's end (or past it) at the end of the run.
 #include <gtest/gtest.h>
 
@@ -45,7 +45,7 @@ TEST(CollisionConstraintsTest, EightAgentCrossingKeepsEveryPairOutsideRminAndArr
 }
 
 // The exactly symmetric four-way crossing (no offsets): the pass-on-the-right rule resolves it,
-// nobody deadlocks, every agent arrives, and no pair comes inside R_min (the README's claim for
+// nobody deadlocks, every agent arrives, and no pair comes inside R_min (the docs' claim for
 // the shipped crossing).
 TEST(CollisionConstraintsTest, SymmetricCrossingCompletesWithoutDeadlock) {
   ScenarioSettings scenario;

@@ -6,9 +6,9 @@
 // The codec: raw and chebyshev are continuous functions of the plan. The network codec is not:
 // its Levenberg-Marquardt fit takes discrete decisions (accepted steps, stopping, fallback), so
 // a difference at the rounding level can give a different fit, and with it the closed loop parts
-// by metres even without any rotation (README, "Frame invariance": 1 nm on one initial state
+// by metres even without any rotation (docs/design/frame-invariance.md: 1 nm on one initial state
 // gives metres). Rotating the plane rounds differently, so the network codec's runs are compared
-// with that sensitivity in the README, not here.
+// with that sensitivity in docs/design/frame-invariance.md, not here.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -52,7 +52,7 @@ struct FrameCase {
 
 class FrameInvarianceTest : public ::testing::TestWithParam<FrameCase> {};
 
-// Up to the first corner (the leader's reference turns at 30 s): the README promises the same
+// Up to the first corner (the leader's reference turns at 30 s): the docs promise the same
 // run in every direction, and 1 cm is far below anything the formation metrics resolve.
 TEST_P(FrameInvarianceTest, TransformedPaperScenarioFliesTheTransformedRun) {
   const FrameCase& c = GetParam();

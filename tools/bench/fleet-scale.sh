@@ -57,7 +57,7 @@ run_one() {  # $1 agents, $2 mode, $3 discovery
   discovery_s=$(summary_value discovery_s "$out")
   if [ "$mode" = realtime ]; then
     timing="$(summary_value overrun_rate "$out"): $(summary_value overrun_steps "$out") overruns in $(summary_value real_time_steps "$out") steps run, $(summary_value skipped_steps "$out") skipped"
-    # From t = 5 s (dnmpc-report's metrics.json real_time_after_5s, the README's figure).
+    # From t = 5 s (dnmpc-report's metrics.json real_time_after_5s, docs/benchmarks.md's figure).
     if "$bin/dnmpc-report" "$out" --no-plots > "$out.report.log" 2>&1; then
       local steps5 overruns5 skipped5 rate5
       steps5=$(metric_value agent_steps "$out")

@@ -17,7 +17,8 @@
 namespace dnmpc {
 
 // dnmpc-launch --discovery auto uses the discovery server from this many agents on: measured
-// with tools/bench/fleet-scale.sh (README "A fleet of 50"), at 5 agents simple discovery
+// with tools/bench/fleet-scale.sh (docs/benchmarks.md, "A fleet of 50"), at 5 agents simple
+// discovery
 // matched everyone in 0.24 s against 1.04 s for the same CPU; at 20 and 50 the server cost 8 %
 // and 20 % less CPU and 5-7 times fewer bytes.
 inline constexpr int kDiscoveryServerFromAgents = 20;
@@ -28,7 +29,8 @@ inline constexpr int kDiscoveryServerFromAgents = 20;
 // kSolveBudgetShares times their share of them, T * cores / agents, which is less than T/2 from
 // 8 agents per core on. Without it a few long solves (50-100 iterations after skipped steps,
 // 40-50 ms of CPU) put the others behind, who then skip steps and solve longer in turn
-// (README "A fleet of 50": 50 agents on 2 cores, the overruns from t = 5 s with and without).
+// (docs/benchmarks.md, "A fleet of 50": 50 agents on 2 cores, the overruns from t = 5 s with and
+// without).
 inline constexpr double kSolveBudgetShares = 4.0;
 double sharedHostSolveBudget_s(double sample_time_s, int agents, int cores);
 // Cores this process may run on (sched_getaffinity), at least 1.

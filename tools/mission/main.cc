@@ -1,4 +1,5 @@
-// dnmpc-mission: sends a new mission to a running fleet (README "Changing the mission").
+// dnmpc-mission: sends a new mission to a running fleet (docs/operations.md, "Changing the
+// mission").
 //   dnmpc-mission --scenario FILE [--domain D] [--partition P] [--keystore DIR] [--timeout-s S]
 // The file is a scenario as the agents were started with, its mission (waypoints) and
 // formation offsets changed: it is validated as any scenario, checked against the mission in

@@ -1,5 +1,5 @@
-// dnmpc-profile: writes the Fast DDS profile of one host of the fleet (README "Agents on
-// several hosts"). Every dnmpc program on that host then reads it:
+// dnmpc-profile: writes the Fast DDS profile of one host of the fleet (docs/multi-host.md). Every
+// dnmpc program on that host then reads it:
 //   dnmpc-profile --address 10.0.0.2 --peer 10.0.0.3 --peer 10.0.0.4 --out host.xml
 //   FASTRTPS_DEFAULT_PROFILES_FILE=host.xml dnmpc-agent ...
 // With --discovery server the host's participant is Fast DDS's discovery server (run it in

@@ -443,7 +443,8 @@ TEST(ShippedScenarioTest, PaperStrongIsStronglyConnected) {
   testing::expectSettingsEqual(strong_with_weak_graph, weak);
 }
 
-// The disturbance case of the README: paper_weak's controllers, only the plant differs.
+// The disturbance case of docs/reproducing-the-paper.md: paper_weak's controllers, only the plant
+// differs.
 TEST(ShippedScenarioTest, PaperWeakGustsIsPaperWeakWithADisturbedPlant) {
   const ScenarioSettings weak = loadScenarioFile(scenarioPath("paper_weak.yaml"));
   const ScenarioSettings gusts = loadScenarioFile(scenarioPath("paper_weak_gusts.yaml"));

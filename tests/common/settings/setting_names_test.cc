@@ -34,7 +34,7 @@ TEST(SettingNamesTest, EveryTableRoundTrips) {
   expectTableRoundTrips<ConstraintForm>();
 }
 
-// The spellings scenario files and command lines use (README, scenarios/*.yaml).
+// The spellings scenario files and command lines use (docs/, scenarios/*.yaml).
 TEST(SettingNamesTest, NamesAreTheDocumentedSpellings) {
   EXPECT_EQ(settingNameList<AgentRole>(), "leader, follower, independent");
   EXPECT_EQ(settingNameList<CodecKind>(), "nn, chebyshev, raw");

@@ -7,7 +7,8 @@
 namespace dnmpc {
 namespace {
 
-// The budget README "A fleet of 50" describes: T/2 (the agent's own default) until there are
+// The budget docs/operations.md ("Solve budget") describes: T/2 (the agent's own default) until
+// there are
 // more than 8 agents per core, then kSolveBudgetShares times the share T x cores / agents.
 TEST(SharedHostSolveBudget, HalfAPeriodUpToEightAgentsPerCore) {
   EXPECT_DOUBLE_EQ(sharedHostSolveBudget_s(0.1, 1, 2), 0.05);

@@ -719,7 +719,7 @@ TEST_F(MultiProcessTest, HostileParticipantChangesNothingAndEveryAttackIsDropped
     }
     if (intruder.missionRequestReaders() >= 1) {
       // Mission requests the fleet cannot take (a valid one an unsecured leader would take:
-      // README "Changing the mission"): not finite, other agents, an old id, another speed.
+      // docs/operations.md): not finite, other agents, an old id, another speed.
       dnmpc_idl::MissionRequest request;
       dnmpc_idl::MissionMessage& m = request.mission();
       m.leader_id(1);
@@ -942,7 +942,7 @@ TEST_F(MultiProcessTest, ACertifiedAgentCannotSpeakForAnotherNorAlterARelayedPla
 // follow, missions.csv records when; no pair comes inside R_min, and from 15 s after the change
 // the followers' RMS error from their new slots is within the sync threshold
 // (common/analysis/run_metrics.h)
-// (10 s after it is the README's figure, recorded here as a property).
+// (10 s after it is docs/operations.md's figure, recorded here as a property).
 // A file the fleet cannot take (other agents) is refused with its reason and nothing is sent.
 TEST_F(MultiProcessTest, AMissionChangedMidRunIsTakenUpByTheWholeFleet) {
   ScenarioSettings scenario;

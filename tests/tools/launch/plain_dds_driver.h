@@ -1,7 +1,7 @@
 // A vehicle driver as a user would write one for a real vehicle: the plain Fast DDS API and
 // the types fastddsgen generates from idl/dnmpc.idl, none of the project's DDS code. It writes
 // measurements on dnmpc/vehicle_measurement and reads commands on dnmpc/vehicle_command with
-// the QoS the README's vehicle interface asks for (reliable, volatile, keep last 2 per vehicle).
+// the QoS docs/vehicle-interface.md asks for (reliable, volatile, keep last 2 per vehicle).
 // Network safety: UDPv4 on 127.0.0.1 only, unicast initial peers, no multicast locator.
 #pragma once
 

@@ -116,7 +116,7 @@ TEST(ReportTest, MetricsJsonHasEveryKey) {
 }
 
 // A multi-process real-time run's daemon.csv: metrics.json gets its timing from t = 5 s (the
-// README's "from 5 s" figures); a daemon.csv it cannot read costs that block only.
+// docs/benchmarks.md's "from 5 s" figures); a daemon.csv it cannot read costs that block only.
 TEST(ReportTest, RealTimeRunsGetTheirTimingFromFiveSeconds) {
   const std::string dir = syntheticRunDirectory("report_real_time");
   const std::string header =

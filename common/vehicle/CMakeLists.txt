@@ -5,6 +5,7 @@ add_library(dnmpc_vehicle
   hovercraft.cc
   unicycle.cc
   multirotor3d.cc
+  bicycle.cc
   vehicle_registry.cc)
 add_library(dnmpc::vehicle ALIAS dnmpc_vehicle)
 target_include_directories(dnmpc_vehicle PUBLIC ${PROJECT_SOURCE_DIR})

@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "common/vehicle/bicycle.h"
 #include "common/vehicle/hovercraft.h"
 #include "common/vehicle/multirotor3d.h"
 #include "common/vehicle/unicycle.h"
@@ -25,6 +26,7 @@ const std::vector<VehicleModelEntry>& vehicleModels() {
       entry<Hovercraft>(),
       entry<Unicycle>(),
       entry<Multirotor3d>(),
+      entry<Bicycle>(),
   };
   return models;
 }

@@ -5,22 +5,12 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "common/analysis/run_metrics.h"
 #include "common/ipopt/ipopt_solver.h"
 #include "common/nmpc/terms/crowd_flight.h"
 #include "common/vehicle/vehicle_registry.h"
 
 namespace dnmpc::bench {
-namespace {
-
-double percentile(std::vector<double> values, double p) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const std::size_t index =
-      static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(values.size()))) - 1;
-  return values[std::min(index, values.size() - 1)];
-}
-
-}  // namespace
 
 CLI::App* addModelCrossingCommand(CLI::App* app, ModelCrossingOptions* options) {
   CLI::App* command = app->add_subcommand(
@@ -106,9 +96,9 @@ int runModelCrossing(const ModelCrossingOptions& options, std::ostream& out, std
       {"success_rate", total > 0 ? static_cast<double>(successes) / total : 0.0},
       {"runs_inside_0p8_rmin", inside_08},
       {"closest_m", closest},
-      {"solve_ms_p50", 1e3 * percentile(solve_times, 50)},
-      {"solve_ms_p99", 1e3 * percentile(solve_times, 99)},
-      {"solve_ms_max", 1e3 * percentile(solve_times, 100)},
+      {"solve_ms_p50", 1e3 * quantile(solve_times, 0.5)},
+      {"solve_ms_p99", 1e3 * quantile(solve_times, 0.99)},
+      {"solve_ms_max", 1e3 * quantile(solve_times, 1.0)},
       {"per_run", runs}};
   out << "success " << successes << "/" << total << ", closest " << closest << " m, runs inside 0.8 R_min "
       << inside_08 << ", solve p50 " << summary["solve_ms_p50"].get<double>() << " ms, p99 "

@@ -84,3 +84,21 @@ TEST(Multirotor3d, HoversWithZeroCommandedAcceleration) {
 
 }  // namespace
 }  // namespace dnmpc
+
+namespace dnmpc {
+namespace {
+
+// The worked example of docs/extending.md: a car's yaw rate is its speed times its curvature,
+// so it cannot turn on the spot, and its curvature is bounded by the steering angle.
+TEST(Bicycle, CannotTurnOnTheSpotAndSteersWithinItsLimit) {
+  const auto vehicle = makeVehicle("bicycle", {{"wheelbase_m", 0.5}, {"max_steer_rad", 0.4}}, 0.1);
+  const Eigen::Vector4d at_rest(1.0, 2.0, 0.3, 0.0);
+  const Eigen::VectorXd xdot = vehicle->continuousDynamics(at_rest, Eigen::Vector2d(0.0, 1.5));
+  EXPECT_EQ(xdot(2), 0.0);
+  EXPECT_NEAR(vehicle->inputBounds().upper(1), std::tan(0.4) / 0.5, 1e-15);
+  const Eigen::Vector4d moving(0.0, 0.0, 0.0, 0.8);
+  EXPECT_NEAR(vehicle->continuousDynamics(moving, Eigen::Vector2d(0.0, 0.5))(2), 0.4, 1e-15);
+}
+
+}  // namespace
+}  // namespace dnmpc

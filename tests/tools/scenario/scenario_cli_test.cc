@@ -133,7 +133,7 @@ TEST(ScenarioCliTest, RefusesBadFlagValuesNamingFlagValueAndExpectation) {
        {"--rotate-deg", "east", "expected a finite angle"}},
       {"transform --base scenarios/paper_weak.yaml --rotate-deg nan",
        {"--rotate-deg", "expected a finite angle"}},
-      {"shuffle --agents 3", {"unknown subcommand", "shuffle", "random-crossing, formation or transform"}},
+      {"shuffle --agents 3", {"unknown subcommand", "shuffle", "random-crossing, formation, transform or models"}},
   };
   for (const BadFlag& bad : cases) {
     std::string out, err;

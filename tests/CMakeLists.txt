@@ -14,3 +14,8 @@ add_subdirectory(common)
 add_subdirectory(tools)
 add_subdirectory(agent)
 add_subdirectory(container)
+
+# Every relative link of README.md and docs/ resolves, anchors included.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME doc_links COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check-doc-links.py
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -59,7 +59,8 @@ int runModelCrossing(const ModelCrossingOptions& options, std::ostream& out, std
   out << "agents seed  closest_m arrived fallbacks result\n";
   for (int agents : options.agents) {
     // The circle grows with the crowd so that the starts can be 3 R_min apart.
-    const double radius = std::max(3.0, 3.0 * options.min_separation_m * agents / (three_d ? 6.0 : 3.0));
+    const double radius =
+        std::max(3.0, 3.0 * options.min_separation_m * agents / (three_d ? 6.0 : 1.5));
     for (int s = 0; s < options.seeds; ++s) {
       const unsigned seed = options.first_seed + static_cast<unsigned>(s);
       CrowdSettings settings;

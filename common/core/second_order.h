@@ -53,6 +53,16 @@ template <int N>
 SecondOrder<N> operator-(SecondOrder<N> a, const SecondOrder<N>& b) { return a -= b; }
 template <int N>
 SecondOrder<N> operator-(SecondOrder<N> a) { return a *= -1.0; }
+// A constant added: only the value moves.
+template <int N>
+SecondOrder<N> operator+(SecondOrder<N> a, double c) {
+  a.value += c;
+  return a;
+}
+template <int N>
+SecondOrder<N> operator+(double c, SecondOrder<N> a) { return a + c; }
+template <int N>
+SecondOrder<N> operator-(SecondOrder<N> a, double c) { return a + (-c); }
 template <int N>
 SecondOrder<N> operator*(SecondOrder<N> a, double c) { return a *= c; }
 template <int N>

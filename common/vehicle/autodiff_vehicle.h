@@ -28,18 +28,16 @@ Eigen::Matrix<Scalar, Dynamics::kStates, 1> rk4Step(
     const Dynamics& dynamics, const Eigen::Matrix<Scalar, Dynamics::kStates, 1>& x,
     const Eigen::Matrix<Scalar, Dynamics::kInputs, 1>& u, double h) {
   using StateT = Eigen::Matrix<Scalar, Dynamics::kStates, 1>;
-  const Scalar half(0.5 * h);
-  const Scalar full(h);
-  const Scalar sixth(h / 6.0);
-  const Scalar two(2.0);
+  // The stage weights are plain doubles: a constant as a dual number would carry a zero
+  // gradient and Hessian through every product (most of the second-order work).
   const StateT k1 = dynamics.derivative(x, u);
-  const StateT x2 = x + k1 * half;
+  const StateT x2 = x + k1 * (0.5 * h);
   const StateT k2 = dynamics.derivative(x2, u);
-  const StateT x3 = x + k2 * half;
+  const StateT x3 = x + k2 * (0.5 * h);
   const StateT k3 = dynamics.derivative(x3, u);
-  const StateT x4 = x + k3 * full;
+  const StateT x4 = x + k3 * h;
   const StateT k4 = dynamics.derivative(x4, u);
-  return x + (k1 + k2 * two + k3 * two + k4) * sixth;
+  return x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
 }
 
 template <typename Dynamics>

@@ -27,7 +27,7 @@ struct MultirotorDynamics {
     Eigen::Matrix<S, kStates, 1> xdot;
     for (int i = 0; i < 3; ++i) {
       xdot(kX + i) = x(kVx + i);
-      xdot(kVx + i) = u(i) - S(drag_per_s) * x(kVx + i);
+      xdot(kVx + i) = u(i) - drag_per_s * x(kVx + i);
     }
     return xdot;
   }
@@ -36,10 +36,10 @@ struct MultirotorDynamics {
   template <typename S>
   Eigen::Matrix<S, kPathConstraints, 1> path(const Eigen::Matrix<S, kStates, 1>& x,
                                              const Eigen::Matrix<S, kInputs, 1>& u) const {
-    const S fz = u(2) + S(gravity_mps2);
+    const S fz = u(2) + gravity_mps2;
     const S horizontal = u(0) * u(0) + u(1) * u(1);
     Eigen::Matrix<S, kPathConstraints, 1> c;
-    c(kTiltCone) = horizontal - S(tan_tilt * tan_tilt) * fz * fz;
+    c(kTiltCone) = horizontal - (tan_tilt * tan_tilt) * (fz * fz);
     c(kThrustSquared) = horizontal + fz * fz;
     c(kSpeedSquared) = x(kVx) * x(kVx) + x(kVy) * x(kVy) + x(kVz) * x(kVz);
     return c;

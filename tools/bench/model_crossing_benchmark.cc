@@ -69,6 +69,11 @@ int runModelCrossing(const ModelCrossingOptions& options, std::ostream& out, std
       settings.duration_s = 2.0 * radius / speed + 30.0;
       settings.controller.horizon_steps = options.horizon_steps;
       settings.controller.separation_radius_m = options.min_separation_m + options.margin_m;
+      // Neighbours whose plan can come near the own: within the two plans' reach, and 1 m more.
+      settings.controller.separation_horizon_m = settings.controller.separation_radius_m +
+                                                 2.0 * speed * options.horizon_steps *
+                                                     options.sample_time_s +
+                                                 1.0;
       const std::vector<CrowdAgent> crowd =
           randomCrossing(*vehicle, agents, radius, 3.0 * options.min_separation_m, seed);
       const CrowdResult r = flyCrowd(*vehicle, crowd, settings, solver);

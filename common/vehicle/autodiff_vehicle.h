@@ -59,7 +59,8 @@ class AutodiffVehicle : public Vehicle {
       const Vector x = Vector::LinSpaced(kStates, 0.37 * point, -1.13 * point);
       const Vector u = Vector::LinSpaced(kInputs, 0.71 * point, 0.29 * point);
       Matrix jacobian;
-      AutodiffVehicle::pathConstraints(x, u, &jacobian);
+      Vector values(kPath);
+      AutodiffVehicle::pathConstraintsInto(x, u, values, &jacobian);
       sparsity_ = sparsity_.array() || (jacobian.array() != 0.0);
     }
   }
@@ -69,10 +70,11 @@ class AutodiffVehicle : public Vehicle {
   Vector continuousDynamics(ConstRef x, ConstRef u) const override {
     return dynamics_.derivative(StateT(x), InputT(u));
   }
-  Vector integrate(ConstRef x, ConstRef u, double h) const override {
-    return rk4Step<Dynamics, double>(dynamics_, StateT(x), InputT(u), h);
+  void integrateInto(ConstRef x, ConstRef u, double h, Eigen::Ref<Vector> next) const override {
+    next = rk4Step<Dynamics, double>(dynamics_, StateT(x), InputT(u), h);
   }
-  Vector step(ConstRef x, ConstRef u, Matrix* dfdx, Matrix* dfdu) const override {
+  void stepInto(ConstRef x, ConstRef u, Eigen::Ref<Vector> value, Matrix* dfdx,
+                Matrix* dfdu) const override {
     using Ad = Eigen::AutoDiffScalar<Eigen::Matrix<double, kZ, 1>>;
     Eigen::Matrix<Ad, kStates, 1> xs;
     Eigen::Matrix<Ad, kInputs, 1> us;
@@ -80,13 +82,11 @@ class AutodiffVehicle : public Vehicle {
     const Eigen::Matrix<Ad, kStates, 1> next = rk4Step<Dynamics, Ad>(dynamics_, xs, us, sampleTime());
     dfdx->resize(kStates, kStates);
     dfdu->resize(kStates, kInputs);
-    Vector value(kStates);
     for (int i = 0; i < kStates; ++i) {
       value(i) = next(i).value();
       dfdx->row(i) = next(i).derivatives().template head<kStates>().transpose();
       dfdu->row(i) = next(i).derivatives().template tail<kInputs>().transpose();
     }
-    return value;
   }
   void contractedStepHessian(ConstRef x, ConstRef u, ConstRef weights,
                              Matrix* hessian) const override {
@@ -101,24 +101,22 @@ class AutodiffVehicle : public Vehicle {
   }
 
   int pathConstraintCount() const override { return kPath; }
-  Vector pathConstraints(ConstRef x, ConstRef u, Matrix* jacobian) const override {
+  void pathConstraintsInto(ConstRef x, ConstRef u, Eigen::Ref<Vector> value,
+                           Matrix* jacobian) const override {
     if constexpr (kPath == 0) {
-      (void)x, (void)u;
+      (void)x, (void)u, (void)value;
       if (jacobian != nullptr) jacobian->resize(0, kZ);
-      return Vector(0);
     } else {
       using Ad = Eigen::AutoDiffScalar<Eigen::Matrix<double, kZ, 1>>;
       Eigen::Matrix<Ad, kStates, 1> xs;
       Eigen::Matrix<Ad, kInputs, 1> us;
       seed(x, u, &xs, &us);
       const Eigen::Matrix<Ad, kPath, 1> c = dynamics_.path(xs, us);
-      Vector value(kPath);
       if (jacobian != nullptr) jacobian->resize(kPath, kZ);
       for (int i = 0; i < kPath; ++i) {
         value(i) = c(i).value();
         if (jacobian != nullptr) jacobian->row(i) = c(i).derivatives().transpose();
       }
-      return value;
     }
   }
   const Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic>& pathConstraintSparsity()

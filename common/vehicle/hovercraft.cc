@@ -71,17 +71,17 @@ Vehicle::Vector Hovercraft::continuousDynamics(ConstRef x, ConstRef u) const {
   return model_.continuousDynamics(State(x), Input(u));
 }
 
-Vehicle::Vector Hovercraft::integrate(ConstRef x, ConstRef u, double h) const {
-  return rk4StepT<double>(model_.parameters(), State(x), Input(u), h);
+void Hovercraft::integrateInto(ConstRef x, ConstRef u, double h, Eigen::Ref<Vector> next) const {
+  next = rk4StepT<double>(model_.parameters(), State(x), Input(u), h);
 }
 
-Vehicle::Vector Hovercraft::step(ConstRef x, ConstRef u, Matrix* dfdx, Matrix* dfdu) const {
+void Hovercraft::stepInto(ConstRef x, ConstRef u, Eigen::Ref<Vector> next, Matrix* dfdx,
+                          Matrix* dfdu) const {
   StateMatrix a;
   InputMatrix b;
-  const State next = model_.step(State(x), Input(u), &a, &b);
+  next = model_.step(State(x), Input(u), &a, &b);
   *dfdx = a;
   *dfdu = b;
-  return next;
 }
 
 void Hovercraft::contractedStepHessian(ConstRef x, ConstRef u, ConstRef weights,

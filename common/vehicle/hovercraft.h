@@ -23,8 +23,9 @@ class Hovercraft final : public Vehicle {
   Vector velocity(ConstRef x) const override { return Eigen::Vector2d(x(kVx), x(kVy)); }
   double heading(ConstRef x) const override { return x(kTheta); }
   Vector continuousDynamics(ConstRef x, ConstRef u) const override;
-  Vector integrate(ConstRef x, ConstRef u, double h) const override;
-  Vector step(ConstRef x, ConstRef u, Matrix* dfdx, Matrix* dfdu) const override;
+  void integrateInto(ConstRef x, ConstRef u, double h, Eigen::Ref<Vector> next) const override;
+  void stepInto(ConstRef x, ConstRef u, Eigen::Ref<Vector> next, Matrix* dfdx,
+                Matrix* dfdu) const override;
   void contractedStepHessian(ConstRef x, ConstRef u, ConstRef weights,
                              Matrix* hessian) const override;
   const BoxBounds& stateBounds() const override { return state_bounds_; }

@@ -20,6 +20,24 @@ Vehicle::Vector Vehicle::position(ConstRef x) const {
   return p;
 }
 
+Vehicle::Vector Vehicle::integrate(ConstRef x, ConstRef u, double h) const {
+  Vector next(stateSize());
+  integrateInto(x, u, h, next);
+  return next;
+}
+
+Vehicle::Vector Vehicle::step(ConstRef x, ConstRef u, Matrix* dfdx, Matrix* dfdu) const {
+  Vector next(stateSize());
+  stepInto(x, u, next, dfdx, dfdu);
+  return next;
+}
+
+Vehicle::Vector Vehicle::pathConstraints(ConstRef x, ConstRef u, Matrix* jacobian) const {
+  Vector values(pathConstraintCount());
+  pathConstraintsInto(x, u, values, jacobian);
+  return values;
+}
+
 Vehicle::Vector Vehicle::predict(ConstRef x, ConstRef u, double duration_s) const {
   if (!(duration_s > 0.0)) return x;
   const int pieces = static_cast<int>(std::ceil(duration_s / sample_time_s_ - 1e-9));
@@ -34,9 +52,8 @@ const BoxBounds& Vehicle::pathConstraintBounds() const {
   return none;
 }
 
-Vehicle::Vector Vehicle::pathConstraints(ConstRef, ConstRef, Matrix* jacobian) const {
+void Vehicle::pathConstraintsInto(ConstRef, ConstRef, Eigen::Ref<Vector>, Matrix* jacobian) const {
   if (jacobian != nullptr) jacobian->resize(0, stateSize() + inputSize());
-  return Vector(0);
 }
 
 const Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic>& Vehicle::pathConstraintSparsity()

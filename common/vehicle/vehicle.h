@@ -68,11 +68,16 @@ class Vehicle {
   virtual double heading(ConstRef x) const = 0;   // yaw [rad]: the frame formation offsets use
 
   virtual Vector continuousDynamics(ConstRef x, ConstRef u) const = 0;
-  // The state h >= 0 after x with u held (one RK4 step of length h).
-  virtual Vector integrate(ConstRef x, ConstRef u, double h) const = 0;
+  // The state h >= 0 after x with u held (one RK4 step of length h), into `next`.
+  virtual void integrateInto(ConstRef x, ConstRef u, double h, Eigen::Ref<Vector> next) const = 0;
+  // x+ = F(x, u) over one sample time into `next`, and its Jacobians A = dF/dx, B = dF/du
+  // (resized once: no allocation in steady state).
+  virtual void stepInto(ConstRef x, ConstRef u, Eigen::Ref<Vector> next, Matrix* dfdx,
+                        Matrix* dfdu) const = 0;
+  // The same, returning the state (allocates).
+  Vector integrate(ConstRef x, ConstRef u, double h) const;
   Vector step(ConstRef x, ConstRef u) const { return integrate(x, u, sample_time_s_); }
-  // x+ = F(x, u) over one sample time and its Jacobians A = dF/dx, B = dF/du.
-  virtual Vector step(ConstRef x, ConstRef u, Matrix* dfdx, Matrix* dfdu) const = 0;
+  Vector step(ConstRef x, ConstRef u, Matrix* dfdx, Matrix* dfdu) const;
   // sum_i weights(i) d^2 F_i / dz^2 over z = (x, u), (nx + nu) square.
   virtual void contractedStepHessian(ConstRef x, ConstRef u, ConstRef weights,
                                      Matrix* hessian) const = 0;
@@ -86,8 +91,11 @@ class Vehicle {
   // tilt cone and thrust range); none by default.
   virtual int pathConstraintCount() const { return 0; }
   virtual const BoxBounds& pathConstraintBounds() const;
-  // c(x, u) and, when jacobian is not null, dc/dz (count x (nx + nu)).
-  virtual Vector pathConstraints(ConstRef x, ConstRef u, Matrix* jacobian) const;
+  // c(x, u) into `values` (count long) and, when jacobian is not null, dc/dz
+  // (count x (nx + nu)).
+  virtual void pathConstraintsInto(ConstRef x, ConstRef u, Eigen::Ref<Vector> values,
+                                   Matrix* jacobian) const;
+  Vector pathConstraints(ConstRef x, ConstRef u, Matrix* jacobian) const;  // allocates
   // Which entries of dc/dz can be nonzero (count x (nx + nu)); a model with path constraints
   // says (the default has none).
   virtual const Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic>& pathConstraintSparsity() const;

@@ -25,7 +25,7 @@ void BoxBoundsTerm::bounds(Eigen::Ref<Eigen::VectorXd> variable_lower,
 }
 
 PathConstraintTerm::PathConstraintTerm(const Vehicle& vehicle, const StageLayout& layout)
-    : vehicle_(vehicle), layout_(layout) {
+    : vehicle_(vehicle), layout_(layout), values_(vehicle.pathConstraintCount()) {
   const auto& sparsity = vehicle_.pathConstraintSparsity();
   for (int k = 0; k < layout_.horizon; ++k) {
     for (int i = 0; i < vehicle_.pathConstraintCount(); ++i) {
@@ -52,13 +52,12 @@ void PathConstraintTerm::bounds(Eigen::Ref<Eigen::VectorXd>, Eigen::Ref<Eigen::V
 
 void PathConstraintTerm::constraints(const NlpPoint& at, Eigen::Ref<Eigen::VectorXd> rows) const {
   int stage = -1;
-  Eigen::VectorXd c;
   for (std::size_t r = 0; r < rows_.size(); ++r) {
     if (rows_[r].first != stage) {
       stage = rows_[r].first;
-      c = vehicle_.pathConstraints(at.state(stage), at.input(stage), nullptr);
+      vehicle_.pathConstraintsInto(at.state(stage), at.input(stage), values_, nullptr);
     }
-    rows(static_cast<Eigen::Index>(r)) = c(rows_[r].second);
+    rows(static_cast<Eigen::Index>(r)) = values_(rows_[r].second);
   }
 }
 
@@ -81,7 +80,7 @@ void PathConstraintTerm::jacobianValues(const NlpPoint& at, double* values) cons
   for (const auto& [k, i] : rows_) {
     if (k != stage) {
       stage = k;
-      vehicle_.pathConstraints(at.state(k), at.input(k), &jacobian_);
+      vehicle_.pathConstraintsInto(at.state(k), at.input(k), values_, &jacobian_);
     }
     for (int column = 0; column < layout_.stride(); ++column) {
       if (variableOf(k, column) >= 0 && sparsity(i, column)) *values++ = jacobian_(i, column);
@@ -107,7 +106,7 @@ void PathConstraintTerm::hessianValues(const NlpPoint& at, double,
   const int count = vehicle_.pathConstraintCount();
   std::size_t r = 0;
   for (int k = 0; k < layout_.horizon; ++k) {
-    weights_.setZero(count);
+    weights_.setZero(count);  // sized once: no allocation after the first call
     for (; r < rows_.size() && rows_[r].first == k; ++r) {
       weights_(rows_[r].second) = multipliers(static_cast<Eigen::Index>(r));
     }

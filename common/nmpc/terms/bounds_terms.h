@@ -47,8 +47,8 @@ class PathConstraintTerm final : public NlpTerm {
   const Vehicle& vehicle_;
   StageLayout layout_;
   std::vector<std::pair<int, int>> rows_;  // (stage, path constraint) per row
+  mutable Eigen::VectorXd values_, weights_;  // scratch
   mutable Eigen::MatrixXd jacobian_, hessian_;
-  mutable Eigen::VectorXd weights_;
 };
 
 }  // namespace dnmpc

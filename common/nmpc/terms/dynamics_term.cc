@@ -1,9 +1,23 @@
 #include "common/nmpc/terms/dynamics_term.h"
 
+#include <stdexcept>
+#include <string>
+
 namespace dnmpc {
 
 DynamicsTerm::DynamicsTerm(const Vehicle& vehicle, const StageLayout& layout)
-    : vehicle_(vehicle), layout_(layout), offset_(Eigen::VectorXd::Zero(layout.states)) {}
+    : vehicle_(vehicle),
+      layout_(layout),
+      offset_(Eigen::VectorXd::Zero(layout.states)),
+      next_(layout.states) {}
+
+void DynamicsTerm::setModelOffset(const Eigen::VectorXd& offset) {
+  if (offset.size() != layout_.states || !offset.allFinite()) {
+    throw std::invalid_argument("dynamics: the model offset must be " +
+                                std::to_string(layout_.states) + " finite values");
+  }
+  offset_ = offset;
+}
 
 void DynamicsTerm::bounds(Eigen::Ref<Eigen::VectorXd>, Eigen::Ref<Eigen::VectorXd>,
                           Eigen::Ref<Eigen::VectorXd> row_lower,
@@ -15,7 +29,8 @@ void DynamicsTerm::bounds(Eigen::Ref<Eigen::VectorXd>, Eigen::Ref<Eigen::VectorX
 void DynamicsTerm::constraints(const NlpPoint& at, Eigen::Ref<Eigen::VectorXd> rows) const {
   const int nx = layout_.states;
   for (int k = 0; k < layout_.horizon; ++k) {
-    rows.segment(k * nx, nx) = at.state(k + 1) - vehicle_.step(at.state(k), at.input(k)) - offset_;
+    vehicle_.integrateInto(at.state(k), at.input(k), vehicle_.sampleTime(), next_);
+    rows.segment(k * nx, nx) = at.state(k + 1) - next_ - offset_;
   }
 }
 
@@ -38,7 +53,7 @@ void DynamicsTerm::jacobianValues(const NlpPoint& at, double* values) const {
   const int nx = layout_.states;
   const int nu = layout_.inputs;
   for (int k = 0; k < layout_.horizon; ++k) {
-    vehicle_.step(at.state(k), at.input(k), &a_, &b_);
+    vehicle_.stepInto(at.state(k), at.input(k), next_, &a_, &b_);
     for (int i = 0; i < nx; ++i) *values++ = 1.0;
     if (k >= 1) {
       for (int i = 0; i < nx; ++i)

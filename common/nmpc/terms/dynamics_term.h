@@ -12,7 +12,7 @@ class DynamicsTerm final : public NlpTerm {
   DynamicsTerm(const Vehicle& vehicle, const StageLayout& layout);
   const char* name() const override { return "dynamics"; }
 
-  void setModelOffset(const Eigen::VectorXd& offset) { offset_ = offset; }
+  void setModelOffset(const Eigen::VectorXd& offset);
 
   int rowCount() const override { return layout_.horizon * layout_.states; }
   void bounds(Eigen::Ref<Eigen::VectorXd>, Eigen::Ref<Eigen::VectorXd>,
@@ -30,7 +30,8 @@ class DynamicsTerm final : public NlpTerm {
   const Vehicle& vehicle_;
   StageLayout layout_;
   Eigen::VectorXd offset_;
-  mutable Eigen::MatrixXd a_, b_, hessian_;  // scratch
+  mutable Eigen::VectorXd next_;             // scratch, sized once
+  mutable Eigen::MatrixXd a_, b_, hessian_;
 };
 
 }  // namespace dnmpc

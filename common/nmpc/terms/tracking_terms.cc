@@ -24,6 +24,9 @@ StateTrackingTerm::StateTrackingTerm(const char* name, const StageLayout& layout
   }
   requireSymmetric(name, weight_, layout_.states);
   targets_.setZero(layout_.states, layout_.horizon + 1);
+  error_.setZero(layout_.states);
+  weighted_.setZero(layout_.states);
+  block_.setZero(layout_.states, layout_.states);
 }
 
 void StateTrackingTerm::setTargets(const Eigen::MatrixXd& targets) {
@@ -36,8 +39,9 @@ void StateTrackingTerm::setTargets(const Eigen::MatrixXd& targets) {
 double StateTrackingTerm::objective(const NlpPoint& at) const {
   double f = 0.0;
   for (int k = first_; k <= last_; ++k) {
-    const Eigen::VectorXd e = at.state(k) - targets_.col(k);
-    f += e.dot(weight_ * e);
+    error_ = at.state(k) - targets_.col(k);
+    weighted_.noalias() = weight_ * error_;
+    f += error_.dot(weighted_);
   }
   return f;
 }
@@ -45,8 +49,8 @@ double StateTrackingTerm::objective(const NlpPoint& at) const {
 void StateTrackingTerm::addObjectiveGradient(const NlpPoint& at,
                                              Eigen::Ref<Eigen::VectorXd> gradient) const {
   for (int k = first_; k <= last_; ++k) {
-    gradient.segment(layout_.stateOffset(k), layout_.states).noalias() +=
-        2.0 * weight_ * (at.state(k) - targets_.col(k));
+    error_ = at.state(k) - targets_.col(k);
+    gradient.segment(layout_.stateOffset(k), layout_.states).noalias() += 2.0 * weight_ * error_;
   }
 }
 
@@ -57,14 +61,17 @@ void StateTrackingTerm::hessianStructure(SparseEntries* entries) const {
 void StateTrackingTerm::hessianValues(const NlpPoint&, double objective_factor,
                                       const Eigen::Ref<const Eigen::VectorXd>&,
                                       double* values) const {
-  const Eigen::MatrixXd block = 2.0 * objective_factor * weight_;
-  for (int k = first_; k <= last_; ++k) values = writeLowerTriangle(block, values);
+  block_ = (2.0 * objective_factor) * weight_;
+  for (int k = first_; k <= last_; ++k) values = writeLowerTriangle(block_, values);
 }
 
 InputTrackingTerm::InputTrackingTerm(const StageLayout& layout, const Eigen::MatrixXd& weight)
     : layout_(layout), weight_(weight) {
   requireSymmetric("input tracking", weight_, layout_.inputs);
   reference_.setZero(layout_.inputs, layout_.horizon);
+  error_.setZero(layout_.inputs);
+  weighted_.setZero(layout_.inputs);
+  block_.setZero(layout_.inputs, layout_.inputs);
 }
 
 void InputTrackingTerm::setReference(const Eigen::MatrixXd& reference) {
@@ -77,8 +84,9 @@ void InputTrackingTerm::setReference(const Eigen::MatrixXd& reference) {
 double InputTrackingTerm::objective(const NlpPoint& at) const {
   double f = 0.0;
   for (int k = 0; k < layout_.horizon; ++k) {
-    const Eigen::VectorXd e = at.input(k) - reference_.col(k);
-    f += e.dot(weight_ * e);
+    error_ = at.input(k) - reference_.col(k);
+    weighted_.noalias() = weight_ * error_;
+    f += error_.dot(weighted_);
   }
   return f;
 }
@@ -86,8 +94,8 @@ double InputTrackingTerm::objective(const NlpPoint& at) const {
 void InputTrackingTerm::addObjectiveGradient(const NlpPoint& at,
                                              Eigen::Ref<Eigen::VectorXd> gradient) const {
   for (int k = 0; k < layout_.horizon; ++k) {
-    gradient.segment(layout_.inputOffset(k), layout_.inputs).noalias() +=
-        2.0 * weight_ * (at.input(k) - reference_.col(k));
+    error_ = at.input(k) - reference_.col(k);
+    gradient.segment(layout_.inputOffset(k), layout_.inputs).noalias() += 2.0 * weight_ * error_;
   }
 }
 
@@ -98,8 +106,8 @@ void InputTrackingTerm::hessianStructure(SparseEntries* entries) const {
 void InputTrackingTerm::hessianValues(const NlpPoint&, double objective_factor,
                                       const Eigen::Ref<const Eigen::VectorXd>&,
                                       double* values) const {
-  const Eigen::MatrixXd block = 2.0 * objective_factor * weight_;
-  for (int k = 0; k < layout_.horizon; ++k) values = writeLowerTriangle(block, values);
+  block_ = (2.0 * objective_factor) * weight_;
+  for (int k = 0; k < layout_.horizon; ++k) values = writeLowerTriangle(block_, values);
 }
 
 }  // namespace dnmpc

@@ -32,6 +32,8 @@ class StateTrackingTerm final : public NlpTerm {
   int last_;
   Eigen::MatrixXd weight_;
   Eigen::MatrixXd targets_;
+  mutable Eigen::VectorXd error_, weighted_;  // scratch, sized once
+  mutable Eigen::MatrixXd block_;
 };
 
 class InputTrackingTerm final : public NlpTerm {
@@ -53,6 +55,8 @@ class InputTrackingTerm final : public NlpTerm {
   StageLayout layout_;
   Eigen::MatrixXd weight_;
   Eigen::MatrixXd reference_;
+  mutable Eigen::VectorXd error_, weighted_;  // scratch, sized once
+  mutable Eigen::MatrixXd block_;
 };
 
 }  // namespace dnmpc

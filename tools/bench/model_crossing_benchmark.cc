@@ -39,6 +39,11 @@ CLI::App* addModelCrossingCommand(CLI::App* app, ModelCrossingOptions* options) 
   command->add_option("--horizon-steps", options->horizon_steps, "N")
       ->check(CLI::Range(2, 200))
       ->capture_default_str();
+  command->add_option("--collision", options->collision,
+                      "constraints (half-spaces at R_min + margin) or potential (the paper's "
+                      "(J + J_0)(1 + Phi) with R_min)")
+      ->check(CLI::IsMember({"constraints", "potential"}))
+      ->capture_default_str();
   command->add_option("--json", options->json_path, "also write the JSON object here");
   return command;
 }
@@ -54,8 +59,9 @@ int runModelCrossing(const ModelCrossingOptions& options, std::ostream& out, std
   int total = 0;
   int inside_08 = 0;
   double closest = std::numeric_limits<double>::infinity();
-  out << "model " << options.model << ", R_min " << options.min_separation_m << " m, speed "
-      << speed << " m/s, N " << options.horizon_steps << "\n";
+  out << "model " << options.model << ", " << options.collision << ", R_min "
+      << options.min_separation_m << " m, speed " << speed << " m/s, N " << options.horizon_steps
+      << "\n";
   out << "agents seed  closest_m arrived fallbacks result\n";
   for (int agents : options.agents) {
     // The circle grows with the crowd so that the starts can be 3 R_min apart.
@@ -68,7 +74,11 @@ int runModelCrossing(const ModelCrossingOptions& options, std::ostream& out, std
       settings.cruise_speed_mps = speed;
       settings.duration_s = 2.0 * radius / speed + 30.0;
       settings.controller.horizon_steps = options.horizon_steps;
-      settings.controller.separation_radius_m = options.min_separation_m + options.margin_m;
+      if (options.collision == "potential") {
+        settings.controller.potential_safety_radius_m = options.min_separation_m;
+      } else {
+        settings.controller.separation_radius_m = options.min_separation_m + options.margin_m;
+      }
       // Neighbours whose plan can come near the own: within the two plans' reach, and 1 m more.
       settings.controller.separation_horizon_m = settings.controller.separation_radius_m +
                                                  2.0 * speed * options.horizon_steps *
@@ -97,6 +107,7 @@ int runModelCrossing(const ModelCrossingOptions& options, std::ostream& out, std
   }
   const nlohmann::json summary{
       {"model", options.model},
+      {"collision", options.collision},
       {"runs", total},
       {"successes", successes},
       {"success_rate", total > 0 ? static_cast<double>(successes) / total : 0.0},

@@ -22,6 +22,7 @@ struct ModelCrossingOptions {
   double speed_mps = -1.0;        // < 0: 0.4 for 2D models, 1.0 for 3D
   double sample_time_s = 0.1;
   int horizon_steps = 20;
+  std::string collision = "constraints";  // or "potential" (the paper's, J_0 = 1e5)
   std::string json_path;
 };
 

@@ -5,6 +5,7 @@ add_library(dnmpc_nmpc_terms
   tracking_terms.cc
   bounds_terms.cc
   separation_term.cc
+  potential_term.cc
   model_controller.cc
   line_reference.cc
   crowd_flight.cc)

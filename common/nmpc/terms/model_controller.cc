@@ -51,7 +51,40 @@ ModelController::ModelController(const Vehicle& vehicle, const ModelControllerCo
       path_(vehicle, layout_),
       separation_(layout_, vehicle.description().position_indices, config_.separation_penalty,
                   config_.separation_penalty_ratio),
+      potential_(layout_, vehicle.description().position_indices,
+                 {&tracking_, &input_cost_, &terminal_}, config_.potential_cost_floor,
+                 config_.distance_smoothing_m),
       program_(layout_) {}
+
+Eigen::VectorXd ModelController::plannedPosition(const Eigen::VectorXd& stages, int k) const {
+  if (k == 0) return vehicle_.position(initial_state_);
+  const std::vector<int>& position = vehicle_.description().position_indices;
+  Eigen::VectorXd p(static_cast<Eigen::Index>(position.size()));
+  for (std::size_t i = 0; i < position.size(); ++i) {
+    p(static_cast<Eigen::Index>(i)) = stages(layout_.stateOffset(k) + position[i]);
+  }
+  return p;
+}
+
+std::vector<PotentialNeighbour> ModelController::potentialNeighbours(
+    const Eigen::VectorXd& stages, const std::vector<Eigen::MatrixXd>& neighbours) const {
+  std::vector<PotentialNeighbour> result;
+  const double radius = config_.potential_safety_radius_m;
+  if (!(radius > 0.0)) return result;
+  const int n = layout_.horizon;
+  Eigen::VectorXd distances(n + 1);
+  for (const Eigen::MatrixXd& q : neighbours) {
+    for (int k = 0; k <= n; ++k) distances(k) = (plannedPosition(stages, k) - q.col(k)).norm();
+    if (!onCollisionCourse(distances, radius)) continue;
+    PotentialNeighbour term;
+    term.positions_m = q;
+    term.weights.resize(n + 1);
+    computeFilterWeights(config_.filter, distances, term.weights);
+    term.coefficient = term.weights.sum() * radius;  // c_j = lambda_bar_j R_min
+    result.push_back(term);
+  }
+  return result;
+}
 
 Eigen::VectorXd ModelController::warmStart(const Eigen::VectorXd& x0,
                                            const ModelReference& reference) const {
@@ -78,24 +111,12 @@ std::vector<HalfSpaces> ModelController::halfSpaces(
     const Eigen::VectorXd& stages, const std::vector<Eigen::MatrixXd>& neighbours) const {
   std::vector<HalfSpaces> result;
   if (!(config_.separation_radius_m > 0.0)) return result;
-  const std::vector<int>& position = vehicle_.description().position_indices;
-  const int d = static_cast<int>(position.size());
+  const int d = vehicle_.positionDimension();
   const int n = layout_.horizon;
   for (const Eigen::MatrixXd& q : neighbours) {
-    if (q.rows() != d || q.cols() != n + 1 || !q.allFinite()) {
-      throw std::invalid_argument("ModelController: a neighbour's prediction must be finite, " +
-                                  std::to_string(d) + " x (N + 1)");
-    }
     HalfSpaces h{Eigen::MatrixXd::Zero(d, n + 1), Eigen::VectorXd::Zero(n + 1)};
     bool near = false;
-    const auto ownPosition = [&](int k) {
-      Eigen::VectorXd p(d);
-      for (int i = 0; i < d; ++i) {
-        p(i) = k == 0 ? vehicle_.position(initial_state_)(i)
-                      : stages(layout_.stateOffset(k) + position[i]);
-      }
-      return p;
-    };
+    const auto ownPosition = [&](int k) { return plannedPosition(stages, k); };
     for (int k = 1; k <= n; ++k) {
       const Eigen::VectorXd p = ownPosition(k);
       Eigen::VectorXd away = p - q.col(k);
@@ -134,18 +155,33 @@ ModelStep ModelController::step(const Eigen::VectorXd& measured_state,
                                 std::to_string(layout_.states) +
                                 " and a reference of nx x (N + 1) states, nu x N inputs");
   }
+  for (const Eigen::MatrixXd& q : neighbours) {
+    if (q.rows() != vehicle_.positionDimension() || q.cols() != n + 1 || !q.allFinite()) {
+      throw std::invalid_argument("ModelController: a neighbour's prediction must be finite, " +
+                                  std::to_string(vehicle_.positionDimension()) + " x (N + 1)");
+    }
+  }
   tracking_.setTargets(reference.states);
   terminal_.setTargets(reference.states);
   input_cost_.setReference(reference.inputs);
   const Eigen::VectorXd stages = warmStart(measured_state, reference);
   initial_state_ = measured_state;
   separation_.setConstraints(halfSpaces(stages, neighbours));
-  if (separation_.neighbourCount() != separation_shape_) {
-    std::vector<NlpTerm*> terms{&dynamics_, &tracking_, &input_cost_, &terminal_, &boxes_};
+  potential_.setNeighbours(potentialNeighbours(stages, neighbours));
+  if (separation_.neighbourCount() != separation_shape_ ||
+      potential_.neighbourCount() != potential_shape_) {
+    std::vector<NlpTerm*> terms{&dynamics_};
+    if (potential_.neighbourCount() > 0) {
+      terms.push_back(&potential_);  // the costs inside its product
+    } else {
+      terms.insert(terms.end(), {&tracking_, &input_cost_, &terminal_});
+    }
+    terms.push_back(&boxes_);
     if (path_.rowCount() > 0) terms.push_back(&path_);
     if (separation_.neighbourCount() > 0) terms.push_back(&separation_);
     program_.setTerms(terms);
     separation_shape_ = separation_.neighbourCount();
+    potential_shape_ = potential_.neighbourCount();
   }
   program_.setStart(measured_state, stages);
 
@@ -167,6 +203,7 @@ ModelStep ModelController::step(const Eigen::VectorXd& measured_state,
       for (int k = 1; k <= n; ++k)
         out.separation_slack_m = std::max(out.separation_slack_m, z(separation_.slackIndex(j, k)));
   }
+  out.collision_terms = potential_.neighbourCount();
   out.input = vehicle_.feasibleInput(measured_state, out.inputs.col(0));
   plan_states_ = out.states;
   plan_inputs_ = out.inputs;

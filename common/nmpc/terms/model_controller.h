@@ -12,7 +12,9 @@
 #include "common/nmpc/nonlinear_program.h"
 #include "common/nmpc/terms/bounds_terms.h"
 #include "common/nmpc/terms/dynamics_term.h"
+#include "common/nmpc/terms/potential_term.h"
 #include "common/nmpc/terms/separation_term.h"
+#include "common/potential/filter_weights.h"
 #include "common/nmpc/terms/term_program.h"
 #include "common/nmpc/terms/tracking_terms.h"
 #include "common/vehicle/vehicle.h"
@@ -38,6 +40,13 @@ struct ModelControllerConfig {
   // symmetric crowd, all give way to their right instead of stopping face to face. The bound
   // still uses the neighbour's true position, so every half-space keeps the disc out.
   double passing_offset_m = 0.4;
+  // The paper's collision potential (potential_term.h) with this R_min [m] (0: off): a
+  // neighbour on collision course in the warm start (a sample inside R_min) gets the term
+  // c_j / D_j with weights from `filter`; the costs are then minimised as (J + J_0)(1 + Phi).
+  double potential_safety_radius_m = 0.0;
+  FilterParameters filter;
+  double potential_cost_floor = 1e5;      // J_0 (the paper scenarios' value)
+  double distance_smoothing_m = 1e-3;     // eps of the smoothed distance
 };
 
 // The reference of one solve at the agent's own sample times.
@@ -53,6 +62,7 @@ struct ModelStep {
   SolveResult result;
   bool fallback = false;          // the solve did not converge: the shifted previous plan's
   double separation_slack_m = 0;  // the largest separation slack of the plan
+  int collision_terms = 0;        // neighbours on collision course (potential)
 };
 
 class ModelController {
@@ -73,6 +83,10 @@ class ModelController {
   Eigen::VectorXd warmStart(const Eigen::VectorXd& x0, const ModelReference& reference) const;
   std::vector<HalfSpaces> halfSpaces(const Eigen::VectorXd& stages,
                                      const std::vector<Eigen::MatrixXd>& neighbours) const;
+  // The neighbours on collision course in the warm start, scheduled (weights, c_j).
+  std::vector<PotentialNeighbour> potentialNeighbours(
+      const Eigen::VectorXd& stages, const std::vector<Eigen::MatrixXd>& neighbours) const;
+  Eigen::VectorXd plannedPosition(const Eigen::VectorXd& stages, int k) const;
 
   const Vehicle& vehicle_;
   ModelControllerConfig config_;
@@ -85,8 +99,10 @@ class ModelController {
   BoxBoundsTerm boxes_;
   PathConstraintTerm path_;
   SeparationTerm separation_;
+  PotentialTerm potential_;
   TermProgram program_;
-  int separation_shape_ = -1;   // neighbour count the program was built for
+  int separation_shape_ = -1;   // neighbour counts the program was built for
+  int potential_shape_ = -1;
   Eigen::VectorXd solution_;    // last z
   Eigen::VectorXd initial_state_;  // x_0 of the current step
   bool has_plan_ = false;

@@ -90,3 +90,27 @@ INSTANTIATE_TEST_SUITE_P(ShippedModels, SmallCrossing,
 
 }  // namespace
 }  // namespace dnmpc
+
+namespace dnmpc {
+namespace {
+
+// The paper's potential as a term, for a non-hovercraft model: on the same crossing it keeps the
+// agents farther apart than no collision avoidance does. (Whether they then reach goals that lie
+// close together is another matter: docs/vehicle-models.md.)
+TEST(PotentialTerm, PushesACrossingApart) {
+  const auto vehicle = makeVehicle("unicycle", {}, 0.1);
+  CrowdSettings settings;
+  settings.min_separation_m = 0.5;
+  settings.duration_s = 35.0;
+  const std::vector<CrowdAgent> agents = randomCrossing(*vehicle, 2, 3.0, 1.5, 7);
+  const CrowdResult blind = flyCrowd(*vehicle, agents, settings, ipopt());
+  settings.controller.potential_safety_radius_m = settings.min_separation_m;
+  const CrowdResult repelled = flyCrowd(*vehicle, agents, settings, ipopt());
+  EXPECT_LT(blind.min_separation_m, 0.5 * settings.min_separation_m) << "the crossing is head on";
+  EXPECT_GT(repelled.min_separation_m, blind.min_separation_m + 0.5 * settings.min_separation_m);
+  EXPECT_EQ(blind.arrived, 2);
+  EXPECT_EQ(repelled.fallbacks, 0);
+}
+
+}  // namespace
+}  // namespace dnmpc

@@ -10,6 +10,7 @@
 
 #include "common/nmpc/terms/bounds_terms.h"
 #include "common/nmpc/terms/dynamics_term.h"
+#include "common/nmpc/terms/potential_term.h"
 #include "common/nmpc/terms/separation_term.h"
 #include "common/nmpc/terms/tracking_terms.h"
 #include "common/vehicle/vehicle_registry.h"
@@ -78,8 +79,27 @@ class TermSweep : public ::testing::TestWithParam<SweepCase> {
     owned_.push_back(std::make_unique<PathConstraintTerm>(*vehicle_, *layout_));
     owned_.push_back(std::move(separation));
     std::vector<NlpTerm*> terms;
-    for (const auto& term : owned_) {
-      if (GetParam().term == "all" || GetParam().term == term->name()) terms.push_back(term.get());
+    if (GetParam().term == "potential") {
+      // The costs wrapped by the potential's product, with the other terms beside it.
+      std::vector<NlpTerm*> costs{owned_[1].get(), owned_[2].get(), owned_[3].get()};
+      auto potential = std::make_unique<PotentialTerm>(
+          *layout_, vehicle_->description().position_indices, costs, 3.0, 1e-3);
+      std::vector<PotentialNeighbour> neighbours;
+      for (int j = 0; j < 2; ++j) {
+        PotentialNeighbour n;
+        n.positions_m = randomMatrix(d, kHorizon + 1, 4.0, rng);
+        n.weights = (randomMatrix(kHorizon + 1, 1, 0.5, rng).array() + 1.0).matrix();
+        n.coefficient = 2.0 + j;
+        neighbours.push_back(n);
+      }
+      potential->setNeighbours(neighbours);
+      potential_ = potential.get();
+      terms = {owned_[0].get(), potential.get(), owned_[4].get(), owned_[5].get(), owned_[6].get()};
+      owned_.push_back(std::move(potential));
+    } else {
+      for (const auto& term : owned_) {
+        if (GetParam().term == "all" || GetParam().term == term->name()) terms.push_back(term.get());
+      }
     }
     ASSERT_FALSE(terms.empty()) << "no term named " << GetParam().term;
     program_ = std::make_unique<TermProgram>(*layout_);
@@ -88,6 +108,10 @@ class TermSweep : public ::testing::TestWithParam<SweepCase> {
     z_.resize(program_->dimensions().variables);
     program_->startingPoint(z_);
     z_ += randomMatrix(static_cast<int>(z_.size()), 1, 0.1, rng);
+    if (potential_ != nullptr) {  // the lifted variables well inside their bounds
+      z_(potential_->costIndex()) = 7.0;
+      for (int j = 0; j < potential_->neighbourCount(); ++j) z_(potential_->distanceIndex(j)) = 20.0 + 3.0 * j;
+    }
     multipliers_ = randomMatrix(program_->dimensions().constraints, 1, 1.0, rng);
   }
 
@@ -106,6 +130,7 @@ class TermSweep : public ::testing::TestWithParam<SweepCase> {
   std::unique_ptr<StageLayout> layout_;
   std::vector<std::unique_ptr<NlpTerm>> owned_;
   std::unique_ptr<TermProgram> program_;
+  PotentialTerm* potential_ = nullptr;
   Eigen::VectorXd z_;
   Eigen::VectorXd multipliers_;
 };
@@ -163,6 +188,17 @@ TEST_P(TermSweep, LagrangianHessian) {
   EXPECT_LT((numeric - analytic).cwiseAbs().maxCoeff() / (1.0 + numeric.cwiseAbs().maxCoeff()), 1e-6);
 }
 
+// At a point where the lifted variables agree with the plan, the potential's objective is
+// (J + J_0)(1 + Phi) of the wrapped costs.
+TEST_P(TermSweep, LiftedPotentialMatchesDirectEvaluation) {
+  if (potential_ == nullptr) GTEST_SKIP() << "no potential in this case";
+  Eigen::VectorXd z(program_->dimensions().variables);
+  program_->startingPoint(z);
+  const NlpPoint at = program_->point(z);
+  const double expected = (potential_->cost(at) + 3.0) * (1.0 + potential_->potential(at));
+  EXPECT_NEAR(potential_->objective(at), expected, 1e-9 * (1.0 + std::abs(expected)));
+}
+
 TEST_P(TermSweep, BoundsAreOrdered) {
   const NlpDimensions dims = program_->dimensions();
   Eigen::VectorXd vl(dims.variables), vu(dims.variables), cl(dims.constraints), cu(dims.constraints);
@@ -175,7 +211,7 @@ std::vector<SweepCase> everyTermTimesEveryModel() {
   std::vector<SweepCase> cases;
   for (const VehicleModelEntry& model : vehicleModels()) {
     for (const char* term : {"dynamics", "tracking", "terminal", "input tracking", "box bounds",
-                             "path constraints", "separation", "all"}) {
+                             "path constraints", "separation", "potential", "all"}) {
       cases.push_back({model.name, term});
     }
   }

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "tests/support/finite_difference.h"
+#include "tests/support/nlp_checks.h"
 
 namespace dnmpc {
 namespace {
@@ -97,17 +98,6 @@ class LocalProblemDerivatives : public ::testing::TestWithParam<SweepCase> {
     }
   }
 
-  Eigen::MatrixXd denseJacobian(const Eigen::VectorXd& z) {
-    const NlpDimensions dims = problem_->dimensions();
-    Eigen::VectorXi rows(dims.jacobian_nonzeros), cols(dims.jacobian_nonzeros);
-    Eigen::VectorXd values(dims.jacobian_nonzeros);
-    problem_->jacobianStructure(rows, cols);
-    problem_->jacobianValues(z, values);
-    Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(dims.constraints, dims.variables);
-    for (int i = 0; i < dims.jacobian_nonzeros; ++i) dense(rows(i), cols(i)) += values(i);
-    return dense;
-  }
-
   std::unique_ptr<LocalProblem> problem_;
   Eigen::VectorXd z_;
 };
@@ -123,7 +113,7 @@ TEST_P(LocalProblemDerivatives, ObjectiveGradient) {
 
 TEST_P(LocalProblemDerivatives, ConstraintJacobian) {
   const NlpDimensions dims = problem_->dimensions();
-  const Eigen::MatrixXd analytic = denseJacobian(z_);
+  const Eigen::MatrixXd analytic = testing::denseJacobian(*problem_, z_);
   const Eigen::MatrixXd numeric = testing::numericalJacobian(
       [&](const Eigen::VectorXd& z) {
         Eigen::VectorXd g(dims.constraints);
@@ -133,13 +123,7 @@ TEST_P(LocalProblemDerivatives, ConstraintJacobian) {
       z_);
   const double scale = 1.0 + numeric.cwiseAbs().maxCoeff();
   EXPECT_LT((numeric - analytic).cwiseAbs().maxCoeff() / scale, 1e-7);
-  // Structure: no duplicate entries.
-  Eigen::VectorXi rows(dims.jacobian_nonzeros), cols(dims.jacobian_nonzeros);
-  problem_->jacobianStructure(rows, cols);
-  std::set<std::pair<int, int>> seen;
-  for (int i = 0; i < dims.jacobian_nonzeros; ++i) {
-    EXPECT_TRUE(seen.insert({rows(i), cols(i)}).second) << rows(i) << "," << cols(i);
-  }
+  testing::expectJacobianEntriesOnce(*problem_);
 }
 
 TEST_P(LocalProblemDerivatives, LagrangianHessian) {
@@ -150,22 +134,11 @@ TEST_P(LocalProblemDerivatives, LagrangianHessian) {
   const auto lagrangianGradient = [&](const Eigen::VectorXd& z) -> Eigen::VectorXd {
     Eigen::VectorXd gradient(dims.variables);
     problem_->objectiveGradient(z, gradient);
-    return objective_factor * gradient + denseJacobian(z).transpose() * multipliers;
+    return objective_factor * gradient + testing::denseJacobian(*problem_, z).transpose() * multipliers;
   };
   const Eigen::MatrixXd numeric = testing::numericalHessian(lagrangianGradient, z_);
-
-  Eigen::VectorXi rows(dims.hessian_nonzeros), cols(dims.hessian_nonzeros);
-  Eigen::VectorXd values(dims.hessian_nonzeros);
-  problem_->hessianStructure(rows, cols);
-  problem_->hessianValues(z_, objective_factor, multipliers, values);
-  Eigen::MatrixXd analytic = Eigen::MatrixXd::Zero(dims.variables, dims.variables);
-  std::set<std::pair<int, int>> seen;
-  for (int i = 0; i < dims.hessian_nonzeros; ++i) {
-    ASSERT_GE(rows(i), cols(i)) << "lower triangle only";
-    EXPECT_TRUE(seen.insert({rows(i), cols(i)}).second);
-    analytic(rows(i), cols(i)) += values(i);
-    if (rows(i) != cols(i)) analytic(cols(i), rows(i)) += values(i);
-  }
+  const Eigen::MatrixXd analytic =
+      testing::denseLagrangianHessian(*problem_, z_, objective_factor, multipliers);
   const double scale = 1.0 + numeric.cwiseAbs().maxCoeff();
   EXPECT_LT((numeric - analytic).cwiseAbs().maxCoeff() / scale, 1e-6);
 }

@@ -15,6 +15,7 @@
 #include "common/nmpc/terms/tracking_terms.h"
 #include "common/vehicle/vehicle_registry.h"
 #include "tests/support/finite_difference.h"
+#include "tests/support/nlp_checks.h"
 
 namespace dnmpc {
 namespace {
@@ -115,17 +116,6 @@ class TermSweep : public ::testing::TestWithParam<SweepCase> {
     multipliers_ = randomMatrix(program_->dimensions().constraints, 1, 1.0, rng);
   }
 
-  Eigen::MatrixXd denseJacobian(const Eigen::VectorXd& z) {
-    const NlpDimensions dims = program_->dimensions();
-    Eigen::VectorXi rows(dims.jacobian_nonzeros), cols(dims.jacobian_nonzeros);
-    Eigen::VectorXd values(dims.jacobian_nonzeros);
-    program_->jacobianStructure(rows, cols);
-    program_->jacobianValues(z, values);
-    Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(dims.constraints, dims.variables);
-    for (int i = 0; i < dims.jacobian_nonzeros; ++i) dense(rows(i), cols(i)) += values(i);
-    return dense;
-  }
-
   std::unique_ptr<Vehicle> vehicle_;
   std::unique_ptr<StageLayout> layout_;
   std::vector<std::unique_ptr<NlpTerm>> owned_;
@@ -145,7 +135,7 @@ TEST_P(TermSweep, ObjectiveGradient) {
 
 TEST_P(TermSweep, ConstraintJacobianWithoutDuplicates) {
   const NlpDimensions dims = program_->dimensions();
-  const Eigen::MatrixXd analytic = denseJacobian(z_);
+  const Eigen::MatrixXd analytic = testing::denseJacobian(*program_, z_);
   const Eigen::MatrixXd numeric = testing::numericalJacobian(
       [&](const Eigen::VectorXd& z) {
         Eigen::VectorXd g(dims.constraints);
@@ -156,12 +146,7 @@ TEST_P(TermSweep, ConstraintJacobianWithoutDuplicates) {
   if (dims.constraints > 0) {
     EXPECT_LT((numeric - analytic).cwiseAbs().maxCoeff() / (1.0 + numeric.cwiseAbs().maxCoeff()), 1e-7);
   }
-  Eigen::VectorXi rows(dims.jacobian_nonzeros), cols(dims.jacobian_nonzeros);
-  program_->jacobianStructure(rows, cols);
-  std::set<std::pair<int, int>> seen;
-  for (int i = 0; i < dims.jacobian_nonzeros; ++i) {
-    EXPECT_TRUE(seen.insert({rows(i), cols(i)}).second) << rows(i) << "," << cols(i);
-  }
+  testing::expectJacobianEntriesOnce(*program_);
 }
 
 TEST_P(TermSweep, LagrangianHessian) {
@@ -170,21 +155,11 @@ TEST_P(TermSweep, LagrangianHessian) {
   const auto lagrangianGradient = [&](const Eigen::VectorXd& z) -> Eigen::VectorXd {
     Eigen::VectorXd gradient(dims.variables);
     program_->objectiveGradient(z, gradient);
-    return objective_factor * gradient + denseJacobian(z).transpose() * multipliers_;
+    return objective_factor * gradient + testing::denseJacobian(*program_, z).transpose() * multipliers_;
   };
   const Eigen::MatrixXd numeric = testing::numericalHessian(lagrangianGradient, z_);
-  Eigen::VectorXi rows(dims.hessian_nonzeros), cols(dims.hessian_nonzeros);
-  Eigen::VectorXd values(dims.hessian_nonzeros);
-  program_->hessianStructure(rows, cols);
-  program_->hessianValues(z_, objective_factor, multipliers_, values);
-  Eigen::MatrixXd analytic = Eigen::MatrixXd::Zero(dims.variables, dims.variables);
-  std::set<std::pair<int, int>> seen;
-  for (int i = 0; i < dims.hessian_nonzeros; ++i) {
-    ASSERT_GE(rows(i), cols(i)) << "lower triangle only";
-    EXPECT_TRUE(seen.insert({rows(i), cols(i)}).second);
-    analytic(rows(i), cols(i)) += values(i);
-    if (rows(i) != cols(i)) analytic(cols(i), rows(i)) += values(i);
-  }
+  const Eigen::MatrixXd analytic =
+      testing::denseLagrangianHessian(*program_, z_, objective_factor, multipliers_);
   EXPECT_LT((numeric - analytic).cwiseAbs().maxCoeff() / (1.0 + numeric.cwiseAbs().maxCoeff()), 1e-6);
 }
 

@@ -17,7 +17,11 @@ ModelReference lineReference(const Vehicle& vehicle, const Eigen::VectorXd& from
   const double length = leg.norm();
   const Eigen::VectorXd direction =
       length > 1e-12 ? Eigen::VectorXd(leg / length) : Eigen::VectorXd::Unit(d, 0);
-  const double heading = std::atan2(direction(1), direction(0));
+  // The leg's heading, taken to the turn of the vehicle's own (a heading state accumulates
+  // whole turns; the cost must not ask for one back).
+  const double leg_heading = std::atan2(direction(1), direction(0));
+  const double heading =
+      leg_heading + 2.0 * M_PI * std::round((vehicle.heading(state) - leg_heading) / (2.0 * M_PI));
   const double along = std::clamp((vehicle.position(state) - from).dot(direction), 0.0, length);
   ModelReference reference{Eigen::MatrixXd(vehicle.stateSize(), horizon_steps + 1),
                            Eigen::MatrixXd(vehicle.inputSize(), horizon_steps)};

@@ -35,33 +35,48 @@ CrowdResult flyCrowd(const Vehicle& vehicle, const std::vector<CrowdAgent>& agen
                      const CrowdSettings& settings, const SolverFactory& make_solver) {
   const int count = static_cast<int>(agents.size());
   const int n = settings.controller.horizon_steps;
+  std::vector<const Vehicle*> models;
+  for (const CrowdAgent& a : agents) {
+    const Vehicle* model = a.vehicle != nullptr ? a.vehicle : &vehicle;
+    if (model->positionDimension() != vehicle.positionDimension() ||
+        model->sampleTime() != vehicle.sampleTime()) {
+      throw std::invalid_argument("flyCrowd: every model must share the position's dimension (" +
+                                  std::to_string(vehicle.positionDimension()) +
+                                  ") and the sample time");
+    }
+    models.push_back(model);
+  }
   std::vector<std::unique_ptr<NlpSolver>> solvers;
   std::vector<std::unique_ptr<ModelController>> controllers;
   std::vector<Eigen::VectorXd> states, froms;
   std::vector<Eigen::MatrixXd> plans(count);  // planned positions, d x (N + 1)
   CrowdResult result;
-  for (const CrowdAgent& a : agents) {
+  for (int i = 0; i < count; ++i) {
+    const CrowdAgent& a = agents[static_cast<std::size_t>(i)];
     solvers.push_back(make_solver());
     controllers.push_back(
-        std::make_unique<ModelController>(vehicle, settings.controller, *solvers.back()));
+        std::make_unique<ModelController>(*models[i], settings.controller, *solvers.back()));
     states.push_back(a.start);
-    froms.push_back(vehicle.position(a.start));
+    froms.push_back(models[i]->position(a.start));
     result.trajectories.push_back(a.start);
   }
   const int d = vehicle.positionDimension();
-  const auto positionsOf = [&](const Eigen::MatrixXd& planned_states) {
+  const auto positionsOf = [&](int i, const Eigen::MatrixXd& planned_states) {
     Eigen::MatrixXd p(d, planned_states.cols());
-    for (Eigen::Index k = 0; k < planned_states.cols(); ++k) p.col(k) = vehicle.position(planned_states.col(k));
+    for (Eigen::Index k = 0; k < planned_states.cols(); ++k) {
+      p.col(k) = models[i]->position(planned_states.col(k));
+    }
     return p;
   };
   for (int i = 0; i < count; ++i) {  // before the first plans: each stays where it is
-    plans[i] = vehicle.position(states[i]).replicate(1, n + 1);
+    plans[i] = models[i]->position(states[i]).replicate(1, n + 1);
   }
   const auto separation = [&]() {
     double closest = std::numeric_limits<double>::infinity();
     for (int i = 0; i < count; ++i)
       for (int j = i + 1; j < count; ++j)
-        closest = std::min(closest, (vehicle.position(states[i]) - vehicle.position(states[j])).norm());
+        closest = std::min(closest,
+                           (models[i]->position(states[i]) - models[j]->position(states[j])).norm());
     return closest;
   };
   result.min_separation_m = separation();
@@ -79,20 +94,23 @@ CrowdResult flyCrowd(const Vehicle& vehicle, const std::vector<CrowdAgent>& agen
         q.col(n) = plans[j].col(n);
         neighbours.push_back(q);
       }
-      const ModelReference reference = lineReference(vehicle, froms[i], agents[i].goal,
-                                                     settings.cruise_speed_mps, states[i], n);
+      const double speed = agents[i].cruise_speed_mps > 0.0 ? agents[i].cruise_speed_mps
+                                                            : settings.cruise_speed_mps;
+      const ModelReference reference =
+          lineReference(*models[i], froms[i], agents[i].goal, speed, states[i], n);
       const ModelStep s = controllers[i]->step(states[i], reference, neighbours);
       result.solve_times_s.push_back(s.result.solve_time_s);
       if (s.fallback) ++result.fallbacks;
-      result.max_input_violation =
-          std::max(result.max_input_violation, inputViolation(vehicle, states[i], s.inputs.col(0)));
-      next_plans[i] = positionsOf(s.states);
+      result.max_input_violation = std::max(result.max_input_violation,
+                                            inputViolation(*models[i], states[i], s.inputs.col(0)));
+      next_plans[i] = positionsOf(i, s.states);
       inputs[i] = s.input;
     }
     for (int i = 0; i < count; ++i) {
-      Eigen::VectorXd next = vehicle.step(states[i], inputs[i]);
+      const Vehicle& model = *models[i];
+      Eigen::VectorXd next = model.step(states[i], inputs[i]);
       // The plant's own state limits (a wheel's top speed): what a real robot would do.
-      next = next.cwiseMax(vehicle.stateBounds().lower).cwiseMin(vehicle.stateBounds().upper);
+      next = next.cwiseMax(model.stateBounds().lower).cwiseMin(model.stateBounds().upper);
       states[i] = next;
       Eigen::MatrixXd& t = result.trajectories[i];
       t.conservativeResize(Eigen::NoChange, t.cols() + 1);
@@ -102,7 +120,7 @@ CrowdResult flyCrowd(const Vehicle& vehicle, const std::vector<CrowdAgent>& agen
     result.min_separation_m = std::min(result.min_separation_m, separation());
   }
   for (int i = 0; i < count; ++i) {
-    if ((vehicle.position(states[i]) - agents[i].goal).norm() <= settings.goal_tolerance_m) {
+    if ((models[i]->position(states[i]) - agents[i].goal).norm() <= settings.goal_tolerance_m) {
       ++result.arrived;
     }
   }

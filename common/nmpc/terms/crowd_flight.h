@@ -15,6 +15,8 @@ namespace dnmpc {
 struct CrowdAgent {
   Eigen::VectorXd start;  // state
   Eigen::VectorXd goal;   // position
+  const Vehicle* vehicle = nullptr;  // a mixed fleet: this agent's model (null: the crowd's)
+  double cruise_speed_mps = 0.0;     // > 0: this agent's (else the settings')
 };
 
 struct CrowdSettings {
@@ -37,6 +39,8 @@ struct CrowdResult {
 
 using SolverFactory = std::function<std::unique_ptr<NlpSolver>()>;
 
+// Every agent a `vehicle` unless it names its own; all models must share the position's
+// dimension and the sample time (std::invalid_argument otherwise).
 CrowdResult flyCrowd(const Vehicle& vehicle, const std::vector<CrowdAgent>& agents,
                      const CrowdSettings& settings, const SolverFactory& make_solver);
 

@@ -114,3 +114,45 @@ TEST(PotentialTerm, PushesACrossingApart) {
 
 }  // namespace
 }  // namespace dnmpc
+
+namespace dnmpc {
+namespace {
+
+// A mixed fleet in the plane: a hovercraft, two unicycles and a bicycle cross through one
+// another, each at its own speed, kept apart by the same separation half-spaces.
+TEST(MixedFleet, AHovercraftUnicyclesAndABicycleCrossWithoutAPairInsideRmin) {
+  const auto unicycle = makeVehicle("unicycle", {}, 0.1);
+  const auto bicycle = makeVehicle("bicycle", {}, 0.1);
+  const auto hovercraft = makeVehicle("hovercraft", {}, 0.1);
+  CrowdSettings settings;
+  settings.min_separation_m = 0.5;
+  settings.duration_s = 45.0;
+  settings.controller.separation_radius_m = 0.6;
+  std::vector<CrowdAgent> agents = randomCrossing(*unicycle, 4, 4.0, 1.5, 31);
+  // The same places, with other models' states: at rest, facing the goal.
+  const auto restate = [](const Vehicle& model, CrowdAgent* a, double speed) {
+    const Eigen::Vector2d start = a->start.head<2>();
+    const Eigen::Vector2d towards = a->goal - start;
+    a->start = model.cruise(start, std::atan2(towards(1), towards(0)), 0.0).state;
+    a->vehicle = &model;
+    a->cruise_speed_mps = speed;
+  };
+  restate(*hovercraft, &agents[0], 0.6);
+  restate(*bicycle, &agents[3], 0.5);
+  const CrowdResult result = flyCrowd(*unicycle, agents, settings, ipopt());
+  EXPECT_GE(result.min_separation_m, settings.min_separation_m);
+  EXPECT_EQ(result.arrived, 4);
+  EXPECT_LT(result.max_input_violation, 1e-6);
+}
+
+TEST(MixedFleet, ModelsOfAnotherDimensionAreRefused) {
+  const auto unicycle = makeVehicle("unicycle", {}, 0.1);
+  const auto drone = makeVehicle("multirotor3d", {}, 0.1);
+  std::vector<CrowdAgent> agents = randomCrossing(*unicycle, 2, 3.0, 1.5, 1);
+  agents[1] = {drone->cruise(Eigen::Vector3d(0, 0, 2), 0.0, 0.0).state, Eigen::Vector3d(1, 1, 2),
+               drone.get()};
+  EXPECT_THROW(flyCrowd(*unicycle, agents, CrowdSettings{}, ipopt()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace dnmpc

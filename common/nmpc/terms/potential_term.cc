@@ -14,6 +14,9 @@ PotentialTerm::PotentialTerm(const StageLayout& layout, std::vector<int> positio
       cost_floor_(cost_floor),
       smoothing_(smoothing_m),
       offset_(static_cast<Eigen::Index>(position_.size())) {
+  if (position_.size() != 2 && position_.size() != 3) {
+    throw std::invalid_argument("potential: positions must have 2 or 3 components");
+  }
   if (!(cost_floor_ >= 0.0) || !(smoothing_ > 0.0)) {
     throw std::invalid_argument("potential: the cost floor must be >= 0 and the smoothing > 0");
   }

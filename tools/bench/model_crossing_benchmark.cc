@@ -48,17 +48,55 @@ CLI::App* addModelCrossingCommand(CLI::App* app, ModelCrossingOptions* options) 
   return command;
 }
 
+namespace {
+
+// The crossing's settings: a duration that lets the agents cross the circle and settle, and the
+// collision mode's radius.
+CrowdSettings crossingSettings(const ModelCrossingOptions& options, double radius_m,
+                               double speed_mps) {
+  CrowdSettings settings;
+  settings.min_separation_m = options.min_separation_m;
+  settings.cruise_speed_mps = speed_mps;
+  settings.duration_s = 2.0 * radius_m / speed_mps + 30.0;
+  settings.controller.horizon_steps = options.horizon_steps;
+  if (options.collision == "potential") {
+    settings.controller.potential_safety_radius_m = options.min_separation_m;
+  } else {
+    settings.controller.separation_radius_m = options.min_separation_m + options.margin_m;
+  }
+  // Neighbours whose plan can come near the own: within the two plans' reach, and 1 m more.
+  settings.controller.separation_horizon_m =
+      settings.controller.separation_radius_m +
+      2.0 * speed_mps * options.horizon_steps * options.sample_time_s + 1.0;
+  return settings;
+}
+
+// Successes and the closest approach of a set of runs.
+struct Tally {
+  int runs = 0;
+  int successes = 0;
+  int inside_08 = 0;  // runs with a pair inside 0.8 R_min
+  double closest_m = std::numeric_limits<double>::infinity();
+
+  void add(const CrowdResult& r, bool success, double min_separation_m) {
+    ++runs;
+    successes += success ? 1 : 0;
+    inside_08 += r.min_separation_m < 0.8 * min_separation_m ? 1 : 0;
+    closest_m = std::min(closest_m, r.min_separation_m);
+  }
+};
+
+}  // namespace
+
 int runModelCrossing(const ModelCrossingOptions& options, std::ostream& out, std::ostream& err) {
   const auto vehicle = makeVehicle(options.model, {}, options.sample_time_s);
   const bool three_d = vehicle->positionDimension() == 3;
   const double speed = options.speed_mps > 0.0 ? options.speed_mps : (three_d ? 1.0 : 0.4);
   const SolverFactory solver = [] { return std::make_unique<IpoptSolver>(IpoptSettings{}); };
   nlohmann::json runs = nlohmann::json::array();
+  nlohmann::json per_count = nlohmann::json::array();
   std::vector<double> solve_times;
-  int successes = 0;
-  int total = 0;
-  int inside_08 = 0;
-  double closest = std::numeric_limits<double>::infinity();
+  Tally all;
   out << "model " << options.model << ", " << options.collision << ", R_min "
       << options.min_separation_m << " m, speed " << speed << " m/s, N " << options.horizon_steps
       << "\n";
@@ -67,61 +105,46 @@ int runModelCrossing(const ModelCrossingOptions& options, std::ostream& out, std
     // The circle grows with the crowd so that the starts can be 3 R_min apart.
     const double radius =
         std::max(3.0, 3.0 * options.min_separation_m * agents / (three_d ? 6.0 : 1.5));
+    Tally count;
     for (int s = 0; s < options.seeds; ++s) {
       const unsigned seed = options.first_seed + static_cast<unsigned>(s);
-      CrowdSettings settings;
-      settings.min_separation_m = options.min_separation_m;
-      settings.cruise_speed_mps = speed;
-      settings.duration_s = 2.0 * radius / speed + 30.0;
-      settings.controller.horizon_steps = options.horizon_steps;
-      if (options.collision == "potential") {
-        settings.controller.potential_safety_radius_m = options.min_separation_m;
-      } else {
-        settings.controller.separation_radius_m = options.min_separation_m + options.margin_m;
-      }
-      // Neighbours whose plan can come near the own: within the two plans' reach, and 1 m more.
-      settings.controller.separation_horizon_m = settings.controller.separation_radius_m +
-                                                 2.0 * speed * options.horizon_steps *
-                                                     options.sample_time_s +
-                                                 1.0;
       const std::vector<CrowdAgent> crowd =
           randomCrossing(*vehicle, agents, radius, 3.0 * options.min_separation_m, seed);
-      const CrowdResult r = flyCrowd(*vehicle, crowd, settings, solver);
+      const CrowdResult r = flyCrowd(*vehicle, crowd, crossingSettings(options, radius, speed), solver);
       const bool success = r.min_separation_m >= options.min_separation_m && r.arrived == agents;
-      successes += success ? 1 : 0;
-      ++total;
-      inside_08 += r.min_separation_m < 0.8 * options.min_separation_m ? 1 : 0;
-      closest = std::min(closest, r.min_separation_m);
+      all.add(r, success, options.min_separation_m);
+      count.add(r, success, options.min_separation_m);
       solve_times.insert(solve_times.end(), r.solve_times_s.begin(), r.solve_times_s.end());
       out << agents << " " << seed << " " << r.min_separation_m << " " << r.arrived << "/" << agents
           << " " << r.fallbacks << " " << (success ? "ok" : "FAIL") << std::endl;
-      runs.push_back({{"agents", agents},
-                      {"seed", seed},
-                      {"radius_m", radius},
-                      {"closest_m", r.min_separation_m},
-                      {"arrived", r.arrived},
-                      {"fallbacks", r.fallbacks},
-                      {"max_input_violation", r.max_input_violation},
+      runs.push_back({{"agents", agents}, {"seed", seed}, {"radius_m", radius},
+                      {"closest_m", r.min_separation_m}, {"arrived", r.arrived},
+                      {"fallbacks", r.fallbacks}, {"max_input_violation", r.max_input_violation},
                       {"success", success}});
     }
+    per_count.push_back({{"agents", agents}, {"runs", count.runs}, {"successes", count.successes},
+                         {"closest_m", count.closest_m}});
+  }
+  for (const nlohmann::json& c : per_count) {
+    out << c["agents"].get<int>() << " agents: " << c["successes"].get<int>() << "/"
+        << c["runs"].get<int>() << ", closest " << c["closest_m"].get<double>() << " m\n";
   }
   const nlohmann::json summary{
-      {"model", options.model},
-      {"collision", options.collision},
-      {"runs", total},
-      {"successes", successes},
-      {"success_rate", total > 0 ? static_cast<double>(successes) / total : 0.0},
-      {"runs_inside_0p8_rmin", inside_08},
-      {"closest_m", closest},
+      {"model", options.model}, {"collision", options.collision}, {"runs", all.runs},
+      {"successes", all.successes},
+      {"success_rate", all.runs > 0 ? static_cast<double>(all.successes) / all.runs : 0.0},
+      {"runs_inside_0p8_rmin", all.inside_08}, {"closest_m", all.closest_m},
       {"solve_ms_p50", 1e3 * quantile(solve_times, 0.5)},
       {"solve_ms_p99", 1e3 * quantile(solve_times, 0.99)},
-      {"solve_ms_max", 1e3 * quantile(solve_times, 1.0)},
+      {"solve_ms_max", 1e3 * quantile(solve_times, 1.0)}, {"per_agent_count", per_count},
       {"per_run", runs}};
-  out << "success " << successes << "/" << total << ", closest " << closest << " m, runs inside 0.8 R_min "
-      << inside_08 << ", solve p50 " << summary["solve_ms_p50"].get<double>() << " ms, p99 "
-      << summary["solve_ms_p99"].get<double>() << " ms\n";
+  out << "success " << all.successes << "/" << all.runs << ", closest " << all.closest_m
+      << " m, runs inside 0.8 R_min " << all.inside_08 << ", solve p50 "
+      << summary["solve_ms_p50"].get<double>() << " ms, p99 " << summary["solve_ms_p99"].get<double>()
+      << " ms\n";
   nlohmann::json printed = summary;
   printed.erase("per_run");
+  printed.erase("per_agent_count");
   out << printed.dump() << "\n";
   if (!options.json_path.empty()) {
     std::ofstream file(options.json_path);

@@ -27,7 +27,7 @@ target_link_libraries(dnmpc_agent_daemon
   PRIVATE dnmpc::plan_crypto dnmpc_warnings)
 
 add_executable(dnmpc-agent main.cc)
-target_link_libraries(dnmpc-agent PRIVATE dnmpc::agent_daemon dnmpc::settings_yaml CLI11::CLI11
+target_link_libraries(dnmpc-agent PRIVATE dnmpc::cli dnmpc::agent_daemon dnmpc::settings_yaml CLI11::CLI11
                                           dnmpc_warnings)
 # Exported symbols name the frames of a crash's backtrace (common/core/crash_report.h).
 set_target_properties(dnmpc-agent PROPERTIES ENABLE_EXPORTS ON)

@@ -1,9 +1,9 @@
 // dnmpc-agent: one vehicle's daemon over Fast DDS (agent/agent_daemon.h).
 //   dnmpc-agent --scenario FILE --id N [--mode lockstep|realtime] [--domain D] [--partition P]
 //               [--discovery-timeout-s S] [--log-level quiet|info|debug] ...
-// Exit codes: 0 done or stopped by SIGINT/SIGTERM; 1 internal or DDS error; 2 bad command
-// line, scenario, agent id or a mission that differs from the leader's; 3 peers not found in
-// time or the lockstep clock gone.
+// Exit codes (docs/cli.md, and the footer of --help below): 0 done or stopped by SIGINT/SIGTERM;
+// 1 internal or DDS error; 2 bad command line, scenario, agent id or a mission that differs from
+// the leader's; 3 peers not found in time or the lockstep clock gone.
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
@@ -79,6 +79,11 @@ int main(int argc, char** argv) {
   std::string plan_delivery;
   dnmpc::cli::addPlanDeliveryOption(app, &plan_delivery);
   app.add_option("--ipopt", options.ipopt_options, "extra Ipopt option name=value (repeatable)");
+  dnmpc::cli::applyConvention(
+      app, "dnmpc-agent",
+      {"the run is over, or the agent was stopped by SIGINT/SIGTERM", "internal or DDS error",
+       "command line, scenario, agent id, or a mission that differs from the leader's",
+       "the peers were not all found in time, or the lockstep clock is gone", ""});
   if (const auto code = dnmpc::cli::parse(app, argc, argv)) return *code;
   if (!plan_delivery.empty()) {
     options.plan_delivery = plan_delivery == "reliable" ? dnmpc::PlanDelivery::kReliable

@@ -1,4 +1,5 @@
-# programs
+# programs (dnmpc::cli first: what every main shares)
+add_subdirectory(cli)
 add_subdirectory(scenario)
 add_subdirectory(bench)
 add_subdirectory(keys)

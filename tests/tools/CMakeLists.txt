@@ -7,3 +7,14 @@ add_subdirectory(scenario)
 add_subdirectory(fuzz)
 add_subdirectory(keys)
 add_subdirectory(profile)
+
+# The command-line convention (tools/cli/command_line.h, docs/cli.md) on every program.
+set(dnmpc_programs dnmpc-agent dnmpc-launch dnmpc-record dnmpc-sim dnmpc-mission dnmpc-profile
+    dnmpc-report dnmpc-bench dnmpc-experiment dnmpc-scenario dnmpc-keys)
+dnmpc_add_test(cli_convention_test
+  SOURCES cli/cli_convention_test.cc
+  LIBS dnmpc::cli)
+target_compile_definitions(cli_convention_test PRIVATE
+  DNMPC_BIN_DIR="$<TARGET_FILE_DIR:dnmpc-agent>"
+  DNMPC_PROJECT_VERSION="${PROJECT_VERSION}")
+add_dependencies(cli_convention_test ${dnmpc_programs})

@@ -28,7 +28,7 @@ target_link_libraries(dnmpc_bench_frame
 
 add_executable(dnmpc-bench main.cc nmpc_benchmark.cc kkt_capture.cc ldlt_order_benchmark.cc
   model_crossing_benchmark.cc)
-target_link_libraries(dnmpc-bench PRIVATE dnmpc::bench_codec dnmpc::bench_collision
+target_link_libraries(dnmpc-bench PRIVATE dnmpc::cli dnmpc::bench_codec dnmpc::bench_collision
                                           dnmpc::ipopt dnmpc::linsolve dnmpc::nmpc_terms
                                           dnmpc::bench_frame dnmpc::agent
                                           dnmpc::analysis dnmpc::scenario_generator dnmpc::settings

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <string>
 
+#include "common/settings/scenario_error.h"
 #include "tools/bench/codec_benchmark.h"
 #include "tools/bench/collision_benchmark.h"
 #include "tools/bench/frame_benchmark.h"
@@ -12,6 +13,7 @@
 #include "tools/bench/ldlt_order_benchmark.h"
 #include "tools/bench/model_crossing_benchmark.h"
 #include "tools/bench/nmpc_benchmark.h"
+#include "tools/cli/command_line.h"
 #include "tools/scenario/scenario_generator.h"
 
 int main(int argc, char** argv) {
@@ -34,6 +36,12 @@ int main(int argc, char** argv) {
   CLI::App* model_crossing_command =
       dnmpc::bench::addModelCrossingCommand(&app, &model_crossing_options);
 
+  dnmpc::cli::applyConvention(
+      app, "dnmpc-bench",
+      {"the benchmark ran and its results were written",
+       "a run of the benchmark failed (a collision run that failed included), or its output "
+       "could not be written",
+       "command line, or a scenario or flag value it cannot use", "", ""});
   // CLI11 would report an unknown subcommand as an unexpected argument; say what it is.
   if (argc >= 2 && argv[1][0] != '-') {
     const std::string name = argv[1];
@@ -49,16 +57,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& help) {
-    return app.exit(help);
-  } catch (const CLI::CallForAllHelp& help) {
-    return app.exit(help);
-  } catch (const CLI::ParseError& error) {
-    app.exit(error);
-    return 2;  // usage errors
-  }
+  if (const auto code = dnmpc::cli::parse(app, argc, argv)) return *code;
   try {
     if (model_crossing_command->parsed()) {
       return dnmpc::bench::runModelCrossing(model_crossing_options, std::cout, std::cerr);
@@ -84,6 +83,9 @@ int main(int argc, char** argv) {
   } catch (const dnmpc::scenario::ScenarioGeneratorError& error) {
     std::cerr << "dnmpc-bench: " << error.what() << "\n";
     return 2;  // a flag value the generator cannot use (e.g. too many agents for the radius)
+  } catch (const dnmpc::ScenarioError& error) {
+    std::cerr << "dnmpc-bench: bad scenario: " << error.what() << "\n";
+    return 2;
   } catch (const std::exception& error) {
     std::cerr << "dnmpc-bench: " << error.what() << "\n";
     return 1;

@@ -8,6 +8,6 @@ target_link_libraries(dnmpc_experiments
 
 add_executable(dnmpc-experiment main.cc)
 target_compile_definitions(dnmpc-experiment PRIVATE DNMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(dnmpc-experiment PRIVATE dnmpc_experiments CLI11::CLI11 dnmpc_warnings)
+target_link_libraries(dnmpc-experiment PRIVATE dnmpc::cli dnmpc_experiments CLI11::CLI11 dnmpc_warnings)
 # latency runs the multi-process programs from its own directory.
 add_dependencies(dnmpc-experiment dnmpc-agent dnmpc-record dnmpc-sim)

@@ -8,7 +8,8 @@
 //                    [--disturbance-gains 0,0.5]
 //   dnmpc-experiment latency --out DIR [--duration-s S] [--added-delay-ms 0,30,60,90]
 //                    [--gust-force-n G] (real time: each case takes its duration in wall time)
-// Exit codes: 0 done, 1 bad input or a failed run (message on stderr), 2 bad command line.
+// Exit codes (the footer of --help, docs/cli.md): 0 done, 1 a failed run, 2 bad command line or
+// bad input (a scenario, a list value); messages on stderr.
 #include <CLI/CLI.hpp>
 #include <cstdlib>
 #include <exception>
@@ -18,6 +19,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/settings/scenario_error.h"
+#include "tools/cli/command_line.h"
 #include "tools/experiments/experiments.h"
 
 #ifndef DNMPC_SOURCE_DIR
@@ -40,8 +43,8 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_directory, "output directory (a subdirectory per experiment)")
       ->capture_default_str();
   app.add_option("--source-dir", context.source_directory,
-                 "source tree: default scenario paths and the plotting script")
-      ->capture_default_str();
+                 "source tree: default scenario paths and the plotting script (default: "
+                 "$DNMPC_SOURCE_DIR, else the tree this was built from)");
   app.add_option("--python", context.python, "python with matplotlib")->capture_default_str();
   app.add_flag("--no-plots", no_plots, "tables only");
   app.add_flag("--quiet", context.quiet, "no progress lines");
@@ -164,7 +167,12 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   latency_app->add_option("--seed", latency.seed)->capture_default_str();
 
-  CLI11_PARSE(app, argc, argv);
+  dnmpc::cli::applyConvention(
+      app, "dnmpc-experiment",
+      {"the experiment ran and its tables (and plots) were written",
+       "a run of the experiment failed, or a file could not be written",
+       "command line or bad input (a scenario, a value of a list option)", "", ""});
+  if (const auto code = dnmpc::cli::parse(app, argc, argv)) return *code;
   context.plots = !no_plots;
   try {
     const CLI::App* chosen = app.get_subcommands().front();
@@ -213,6 +221,12 @@ int main(int argc, char** argv) {
       wire.codecs = parseSettingList<CodecKind>(wire_codecs, "--codecs");
       return runWireExperiment(context, wire);
     }
+  } catch (const dnmpc::ScenarioError& e) {
+    std::cerr << "dnmpc-experiment: bad scenario: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "dnmpc-experiment: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "dnmpc-experiment: " << e.what() << "\n";
     return 1;

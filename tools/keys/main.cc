@@ -2,8 +2,8 @@
 //   dnmpc-keys init DIR --scenario FILE [--days N] [--quiet]
 // Then: dnmpc-agent --keystore DIR ..., dnmpc-record --keystore DIR ..., or dnmpc-launch
 // --secure (a keystore of its own in the run directory).
-// Exit codes: 0 done, 1 openssl failed or a file could not be written, 2 a bad command line,
-// scenario, or a directory that is not empty.
+// Exit codes (the footer of --help, docs/cli.md): 0 done, 1 openssl failed or a file could not be
+// written, 2 a bad command line, scenario, or a directory that is not empty.
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <filesystem>
@@ -13,6 +13,16 @@
 #include "tools/cli/command_line.h"
 #include "tools/cli/scenario_file.h"
 #include "tools/keys/keystore.h"
+
+namespace {
+
+// The keystore's messages name the program already (dnmpc-launch --secure shows them too).
+std::string prefixed(const std::string& message) {
+  const std::string prefix = "dnmpc-keys: ";
+  return message.rfind(prefix, 0) == 0 ? message : prefix + message;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -31,6 +41,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 36500))
       ->capture_default_str();
   init->add_flag("--quiet", options.quiet, "no progress lines");
+  dnmpc::cli::applyConvention(
+      app, "dnmpc-keys",
+      {"the keystore was made", "openssl failed or a file could not be written",
+       "command line, scenario, or a directory that is not empty", "", ""});
   if (const auto code = dnmpc::cli::parse(app, argc, argv)) return *code;
   try {
     const auto loaded = dnmpc::cli::loadValidScenario("dnmpc-keys", scenario_path);
@@ -39,10 +53,10 @@ int main(int argc, char** argv) {
     dnmpc::createKeystore(directory, dnmpc::keystoreIdentities(scenario), options);
     return 0;
   } catch (const std::invalid_argument& error) {
-    std::cerr << error.what() << "\n";
+    std::cerr << prefixed(error.what()) << "\n";
     return 2;
   } catch (const std::exception& error) {
-    std::cerr << error.what() << "\n";
+    std::cerr << prefixed(error.what()) << "\n";
     return 1;
   }
 }

@@ -13,7 +13,7 @@ target_link_libraries(dnmpc_launch
   PRIVATE dnmpc::agent_daemon dnmpc::keys dnmpc::profile dnmpc_warnings)
 
 add_executable(dnmpc-launch main.cc)
-target_link_libraries(dnmpc-launch PRIVATE dnmpc::agent dnmpc::launch dnmpc::settings
+target_link_libraries(dnmpc-launch PRIVATE dnmpc::cli dnmpc::agent dnmpc::launch dnmpc::settings
                                            dnmpc::settings_yaml CLI11::CLI11 dnmpc_warnings)
 # dnmpc-launch runs the daemon and the recorder from its own directory.
 add_dependencies(dnmpc-launch dnmpc-agent dnmpc-record)

@@ -6,6 +6,8 @@
 // over Fast DDS on loopback (tools/launch/multi_process_run.h); --mode realtime ticks on the
 // wall clock and reports the overrun rate. --in-process runs every agent in this process over
 // the in-memory bus (deterministic, the reference for the multi-process runs).
+// Options that do not apply to the chosen run (a multi-process option with --in-process, a real-
+// time one in lockstep) are refused, naming both. Exit codes: --help's footer (docs/cli.md).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <ctime>
@@ -14,12 +16,12 @@
 #include <string>
 #include <vector>
 
-#include "common/core/stop_signal.h"
 #include "agent/closed_loop.h"
+#include "common/core/stop_signal.h"
 #include "common/dds/participant.h"
-#include "common/settings/scenario_validation.h"
-#include "common/settings/scenario_yaml.h"
+#include "tools/cli/command_line.h"
 #include "tools/cli/fleet_options.h"
+#include "tools/cli/scenario_file.h"
 #include "tools/launch/multi_process_run.h"
 #include "tools/launch/run_directory.h"
 
@@ -46,11 +48,13 @@ int main(int argc, char** argv) {
   bool no_report = false;
   double grace_period_s = 5.0;
   double discovery_timeout_s = 60.0;
-  app.add_flag("--in-process", in_process, "run all agents in this process over the in-memory bus");
-  app.add_option("--mode", mode,
-                 "multi-process: lockstep (deterministic, clocked by dnmpc-record) or realtime")
-      ->check(CLI::IsMember({"lockstep", "realtime"}))
-      ->capture_default_str();
+  auto* in_process_option = app.add_flag("--in-process", in_process,
+                                         "run all agents in this process over the in-memory bus");
+  auto* mode_option =
+      app.add_option("--mode", mode,
+                     "multi-process: lockstep (deterministic, clocked by dnmpc-record) or realtime")
+          ->check(CLI::IsMember({"lockstep", "realtime"}))
+          ->capture_default_str();
   app.add_option("--domain", domain_id, "multi-process: DDS domain (default: random in 1..200)")
       ->check(CLI::Range(0, dnmpc::kDdsMaxDomainId));
   app.add_option("--partition", partition, "multi-process: DDS partition (default: random)");
@@ -104,23 +108,57 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_flag("--quiet", quiet, "no progress line");
   app.add_option("--ipopt", ipopt_options, "extra Ipopt option name=value (repeatable)");
-  CLI11_PARSE(app, argc, argv);
+  dnmpc::cli::applyConvention(
+      app, "dnmpc-launch",
+      {"the run finished and its report was written",
+       "a process of the run failed, or the report could not be made",
+       "command line (options that do not apply to the chosen run included) or scenario; "
+       "nothing is run and no run directory is made",
+       "",
+       "  130  interrupted (Ctrl-C): the children were stopped, what was recorded is written\n"});
+  if (const auto code = dnmpc::cli::parse(app, argc, argv)) return *code;
+  // Options that mean nothing for the chosen run: refused before anything is made.
+  const auto refuse = [](const std::string& option, const std::string& context,
+                         const std::string& why) {
+    std::cerr << dnmpc::cli::notApplicable("dnmpc-launch", option, context, why) << "\n";
+    return dnmpc::cli::kExitBadInput;
+  };
+  if (in_process) {
+    // Every option whose help begins with "multi-process" is one: the help and the refusal
+    // cannot disagree.
+    for (const CLI::Option* option : app.get_options()) {
+      const std::string& help = option->get_description();
+      if (option->count() > 0 && help.rfind("multi-process", 0) == 0) {
+        const std::string given = option == mode_option ? "--mode " + mode : option->get_name();
+        return refuse(given, in_process_option->get_name(),
+                      "it is for multi-process runs; --in-process runs every agent in this "
+                      "process over the in-memory bus");
+      }
+    }
+  } else if (mode != "realtime") {
+    if (plan_delivery == "best-effort") {
+      return refuse("--plan-delivery best-effort", "--mode lockstep",
+                    "lockstep waits for every plan of a step, so a lost one would stall it");
+    }
+    if (compensate_latency) {
+      return refuse("--compensate-latency", "--mode lockstep",
+                    "computing takes no simulated time in lockstep (use --mode realtime)");
+    }
+    if (added_delay_ms > 0.0) {
+      return refuse("--added-compute-delay-ms", "--mode lockstep",
+                    "computing takes no simulated time in lockstep (use --mode realtime)");
+    }
+  }
+  if (secure && !keystore.empty()) {
+    return refuse("--secure", "--keystore",
+                  "--secure makes a keystore for the run, --keystore uses the one given: choose "
+                  "one");
+  }
 
+  const auto loaded = dnmpc::cli::loadValidScenario("dnmpc-launch", scenario_path);
+  if (!loaded) return dnmpc::cli::kExitBadInput;
+  const dnmpc::ScenarioSettings& scenario = *loaded;
   try {
-    const dnmpc::ScenarioSettings scenario = dnmpc::loadScenarioFile(scenario_path);
-    dnmpc::validateScenario(scenario);
-    // Refused before a run directory is made.
-    if (!in_process && mode != "realtime" && plan_delivery == "best-effort") {
-      std::cerr << "dnmpc-launch: --plan-delivery best-effort is for --mode realtime: lockstep "
-                   "waits for every plan of a step, so a lost one would stall it\n";
-      return 2;
-    }
-    if (in_process &&
-        (simulator || compensate_latency || added_delay_ms > 0.0 || !plan_delivery.empty())) {
-      std::cerr << "dnmpc-launch: --simulator, --compensate-latency, --added-compute-delay-ms "
-                   "and --plan-delivery are for multi-process runs, not --in-process\n";
-      return 2;
-    }
     if (out_dir.empty()) {
       out_dir = dnmpc::createRunDirectory(runs_dir, scenario.name, std::time(nullptr));
       std::printf("dnmpc-launch: run directory %s\n", out_dir.c_str());

@@ -69,6 +69,11 @@ int main(int argc, char** argv) {
                  "wait this long for the fleet, then for the leader to take the mission up")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  dnmpc::cli::applyConvention(
+      app, "dnmpc-mission",
+      {"the leader took the mission up", "DDS or internal error",
+       "command line, scenario, or a mission the fleet cannot take (nothing sent)",
+       "no fleet found, or the leader did not take the mission up in time", ""});
   if (const auto code = dnmpc::cli::parse(app, argc, argv)) return *code;
   try {
     const auto loaded =

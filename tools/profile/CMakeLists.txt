@@ -5,4 +5,4 @@ target_include_directories(dnmpc_profile PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dnmpc_profile PRIVATE dnmpc::dds dnmpc_warnings)
 
 add_executable(dnmpc-profile main.cc)
-target_link_libraries(dnmpc-profile PRIVATE dnmpc::profile CLI11::CLI11 dnmpc_warnings)
+target_link_libraries(dnmpc-profile PRIVATE dnmpc::cli dnmpc::profile CLI11::CLI11 dnmpc_warnings)

@@ -46,6 +46,9 @@ int main(int argc, char** argv) {
                  "dnmpc program running there)")
       ->capture_default_str();
   app.add_option("--out", out_path, "write the profile here (default: standard output)");
+  dnmpc::cli::applyConvention(app, "dnmpc-profile",
+                              {"the profile was written", "the file cannot be written",
+                               "command line (nothing written)", "", ""});
   if (const auto code = dnmpc::cli::parse(app, argc, argv)) return *code;
   std::string xml;
   try {

@@ -7,7 +7,7 @@ target_link_libraries(dnmpc_record
   PRIVATE dnmpc::agent_daemon dnmpc::settings_yaml dnmpc_warnings)
 
 add_executable(dnmpc-record main.cc)
-target_link_libraries(dnmpc-record PRIVATE dnmpc::record dnmpc::settings_yaml CLI11::CLI11
+target_link_libraries(dnmpc-record PRIVATE dnmpc::cli dnmpc::record dnmpc::settings_yaml CLI11::CLI11
                                            dnmpc_warnings)
 # Exported symbols name the frames of a crash's backtrace (common/core/crash_report.h).
 set_target_properties(dnmpc-record PROPERTIES ENABLE_EXPORTS ON)

@@ -41,6 +41,10 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_flag("--progress", options.progress, "progress line on stderr");
+  dnmpc::cli::applyConvention(app, "dnmpc-record",
+                              {"done (also after SIGINT/SIGTERM: what was received is written)",
+                               "internal, DDS or file error", "command line or scenario",
+                               "the agents were not all ready in time", ""});
   if (const auto code = dnmpc::cli::parse(app, argc, argv)) return *code;
   dnmpc::installStopHandlers();
   dnmpc::installCrashReporter("dnmpc-record");

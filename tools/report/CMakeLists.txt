@@ -9,4 +9,4 @@ target_link_libraries(dnmpc_report
   PRIVATE dnmpc::settings_yaml dnmpc::child_process yaml-cpp dnmpc_warnings)
 
 add_executable(dnmpc-report main.cc)
-target_link_libraries(dnmpc-report PRIVATE dnmpc::report CLI11::CLI11 dnmpc_warnings)
+target_link_libraries(dnmpc-report PRIVATE dnmpc::cli dnmpc::report CLI11::CLI11 dnmpc_warnings)

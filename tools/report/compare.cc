@@ -122,7 +122,7 @@ void plotComparison(const CompareOptions& options, CompareResult& result,
     if (!output.empty()) log << output;
     if (status != 0) {
       result.plot_note = "the plotting script failed (exit " + std::to_string(status) + "): " + output;
-      result.exit_code = 3;
+      result.exit_code = 1;
     } else {
       for (const char* name : {"compare_trajectories.png", "compare_separation.png"}) {
         const std::string path = figures_dir + "/" + name;

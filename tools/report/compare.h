@@ -41,7 +41,7 @@ struct CompareResult {
   std::string markdown;
   std::vector<std::string> figures;  // paths of the figures written (empty without plots)
   std::string plot_note;             // why there are none, if there are none
-  int exit_code = 0;                 // 0, or 3 when the plotting script itself failed
+  int exit_code = 0;                 // 0, or 1 when the plotting script itself failed
 };
 
 // Reads and analyses every run, writes out_path. Throws std::invalid_argument for fewer than

@@ -1,8 +1,9 @@
 // dnmpc-report RUN_DIR: the run's metrics.json, figures and report.md (tools/report/report.h).
 // dnmpc-report --compare RUN_A RUN_B [...] [--out FILE]: the runs side by side
 // (tools/report/compare.h), compare.md by default.
-// Exit codes: 0 done (also without matplotlib, with a warning), 1 bad input (the message names
-// the file, line and column), 2 bad command line, 3 the plotting script failed.
+// Exit codes (the footer of --help, docs/cli.md): 0 done (also without matplotlib, with a
+// warning), 1 the plotting script failed, 2 bad command line or bad input (the message names the
+// file, line and column).
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
@@ -10,6 +11,8 @@
 #include <vector>
 
 #include "common/analysis/run_data.h"
+#include "common/settings/scenario_error.h"
+#include "tools/cli/command_line.h"
 #include "tools/report/compare.h"
 #include "tools/report/report.h"
 
@@ -59,7 +62,14 @@ int main(int argc, char** argv) {
                  "k of Remark 1 (rho(s) = k s); the paper uses 5e3")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  CLI11_PARSE(app, argc, argv);
+  dnmpc::cli::applyConvention(
+      app, "dnmpc-report",
+      {"the report was written (also without matplotlib: then with a warning and no figures)",
+       "the plotting script failed (metrics.json and report.md are written)",
+       "command line, or a run directory or scenario that is not one (the message names the "
+       "file, line and column)",
+       "", ""});
+  if (const auto code = dnmpc::cli::parse(app, argc, argv)) return *code;
   options.plots = !no_plots;
   options.replay = !no_replay;
   if (compare) {
@@ -75,7 +85,10 @@ int main(int argc, char** argv) {
       return dnmpc::report::writeComparison(compare_options, std::cerr).exit_code;
     } catch (const dnmpc::RunDataError& e) {  // a run directory that is not one: bad input
       std::cerr << "dnmpc-report: " << e.what() << "\n";
-      return 1;
+      return 2;
+    } catch (const dnmpc::ScenarioError& e) {
+      std::cerr << "dnmpc-report: " << e.what() << "\n";
+      return 2;
     } catch (const std::invalid_argument& e) {
       std::cerr << "dnmpc-report: " << e.what() << "\n";
       return 2;
@@ -94,6 +107,12 @@ int main(int argc, char** argv) {
   try {
     const dnmpc::report::ReportResult result = dnmpc::report::writeReport(options, std::cerr);
     return result.exit_code;
+  } catch (const dnmpc::RunDataError& e) {  // a run directory that is not one: bad input
+    std::cerr << "dnmpc-report: " << e.what() << "\n";
+    return 2;
+  } catch (const dnmpc::ScenarioError& e) {
+    std::cerr << "dnmpc-report: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "dnmpc-report: " << e.what() << "\n";
     return 1;

@@ -738,7 +738,7 @@ ReportResult writeReport(const ReportOptions& options, std::ostream& log) {
       if (status != 0) {
         result.plot_note =
             "the plotting script failed (exit " + std::to_string(status) + "): " + output;
-        result.exit_code = 3;
+        result.exit_code = 1;
       } else {
         result.plots_made = true;
         for (const auto& entry : fs::directory_iterator(dir + "/figures")) {

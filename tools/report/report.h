@@ -37,7 +37,7 @@ struct ReportResult {
   bool plots_made = false;
   std::string plot_note;             // why there are no figures, if there are none
   std::vector<std::string> figures;  // file names under RUN_DIR/figures
-  int exit_code = 0;                 // 0, or 3 when the plotting script itself failed
+  int exit_code = 0;                 // 0, or 1 when the plotting script itself failed
 };
 
 // metrics.json and plot_info.json: keys in the order written. nlohmann writes NaN and infinity

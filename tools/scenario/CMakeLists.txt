@@ -7,5 +7,5 @@ target_link_libraries(dnmpc_scenario_generator
   PRIVATE dnmpc::settings_yaml dnmpc::graph dnmpc_warnings)
 
 add_executable(dnmpc-scenario main.cc)
-target_link_libraries(dnmpc-scenario PRIVATE dnmpc::scenario_generator dnmpc::settings_yaml dnmpc::vehicle
+target_link_libraries(dnmpc-scenario PRIVATE dnmpc::cli dnmpc::scenario_generator dnmpc::settings_yaml dnmpc::vehicle
                                              CLI11::CLI11 dnmpc_warnings)

@@ -3,8 +3,9 @@
 //   dnmpc-scenario formation --agents N --shape wedge|line|grid --topology chain|k-nearest|all
 //                            [--k K] --seed S [--spacing-m D] [--base FILE] [--out FILE]
 //   dnmpc-scenario transform --base FILE [--rotate-deg D] [--mirror] [--out FILE]
-// Exit codes: 0 written, 1 the output could not be written, 2 a bad command line (the message
-// names the flag, the value and what was expected).
+// Exit codes (the footer of --help, docs/cli.md): 0 written, 1 the output could not be written,
+// 2 a bad command line or base scenario (the message names the flag, the value and what was
+// expected).
 #include <CLI/CLI.hpp>
 #include <cerrno>
 #include <cstdint>
@@ -18,6 +19,7 @@
 
 #include "common/settings/scenario_yaml.h"
 #include "common/vehicle/vehicle_registry.h"
+#include "tools/cli/command_line.h"
 #include "tools/scenario/scenario_generator.h"
 
 namespace {
@@ -179,6 +181,12 @@ int main(int argc, char** argv) {
       "every registered vehicle model (a scenario's vehicle.model) with its states, inputs, "
       "units and parameters (key [unit] = default, accepted range, meaning)");
 
+  dnmpc::cli::applyConvention(
+      app, "dnmpc-scenario",
+      {"written", "the output could not be written",
+       "command line or base scenario (the message names the flag, the value and what was "
+       "expected)",
+       "", ""});
   // CLI11 would report an unknown subcommand as an unexpected argument; say what it is.
   const std::string first = argc >= 2 ? argv[1] : "";
   if (!first.empty() && first[0] != '-' && first != crossing_command->get_name() &&
@@ -189,16 +197,7 @@ int main(int argc, char** argv) {
                  "dnmpc-scenario --help)\n";
     return 2;
   }
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& help) {
-    return app.exit(help);
-  } catch (const CLI::CallForAllHelp& help) {
-    return app.exit(help);
-  } catch (const CLI::ParseError& error) {
-    app.exit(error);
-    return 2;  // usage errors
-  }
+  if (const auto code = dnmpc::cli::parse(app, argc, argv)) return *code;
 
   if (models_command->parsed()) {
     std::cout << dnmpc::describeVehicleModels() << std::flush;

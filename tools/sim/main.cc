@@ -51,6 +51,10 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_flag("--quiet", options.quiet, "print errors only");
+  dnmpc::cli::applyConvention(
+      app, "dnmpc-sim",
+      {"done, or stopped by SIGINT/SIGTERM", "internal or DDS error", "command line or scenario",
+       "agents, clock or start not found in time, or the clock gone", ""});
   if (const auto code = dnmpc::cli::parse(app, argc, argv)) return *code;
   options.mode = mode == "realtime" ? dnmpc::DaemonMode::kRealTime : dnmpc::DaemonMode::kLockstep;
   dnmpc::installStopHandlers();

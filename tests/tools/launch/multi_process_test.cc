@@ -1601,13 +1601,14 @@ TEST_F(MultiProcessTest, BestEffortPlansAreRefusedInLockstep) {
       << readFile(root() + "/best_effort_agent.log");
   const std::string run = root() + "/best_effort_lockstep";
   EXPECT_EQ(launch(scenario_path, run, {"--plan-delivery", "best-effort"}), 2);
-  EXPECT_NE(
-      readFile(run + ".launch.log").find("--plan-delivery best-effort is for --mode realtime"),
-      std::string::npos)
+  EXPECT_NE(readFile(run + ".launch.log")
+                .find("--plan-delivery best-effort does not apply with --mode lockstep"),
+            std::string::npos)
       << readFile(run + ".launch.log");
   const std::string in_process = root() + "/best_effort_in_process";
   EXPECT_EQ(launch(scenario_path, in_process, {"--in-process", "--plan-delivery", "reliable"}), 2);
-  EXPECT_NE(readFile(in_process + ".launch.log").find("are for multi-process runs"),
+  // launch() passes --domain and --partition too: the first of them is named.
+  EXPECT_NE(readFile(in_process + ".launch.log").find(" does not apply with --in-process"),
             std::string::npos)
       << readFile(in_process + ".launch.log");
 }

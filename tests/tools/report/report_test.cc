@@ -290,7 +290,7 @@ TEST(ReportTest, ExecutableNamesFileLineAndColumnOfBadInput) {
   text.replace(field, text.find(',', field) - field, "fast");
   std::ofstream(dir + "/trajectories.csv", std::ios::trunc) << text;
   std::string output;
-  EXPECT_EQ(runReportExecutable(dir + " --no-plots", &output), 1);
+  EXPECT_EQ(runReportExecutable(dir + " --no-plots", &output), 2);
   EXPECT_NE(output.find("trajectories.csv:3:4: (vx_mps) expected a number, found 'fast'"),
             std::string::npos)
       << output;
@@ -300,11 +300,11 @@ TEST(ReportTest, ExecutableRejectsABadScenarioWithItsLine) {
   const std::string dir = syntheticRunDirectory("report_bad_yaml");
   std::ofstream(dir + "/scenario.yaml", std::ios::trunc) << "name: x\nduration_s: -3\n";
   std::string output;
-  EXPECT_EQ(runReportExecutable(dir + " --no-plots", &output), 1);
+  EXPECT_EQ(runReportExecutable(dir + " --no-plots", &output), 2);
   EXPECT_NE(output.find("scenario.yaml:"), std::string::npos) << output;
   EXPECT_NE(output.find("duration_s"), std::string::npos) << output;
   output.clear();
-  EXPECT_EQ(runReportExecutable("/nonexistent/run --no-plots", &output), 1);
+  EXPECT_EQ(runReportExecutable("/nonexistent/run --no-plots", &output), 2);
   EXPECT_NE(output.find("/nonexistent/run: not a directory"), std::string::npos) << output;
   output.clear();
   EXPECT_EQ(runReportExecutable("--help", &output), 0);
@@ -435,12 +435,12 @@ TEST(CompareTest, ExecutableRefusesWhatIsNotARunAndNamesTheMissingFile) {
   const std::string empty = dnmpc::testing::freshDirectory("compare_empty");
   const std::string out = dnmpc::testing::freshDirectory("compare_exe") + "/c.md";
   std::string output;
-  EXPECT_EQ(runReportExecutable("--compare " + run + " " + empty + " --out " + out, &output), 1);
+  EXPECT_EQ(runReportExecutable("--compare " + run + " " + empty + " --out " + out, &output), 2);
   EXPECT_NE(output.find(empty + "/scenario.yaml: missing"), std::string::npos) << output;
   // A scenario but no logs: the missing log is named.
   fs::copy_file(run + "/scenario.yaml", empty + "/scenario.yaml");
   output.clear();
-  EXPECT_EQ(runReportExecutable("--compare " + run + " " + empty + " --out " + out, &output), 1);
+  EXPECT_EQ(runReportExecutable("--compare " + run + " " + empty + " --out " + out, &output), 2);
   EXPECT_NE(output.find(empty + "/trajectories.csv"), std::string::npos) << output;
   output.clear();
   EXPECT_EQ(runReportExecutable("--compare " + run + " --out " + out, &output), 2);

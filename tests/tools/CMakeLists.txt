@@ -18,3 +18,6 @@ target_compile_definitions(cli_convention_test PRIVATE
   DNMPC_BIN_DIR="$<TARGET_FILE_DIR:dnmpc-agent>"
   DNMPC_PROJECT_VERSION="${PROJECT_VERSION}")
 add_dependencies(cli_convention_test ${dnmpc_programs})
+
+# The pages of docs/ generated from the code are current.
+add_subdirectory(docs)

@@ -24,7 +24,8 @@ cat <<'INTRO'
 
 The programs in `build/bin`, with their options and exit codes as their `--help` prints them.
 This page is generated from that help (`tools/gen-cli-doc.sh build/bin > docs/cli.md`); the ctest
-`cli_doc` fails when it is stale.
+`cli_doc` fails when it is stale. The scenario file they read is described key by key in
+[scenario-format.md](scenario-format.md).
 
 ## The convention every program follows
 

@@ -1,7 +1,8 @@
 # Scenario settings: the plain structs, their enums' names and their semantic validation (pure:
 # Eigen, std, the graph module and the packets' CodecKind from common/codec/encoded_trajectory.h),
 # and the YAML adapter that maps files onto them.
-add_library(dnmpc_settings setting_names.cc scenario_validation.cc scenario_graph.cc)
+add_library(dnmpc_settings setting_names.cc scenario_validation.cc scenario_graph.cc
+                           scenario_keys.cc)
 add_library(dnmpc::settings ALIAS dnmpc_settings)
 target_include_directories(dnmpc_settings PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dnmpc_settings

@@ -1,7 +1,9 @@
 // Scenario settings: plain structs with defaults and a unit in every name. The YAML loader
 // (scenario_yaml.h) maps a file onto them key for key: a YAML key is the field name, and
 // an unknown key, a wrong type or an impossible value is an error naming the key's path.
-// Defaults are the paper's section V set-up unless a comment says otherwise.
+// Defaults are the paper's section V set-up unless a comment says otherwise. A new field gets
+// its key, with its unit, range and meaning (KeyDoc), in the loader's field table
+// (scenario_yaml.cc); docs/scenario-format.md is generated from that table.
 #pragma once
 
 #include <cstdint>

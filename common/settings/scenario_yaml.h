@@ -7,8 +7,10 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "common/settings/scenario_error.h"
+#include "common/settings/scenario_keys.h"
 #include "common/settings/scenario_settings.h"
 
 namespace dnmpc {
@@ -20,5 +22,9 @@ ScenarioSettings parseScenario(const std::string& yaml_text, const std::string& 
 // Every field written out explicitly, numbers in their shortest exact form, so that
 // parseScenario(scenarioToYaml(s)) equals s: the run directory's "scenario as run".
 std::string scenarioToYaml(const ScenarioSettings& settings);
+// Every key the loader accepts, from the same field tables that read and write them, in file
+// order (a mapping's keys after it; an agent's as agents[].KEY), each with its type, default
+// and documentation: the source of docs/scenario-format.md.
+std::vector<ScenarioKey> scenarioKeys();
 
 }  // namespace dnmpc

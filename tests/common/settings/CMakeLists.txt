@@ -13,3 +13,8 @@ target_compile_definitions(scenario_yaml_test
 dnmpc_add_test(setting_names_test
   SOURCES setting_names_test.cc
   LIBS dnmpc::settings)
+
+# scenarioKeys() against the writer, the validation and docs/scenario-format.md.
+dnmpc_add_test(scenario_keys_test
+  SOURCES scenario_keys_test.cc
+  LIBS dnmpc::settings_yaml yaml-cpp)

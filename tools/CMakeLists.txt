@@ -1,4 +1,5 @@
-# programs
+# programs (dnmpc::cli first: what every main shares)
+add_subdirectory(cli)
 add_subdirectory(scenario)
 add_subdirectory(bench)
 add_subdirectory(keys)
@@ -10,3 +11,4 @@ add_subdirectory(mission)
 add_subdirectory(report)
 add_subdirectory(experiments)
 add_subdirectory(fuzz)
+add_subdirectory(docs)

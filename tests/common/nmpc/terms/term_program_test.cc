@@ -165,8 +165,10 @@ TEST_P(TermSweep, LagrangianHessian) {
 
 // At a point where the lifted variables agree with the plan, the potential's objective is
 // (J + J_0)(1 + Phi) of the wrapped costs.
-TEST_P(TermSweep, LiftedPotentialMatchesDirectEvaluation) {
-  if (potential_ == nullptr) GTEST_SKIP() << "no potential in this case";
+class PotentialSweep : public TermSweep {};
+
+TEST_P(PotentialSweep, LiftedPotentialMatchesDirectEvaluation) {
+  ASSERT_NE(potential_, nullptr);
   Eigen::VectorXd z(program_->dimensions().variables);
   program_->startingPoint(z);
   const NlpPoint at = program_->point(z);
@@ -192,6 +194,17 @@ std::vector<SweepCase> everyTermTimesEveryModel() {
   }
   return cases;
 }
+
+std::vector<SweepCase> thePotentialForEveryModel() {
+  std::vector<SweepCase> cases;
+  for (const VehicleModelEntry& model : vehicleModels()) cases.push_back({model.name, "potential"});
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryModel, PotentialSweep, ::testing::ValuesIn(thePotentialForEveryModel()),
+                         [](const ::testing::TestParamInfo<SweepCase>& info) {
+                           return info.param.model;
+                         });
 
 INSTANTIATE_TEST_SUITE_P(EveryTermAndModel, TermSweep, ::testing::ValuesIn(everyTermTimesEveryModel()),
                          [](const ::testing::TestParamInfo<SweepCase>& info) {

@@ -19,3 +19,10 @@ add_subdirectory(container)
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME doc_links COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check-doc-links.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# The paper's numbers from one command (tools/reproduce.sh): paper_weak and paper_strong in one
+# process each, every value of tools/reproduce/expected.tsv within its tolerance.
+add_test(NAME reproduce_paper
+         COMMAND ${PROJECT_SOURCE_DIR}/tools/reproduce.sh --out ${CMAKE_BINARY_DIR}/reproduce
+                 --build-dir ${CMAKE_BINARY_DIR})
+set_tests_properties(reproduce_paper PROPERTIES TIMEOUT 600)

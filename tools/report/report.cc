@@ -1,6 +1,9 @@
 #include "tools/report/report.h"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -663,6 +666,48 @@ std::string findPlotScript(const std::string& executable_path) {
   return "";
 }
 
+// Runs the plotting script to its end like runToCompletion, and shows its progress on `log`
+// while it draws: how many figure files are written so far, when one was written and at least
+// every 9 s (the replay animation is one file that takes most of the time).
+int runPlotScript(const std::vector<std::string>& argv, const std::string& figures_dir,
+                  std::ostream& log, std::string* output) {
+  const std::string path = (fs::temp_directory_path() /
+                            ("dnmpc_report_plot_" + std::to_string(::getpid()) + ".log"))
+                               .string();
+  const auto start = std::chrono::steady_clock::now();
+  int code = -1;
+  {
+    ChildProcess child(ChildSpec{"plot_run.py", argv, path, false, {}});
+    std::size_t shown = 0;
+    int quiet_rounds = 0;
+    while (!child.waitFor(std::chrono::seconds(3))) {
+      std::error_code error;
+      std::size_t written = 0;
+      for (fs::directory_iterator it(figures_dir, error), end; !error && it != end;
+           it.increment(error)) {
+        ++written;
+      }
+      if (written != shown || ++quiet_rounds == 3) {
+        shown = written;
+        quiet_rounds = 0;
+        const auto seconds = std::chrono::duration_cast<std::chrono::seconds>(
+                                 std::chrono::steady_clock::now() - start)
+                                 .count();
+        log << "dnmpc-report: drawing: " << written << " figure files written after " << seconds
+            << " s" << std::endl;
+      }
+    }
+    code = child.exitCode().value_or(-1);
+  }
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  output->append(text.str());
+  std::error_code ignored;
+  fs::remove(path, ignored);
+  return code;
+}
+
 bool pythonHasMatplotlib(const std::string& python) {
   std::string output;
   return runToCompletion({python, "-c", "import matplotlib, numpy"}, &output) == 0;
@@ -734,7 +779,9 @@ ReportResult writeReport(const ReportOptions& options, std::ostream& log) {
       std::string output;
       std::vector<std::string> argv{options.python, script, dir};
       if (!options.replay) argv.push_back("--no-replay");
-      const int status = runToCompletion(argv, &output);
+      log << "dnmpc-report: drawing the figures" << (options.replay ? " and the replay" : "")
+          << " with " << options.python << std::endl;
+      const int status = runPlotScript(argv, dir + "/figures", log, &output);
       if (status != 0) {
         result.plot_note =
             "the plotting script failed (exit " + std::to_string(status) + "): " + output;

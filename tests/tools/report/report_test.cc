@@ -279,6 +279,29 @@ TEST(ReportTest, FiguresWhenMatplotlibIsThere) {
   EXPECT_NE(readFile(dir + "/report.md").find("](figures/fig3_small_gain.png)"), std::string::npos);
 }
 
+// While the plotting script draws, the log says how far it has got. A stand-in script (plain
+// python, no matplotlib needed) writes one figure and then takes 7 s over the next.
+TEST(ReportTest, ShowsProgressWhileTheFiguresAreDrawn) {
+  if (!pythonHasMatplotlib("/usr/bin/python3")) {
+    GTEST_SKIP() << "/usr/bin/python3 has no matplotlib (the report only draws with it)";
+  }
+  const std::string dir = syntheticRunDirectory("report_progress");
+  const std::string script = dir + "/slow_plot.py";
+  std::ofstream(script) << "import os, sys, time\n"
+                           "figures = os.path.join(sys.argv[1], 'figures')\n"
+                           "os.makedirs(figures, exist_ok=True)\n"
+                           "open(os.path.join(figures, 'first.png'), 'w').write('x')\n"
+                           "time.sleep(7)\n"
+                           "open(os.path.join(figures, 'second.png'), 'w').write('x')\n";
+  ReportOptions options = optionsFor(dir);
+  options.plot_script = script;
+  std::ostringstream log;
+  const ReportResult result = writeReport(options, log);
+  EXPECT_TRUE(result.plots_made) << result.plot_note;
+  EXPECT_NE(log.str().find("dnmpc-report: drawing the figures"), std::string::npos) << log.str();
+  EXPECT_NE(log.str().find("drawing: 1 figure files written after"), std::string::npos) << log.str();
+}
+
 TEST(ReportTest, ExecutableNamesFileLineAndColumnOfBadInput) {
   const std::string dir = syntheticRunDirectory("report_bad_csv");
   std::string text = readFile(dir + "/trajectories.csv");

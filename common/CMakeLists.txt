@@ -1,6 +1,7 @@
 # The pure core (Eigen, std; SuiteSparse for graphs) and its adapters, one target each.
 add_subdirectory(core)
 add_subdirectory(vehicle)
+add_subdirectory(world)
 add_subdirectory(graph)
 add_subdirectory(bus)
 add_subdirectory(settings)

@@ -1,6 +1,7 @@
 # Mirrors common/
 add_subdirectory(core)
 add_subdirectory(vehicle)
+add_subdirectory(world)
 add_subdirectory(graph)
 add_subdirectory(settings)
 add_subdirectory(potential)

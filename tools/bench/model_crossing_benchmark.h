@@ -1,7 +1,8 @@
 // `dnmpc-bench model-crossing --model NAME`: the vehicle-model layer and the term-list
 // controller on generated crossings (common/nmpc/terms/crowd_flight.h: one process, each agent
 // hears its neighbours' exact plans of the step before). For each agent count and seed: no pair
-// inside R_min, every agent at its goal; prints each run, the success rate, the closest
+// inside R_min, every agent at its goal (and with --obstacles / --area, none inside an obstacle
+// or outside the area); prints each run, the success rate, the closest
 // approach and the solve-time percentiles, and a JSON object.
 #pragma once
 
@@ -23,6 +24,9 @@ struct ModelCrossingOptions {
   double sample_time_s = 0.1;
   int horizon_steps = 20;
   std::string collision = "constraints";  // or "potential" (the paper's, J_0 = 1e5)
+  int obstacles = 0;       // per crossing (randomObstacles), kept R_min + margin clear
+  double obstacle_margin_m = 0.1;  // the plans keep this far outside the obstacles
+  bool area = false;       // an operating area: the square (cube band) 1 m around the crossing
   std::string json_path;
 };
 

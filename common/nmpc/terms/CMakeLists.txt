@@ -11,4 +11,4 @@ add_library(dnmpc_nmpc_terms
   crowd_flight.cc)
 add_library(dnmpc::nmpc_terms ALIAS dnmpc_nmpc_terms)
 target_include_directories(dnmpc_nmpc_terms PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(dnmpc_nmpc_terms PUBLIC dnmpc::vehicle dnmpc::nmpc PRIVATE dnmpc_warnings)
+target_link_libraries(dnmpc_nmpc_terms PUBLIC dnmpc::vehicle dnmpc::world dnmpc::nmpc PRIVATE dnmpc_warnings)

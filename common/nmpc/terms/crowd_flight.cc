@@ -6,6 +6,7 @@
 #include <string>
 
 #include "common/nmpc/terms/line_reference.h"
+#include "common/world/route.h"
 
 namespace dnmpc {
 namespace {
@@ -29,6 +30,32 @@ double inputViolation(const Vehicle& vehicle, const Eigen::VectorXd& x, const Ei
   return std::max(0.0, worst);
 }
 
+// The agent's waypoints from `from` to `goal`: the straight line, or the route round the
+// obstacles (in the horizontal plane; a 3D route's altitude goes linearly with its length).
+std::vector<Eigen::VectorXd> route(const Eigen::VectorXd& from, const Eigen::VectorXd& goal,
+                                   const CrowdSettings& settings) {
+  if (settings.controller.obstacles.empty() || settings.route_clearance_m < 0.0) return {from, goal};
+  const std::vector<Eigen::Vector2d> planar = routeAround(
+      settings.controller.obstacles, from.head<2>(), goal.head<2>(), settings.route_clearance_m);
+  double total = 0.0;
+  for (std::size_t i = 1; i < planar.size(); ++i) total += (planar[i] - planar[i - 1]).norm();
+  std::vector<Eigen::VectorXd> waypoints;
+  double so_far = 0.0;
+  for (std::size_t i = 0; i < planar.size(); ++i) {
+    if (i > 0) so_far += (planar[i] - planar[i - 1]).norm();
+    Eigen::VectorXd w = from;
+    w.head<2>() = planar[i];
+    if (from.size() == 3) {
+      const double t = total > 1e-12 ? so_far / total : 1.0;
+      w(2) = from(2) + t * (goal(2) - from(2));
+    }
+    waypoints.push_back(w);
+  }
+  waypoints.front() = from;
+  waypoints.back() = goal;
+  return waypoints;
+}
+
 }  // namespace
 
 CrowdResult flyCrowd(const Vehicle& vehicle, const std::vector<CrowdAgent>& agents,
@@ -49,6 +76,8 @@ CrowdResult flyCrowd(const Vehicle& vehicle, const std::vector<CrowdAgent>& agen
   std::vector<std::unique_ptr<NlpSolver>> solvers;
   std::vector<std::unique_ptr<ModelController>> controllers;
   std::vector<Eigen::VectorXd> states, froms;
+  std::vector<std::vector<Eigen::VectorXd>> routes;  // each agent's waypoints
+  std::vector<int> legs(static_cast<std::size_t>(count), 0);
   std::vector<Eigen::MatrixXd> plans(count);  // planned positions, d x (N + 1)
   CrowdResult result;
   for (int i = 0; i < count; ++i) {
@@ -59,6 +88,7 @@ CrowdResult flyCrowd(const Vehicle& vehicle, const std::vector<CrowdAgent>& agen
     states.push_back(a.start);
     froms.push_back(models[i]->position(a.start));
     result.trajectories.push_back(a.start);
+    routes.push_back(route(froms.back(), a.goal, settings));
   }
   const int d = vehicle.positionDimension();
   const auto positionsOf = [&](int i, const Eigen::MatrixXd& planned_states) {
@@ -79,7 +109,23 @@ CrowdResult flyCrowd(const Vehicle& vehicle, const std::vector<CrowdAgent>& agen
                            (models[i]->position(states[i]) - models[j]->position(states[j])).norm());
     return closest;
   };
+  const auto judgeWorld = [&]() {
+    for (int i = 0; i < count; ++i) {
+      const Eigen::VectorXd p = models[i]->position(states[i]);
+      for (const Obstacle& o : settings.controller.obstacles) {
+        const double d = signedDistance(o, p);
+        result.min_obstacle_distance_m = std::min(result.min_obstacle_distance_m, d);
+        if (d < 0.0) ++result.obstacle_intrusions;
+      }
+      if (settings.controller.area.bounded()) {
+        const double d = areaDistance(settings.controller.area, p);
+        result.min_area_distance_m = std::min(result.min_area_distance_m, d);
+        if (d < 0.0) ++result.area_exits;
+      }
+    }
+  };
   result.min_separation_m = separation();
+  judgeWorld();
   result.steps = static_cast<int>(std::lround(settings.duration_s / vehicle.sampleTime()));
   for (int step = 0; step < result.steps; ++step) {
     std::vector<Eigen::MatrixXd> next_plans(count);
@@ -97,7 +143,7 @@ CrowdResult flyCrowd(const Vehicle& vehicle, const std::vector<CrowdAgent>& agen
       const double speed = agents[i].cruise_speed_mps > 0.0 ? agents[i].cruise_speed_mps
                                                             : settings.cruise_speed_mps;
       const ModelReference reference =
-          lineReference(*models[i], froms[i], agents[i].goal, speed, states[i], n);
+          pathReference(*models[i], routes[i], speed, states[i], n, &legs[i]);
       const ModelStep s = controllers[i]->step(states[i], reference, neighbours);
       result.solve_times_s.push_back(s.result.solve_time_s);
       if (s.fallback) ++result.fallbacks;
@@ -118,6 +164,7 @@ CrowdResult flyCrowd(const Vehicle& vehicle, const std::vector<CrowdAgent>& agen
     }
     plans = next_plans;
     result.min_separation_m = std::min(result.min_separation_m, separation());
+    judgeWorld();
   }
   for (int i = 0; i < count; ++i) {
     if ((models[i]->position(states[i]) - agents[i].goal).norm() <= settings.goal_tolerance_m) {
@@ -167,6 +214,87 @@ std::vector<CrowdAgent> randomCrossing(const Vehicle& vehicle, int count, double
     agents.push_back({vehicle.cruise(p, heading, 0.0).state, goal});
   }
   return agents;
+}
+
+std::vector<Obstacle> randomObstacles(const Vehicle& vehicle, const std::vector<CrowdAgent>& agents,
+                                      int count, double radius_m, double clearance_m,
+                                      unsigned seed) {
+  std::vector<Obstacle> obstacles;
+  if (count <= 0) return obstacles;
+  const bool three_d = vehicle.positionDimension() == 3;
+  const double centre_z = three_d ? radius_m + 1.0 : 0.0;
+  std::mt19937 rng(seed ^ 0x5bd1e995u);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double size_scale = radius_m / std::sqrt(static_cast<double>(count));
+  const auto clearOfAgents = [&](const Obstacle& o) {
+    for (const CrowdAgent& a : agents) {
+      if (signedDistance(o, vehicle.position(a.start)) < clearance_m ||
+          signedDistance(o, a.goal) < clearance_m) {
+        return false;
+      }
+    }
+    return true;
+  };
+  // The footprint's corners (or centre) in the plane, for the gap between two obstacles.
+  const auto gapBetween = [](const Obstacle& a, const Obstacle& b) {
+    // The gap is at least the smaller of the two footprints' signed distances from points of
+    // the other (corners, or the nearest point of a disc): a lower bound that is exact for
+    // two discs, and conservative otherwise, which only spaces them more.
+    const auto samples = [](const Obstacle& o, const Eigen::Vector2d& towards) {
+      std::vector<Eigen::Vector2d> points = o.corners_m;
+      if (o.shape == Obstacle::Shape::kDisc) {
+        const Eigen::Vector2d direction = (towards - o.centre_m).normalized();
+        points.push_back(o.centre_m + o.radius_m * direction);
+      }
+      return points;
+    };
+    const auto centreOf = [](const Obstacle& o) {
+      if (o.shape == Obstacle::Shape::kDisc) return o.centre_m;
+      Eigen::Vector2d c = Eigen::Vector2d::Zero();
+      for (const Eigen::Vector2d& p : o.corners_m) c += p;
+      return Eigen::Vector2d(c / static_cast<double>(o.corners_m.size()));
+    };
+    double gap = std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector2d& p : samples(a, centreOf(b))) gap = std::min(gap, signedDistance(b, p));
+    for (const Eigen::Vector2d& p : samples(b, centreOf(a))) gap = std::min(gap, signedDistance(a, p));
+    return gap;
+  };
+  for (int attempt = 0; static_cast<int>(obstacles.size()) < count; ++attempt) {
+    if (attempt > 100000) {
+      throw std::invalid_argument("randomObstacles: cannot place " + std::to_string(count) +
+                                  " obstacles " + std::to_string(clearance_m) +
+                                  " m clear of the agents and of each other in radius " +
+                                  std::to_string(radius_m) + " m");
+    }
+    const double place_angle = 2.0 * M_PI * unit(rng);
+    const double place_radius = 0.8 * radius_m * std::sqrt(unit(rng));
+    const Eigen::Vector2d centre(place_radius * std::cos(place_angle),
+                                 place_radius * std::sin(place_angle));
+    const double size = size_scale * (0.2 + 0.3 * unit(rng));
+    Obstacle o;
+    if (obstacles.size() % 2 == 0) {
+      o = Obstacle::disc(centre, size);
+    } else {
+      const int corners = 3 + static_cast<int>(unit(rng) * 4.0);
+      const double turn = 2.0 * M_PI * unit(rng);
+      std::vector<Eigen::Vector2d> points;
+      for (int c = 0; c < corners; ++c) {
+        const double a = turn + 2.0 * M_PI * (c + 0.3 * unit(rng)) / corners;
+        points.push_back(centre + size * Eigen::Vector2d(std::cos(a), std::sin(a)));
+      }
+      o = Obstacle::polygon(points);
+      if (!obstacleProblem(o).empty()) continue;
+    }
+    if (three_d) {
+      o.floor_m = 0.0;
+      o.ceiling_m = centre_z + radius_m * (unit(rng) - 0.3);
+    }
+    if (!clearOfAgents(o)) continue;
+    bool apart = true;
+    for (const Obstacle& other : obstacles) apart = apart && gapBetween(o, other) >= clearance_m;
+    if (apart) obstacles.push_back(o);
+  }
+  return obstacles;
 }
 
 }  // namespace dnmpc

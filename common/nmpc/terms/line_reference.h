@@ -3,6 +3,8 @@
 // speed 0). Generated crossings and the model benchmark fly it.
 #pragma once
 
+#include <vector>
+
 #include "common/nmpc/terms/model_controller.h"
 
 namespace dnmpc {
@@ -12,5 +14,14 @@ namespace dnmpc {
 ModelReference lineReference(const Vehicle& vehicle, const Eigen::VectorXd& from,
                              const Eigen::VectorXd& to, double speed_mps,
                              const Eigen::VectorXd& state, int horizon_steps);
+
+// The same along a polyline of waypoints (at least 2, the model's dimension): from the point of
+// the current leg nearest to the vehicle, at cruise speed along the legs, each sample with its
+// leg's heading, holding at the last waypoint. *leg is the current leg (0 at the start); it
+// moves on when the vehicle's projection comes within one step's travel of the leg's end and
+// never back. A 2-point path gives lineReference's reference exactly.
+ModelReference pathReference(const Vehicle& vehicle, const std::vector<Eigen::VectorXd>& waypoints,
+                             double speed_mps, const Eigen::VectorXd& state, int horizon_steps,
+                             int* leg);
 
 }  // namespace dnmpc

@@ -29,6 +29,18 @@ ModelControllerConfig completed(const Vehicle& vehicle, ModelControllerConfig c)
       orDefault(c.input_weight, Eigen::VectorXd::Constant(vehicle.inputSize(), 0.1), "input_weight");
   c.terminal_weight = orDefault(c.terminal_weight, 10.0 * q, "terminal_weight");
   if (c.horizon_steps < 1) throw std::invalid_argument("ModelController: horizon_steps must be >= 1");
+  for (std::size_t i = 0; i < c.obstacles.size(); ++i) {
+    const std::string problem = obstacleProblem(c.obstacles[i]);
+    if (!problem.empty()) {
+      throw std::invalid_argument("ModelController: obstacle " + std::to_string(i) + ": " + problem);
+    }
+  }
+  const std::string area = areaProblem(c.area);
+  if (!area.empty()) throw std::invalid_argument("ModelController: " + area);
+  if (!(c.obstacle_margin_m >= 0.0) || !(c.obstacle_horizon_m > 0.0)) {
+    throw std::invalid_argument(
+        "ModelController: obstacle_margin_m must be >= 0 and obstacle_horizon_m > 0");
+  }
   return c;
 }
 
@@ -51,6 +63,8 @@ ModelController::ModelController(const Vehicle& vehicle, const ModelControllerCo
       path_(vehicle, layout_),
       separation_(layout_, vehicle.description().position_indices, config_.separation_penalty,
                   config_.separation_penalty_ratio),
+      world_(layout_, vehicle.description().position_indices, config_.separation_penalty,
+             config_.separation_penalty_ratio, "world"),
       potential_(layout_, vehicle.description().position_indices,
                  {&tracking_, &input_cost_, &terminal_}, config_.potential_cost_floor,
                  config_.distance_smoothing_m),
@@ -144,6 +158,39 @@ std::vector<HalfSpaces> ModelController::halfSpaces(
   return result;
 }
 
+std::vector<HalfSpaces> ModelController::worldHalfSpaces(const Eigen::VectorXd& stages) const {
+  std::vector<HalfSpaces> result;
+  if (config_.obstacles.empty() && !config_.area.bounded()) return result;
+  const int d = vehicle_.positionDimension();
+  const int n = layout_.horizon;
+  std::vector<Eigen::VectorXd> positions;
+  for (int k = 0; k <= n; ++k) positions.push_back(plannedPosition(stages, k));
+  for (const Obstacle& obstacle : config_.obstacles) {
+    bool near = false;
+    for (const Eigen::VectorXd& p : positions) {
+      near = near || signedDistance(obstacle, p) < config_.obstacle_horizon_m;
+    }
+    if (!near) continue;
+    HalfSpaces h{Eigen::MatrixXd::Zero(d, n + 1), Eigen::VectorXd::Zero(n + 1)};
+    for (int k = 1; k <= n; ++k) {
+      const WorldHalfSpace w = obstacleHalfSpace(obstacle, positions[k], config_.obstacle_margin_m);
+      h.normals.col(k) = w.normal;
+      h.lower_m(k) = w.lower;
+    }
+    result.push_back(h);
+  }
+  for (const WorldHalfSpace& face : areaHalfSpaces(config_.area, d, config_.obstacle_margin_m)) {
+    bool near = false;
+    for (const Eigen::VectorXd& p : positions) {
+      near = near || face.normal.dot(p) - face.lower < config_.obstacle_horizon_m;
+    }
+    if (!near) continue;
+    HalfSpaces h{face.normal.replicate(1, n + 1), Eigen::VectorXd::Constant(n + 1, face.lower)};
+    result.push_back(h);
+  }
+  return result;
+}
+
 ModelStep ModelController::step(const Eigen::VectorXd& measured_state,
                                 const ModelReference& reference,
                                 const std::vector<Eigen::MatrixXd>& neighbours) {
@@ -167,9 +214,10 @@ ModelStep ModelController::step(const Eigen::VectorXd& measured_state,
   const Eigen::VectorXd stages = warmStart(measured_state, reference);
   initial_state_ = measured_state;
   separation_.setConstraints(halfSpaces(stages, neighbours));
+  world_.setConstraints(worldHalfSpaces(stages));
   potential_.setNeighbours(potentialNeighbours(stages, neighbours));
   if (separation_.neighbourCount() != separation_shape_ ||
-      potential_.neighbourCount() != potential_shape_) {
+      potential_.neighbourCount() != potential_shape_ || world_.neighbourCount() != world_shape_) {
     std::vector<NlpTerm*> terms{&dynamics_};
     if (potential_.neighbourCount() > 0) {
       terms.push_back(&potential_);  // the costs inside its product
@@ -179,8 +227,10 @@ ModelStep ModelController::step(const Eigen::VectorXd& measured_state,
     terms.push_back(&boxes_);
     if (path_.rowCount() > 0) terms.push_back(&path_);
     if (separation_.neighbourCount() > 0) terms.push_back(&separation_);
+    if (world_.neighbourCount() > 0) terms.push_back(&world_);
     program_.setTerms(terms);
     separation_shape_ = separation_.neighbourCount();
+    world_shape_ = world_.neighbourCount();
     potential_shape_ = potential_.neighbourCount();
   }
   program_.setStart(measured_state, stages);
@@ -202,7 +252,11 @@ ModelStep ModelController::step(const Eigen::VectorXd& measured_state,
     for (int j = 0; j < separation_.neighbourCount(); ++j)
       for (int k = 1; k <= n; ++k)
         out.separation_slack_m = std::max(out.separation_slack_m, z(separation_.slackIndex(j, k)));
+    for (int j = 0; j < world_.neighbourCount(); ++j)
+      for (int k = 1; k <= n; ++k)
+        out.world_slack_m = std::max(out.world_slack_m, z(world_.slackIndex(j, k)));
   }
+  out.world_rows = world_.neighbourCount();
   out.collision_terms = potential_.neighbourCount();
   out.input = vehicle_.feasibleInput(measured_state, out.inputs.col(0));
   plan_states_ = out.states;

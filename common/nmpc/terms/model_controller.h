@@ -1,6 +1,7 @@
 // One agent's NMPC for any registered vehicle model, built from the term list: dynamics, the
 // tracking cost (stages 1..N-1), the input cost, the terminal cost (stage N), the model's boxes
-// and path constraints, and the separation half-spaces in constraint mode. Each step re-plans
+// and path constraints, the separation half-spaces in constraint mode, and the world's
+// (obstacles and the operating area, common/world/obstacles.h). Each step re-plans
 // from the measured state, warm-started with the previous plan shifted by one step.
 // (The hovercraft's paper controller with its terminal set, auxiliary law and potential is
 // LocalController, local_controller.h.)
@@ -18,6 +19,7 @@
 #include "common/nmpc/terms/term_program.h"
 #include "common/nmpc/terms/tracking_terms.h"
 #include "common/vehicle/vehicle.h"
+#include "common/world/obstacles.h"
 
 namespace dnmpc {
 
@@ -47,6 +49,18 @@ struct ModelControllerConfig {
   FilterParameters filter;
   double potential_cost_floor = 1e5;      // J_0 (the paper scenarios' value)
   double distance_smoothing_m = 1e-3;     // eps of the smoothed distance
+  // The static world: each obstacle that comes within obstacle_horizon_m of the warm start
+  // gets one half-space per step, taken at the warm start's position of that step
+  // (obstacleHalfSpace), keeping the plan obstacle_margin_m outside it; a bounded area gets one
+  // row per face and step keeping the plan that far inside. Slack and penalty as the
+  // separation rows'. 2D models ignore the obstacles' and the area's altitude bands.
+  // The rows alone do not lead an agent round an obstacle that its reference runs through:
+  // in front of it, sliding round costs more over one horizon than waiting. The reference
+  // must go round (crowd_flight.h's route_clearance_m, common/world/route.h).
+  std::vector<Obstacle> obstacles;
+  OperatingArea area;
+  double obstacle_margin_m = 0.1;
+  double obstacle_horizon_m = 5.0;
 };
 
 // The reference of one solve at the agent's own sample times.
@@ -62,6 +76,8 @@ struct ModelStep {
   SolveResult result;
   bool fallback = false;          // the solve did not converge: the shifted previous plan's
   double separation_slack_m = 0;  // the largest separation slack of the plan
+  double world_slack_m = 0;       // the largest obstacle or area slack of the plan
+  int world_rows = 0;             // obstacles and area faces with rows in this solve
   int collision_terms = 0;        // neighbours on collision course (potential)
 };
 
@@ -83,6 +99,7 @@ class ModelController {
   Eigen::VectorXd warmStart(const Eigen::VectorXd& x0, const ModelReference& reference) const;
   std::vector<HalfSpaces> halfSpaces(const Eigen::VectorXd& stages,
                                      const std::vector<Eigen::MatrixXd>& neighbours) const;
+  std::vector<HalfSpaces> worldHalfSpaces(const Eigen::VectorXd& stages) const;
   // The neighbours on collision course in the warm start, scheduled (weights, c_j).
   std::vector<PotentialNeighbour> potentialNeighbours(
       const Eigen::VectorXd& stages, const std::vector<Eigen::MatrixXd>& neighbours) const;
@@ -99,10 +116,12 @@ class ModelController {
   BoxBoundsTerm boxes_;
   PathConstraintTerm path_;
   SeparationTerm separation_;
+  SeparationTerm world_;
   PotentialTerm potential_;
   TermProgram program_;
   int separation_shape_ = -1;   // neighbour counts the program was built for
   int potential_shape_ = -1;
+  int world_shape_ = -1;
   Eigen::VectorXd solution_;    // last z
   Eigen::VectorXd initial_state_;  // x_0 of the current step
   bool has_plan_ = false;

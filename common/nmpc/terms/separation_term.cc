@@ -6,9 +6,9 @@
 namespace dnmpc {
 
 SeparationTerm::SeparationTerm(const StageLayout& layout, std::vector<int> position_indices,
-                               double penalty, double penalty_ratio)
+                               double penalty, double penalty_ratio, const char* name)
     : layout_(layout), position_(std::move(position_indices)), penalty_(penalty),
-      ratio_(penalty_ratio) {
+      ratio_(penalty_ratio), name_(name) {
   if (!(penalty_ > 0.0) || !(ratio_ >= 1.0)) {
     throw std::invalid_argument("separation: the penalty must be > 0 and its ratio >= 1");
   }

@@ -3,7 +3,9 @@
 // planned position, n_jk a unit normal pointing away from the neighbour's predicted position
 // q_jk, lower_jk = n_jk . q_jk + R_min + margin, and s_jk >= 0 a slack with the exact penalty
 // rho_k s_jk (rho falling linearly from ratio x rho at k = 1 to rho at k = N), as the
-// hovercraft's constraint mode (local_problem.h).
+// hovercraft's constraint mode (local_problem.h). The same rows keep the plan out of static
+// obstacles and inside the operating area (common/world/obstacles.h): one "neighbour" per
+// obstacle or face, a term of its own named "world".
 #pragma once
 
 #include <vector>
@@ -21,8 +23,8 @@ class SeparationTerm final : public NlpTerm {
  public:
   // position_indices: the state components of the position (Vehicle's description).
   SeparationTerm(const StageLayout& layout, std::vector<int> position_indices, double penalty,
-                 double penalty_ratio);
-  const char* name() const override { return "separation"; }
+                 double penalty_ratio, const char* name = "separation");
+  const char* name() const override { return name_; }
 
   // The neighbours of the next solve; a new count changes the program's shape (setTerms again).
   void setConstraints(const std::vector<HalfSpaces>& constraints);
@@ -49,6 +51,7 @@ class SeparationTerm final : public NlpTerm {
   std::vector<int> position_;
   double penalty_;
   double ratio_;
+  const char* name_;
   std::vector<HalfSpaces> constraints_;
 };
 

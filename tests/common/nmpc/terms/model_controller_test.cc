@@ -154,5 +154,58 @@ TEST(MixedFleet, ModelsOfAnotherDimensionAreRefused) {
   EXPECT_THROW(flyCrowd(*unicycle, agents, CrowdSettings{}, ipopt()), std::invalid_argument);
 }
 
+// A pillar on the straight line between start and goal, and a wall beside it: each model goes
+// round on the route and arrives, never inside an obstacle, its plans within its limits.
+class PastObstacles : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(PastObstacles, EveryModelGoesRoundThePillarAndArrives) {
+  const auto vehicle = makeVehicle(GetParam(), {}, 0.1);
+  const bool three_d = vehicle->positionDimension() == 3;
+  Eigen::VectorXd from = Eigen::VectorXd::Zero(vehicle->positionDimension());
+  Eigen::VectorXd to = from;
+  from(0) = -4.0;
+  to(0) = 4.0;
+  to(1) = 0.3;
+  if (three_d) from(2) = to(2) = 1.5;
+  CrowdSettings settings;
+  settings.duration_s = three_d ? 25.0 : 45.0;
+  settings.cruise_speed_mps = three_d ? 1.0 : 0.4;
+  Obstacle pillar = Obstacle::disc({0.0, 0.0}, 0.8);
+  Obstacle wall = Obstacle::polygon({{-1.0, -2.5}, {1.0, -2.5}, {1.0, -2.0}, {-1.0, -2.0}});
+  if (three_d) pillar.floor_m = wall.floor_m = 0.0, pillar.ceiling_m = wall.ceiling_m = 4.0;
+  settings.controller.obstacles = {pillar, wall};
+  const CrowdAgent agent{vehicle->cruise(from, 0.0, 0.0).state, to};
+  const CrowdResult result = flyCrowd(*vehicle, {agent}, settings, ipopt());
+  EXPECT_EQ(result.arrived, 1);
+  EXPECT_EQ(result.obstacle_intrusions, 0);
+  EXPECT_GE(result.min_obstacle_distance_m, 0.0);
+  EXPECT_LT(result.max_input_violation, 1e-6);
+  // It went round: somewhere beside the pillar, not through it.
+  double widest = 0.0;
+  for (Eigen::Index k = 0; k < result.trajectories[0].cols(); ++k) {
+    const Eigen::VectorXd p = vehicle->position(result.trajectories[0].col(k));
+    if (std::abs(p(0)) < 0.2) widest = std::max(widest, std::abs(p(1)));
+  }
+  EXPECT_GE(widest, 0.8);
+}
+
+INSTANTIATE_TEST_SUITE_P(ShippedModels, PastObstacles,
+                         ::testing::Values("unicycle", "multirotor3d", "hovercraft"));
+
+// Without the route the MPC alone stops in front of a pillar on its line (the local minimum
+// route.h describes), and still never enters it.
+TEST(PastObstacles, WithoutTheRouteAUnicycleStopsInFrontOfThePillar) {
+  const auto vehicle = makeVehicle("unicycle", {}, 0.1);
+  CrowdSettings settings;
+  settings.duration_s = 45.0;
+  settings.route_clearance_m = -1.0;
+  settings.controller.obstacles = {Obstacle::disc({0.0, 0.0}, 0.8)};
+  const CrowdAgent agent{vehicle->cruise(Eigen::Vector2d(-4.0, 0.0), 0.0, 0.0).state,
+                         Eigen::Vector2d(4.0, 0.0)};
+  const CrowdResult result = flyCrowd(*vehicle, {agent}, settings, ipopt());
+  EXPECT_EQ(result.arrived, 0);
+  EXPECT_EQ(result.obstacle_intrusions, 0);
+}
+
 }  // namespace
 }  // namespace dnmpc

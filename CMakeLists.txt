@@ -44,6 +44,7 @@ target_compile_options(dnmpc_warnings INTERFACE -Wall -Wextra -Wpedantic)
 add_subdirectory(common)
 add_subdirectory(agent)
 add_subdirectory(tools)
+add_subdirectory(examples)
 
 if(DNMPC_BUILD_TESTS)
   enable_testing()

@@ -137,8 +137,15 @@ class Daemon {
     }
     if (options.rejoin) resume_reader_ = std::make_unique<DdsReader<ResumePoint>>(participant_);
     if (options.external_vehicle) {
-      measurement_reader_ = std::make_unique<DdsReader<VehicleMeasurement>>(participant_);
-      command_writer_ = std::make_unique<DdsWriter<VehicleCommand>>(participant_);
+      // In the vehicle's own partition: its driver and nobody else's (driver_<id> may only
+      // write measurements there, participant.h: vehiclePartition).
+      const std::vector<std::string> vehicle = {
+          vehiclePartition(options.partition, options.agent_id)};
+      measurement_reader_ = std::make_unique<DdsReader<VehicleMeasurement>>(
+          participant_, TopicTraits<VehicleMeasurement>::readerQos(), std::nullopt,
+          participant_.subscriberIn(vehicle));
+      command_writer_ = std::make_unique<DdsWriter<VehicleCommand>>(
+          participant_, TopicTraits<VehicleCommand>::writerQos(), participant_.publisherIn(vehicle));
     }
   }
 
@@ -163,6 +170,7 @@ class Daemon {
         options.domain_id, agentParticipantName(options.agent_id, options.partition));
     participant.partition = options.partition;
     participant.keystore = options.keystore;
+    participant.insecure = options.insecure;
     participant.identity = agentIdentity(options.agent_id);
     return participant;
   }

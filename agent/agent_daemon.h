@@ -34,6 +34,7 @@ struct DaemonOptions {
   int domain_id = 0;                   // DDS domain
   std::string partition;               // DDS partition; runs in different ones never meet
   std::string keystore;                // DDS Security keystore (dnmpc-keys); empty: none
+  bool insecure = false;               // no keystore although the profile is off loopback
   double discovery_timeout_s = 120.0;  // waiting for the peers (and the mission, the start)
   double duration_s = -1.0;            // real time: run length (< 0: the scenario's)
   std::int64_t start_at_unix_ns = 0;   // real time: step 0's wall time; 0: the leader's choice

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"lockstep", "realtime"}))
       ->capture_default_str();
   dnmpc::cli::addFleetOptions(app, &options.domain_id, &options.partition, &options.keystore,
+                              &options.insecure,
                               "agent_<id>",
                               "DDS partition: runs in different partitions never meet");
   app.add_option("--discovery-timeout-s", options.discovery_timeout_s,

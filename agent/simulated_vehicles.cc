@@ -52,6 +52,39 @@ bool SimulatedVehicles::commanded(int agent_id, std::uint64_t step) const {
          found->second.held_stamp_ns >= static_cast<std::int64_t>(step) * sample_time_ns_;
 }
 
+void SimulatedVehicles::takeWatchdogEvents(std::vector<WatchdogEvent>* events) {
+  events->insert(events->end(), events_.begin(), events_.end());
+  events_.clear();
+}
+
+void SimulatedVehicles::applyWatchdog(int agent_id, std::uint64_t step, Vehicle* vehicle) {
+  const std::int64_t step_ns = static_cast<std::int64_t>(step) * sample_time_ns_;
+  const std::int64_t end_ns = step_ns + sample_time_ns_;
+  watched_.clear();
+  auto engageBefore = [&](std::int64_t until_ns) {
+    const std::int64_t engage_ns = vehicle->last_command_ns + command_timeout_ns_;
+    if (vehicle->safe || engage_ns >= until_ns) return;
+    const std::int64_t at_ns = std::max(engage_ns, step_ns);
+    // Divided, not multiplied by 1e-9: 30 ms is then the double 0.03 a command would carry.
+    watched_.push_back({static_cast<double>(at_ns - step_ns) / 1e9, Input::Zero()});
+    vehicle->safe = true;
+    ++watchdog_stops_;
+    events_.push_back({agent_id, at_ns, true, at_ns - vehicle->last_command_ns});
+  };
+  for (const VehicleSimulator::CommandChange& change : vehicle->changes) {
+    const std::int64_t at_ns = step_ns + std::llround(change.offset_s * 1e9);
+    engageBefore(at_ns);
+    watched_.push_back(change);
+    vehicle->last_command_ns = at_ns;
+    if (vehicle->safe) {
+      vehicle->safe = false;
+      events_.push_back({agent_id, at_ns, false, 0});
+    }
+  }
+  engageBefore(end_ns);
+  vehicle->changes.swap(watched_);
+}
+
 void SimulatedVehicles::advance(std::uint64_t step, std::vector<SimulatedVehicleRow>* rows) {
   for (int id : ids_) {
     Vehicle& vehicle = vehicles_.at(id);
@@ -61,6 +94,7 @@ void SimulatedVehicles::advance(std::uint64_t step, std::vector<SimulatedVehicle
     row.state = vehicle.state;
     row.commands = static_cast<int>(vehicle.changes.size());
     row.command_offset_s = vehicle.first_offset_s;
+    if (command_timeout_ns_ > 0) applyWatchdog(id, step, &vehicle);
     vehicle.state = vehicle.plant->stepSegments(step, vehicle.state, vehicle.held, vehicle.changes);
     if (!vehicle.changes.empty()) vehicle.held = vehicle.changes.back().input;
     row.input = vehicle.held;

@@ -1,7 +1,8 @@
 // The vehicles behind the vehicle interface as dnmpc-sim simulates them, without DDS: one
 // VehicleSimulator per vehicle (the plant of the scenario's `simulation:` section, the same
 // code as agent/closed_loop.cc), a zero-order hold on the last command each vehicle took, and
-// the measurements it publishes at every step's start.
+// the measurements it publishes at every step's start, and a command watchdog: a vehicle that
+// took no command for the timeout applies its safe action, zero thrust, until the next one.
 //
 // Per step k: take() the commands that arrive during [k T, (k + 1) T) with their offset into
 // the step (lockstep: all at offset 0, before the step is integrated), then advance(k)
@@ -28,6 +29,21 @@ class SimulatedVehicles {
   // ids empty: every agent of the scenario. Throws std::invalid_argument for an id that is not
   // in the scenario (or given twice). Vehicles start at their initial states with zero thrust.
   SimulatedVehicles(const ScenarioSettings& scenario, std::vector<int> ids);
+
+  // The command watchdog (docs/vehicle-interface.md): from the moment a vehicle has taken no
+  // command for `timeout_ns` of run time (counted from step 0 before its first one) it holds
+  // zero thrust until the next command. 0: off (the last command is held for ever).
+  void setCommandTimeout(std::int64_t timeout_ns) { command_timeout_ns_ = timeout_ns; }
+
+  // What the watchdog did, in run-time order per vehicle, since the last call.
+  struct WatchdogEvent {
+    int agent_id = 0;
+    std::int64_t time_ns = 0;      // run time
+    bool engaged = false;          // true: zero thrust from now; false: a command again
+    std::int64_t silent_ns = 0;    // engaged: run time since the last command (or step 0)
+  };
+  void takeWatchdogEvents(std::vector<WatchdogEvent>* events);
+  std::uint64_t watchdogStops() const { return watchdog_stops_; }
 
   const std::vector<int>& ids() const { return ids_; }
   bool simulates(int agent_id) const { return vehicles_.count(agent_id) > 0; }
@@ -58,8 +74,17 @@ class SimulatedVehicles {
     std::int64_t held_stamp_ns = -1;   // the step the newest command taken was meant for
     std::vector<VehicleSimulator::CommandChange> changes;  // taken in the current step
     double first_offset_s = -1.0;      // of the first command meant for the current step
+    std::int64_t last_command_ns = 0;  // run time the newest command was taken (0: none yet)
+    bool safe = false;                 // the watchdog holds zero thrust
   };
+  // Inserts the watchdog's zero-thrust change into the vehicle's changes of step `step`.
+  void applyWatchdog(int agent_id, std::uint64_t step, Vehicle* vehicle);
+
   std::int64_t sample_time_ns_;
+  std::int64_t command_timeout_ns_ = 0;
+  std::uint64_t watchdog_stops_ = 0;
+  std::vector<WatchdogEvent> events_;
+  std::vector<VehicleSimulator::CommandChange> watched_;  // reused by applyWatchdog
   std::vector<int> ids_;
   std::map<int, Vehicle> vehicles_;
 };

@@ -14,6 +14,7 @@ add_subdirectory(common)
 add_subdirectory(tools)
 add_subdirectory(agent)
 add_subdirectory(container)
+add_subdirectory(examples)
 
 # Every relative link of README.md and docs/ resolves, anchors included.
 find_package(Python3 COMPONENTS Interpreter REQUIRED)

@@ -1,6 +1,8 @@
 #include "common/dds/participant.h"
 
+#include <fastdds/rtps/transport/SocketTransportDescriptor.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <tinyxml2.h>
 
@@ -8,6 +10,7 @@
 #include <atomic>
 #include <cassert>
 #include <condition_variable>
+#include <cstdio>
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
@@ -138,7 +141,121 @@ Entity* entityInPartitions(std::map<std::vector<std::string>, Entity*>* cache,
   return entity;
 }
 
+bool loopbackInterface(const std::string& address) {
+  return address.rfind("127.", 0) == 0 || address == "::1" || address == "lo" ||
+         address == "localhost";
+}
+
+// A locator that is not on loopback (an unset address, 0.0.0.0 or ::, binds where the
+// transports allow, which reachBeyondLoopback checks on its own).
+bool locatorBeyondLoopback(const Locator_t& locator) {
+  if (locator.kind == LOCATOR_KIND_SHM) return false;
+  if (IPLocator::isMulticast(locator)) return true;
+  if (locator.kind == LOCATOR_KIND_UDPv4 || locator.kind == LOCATOR_KIND_TCPv4) {
+    const auto* octets = IPLocator::getIPv4(locator);
+    const bool unset = octets[0] == 0 && octets[1] == 0 && octets[2] == 0 && octets[3] == 0;
+    return !unset && octets[0] != 127;
+  }
+  if (locator.kind == LOCATOR_KIND_UDPv6 || locator.kind == LOCATOR_KIND_TCPv6) {
+    bool unset = true;
+    bool loopback = true;  // ::1
+    for (int i = 0; i < 16; ++i) {
+      unset = unset && locator.address[i] == 0;
+      loopback = loopback && locator.address[i] == (i == 15 ? 1 : 0);
+    }
+    return !unset && !loopback;
+  }
+  return true;  // a kind this check does not know
+}
+
+template <typename List>
+std::string firstBeyondLoopback(const List& locators, const std::string& what) {
+  for (const Locator_t& locator : locators) {
+    if (locatorBeyondLoopback(locator)) {
+      std::ostringstream text;
+      text << what << " " << IPLocator::ip_to_string(locator);
+      return text.str();
+    }
+  }
+  return "";
+}
+
 }  // namespace
+
+std::string reachBeyondLoopback(const DomainParticipantQos& qos) {
+  if (qos.transport().use_builtin_transports) {
+    return "the builtin transports (every interface, multicast discovery)";
+  }
+  for (const auto& transport : qos.transport().user_transports) {
+    if (std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(
+            transport)) {
+      continue;
+    }
+    const auto socket =
+        std::dynamic_pointer_cast<eprosima::fastdds::rtps::SocketTransportDescriptor>(transport);
+    if (!socket) return "a transport that is neither UDP, TCP nor shared memory";
+    if (socket->interfaceWhiteList.empty()) {
+      return "a UDP or TCP transport without an interface whitelist (every interface)";
+    }
+    for (const std::string& address : socket->interfaceWhiteList) {
+      if (!loopbackInterface(address)) {
+        return "a UDP or TCP transport whitelisted to " + address;
+      }
+    }
+  }
+  const auto& builtin = qos.wire_protocol().builtin;
+  for (const std::string& found :
+       {firstBeyondLoopback(builtin.metatrafficUnicastLocatorList, "metatraffic locator"),
+        firstBeyondLoopback(builtin.metatrafficMulticastLocatorList, "metatraffic locator"),
+        firstBeyondLoopback(builtin.initialPeersList, "initial peer"),
+        firstBeyondLoopback(qos.wire_protocol().default_unicast_locator_list, "locator"),
+        firstBeyondLoopback(qos.wire_protocol().default_multicast_locator_list, "locator")}) {
+    if (!found.empty()) return found;
+  }
+  for (const auto& server : builtin.discovery_config.m_DiscoveryServers) {
+    const std::string found =
+        firstBeyondLoopback(server.metatrafficUnicastLocatorList, "discovery server");
+    if (!found.empty()) return found;
+  }
+  return "";
+}
+
+namespace {
+
+// Empty when `qos` stays on loopback or has a keystore; else where it reaches, and throws
+// std::invalid_argument unless options.insecure.
+std::string offLoopbackWithoutSecurity(const ParticipantOptions& options,
+                                       const DomainParticipantQos& qos) {
+  if (!options.keystore.empty()) return "";
+  const std::string beyond = reachBeyondLoopback(qos);
+  if (beyond.empty()) return "";
+  const std::string where = "the Fast DDS profile " + options.profiles_file +
+                            " reaches beyond loopback (" + beyond + ")";
+  if (!options.insecure) {
+    throw std::invalid_argument(
+        "participant '" + options.name + "': " + where +
+        " and no keystore was given, so anyone on that network could write this fleet's plans, "
+        "commands and measurements; give --keystore DIR (dnmpc-keys init, or a host's own "
+        "directory from dnmpc-keys export), or --insecure to run without DDS Security anyway");
+  }
+  return where;
+}
+
+}  // namespace
+
+void checkSecurityOffLoopback(const ParticipantOptions& options) {
+  if (options.keystore.empty()) {
+    offLoopbackWithoutSecurity(options, options.profiles_file.empty()
+                                            ? loopbackParticipantQos(options.name)
+                                            : qosFromProfilesFile(options.profiles_file,
+                                                                  options.name));
+  }
+}
+
+std::string vehiclePartition(const std::string& partition, int vehicle_id) {
+  return (partition.empty() ? std::string() : partition + "/") + "vehicle_" +
+         std::to_string(vehicle_id);
+}
 
 ParticipantOptions participantOptionsFromEnvironment(int domain_id, const std::string& name) {
   ParticipantOptions options;
@@ -269,6 +386,11 @@ DdsParticipant::DdsParticipant(const ParticipantOptions& options)
   if (!options.keystore.empty()) {
     // Throws std::invalid_argument naming a missing or malformed file.
     applySecurity(keystoreFiles(options.keystore, options.identity), &qos);
+  } else if (const std::string where = offLoopbackWithoutSecurity(options, qos); !where.empty()) {
+    std::fprintf(stderr,
+                 "WARNING: participant '%s' runs WITHOUT DDS Security (--insecure): %s, and anyone "
+                 "on that network can read and write this fleet's topics\n",
+                 options.name.c_str(), where.c_str());
   }
 
   // The IDL's TypeObjects go into Fast DDS's process-wide TypeObjectFactory before any

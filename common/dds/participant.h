@@ -58,13 +58,32 @@ struct ParticipantOptions {
   // meets only participants certified by the same identity CA.
   std::string keystore;
   std::string identity;
+  // A QoS that reaches beyond loopback (reachBeyondLoopback) without a keystore is refused,
+  // unless this is set (--insecure): then the participant warns on stderr as it starts.
+  bool insecure = false;
 };
+
+// The partition vehicle `vehicle_id`'s measurements and commands travel in, under the run's
+// partition P ("P/vehicle_3"; "vehicle_3" in the default partition): its agent and its driver
+// meet there and nobody else's, so a keystore's permissions can give driver_3 exactly vehicle
+// 3's topics (tools/keys/keystore.h). vehiclePartition("*", 3) is the permissions' pattern.
+std::string vehiclePartition(const std::string& partition, int vehicle_id);
 
 // Options with profiles_file taken from FASTRTPS_DEFAULT_PROFILES_FILE when it is set.
 ParticipantOptions participantOptionsFromEnvironment(int domain_id, const std::string& name);
 
 // The loopback-only participant QoS (UDPv4 on 127.0.0.1, unicast discovery, tuned periods).
 eprosima::fastdds::dds::DomainParticipantQos loopbackParticipantQos(const std::string& name);
+
+// What of a participant QoS reaches beyond this host's loopback, e.g. "the builtin transports
+// (every interface, multicast)", "a UDPv4 transport whitelisted to 10.0.0.2", "initial peer
+// 10.0.0.3"; empty when everything stays on 127.0.0.0/8 (or ::1, or shared memory).
+std::string reachBeyondLoopback(const eprosima::fastdds::dds::DomainParticipantQos& qos);
+
+// What DdsParticipant's constructor checks first, for a program to refuse before it makes
+// anything: throws std::invalid_argument when the participant of `options` would reach beyond
+// loopback without a keystore and without `insecure` (secure by default off loopback).
+void checkSecurityOffLoopback(const ParticipantOptions& options);
 
 // What a remote participant announced about itself in discovery.
 struct DiscoveredParticipant {

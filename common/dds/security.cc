@@ -40,6 +40,8 @@ std::string fileUri(const std::string& path) {
 
 std::string agentIdentity(int agent_id) { return "agent_" + std::to_string(agent_id); }
 
+std::string driverIdentity(int vehicle_id) { return "driver_" + std::to_string(vehicle_id); }
+
 SecurityFiles keystoreFiles(const std::string& directory, const std::string& identity) {
   std::error_code error;
   if (!std::filesystem::is_directory(directory, error)) {

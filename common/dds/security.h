@@ -6,7 +6,7 @@
 //   <identity>/cert.pem, <identity>/key.pem  one identity's certificate and private key
 //   <identity>/permissions.p7s               what that identity may publish and subscribe
 //   private/                                 the CAs' keys (never read by the participants)
-// Identities: agent_<id>, recorder, operator.
+// Identities: agent_<id>, recorder, operator, simulator, driver_<id>.
 #pragma once
 
 #include <string>
@@ -35,8 +35,11 @@ SecurityFiles keystoreFiles(const std::string& directory, const std::string& ide
 void applySecurity(const SecurityFiles& files, eprosima::fastdds::dds::DomainParticipantQos* qos);
 
 // The keystore identity of agent `agent_id` ("agent_3"), of the recorder, of an operator and of
-// the vehicle simulator (or a vehicle driver: it writes measurements, reads commands).
+// the vehicle simulator (every vehicle: it writes measurements, reads commands).
 std::string agentIdentity(int agent_id);
+// The identity of vehicle `vehicle_id`'s driver ("driver_3"): that vehicle's measurements and
+// commands only, in its vehicle partition (participant.h: vehiclePartition).
+std::string driverIdentity(int vehicle_id);
 inline constexpr const char* kRecorderIdentity = "recorder";
 inline constexpr const char* kSimulatorIdentity = "simulator";
 inline constexpr const char* kOperatorIdentity = "operator";

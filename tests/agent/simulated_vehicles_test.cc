@@ -1,6 +1,7 @@
 // dnmpc-sim's vehicles without DDS (agent/simulated_vehicles.h): the closed loop's plant when
 // every command comes at its step's start, the zero-order hold when one does not, and the
-// commands a hostile or confused writer sends dropped with their reason.
+// commands a hostile or confused writer sends dropped with their reason; the command watchdog
+// is exactly a zero command at the moment the timeout runs out, and off at 0.
 #include "agent/simulated_vehicles.h"
 
 #include <gtest/gtest.h>
@@ -111,6 +112,93 @@ TEST(SimulatedVehicles, BadCommandsAreDroppedWithTheirReason) {
   EXPECT_EQ(vehicles.take(commandFor(1, 0, u), 0, 0.06), "stale");
   EXPECT_THROW(SimulatedVehicles(disturbedPaper(), {9}), std::invalid_argument);
   EXPECT_THROW(SimulatedVehicles(disturbedPaper(), {1, 1}), std::invalid_argument);
+}
+
+// The watchdog, 0.5 s: commands of (2, 1) N for steps 0..2 and none after, then one at step 10.
+// From 0.2 s + 0.5 s = step 7's start the vehicle flies as if it had been commanded zero
+// thrust there (states equal to those of a twin given that command), the event says when and
+// after how long, and the command of step 10 releases it. Every vehicle of the scenario:
+// vehicle 2 is commanded every step and never stopped.
+TEST(SimulatedVehicles, TheWatchdogIsAZeroCommandWhenTheTimeoutRunsOut) {
+  const ScenarioSettings scenario = disturbedPaper();
+  SimulatedVehicles watched(scenario, {2, 3});
+  watched.setCommandTimeout(500'000'000);
+  SimulatedVehicles twin(scenario, {2, 3});  // no watchdog: commanded zero instead
+  const Input thrust(2.0, 1.0);
+  std::vector<SimulatedVehicleRow> rows;
+  std::vector<SimulatedVehicleRow> twin_rows;
+  std::vector<SimulatedVehicles::WatchdogEvent> events;
+  for (std::uint64_t k = 0; k < 14; ++k) {
+    const std::int64_t stamp = static_cast<std::int64_t>(k) * kStep_ns;
+    ASSERT_EQ(watched.take(commandFor(2, stamp, thrust), k, 0.0), "");
+    ASSERT_EQ(twin.take(commandFor(2, stamp, thrust), k, 0.0), "");
+    if (k <= 2 || k == 10) {
+      ASSERT_EQ(watched.take(commandFor(3, stamp, thrust), k, 0.0), "");
+      ASSERT_EQ(twin.take(commandFor(3, stamp, thrust), k, 0.0), "");
+    } else if (k == 7) {
+      ASSERT_EQ(twin.take(commandFor(3, stamp, Input::Zero()), k, 0.0), "");
+    }
+    rows.clear();
+    twin_rows.clear();
+    watched.advance(k, &rows);
+    twin.advance(k, &twin_rows);
+    ASSERT_EQ(rows.size(), 2u);
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      EXPECT_EQ(rows[i].state, twin_rows[i].state) << "step " << k << " vehicle " << rows[i].agent_id;
+      EXPECT_EQ(rows[i].input, twin_rows[i].input) << "step " << k;
+    }
+    EXPECT_EQ(rows[1].input, (k >= 7 && k < 10) ? Input::Zero() : thrust) << "step " << k;
+    watched.takeWatchdogEvents(&events);
+  }
+  EXPECT_EQ(watched.trueState(3), twin.trueState(3));
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[0].agent_id, 3);
+  EXPECT_TRUE(events[0].engaged);
+  EXPECT_EQ(events[0].time_ns, 7 * kStep_ns);
+  EXPECT_EQ(events[0].silent_ns, 5 * kStep_ns);
+  EXPECT_FALSE(events[1].engaged);
+  EXPECT_EQ(events[1].time_ns, 10 * kStep_ns);
+  EXPECT_EQ(watched.watchdogStops(), 1u);
+}
+
+// In real time the timeout runs out inside a step: a command taken 30 ms into step 2 stops the
+// vehicle 30 ms into step 7, as a zero command taken there would. Without a command ever, it
+// engages at the timeout, on zero thrust already. At 0 it is off: the command is held.
+TEST(SimulatedVehicles, TheWatchdogEngagesWithinAStepAndNotWhenOff) {
+  const ScenarioSettings scenario = disturbedPaper();
+  SimulatedVehicles watched(scenario, {1, 4});
+  watched.setCommandTimeout(500'000'000);
+  SimulatedVehicles twin(scenario, {1, 4});
+  SimulatedVehicles off(scenario, {1});
+  const Input thrust(1.5, 1.5);
+  std::vector<SimulatedVehicles::WatchdogEvent> events;
+  std::vector<SimulatedVehicleRow> rows;
+  for (std::uint64_t k = 0; k < 10; ++k) {
+    const std::int64_t stamp = static_cast<std::int64_t>(k) * kStep_ns;
+    if (k <= 2) {
+      ASSERT_EQ(watched.take(commandFor(1, stamp, thrust), k, 0.03), "");
+      ASSERT_EQ(twin.take(commandFor(1, stamp, thrust), k, 0.03), "");
+      ASSERT_EQ(off.take(commandFor(1, stamp, thrust), k, 0.03), "");
+    } else if (k == 7) {
+      ASSERT_EQ(twin.take(commandFor(1, stamp, Input::Zero()), k, 0.03), "");
+    }
+    watched.advance(k, nullptr);
+    twin.advance(k, nullptr);
+    rows.clear();
+    off.advance(k, &rows);
+    EXPECT_EQ(rows.at(0).input, thrust) << "step " << k;
+    watched.takeWatchdogEvents(&events);
+    EXPECT_EQ(watched.trueState(1), twin.trueState(1)) << "step " << k;
+  }
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[0].agent_id, 4);  // never commanded: at the timeout
+  EXPECT_EQ(events[0].time_ns, 5 * kStep_ns);
+  EXPECT_EQ(events[1].agent_id, 1);
+  EXPECT_EQ(events[1].time_ns, 7 * kStep_ns + 30'000'000);
+  EXPECT_EQ(events[1].silent_ns, 500'000'000);
+  std::vector<SimulatedVehicles::WatchdogEvent> none;
+  off.takeWatchdogEvents(&none);
+  EXPECT_TRUE(none.empty());
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 # The container recipe's entrypoint on separate hosts emulated by network namespaces (root),
 # with faults injected by nftables. Several CPU-heavy processes: RUN_SERIAL, generous TIMEOUT.
 add_executable(namespace_test namespace_test.cc)
-target_link_libraries(namespace_test PRIVATE dnmpc::launch dnmpc::agent dnmpc::agent_daemon
+target_link_libraries(namespace_test PRIVATE dnmpc::launch dnmpc::keys dnmpc::agent dnmpc::agent_daemon
                                              dnmpc::settings_yaml GTest::gtest GTest::gtest_main
                                              dnmpc_warnings)
 set_target_properties(namespace_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

@@ -33,6 +33,8 @@
 #include "common/settings/scenario_yaml.h"
 #include "tests/common/dds/dds_test_support.h"
 #include "tests/support/run_files.h"
+#include "common/dds/security.h"
+#include "tools/keys/keystore.h"
 #include "tools/launch/child_process.h"
 
 namespace dnmpc {
@@ -214,12 +216,32 @@ class NamespaceTest : public ::testing::Test {
     return std::make_unique<ChildProcess>(spec);
   }
 
+  // The scenario's keystore split into one directory per host as dnmpc-keys export writes
+  // them: host 0 the recorder's, host N agent N's. Returns the directories by host.
+  static std::vector<std::string> hostKeystores(const std::string& scenario_path,
+                                                const std::string& name) {
+    const std::string keystore = root() + "/" + name + "_keystore";
+    KeystoreOptions options;
+    options.quiet = true;
+    createKeystore(keystore, keystoreIdentities(loadScenarioFile(scenario_path)), options);
+    std::vector<std::string> hosts;
+    for (int host = 0; host <= 5; ++host) {
+      hosts.push_back(root() + "/" + name + "_host_" + std::to_string(host));
+      exportHostKeystore(keystore, hosts.back(),
+                         {host == 0 ? std::string(kRecorderIdentity) : agentIdentity(host)});
+    }
+    return hosts;
+  }
+
   // The recorder on host 0, agents 1..5 on hosts 1..5; `mode` lockstep (the recorder is the
   // clock) or realtime.
   // In real time the agents start at `start_unix_ns` (0: the leader picks the start).
+  // Off loopback DDS Security is required: each host gets its own of `keystores` (by host,
+  // hostKeystores), or, when there are none, --insecure.
   static std::vector<std::unique_ptr<ChildProcess>> startFleet(
       const TestNetwork& network, const std::string& scenario_path, const std::string& run,
-      bool lockstep, std::int64_t start_unix_ns = 0, bool discovery_server = false) {
+      bool lockstep, std::int64_t start_unix_ns = 0, bool discovery_server = false,
+      const std::vector<std::string>& keystores = {}) {
     const std::vector<std::string> common = {"--scenario",
                                              scenario_path,
                                              "--domain",
@@ -228,9 +250,15 @@ class NamespaceTest : public ::testing::Test {
                                              testing::testPartition(),
                                              "--discovery-timeout-s",
                                              "60"};
+    auto security = [&](int host) {
+      return keystores.empty() ? std::vector<std::string>{"--insecure"}
+                               : std::vector<std::string>{"--keystore", keystores.at(host)};
+    };
     std::vector<std::unique_ptr<ChildProcess>> fleet;
     std::vector<std::string> record = {"--out", run};
     record.insert(record.end(), common.begin(), common.end());
+    const std::vector<std::string> recorder_security = security(0);
+    record.insert(record.end(), recorder_security.begin(), recorder_security.end());
     if (lockstep) record.push_back("--clock");
     fleet.push_back(
         startOnHost(network, 0, "record", record, run + ".record.log", discovery_server));
@@ -238,6 +266,8 @@ class NamespaceTest : public ::testing::Test {
       std::vector<std::string> agent = {"--id", std::to_string(id), "--mode",
                                         lockstep ? "lockstep" : "realtime"};
       agent.insert(agent.end(), common.begin(), common.end());
+      const std::vector<std::string> agent_security = security(id);
+      agent.insert(agent.end(), agent_security.begin(), agent_security.end());
       if (!lockstep) agent.push_back("--wait-for-recorder");
       if (start_unix_ns != 0) {
         agent.insert(agent.end(), {"--start-at-unix-ns", std::to_string(start_unix_ns)});
@@ -262,16 +292,26 @@ class NamespaceTest : public ::testing::Test {
 };
 
 // Each host's profile names its own address alone and every host as a peer; the programs
-// found each other through those profiles only (unicast on the test subnet), and the lockstep
-// run is the in-process run's bytes.
+// found each other through those profiles only (unicast on the test subnet), each with DDS
+// Security from its host's own keystore directory (dnmpc-keys export: its identity, the
+// agents' certificates, no CA key), and the lockstep run is the in-process run's bytes.
 TEST_F(NamespaceTest, AFleetOnSixHostsWritesTheInProcessRunsBytes) {
   TestNetwork network(6);
   ASSERT_TRUE(network.problem().empty()) << network.problem();
   const std::string scenario_path = writeScenario("paper_3s", 3.0);
   const std::string in_process = inProcessRun(scenario_path);
   const std::string run = root() + "/lockstep";
-  auto fleet = startFleet(network, scenario_path, run, true);
+  const std::vector<std::string> keystores = hostKeystores(scenario_path, "lockstep");
+  EXPECT_FALSE(std::filesystem::exists(keystores[3] + "/private"));
+  EXPECT_FALSE(std::filesystem::exists(keystores[3] + "/agent_2/key.pem"));
+  EXPECT_TRUE(std::filesystem::exists(keystores[3] + "/agent_2/cert.pem"));
+  EXPECT_FALSE(std::filesystem::exists(keystores[0] + "/agent_2"));
+  auto fleet = startFleet(network, scenario_path, run, true, 0, false, keystores);
   expectAllExitCleanly(fleet, run);
+  for (int id = 1; id <= 5; ++id) {
+    EXPECT_EQ(readFile(run + ".agent_" + std::to_string(id) + ".log").find("WITHOUT DDS Security"),
+              std::string::npos);
+  }
 
   for (const char* file :
        {"trajectories.csv", "packets.csv", "plans.csv", "neighbour_plans.csv"}) {
@@ -289,7 +329,8 @@ TEST_F(NamespaceTest, AFleetOnSixHostsWritesTheInProcessRunsBytes) {
 
 // The same hosts with the recorder's host as the discovery server and the others its clients
 // (the entrypoint's DNMPC_DISCOVERY): the agents find each other through the server alone, and
-// the lockstep run is still the in-process run's bytes.
+// the lockstep run is still the in-process run's bytes. Without keystores, with --insecure:
+// every program says at its start that it runs without DDS Security off loopback.
 TEST_F(NamespaceTest, AFleetDiscoveringThroughTheRecordersHostWritesTheSameBytes) {
   TestNetwork network(6);
   ASSERT_TRUE(network.problem().empty()) << network.problem();
@@ -310,6 +351,13 @@ TEST_F(NamespaceTest, AFleetDiscoveringThroughTheRecordersHostWritesTheSameBytes
   EXPECT_NE(readFile(run + ".record.log.profile.xml")
                 .find("<discoveryProtocol>SERVER</discoveryProtocol>"),
             std::string::npos);
+  for (const std::string& log : {std::string(".record.log"), std::string(".agent_1.log"),
+                                 std::string(".agent_5.log")}) {
+    EXPECT_NE(readFile(run + log).find("runs WITHOUT DDS Security (--insecure): the Fast DDS "
+                                       "profile"),
+              std::string::npos)
+        << log;
+  }
 }
 
 // Real time, 20 s: agent 3's link loses 20 % of the packets each way all run long, agent 2's

@@ -8,10 +8,11 @@
 
 namespace dnmpc::cli {
 
-// --domain, --partition and --keystore as every participant of a fleet takes them; `role`
-// completes "DDS Security: authenticate as ROLE of this keystore (dnmpc-keys init)".
+// --domain, --partition, --keystore and --insecure as every participant of a fleet takes them;
+// `role` completes "DDS Security: authenticate as ROLE of this keystore (dnmpc-keys init)".
+// --insecure: ParticipantOptions::insecure (a profile beyond loopback without a keystore).
 inline void addFleetOptions(CLI::App& app, int* domain_id, std::string* partition,
-                            std::string* keystore, const std::string& role,
+                            std::string* keystore, bool* insecure, const std::string& role,
                             const std::string& partition_help = "DDS partition of the run") {
   app.add_option("--domain", *domain_id, "DDS domain id")
       ->check(CLI::Range(0, kDdsMaxDomainId))
@@ -20,6 +21,9 @@ inline void addFleetOptions(CLI::App& app, int* domain_id, std::string* partitio
   app.add_option("--keystore", *keystore,
                  "DDS Security: authenticate as " + role + " of this keystore (dnmpc-keys init)")
       ->check(CLI::ExistingDirectory);
+  app.add_flag("--insecure", *insecure,
+               "run without --keystore although the Fast DDS profile reaches beyond loopback "
+               "(refused otherwise); a warning says so at every start");
 }
 
 // dnmpc-agent's --plan-delivery ("reliable", "best-effort"; left empty: the mode's default),

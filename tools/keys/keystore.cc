@@ -16,6 +16,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/dds/participant.h"
 #include "common/dds/security.h"
 #include "common/dds/topic_traits.h"
 
@@ -83,7 +84,61 @@ std::string topicList(const std::vector<std::string>& topics) {
   return xml;
 }
 
+std::string partitionList(const std::vector<std::string>& partitions) {
+  std::string xml;
+  for (const std::string& name : partitions) xml += "<partition>" + name + "</partition>";
+  return xml;
+}
+
+// One <allow_rule>: publish and subscribe lists in these partitions.
+std::string allowRule(const std::vector<std::string>& publish,
+                      const std::vector<std::string>& subscribe,
+                      const std::vector<std::string>& partitions) {
+  std::string xml = R"(      <allow_rule>
+        <domains>
+          <id_range><min>0</min><max>232</max></id_range>
+        </domains>
+)";
+  if (!publish.empty()) {
+    xml += "        <publish>\n          <topics>\n" + topicList(publish) +
+           "          </topics>\n          <partitions>" + partitionList(partitions) +
+           "</partitions>\n        </publish>\n";
+  }
+  if (!subscribe.empty()) {
+    xml += "        <subscribe>\n          <topics>\n" + topicList(subscribe) +
+           "          </topics>\n          <partitions>" + partitionList(partitions) +
+           "</partitions>\n        </subscribe>\n";
+  }
+  return xml + "      </allow_rule>\n";
+}
+
+// Throws std::invalid_argument when a topic of a partition rule is named anywhere else.
+void checkPartitionRules(const KeystoreIdentity& identity) {
+  std::set<std::string> elsewhere(identity.publish.begin(), identity.publish.end());
+  elsewhere.insert(identity.subscribe.begin(), identity.subscribe.end());
+  for (const KeystorePartitionRule& rule : identity.partition_rules) {
+    if (rule.partitions.empty()) {
+      throw std::invalid_argument("dnmpc-keys: identity '" + identity.name +
+                                  "' has a partition rule without partitions");
+    }
+    std::set<std::string> own(rule.publish.begin(), rule.publish.end());
+    own.insert(rule.subscribe.begin(), rule.subscribe.end());
+    for (const std::string& topic_name : own) {
+      if (!elsewhere.insert(topic_name).second) {
+        throw std::invalid_argument("dnmpc-keys: identity '" + identity.name + "': topic '" +
+                                    topic_name +
+                                    "' is in a partition rule and in another rule; Fast DDS "
+                                    "would check it against the first only");
+      }
+    }
+  }
+}
+
 }  // namespace
+
+std::vector<std::string> vehiclePartitionPatterns(int vehicle_id) {
+  return {vehiclePartition("", vehicle_id), vehiclePartition("*", vehicle_id)};
+}
 
 std::vector<KeystoreIdentity> keystoreIdentities(const ScenarioSettings& scenario) {
   const std::string plans = topic<TrajectoryPacket>();
@@ -107,8 +162,9 @@ std::vector<KeystoreIdentity> keystoreIdentities(const ScenarioSettings& scenari
   for (const AgentSettings& agent : scenario.agents) {
     KeystoreIdentity identity;
     identity.name = agentIdentity(agent.id);
-    identity.publish = {plans, states, logs, done, commands};
-    identity.subscribe = {plans, states, ticks, resume, measurements};
+    identity.publish = {plans, states, logs, done};
+    identity.subscribe = {plans, states, ticks, resume};
+    identity.partition_rules = {{{commands}, {measurements}, vehiclePartitionPatterns(agent.id)}};
     const bool leader = agent.role == AgentRole::kLeader;
     if (has_leader && leader) {
       identity.publish.insert(identity.publish.end(), {mission, start});
@@ -122,9 +178,15 @@ std::vector<KeystoreIdentity> keystoreIdentities(const ScenarioSettings& scenari
     }
     identities.push_back(std::move(identity));
   }
-  identities.push_back({kRecorderIdentity, {ticks, resume}, {logs, done, start, mission}});
-  identities.push_back({kOperatorIdentity, {request}, {mission, logs}});
-  identities.push_back({kSimulatorIdentity, {measurements}, {commands, ticks, start}});
+  identities.push_back({kRecorderIdentity, {ticks, resume}, {logs, done, start, mission}, {}});
+  identities.push_back({kOperatorIdentity, {request}, {mission, logs}, {}});
+  identities.push_back({kSimulatorIdentity, {measurements}, {commands, ticks, start}, {}});
+  for (const AgentSettings& agent : scenario.agents) {
+    identities.push_back({driverIdentity(agent.id),
+                          {},
+                          {ticks, start},
+                          {{{measurements}, {commands}, vehiclePartitionPatterns(agent.id)}}});
+  }
   return identities;
 }
 
@@ -165,7 +227,8 @@ std::string governanceXml() {
 std::string permissionsXml(const KeystoreIdentity& identity) {
   std::string xml = R"(<?xml version="1.0" encoding="UTF-8"?>
 <!-- dnmpc-keys: what )" + identity.name +
-                    R"( may publish and subscribe, in any partition of any domain; nothing else. -->
+                    R"( may publish and subscribe in any domain: the first rule's topics in any
+     partition, each further rule's only in its partitions; nothing else. -->
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
   <permissions>
@@ -177,23 +240,14 @@ std::string permissionsXml(const KeystoreIdentity& identity) {
         <not_before>2020-01-01T00:00:00</not_before>
         <not_after>2100-01-01T00:00:00</not_after>
       </validity>
-      <allow_rule>
-        <domains>
-          <id_range><min>0</min><max>232</max></id_range>
-        </domains>
 )";
-  if (!identity.publish.empty()) {
-    xml += "        <publish>\n          <topics>\n" + topicList(identity.publish) +
-           "          </topics>\n          <partitions><partition>*</partition></partitions>\n"
-           "        </publish>\n";
+  if (!identity.publish.empty() || !identity.subscribe.empty()) {
+    xml += allowRule(identity.publish, identity.subscribe, {"*"});
   }
-  if (!identity.subscribe.empty()) {
-    xml += "        <subscribe>\n          <topics>\n" + topicList(identity.subscribe) +
-           "          </topics>\n          <partitions><partition>*</partition></partitions>\n"
-           "        </subscribe>\n";
+  for (const KeystorePartitionRule& rule : identity.partition_rules) {
+    xml += allowRule(rule.publish, rule.subscribe, rule.partitions);
   }
-  xml += R"(      </allow_rule>
-      <default>DENY</default>
+  xml += R"(      <default>DENY</default>
     </grant>
   </permissions>
 </dds>
@@ -217,6 +271,7 @@ void createKeystore(const std::string& directory, const std::vector<KeystoreIden
       throw std::invalid_argument("dnmpc-keys: identity name '" + identity.name +
                                   "' is empty, repeated or contains '/', ' ', ',' or '='");
     }
+    checkPartitionRules(identity);
   }
   const mode_t previous_umask = umask(077);  // keys 0600, directories 0700
   struct RestoreUmask {
@@ -280,6 +335,67 @@ void createKeystore(const std::string& directory, const std::vector<KeystoreIden
   }
   progress("keystore ready in " + directory + " (" + std::to_string(identities.size()) +
            " identities)");
+}
+
+void exportHostKeystore(const std::string& keystore, const std::string& directory,
+                        const std::vector<std::string>& identities) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  if (identities.empty()) {
+    throw std::invalid_argument("dnmpc-keys: export needs at least one --identity");
+  }
+  if (fs::exists(directory, error) && !fs::is_empty(directory, error)) {
+    throw std::invalid_argument("dnmpc-keys: " + directory +
+                                " exists and is not empty; a host's keystore is written into a "
+                                "new or empty directory only");
+  }
+  if (fs::weakly_canonical(directory, error) == fs::weakly_canonical(keystore, error)) {
+    throw std::invalid_argument("dnmpc-keys: the host's directory is the keystore itself");
+  }
+  // Every file checked before anything is written (keystoreFiles names what is wrong).
+  for (const std::string& identity : identities) keystoreFiles(keystore, identity);
+  std::vector<std::string> agent_certificates;
+  const bool has_agent = std::any_of(identities.begin(), identities.end(), [](const std::string& name) {
+    return name.rfind("agent_", 0) == 0;
+  });
+  if (has_agent) {
+    for (const auto& entry : fs::directory_iterator(keystore)) {
+      const std::string name = entry.path().filename().string();
+      if (entry.is_directory() && name.rfind("agent_", 0) == 0 &&
+          fs::is_regular_file(entry.path() / "cert.pem")) {
+        agent_certificates.push_back(name);
+      }
+    }
+    std::sort(agent_certificates.begin(), agent_certificates.end());
+  }
+  const mode_t previous_umask = umask(077);
+  struct RestoreUmask {
+    mode_t mask;
+    ~RestoreUmask() { umask(mask); }
+  } restore{previous_umask};
+  fs::create_directories(directory);
+  auto copy = [&](const std::string& relative) {
+    const fs::path to = fs::path(directory) / relative;
+    fs::create_directories(to.parent_path());
+    fs::copy_file(fs::path(keystore) / relative, to, fs::copy_options::overwrite_existing, error);
+    if (error) {
+      throw std::runtime_error("dnmpc-keys: cannot copy " + keystore + "/" + relative + " to " +
+                               to.string() + ": " + error.message());
+    }
+  };
+  for (const char* file : {"identity_ca.pem", "permissions_ca.pem", "governance.p7s"}) copy(file);
+  for (const std::string& agent : agent_certificates) copy(agent + "/cert.pem");
+  for (const std::string& identity : identities) {
+    for (const char* file : {"cert.pem", "key.pem", "permissions.p7s", "permissions.xml"}) {
+      if (fs::exists(fs::path(keystore) / identity / file)) copy(identity + "/" + file);
+    }
+  }
+  for (const auto& entry : fs::recursive_directory_iterator(directory)) {
+    fs::permissions(entry.path(), entry.is_directory()
+                                      ? fs::perms::owner_all
+                                      : fs::perms::owner_read | fs::perms::owner_write);
+  }
+  fs::permissions(directory, fs::perms::owner_all);
 }
 
 }  // namespace dnmpc

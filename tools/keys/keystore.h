@@ -13,19 +13,38 @@
 
 namespace dnmpc {
 
-struct KeystoreIdentity {
-  std::string name;                    // agent_<id>, recorder, operator
-  std::vector<std::string> publish;    // DDS topic names
-  std::vector<std::string> subscribe;  // DDS topic names
+// Topics an identity may use in these partitions only (fnmatch patterns, e.g. the vehicle
+// partitions "vehicle_3" and "*/vehicle_3"). Each becomes an allow rule of its own: Fast DDS
+// 2.9 checks an endpoint's partitions against the first rule that names its topic, and against
+// the partitions of every publish (or subscribe) list of that rule, so a topic restricted to
+// some partitions must be in no other rule and share its rule with no unrestricted topic.
+struct KeystorePartitionRule {
+  std::vector<std::string> publish;     // DDS topic names
+  std::vector<std::string> subscribe;   // DDS topic names
+  std::vector<std::string> partitions;  // the only partitions allowed for them
 };
 
+struct KeystoreIdentity {
+  std::string name;                    // agent_<id>, recorder, operator, simulator, driver_<id>
+  std::vector<std::string> publish;    // DDS topic names, in any partition
+  std::vector<std::string> subscribe;  // DDS topic names, in any partition
+  std::vector<KeystorePartitionRule> partition_rules;  // topics confined to some partitions
+};
+
+// The partition patterns of vehicle `vehicle_id` (common/dds/participant.h: vehiclePartition
+// under any run partition, and in the default partition).
+std::vector<std::string> vehiclePartitionPatterns(int vehicle_id);
+
 // What each program of a run of `scenario` needs: every agent publishes its plans, vehicle
-// states, step logs and lockstep step reports and reads plans, states and clock ticks; the
-// leader also publishes the mission and the real-time start, followers read them; without a
-// leader the lowest id publishes the start and the others read it. The recorder (and lockstep
-// clock) publishes ticks and reads step logs and step reports; the operator publishes a
-// mission and reads step logs; the simulator (or a vehicle's driver) publishes vehicle
-// measurements and reads the agents' commands, the clock's ticks and the real-time start.
+// states, step logs and lockstep step reports and reads plans, states and clock ticks, and
+// writes its own vehicle's commands and reads its measurements in that vehicle's partition
+// only; the leader also publishes the mission and the real-time start, followers read them;
+// without a leader the lowest id publishes the start and the others read it. The recorder
+// (and lockstep clock) publishes ticks and reads step logs and step reports; the operator
+// publishes a mission and reads step logs; the simulator publishes every vehicle's
+// measurements and reads every agent's commands, the clock's ticks and the real-time start;
+// driver_<id>, one per agent, does what the simulator does for vehicle <id> only (its
+// measurements and commands in its vehicle partition only).
 std::vector<KeystoreIdentity> keystoreIdentities(const ScenarioSettings& scenario);
 
 // The permissions XML (unsigned) of one identity, subject "CN=dnmpc <name>,O=dnmpc,C=ZZ".
@@ -40,9 +59,20 @@ struct KeystoreOptions {
 };
 
 // Creates the keystore in `directory`, which must not exist or be empty; refuses to overwrite
-// anything (std::invalid_argument). Private keys are written 0600 (umask 077 for the whole
+// anything, and identities whose partition rules break KeystorePartitionRule's condition
+// (std::invalid_argument). Private keys are written 0600 (umask 077 for the whole
 // keystore). Throws std::runtime_error with openssl's message when a command fails.
 void createKeystore(const std::string& directory, const std::vector<KeystoreIdentity>& identities,
                     const KeystoreOptions& options = {});
+
+// Writes into `directory` (new or empty) what one host needs of `keystore`: the two CA
+// certificates and the signed governance, each of `identities` whole (certificate, private key,
+// signed permissions) and, when one of them is an agent, every agent's certificate alone (an
+// agent verifies each plan's signature with its origin's certificate). Never the CAs' private
+// keys (private/) nor another identity's key or permissions. Files 0600, directories 0700.
+// Throws std::invalid_argument for an identity the keystore lacks, a keystore that is not one,
+// or a directory that is not empty; std::runtime_error when a file cannot be written.
+void exportHostKeystore(const std::string& keystore, const std::string& directory,
+                        const std::vector<std::string>& identities);
 
 }  // namespace dnmpc

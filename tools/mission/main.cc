@@ -58,12 +58,13 @@ int main(int argc, char** argv) {
   int domain_id = 0;
   std::string partition;
   std::string keystore;
+  bool insecure = false;
   double timeout_s = 30.0;
   app.add_option("--scenario", scenario_path,
                  "scenario YAML: the fleet's, with the new mission.waypoints_m and "
                  "formation_offset_m")
       ->required();
-  dnmpc::cli::addFleetOptions(app, &domain_id, &partition, &keystore, "the operator",
+  dnmpc::cli::addFleetOptions(app, &domain_id, &partition, &keystore, &insecure, "the operator",
                               "DDS partition of the fleet");
   app.add_option("--timeout-s", timeout_s,
                  "wait this long for the fleet, then for the leader to take the mission up")
@@ -92,6 +93,7 @@ int main(int argc, char** argv) {
         domain_id, dnmpc::missionToolParticipantName(partition));
     options.partition = partition;
     options.keystore = keystore;
+    options.insecure = insecure;
     options.identity = dnmpc::kOperatorIdentity;
     dnmpc::DdsParticipant participant(options);
     dnmpc::DdsReader<dnmpc::MissionMessage> mission_reader(participant);

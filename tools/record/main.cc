@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", options.out_dir, "run directory to write (created)")->required();
   app.add_flag("--clock", options.clock, "be the lockstep clock (agents in --mode lockstep)");
   dnmpc::cli::addFleetOptions(app, &options.domain_id, &options.partition, &options.keystore,
+                              &options.insecure,
                               "the recorder");
   app.add_option("--duration-s", options.duration_s,
                  "clock: simulated time to run (default: the scenario's)")

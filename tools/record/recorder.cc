@@ -41,6 +41,16 @@ std::string secondsText(double seconds) {
 
 struct Interrupted {};
 
+ParticipantOptions participantOptions(const RecorderOptions& options) {
+  ParticipantOptions participant = participantOptionsFromEnvironment(
+      options.domain_id, recorderParticipantName(options.partition));
+  participant.partition = options.partition;
+  participant.keystore = options.keystore;
+  participant.insecure = options.insecure;
+  participant.identity = kRecorderIdentity;
+  return participant;
+}
+
 class Recorder {
  public:
   Recorder(const ScenarioSettings& scenario, const RecorderOptions& options,
@@ -92,14 +102,6 @@ class Recorder {
   }
 
  private:
-  static ParticipantOptions participantOptions(const RecorderOptions& options) {
-    ParticipantOptions participant = participantOptionsFromEnvironment(
-        options.domain_id, recorderParticipantName(options.partition));
-    participant.partition = options.partition;
-    participant.keystore = options.keystore;
-    participant.identity = kRecorderIdentity;
-    return participant;
-  }
 
   void note(const std::string& message) const {
     if (progress_shown_) std::fprintf(stderr, "\n");
@@ -542,6 +544,8 @@ class Recorder {
 
 int runRecorder(const ScenarioSettings& scenario, const RecorderOptions& options,
                 const std::atomic<bool>& stop_requested) {
+  // Off loopback without a keystore: refused before the run directory is made.
+  checkSecurityOffLoopback(participantOptions(options));
   Recorder recorder(scenario, options, stop_requested);
   return recorder.run();
 }

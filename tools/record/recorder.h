@@ -23,6 +23,7 @@ struct RecorderOptions {
   int domain_id = 0;
   std::string partition;
   std::string keystore;  // DDS Security keystore (dnmpc-keys), identity "recorder"; empty: none
+  bool insecure = false;  // no keystore although the profile is off loopback
   double discovery_timeout_s = 120.0;  // clock: all agents ready by then, else exit 3
   double duration_s = -1.0;            // clock: simulated time (< 0: the scenario's)
   double step_timeout_s = 30.0;        // clock: an agent this late on a step is given up

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"lockstep", "realtime"}))
       ->capture_default_str();
   dnmpc::cli::addFleetOptions(app, &options.domain_id, &options.partition, &options.keystore,
+                              &options.insecure,
                               "the simulator");
   app.add_option("--out", options.out_dir,
                  "write DIR/simulator.csv: true state and command held per vehicle and step");
@@ -49,6 +50,11 @@ int main(int argc, char** argv) {
   app.add_option("--delivery-timeout-s", options.delivery_timeout_s,
                  "lockstep: wait this long for a step's commands before holding the last ones")
       ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--command-timeout-s", options.command_timeout_s,
+                 "the watchdog: a vehicle without a command this long (run time) applies zero "
+                 "thrust until the next one (0: off, the last command held for ever)")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_flag("--quiet", options.quiet, "print errors only");
   dnmpc::cli::applyConvention(

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
+#include <stdexcept>
 #include <thread>
 
 #include "agent/agent_daemon.h"
@@ -25,11 +27,23 @@ constexpr std::chrono::seconds kWaitingMessagePeriod{5};
 
 struct Interrupted {};
 
+// One vehicle: its driver's identity (driver_<id>, that vehicle's topics only); several or
+// all: the simulator's.
+std::string simulatorIdentity(const std::vector<int>& ids) {
+  return ids.size() == 1 ? driverIdentity(ids.front()) : std::string(kSimulatorIdentity);
+}
+
 SteadyClock::duration seconds(double s) {
   return std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(s));
 }
 
 class Simulator {
+  struct VehicleEndpoints {
+    int vehicle_id = 0;
+    std::unique_ptr<DdsWriter<VehicleMeasurement>> measurements;  // in its vehicle partition
+    std::unique_ptr<DdsReader<VehicleCommand>> commands;          // in its vehicle partition
+  };
+
  public:
   Simulator(const ScenarioSettings& scenario, const SimulatorOptions& options,
             const std::atomic<bool>& stop_requested)
@@ -39,15 +53,28 @@ class Simulator {
         created_(SteadyClock::now()),
         sample_time_ns_(sampleTimeNs(scenario)),
         vehicles_(scenario, options.ids),
-        participant_(participantOptions(options)),
-        measurement_writer_(participant_),
-        command_reader_(participant_) {
+        participant_(participantOptions(options)) {
+    // Each vehicle's topics in its own partition (participant.h: vehiclePartition), where only
+    // its agent meets them: a command read there is that agent's, whatever it says.
+    for (int id : vehicles_.ids()) {
+      const std::vector<std::string> partition = {vehiclePartition(options.partition, id)};
+      VehicleEndpoints endpoints;
+      endpoints.vehicle_id = id;
+      endpoints.measurements = std::make_unique<DdsWriter<VehicleMeasurement>>(
+          participant_, TopicTraits<VehicleMeasurement>::writerQos(),
+          participant_.publisherIn(partition));
+      endpoints.commands = std::make_unique<DdsReader<VehicleCommand>>(
+          participant_, TopicTraits<VehicleCommand>::readerQos(), std::nullopt,
+          participant_.subscriberIn(partition));
+      endpoints_.push_back(std::move(endpoints));
+    }
     if (options.mode == DaemonMode::kLockstep) {
       tick_reader_ = std::make_unique<DdsReader<ClockTick>>(participant_);
     } else if (options.start_at_unix_ns == 0) {
       start_reader_ = std::make_unique<DdsReader<RunStart>>(participant_);
     }
     if (!options.out_dir.empty()) log_ = std::make_unique<SimulatorLogWriter>(options.out_dir);
+    vehicles_.setCommandTimeout(std::llround(options.command_timeout_s * 1e9));
   }
 
   SimulatorSummary run() {
@@ -67,7 +94,8 @@ class Simulator {
         std::to_string(summary_.commands_taken) + " commands taken, " +
         std::to_string(summary_.commands_dropped) + " dropped, " +
         std::to_string(summary_.held_steps) + " vehicle-steps held the previous command, " +
-        std::to_string(summary_.command_timeouts) + " command timeouts");
+        std::to_string(summary_.command_timeouts) + " command timeouts, " +
+        std::to_string(summary_.watchdog_stops) + " watchdog stops");
     return summary_;
   }
 
@@ -77,7 +105,8 @@ class Simulator {
         options.domain_id, simulatorParticipantName(options.partition));
     participant.partition = options.partition;
     participant.keystore = options.keystore;
-    participant.identity = kSimulatorIdentity;
+    participant.insecure = options.insecure;
+    participant.identity = simulatorIdentity(options.ids);
     return participant;
   }
 
@@ -106,25 +135,30 @@ class Simulator {
     }
   }
 
-  // Every simulated vehicle's agent reads measurements and writes commands (one reader and one
-  // writer each), and in lockstep the clock's tick writer is matched.
+  // Every simulated vehicle's agent reads its measurements and writes its commands, and in
+  // lockstep the clock's tick writer is matched.
   void waitForAgents() {
     const int vehicles = static_cast<int>(vehicles_.ids().size());
+    auto unmatched = [&](std::chrono::nanoseconds wait) {
+      std::string ids;
+      for (const VehicleEndpoints& endpoints : endpoints_) {
+        if (endpoints.measurements->waitForMatchedReaders(1, wait) < 1 ||
+            endpoints.commands->waitForMatchedWriters(1, wait) < 1) {
+          ids += (ids.empty() ? "" : ", ") + std::to_string(endpoints.vehicle_id);
+        }
+      }
+      return ids;
+    };
     waitUntil(
         [&] {
-          bool matched = measurement_writer_.waitForMatchedReaders(vehicles, kPollSlice) >=
-                             vehicles &&
-                         command_reader_.waitForMatchedWriters(vehicles, kPollSlice) >= vehicles;
+          bool matched = unmatched(kPollSlice / std::max(vehicles, 1)).empty();
           if (tick_reader_) matched = matched && tick_reader_->waitForMatchedWriters(1, kPollSlice) >= 1;
           return matched;
         },
         [&] {
-          std::string what =
-              std::to_string(measurement_writer_.waitForMatchedReaders(vehicles, {})) + " of " +
-              std::to_string(vehicles) + " measurement readers and " +
-              std::to_string(command_reader_.waitForMatchedWriters(vehicles, {})) + " of " +
-              std::to_string(vehicles) +
-              " command writers matched (agents started with --external-vehicle?)";
+          std::string what = "the agents of vehicles " + unmatched({}) +
+                             " have not matched (started with --external-vehicle, in the same "
+                             "--partition?)";
           if (tick_reader_ && tick_reader_->waitForMatchedWriters(1, {}) < 1) {
             what += "; no clock (dnmpc-record --clock)";
           }
@@ -137,28 +171,60 @@ class Simulator {
     measurements_.clear();
     vehicles_.measurements(step, &measurements_);
     for (const VehicleMeasurement& measurement : measurements_) {
-      if (!measurement_writer_.write(measurement)) {
+      if (!endpointsOf(measurement.agent_id).measurements->write(measurement)) {
         say("step " + std::to_string(step) + ": the measurement of vehicle " +
             std::to_string(measurement.agent_id) + " could not be written");
       }
     }
   }
 
+  VehicleEndpoints& endpointsOf(int vehicle_id) {
+    for (VehicleEndpoints& endpoints : endpoints_) {
+      if (endpoints.vehicle_id == vehicle_id) return endpoints;
+    }
+    throw std::logic_error("no endpoints of vehicle " + std::to_string(vehicle_id));
+  }
+
   // Takes the commands received, as offset_s into step `step`.
   void takeCommands(std::uint64_t step, double offset_s) {
-    commands_.clear();
-    command_reader_.take(&commands_);
-    for (const VehicleCommand& command : commands_) {
-      const std::string dropped = vehicles_.take(command, step, offset_s);
-      if (dropped.empty()) {
-        ++summary_.commands_taken;
-        continue;
+    for (VehicleEndpoints& endpoints : endpoints_) {
+      commands_.clear();
+      endpoints.commands->take(&commands_);
+      for (const VehicleCommand& command : commands_) {
+        // Read in vehicle N's partition: only agent N may write there, so a command naming
+        // another vehicle is not that vehicle's agent's.
+        const std::string dropped = command.agent_id != endpoints.vehicle_id
+                                        ? "another vehicle's partition"
+                                        : vehicles_.take(command, step, offset_s);
+        if (dropped.empty()) {
+          ++summary_.commands_taken;
+          continue;
+        }
+        if (++summary_.commands_dropped <= 5) {
+          say("step " + std::to_string(step) + ": dropped a command for vehicle " +
+              std::to_string(command.agent_id) + " stamped " + std::to_string(command.stamp_ns) +
+              " ns read in vehicle " + std::to_string(endpoints.vehicle_id) + "'s partition: " +
+              dropped);
+        }
       }
-      if (dropped == "unknown_agent") continue;  // another simulator's vehicle
-      if (++summary_.commands_dropped <= 5) {
-        say("step " + std::to_string(step) + ": dropped a command for vehicle " +
-            std::to_string(command.agent_id) + " stamped " + std::to_string(command.stamp_ns) +
-            " ns: " + dropped);
+    }
+  }
+
+  // Blocks until a command is queued for any vehicle or the timeout passes (the readers are
+  // waited on in turn, a slice each).
+  bool waitForCommands(std::chrono::microseconds timeout) {
+    const auto deadline = SteadyClock::now() + timeout;
+    const auto slice = std::max(std::chrono::microseconds(50),
+                                kArrivalSlice / static_cast<int>(endpoints_.size()));
+    for (std::size_t turn = 0;; ++turn) {
+      for (const VehicleEndpoints& endpoints : endpoints_) {
+        if (endpoints.commands->waitForMessages({})) return true;
+      }
+      const auto now = SteadyClock::now();
+      if (now >= deadline) return false;
+      if (endpoints_[turn % endpoints_.size()].commands->waitForMessages(
+              std::min<SteadyClock::duration>(slice, deadline - now))) {
+        return true;
       }
     }
   }
@@ -169,6 +235,22 @@ class Simulator {
     for (const SimulatedVehicleRow& row : rows_) {
       if (row.command_offset_s < 0.0) ++summary_.held_steps;
       if (log_) log_->write(row);
+    }
+    watchdog_events_.clear();
+    vehicles_.takeWatchdogEvents(&watchdog_events_);
+    for (const SimulatedVehicles::WatchdogEvent& event : watchdog_events_) {
+      char line[160];
+      if (event.engaged) {
+        ++summary_.watchdog_stops;
+        std::snprintf(line, sizeof line,
+                      "vehicle %d: no command for %.3f s at t = %.3f s: zero thrust (watchdog)",
+                      event.agent_id, static_cast<double>(event.silent_ns) * 1e-9,
+                      static_cast<double>(event.time_ns) * 1e-9);
+      } else {
+        std::snprintf(line, sizeof line, "vehicle %d: a command again at t = %.3f s (watchdog released)",
+                      event.agent_id, static_cast<double>(event.time_ns) * 1e-9);
+      }
+      say(line);
     }
     ++summary_.steps;
   }
@@ -233,7 +315,7 @@ class Simulator {
         return;
       }
       checkStop();
-      command_reader_.waitForMessages(kArrivalSlice);
+      waitForCommands(kArrivalSlice);
     }
   }
 
@@ -276,7 +358,7 @@ class Simulator {
         checkStop();
         const auto now = SteadyClock::now();
         if (now >= end) break;
-        if (command_reader_.waitForMessages(
+        if (waitForCommands(
                 std::min(std::chrono::duration_cast<std::chrono::microseconds>(end - now),
                          std::chrono::microseconds(kArrivalSlice)))) {
           takeCommands(n, std::chrono::duration<double>(SteadyClock::now() - tick).count());
@@ -293,14 +375,14 @@ class Simulator {
   std::int64_t sample_time_ns_;
   SimulatedVehicles vehicles_;
   DdsParticipant participant_;  // outlives every endpoint
-  DdsWriter<VehicleMeasurement> measurement_writer_;
-  DdsReader<VehicleCommand> command_reader_;
+  std::vector<VehicleEndpoints> endpoints_;
   std::unique_ptr<DdsReader<ClockTick>> tick_reader_;
   std::unique_ptr<DdsReader<RunStart>> start_reader_;
   std::unique_ptr<SimulatorLogWriter> log_;
   std::vector<VehicleMeasurement> measurements_;
   std::vector<VehicleCommand> commands_;
   std::vector<SimulatedVehicleRow> rows_;
+  std::vector<SimulatedVehicles::WatchdogEvent> watchdog_events_;
   SimulatorSummary summary_;
   std::uint64_t ticks_dropped_ = 0;
 };
@@ -311,6 +393,10 @@ int runSimulator(const ScenarioSettings& scenario, const SimulatorOptions& optio
                  const std::atomic<bool>& stop_requested, SimulatorSummary* summary) {
   if (options.discovery_timeout_s <= 0.0 || options.delivery_timeout_s <= 0.0) {
     throw std::invalid_argument("timeouts must be > 0 s");
+  }
+  if (!(options.command_timeout_s >= 0.0)) {
+    throw std::invalid_argument("command timeout: expected >= 0 s (0: no watchdog), found " +
+                                std::to_string(options.command_timeout_s));
   }
   if (options.mode == DaemonMode::kLockstep && options.start_at_unix_ns != 0) {
     throw std::invalid_argument("a start time is for real-time mode; lockstep follows the clock");

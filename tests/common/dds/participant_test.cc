@@ -4,6 +4,7 @@
 #include "common/dds/participant.h"
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <gtest/gtest.h>
 
@@ -183,6 +184,82 @@ TEST(DdsParticipant, RejectsBadOptionsWithAClearMessage) {
 
   options.profiles_file = writeTemporaryFile("malformed", "<dds><profiles><participant");
   EXPECT_THROW(DdsParticipant{options}, std::invalid_argument);
+  std::remove(options.profiles_file.c_str());
+}
+
+Locator_t udpLocator(int a, int b, int c, int d) {
+  Locator_t locator;
+  locator.kind = LOCATOR_KIND_UDPv4;
+  IPLocator::setIPv4(locator, static_cast<eprosima::fastrtps::rtps::octet>(a),
+                     static_cast<eprosima::fastrtps::rtps::octet>(b),
+                     static_cast<eprosima::fastrtps::rtps::octet>(c),
+                     static_cast<eprosima::fastrtps::rtps::octet>(d));
+  return locator;
+}
+
+// What reaches beyond loopback is named; the loopback QoS and a shared-memory-only one do not.
+TEST(ReachBeyondLoopback, NamesWhatLeavesTheHostAndNothingOnLoopback) {
+  EXPECT_EQ(reachBeyondLoopback(loopbackParticipantQos("q")), "");
+  auto qos = loopbackParticipantQos("q");
+  qos.transport().use_builtin_transports = true;
+  EXPECT_NE(reachBeyondLoopback(qos).find("builtin transports"), std::string::npos);
+
+  qos = loopbackParticipantQos("q");
+  qos.transport().user_transports.clear();
+  qos.transport().user_transports.push_back(
+      std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+  EXPECT_EQ(reachBeyondLoopback(qos), "");
+
+  qos = loopbackParticipantQos("q");
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->interfaceWhiteList = {"10.0.0.2"};
+  qos.transport().user_transports = {udp};
+  EXPECT_EQ(reachBeyondLoopback(qos), "a UDP or TCP transport whitelisted to 10.0.0.2");
+  udp->interfaceWhiteList.clear();
+  EXPECT_NE(reachBeyondLoopback(qos).find("without an interface whitelist"), std::string::npos);
+
+  qos = loopbackParticipantQos("q");
+  qos.wire_protocol().builtin.initialPeersList.push_back(udpLocator(10, 0, 0, 3));
+  EXPECT_EQ(reachBeyondLoopback(qos), "initial peer 10.0.0.3");
+  qos = loopbackParticipantQos("q");
+  qos.wire_protocol().builtin.metatrafficMulticastLocatorList.push_back(udpLocator(239, 255, 0, 1));
+  EXPECT_EQ(reachBeyondLoopback(qos), "metatraffic locator 239.255.0.1");
+  qos = loopbackParticipantQos("q");
+  qos.wire_protocol().default_unicast_locator_list.push_back(udpLocator(127, 0, 0, 2));
+  EXPECT_EQ(reachBeyondLoopback(qos), "");  // all of 127/8 is loopback
+  eprosima::fastrtps::rtps::RemoteServerAttributes server;
+  server.metatrafficUnicastLocatorList.push_back(udpLocator(192, 168, 1, 1));
+  qos.wire_protocol().builtin.discovery_config.m_DiscoveryServers.push_back(server);
+  EXPECT_EQ(reachBeyondLoopback(qos), "discovery server 192.168.1.1");
+}
+
+// Secure by default: a profile beyond loopback without a keystore is refused before any
+// participant exists, naming the profile, what reaches beyond, --keystore and --insecure.
+TEST(DdsParticipant, RefusesAProfileBeyondLoopbackWithoutAKeystore) {
+  ParticipantOptions options = testParticipantOptions("lan");
+  options.profiles_file = writeTemporaryFile(
+      "lan",
+      "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n"
+      "<dds xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\"><profiles>"
+      "<transport_descriptors><transport_descriptor><transport_id>lan</transport_id>"
+      "<type>UDPv4</type><interfaceWhiteList><address>10.0.0.2</address></interfaceWhiteList>"
+      "</transport_descriptor></transport_descriptors>"
+      "<participant profile_name=\"lan\" is_default_profile=\"true\"><rtps>"
+      "<userTransports><transport_id>lan</transport_id></userTransports>"
+      "<useBuiltinTransports>false</useBuiltinTransports></rtps></participant>"
+      "</profiles></dds>\n");
+  try {
+    DdsParticipant participant(options);
+    FAIL() << "a profile beyond loopback without a keystore was accepted";
+  } catch (const std::invalid_argument& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find(options.profiles_file + " reaches beyond loopback (a UDP or TCP "
+                                                   "transport whitelisted to 10.0.0.2)"),
+              std::string::npos)
+        << message;
+    EXPECT_NE(message.find("--keystore DIR"), std::string::npos) << message;
+    EXPECT_NE(message.find("--insecure"), std::string::npos) << message;
+  }
   std::remove(options.profiles_file.c_str());
 }
 

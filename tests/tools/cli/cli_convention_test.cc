@@ -104,7 +104,8 @@ std::vector<Program> programs() {
       {"dnmpc-scenario",
        {"random-crossing", "formation", "transform", "models"},
        "transform --base BAD"},
-      {"dnmpc-keys", {"init"}, "init OUT/keystore --scenario BAD"},
+      {"dnmpc-keys", {"init", "export"}, "init OUT/keystore --scenario BAD"},
+      {"dnmpc-driver-example", {}, ""},
   };
 }
 
@@ -223,6 +224,38 @@ TEST(LaunchOptionsTest, TheScenarioMayStandAnywhereAmongTheArguments) {
   ASSERT_EQ(outcome.exit_code, 0) << outcome.err;
   EXPECT_NE(readFile(out + "/scenario.yaml").find("name: \"crossing\""), std::string::npos)
       << readFile(out + "/scenario.yaml").substr(0, 300);
+}
+
+// Secure by default off loopback (docs/security.md): with a Fast DDS profile that reaches
+// beyond loopback (dnmpc-profile's for a LAN address) and no --keystore, every program that
+// joins a fleet refuses to start, exit 2, naming the profile, what reaches beyond and
+// --insecure. The refusal comes before any participant exists: nothing is sent anywhere.
+TEST(SecureByDefaultTest, OffLoopbackWithoutAKeystoreEveryFleetProgramRefusesToStart) {
+  const std::string directory = freshDirectory("lan");
+  const std::string profile = directory + "/lan.xml";
+  const Outcome written =
+      run("dnmpc-profile", "--address 10.0.0.2 --peer 10.0.0.3 --out " + profile);
+  ASSERT_EQ(written.exit_code, 0) << written.err;
+  ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", profile.c_str(), 1);
+  const std::vector<std::pair<std::string, std::string>> programs = {
+      {"dnmpc-agent", "--scenario scenarios/paper_weak.yaml --id 2"},
+      {"dnmpc-record", "--scenario scenarios/paper_weak.yaml --out " + directory + "/run"},
+      {"dnmpc-sim", "--scenario scenarios/paper_weak.yaml"},
+      {"dnmpc-mission", "--scenario scenarios/paper_weak.yaml --timeout-s 1"},
+  };
+  for (const auto& [program, arguments] : programs) {
+    const Outcome outcome = run(program, arguments);
+    EXPECT_EQ(outcome.exit_code, 2) << program << "\n" << outcome.err;
+    EXPECT_TRUE(startsWith(outcome.err, program + ": participant '")) << outcome.err;
+    EXPECT_NE(outcome.err.find("the Fast DDS profile " + profile +
+                               " reaches beyond loopback (a UDP or TCP transport whitelisted to "
+                               "10.0.0.2) and no keystore was given"),
+              std::string::npos)
+        << program << "\n" << outcome.err;
+    EXPECT_NE(outcome.err.find("--insecure"), std::string::npos) << outcome.err;
+  }
+  ::unsetenv("FASTRTPS_DEFAULT_PROFILES_FILE");
+  EXPECT_FALSE(fs::exists(directory + "/run"));
 }
 
 }  // namespace

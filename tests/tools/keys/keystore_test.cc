@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <thread>
 
 #include "common/dds/dds_error.h"
@@ -75,7 +76,8 @@ TrajectoryPacket planOf(int origin_id) {
 
 TEST(Keystore, PermissionsFollowTheRolesOfTheScenario) {
   const std::vector<KeystoreIdentity> all = keystoreIdentities(paperWeak());
-  ASSERT_EQ(all.size(), 8u);  // five agents, the recorder, an operator, the simulator
+  // Five agents, the recorder, an operator, the simulator, five drivers.
+  ASSERT_EQ(all.size(), 13u);
   const std::string mission = "dnmpc/mission";
   const KeystoreIdentity& leader = identityNamed(all, "agent_1");
   const KeystoreIdentity& follower = identityNamed(all, "agent_4");
@@ -102,17 +104,49 @@ TEST(Keystore, PermissionsFollowTheRolesOfTheScenario) {
         << identity.name;
   }
   EXPECT_TRUE(contains(follower.subscribe, "dnmpc/resume_point"));
-  // The vehicle interface: only the simulator (or a driver with its identity) measures
-  // vehicles, every agent commands its own.
+  // The vehicle interface: only the simulator (every vehicle) and driver N (vehicle N's
+  // partition only) measure vehicles; agent N commands its own vehicle only.
+  const std::string measurements = "dnmpc/vehicle_measurement";
+  const std::string commands = "dnmpc/vehicle_command";
   const KeystoreIdentity& simulator = identityNamed(all, "simulator");
+  EXPECT_TRUE(contains(simulator.publish, measurements));
+  EXPECT_TRUE(contains(simulator.subscribe, commands));
   for (const KeystoreIdentity& identity : all) {
-    EXPECT_EQ(contains(identity.publish, "dnmpc/vehicle_measurement"),
-              identity.name == "simulator")
+    EXPECT_EQ(contains(identity.publish, measurements), identity.name == "simulator")
         << identity.name;
+    EXPECT_EQ(contains(identity.subscribe, commands), identity.name == "simulator")
+        << identity.name;
+    EXPECT_FALSE(contains(identity.publish, commands)) << identity.name;  // any partition
+    EXPECT_FALSE(contains(identity.subscribe, measurements)) << identity.name;
   }
-  EXPECT_TRUE(contains(simulator.subscribe, "dnmpc/vehicle_command"));
-  EXPECT_TRUE(contains(follower.publish, "dnmpc/vehicle_command"));
-  EXPECT_TRUE(contains(follower.subscribe, "dnmpc/vehicle_measurement"));
+  for (int id = 1; id <= 5; ++id) {
+    const std::vector<std::string> own = {"vehicle_" + std::to_string(id),
+                                          "*/vehicle_" + std::to_string(id)};
+    EXPECT_EQ(vehiclePartitionPatterns(id), own);
+    const KeystoreIdentity& driver = identityNamed(all, "driver_" + std::to_string(id));
+    ASSERT_EQ(driver.partition_rules.size(), 1u);
+    EXPECT_EQ(driver.partition_rules[0].publish, std::vector<std::string>{measurements});
+    EXPECT_EQ(driver.partition_rules[0].subscribe, std::vector<std::string>{commands});
+    EXPECT_EQ(driver.partition_rules[0].partitions, own);
+    EXPECT_TRUE(driver.publish.empty());
+    EXPECT_EQ(driver.subscribe, (std::vector<std::string>{"dnmpc/clock_tick", "dnmpc/run_start"}));
+    const KeystoreIdentity& agent = identityNamed(all, "agent_" + std::to_string(id));
+    ASSERT_EQ(agent.partition_rules.size(), 1u);
+    EXPECT_EQ(agent.partition_rules[0].publish, std::vector<std::string>{commands});
+    EXPECT_EQ(agent.partition_rules[0].subscribe, std::vector<std::string>{measurements});
+    EXPECT_EQ(agent.partition_rules[0].partitions, own);
+  }
+  // Each partition rule is an allow rule of its own, after the one of any partition.
+  const std::string driver_xml = permissionsXml(identityNamed(all, "driver_2"));
+  const std::size_t any = driver_xml.find("<partition>*</partition>");
+  const std::size_t own = driver_xml.find(
+      "<partitions><partition>vehicle_2</partition><partition>*/vehicle_2</partition>"
+      "</partitions>");
+  ASSERT_NE(any, std::string::npos) << driver_xml;
+  ASSERT_NE(own, std::string::npos) << driver_xml;
+  EXPECT_LT(driver_xml.find("<allow_rule>"), any);
+  EXPECT_LT(any, driver_xml.rfind("<allow_rule>"));
+  EXPECT_LT(driver_xml.rfind("<allow_rule>"), own);
   const std::string xml = permissionsXml(follower);
   EXPECT_NE(xml.find("<subject_name>CN=dnmpc agent_4,O=dnmpc,C=ZZ</subject_name>"),
             std::string::npos);
@@ -172,11 +206,94 @@ TEST(Keystore, SecuredParticipantsTalkAndAnUnsecuredOneHearsNothing) {
   EXPECT_EQ(writer.matchedReaderCount(), 1);  // agent 2 only
 }
 
+TEST(Keystore, ATopicInAPartitionRuleAndAnotherRuleIsRefused) {
+  KeystoreIdentity identity{"driver_7", {"dnmpc/vehicle_measurement"}, {}, {}};
+  identity.partition_rules.push_back({{"dnmpc/vehicle_measurement"}, {}, {"vehicle_7"}});
+  KeystoreOptions options;
+  options.quiet = true;
+  const std::string directory = "/tmp/dnmpc_keystore_rule_" + std::to_string(::getpid());
+  try {
+    createKeystore(directory, {identity}, options);
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("topic 'dnmpc/vehicle_measurement' is in a partition "
+                                             "rule and in another rule"),
+              std::string::npos)
+        << error.what();
+  }
+  EXPECT_FALSE(fs::exists(directory));  // refused before anything was made
+}
+
 TEST(Keystore, APermissionNotGrantedIsRefused) {
   DdsParticipant follower(securedOptions("secure_follower", "agent_2"));
   EXPECT_THROW(DdsWriter<MissionMessage> mission(follower), DdsError);
   EXPECT_THROW(DdsWriter<ClockTick> ticks(follower), DdsError);
   EXPECT_NO_THROW(DdsReader<MissionMessage> mission(follower));
+}
+
+// dnmpc-keys export: one host's directory holds the CA certificates, the governance, its own
+// identities whole and the other agents' certificates alone; never a CA key nor another
+// identity's key or permissions. Agents started from two such directories still talk, and a
+// program that is not the host's finds no identity there.
+TEST(Keystore, AHostsDirectoryHoldsOnlyItsIdentitiesAndTheCaCertificates) {
+  const std::string base = "/tmp/dnmpc_keystore_hosts_" + std::to_string(::getpid());
+  fs::remove_all(base);
+  const std::string host1 = base + "/host1";
+  const std::string host2 = base + "/host2";
+  exportHostKeystore(sharedKeystore(), host1, {"agent_1"});
+  exportHostKeystore(sharedKeystore(), host2, {"agent_2", "driver_2"});
+  std::set<std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(host2)) {
+    if (entry.is_regular_file()) files.insert(fs::relative(entry.path(), host2).string());
+    const fs::perms perms = fs::status(entry.path()).permissions();
+    EXPECT_EQ(perms & (fs::perms::group_all | fs::perms::others_all), fs::perms::none)
+        << entry.path();
+  }
+  const std::set<std::string> expected = {
+      "identity_ca.pem",          "permissions_ca.pem",     "governance.p7s",
+      "agent_1/cert.pem",         "agent_2/cert.pem",       "agent_2/key.pem",
+      "agent_2/permissions.p7s",  "agent_2/permissions.xml", "agent_3/cert.pem",
+      "agent_4/cert.pem",         "agent_5/cert.pem",       "driver_2/cert.pem",
+      "driver_2/key.pem",         "driver_2/permissions.p7s", "driver_2/permissions.xml"};
+  EXPECT_EQ(files, expected);
+  EXPECT_NO_THROW(keystoreFiles(host2, "driver_2"));
+  EXPECT_THROW(keystoreFiles(host2, "agent_1"), std::invalid_argument);  // a certificate only
+  EXPECT_THROW(keystoreFiles(host2, "recorder"), std::invalid_argument);
+  {
+    ParticipantOptions one = testParticipantOptions("host_agent_1");
+    one.keystore = host1;
+    one.identity = "agent_1";
+    ParticipantOptions two = testParticipantOptions("host_agent_2");
+    two.keystore = host2;
+    two.identity = "agent_2";
+    DdsParticipant agent1(one);
+    DdsParticipant agent2(two);
+    DdsWriter<TrajectoryPacket> writer(agent1);
+    DdsReader<TrajectoryPacket> reader(agent2);
+    ASSERT_EQ(writer.waitForMatchedReaders(1, kDiscoveryTimeout), 1);
+    ASSERT_TRUE(writer.write(planOf(1)));
+    std::vector<TrajectoryPacket> received;
+    const auto deadline = std::chrono::steady_clock::now() + kDiscoveryTimeout;
+    while (received.empty() && std::chrono::steady_clock::now() < deadline) {
+      reader.waitForMessages(std::chrono::milliseconds(50));
+      reader.take(&received);
+    }
+    EXPECT_EQ(received.size(), 1u);
+  }
+  auto refusal = [&](const std::string& directory, const std::vector<std::string>& identities) {
+    try {
+      exportHostKeystore(sharedKeystore(), directory, identities);
+    } catch (const std::invalid_argument& error) {
+      return std::string(error.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(refusal(base + "/host9", {"agent_9"}).find("no identity 'agent_9'"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(base + "/host9/identity_ca.pem"));  // checked before anything is copied
+  EXPECT_NE(refusal(host1, {"agent_3"}).find("exists and is not empty"), std::string::npos);
+  EXPECT_NE(refusal(base + "/none", {}).find("at least one --identity"), std::string::npos);
+  fs::remove_all(base);
 }
 
 TEST(Keystore, ABrokenKeystoreNamesTheFileAtFault) {

@@ -18,8 +18,10 @@ target_compile_definitions(multi_process_test PRIVATE
   DNMPC_RECORD_PATH="$<TARGET_FILE:dnmpc-record>"
   DNMPC_LAUNCH_PATH="$<TARGET_FILE:dnmpc-launch>"
   DNMPC_SIM_PATH="$<TARGET_FILE:dnmpc-sim>"
-  DNMPC_MISSION_PATH="$<TARGET_FILE:dnmpc-mission>")
-add_dependencies(multi_process_test dnmpc-agent dnmpc-record dnmpc-launch dnmpc-sim dnmpc-mission)
+  DNMPC_MISSION_PATH="$<TARGET_FILE:dnmpc-mission>"
+  DNMPC_DRIVER_EXAMPLE_PATH="$<TARGET_FILE:dnmpc-driver-example>")
+add_dependencies(multi_process_test dnmpc-agent dnmpc-record dnmpc-launch dnmpc-sim dnmpc-mission
+                 dnmpc-driver-example)
 gtest_discover_tests(multi_process_test DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "DNMPC_SOURCE_DIR=${PROJECT_SOURCE_DIR}" RUN_SERIAL TRUE TIMEOUT 600)
 

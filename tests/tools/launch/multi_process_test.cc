@@ -163,7 +163,8 @@ class MultiProcessTest : public ::testing::Test {
 
   static std::unique_ptr<ChildProcess> startRecorder(const std::string& scenario_path,
                                                      const std::string& out_dir,
-                                                     const std::string& partition, bool clock) {
+                                                     const std::string& partition, bool clock,
+                                                     const std::vector<std::string>& extra = {}) {
     ChildSpec spec;
     spec.name = "recorder";
     spec.argv = {DNMPC_RECORD_PATH,
@@ -178,6 +179,7 @@ class MultiProcessTest : public ::testing::Test {
                  "--discovery-timeout-s",
                  "90"};
     if (clock) spec.argv.push_back("--clock");
+    spec.argv.insert(spec.argv.end(), extra.begin(), extra.end());
     spec.output_path = out_dir + ".record.log";
     return std::make_unique<ChildProcess>(spec);
   }
@@ -457,7 +459,8 @@ TEST_F(MultiProcessTest, ADriverWrittenWithPlainDdsControlsAnAgentsVehicle) {
   const std::string in_process = reference(scenario_path);
   const std::string run = root() + "/driver";
   const std::string partition = freshPartition();
-  testing::PlainDdsDriver driver(testing::testDomainId(), partition);
+  // Vehicle 3's topics travel in its own partition under the run's (vehicle-interface.md).
+  testing::PlainDdsDriver driver(testing::testDomainId(), partition + "/vehicle_3");
   auto recorder = startRecorder(scenario_path, run, partition, true);
   std::vector<std::unique_ptr<ChildProcess>> agents;
   for (int id = 1; id <= 5; ++id) {
@@ -535,6 +538,62 @@ TEST_F(MultiProcessTest, ADriverWrittenWithPlainDdsControlsAnAgentsVehicle) {
   }
   const std::string log = readFile(run + ".agent_3.log");
   EXPECT_NE(log.find("0 stale measurements, 20 measurements dropped"), std::string::npos) << log;
+}
+
+// The driver template (examples/driver/, dnmpc-driver-example, the plain Fast DDS API) flies
+// agent 3's vehicle in a secured 5-agent lockstep run, authenticated as driver_3 of the run's
+// keystore; its stand-in plant is the model, so the run is the in-process run's bytes. Every
+// command it received was taken (20, one per step), it wrote the 21 measurements of steps 0 to
+// 20, and agent 3 planned from each on time.
+TEST_F(MultiProcessTest, TheDriverTemplateFliesAVehicleOfASecuredFiveAgentRun) {
+  const std::string scenario_path = writeScenario("paper_2s", 2.0);
+  const ScenarioSettings scenario = loadScenarioFile(scenario_path);
+  const std::string in_process = reference(scenario_path);
+  const std::string run = root() + "/driver_template";
+  const std::string keystore = root() + "/driver_template_keystore";
+  KeystoreOptions keys;
+  keys.quiet = true;
+  createKeystore(keystore, keystoreIdentities(scenario), keys);
+  const std::string partition = freshPartition();
+  const std::vector<std::string> secured = {"--keystore", keystore};
+  auto recorder = startRecorder(scenario_path, run, partition, true, secured);
+  std::vector<std::unique_ptr<ChildProcess>> agents;
+  for (int id = 1; id <= 5; ++id) {
+    std::vector<std::string> extra = secured;
+    if (id == 3) extra.push_back("--external-vehicle");
+    agents.push_back(startAgent(scenario_path, id, partition,
+                                run + ".agent_" + std::to_string(id) + ".log", extra));
+  }
+  const State& x0 = agentById(scenario, 3).initial_state;
+  std::string initial;
+  for (int i = 0; i < kStateSize; ++i) {
+    char value[40];
+    std::snprintf(value, sizeof value, "%.17g", x0(i));
+    initial += (i == 0 ? "" : ",") + std::string(value);
+  }
+  ChildSpec spec;
+  spec.name = "driver template";
+  spec.argv = {DNMPC_DRIVER_EXAMPLE_PATH, "--vehicle", "3", "--domain", domain(),
+               "--partition", partition, "--keystore", keystore, "--initial-state=" + initial,
+               "--sample-time-s", "0.1", "--discovery-timeout-s", "90"};
+  spec.output_path = run + ".driver.log";
+  ChildProcess driver(spec);
+  ASSERT_TRUE(recorder->waitFor(std::chrono::minutes(3)));
+  ASSERT_EQ(recorder->exitCode(), 0) << readFile(run + ".record.log");
+  for (auto& agent : agents) {
+    ASSERT_TRUE(agent->waitFor(std::chrono::minutes(1)));
+    EXPECT_EQ(agent->exitCode(), 0);
+  }
+  ASSERT_TRUE(driver.waitFor(std::chrono::seconds(30))) << readFile(run + ".driver.log");
+  EXPECT_EQ(driver.exitCode(), 0) << readFile(run + ".driver.log");
+  EXPECT_EQ(readFile(run + "/trajectories.csv"), readFile(in_process + "/trajectories.csv"));
+  const std::string driver_log = readFile(run + ".driver.log");
+  EXPECT_NE(driver_log.find("done: 21 measurements written, 20 commands taken, 0 dropped"),
+            std::string::npos)
+      << driver_log;
+  const std::string log = readFile(run + ".agent_3.log");
+  EXPECT_NE(log.find("0 stale measurements, 0 measurements dropped"), std::string::npos) << log;
+  EXPECT_EQ(countBefore(log, " delivery timeouts"), 0u) << log;
 }
 
 TEST_F(MultiProcessTest, ADisturbedPlantFliesTheSameInFourProcessesAsInOne) {

@@ -20,6 +20,7 @@ namespace dnmpc::testing {
 
 class PlainDdsDriver {
  public:
+  // partition: the vehicle's own, "RUN_PARTITION/vehicle_ID" (docs/vehicle-interface.md).
   PlainDdsDriver(int domain_id, const std::string& partition);
   ~PlainDdsDriver();
   PlainDdsDriver(const PlainDdsDriver&) = delete;

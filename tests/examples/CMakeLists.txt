@@ -1,0 +1,2 @@
+# tests of examples/
+add_subdirectory(driver)

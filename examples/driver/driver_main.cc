@@ -10,7 +10,8 @@
 // step k then, each command applied as it arrives and held until the next; the command
 // watchdog applies zero thrust when no command came for --command-timeout-s, and says so.
 // Exit codes: 0 the agent's run ended (it left), the duration passed or SIGINT/SIGTERM; 1 DDS
-// error; 2 bad command line; 3 the agent or the run's start not found in time.
+// error; 2 bad command line (or a profile without --keystore or --insecure); 3 the agent or the
+// run's start not found in time.
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
@@ -20,6 +21,7 @@
 #include <exception>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -256,6 +258,9 @@ int main(int argc, char** argv) {
   app.add_option("--keystore", options.link.keystore,
                  "DDS Security: authenticate as driver_N of this keystore (dnmpc-keys init)")
       ->check(CLI::ExistingDirectory);
+  app.add_flag("--insecure", options.link.insecure,
+               "run without --keystore although FASTRTPS_DEFAULT_PROFILES_FILE names a profile "
+               "(refused otherwise); a warning says so");
   app.add_option("--mode", mode,
                  "lockstep (answer command k with measurement k + 1) or realtime (measurement k "
                  "at the run's start + k T)")
@@ -287,7 +292,9 @@ int main(int argc, char** argv) {
   dnmpc::cli::applyConvention(
       app, "dnmpc-driver-example",
       {"the agent's run ended, the duration passed, or SIGINT/SIGTERM", "DDS error",
-       "command line", "the agent or the run's start not found in time", ""});
+       "command line, or a profile (FASTRTPS_DEFAULT_PROFILES_FILE) without --keystore or "
+       "--insecure",
+       "the agent or the run's start not found in time", ""});
   if (const auto code = dnmpc::cli::parse(app, argc, argv)) return *code;
   options.real_time = mode == "realtime";
   options.link.read_run_start = options.real_time && options.start_at_unix_ns == 0;
@@ -300,6 +307,9 @@ int main(int argc, char** argv) {
     dnmpc_driver::StandInPlant plant(initial, std::llround(options.sample_time_s * 1e9));
     Driver driver(options, &plant);
     return driver.run();
+  } catch (const std::invalid_argument& error) {
+    std::fprintf(stderr, "dnmpc-driver-example: %s\n", error.what());
+    return 2;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "dnmpc-driver-example: %s\n", error.what());
     return 1;

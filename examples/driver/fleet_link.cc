@@ -14,6 +14,7 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -110,6 +111,18 @@ FleetLink::FleetLink(const FleetLinkOptions& options) {
   DomainParticipantQos qos;
   const char* profiles_file = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE");
   if (profiles_file != nullptr && *profiles_file != '\0') {
+    if (options.keystore.empty() && !options.insecure) {
+      throw std::invalid_argument(
+          std::string("FASTRTPS_DEFAULT_PROFILES_FILE=") + profiles_file +
+          " puts the driver on a network and no --keystore was given, so anyone on it could "
+          "command this vehicle; give --keystore DIR (with driver_" +
+          std::to_string(options.vehicle_id) + "), or --insecure to run without DDS Security");
+    }
+    if (options.keystore.empty()) {
+      std::fprintf(stderr, "WARNING: dnmpc-driver-example %d runs WITHOUT DDS Security "
+                           "(--insecure) with the profile %s\n",
+                   options.vehicle_id, profiles_file);
+    }
     // The host's profile (its default participant profile): dnmpc-profile writes one.
     factory->load_profiles();
     qos = factory->get_default_participant_qos();

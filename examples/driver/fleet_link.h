@@ -12,7 +12,9 @@
 // With a keystore (dnmpc-keys init) the participant authenticates as driver_N, whose signed
 // permissions allow exactly these endpoints. Transport: the Fast DDS profile named by
 // FASTRTPS_DEFAULT_PROFILES_FILE (dnmpc-profile writes one per host), else UDPv4 on 127.0.0.1
-// only with unicast peers, so that nothing leaves the machine by default.
+// only with unicast peers, so that nothing leaves the machine by default. With a profile and
+// no keystore it refuses to start (std::invalid_argument) unless told it may (insecure), as
+// the fleet's programs do off loopback (docs/security.md).
 #pragma once
 
 #include <chrono>
@@ -36,6 +38,9 @@ struct FleetLinkOptions {
   std::string partition;    // the fleet's (dnmpc-agent --partition); empty: the default
   int vehicle_id = 0;       // the agent whose vehicle this is
   std::string keystore;     // empty: no DDS Security
+  // With a profile (a network beyond loopback, as the template assumes) and no keystore the
+  // link refuses to start unless this is set, and then warns.
+  bool insecure = false;
   bool read_run_start = false;  // real time: read dnmpc/run_start
 };
 

@@ -156,11 +156,15 @@ class Simulator {
           return matched;
         },
         [&] {
-          std::string what = "the agents of vehicles " + unmatched({}) +
-                             " have not matched (started with --external-vehicle, in the same "
-                             "--partition?)";
+          const std::string ids = unmatched({});
+          std::string what;
+          if (!ids.empty()) {
+            what = "the agents of vehicles " + ids +
+                   " have not matched (started with --external-vehicle, in the same "
+                   "--partition?)";
+          }
           if (tick_reader_ && tick_reader_->waitForMatchedWriters(1, {}) < 1) {
-            what += "; no clock (dnmpc-record --clock)";
+            what += std::string(what.empty() ? "" : "; ") + "no clock (dnmpc-record --clock)";
           }
           return what;
         });

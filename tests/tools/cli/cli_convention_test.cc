@@ -229,7 +229,8 @@ TEST(LaunchOptionsTest, TheScenarioMayStandAnywhereAmongTheArguments) {
 // Secure by default off loopback (docs/security.md): with a Fast DDS profile that reaches
 // beyond loopback (dnmpc-profile's for a LAN address) and no --keystore, every program that
 // joins a fleet refuses to start, exit 2, naming the profile, what reaches beyond and
-// --insecure. The refusal comes before any participant exists: nothing is sent anywhere.
+// --insecure. The refusal comes before any participant exists: nothing is sent anywhere. The
+// driver template refuses any profile without a keystore.
 TEST(SecureByDefaultTest, OffLoopbackWithoutAKeystoreEveryFleetProgramRefusesToStart) {
   const std::string directory = freshDirectory("lan");
   const std::string profile = directory + "/lan.xml";
@@ -254,6 +255,14 @@ TEST(SecureByDefaultTest, OffLoopbackWithoutAKeystoreEveryFleetProgramRefusesToS
         << program << "\n" << outcome.err;
     EXPECT_NE(outcome.err.find("--insecure"), std::string::npos) << outcome.err;
   }
+  // The driver template does the same, for any profile it is given.
+  const Outcome driver = run("dnmpc-driver-example", "--vehicle 2");
+  EXPECT_EQ(driver.exit_code, 2) << driver.err;
+  EXPECT_NE(driver.err.find("dnmpc-driver-example: FASTRTPS_DEFAULT_PROFILES_FILE=" + profile +
+                            " puts the driver on a network and no --keystore was given"),
+            std::string::npos)
+      << driver.err;
+  EXPECT_NE(driver.err.find("--insecure"), std::string::npos) << driver.err;
   ::unsetenv("FASTRTPS_DEFAULT_PROFILES_FILE");
   EXPECT_FALSE(fs::exists(directory + "/run"));
 }

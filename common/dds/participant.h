@@ -76,8 +76,9 @@ ParticipantOptions participantOptionsFromEnvironment(int domain_id, const std::s
 eprosima::fastdds::dds::DomainParticipantQos loopbackParticipantQos(const std::string& name);
 
 // What of a participant QoS reaches beyond this host's loopback, e.g. "the builtin transports
-// (every interface, multicast)", "a UDPv4 transport whitelisted to 10.0.0.2", "initial peer
-// 10.0.0.3"; empty when everything stays on 127.0.0.0/8 (or ::1, or shared memory).
+// (every interface, multicast discovery)", "a UDP or TCP transport whitelisted to 10.0.0.2",
+// "initial peer 10.0.0.3"; empty when everything stays on 127.0.0.0/8 (or ::1, or shared
+// memory).
 std::string reachBeyondLoopback(const eprosima::fastdds::dds::DomainParticipantQos& qos);
 
 // What DdsParticipant's constructor checks first, for a program to refuse before it makes

@@ -445,6 +445,9 @@ TEST_F(MultiProcessTest, TheSimulatorProcessFliesTheDisturbedPlantAsTheInProcess
   }
   // The agents recorded what they measured: the noisy states, not the true ones.
   EXPECT_NE(readFile(run + "/trajectories.csv"), readFile(in_process + "/trajectories.csv"));
+  // Every vehicle was commanded every step: the watchdog (0.5 s by default) never stopped one.
+  const std::string sim_log = readFile(run + "/logs/sim.log");
+  EXPECT_NE(sim_log.find("0 command timeouts, 0 watchdog stops"), std::string::npos) << sim_log;
 }
 
 // A vehicle driver written in the test with the plain Fast DDS API (plain_dds_driver.h) stands

@@ -13,6 +13,7 @@ packages=(
   python3 python3-matplotlib python3-numpy
   libssl-dev openssl
   iproute2 procps nftables
+  libcpp-httplib-dev chromium
 )
 
 missing=()

@@ -7,10 +7,11 @@ add_subdirectory(scenario)
 add_subdirectory(fuzz)
 add_subdirectory(keys)
 add_subdirectory(profile)
+add_subdirectory(monitor)
 
 # The command-line convention (tools/cli/command_line.h, docs/cli.md) on every program.
 set(dnmpc_programs dnmpc-agent dnmpc-launch dnmpc-record dnmpc-sim dnmpc-mission dnmpc-profile
-    dnmpc-report dnmpc-bench dnmpc-experiment dnmpc-scenario dnmpc-keys)
+    dnmpc-report dnmpc-bench dnmpc-experiment dnmpc-scenario dnmpc-keys dnmpc-monitor)
 dnmpc_add_test(cli_convention_test
   SOURCES cli/cli_convention_test.cc
   LIBS dnmpc::cli)

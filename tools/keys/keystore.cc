@@ -125,6 +125,7 @@ std::vector<KeystoreIdentity> keystoreIdentities(const ScenarioSettings& scenari
   identities.push_back({kRecorderIdentity, {ticks, resume}, {logs, done, start, mission}});
   identities.push_back({kOperatorIdentity, {request}, {mission, logs}});
   identities.push_back({kSimulatorIdentity, {measurements}, {commands, ticks, start}});
+  identities.push_back({kMonitorIdentity, {}, {logs, mission}});
   return identities;
 }
 

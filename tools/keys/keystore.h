@@ -13,8 +13,12 @@
 
 namespace dnmpc {
 
+// The identity of dnmpc-monitor (tools/monitor): it may read the step logs and the mission and
+// write nothing.
+inline constexpr const char* kMonitorIdentity = "monitor";
+
 struct KeystoreIdentity {
-  std::string name;                    // agent_<id>, recorder, operator
+  std::string name;                    // agent_<id>, recorder, operator, simulator, monitor
   std::vector<std::string> publish;    // DDS topic names
   std::vector<std::string> subscribe;  // DDS topic names
 };
@@ -25,7 +29,8 @@ struct KeystoreIdentity {
 // leader the lowest id publishes the start and the others read it. The recorder (and lockstep
 // clock) publishes ticks and reads step logs and step reports; the operator publishes a
 // mission and reads step logs; the simulator (or a vehicle's driver) publishes vehicle
-// measurements and reads the agents' commands, the clock's ticks and the real-time start.
+// measurements and reads the agents' commands, the clock's ticks and the real-time start; the
+// monitor publishes nothing and reads step logs and the mission.
 std::vector<KeystoreIdentity> keystoreIdentities(const ScenarioSettings& scenario);
 
 // The permissions XML (unsigned) of one identity, subject "CN=dnmpc <name>,O=dnmpc,C=ZZ".

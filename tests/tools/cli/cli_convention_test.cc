@@ -105,6 +105,7 @@ std::vector<Program> programs() {
        {"random-crossing", "formation", "transform", "models"},
        "transform --base BAD"},
       {"dnmpc-keys", {"init"}, "init OUT/keystore --scenario BAD"},
+      {"dnmpc-monitor", {}, "--scenario BAD"},
   };
 }
 

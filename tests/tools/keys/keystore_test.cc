@@ -75,7 +75,7 @@ TrajectoryPacket planOf(int origin_id) {
 
 TEST(Keystore, PermissionsFollowTheRolesOfTheScenario) {
   const std::vector<KeystoreIdentity> all = keystoreIdentities(paperWeak());
-  ASSERT_EQ(all.size(), 8u);  // five agents, the recorder, an operator, the simulator
+  ASSERT_EQ(all.size(), 9u);  // five agents, the recorder, an operator, the simulator, a monitor
   const std::string mission = "dnmpc/mission";
   const KeystoreIdentity& leader = identityNamed(all, "agent_1");
   const KeystoreIdentity& follower = identityNamed(all, "agent_4");
@@ -177,6 +177,42 @@ TEST(Keystore, APermissionNotGrantedIsRefused) {
   EXPECT_THROW(DdsWriter<MissionMessage> mission(follower), DdsError);
   EXPECT_THROW(DdsWriter<ClockTick> ticks(follower), DdsError);
   EXPECT_NO_THROW(DdsReader<MissionMessage> mission(follower));
+}
+
+// dnmpc-monitor's identity may read the step logs and the mission and write nothing: its
+// permissions grant no topic to publish, so Fast DDS refuses it every writer, and a secured
+// agent's step log reaches it.
+TEST(Keystore, TheMonitorReadsStepLogsAndMayWriteNothing) {
+  const KeystoreIdentity& monitor = identityNamed(keystoreIdentities(paperWeak()), "monitor");
+  EXPECT_TRUE(monitor.publish.empty());
+  EXPECT_EQ(monitor.subscribe, (std::vector<std::string>{"dnmpc/agent_step_log", "dnmpc/mission"}));
+  EXPECT_EQ(permissionsXml(monitor).find("<publish>"), std::string::npos);
+
+  DdsParticipant watcher(securedOptions("secure_monitor", kMonitorIdentity));
+  EXPECT_THROW(DdsWriter<AgentStepLog> logs(watcher), DdsError);
+  EXPECT_THROW(DdsWriter<TrajectoryPacket> plans(watcher), DdsError);
+  EXPECT_THROW(DdsWriter<ClockTick> ticks(watcher), DdsError);
+  EXPECT_THROW(DdsWriter<MissionRequest> requests(watcher), DdsError);
+  EXPECT_THROW(DdsReader<TrajectoryPacket> plans(watcher), DdsError);
+  EXPECT_NO_THROW(DdsReader<MissionMessage> mission(watcher));
+
+  DdsParticipant agent(securedOptions("secure_logging_agent", "agent_3"));
+  DdsWriter<AgentStepLog> writer(agent);
+  DdsReader<AgentStepLog> reader(watcher);
+  ASSERT_EQ(writer.waitForMatchedReaders(1, kDiscoveryTimeout), 1);
+  AgentStepLog log;
+  log.agent_id = 3;
+  log.step = 7;
+  ASSERT_TRUE(writer.write(log));
+  std::vector<AgentStepLog> received;
+  const auto deadline = std::chrono::steady_clock::now() + kDiscoveryTimeout;
+  while (received.empty() && std::chrono::steady_clock::now() < deadline) {
+    reader.waitForMessages(std::chrono::milliseconds(50));
+    reader.take(&received);
+  }
+  ASSERT_EQ(received.size(), 1u);
+  EXPECT_EQ(received[0].agent_id, 3);
+  EXPECT_EQ(received[0].step, 7u);
 }
 
 TEST(Keystore, ABrokenKeystoreNamesTheFileAtFault) {

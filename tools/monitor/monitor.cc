@@ -135,7 +135,18 @@ int runLiveMonitor(const ScenarioSettings& scenario, const MonitorOptions& optio
   std::pair<std::uint64_t, bool> plain_shown{~0ull, false};  // step and all finished
   bool cursor_hidden = false;
   int exit_code = 0;
+  // Records are taken in a batch at each refresh (the reader queues up to 4096, 8 s of a fleet
+  // of 50 at T = 0.1 s; the slowest refresh is 5 s), so the monitor wakes a few times a second
+  // whatever the fleet's size, and every 50 ms to notice a stop.
   while (true) {
+    const bool stopping = stop_requested.load();
+    if (SteadyClock::now() < next_refresh && !stopping) {
+      std::this_thread::sleep_for(std::min<SteadyClock::duration>(
+          std::chrono::milliseconds(50), next_refresh - SteadyClock::now()));
+      continue;
+    }
+    next_refresh += period;
+    if (next_refresh < SteadyClock::now()) next_refresh = SteadyClock::now() + period;
     logs.clear();
     reader.take(&logs);
     const double now_s = secondsSince(started);
@@ -144,40 +155,28 @@ int runLiveMonitor(const ScenarioSettings& scenario, const MonitorOptions& optio
     view.countDrop("queue_full", dropped - reader_drops);
     reader_drops = dropped;
 
-    const bool stopping = stop_requested.load();
-    const bool finished = options.exit_when_finished && view.snapshot(now_s).all_finished;
-    const bool given_up = options.wait_s > 0.0 && view.snapshot(now_s).records == 0 &&
-                          now_s > options.wait_s;
-    if (SteadyClock::now() >= next_refresh || stopping || finished || given_up) {
-      next_refresh += period;
-      if (next_refresh < SteadyClock::now()) next_refresh = SteadyClock::now() + period;
-      const Snapshot snapshot = view.snapshot(now_s);
-      if (snapshots) snapshots->write(snapshot);
-      if (web) web->publish(frameJson(snapshot));
-      if (terminal == TerminalMode::kTable) {
-        if (!cursor_hidden) std::fputs("\x1b[?25l", stdout);
-        cursor_hidden = true;
-        std::fputs(renderTable(snapshot, terminalSize()).c_str(), stdout);
-        std::fflush(stdout);
-      } else if (terminal == TerminalMode::kPlain && snapshot.records > 0 &&
-                 plain_shown != std::make_pair(snapshot.step, snapshot.all_finished)) {
-        plain_shown = {snapshot.step, snapshot.all_finished};
-        std::fputs(renderPlain(snapshot).c_str(), stdout);
-        std::fflush(stdout);
-      }
+    const Snapshot snapshot = view.snapshot(now_s);
+    if (snapshots) snapshots->write(snapshot);
+    if (web) web->publish(frameJson(snapshot));
+    if (terminal == TerminalMode::kTable) {
+      if (!cursor_hidden) std::fputs("\x1b[?25l", stdout);
+      cursor_hidden = true;
+      std::fputs(renderTable(snapshot, terminalSize()).c_str(), stdout);
+      std::fflush(stdout);
+    } else if (terminal == TerminalMode::kPlain && snapshot.records > 0 &&
+               plain_shown != std::make_pair(snapshot.step, snapshot.all_finished)) {
+      plain_shown = {snapshot.step, snapshot.all_finished};
+      std::fputs(renderPlain(snapshot).c_str(), stdout);
+      std::fflush(stdout);
     }
-    if (given_up) {
+    if (options.wait_s > 0.0 && snapshot.records == 0 && now_s > options.wait_s) {
       std::fprintf(stderr, "dnmpc-monitor: no step record of any agent in %g s (is the fleet "
                    "running, in domain %d and partition '%s'?)\n",
                    options.wait_s, options.domain_id, options.partition.c_str());
       exit_code = 3;
       break;
     }
-    if (stopping || finished) break;
-    reader.waitForMessages(std::min<SteadyClock::duration>(
-        std::chrono::milliseconds(50), std::max<SteadyClock::duration>(
-                                           next_refresh - SteadyClock::now(),
-                                           SteadyClock::duration::zero())));
+    if (stopping || (options.exit_when_finished && snapshot.all_finished)) break;
   }
   if (cursor_hidden) std::fputs("\x1b[?25h\n", stdout);
   const Snapshot last = view.snapshot(secondsSince(started));

@@ -1,14 +1,16 @@
 #!/usr/bin/env bash
 # Does watching a fleet slow it? A generated wedge formation (dnmpc-scenario formation --shape
 # wedge --topology k-nearest --k 2 --seed 1, as tools/bench/fleet-scale.sh) flown in real time
-# by dnmpc-launch through the discovery server (its default from 20 agents on), RUNS times without and RUNS times with dnmpc-monitor attached (alternately,
-# without first), the monitor showing both views as a user would: plain lines on stdout and the
-# web page open in headless Chromium for the whole run. Each run is alone in a private network
-# namespace (unshare -n, loopback only: needs root), so nothing leaves the machine and no other
-# DDS traffic meets it. Prints a Markdown table, one row per run: the overruns (agent steps
-# longer than T, recorder_summary.yaml) and the skipped steps, overall and from t = 5 s
-# (dnmpc-report's metrics.json real_time_after_5s), and with the monitor what it took in and
-# its CPU.
+# by dnmpc-launch through the discovery server (its default from 20 agents on), RUNS rounds of
+# three runs: without the monitor, with dnmpc-monitor alone (plain lines on stdout, its web
+# server with no client), and with the monitor and its page open in headless Chromium for the
+# whole run (Chromium's own traffic off, names other than 127.0.0.1 unresolved, a dead proxy on
+# 127.0.0.1:9 for anything else). Each run is alone in a private network namespace (unshare -n,
+# loopback only: needs root), so nothing leaves the machine and no other DDS traffic meets it.
+# Prints a Markdown table, one row per run: the overruns (agent steps longer than T,
+# recorder_summary.yaml) and the skipped steps, overall and from t = 5 s (dnmpc-report's
+# metrics.json real_time_after_5s); with the monitor, the records it took, those it dropped and
+# its CPU; with the page, Chromium's CPU (all its processes).
 #   tools/monitor/fleet-overruns.sh [AGENTS] [DURATION_S] [RUNS]     (defaults: 50 22 2)
 set -euo pipefail
 here="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -26,7 +28,8 @@ scenario="$work/wedge$agents.yaml"
 "$bin/dnmpc-scenario" formation --shape wedge --agents "$agents" --topology k-nearest --k 2 \
   --seed 1 --base "$here/scenarios/paper_weak.yaml" --out "$scenario" > /dev/null
 
-# One run in its own network namespace: $1 "with" or "without", $2 the run directory.
+# One run in its own network namespace: $1 "without", "monitor" (plain lines, the web server
+# with no client) or "page" (the monitor and its page in Chromium), $2 the run directory.
 run_one() {
   unshare -n bash -c '
     set -euo pipefail
@@ -35,7 +38,7 @@ run_one() {
     "$bin/dnmpc-launch" "$scenario" --out "$out" --mode realtime --duration-s "$duration" \
       --discovery server --domain 7 --partition fleet --quiet --no-report > "$out.launch.log" 2>&1 &
     launcher=$!
-    if [ "$monitored" = with ]; then
+    if [ "$monitored" != without ]; then
       # A program joining a fleet that discovers through the server is its client
       # (docs/multi-host.md): the monitor waits for the launcher to write the profile.
       profile="$out/profiles/discovery_client.xml"
@@ -46,19 +49,22 @@ run_one() {
       monitor=$!
       until grep -q "page at" "$out.monitor.err" 2> /dev/null || ! kill -0 "$monitor" 2> /dev/null; do sleep 0.05; done
       url="$(grep -o "http://127.0.0.1:[0-9]*/" "$out.monitor.err")"
-      # The page open for the whole run: 4 frames a second until the run ends (?frames=).
-      chromium --headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking \
+    fi
+    if [ "$monitored" = page ]; then
+      # The page open for the whole run (4 frames a second for DURATION_S: ?frames=), its CPU
+      # (all of Chromium'"'"'s processes: bash'"'"'s time of the waited-for child) kept.
+      { TIMEFORMAT="%U %S"; time chromium --headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking \
         --disable-component-update --disable-sync --disable-extensions --no-pings \
         --proxy-server=127.0.0.1:9 "--host-resolver-rules=MAP * ~NOTFOUND , EXCLUDE 127.0.0.1" \
         --user-data-dir="$out.chromium" --window-size=1400,800 --virtual-time-budget=600000 \
-        --dump-dom "$url?frames=$(( (${duration%.*} + 10) * 4 ))" > "$out.page.html" 2> /dev/null &
+        --dump-dom "$url?frames=$(( ${duration%.*} * 4 ))" > "$out.page.html" 2> /dev/null ; } \
+        2> "$out.chromium.time" &
       browser=$!
     fi
     status=0
     wait "$launcher" || status=$?
-    if [ "$monitored" = with ]; then
-      kill "$browser" 2> /dev/null || true
-      wait "$browser" 2> /dev/null || true
+    [ "$monitored" = page ] && { wait "$browser" 2> /dev/null || true; }
+    if [ "$monitored" != without ]; then
       # utime + stime of the monitor (clock ticks) before it is stopped.
       awk -v hz="$(getconf CLK_TCK)" "{ printf \"%.2f\", (\$14 + \$15) / hz }" "/proc/$monitor/stat" > "$out.monitor.cpu"
       kill -TERM "$monitor"
@@ -74,13 +80,13 @@ metric_value() {
     inside && $1 ~ key { gsub(/[ ,]/, "", $2); print $2; exit }' "$2/metrics.json"
 }
 
-echo "fleet-overruns: $agents agents, $duration s in real time, $runs runs without and with the monitor" >&2
-echo "| run | monitor | overruns (all steps) | skipped | overruns from 5 s | skipped from 5 s | monitor: records taken, dropped, CPU s |"
+echo "fleet-overruns: $agents agents, $duration s in real time, $runs rounds without the monitor, with it, with it and its page" >&2
+echo "| run | monitor | overruns (all steps) | skipped | overruns from 5 s | skipped from 5 s | monitor: records taken, dropped, CPU s; the page's Chromium: CPU s |"
 echo "|---|---|---|---|---|---|---|"
 for run in $(seq 1 "$runs"); do
-  for monitored in without with; do
+  for monitored in without monitor page; do
     out="$work/run_${run}_$monitored"
-    echo "fleet-overruns: run $run $monitored the monitor ..." >&2
+    echo "fleet-overruns: round $run, $monitored ..." >&2
     status=0
     run_one "$monitored" "$out" || status=$?
     if [ ! -f "$out/recorder_summary.yaml" ]; then
@@ -89,8 +95,11 @@ for run in $(seq 1 "$runs"); do
     fi
     "$bin/dnmpc-report" "$out" --no-plots > "$out.report.log" 2>&1 || true
     taken="-"
-    if [ "$monitored" = with ]; then
+    if [ "$monitored" != without ]; then
       taken="$(grep -o "[0-9]* records taken, dropped: [^;]*" "$out.monitor.err" | tail -1), $(cat "$out.monitor.cpu") CPU s"
+      if [ "$monitored" = page ]; then
+        taken="$taken; Chromium $(awk '{ printf "%.2f", $1 + $2 }' "$out.chromium.time") CPU s"
+      fi
     fi
     printf '| %d | %s | %s of %s (%s) | %s | %s of %s | %s | %s |\n' "$run" "$monitored" \
       "$(summary_value overrun_steps "$out")" "$(summary_value real_time_steps "$out")" \

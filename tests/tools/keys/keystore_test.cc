@@ -183,7 +183,8 @@ TEST(Keystore, APermissionNotGrantedIsRefused) {
 // permissions grant no topic to publish, so Fast DDS refuses it every writer, and a secured
 // agent's step log reaches it.
 TEST(Keystore, TheMonitorReadsStepLogsAndMayWriteNothing) {
-  const KeystoreIdentity& monitor = identityNamed(keystoreIdentities(paperWeak()), "monitor");
+  const std::vector<KeystoreIdentity> all = keystoreIdentities(paperWeak());
+  const KeystoreIdentity& monitor = identityNamed(all, "monitor");
   EXPECT_TRUE(monitor.publish.empty());
   EXPECT_EQ(monitor.subscribe, (std::vector<std::string>{"dnmpc/agent_step_log", "dnmpc/mission"}));
   EXPECT_EQ(permissionsXml(monitor).find("<publish>"), std::string::npos);

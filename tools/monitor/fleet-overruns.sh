@@ -11,12 +11,18 @@
 # recorder_summary.yaml) and the skipped steps, overall and from t = 5 s (dnmpc-report's
 # metrics.json real_time_after_5s); with the monitor, the records it took, those it dropped and
 # its CPU; with the page, Chromium's CPU (all its processes).
-#   tools/monitor/fleet-overruns.sh [AGENTS] [DURATION_S] [RUNS]     (defaults: 50 22 2)
+# With MODE lockstep the fleet runs in lockstep instead and each row gives the wall time per
+# simulated second, the agent processes' CPU per simulated second and agent (daemon.csv
+# process_cpu_s, each agent's last record), and whether trajectories.csv is byte for byte the
+# round's run without the monitor.
+#   tools/monitor/fleet-overruns.sh [AGENTS] [DURATION_S] [RUNS] [MODE]   (50 22 2 realtime)
 set -euo pipefail
 here="$(cd "$(dirname "$0")/../.." && pwd)"
 agents="${1:-50}"
 duration="${2:-22}"
 runs="${3:-2}"
+mode="${4:-realtime}"
+[[ "$mode" =~ ^(realtime|lockstep)$ ]] || { echo "fleet-overruns: MODE: expected realtime or lockstep, found '$mode'" >&2; exit 2; }
 bin="$here/build/bin"
 for program in dnmpc-launch dnmpc-monitor dnmpc-scenario dnmpc-report; do
   [ -x "$bin/$program" ] || { echo "fleet-overruns: $bin/$program missing; build first (tools/build.sh)" >&2; exit 2; }
@@ -34,8 +40,8 @@ run_one() {
   unshare -n bash -c '
     set -euo pipefail
     ip link set lo up
-    bin="$1" scenario="$2" out="$3" duration="$4" monitored="$5"
-    "$bin/dnmpc-launch" "$scenario" --out "$out" --mode realtime --duration-s "$duration" \
+    bin="$1" scenario="$2" out="$3" duration="$4" monitored="$5" mode="$6"
+    "$bin/dnmpc-launch" "$scenario" --out "$out" --mode "$mode" --duration-s "$duration" \
       --discovery server --domain 7 --partition fleet --quiet --no-report > "$out.launch.log" 2>&1 &
     launcher=$!
     if [ "$monitored" != without ]; then
@@ -71,7 +77,7 @@ run_one() {
       wait "$monitor" || true
     fi
     exit $status
-  ' bash "$bin" "$scenario" "$2" "$duration" "$1"
+  ' bash "$bin" "$scenario" "$2" "$duration" "$1" "$mode"
 }
 
 summary_value() { awk -v key="$1" -F': ' '$1 == key { print $2 }' "$2/recorder_summary.yaml"; }
@@ -80,9 +86,21 @@ metric_value() {
     inside && $1 ~ key { gsub(/[ ,]/, "", $2); print $2; exit }' "$2/metrics.json"
 }
 
-echo "fleet-overruns: $agents agents, $duration s in real time, $runs rounds without the monitor, with it, with it and its page" >&2
-echo "| run | monitor | overruns (all steps) | skipped | overruns from 5 s | skipped from 5 s | monitor: records taken, dropped, CPU s; the page's Chromium: CPU s |"
-echo "|---|---|---|---|---|---|---|"
+# The agent processes' CPU per simulated second and agent: each agent's last process_cpu_s.
+agent_cpu() {
+  awk -F, -v d="$duration" -v n="$agents" 'NR == 1 { for (i = 1; i <= NF; ++i) c[$i] = i; next }
+    $c["process_cpu_s"] != "" { last[$c["agent"]] = $c["process_cpu_s"] }
+    END { for (a in last) sum += last[a]; printf "%.4f", sum / d / n }' "$1/daemon.csv"
+}
+
+echo "fleet-overruns: $agents agents, $duration s in $mode, $runs rounds without the monitor, with it, with it and its page" >&2
+if [ "$mode" = realtime ]; then
+  echo "| round | monitor | overruns (all steps) | skipped | overruns from 5 s | skipped from 5 s | monitor: records taken, dropped, CPU s; the page's Chromium: CPU s |"
+  echo "|---|---|---|---|---|---|---|"
+else
+  echo "| round | monitor | wall s per sim s | agents' CPU s per sim s per agent | trajectories.csv | monitor: records taken, dropped, CPU s; the page's Chromium: CPU s |"
+  echo "|---|---|---|---|---|---|"
+fi
 for run in $(seq 1 "$runs"); do
   for monitored in without monitor page; do
     out="$work/run_${run}_$monitored"
@@ -93,7 +111,6 @@ for run in $(seq 1 "$runs"); do
       echo "| $run | $monitored | run failed (dnmpc-launch exit $status) ||||||"
       continue
     fi
-    "$bin/dnmpc-report" "$out" --no-plots > "$out.report.log" 2>&1 || true
     taken="-"
     if [ "$monitored" != without ]; then
       taken="$(grep -o "[0-9]* records taken, dropped: [^;]*" "$out.monitor.err" | tail -1), $(cat "$out.monitor.cpu") CPU s"
@@ -101,6 +118,14 @@ for run in $(seq 1 "$runs"); do
         taken="$taken; Chromium $(awk '{ printf "%.2f", $1 + $2 }' "$out.chromium.time") CPU s"
       fi
     fi
+    if [ "$mode" = lockstep ]; then
+      same="the run without's bytes"
+      cmp -s "$out/trajectories.csv" "$work/run_${run}_without/trajectories.csv" || same="DIFFERENT from the run without"
+      printf '| %d | %s | %s | %s | %s | %s |\n' "$run" "$monitored" \
+        "$(summary_value wall_s_per_sim_s "$out")" "$(agent_cpu "$out")" "$same" "$taken"
+      continue
+    fi
+    "$bin/dnmpc-report" "$out" --no-plots > "$out.report.log" 2>&1 || true
     printf '| %d | %s | %s of %s (%s) | %s | %s of %s | %s | %s |\n' "$run" "$monitored" \
       "$(summary_value overrun_steps "$out")" "$(summary_value real_time_steps "$out")" \
       "$(summary_value overrun_rate "$out")" "$(summary_value skipped_steps "$out")" \

@@ -113,7 +113,7 @@ for run in $(seq 1 "$runs"); do
     fi
     taken="-"
     if [ "$monitored" != without ]; then
-      taken="$(grep -o "[0-9]* records taken, dropped: [^;]*" "$out.monitor.err" | tail -1), $(cat "$out.monitor.cpu") CPU s"
+      taken="$(grep -o "[0-9]* records taken, dropped: [^;]*; [0-9]* steps missed" "$out.monitor.err" | tail -1), $(cat "$out.monitor.cpu") CPU s"
       if [ "$monitored" = page ]; then
         taken="$taken; Chromium $(awk '{ printf "%.2f", $1 + $2 }' "$out.chromium.time") CPU s"
       fi

@@ -77,6 +77,7 @@ bool FleetView::add(const AgentStepLog& log, double wall_s) {
   }
   if (status.heard && log.step <= status.step) return drop("stale");
 
+  if (status.heard) missed_steps_ += log.step - status.step - 1;
   ++records_;
   ++status.records;
   status.heard = true;
@@ -160,6 +161,7 @@ Snapshot FleetView::snapshot(double wall_s) const {
   snapshot.scenario_name = layout_.scenario_name;
   snapshot.safety_radius_m = layout_.safety_radius_m;
   snapshot.records = records_;
+  snapshot.missed_steps = missed_steps_;
   snapshot.dropped = drops_;
   snapshot.all_finished = !layout_.agent_ids.empty();
   for (int id : layout_.agent_ids) {

@@ -98,6 +98,9 @@ struct Snapshot {
   std::optional<PairDistance> closest;   // among the heard agents
   std::vector<PairDistance> too_close;   // every pair closer than R_min
   std::uint64_t records = 0;             // taken
+  // Steps of heard agents that never arrived (gaps between an agent's records): the reader is
+  // best effort, so a record the network or a full socket lost stays lost.
+  std::uint64_t missed_steps = 0;
   DropCounts dropped;
   bool all_finished = false;  // every agent sent its final record
 };
@@ -127,6 +130,7 @@ class FleetView {
   FleetLayout layout_;
   std::map<int, Agent> agents_;
   std::uint64_t records_ = 0;
+  std::uint64_t missed_steps_ = 0;
   DropCounts drops_;
 };
 

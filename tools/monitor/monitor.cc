@@ -183,8 +183,9 @@ int runLiveMonitor(const ScenarioSettings& scenario, const MonitorOptions& optio
   for (const auto& [reason, count] : last.dropped) {
     drops += (drops.empty() ? "" : ", ") + reason + " " + std::to_string(count);
   }
-  std::fprintf(stderr, "dnmpc-monitor: %llu records taken, dropped: %s%s\n",
+  std::fprintf(stderr, "dnmpc-monitor: %llu records taken, dropped: %s; %llu steps missed%s\n",
                static_cast<unsigned long long>(last.records), drops.empty() ? "none" : drops.c_str(),
+               static_cast<unsigned long long>(last.missed_steps),
                last.all_finished ? "; the run finished" : "");
   return exit_code;
 }

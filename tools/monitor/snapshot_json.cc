@@ -84,6 +84,7 @@ std::string frameJson(const Snapshot& snapshot, std::map<int, double>* plan_stam
   const json frame = {{"step", snapshot.step},
                       {"t_s", rounded(snapshot.t_s)},
                       {"records", snapshot.records},
+                      {"missed_steps", snapshot.missed_steps},
                       {"dropped", snapshot.dropped},
                       {"all_finished", snapshot.all_finished},
                       {"closest", snapshot.closest ? pairJson(*snapshot.closest) : json(nullptr)},

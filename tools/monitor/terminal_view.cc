@@ -43,7 +43,8 @@ std::string summary(const Snapshot& snapshot) {
                      std::to_string(snapshot.records);
   std::uint64_t dropped = 0;
   for (const auto& [reason, count] : snapshot.dropped) dropped += count;
-  line += "  dropped " + std::to_string(dropped);
+  line += "  dropped " + std::to_string(dropped) + "  missed " +
+          std::to_string(snapshot.missed_steps);
   if (snapshot.all_finished) line += "  (run finished)";
   return line;
 }

@@ -177,6 +177,7 @@ TEST(FleetView, BadRecordsAreCountedAndDropped) {
   EXPECT_TRUE(agent.plan.empty());
   EXPECT_TRUE(agent.beliefs.empty());
   EXPECT_EQ(snapshot.records, 2u);
+  EXPECT_EQ(snapshot.missed_steps, 1u);  // step 6 of agent 1 never came
 }
 
 TEST(FleetView, TheRunIsFinishedOnceEveryAgentSentItsFinalRecord) {

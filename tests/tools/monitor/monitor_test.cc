@@ -205,7 +205,7 @@ TEST_F(MonitorTest, AttachedMonitorsChangeNoByteAndTheSnapshotsAreTheRecord) {
   }
 
   const std::string log = readFile(root() + "/monitor_watching.log");
-  EXPECT_NE(log.find("100 records taken, dropped: none; the run finished"), std::string::npos)
+  EXPECT_NE(log.find("100 records taken, dropped: none; 0 steps missed; the run finished"), std::string::npos)
       << log;
   // Plain lines, no escape code, on a pipe.
   EXPECT_NE(log.find("agent 5 finished step 19"), std::string::npos) << log;

@@ -2,16 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "common/core/types.h"
 
 namespace dnmpc::monitor {
 namespace {
-
-// Beyond this a step cannot be a run's (1e12 steps of 1 ms are 30 years), and step x T_ns stays
-// far from overflowing int64.
-constexpr std::uint64_t kMaxStep = 1'000'000'000'000ull;
 
 bool finitePosition(double x_m, double y_m) {
   return std::isfinite(x_m) && std::isfinite(y_m) && std::abs(x_m) <= kMaxPositionM &&
@@ -70,8 +67,12 @@ bool FleetView::add(const AgentStepLog& log, double wall_s) {
     return drop("not_finite");
   }
   if (!finitePosition(report.state(kX), report.state(kY))) return drop("implausible");
-  const auto sample_time_ns = static_cast<std::int64_t>(std::llround(layout_.sample_time_s * 1e9));
-  if (log.step > kMaxStep ||
+  const auto sample_time_ns =
+      std::max<std::int64_t>(1, std::llround(layout_.sample_time_s * 1e9));
+  // Steps whose time does not fit in int64 (with room for the plan ages below) are no run's.
+  const auto max_step =
+      static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max() / 4 / sample_time_ns);
+  if (log.step > max_step ||
       report.stamp_ns != static_cast<std::int64_t>(log.step) * sample_time_ns) {
     return drop("bad_stamp");
   }
@@ -102,8 +103,8 @@ bool FleetView::add(const AgentStepLog& log, double wall_s) {
     auto age = std::find_if(status.plan_age_s.begin(), status.plan_age_s.end(),
                             [&](const auto& entry) { return entry.first == event.origin_id; });
     if (age == status.plan_age_s.end() || !std::isfinite(event.age_s) || event.age_s < 0.0 ||
-        event.age_s > 1e6) {
-      continue;  // not an in-neighbour's, or no plausible age: nothing to show
+        event.age_s > 1e6 || event.time_ns < 0 || event.time_ns > report.stamp_ns + sample_time_ns) {
+      continue;  // not an in-neighbour's, or no plausible time and age: nothing to show
     }
     const std::int64_t stamp_ns =
         event.time_ns - static_cast<std::int64_t>(std::llround(event.age_s * 1e9));

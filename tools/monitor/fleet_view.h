@@ -6,7 +6,8 @@
 //
 // Records come from the network and are not trusted: a record of an agent not in the scenario,
 // with a state or input that is not finite, a position beyond 1e6 m, a stamp that is not its
-// step's (step x T), or not newer than the agent's newest, is dropped and counted by reason;
+// step's (step x T, a step whose time fits in int64), or not newer than the agent's newest, is
+// dropped and counted by reason; a packet event with an implausible time or age is ignored;
 // a plan or a belief that is malformed (not finite, a size that does not fit) is dropped alone
 // and counted, the record kept.
 #pragma once

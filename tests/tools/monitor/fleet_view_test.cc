@@ -100,6 +100,10 @@ TEST(FleetView, PlanAgesComeFromTheNewestAcceptedPlans) {
   PacketEvent foreign = accepted;  // not an in-neighbour of 3's: ignored
   foreign.origin_id = 9;
   first.events.push_back(foreign);
+  PacketEvent ancient = accepted;  // a time no step has (and no overflow): ignored
+  ancient.origin_id = 2;
+  ancient.time_ns = std::numeric_limits<std::int64_t>::min();
+  first.events.push_back(ancient);
   ASSERT_TRUE(view.add(first, 0.0));
   Snapshot snapshot = view.snapshot(0.0);
   const auto& ages = agentOf(snapshot, 3).plan_age_s;
@@ -153,6 +157,8 @@ TEST(FleetView, BadRecordsAreCountedAndDropped) {
   AgentStepLog huge_step = record(1, 6, 1.0, 1.0);
   huge_step.step = std::numeric_limits<std::uint64_t>::max();
   EXPECT_FALSE(view.add(huge_step, 0.0));
+  huge_step.step = 100'000'000'000ull;  // x 1e8 ns overflows int64
+  EXPECT_FALSE(view.add(huge_step, 0.0));
   EXPECT_FALSE(view.add(record(1, 5, 1.0, 1.0), 0.0));    // a repeat
   EXPECT_FALSE(view.add(record(1, 4, 1.0, 1.0), 0.0));    // older
   AgentStepLog bad_plan = record(1, 7, 3.0, 1.0);
@@ -166,7 +172,7 @@ TEST(FleetView, BadRecordsAreCountedAndDropped) {
   EXPECT_EQ((DropCounts{{"unknown_agent", 1},
                         {"not_finite", 2},
                         {"implausible", 1},
-                        {"bad_stamp", 2},
+                        {"bad_stamp", 3},
                         {"stale", 2},
                         {"bad_plan", 1},
                         {"bad_belief", 2}}),

@@ -187,6 +187,7 @@ std::vector<KeystoreIdentity> keystoreIdentities(const ScenarioSettings& scenari
                           {ticks, start},
                           {{{measurements}, {commands}, vehiclePartitionPatterns(agent.id)}}});
   }
+  identities.push_back({kMonitorIdentity, {}, {logs, mission}, {}});
   return identities;
 }
 

@@ -24,8 +24,12 @@ struct KeystorePartitionRule {
   std::vector<std::string> partitions;  // the only partitions allowed for them
 };
 
+// The identity of dnmpc-monitor (tools/monitor): it may read the step logs and the mission and
+// write nothing.
+inline constexpr const char* kMonitorIdentity = "monitor";
+
 struct KeystoreIdentity {
-  std::string name;                    // agent_<id>, recorder, operator, simulator, driver_<id>
+  std::string name;  // agent_<id>, recorder, operator, simulator, driver_<id>, monitor
   std::vector<std::string> publish;    // DDS topic names, in any partition
   std::vector<std::string> subscribe;  // DDS topic names, in any partition
   std::vector<KeystorePartitionRule> partition_rules;  // topics confined to some partitions
@@ -44,7 +48,8 @@ std::vector<std::string> vehiclePartitionPatterns(int vehicle_id);
 // publishes a mission and reads step logs; the simulator publishes every vehicle's
 // measurements and reads every agent's commands, the clock's ticks and the real-time start;
 // driver_<id>, one per agent, does what the simulator does for vehicle <id> only (its
-// measurements and commands in its vehicle partition only).
+// measurements and commands in its vehicle partition only); the monitor publishes nothing and
+// reads step logs and the mission.
 std::vector<KeystoreIdentity> keystoreIdentities(const ScenarioSettings& scenario);
 
 // The permissions XML (unsigned) of one identity, subject "CN=dnmpc <name>,O=dnmpc,C=ZZ".

@@ -106,6 +106,7 @@ std::vector<Program> programs() {
        "transform --base BAD"},
       {"dnmpc-keys", {"init", "export"}, "init OUT/keystore --scenario BAD"},
       {"dnmpc-driver-example", {}, ""},
+      {"dnmpc-monitor", {}, "--scenario BAD"},
   };
 }
 

@@ -76,8 +76,8 @@ TrajectoryPacket planOf(int origin_id) {
 
 TEST(Keystore, PermissionsFollowTheRolesOfTheScenario) {
   const std::vector<KeystoreIdentity> all = keystoreIdentities(paperWeak());
-  // Five agents, the recorder, an operator, the simulator, five drivers.
-  ASSERT_EQ(all.size(), 13u);
+  // Five agents, the recorder, an operator, the simulator, five drivers, a monitor.
+  ASSERT_EQ(all.size(), 14u);
   const std::string mission = "dnmpc/mission";
   const KeystoreIdentity& leader = identityNamed(all, "agent_1");
   const KeystoreIdentity& follower = identityNamed(all, "agent_4");
@@ -294,6 +294,43 @@ TEST(Keystore, AHostsDirectoryHoldsOnlyItsIdentitiesAndTheCaCertificates) {
   EXPECT_NE(refusal(host1, {"agent_3"}).find("exists and is not empty"), std::string::npos);
   EXPECT_NE(refusal(base + "/none", {}).find("at least one --identity"), std::string::npos);
   fs::remove_all(base);
+}
+
+// dnmpc-monitor's identity may read the step logs and the mission and write nothing: its
+// permissions grant no topic to publish, so Fast DDS refuses it every writer, and a secured
+// agent's step log reaches it.
+TEST(Keystore, TheMonitorReadsStepLogsAndMayWriteNothing) {
+  const std::vector<KeystoreIdentity> all = keystoreIdentities(paperWeak());
+  const KeystoreIdentity& monitor = identityNamed(all, "monitor");
+  EXPECT_TRUE(monitor.publish.empty());
+  EXPECT_EQ(monitor.subscribe, (std::vector<std::string>{"dnmpc/agent_step_log", "dnmpc/mission"}));
+  EXPECT_EQ(permissionsXml(monitor).find("<publish>"), std::string::npos);
+
+  DdsParticipant watcher(securedOptions("secure_monitor", kMonitorIdentity));
+  EXPECT_THROW(DdsWriter<AgentStepLog> logs(watcher), DdsError);
+  EXPECT_THROW(DdsWriter<TrajectoryPacket> plans(watcher), DdsError);
+  EXPECT_THROW(DdsWriter<ClockTick> ticks(watcher), DdsError);
+  EXPECT_THROW(DdsWriter<MissionRequest> requests(watcher), DdsError);
+  EXPECT_THROW(DdsReader<TrajectoryPacket> plans(watcher), DdsError);
+  EXPECT_NO_THROW(DdsReader<MissionMessage> mission(watcher));
+
+  DdsParticipant agent(securedOptions("secure_logging_agent", "agent_3"));
+  DdsWriter<AgentStepLog> writer(agent);
+  DdsReader<AgentStepLog> reader(watcher);
+  ASSERT_EQ(writer.waitForMatchedReaders(1, kDiscoveryTimeout), 1);
+  AgentStepLog log;
+  log.agent_id = 3;
+  log.step = 7;
+  ASSERT_TRUE(writer.write(log));
+  std::vector<AgentStepLog> received;
+  const auto deadline = std::chrono::steady_clock::now() + kDiscoveryTimeout;
+  while (received.empty() && std::chrono::steady_clock::now() < deadline) {
+    reader.waitForMessages(std::chrono::milliseconds(50));
+    reader.take(&received);
+  }
+  ASSERT_EQ(received.size(), 1u);
+  EXPECT_EQ(received[0].agent_id, 3);
+  EXPECT_EQ(received[0].step, 7u);
 }
 
 TEST(Keystore, ABrokenKeystoreNamesTheFileAtFault) {

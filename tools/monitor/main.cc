@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   auto* scenario_option =
       app.add_option("--scenario", scenario_path, "the fleet's scenario YAML file (the agents' one)");
   dnmpc::cli::addFleetOptions(app, &options.domain_id, &options.partition, &options.keystore,
-                              "the monitor (read only)");
+                              &options.insecure, "the monitor (read only)");
   app.add_option("--http", http,
                  "serve the web view at HOST:PORT, e.g. 127.0.0.1:8080 (port 0: any free one; "
                  "the URL is printed on stderr); another address than 127.0.0.1 lets other "
@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
     }
     if (!replay_option->empty()) {
       for (const char* live_only : {"--scenario", "--domain", "--partition", "--keystore",
-                                    "--snapshots", "--exit-when-finished", "--wait-s",
+                                    "--insecure", "--snapshots", "--exit-when-finished", "--wait-s",
                                     "--plain", "--no-terminal", "--refresh-hz"}) {
         if (app.count(live_only) > 0) {
           std::cerr << dnmpc::cli::notApplicable("dnmpc-monitor", live_only, "--replay",

@@ -117,6 +117,7 @@ int runLiveMonitor(const ScenarioSettings& scenario, const MonitorOptions& optio
                              (options.partition.empty() ? "" : "@" + options.partition));
   participant_options.partition = options.partition;
   participant_options.keystore = options.keystore;
+  participant_options.insecure = options.insecure;
   participant_options.identity = kMonitorIdentity;
   // The participant outlives its reader (declared first, destroyed last).
   DdsParticipant participant(participant_options);

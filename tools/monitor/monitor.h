@@ -21,6 +21,7 @@ struct MonitorOptions {
   int domain_id = 0;
   std::string partition;
   std::string keystore;          // DDS Security: identity "monitor"; empty: none
+  bool insecure = false;         // --insecure: a profile beyond loopback without a keystore
   double refresh_hz = 4.0;       // views redrawn this often
   TerminalMode terminal = TerminalMode::kAuto;  // auto: a table on a terminal, else plain
   bool http = false;             // serve the web view at http_address

@@ -244,6 +244,7 @@ TEST(SecureByDefaultTest, OffLoopbackWithoutAKeystoreEveryFleetProgramRefusesToS
       {"dnmpc-record", "--scenario scenarios/paper_weak.yaml --out " + directory + "/run"},
       {"dnmpc-sim", "--scenario scenarios/paper_weak.yaml"},
       {"dnmpc-mission", "--scenario scenarios/paper_weak.yaml --timeout-s 1"},
+      {"dnmpc-monitor", "--scenario scenarios/paper_weak.yaml --wait-s 1 --plain"},
   };
   for (const auto& [program, arguments] : programs) {
     const Outcome outcome = run(program, arguments);

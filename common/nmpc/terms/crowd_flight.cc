@@ -235,28 +235,22 @@ std::vector<Obstacle> randomObstacles(const Vehicle& vehicle, const std::vector<
     }
     return true;
   };
-  // The footprint's corners (or centre) in the plane, for the gap between two obstacles.
+  // The gap between two footprints: overlapping (an edge of one's polygon through the other's,
+  // discs as their circumscribed polygons) is -1; else the smallest distance of a corner of
+  // one from the other, which for two convex polygons is their distance (a closest pair always
+  // has a corner) and for discs is within the circumscribed polygon's 2 % of the radius.
   const auto gapBetween = [](const Obstacle& a, const Obstacle& b) {
-    // The gap is at least the smaller of the two footprints' signed distances from points of
-    // the other (corners, or the nearest point of a disc): a lower bound that is exact for
-    // two discs, and conservative otherwise, which only spaces them more.
-    const auto samples = [](const Obstacle& o, const Eigen::Vector2d& towards) {
-      std::vector<Eigen::Vector2d> points = o.corners_m;
-      if (o.shape == Obstacle::Shape::kDisc) {
-        const Eigen::Vector2d direction = (towards - o.centre_m).normalized();
-        points.push_back(o.centre_m + o.radius_m * direction);
-      }
-      return points;
-    };
-    const auto centreOf = [](const Obstacle& o) {
-      if (o.shape == Obstacle::Shape::kDisc) return o.centre_m;
-      Eigen::Vector2d c = Eigen::Vector2d::Zero();
-      for (const Eigen::Vector2d& p : o.corners_m) c += p;
-      return Eigen::Vector2d(c / static_cast<double>(o.corners_m.size()));
-    };
+    const std::vector<Eigen::Vector2d> pa = inflatedFootprint(a, 0.0);
+    const std::vector<Eigen::Vector2d> pb = inflatedFootprint(b, 0.0);
+    for (std::size_t i = 0; i < pa.size(); ++i) {
+      if (segmentEntersPolygon(pa[i], pa[(i + 1) % pa.size()], pb)) return -1.0;
+    }
+    for (std::size_t i = 0; i < pb.size(); ++i) {
+      if (segmentEntersPolygon(pb[i], pb[(i + 1) % pb.size()], pa)) return -1.0;
+    }
     double gap = std::numeric_limits<double>::infinity();
-    for (const Eigen::Vector2d& p : samples(a, centreOf(b))) gap = std::min(gap, signedDistance(b, p));
-    for (const Eigen::Vector2d& p : samples(b, centreOf(a))) gap = std::min(gap, signedDistance(a, p));
+    for (const Eigen::Vector2d& p : pa) gap = std::min(gap, signedDistance(b, Eigen::VectorXd(p)));
+    for (const Eigen::Vector2d& p : pb) gap = std::min(gap, signedDistance(a, Eigen::VectorXd(p)));
     return gap;
   };
   for (int attempt = 0; static_cast<int>(obstacles.size()) < count; ++attempt) {

@@ -132,6 +132,7 @@ int runModelCrossing(const ModelCrossingOptions& options, std::ostream& out, std
   nlohmann::json per_count = nlohmann::json::array();
   std::vector<double> solve_times;
   Tally all;
+  int unplaced = 0;  // seeds whose obstacles could not be placed (--obstacles)
   out << "model " << options.model << ", " << options.collision << ", R_min "
       << options.min_separation_m << " m, speed " << speed << " m/s, N " << options.horizon_steps
       << "\n";
@@ -152,8 +153,17 @@ int runModelCrossing(const ModelCrossingOptions& options, std::ostream& out, std
       CrowdSettings settings = crossingSettings(options, radius, speed);
       // Two vehicles wide between obstacles, and as far from every start and goal.
       const double clearance = 2.0 * (options.min_separation_m + options.obstacle_margin_m);
-      settings.controller.obstacles =
-          randomObstacles(*vehicle, crowd, options.obstacles, radius, clearance, seed);
+      try {
+        settings.controller.obstacles =
+            randomObstacles(*vehicle, crowd, options.obstacles, radius, clearance, seed);
+      } catch (const std::invalid_argument& error) {
+        // This seed's crossing has no room for the obstacles: said and left out of the tally.
+        ++unplaced;
+        out << agents << " " << seed << " not run: " << error.what() << std::endl;
+        runs.push_back({{"agents", agents}, {"seed", seed}, {"radius_m", radius},
+                        {"not_run", error.what()}});
+        continue;
+      }
       settings.controller.obstacle_margin_m = options.obstacle_margin_m;
       if (options.area) settings.controller.area = crossingArea(radius, three_d);
       // Time for the longest route round the obstacles, as crossingSettings gives the diameter.
@@ -199,6 +209,7 @@ int runModelCrossing(const ModelCrossingOptions& options, std::ostream& out, std
       {"success_rate", all.runs > 0 ? static_cast<double>(all.successes) / all.runs : 0.0},
       {"runs_inside_0p8_rmin", all.inside_08}, {"closest_m", all.closest_m},
       {"obstacles", options.obstacles}, {"area", options.area},
+      {"seeds_without_room_for_the_obstacles", unplaced},
       {"runs_with_intrusions", all.runs_with_intrusions},
       {"closest_obstacle_m", jsonNumber(all.closest_obstacle_m)},
       {"solve_ms_p50", 1e3 * quantile(solve_times, 0.5)},
@@ -208,7 +219,8 @@ int runModelCrossing(const ModelCrossingOptions& options, std::ostream& out, std
   out << "success " << all.successes << "/" << all.runs << ", closest " << all.closest_m
       << " m, runs inside 0.8 R_min " << all.inside_08;
   if (options.obstacles > 0 || options.area) {
-    out << ", runs with an agent inside an obstacle or outside the area "
+    out << ", seeds without room for the obstacles (not run) " << unplaced
+        << ", runs with an agent inside an obstacle or outside the area "
         << all.runs_with_intrusions << ", closest to an obstacle " << all.closest_obstacle_m << " m";
   }
   out << ", solve p50 "

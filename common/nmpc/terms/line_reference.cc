@@ -21,7 +21,7 @@ ModelReference pathReference(const Vehicle& vehicle, const std::vector<Eigen::Ve
   for (const Eigen::VectorXd& w : waypoints) sound = sound && w.size() == d && w.allFinite();
   if (!sound) {
     throw std::invalid_argument(
-        "lineReference: at least 2 finite positions of the model's dimension and a speed > 0");
+        "pathReference: at least 2 finite waypoints of the model's dimension and a speed > 0");
   }
   const int legs = static_cast<int>(waypoints.size()) - 1;
   const auto directionOf = [&](int i) {

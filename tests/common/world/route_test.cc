@@ -50,6 +50,7 @@ TEST(RouteTest, GoesRoundADiscOnTheLineNearlyAsShortAsTheExactDetour) {
 TEST(RouteTest, RandomFieldsOfObstaclesAreCrossedClearOfEveryOne) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-6.0, 6.0), size(0.3, 1.2);
+  int checked = 0, detoured = 0;
   for (int field = 0; field < 40; ++field) {
     std::vector<Obstacle> obstacles;
     for (int i = 0; i < 5; ++i) {
@@ -68,12 +69,20 @@ TEST(RouteTest, RandomFieldsOfObstaclesAreCrossedClearOfEveryOne) {
     EXPECT_EQ(route.back(), to);
     EXPECT_GE(lengthOf(route), (to - from).norm() - 1e-9);
     // Where the grown footprints leave a way through (they may close one off), it is clear.
-    bool closed = route.size() == 2;
+    bool blocked = false;  // the straight line enters a grown footprint
     for (const Obstacle& o : obstacles) {
-      closed = closed && segmentEntersPolygon(from, to, inflatedFootprint(o, 0.3));
+      blocked = blocked || segmentEntersPolygon(from, to, inflatedFootprint(o, 0.3));
     }
-    if (!closed) expectClear(obstacles, route, 0.3);
+    const bool closed = route.size() == 2 && blocked;  // no way round: the straight fallback
+    if (!closed) {
+      expectClear(obstacles, route, 0.3);
+      ++checked;
+      detoured += route.size() > 2 ? 1 : 0;
+    }
   }
+  // The fields exercise the search: most are crossed, many of them round something.
+  EXPECT_GT(checked, 20);
+  EXPECT_GT(detoured, 10);
 }
 
 // A goal within the clearance of an obstacle (but outside it): the route goes round to the
